@@ -53,8 +53,8 @@ sweep_points = 12
 
 
 def main() -> None:
-    from moo.report import run_comparison
-    from moo.study import run_study
+    from moo.studies.report import run_comparison
+    from moo.studies.runs import run_study
     from ocp.scenario import load_scenario
 
     ap = argparse.ArgumentParser(description=__doc__)

@@ -20,13 +20,13 @@ from pathlib import Path
 
 import casadi as ca
 
-from ocp.approach import trim_scenario
-from ocp.collocation import HermiteSimpson, Radau
-from ocp.dynamics import LongitudinalDynamics
-from ocp.landing import LandingOCP, LandingOptions
-from ocp.nlp import SolverOptions
+from ocp.landing.config import with_aero_box
+from ocp.landing.problem import LandingOCP, LandingOptions
+from ocp.landing.recipe import trim_scenario
+from ocp.model.dynamics import LongitudinalDynamics
 from ocp.scenario import load_scenario
-from ocp.solve_study import with_aero_box
+from ocp.solver.collocation import HermiteSimpson, Radau
+from ocp.solver.nlp import SolverOptions
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _machine import cpu_model  # noqa: E402
@@ -57,7 +57,7 @@ def bench(dyn, sc, trim, opts, tr, graph, runs):
     return {
         "method": tr.describe(),
         "graph": graph,
-        "n_w": ocp.nlp.n_w,
+        "n_w": ocp.nlp.n_z,
         "build_s": build,
         "solve_s": statistics.median(times),
         "iters": res.iterations,

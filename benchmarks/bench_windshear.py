@@ -40,7 +40,7 @@ from ocp.examples.abort_landing import (
     ramp_mesh,
     solver_options,
 )
-from ocp.wind_models import miele_A, miele_B, miele_dA, miele_dB
+from ocp.model.wind_models import miele_A, miele_B, miele_dA, miele_dB
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _machine import cpu_model  # noqa: E402
@@ -215,7 +215,7 @@ def run(
         "solve_s_median": statistics.median(r.solve_s for r, _ in lo_runs),
         "call_s_median": statistics.median(w for _, w in lo_runs),
         "build_s": lo_build,
-        "n_variables": nlp.n_w,
+        "n_variables": nlp.n_z,
         "n_constraints": nlp.n_g,
     }
 

@@ -37,10 +37,11 @@ __all__ = [
 ]
 
 _WHERE = {
-    "METHODS": "study", "RunSettings": "study", "make_settings": "study",
-    "run_study": "study", "resume_study": "study", "run_summary": "study",
-    "run_status": "study", "run_comparison": "report", "comparison_metrics": "report",
-    "write_report": "report", "RunStore": "store", "EvalRecord": "store",
+    "METHODS": "studies.runs", "RunSettings": "studies.runs", "make_settings": "studies.runs",
+    "run_study": "studies.runs", "resume_study": "studies.runs", "run_summary": "studies.runs",
+    "run_status": "studies.runs", "run_comparison": "studies.report",
+    "comparison_metrics": "studies.report", "write_report": "studies.report",
+    "RunStore": "store", "EvalRecord": "store",
     "ProblemSpec": "problems", "OCPEvaluator": "problems",
     "FixedControlEvaluator": "problems", "Normalization": "metrics",
     "hypervolume": "metrics", "igd": "metrics", "pareto_mask": "metrics",

@@ -22,10 +22,9 @@ import math
 
 import numpy as np
 
+from moo.problems import EvalTask
+from moo.store import EvalRecord
 from surrogate import Kriging, expected_improvement, latin_hypercube
-
-from .problems import EvalTask
-from .store import EvalRecord
 
 __all__ = ["run_kriging", "fit_objective_models", "select_infill"]
 

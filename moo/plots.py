@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .metrics import DEFAULT_NORMALIZATION, Normalization, hypervolume_history, pareto_mask
+from moo.metrics import DEFAULT_NORMALIZATION, Normalization, hypervolume_history, pareto_mask
 
 __all__ = ["plot_fronts", "plot_parallel", "plot_hv_history", "plot_sensitivity", "plot_run"]
 
@@ -18,7 +18,7 @@ _UNITS = {"alpha0": "deg", "theta0": "deg", "mach0": "-", "delta_e0": "rad", "w"
 def _figure(width: float, height: float, ncols: int | None = None):
     """A figure on its own Agg canvas (no pyplot state) with one axes, or a row of
     ``ncols`` axes (an array) when ``ncols`` is given."""
-    from ocp.plots import new_figure
+    from ocp.plots.trajectories import new_figure
 
     fig = new_figure(width, height)
     axes = fig.subplots(1, ncols or 1, squeeze=False)[0]
@@ -26,7 +26,7 @@ def _figure(width: float, height: float, ncols: int | None = None):
 
 
 def _save(fig, path: str | Path) -> Path:
-    from ocp.plots import save_figure
+    from ocp.plots.trajectories import save_figure
 
     return save_figure(fig, path, dpi=90)
 
@@ -153,7 +153,7 @@ def plot_run(store, names: Sequence[str], norm: Normalization = DEFAULT_NORMALIZ
     paths.append(plot_hv_history({method: (counts, hv)}, folder / "hypervolume.png",
                                  "model evaluations", method))
     if not method.endswith("sweep") and len(ok) >= 2 * len(names) + 2:
-        from .sensitivity import design_sensitivity
+        from moo.sensitivity import design_sensitivity
 
         try:
             sJ, sa = design_sensitivity(ok, names, lo, hi, n=2048, seed=0)

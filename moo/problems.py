@@ -28,8 +28,16 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
+from pymoo.core.problem import Problem
 
-from ocp.design import DESIGN_NAMES, DesignBox
+from ocp.landing.design import DESIGN_NAMES, DesignBox
+from ocp.landing.fixed_control import PaperDesign, fixed_control_run
+from ocp.landing.problem import PARAM_NAMES
+from ocp.landing.recipe import build_landing_ocp, flight_setup
+from ocp.landing.solution import make_solution
+from ocp.model.simulate import Simulator
+from ocp.scenario import Scenario, scenario_from_dict
+from ocp.solver.nlp import NLPResult
 
 __all__ = [
     "ProblemSpec",
@@ -109,9 +117,7 @@ class ProblemSpec:
         )
         return hashlib.sha1(blob.encode()).hexdigest()[:16]
 
-    def scenario(self):
-        from ocp.scenario import scenario_from_dict
-
+    def scenario(self) -> Scenario:
         return scenario_from_dict(self.scenario_doc, source=self.scenario_source)
 
 
@@ -148,42 +154,38 @@ class EvalResult:
     warm: bytes | None = None
 
 
-def encode_warm(result) -> bytes:
-    """Primal and dual solution of an :class:`ocp.nlp.NLPResult` as bytes."""
-    w, lx, lg = (np.asarray(a, dtype=np.float64).ravel() for a in (
-        result.w, result.lam_x, result.lam_g))
-    return np.concatenate([[w.size, lg.size], w, lx, lg]).astype(np.float64).tobytes()
+def encode_warm(result: NLPResult) -> bytes:
+    """Primal and dual solution of an :class:`ocp.solver.nlp.NLPResult` as bytes."""
+    z, lx, lg = (np.asarray(a, dtype=np.float64).ravel() for a in (
+        result.z, result.lam_x, result.lam_g))
+    return np.concatenate([[z.size, lg.size], z, lx, lg]).astype(np.float64).tobytes()
 
 
-def decode_warm(blob: bytes, params: np.ndarray):
-    """An :class:`ocp.nlp.NLPResult` carrying only what a warm start needs."""
-    from ocp.nlp import NLPResult
-
+def decode_warm(blob: bytes, params: np.ndarray) -> NLPResult:
+    """An :class:`ocp.solver.nlp.NLPResult` carrying only what a warm start needs."""
     a = np.frombuffer(blob, dtype=np.float64)
-    n_w, n_g = int(a[0]), int(a[1])
-    w, lx, lg = a[2 : 2 + n_w], a[2 + n_w : 2 + 2 * n_w], a[2 + 2 * n_w : 2 + 2 * n_w + n_g]
+    n_z, n_g = int(a[0]), int(a[1])
+    z, lx, lg = a[2 : 2 + n_z], a[2 + n_z : 2 + 2 * n_z], a[2 + 2 * n_z : 2 + 2 * n_z + n_g]
     e = np.zeros(0)
     return NLPResult(
         status="warm", success=True, iterations=0, solve_s=0.0, objective=np.nan,
         t_nodes=e, x_nodes=e, u_nodes=e, v=e, t_points=e, x_points=e, u_points=e,
-        max_violation=0.0, violations=(), w=w.copy(), lam_x=lx.copy(), lam_g=lg.copy(),
+        max_violation=0.0, violations=(), z=z.copy(), lam_x=lx.copy(), lam_g=lg.copy(),
         params=np.asarray(params, dtype=float),
     )
 
 
 class _Base:
-    """Shared set-up: scenario, dynamics, trim (built once)."""
+    """Shared set-up: the scenario's flight model (aircraft, wind, dynamics, trim), built once."""
 
     def __init__(self, spec: ProblemSpec) -> None:
-        from ocp.approach import trim_scenario
-        from ocp.dynamics import LongitudinalDynamics
-
         self.spec = spec
         self.scenario = spec.scenario()
-        self.aircraft = self.scenario.aircraft()
-        self.wind = self.scenario.wind()
-        self.dyn = LongitudinalDynamics(self.aircraft, wind=self.wind)
-        self.trim = trim_scenario(self.scenario, self.dyn)
+        self.flight = flight_setup(self.scenario)
+        self.aircraft = self.flight.aircraft
+        self.wind = self.flight.wind
+        self.dyn = self.flight.dyn
+        self.trim = self.flight.trim
         self.lock = threading.Lock()  # CasADi solvers are not re-entrant
 
     def _fail(self, task: EvalTask, status: str, t0: float, **extra: Any) -> EvalResult:
@@ -197,42 +199,26 @@ class OCPEvaluator(_Base):
 
     def __init__(self, spec: ProblemSpec) -> None:
         super().__init__(spec)
-        from ocp.collocation import make_transcription
-        from ocp.landing import LandingOCP
-        from ocp.solve_study import ocp_config, with_aero_box
-
-        self.cfg = ocp_config(self.scenario)
-        tr = make_transcription(self.cfg.transcription, self.cfg.intervals, self.cfg.degree)
-        opts = with_aero_box(self.cfg.options, self.aircraft)
-        self.ocp = LandingOCP(self.dyn, self.scenario.objective, opts, tr, self.cfg.solver)
+        self.setup = build_landing_ocp(self.scenario, flight=self.flight)
+        self.cfg = self.setup.config
+        self.ocp = self.setup.ocp
         self.build_s = self.ocp.nlp.build_s
 
     def params(self, x: np.ndarray, w: float | None = None, eps: float | None = None):
         """NLP parameters for design ``x`` (4 or 5 entries; ``w`` overrides ``x[4]``)."""
-        from ocp.dynamics import state_from_paper_variables
-
-        ap = self.scenario.approach
-        x0 = state_from_paper_variables(
-            x[0], x[1], x[2], ap.h0, x0=ap.x0, power0=self.trim.throttle,
-            wind=self.wind, wind_scale=self.spec.wind_scale,
-        )
         weight = float(x[4]) if w is None else float(w)
-        o = self.cfg.options
-        return self.ocp.params(x0, float(x[3]), self.trim.throttle, self.spec.wind_scale,
-                               w=weight, eps=eps, J_ref=o.J_ref, acc_ref=o.acc_ref)
+        return self.setup.params(
+            (x[0], x[1], x[2], x[3]), weight=weight, eps=eps, wind_scale=self.spec.wind_scale
+        )
 
     def solve(self, task: EvalTask, w: float | None = None, eps: float | None = None
               ) -> EvalResult:
         """Solve the OCP for ``task`` (optionally with a given ``w`` and ``eps``)."""
-        from ocp.landing import PARAM_NAMES
-        from ocp.solution import make_solution
-
-        PARAM_W = PARAM_NAMES.index("w")
         t0 = time.perf_counter()
         try:
             p = self.params(np.asarray(task.x, float), w=w, eps=eps)
             warm = decode_warm(task.warm, p) if task.warm is not None else None
-            if warm is not None and warm.w.size != self.ocp.nlp.n_w:
+            if warm is not None and warm.z.size != self.ocp.nlp.n_z:
                 warm = None
             with self.lock:
                 res = self.ocp.solve(p, warm=warm)
@@ -244,8 +230,8 @@ class OCPEvaluator(_Base):
             task.key, task.generation, task.index, np.asarray(task.x, float),
             float(sol.J), float(sol.acc_max), sol.status, ok, int(sol.iterations),
             time.perf_counter() - t0, task.warm_key if warm is not None else None,
-            {"pid": os.getpid(), "w": float(p[PARAM_W]), "eps": eps, "solve_s": sol.solve_s,
-             "max_violation": sol.max_violation,
+            {"pid": os.getpid(), "w": float(p[PARAM_NAMES.index("w")]), "eps": eps,
+             "solve_s": sol.solve_s, "max_violation": sol.max_violation,
              "h_min": float(np.min(sol.trajectory["h"]))},
             encode_warm(res) if ok else None,
         )
@@ -259,14 +245,10 @@ class FixedControlEvaluator(_Base):
 
     def __init__(self, spec: ProblemSpec) -> None:
         super().__init__(spec)
-        from ocp.simulate import Simulator
-
         self.sim = Simulator(self.dyn)
         self.build_s = 0.0
 
     def evaluate(self, task: EvalTask) -> EvalResult:
-        from ocp.fixed_control import PaperDesign, fixed_control_run
-
         t0 = time.perf_counter()
         ap = self.scenario.approach
         x = np.asarray(task.x, float)
@@ -322,7 +304,5 @@ def pymoo_problem(spec: ProblemSpec):
 
     Evaluation happens outside pymoo (ask-and-tell), so ``_evaluate`` is never called.
     """
-    from pymoo.core.problem import Problem
-
     return Problem(n_var=len(spec.names), n_obj=2, n_ieq_constr=1,
                    xl=spec.lower, xu=spec.upper)

@@ -81,7 +81,7 @@ def design_sensitivity(records, names: Sequence[str], lower: np.ndarray,  # noqa
                        upper: np.ndarray, n: int = 4096, seed: int = 0
                        ) -> tuple[SobolIndices, SobolIndices]:
     """Sobol indices of ``log10 J`` and ``acc_max`` from Kriging models of ``records``."""
-    from .baseline import fit_objective_models
+    from moo.baseline import fit_objective_models
 
     model, _ = fit_objective_models(list(records), np.asarray(lower), np.asarray(upper),
                                     log_J=True, seed=seed)

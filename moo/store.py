@@ -271,7 +271,7 @@ class RunStore:
     # ------------------------------------------------------------------ files
     def write_pareto_csv(self, names: tuple[str, ...], path: Path | None = None) -> Path:
         """Write the non-dominated feasible evaluations as CSV (design in SI units)."""
-        from .metrics import pareto_mask
+        from moo.metrics import pareto_mask
 
         recs = [r for r in self.records() if r.success]
         path = path or self.folder / "pareto.csv"

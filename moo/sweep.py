@@ -27,8 +27,8 @@ from typing import Literal
 
 import numpy as np
 
-from .problems import EvalTask, get_evaluator
-from .store import EvalRecord
+from moo.problems import EvalTask, get_evaluator
+from moo.store import EvalRecord
 
 __all__ = ["run_sweep", "eps_grid", "weight_grid"]
 

@@ -5,20 +5,20 @@ Public entry points (import the submodules for the rest)::
     from ocp import load_scenario, LongitudinalDynamics, trim_glide, Simulator
 """
 
-from .aircraft import Aircraft, Limits, aircraft_from_toml, default_aircraft
-from .config import ConfigError
-from .dynamics import (
+from ocp.config import ConfigError
+from ocp.model.aircraft import Aircraft, Limits, aircraft_from_toml, default_aircraft
+from ocp.model.dynamics import (
     CONTROL_NAMES,
     OUTPUT_NAMES,
     STATE_NAMES,
     LongitudinalDynamics,
     state_from_paper_variables,
 )
-from .objectives import Objectives, ObjectiveSpec, objectives
-from .scenario import Scenario, load_scenario
-from .simulate import ControlHistory, Simulator, simulate
-from .trajectory import Trajectory
-from .trim import TrimResult, trim_glide
+from ocp.model.objectives import Objectives, ObjectiveSpec, objectives
+from ocp.model.simulate import ControlHistory, Simulator, simulate
+from ocp.model.trajectory import Trajectory
+from ocp.model.trim import TrimResult, trim_glide
+from ocp.scenario import Scenario, load_scenario
 
 __all__ = [
     "Aircraft",

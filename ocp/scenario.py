@@ -17,9 +17,9 @@ from typing import Any
 
 import numpy as np
 
-from .aircraft import Aircraft, aircraft_from_toml, default_aircraft
-from .config import ConfigError, Key, load_toml, parse_table
-from .objectives import ObjectiveSpec
+from ocp.config import ConfigError, Key, load_toml, parse_table
+from ocp.model.aircraft import Aircraft, aircraft_from_toml, default_aircraft
+from ocp.model.objectives import ObjectiveSpec
 
 __all__ = [
     "ApproachSpec",
@@ -149,14 +149,14 @@ class Scenario:
         db = self.database(progress=progress)
         from dataclasses import replace
 
-        from .aero.database import database_aircraft
+        from ocp.aero.database import database_aircraft
 
         ac = database_aircraft(base, db)
         return replace(ac, metadata={**dict(ac.metadata), "aero_box": db.box})
 
     def database(self, progress: Any = None):
         """The Kriging aerodynamic database of the ``[aero]`` table (cached)."""
-        from .aero.database import get_database, make_source
+        from ocp.aero.database import get_database, make_source
 
         a = self.aero
         if a["source"] == "jsbsim" and self.aircraft_model != "jsbsim:737":
@@ -184,7 +184,7 @@ class Scenario:
 
     def wind(self):
         """Build the scenario's wind field."""
-        from .wind import wind_from_config
+        from ocp.model.wind import wind_from_config
 
         return wind_from_config(dict(self.wind_table), prefix="wind")
 

@@ -58,13 +58,13 @@ def _private_cache(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def example_aircraft():
-    from ocp.aircraft import aircraft_from_toml
+    from ocp.model.aircraft import aircraft_from_toml
 
     return aircraft_from_toml(EXAMPLE_AIRCRAFT)
 
 
 @pytest.fixture(scope="session")
 def example_dyn(example_aircraft):
-    from ocp.dynamics import LongitudinalDynamics
+    from ocp.model.dynamics import LongitudinalDynamics
 
     return LongitudinalDynamics(example_aircraft)

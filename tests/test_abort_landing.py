@@ -19,8 +19,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-import moo.cli
-from moo.cli_benchmark import BENCHMARKS, WINDSHEAR_JSON_KEYS, register
+import moo.cli.app
+from moo.cli.benchmark import BENCHMARKS, WINDSHEAR_JSON_KEYS, register
 from ocp.examples.abort_landing import (
     AbortLandingConstants,
     abort_landing_dynamics,
@@ -31,7 +31,7 @@ from ocp.examples.abort_landing import (
     wind_rates,
     with_constants,
 )
-from ocp.wind_models import miele_A, miele_B
+from ocp.model.wind_models import miele_A, miele_B
 
 REPO = Path(__file__).resolve().parents[1]
 C = AbortLandingConstants()
@@ -236,7 +236,7 @@ def test_cli_json_keys(capsys):
 
 
 def test_cli_through_main_and_bad_options(monkeypatch, capsys):
-    monkeypatch.setattr(moo.cli, "_EXTENSIONS", [register])
+    monkeypatch.setattr(moo.cli.app, "_EXTENSIONS", [register])
     rc = moo.cli.main(["benchmark", "windshear", "--N", "1"])
     assert rc == 2
     err = capsys.readouterr().err

@@ -86,7 +86,7 @@ def db60(src, tmp_path_factory) -> AeroDatabase:
 
 @pytest.fixture(scope="module")
 def ac():
-    from ocp.jsbsim_737 import load_jsbsim_737
+    from ocp.jsbsim.b737 import load_jsbsim_737
 
     return load_jsbsim_737()
 
@@ -316,8 +316,8 @@ def test_ground_effect_from_the_jsbsim_model(small_db, ac):
 def test_trim_close_to_the_symbolic_jsbsim_model(db60, ac):
     """Measured (60 samples, seed 0): d_alpha 0.013 deg, d_elevator 3.7e-4 rad, d_throttle
     4.9e-3; over seeds 0-5 at most 0.021 deg, 7.4e-4 rad, 5.9e-3."""
-    from ocp.dynamics import LongitudinalDynamics
-    from ocp.trim import trim_glide
+    from ocp.model.dynamics import LongitudinalDynamics
+    from ocp.model.trim import trim_glide
 
     gamma = math.radians(-3.0)
     ref = trim_glide(LongitudinalDynamics(ac), 72.0, gamma, 300.0)

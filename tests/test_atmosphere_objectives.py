@@ -6,10 +6,10 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from ocp import atmosphere as isa
-from ocp.dynamics import OUTPUT_NAMES
-from ocp.objectives import ObjectiveSpec, objectives
-from ocp.trajectory import Trajectory
+from ocp.model import atmosphere as isa
+from ocp.model.dynamics import OUTPUT_NAMES
+from ocp.model.objectives import ObjectiveSpec, objectives
+from ocp.model.trajectory import Trajectory
 
 
 def test_isa_against_standard_table():

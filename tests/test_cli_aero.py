@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-import moo.cli
-from moo.cli_aero import register
+import moo.cli.app
+from moo.cli.aero import register
 
 DATCOM = Path(__file__).resolve().parents[2] / "shared" / "data" / "datcom" / "B-737.out"
 SMALL = ["--n-initial", "12", "--n-max", "17"]

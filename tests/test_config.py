@@ -8,8 +8,8 @@ import math
 import pytest
 from conftest import EXAMPLE_AIRCRAFT
 
-from ocp.aircraft import aircraft_from_toml
 from ocp.config import ConfigError, Key, parse_table
+from ocp.model.aircraft import aircraft_from_toml
 from ocp.scenario import load_scenario
 
 
@@ -91,7 +91,7 @@ def test_user_aircraft_toml_errors(tmp_path):
 
 
 def test_cli_reports_config_error_in_one_line(tmp_path, capsys):
-    from moo.cli import main
+    from moo.cli.app import main
 
     p = _write(tmp_path, "[approach]\nairspeed = 5\n")
     assert main(["simulate", str(p), "--out", str(tmp_path / "o")]) == 2
@@ -100,7 +100,7 @@ def test_cli_reports_config_error_in_one_line(tmp_path, capsys):
 
 
 def test_cli_simulate_json_keys(tmp_path, capsys):
-    from moo.cli import main
+    from moo.cli.app import main
 
     assert main(["simulate", "--out", str(tmp_path / "sim"), "--json", "--no-plots"]) == 0
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from conftest import UniformWind
 
-from ocp.dynamics import LongitudinalDynamics, state_from_paper_variables
-from ocp.simulate import ControlHistory, Simulator
-from ocp.trim import trim_glide
+from ocp.model.dynamics import LongitudinalDynamics, state_from_paper_variables
+from ocp.model.simulate import ControlHistory, Simulator
+from ocp.model.trim import trim_glide
 
 GAMMA = np.radians(-3.0)
 

@@ -10,8 +10,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from ocp.aircraft import Aircraft
-from ocp.jsbsim_737 import (
+from ocp.jsbsim.b737 import (
     IN,
     LB,
     LBF,
@@ -23,13 +22,8 @@ from ocp.jsbsim_737 import (
     load_jsbsim_737,
     measure_spool_lag,
 )
-from ocp.jsbsim_exec import (
-    FT,
-    make_fdm,
-    set_initial_state,
-    set_landing_configuration,
-    trim,
-)
+from ocp.jsbsim.fdm import FT, make_fdm, set_initial_state, set_landing_configuration, trim
+from ocp.model.aircraft import Aircraft
 
 psutil = pytest.importorskip("psutil")
 

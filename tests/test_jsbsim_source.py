@@ -10,8 +10,8 @@ import pytest
 
 from ocp.aero.base import AeroSource
 from ocp.aero.jsbsim_source import DEFAULT_BOX, JSBSimAeroSource
-from ocp.jsbsim_737 import load_jsbsim_737
-from ocp.jsbsim_exec import FT
+from ocp.jsbsim.b737 import load_jsbsim_737
+from ocp.jsbsim.fdm import FT
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +70,7 @@ def test_dynamic_derivatives_match_jsbsim(src):
     d = src.dynamic_derivatives()
     assert d["CLq"] == 0.0 and d["CLadot"] == 0.0
     fdm = src.fdm
-    from ocp.jsbsim_exec import set_initial_state
+    from ocp.jsbsim.fdm import set_initial_state
 
     m = []
     for q in (0.0, 0.04):

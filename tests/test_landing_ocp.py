@@ -5,15 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ocp.approach import trim_scenario
-from ocp.collocation import HermiteSimpson, Radau, Trapezoidal
-from ocp.dynamics import LongitudinalDynamics
-from ocp.fixed_control import PaperDesign, fixed_control_run
-from ocp.landing import LandingOCP, LandingOptions
-from ocp.nlp import SolverOptions
+from ocp.landing.fixed_control import PaperDesign, fixed_control_run
+from ocp.landing.problem import LandingOCP, LandingOptions
+from ocp.landing.recipe import trim_scenario
+from ocp.landing.solution import make_solution, resimulate
+from ocp.model.dynamics import LongitudinalDynamics
+from ocp.model.simulate import Simulator
 from ocp.scenario import load_scenario
-from ocp.simulate import Simulator
-from ocp.solution import make_solution, resimulate
+from ocp.solver.collocation import HermiteSimpson, Radau, Trapezoidal
+from ocp.solver.nlp import SolverOptions
 
 # The default graph (MX with the per-point model JIT-compiled) is tested once below; the
 # other tests use SX, which needs no compiler, to keep the suite fast.
@@ -110,7 +110,7 @@ def test_other_transcriptions_agree(setup, make):
 def test_cli_solve_json_and_run_folder(tmp_path, capsys):
     import json
 
-    from moo.cli import main
+    from moo.cli.app import main
 
     scenario = tmp_path / "s.toml"
     scenario.write_text(
@@ -139,7 +139,7 @@ def test_cli_solve_json_and_run_folder(tmp_path, capsys):
 
 
 def test_jit_compiled_model_matches_sx_and_is_cached(setup, tmp_path, monkeypatch):
-    from ocp.jit_cache import compiler_available, jit_cache_dir
+    from ocp.solver.jit_cache import compiler_available, jit_cache_dir
 
     if not compiler_available():
         pytest.skip("no C compiler")
@@ -167,7 +167,7 @@ def test_jit_compiled_model_matches_sx_and_is_cached(setup, tmp_path, monkeypatc
 def test_robustness_command_json(tmp_path, capsys):
     import json
 
-    from moo.cli import main
+    from moo.cli.app import main
 
     scenario = tmp_path / "s.toml"
     scenario.write_text(
@@ -183,7 +183,7 @@ def test_robustness_command_json(tmp_path, capsys):
 
 
 def test_mesh_refinement_reduces_the_resimulation_error(setup):
-    from ocp.refine import solve_with_refinement
+    from ocp.landing.refine import solve_with_refinement
 
     sc, _, trim, _, params, _ = setup
     dyn = LongitudinalDynamics(sc.base_aircraft(), wind=sc.wind())

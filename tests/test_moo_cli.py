@@ -7,7 +7,7 @@ import json
 import pytest
 from conftest import TINY
 
-import moo.cli
+import moo.cli.app
 
 RUN_KEYS = {"run_dir", "method", "evaluations_total", "evaluations_new", "failed", "n_pareto",
             "hypervolume", "wall_s"}

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 from conftest import TINY
 
-from moo.pareto_solutions import knee_index
-from moo.study import run_study
+from moo.studies.pareto_solutions import knee_index
+from moo.studies.runs import run_study
+from ocp.model.trajectory import Trajectory
 from ocp.scenario import load_scenario
-from ocp.trajectory import Trajectory
 
 
 def test_knee_of_a_front():
@@ -20,7 +20,7 @@ def test_knee_of_a_front():
 
 
 def test_pareto_run_writes_front_trajectories_and_validates(tmp_path):
-    from ocp.validate.run import validate_run
+    from moo.studies.validate import validate_run
 
     path = tmp_path / "tiny.toml"
     path.write_text(TINY)
@@ -33,7 +33,7 @@ def test_pareto_run_writes_front_trajectories_and_validates(tmp_path):
     assert sorted(f.stem for f in files) == sorted(keys)
     # Each trajectory is its evaluation's optimum: its J (trapezoid on the collocation
     # points instead of Simpson) and acc_max match the stored objectives.
-    from ocp.objectives import objectives
+    from ocp.model.objectives import objectives
 
     sc = load_scenario(path)
     rows = {r["key"]: r for r in csv.DictReader((out / "pareto.csv").open())}

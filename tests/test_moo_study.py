@@ -10,7 +10,7 @@ from conftest import TINY
 from moo.metrics import dominates_front, pareto_mask
 from moo.problems import EvalTask, ProblemSpec, run_task
 from moo.store import RunStore
-from moo.study import make_settings, run_study
+from moo.studies.runs import make_settings, run_study
 from ocp.config import ConfigError
 from ocp.scenario import load_scenario
 
@@ -64,7 +64,7 @@ def test_results_do_not_depend_on_workers(serial_run, tiny, tmp_path):
 def test_dask_cluster_gives_the_pool_results(serial_run, tiny, tmp_path):
     distributed = pytest.importorskip("distributed")
     from moo.parallel import DaskExecutor
-    from moo.study import RunSettings, Session, run_ga
+    from moo.studies.runs import RunSettings, Session, run_ga
 
     out, _ = serial_run
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,

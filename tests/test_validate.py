@@ -12,13 +12,13 @@ import pytest
 
 pytest.importorskip("jsbsim")
 
-from ocp.dynamics import LongitudinalDynamics  # noqa: E402
-from ocp.simulate import ControlHistory, Simulator  # noqa: E402
-from ocp.trajectory import Trajectory  # noqa: E402
-from ocp.validate import ReplayOptions, check_jsbsim_aircraft, plan_controls, replay  # noqa: E402
-from ocp.validate.closed_loop import TrackingController  # noqa: E402
-from ocp.validate.compare import deviation  # noqa: E402
-from ocp.validate.run import JSON_KEYS  # noqa: E402
+from moo.studies.validate import JSON_KEYS
+from ocp.model.dynamics import LongitudinalDynamics
+from ocp.model.simulate import ControlHistory, Simulator
+from ocp.model.trajectory import Trajectory
+from ocp.validate import ReplayOptions, check_jsbsim_aircraft, plan_controls, replay
+from ocp.validate.closed_loop import TrackingController
+from ocp.validate.compare import deviation
 
 V0 = 140.0 * 1852.0 / 3600.0
 DURATION = 20.0
@@ -34,8 +34,8 @@ class ShearWind:
 
 @pytest.fixture(scope="module")
 def dyn737():
-    from ocp.dynamics import LongitudinalDynamics
-    from ocp.jsbsim_737 import load_jsbsim_737
+    from ocp.jsbsim.b737 import load_jsbsim_737
+    from ocp.model.dynamics import LongitudinalDynamics
 
     return LongitudinalDynamics(load_jsbsim_737())
 
@@ -43,7 +43,7 @@ def dyn737():
 @pytest.fixture(scope="module")
 def trimmed_plan(dyn737):
     """The optimizer's model flying the trimmed 3-deg glide at 140 kt, 300 m, still air."""
-    from ocp.trim import trim_glide
+    from ocp.model.trim import trim_glide
 
     tr = trim_glide(dyn737, V0, -np.radians(3.0), 300.0)
     t = np.linspace(0.0, DURATION, int(DURATION / 0.1) + 1)
@@ -147,7 +147,7 @@ def test_refuses_another_aircraft(example_aircraft, tmp_path, trimmed_plan):
     with pytest.raises(ValueError, match="generic twin-jet"):
         check_jsbsim_aircraft(example_aircraft)
     check_jsbsim_aircraft("jsbsim:737")
-    from ocp.validate.run import validate_run
+    from moo.studies.validate import validate_run
 
     run = _run_folder(tmp_path, trimmed_plan, aircraft="example_aircraft.toml")
     with pytest.raises(ValueError, match="example_aircraft.toml"):
@@ -166,7 +166,7 @@ def _run_folder(tmp_path: Path, plan: Trajectory, aircraft: str = "jsbsim:737") 
 
 
 def test_cli_json_keys(tmp_path, trimmed_plan, monkeypatch, capsys):
-    import moo.cli as cli
+    import moo.cli.app as cli
 
     run = _run_folder(tmp_path, trimmed_plan)
     (run / "pareto").mkdir()
@@ -187,7 +187,7 @@ def test_cli_json_keys(tmp_path, trimmed_plan, monkeypatch, capsys):
 
 
 def test_cli_refusal_is_one_line(tmp_path, trimmed_plan, monkeypatch, capsys):
-    import moo.cli as cli
+    import moo.cli.app as cli
 
     run = _run_folder(tmp_path, trimmed_plan, aircraft="my_plane.toml")
     assert cli.main(["validate", str(run), "--json"]) == 2
@@ -198,7 +198,7 @@ def test_cli_refusal_is_one_line(tmp_path, trimmed_plan, monkeypatch, capsys):
 @pytest.fixture(scope="module")
 def spool_plan(dyn737):
     """The model flying idle, then a slow spool-up ramp (as the microburst plan does)."""
-    from ocp.trim import trim_glide
+    from ocp.model.trim import trim_glide
 
     tr = trim_glide(dyn737, V0, -np.radians(3.0), 300.0)
     de, th0 = tr.control
@@ -249,7 +249,7 @@ def test_breakdown_rows_isolate_engine_and_airframe(spool_plan, dyn737):
 
 
 def test_default_latitude_matches_model_gravity():
-    from ocp.atmosphere import G0
+    from ocp.model.atmosphere import G0
     from ocp.validate.replay import DEFAULT_LAT_DEG, apparent_gravity
 
     assert abs(apparent_gravity(DEFAULT_LAT_DEG) - G0) < 5e-5

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ocp.config import ConfigError
-from ocp.wind import (
+from ocp.model.wind import (
     MieleWindshear,
     NoWind,
     OsegueraBowles,
@@ -17,7 +17,7 @@ from ocp.wind import (
     WindField,
     wind_from_config,
 )
-from ocp.wind_models import (
+from ocp.model.wind_models import (
     FT,
     MIELE_D,
     MIELE_E,
@@ -351,7 +351,7 @@ def test_config_prefix_is_used() -> None:
 
 @pytest.mark.parametrize(("suffix", "kind"), [(".png", "quiver"), (".svg", "streamlines")])
 def test_plot_writes_file(tmp_path, suffix: str, kind: str) -> None:
-    from ocp.wind_plot import plot_wind_field
+    from ocp.plots.wind import plot_wind_field
 
     out = plot_wind_field(
         OsegueraBowles(),
@@ -371,7 +371,7 @@ def test_plot_writes_file(tmp_path, suffix: str, kind: str) -> None:
 
 
 def test_plot_rejects_bad_arguments(tmp_path) -> None:
-    from ocp.wind_plot import glide_path_altitude, plot_wind_field
+    from ocp.plots.wind import glide_path_altitude, plot_wind_field
 
     with pytest.raises(ValueError, match="png or .svg"):
         plot_wind_field(NoWind(), (0, 1), (0, 1), tmp_path / "f.jpg")

@@ -1,8 +1,8 @@
 """Exact aerodynamic sources (JSBSim, DATCOM, user tables) and the Kriging database."""
 
-from .base import COEFFICIENTS, INPUTS, AeroBox, AeroSource
-from .datcom import DatcomParseError, parse_datcom, read_datcom
-from .sources import CallableSource, DatcomSource, TableSource
+from ocp.aero.base import COEFFICIENTS, INPUTS, AeroBox, AeroSource
+from ocp.aero.datcom import DatcomParseError, parse_datcom, read_datcom
+from ocp.aero.sources import CallableSource, DatcomSource, TableSource
 
 __all__ = [
     "AeroBox",

@@ -45,15 +45,14 @@ from typing import TYPE_CHECKING, Any, Literal
 import casadi as ca
 import numpy as np
 
+from ocp.aero.base import COEFFICIENTS, AeroBox
+from ocp.model.aircraft import Aircraft
 from surrogate import AdaptiveSampler, Kriging, RoundRecord, load_model, save_model
 from surrogate import to_casadi as _to_casadi
 
-from ..aircraft import Aircraft
-from .base import COEFFICIENTS, AeroBox
-
 if TYPE_CHECKING:  # at run time: imported on first access (module __getattr__ below)
-    from .database_plots import plot_coefficient_curves, plot_database_loo, plot_error_map
-    from .database_validation import ErrorMap, error_map, validate_database
+    from ocp.aero.plots import plot_coefficient_curves, plot_database_loo, plot_error_map
+    from ocp.aero.validation import ErrorMap, error_map, validate_database
 
 __all__ = [
     "FORMAT_VERSION",
@@ -750,7 +749,7 @@ def database_aircraft(aircraft: Aircraft, database: AeroDatabase,
         (:class:`JSBSimGroundEffect`). "auto": when the aircraft's aero is a JSBSim model.
         False: out of ground effect at every height.
     """
-    from ..jsbsim_737 import JSBSimAero
+    from ocp.jsbsim.b737 import JSBSimAero
 
     is_jsb = isinstance(aircraft.aero, JSBSimAero)
     if ground_effect is True and not is_jsb:
@@ -819,8 +818,8 @@ def make_source(kind: Literal["jsbsim", "datcom", "csv"] = "jsbsim", file: str |
     -------
     (source, AeroBox)
     """
-    from .jsbsim_source import DEFAULT_BOX, JSBSimAeroSource
-    from .sources import DatcomSource, TableSource
+    from ocp.aero.jsbsim_source import DEFAULT_BOX, JSBSimAeroSource
+    from ocp.aero.sources import DatcomSource, TableSource
 
     if kind == "jsbsim":
         box = AeroBox(_sub_range(DEFAULT_BOX.alpha, alpha_range_deg, "alpha"), DEFAULT_BOX.mach,
@@ -854,12 +853,12 @@ def make_source(kind: Literal["jsbsim", "datcom", "csv"] = "jsbsim", file: str |
 # ----------------------------------------------------------------------------------------
 
 _LAZY = {
-    "ErrorMap": "database_validation",
-    "error_map": "database_validation",
-    "validate_database": "database_validation",
-    "plot_database_loo": "database_plots",
-    "plot_error_map": "database_plots",
-    "plot_coefficient_curves": "database_plots",
+    "ErrorMap": "validation",
+    "error_map": "validation",
+    "validate_database": "validation",
+    "plot_database_loo": "plots",
+    "plot_error_map": "plots",
+    "plot_coefficient_curves": "plots",
 }
 
 

@@ -28,9 +28,9 @@ from pathlib import Path
 import jsbsim
 import numpy as np
 
-from ..jsbsim_737 import _landing_fdm, _model_paths, elevator_range_rad, read_aero
-from ..jsbsim_exec import FT, set_initial_state
-from .base import AeroBox
+from ocp.aero.base import AeroBox
+from ocp.jsbsim.b737 import _landing_fdm, _model_paths, elevator_range_rad, read_aero
+from ocp.jsbsim.fdm import FT, set_initial_state
 
 __all__ = ["JSBSimAeroSource", "DEFAULT_BOX"]
 

@@ -10,7 +10,7 @@ landing-specific layers (aircraft, aero database, scenario).
 
 from __future__ import annotations
 
-from .abort_landing import (
+from ocp.examples.abort_landing import (
     AbortLandingConstants,
     AbortLandingSolution,
     abort_landing_dynamics,

@@ -44,11 +44,11 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from ocp import symbolic as sym
-from ocp.collocation import make_transcription
-from ocp.nlp import CollocationNLP, Guess, NLPResult, SolverOptions
-from ocp.problem import Bounds, OptimalControlProblem
-from ocp.wind_models import MIELE_H_STAR_FT, miele_A, miele_B, miele_dA, miele_dB
+from ocp.model import symbolic as sym
+from ocp.model.wind_models import MIELE_H_STAR_FT, miele_A, miele_B, miele_dA, miele_dB
+from ocp.solver.collocation import make_transcription
+from ocp.solver.nlp import CollocationNLP, Guess, NLPResult, SolverOptions
+from ocp.solver.problem import Bounds, OptimalControlProblem
 
 __all__ = [
     "AbortLandingConstants",
@@ -420,7 +420,7 @@ def solve_abort_landing(
         build_s=nlp.build_s,
         N=int(n_intervals),
         transcription=transcription,
-        n_variables=nlp.n_w,
+        n_variables=nlp.n_z,
         n_constraints=nlp.n_g,
         result=res,
     )

@@ -1,6 +1,6 @@
 """Independent validation of optimal approaches in JSBSim's nonlinear 6-DoF 737."""
 
-from .replay import (
+from ocp.validate.replay import (
     JSBSIM_AIRCRAFT,
     Measurement,
     Replay,

@@ -26,8 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..trajectory import Trajectory
-from .replay import Measurement
+from ocp.model.trajectory import Trajectory
+from ocp.validate.replay import Measurement
 
 __all__ = ["TrackingGains", "TrackingController"]
 

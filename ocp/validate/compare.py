@@ -10,12 +10,12 @@ from typing import Any
 
 import numpy as np
 
-from ..aircraft import Aircraft
-from ..dynamics import LongitudinalDynamics
-from ..objectives import ObjectiveSpec, objectives
-from ..simulate import ControlHistory, Simulator
-from ..trajectory import Trajectory
-from .replay import ReplayOptions, plan_controls, replay
+from ocp.model.aircraft import Aircraft
+from ocp.model.dynamics import LongitudinalDynamics
+from ocp.model.objectives import ObjectiveSpec, objectives
+from ocp.model.simulate import ControlHistory, Simulator
+from ocp.model.trajectory import Trajectory
+from ocp.validate.replay import ReplayOptions, plan_controls, replay
 
 __all__ = [
     "Deviation",

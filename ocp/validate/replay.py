@@ -33,8 +33,7 @@ from typing import Any
 import jsbsim
 import numpy as np
 
-from ..dynamics import CONTROL_NAMES, OUTPUT_NAMES, STATE_NAMES
-from ..jsbsim_exec import (
+from ocp.jsbsim.fdm import (
     FT,
     freeze_fuel,
     make_fdm,
@@ -43,8 +42,9 @@ from ..jsbsim_exec import (
     set_landing_configuration,
     start_engines,
 )
-from ..simulate import ControlHistory
-from ..trajectory import Trajectory
+from ocp.model.dynamics import CONTROL_NAMES, OUTPUT_NAMES, STATE_NAMES
+from ocp.model.simulate import ControlHistory
+from ocp.model.trajectory import Trajectory
 
 __all__ = [
     "DEFAULT_LAT_DEG",
@@ -429,7 +429,7 @@ def replay(
         u_ff = controls
     elif opts.engine_command == "n2":
         if thrust is None:
-            from ..jsbsim_737 import read_thrust
+            from ocp.jsbsim.b737 import read_thrust
 
             fdm0 = make_fdm(opts.aircraft, opts.root, opts.dt)
             thrust = read_thrust(fdm0, opts.aircraft, opts.root)

@@ -1,0 +1,172 @@
+"""``landing-opt`` subcommands of the multiobjective layer: ``pareto``, ``baseline``,
+``sweep``, ``compare``, ``report RUN`` and ``status RUN``.
+
+Registered by :func:`register` (``moo.cli._register_extensions``).  With ``--json`` the
+last line of stdout is one JSON object; progress bars go to stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable
+from typing import Any
+
+__all__ = ["register"]
+
+
+def _print(args: argparse.Namespace, obj: dict[str, Any], human: str) -> None:
+    if not args.json or args.verbose:
+        print(human)
+    if args.json:
+        print(json.dumps(obj, default=float))
+
+
+def _budget(sp: argparse.ArgumentParser, out_default: str) -> None:
+    sp.add_argument("--evaluations", type=int, default=None, help="model evaluation budget")
+    sp.add_argument("--generations", type=int, default=None, help="GA generations / rounds")
+    sp.add_argument("--pop", type=int, default=None, help="population size")
+    sp.add_argument("--seed", type=int, default=None, help="random seed")
+    sp.add_argument("--out", default=out_default, help=f"run folder (default {out_default})")
+    sp.add_argument("--workers", type=int, default=None, help="local worker processes "
+                    "(default: number of cores; 1 = in this process)")
+    sp.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                    help="Dask scheduler address (tcp://host:8786) instead of local workers")
+    sp.add_argument("--no-wind", action="store_true", help="still air (wind scale 0)")
+    sp.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _overrides(args: argparse.Namespace) -> dict[str, Any]:
+    return {"evaluations": args.evaluations, "generations": args.generations, "pop": args.pop,
+            "seed": args.seed, "wind_scale": 0.0 if args.no_wind else None}
+
+
+def _human(s: dict[str, Any]) -> str:
+    return (f"{s['method']}: {s['evaluations_total']} evaluations ({s['evaluations_new']} new, "
+            f"{s['failed']} failed), {s['n_pareto']} non-dominated, hypervolume "
+            f"{s['hypervolume']:.4f}, {s['wall_s']:.1f} s; run folder {s['run_dir']}")
+
+
+def _run(args: argparse.Namespace, method: str) -> int:
+    from moo.store import StoreError
+    from moo.studies.runs import resume_study, run_study
+    from ocp.scenario import load_scenario
+
+    progress = not args.no_progress
+    try:
+        if getattr(args, "resume", None):
+            s = resume_study(args.resume, args.workers, args.scheduler, progress)
+        else:
+            scenario = load_scenario(args.scenario)
+            s = run_study(scenario, method, args.out, args.workers, args.scheduler, progress,
+                          **_overrides(args))
+    except (StoreError, ValueError) as exc:
+        from ocp.config import ConfigError
+
+        if isinstance(exc, ConfigError):
+            raise
+        print(f"landing-opt: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"landing-opt: interrupted; continue with --resume {args.resume or args.out}",
+              file=sys.stderr)
+        raise
+    _print(args, s, _human(s))
+    return 0
+
+
+def cmd_pareto(args: argparse.Namespace) -> int:
+    return _run(args, "ocp-nsga2")
+
+
+def cmd_baseline(args: argparse.Namespace) -> int:
+    method = "kriging" if args.kriging else args.method
+    return _run(args, "ga-kriging" if method == "kriging" else "ga-baseline")
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    return _run(args, "eps-sweep" if args.kind == "epsilon" else "weighted-sweep")
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from moo.studies.report import run_comparison
+    from ocp.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    c = run_comparison(scenario, args.out, args.workers, args.scheduler,
+                       not args.no_progress, **_overrides(args))
+    lines = [f"{'method':<13}{'hypervolume':>12}{'igd':>9}{'evals':>7}{'wall_s':>9}"
+             f"{'n_pareto':>9}"]
+    for m, d in c["methods"].items():
+        lines.append(f"{m:<13}{d['hypervolume']:>12.4f}{d['igd']:>9.4f}{d['evaluations']:>7}"
+                     f"{d['wall_s']:>9.1f}{d['n_pareto']:>9}")
+    lines.append(f"reference point (J, acc_max) = {tuple(c['reference_point'])}; "
+                 f"folder {args.out}")
+    _print(args, c, "\n".join(lines))
+    return 0
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from moo.studies.report import write_report
+
+    path = write_report(args.run, args.output)
+    _print(args, {"run_dir": args.run, "report": str(path)}, f"wrote {path}")
+    return 0
+
+
+def cmd_status(args: argparse.Namespace) -> int:
+    from moo.store import StoreError
+    from moo.studies.runs import run_status
+
+    try:
+        s = run_status(args.run)
+    except StoreError as exc:
+        print(f"landing-opt: {exc}", file=sys.stderr)
+        return 2
+    _print(args, s, f"{s['method']}: {s['evaluations_done']} evaluations done, "
+           f"{s['failed']} failed, {'finished' if s['finished'] else 'not finished'}")
+    return 0
+
+
+def register(sub: Any, common: Callable[[argparse.ArgumentParser], None]) -> None:
+    """Add the subcommands to the ``landing-opt`` parser's ``sub`` (subparsers action)."""
+    sp = sub.add_parser("pareto", help="NSGA-II over the initial conditions and the weight, "
+                        "optimal control problem in the loop")
+    common(sp)
+    _budget(sp, "runs/pareto")
+    sp.add_argument("--resume", metavar="RUN", default=None, help="continue the run in RUN")
+    sp.set_defaults(func=cmd_pareto)
+
+    sp = sub.add_parser("baseline", help="the paper's GA on fixed-control simulations")
+    common(sp)
+    _budget(sp, "runs/baseline")
+    sp.add_argument("--method", choices=("plain", "kriging"), default="plain")
+    sp.add_argument("--kriging", action="store_true", help="same as --method kriging")
+    sp.add_argument("--resume", metavar="RUN", default=None, help="continue the run in RUN")
+    sp.set_defaults(func=cmd_baseline)
+
+    sp = sub.add_parser("sweep", help="epsilon-constraint (or weighted-sum) sweep at the trim")
+    common(sp)
+    _budget(sp, "runs/sweep")
+    sp.add_argument("--kind", choices=("epsilon", "weighted"), default="epsilon")
+    sp.add_argument("--resume", metavar="RUN", default=None, help="continue the run in RUN")
+    sp.set_defaults(func=cmd_sweep)
+
+    sp = sub.add_parser("compare", help="all methods on one scenario: table, overlaid fronts")
+    common(sp)
+    _budget(sp, "runs/compare")
+    sp.set_defaults(func=cmd_compare)
+
+    sp = sub.add_parser("report", help="self-contained HTML report of a run folder")
+    sp.add_argument("run", metavar="RUN")
+    sp.add_argument("--output", default=None, help="HTML file (default RUN/report.html)")
+    sp.add_argument("--json", action="store_true", help="print one JSON object last")
+    sp.add_argument("-v", "--verbose", action="store_true", help="human output with --json")
+    sp.set_defaults(func=cmd_report)
+
+    sp = sub.add_parser("status", help="progress of a run folder")
+    sp.add_argument("run", metavar="RUN")
+    sp.add_argument("--json", action="store_true", help="print one JSON object last")
+    sp.add_argument("-v", "--verbose", action="store_true", help="human output with --json")
+    sp.set_defaults(func=cmd_status)

@@ -1,0 +1,384 @@
+"""Orchestration of a multiobjective run: settings, the resumable evaluation session, the
+ask-and-tell NSGA-II loop, and the dispatch of the five methods.
+
+Methods (the ``method`` of a run)::
+
+    ocp-nsga2       NSGA-II over (alpha0, Ma0, theta0, delta_e0, w), OCP in the loop
+    eps-sweep       epsilon-constraint sweep of the OCP at the trim (moo.sweep)
+    weighted-sweep  weighted-sum sweep of the OCP at the trim (moo.sweep)
+    ga-baseline     the paper's GA: NSGA-II over fixed-control simulations
+    ga-kriging      the paper's Kriging-assisted exploration (moo.baseline)
+
+Determinism: pymoo's NSGA-II is seeded; every generation's population is evaluated as a
+whole and told back in index order, so the populations depend only on the seed and the
+objective values.  An OCP evaluation of generation ``g`` is warm-started from the nearest
+successful design (normalized design space, ties by key) among generations ``< g``, never
+from whatever finished first, so results do not depend on the number of workers.  On
+``--resume`` the same populations are regenerated and every finished key is read from the
+store instead of being evaluated again.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from moo.metrics import Normalization, hypervolume, hypervolume_2d, pareto_mask
+from moo.parallel import Executor, SerialExecutor, make_executor
+from moo.problems import FAILED_F, EvalTask, ProblemSpec, pymoo_problem
+from moo.store import EvalRecord, RunStore
+from moo.studies.pareto_solutions import OCP_METHODS, write_pareto_solutions
+from ocp.config import ConfigError, Key, parse_table
+from ocp.landing.design import DesignBox, design_box_from_config
+
+__all__ = [
+    "METHODS",
+    "RunSettings",
+    "moo_config",
+    "make_settings",
+    "Session",
+    "run_study",
+    "resume_study",
+    "run_summary",
+    "run_status",
+    "problem_spec",
+]
+
+METHODS = ("ocp-nsga2", "eps-sweep", "weighted-sweep", "ga-baseline", "ga-kriging")
+
+_MOO_KEYS = {
+    "pop": Key(16, "-", 4, 10000, kind="int", doc="population size"),
+    "generations": Key(6, "-", 1, 10000, kind="int", doc="generations (rounds for ga-kriging)"),
+    "evaluations": Key(0, "-", 0, 10**7, kind="int", doc="budget; 0 = from pop x generations"),
+    "seed": Key(0, "-", 0, 2**31 - 1, kind="int"),
+    "w_min": Key(0.0, "-", 0.0, 1.0, doc="lower bound of the weight w of J"),
+    "w_max": Key(1.0, "-", 0.0, 1.0, doc="upper bound of the weight w of J"),
+    "kriging_initial": Key(0, "-", 0, 100000, kind="int", doc="LHS samples; 0 = pop"),
+    "kriging_infill": Key(0, "-", 0, 100000, kind="int", doc="samples per round; 0 = pop/2"),
+    "kriging_generations": Key(30, "-", 1, 10000, kind="int", doc="inner NSGA-II on EI"),
+    "kriging_log_J": Key(True, kind="bool", doc="Kriging model of log10 J instead of J"),
+    "sweep_points": Key(12, "-", 3, 10000, kind="int", doc="points of the sweeps"),
+    "hv_J_min": Key(1e-4, "-", 1e-12, 1e15, doc="J mapped to 0 (log scale)"),
+    "hv_J_max": Key(1e8, "-", 1e-12, 1e15, doc="J of the reference point"),
+    "hv_acc_max": Key(10.0, "-", 1e-6, 1e4, doc="acc_max of the reference point, m/s^2"),
+}
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """Settings of one run (saved as ``settings.json``; CLI options override ``[moo]``).
+
+    Budgets: the GA methods run ``generations`` generations of ``pop`` (``evaluations``,
+    when non-zero, sets ``generations = ceil(evaluations / pop)``); ``ga-kriging`` spends
+    ``kriging_initial`` LHS samples and then ``kriging_infill`` per round up to
+    ``evaluations`` (or ``generations`` rounds); the sweeps evaluate ``evaluations`` (or
+    ``sweep_points``) points.
+    """
+
+    method: str
+    seed: int = 0
+    pop: int = 16
+    generations: int = 6
+    evaluations: int = 0
+    wind_scale: float = 1.0
+    w_bounds: tuple[float, float] = (0.0, 1.0)
+    box_lower: tuple[float, ...] = ()
+    box_upper: tuple[float, ...] = ()
+    kriging_initial: int = 0
+    kriging_infill: int = 0
+    kriging_generations: int = 30
+    kriging_log_J: bool = True
+    sweep_points: int = 12
+    hv: tuple[float, float, float] = (1e-4, 1e8, 10.0)
+    scenario_source: str = ""
+    scenario_doc: Mapping[str, Any] | None = None
+
+    def __post_init__(self) -> None:
+        if self.method not in METHODS:
+            raise ValueError(f"method {self.method!r} unknown; allowed {', '.join(METHODS)}")
+        if self.pop < 4:
+            raise ValueError(f"pop = {self.pop} must be at least 4")
+
+    @property
+    def normalization(self) -> Normalization:
+        return Normalization(*self.hv)
+
+    @property
+    def box(self) -> DesignBox:
+        return DesignBox(tuple(self.box_lower), tuple(self.box_upper))  # type: ignore[arg-type]
+
+    @property
+    def n_generations(self) -> int:
+        if self.evaluations:
+            return max(1, math.ceil(self.evaluations / self.pop))
+        return self.generations
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> RunSettings:
+        d = dict(d)
+        for k in ("w_bounds", "box_lower", "box_upper", "hv"):
+            d[k] = tuple(d[k])
+        return cls(**d)
+
+
+def moo_config(scenario) -> dict[str, Any]:  # noqa: ANN001
+    """Parse the scenario's ``[moo]`` table (defaults when absent)."""
+    m = parse_table(scenario.raw.get("moo"), _MOO_KEYS, "moo")
+    if m["w_min"] > m["w_max"]:
+        raise ConfigError("moo.w_min: must not exceed moo.w_max")
+    if m["hv_J_min"] >= m["hv_J_max"]:
+        raise ConfigError("moo.hv_J_min: must be below moo.hv_J_max")
+    return m
+
+
+def make_settings(scenario, method: str, **overrides: Any) -> RunSettings:  # noqa: ANN001
+    """Run settings from the scenario's ``[moo]``/``[design]`` tables and CLI overrides
+    (``None`` values are ignored)."""
+    m = moo_config(scenario)
+    box = design_box_from_config(scenario.raw.get("design"))
+    o = {k: v for k, v in overrides.items() if v is not None}
+    for k in ("pop", "generations", "evaluations", "seed"):
+        if k in o and int(o[k]) < (4 if k == "pop" else 0 if k != "generations" else 1):
+            raise ConfigError(f"--{k}: value {o[k]} out of range")
+    pop = int(o.get("pop", m["pop"]))
+    return RunSettings(
+        method=method,
+        seed=int(o.get("seed", m["seed"])),
+        pop=pop,
+        generations=int(o.get("generations", m["generations"])),
+        evaluations=int(o.get("evaluations", m["evaluations"])),
+        wind_scale=float(o.get("wind_scale", 1.0)),
+        w_bounds=(m["w_min"], m["w_max"]),
+        box_lower=tuple(box.lower),
+        box_upper=tuple(box.upper),
+        kriging_initial=m["kriging_initial"] or pop,
+        kriging_infill=m["kriging_infill"] or max(2, pop // 2),
+        kriging_generations=m["kriging_generations"],
+        kriging_log_J=m["kriging_log_J"],
+        sweep_points=m["sweep_points"],
+        hv=(m["hv_J_min"], m["hv_J_max"], m["hv_acc_max"]),
+        scenario_source=scenario.source,
+        scenario_doc=dict(scenario.raw),
+    )
+
+
+def problem_spec(settings: RunSettings) -> ProblemSpec:
+    """The evaluation problem of a run."""
+    kind = "fixed-control" if settings.method.startswith("ga-") else "ocp"
+    return ProblemSpec(kind, settings.scenario_doc or {}, settings.scenario_source,
+                       settings.box, settings.w_bounds, settings.wind_scale)
+
+
+class Session:
+    """A run in progress: store, executor, progress bar and the warm-start index."""
+
+    def __init__(self, store: RunStore, settings: RunSettings, executor: Executor,
+                 progress: bool = False, total: int = 0) -> None:
+        self.store, self.settings, self.executor = store, settings, executor
+        self.spec = problem_spec(settings)
+        self.norm = settings.normalization
+        self.new = 0
+        self._F = [r.objectives for r in store.records() if r.success]
+        self._bar = None
+        if progress:
+            from tqdm import tqdm
+
+            done, _ = store.count()
+            self._bar = tqdm(total=total, initial=done, file=sys.stderr, unit="eval",
+                             desc=settings.method, dynamic_ncols=True)
+            self._postfix()
+
+    def _postfix(self) -> None:
+        if self._bar is not None:
+            _, failed = self.store.count()
+            self._bar.set_postfix(failed=failed, hv=f"{self.hypervolume():.4f}")
+
+    def hypervolume(self) -> float:
+        Z = self.norm(np.array(self._F).reshape(-1, 2))
+        return hypervolume_2d(Z, (1.0, 1.0))
+
+    def evaluate(self, tasks: Sequence[EvalTask], executor: Executor | None = None
+                 ) -> list[EvalRecord]:
+        """Records of ``tasks`` in task order: stored ones read back, the rest evaluated
+        (each stored as soon as it completes)."""
+        out: dict[str, EvalRecord] = {}
+        todo = []
+        for t in tasks:
+            rec = self.store.check_design(t.key, t.x)
+            if rec is None:
+                todo.append(t)
+            else:
+                out[t.key] = rec
+        for res in (executor or self.executor).run(self.spec, todo):
+            rec = self.store.put(EvalRecord(
+                res.key, res.generation, res.index, res.x, res.J, res.acc_max, res.status,
+                res.success, res.iterations, res.time_s, 0.0, res.warm_key, res.extra,
+                res.warm))
+            out[rec.key] = rec
+            self.new += 1
+            if rec.success:
+                self._F.append(rec.objectives)
+            if self._bar is not None:
+                self._bar.update(1)
+                self._postfix()
+        return [out[t.key] for t in tasks]
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+
+
+def _warm_index(records: list[EvalRecord], before: int, lower, upper):  # noqa: ANN001
+    ok = sorted((r for r in records if r.success and r.generation < before), key=lambda r: r.key)
+    if not ok:
+        return None
+    U = np.array([(r.x - lower) / (upper - lower) for r in ok])
+    return [r.key for r in ok], U
+
+
+def run_ga(session: Session) -> None:
+    """NSGA-II by ask-and-tell over the session's problem (ocp-nsga2, ga-baseline)."""
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.evaluator import Evaluator
+    from pymoo.core.termination import NoTermination
+    from pymoo.problems.static import StaticProblem
+
+    s, spec = session.settings, session.spec
+    problem = pymoo_problem(spec)
+    algo = NSGA2(pop_size=s.pop, eliminate_duplicates=True)
+    algo.setup(problem, termination=NoTermination(), seed=s.seed, verbose=False)
+    lo, hi = spec.lower, spec.upper
+    for g in range(s.n_generations):
+        pop = algo.ask()
+        X = pop.get("X")
+        index = _warm_index(session.store.records(), g, lo, hi) if spec.kind == "ocp" else None
+        tasks = []
+        for i, x in enumerate(X):
+            key, warm_key, warm = f"g{g:04d}-i{i:04d}", None, None
+            if index is not None:
+                keys, U = index
+                d = np.sum(((x - lo) / (hi - lo) - U) ** 2, axis=1)
+                warm_key = keys[int(np.argmin(d))]
+                warm = session.store.warm_data(warm_key)
+            tasks.append(EvalTask(key, g, i, np.asarray(x, float), warm_key, warm))
+        recs = session.evaluate(tasks)
+        F = np.array([r.objectives if r.success else FAILED_F for r in recs], dtype=float)
+        G = np.array([[-1.0] if r.success else [1.0] for r in recs])
+        Evaluator().eval(StaticProblem(problem, F=F, G=G), pop)
+        algo.tell(infills=pop)
+
+
+def _run_method(session: Session) -> None:
+    m = session.settings.method
+    if m in ("ocp-nsga2", "ga-baseline"):
+        run_ga(session)
+    elif m == "ga-kriging":
+        from moo.baseline import run_kriging
+
+        run_kriging(session)
+    else:
+        from moo.sweep import run_sweep
+
+        run_sweep(session, "epsilon" if m == "eps-sweep" else "weighted")
+
+
+
+def _expected_total(s: RunSettings) -> int:
+    if s.method in ("eps-sweep", "weighted-sweep"):
+        return s.evaluations or s.sweep_points
+    if s.method == "ga-kriging":
+        return s.evaluations or s.kriging_initial + s.generations * s.kriging_infill
+    return s.n_generations * s.pop
+
+
+def _execute(store: RunStore, settings: RunSettings, workers: int | None,
+             scheduler: str | None, progress: bool, plots: bool) -> dict[str, Any]:
+    sweep = settings.method.endswith("sweep")
+    executor = SerialExecutor() if sweep else make_executor(workers, scheduler)
+    session = Session(store, settings, executor, progress, _expected_total(settings))
+    try:
+        _run_method(session)
+        store.mark_finished()
+        store.write_pareto_csv(session.spec.names)
+        if settings.method in OCP_METHODS:
+            # Optimal trajectories of the Pareto designs, for `landing-opt validate RUN`.
+            write_pareto_solutions(store, session.spec)
+        if plots:
+            from moo.plots import plot_run
+
+            plot_run(store, session.spec.names, settings.normalization)
+    finally:
+        session.close()
+        executor.close()
+    summary = run_summary(store)
+    summary["evaluations_new"] = session.new
+    (store.folder / "summary.json").write_text(json.dumps(summary, indent=2))
+    return summary
+
+
+def run_study(scenario, method: str, out: str | Path, workers: int | None = None,  # noqa: ANN001
+              scheduler: str | None = None, progress: bool = False, plots: bool = True,
+              **overrides: Any) -> dict[str, Any]:
+    """Start a run of ``method`` on ``scenario`` in the new folder ``out``; its summary."""
+    settings = make_settings(scenario, method, **overrides)
+    text = Path(scenario.source).read_text() if scenario.source else ""
+    store = RunStore.create(out, settings.to_dict(), text)
+    try:
+        return _execute(store, settings, workers, scheduler, progress, plots)
+    finally:
+        store.close()
+
+
+def resume_study(run_dir: str | Path, workers: int | None = None, scheduler: str | None = None,
+                 progress: bool = False, plots: bool = True) -> dict[str, Any]:
+    """Continue the run in ``run_dir`` without redoing finished evaluations."""
+    store = RunStore.open(run_dir)
+    try:
+        settings = RunSettings.from_dict(store.settings)
+        return _execute(store, settings, workers, scheduler, progress, plots)
+    finally:
+        store.close()
+
+
+def run_summary(store: RunStore) -> dict[str, Any]:
+    """The machine-readable summary of a run folder."""
+    s = RunSettings.from_dict(store.settings)
+    recs = store.records()
+    F = np.array([r.objectives for r in recs if r.success]).reshape(-1, 2)
+    done, failed = store.count()
+    return {
+        "run_dir": str(store.folder),
+        "method": s.method,
+        "evaluations_total": done,
+        "evaluations_new": 0,
+        "failed": failed,
+        "n_pareto": int(pareto_mask(F).sum()) if F.size else 0,
+        "hypervolume": hypervolume(F, s.normalization) if F.size else 0.0,
+        "wall_s": store.wall_s() if not store.finished else float(store.get_meta("wall_s")),
+    }
+
+
+def run_status(run_dir: str | Path) -> dict[str, Any]:
+    """``{"run_dir", "method", "evaluations_done", "failed", "finished"}`` of a run."""
+    store = RunStore.open(run_dir)
+    try:
+        done, failed = store.count()
+        return {"run_dir": str(store.folder), "method": store.settings["method"],
+                "evaluations_done": done, "failed": failed, "finished": store.finished}
+    finally:
+        store._con.close()  # read-only: do not add this session's time
+
+
+def with_method(settings: RunSettings, method: str) -> RunSettings:
+    """The same settings for another method (used by ``compare``)."""
+    return replace(settings, method=method)

@@ -1,0 +1,199 @@
+"""Validation of a ``landing-opt solve`` run folder: replay, deviation table, overlay plots.
+
+Run-folder convention (``docs/validation.md``): ``RUN/scenario.toml`` is the scenario
+used, ``RUN/solution.csv`` the chosen solution (a Trajectory CSV); optional
+``RUN/pareto/*.csv`` are further solutions (e.g. Pareto points) of the same scenario,
+replayed with ``all_points=True``.  Results go to ``RUN/validation/`` by default:
+``deviations.csv`` (one row per solution and mode), ``jsbsim_<name>[_closed_loop].csv``
+(the JSBSim trajectories) and ``overlay_<name>.png``.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ocp.model.trajectory import Trajectory
+from ocp.plots.trajectories import new_figure, save_figure
+from ocp.scenario import load_scenario
+from ocp.validate.closed_loop import TrackingController, TrackingGains
+from ocp.validate.compare import BREAKDOWN_ROWS, breakdown, compare_objectives, deviation
+from ocp.validate.replay import ReplayOptions, check_jsbsim_aircraft, replay
+
+__all__ = ["JSON_KEYS", "validate_run", "validate_solution", "plot_overlay"]
+
+#: Keys of the ``--json`` object (per solution and mode).
+JSON_KEYS = (
+    "max_dh_m",
+    "max_dV_mps",
+    "max_dtheta_deg",
+    "J_opt",
+    "J_jsbsim",
+    "acc_max_opt",
+    "acc_max_jsbsim",
+)
+
+
+def validate_solution(
+    plan: Trajectory,
+    scenario: Any,
+    closed_loop: bool = False,
+    options: ReplayOptions | None = None,
+    gains: TrackingGains | None = None,
+) -> dict[str, Any]:
+    """Replay one solution open loop (and closed loop); deviations and objectives.
+
+    Returns
+    -------
+    dict
+        ``open_loop``/``closed_loop``: ``{"figures": {JSON_KEYS...}, "deviation":
+        Deviation, "trajectory": Trajectory}`` (``closed_loop`` only when asked).
+    """
+    check_jsbsim_aircraft(scenario.aircraft_model)
+    wind = scenario.wind()
+    opts = options or ReplayOptions()
+    out: dict[str, Any] = {}
+    modes = [("open_loop", None)]
+    if closed_loop:
+        modes.append(("closed_loop", TrackingController(plan, gains)))
+    for mode, law in modes:
+        label = "JSBSim, open loop" if law is None else "JSBSim, closed loop"
+        tr = replay(plan, wind, opts, law=law, label=label).trajectory
+        dev = deviation(plan, tr)
+        fig = {
+            "max_dh_m": dev.max_dh_m,
+            "max_dV_mps": dev.max_dV_mps,
+            "max_dtheta_deg": dev.max_dtheta_deg,
+            **compare_objectives(plan, tr, scenario.objective),
+        }
+        out[mode] = {"figures": fig, "deviation": dev, "trajectory": tr}
+    return out
+
+
+def plot_overlay(plan: Trajectory, flown: list[Trajectory], path: Path, title: str = "") -> Path:
+    """Optimizer vs JSBSim: altitude, airspeed, alpha, theta, elevator, throttle, acc."""
+    fig = new_figure(12.0, 10.0)
+    axes = fig.subplots(4, 2)
+    panels = [
+        ("h", 1.0, "altitude h [m]"),
+        ("V", 1.0, "airspeed V [m/s]"),
+        ("alpha", np.degrees(1.0), "alpha [deg]"),
+        ("theta", np.degrees(1.0), "theta [deg]"),
+        ("delta_e", np.degrees(1.0), "elevator [deg]"),
+        ("throttle", 1.0, "throttle (solid), N2norm (dotted) [-]"),
+        ("acc", 1.0, "|acceleration| [m/s^2]"),
+    ]
+    trajs = [plan, *flown]
+    for ax, (name, k, ylabel) in zip(axes.flat, panels, strict=False):
+        for i, tr in enumerate(trajs):
+            ax.plot(tr.t, tr[name] * k, color=f"C{i}", label=tr.label or f"#{i}")
+            if name == "throttle":
+                ax.plot(tr.t, tr["power"], color=f"C{i}", ls=":", lw=1)
+        ax.set_ylabel(ylabel)
+        ax.set_xlabel("t [s]")
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    ax = axes[3, 1]
+    for i, tr in enumerate(flown, start=1):
+        dh = np.interp(plan.t, tr.t, tr["h"]) - plan["h"]
+        dV = np.interp(plan.t, tr.t, tr["V"]) - plan["V"]
+        ax.plot(plan.t, dh, color=f"C{i}", label=f"dh [m] {tr.label}")
+        ax.plot(plan.t, dV, color=f"C{i}", ls="--", label="dV [m/s]")
+    ax.set_ylabel("deviation from the plan")
+    ax.set_xlabel("t [s]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    if title:
+        fig.suptitle(title)
+    return save_figure(fig, path)
+
+
+def _solutions(run: Path, all_points: bool) -> list[tuple[str, Path]]:
+    main = run / "solution.csv"
+    if not main.is_file():
+        raise ValueError(f"run folder {run}: no solution.csv (write one with landing-opt solve)")
+    sols = [("solution", main)]
+    if all_points:
+        pareto = run / "pareto"
+        if pareto.is_dir():
+            sols += [(f"pareto_{p.stem}", p) for p in sorted(pareto.glob("*.csv"))]
+    return sols
+
+
+def validate_run(
+    run_dir: str | Path,
+    all_points: bool = False,
+    closed_loop: bool = False,
+    out_dir: str | Path | None = None,
+    with_breakdown: bool = False,
+    plots: bool = True,
+    options: ReplayOptions | None = None,
+) -> dict[str, Any]:
+    """Validate a run folder; writes the deviation table, trajectories and plots.
+
+    Returns
+    -------
+    dict
+        ``chosen``: the JSON figures of ``solution.csv`` (with ``closed_loop`` if asked),
+        ``rows``: one dict per solution and mode (the CSV table), ``files``, and
+        ``breakdown`` (``{row: Deviation.as_dict()}``) if ``with_breakdown``.
+    """
+    run = Path(run_dir)
+    scen_path = run / "scenario.toml"
+    if not scen_path.is_file():
+        raise ValueError(f"run folder {run}: no scenario.toml")
+    scenario = load_scenario(scen_path)
+    check_jsbsim_aircraft(scenario.aircraft_model)
+    out = Path(out_dir) if out_dir is not None else run / "validation"
+    out.mkdir(parents=True, exist_ok=True)
+    rows: list[dict[str, Any]] = []
+    files: list[str] = []
+    chosen: dict[str, Any] = {}
+    result: dict[str, Any] = {}
+    for name, path in _solutions(run, all_points):
+        plan = Trajectory.from_csv(path, label="optimizer")
+        res = validate_solution(plan, scenario, closed_loop, options)
+        for mode, r in res.items():
+            d = r["deviation"]
+            eng = (options or ReplayOptions()).engine_command
+            rows.append({"solution": name, "mode": mode, "engine_command": eng, **r["figures"],
+                         "max_dalpha_deg": d.max_dalpha_deg, "t_max_dh_s": d.t_max_dh_s,
+                         "final_dh_m": d.final_dh_m})
+            suffix = "" if mode == "open_loop" else "_closed_loop"
+            files.append(str(r["trajectory"].to_csv(out / f"jsbsim_{name}{suffix}.csv")))
+        if plots:
+            files.append(str(plot_overlay(
+                plan, [r["trajectory"] for r in res.values()], out / f"overlay_{name}.png",
+                title=f"{scenario.name}: {name}, optimizer vs JSBSim 737",
+            )))
+        if name == "solution":
+            chosen = dict(res["open_loop"]["figures"])
+            if closed_loop:
+                chosen["closed_loop"] = dict(res["closed_loop"]["figures"])
+            if with_breakdown:
+                b = breakdown(plan, scenario.wind(), scenario.aircraft(),
+                              scenario.base_aircraft(), options,
+                              jsbsim=res["open_loop"]["trajectory"])
+                result["breakdown"] = {k: v.as_dict() for k, v in b.items()}
+    table = out / "deviations.csv"
+    with table.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+    files.append(str(table))
+    if "breakdown" in result:
+        bfile = out / "breakdown.csv"
+        with bfile.open("w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["row", "description", "max_dh_m", "max_dV_mps", "max_dtheta_deg"])
+            desc = dict(BREAKDOWN_ROWS)
+            for k, v in result["breakdown"].items():
+                w.writerow([k, desc[k], f"{v['max_dh_m']:.4g}", f"{v['max_dV_mps']:.4g}",
+                            f"{v['max_dtheta_deg']:.4g}"])
+        files.append(str(bfile))
+    result.update({"chosen": chosen, "rows": rows, "files": files})
+    return result

@@ -1,0 +1,102 @@
+"""The paper's evaluation: a time-series simulation under a fixed control.
+
+Othman and Kanazaki choose the initial condition ``(alpha(0), Ma(0), theta(0),
+delta_e(0))`` and let the aircraft fly with the elevator held at ``delta_e(0)`` (and,
+here, the throttle held at the trim throttle of the reference approach).  This module
+turns those design variables into a trajectory and its objectives; the baseline GA of the
+multiobjective layer and the ``simulate`` command both use it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ocp.model.dynamics import LongitudinalDynamics, state_from_paper_variables
+from ocp.model.objectives import Objectives, ObjectiveSpec, objectives
+from ocp.model.simulate import ControlHistory, Simulator
+from ocp.model.trajectory import Trajectory
+
+__all__ = ["PaperDesign", "FixedControlResult", "fixed_control_run"]
+
+
+@dataclass(frozen=True)
+class PaperDesign:
+    """The paper's design variables (SI, radians).
+
+    Attributes
+    ----------
+    alpha0
+        Initial angle of attack, rad.
+    mach0
+        Initial Mach number, -.
+    theta0
+        Initial pitch attitude, rad.
+    delta_e0
+        Elevator position held over the flight, rad.
+    """
+
+    alpha0: float
+    mach0: float
+    theta0: float
+    delta_e0: float
+
+    def as_array(self) -> np.ndarray:
+        """``[alpha0, mach0, theta0, delta_e0]``."""
+        return np.array([self.alpha0, self.mach0, self.theta0, self.delta_e0], dtype=float)
+
+
+@dataclass(frozen=True)
+class FixedControlResult:
+    """Trajectory and objectives of one fixed-control flight."""
+
+    design: PaperDesign
+    trajectory: Trajectory
+    objectives: Objectives
+
+
+def fixed_control_run(
+    dyn: LongitudinalDynamics,
+    sim: Simulator,
+    design: PaperDesign,
+    throttle: float,
+    h0: float,
+    t: np.ndarray,
+    spec: ObjectiveSpec,
+    x0: float = 0.0,
+    wind_scale: float = 1.0,
+    label: str = "fixed control",
+) -> FixedControlResult:
+    """Simulate the paper's fixed-control approach from ``design``.
+
+    Parameters
+    ----------
+    dyn, sim
+        Equations of motion and a simulator built on them.
+    design
+        Initial condition and held elevator.
+    throttle
+        Throttle held over the flight (engine starts spooled at this level), -.
+    h0, x0
+        Initial altitude and along-track position, m.
+    t
+        Output time grid, s.
+    spec
+        Objective definition.
+    wind_scale
+        Wind multiplier (0 = still air).
+    """
+    state0 = state_from_paper_variables(
+        design.alpha0,
+        design.mach0,
+        design.theta0,
+        h0,
+        x0=x0,
+        power0=throttle,
+        wind=dyn.wind,
+        wind_scale=wind_scale,
+    )
+    controls = ControlHistory.constant((design.delta_e0, throttle))
+    traj = sim.run(state0, t, controls, wind_scale=wind_scale, label=label)
+    return FixedControlResult(design, traj, objectives(traj, spec, delta_e0=design.delta_e0))

@@ -1,0 +1,167 @@
+"""How a scenario becomes a landing OCP: the one recipe every caller uses.
+
+::
+
+    scenario --flight_setup--> FlightSetup (aircraft with its aero model, wind, dynamics, trim)
+             --build_landing_ocp--> LandingSetup (+ [ocp]/[solver] config, built LandingOCP)
+             --.params(...)--> NLP parameter vector --LandingOCP.solve--> NLPResult
+
+The solve study, the robustness benchmark, the multiobjective evaluators and the
+benchmarks all build their OCP here, so "which aircraft, which wind, which trim, which
+bounds" is answered in one place.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ocp.landing.config import OCPConfig, ocp_config, with_aero_box
+from ocp.landing.problem import LandingOCP
+from ocp.model.aircraft import Aircraft
+from ocp.model.dynamics import LongitudinalDynamics, state_from_paper_variables
+from ocp.model.trim import TrimResult, trim_glide
+from ocp.model.wind import WindField
+from ocp.scenario import Scenario
+from ocp.solver.collocation import Transcription, make_transcription
+
+__all__ = ["FlightSetup", "LandingSetup", "flight_setup", "build_landing_ocp", "trim_scenario"]
+
+
+def trim_scenario(scenario: Scenario, dyn: LongitudinalDynamics) -> TrimResult:
+    """Trim the scenario's approach (still air, glide slope descending)."""
+    ap = scenario.approach
+    return trim_glide(dyn, ap.airspeed, -ap.glide_slope, ap.h0, x0=ap.x0)
+
+
+@dataclass(frozen=True)
+class FlightSetup:
+    """The scenario's flight model: aircraft (with its aerodynamic model), wind, equations
+    of motion and the trim of its approach (still air).
+
+    Attributes
+    ----------
+    scenario
+        The scenario it was built from.
+    aircraft
+        The aircraft flying it (Kriging database aerodynamics unless ``[aero] model =
+        "analytic"``).
+    wind
+        The scenario's wind field.
+    dyn
+        Equations of motion of ``aircraft`` in ``wind``.
+    trim
+        Trimmed glide of the approach (airspeed, glide slope, ``h0``), still air.
+    """
+
+    scenario: Scenario
+    aircraft: Aircraft
+    wind: WindField
+    dyn: LongitudinalDynamics
+    trim: TrimResult
+
+    def initial_state(
+        self, alpha0: float, mach0: float, theta0: float, wind_scale: float = 1.0
+    ) -> np.ndarray:
+        """Flight state (7,) from the paper's design variables at the approach's ``h0`` and
+        ``x0``, engine at the trim throttle, through the scenario's wind (scaled)."""
+        ap = self.scenario.approach
+        return state_from_paper_variables(
+            alpha0, mach0, theta0, ap.h0, x0=ap.x0, power0=self.trim.throttle,
+            wind=self.wind, wind_scale=wind_scale,
+        )
+
+
+def flight_setup(scenario: Scenario, progress: Any = None) -> FlightSetup:
+    """Build the scenario's aircraft, wind, dynamics and trim (the database from the cache,
+    or built once with ``progress`` as its progress callback)."""
+    aircraft = scenario.aircraft(progress=progress)
+    wind = scenario.wind()
+    dyn = LongitudinalDynamics(aircraft, wind=wind)
+    return FlightSetup(scenario, aircraft, wind, dyn, trim_scenario(scenario, dyn))
+
+
+@dataclass(frozen=True)
+class LandingSetup:
+    """A built landing OCP with everything it was built from.
+
+    Attributes
+    ----------
+    flight
+        Aircraft, wind, dynamics, trim.
+    config
+        The parsed ``[ocp]`` and ``[solver]`` tables.
+    ocp
+        The landing OCP, built once, re-solved for many parameters.
+    """
+
+    flight: FlightSetup
+    config: OCPConfig
+    ocp: LandingOCP
+
+    def params(
+        self,
+        design: tuple[float, float, float, float] | None = None,
+        *,
+        weight: float | None = None,
+        eps: float | None = None,
+        wind_scale: float = 1.0,
+    ) -> np.ndarray:
+        """NLP parameters for one solve.
+
+        Parameters
+        ----------
+        design
+            ``(alpha0 rad, mach0 -, theta0 rad, delta_e0 rad)``; ``None``: the trimmed
+            approach itself (state and elevator of the trim).
+        weight, eps
+            Weight of J against acc_max and the acceleration bound (m/s^2); ``None`` for
+            both: the configured objective mode (``[ocp] mode``).
+        wind_scale
+            Wind multiplier (0 = still air).
+        """
+        trim = self.flight.trim
+        if weight is None and eps is None:
+            weight, eps = self.config.weight_and_eps()
+        elif weight is None:
+            weight = 1.0
+        if design is None:
+            x0, de0 = trim.state, trim.delta_e
+        else:
+            alpha0, mach0, theta0, de0 = design
+            x0 = self.flight.initial_state(alpha0, mach0, theta0, wind_scale=wind_scale)
+        opts = self.config.options
+        return self.ocp.params(
+            x0, float(de0), trim.throttle, wind_scale=wind_scale, w=float(weight), eps=eps,
+            J_ref=opts.J_ref, acc_ref=opts.acc_ref,
+        )
+
+
+def build_landing_ocp(
+    scenario: Scenario,
+    *,
+    flight: FlightSetup | None = None,
+    config: OCPConfig | None = None,
+    transcription: Transcription | None = None,
+) -> LandingSetup:
+    """The scenario's landing OCP, built once.
+
+    Parameters
+    ----------
+    scenario
+        The scenario (aircraft, aero, wind, objective, ``[ocp]``, ``[solver]``).
+    flight
+        A flight setup already built from ``scenario`` (built here when ``None``).
+    config
+        Overrides the scenario's ``[ocp]``/``[solver]`` tables.
+    transcription
+        Overrides the configured transcription and mesh.
+    """
+    flight = flight_setup(scenario) if flight is None else flight
+    cfg = ocp_config(scenario) if config is None else config
+    tr = transcription or make_transcription(cfg.transcription, cfg.intervals, cfg.degree)
+    options = with_aero_box(cfg.options, flight.aircraft)
+    ocp = LandingOCP(flight.dyn, scenario.objective, options, tr, cfg.solver)
+    return LandingSetup(flight, cfg, ocp)

@@ -1,0 +1,138 @@
+"""The result of a landing OCP solve: named trajectories, objectives, status, and the
+re-simulation check of the optimal controls.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ocp.landing.problem import PARAM_NAMES, LandingOCP
+from ocp.model.dynamics import OUTPUT_NAMES
+from ocp.model.simulate import ControlHistory, Simulator
+from ocp.model.trajectory import Trajectory
+from ocp.solver.nlp import NLPResult, Violation
+
+__all__ = ["LandingSolution", "make_solution", "control_history", "resimulate"]
+
+
+@dataclass(frozen=True)
+class LandingSolution:
+    """One solve of the landing OCP.
+
+    Attributes
+    ----------
+    status, success, iterations, solve_s
+        IPOPT's status, success flag, iteration count and solver wall time (s).
+    J
+        The paper's trajectory cost on the collocated trajectory (transcription quadrature).
+    acc_max
+        Largest acceleration magnitude over the constraint points, m/s^2.
+    a_max
+        The epigraph variable at the solution, m/s^2 (equals ``acc_max`` when it binds).
+    trajectory
+        States, controls and outputs at all constraint points (nodes and interior points).
+    max_violation
+        Largest constraint violation.
+    violations
+        The largest violations, named.
+    result
+        The raw NLP result (for warm starts).
+    """
+
+    status: str
+    success: bool
+    iterations: int
+    solve_s: float
+    J: float
+    acc_max: float
+    a_max: float
+    trajectory: Trajectory
+    max_violation: float
+    violations: tuple[Violation, ...]
+    result: NLPResult
+
+    def summary(self) -> dict:
+        """JSON-friendly summary."""
+        return {
+            "status": self.status,
+            "success": self.success,
+            "J": self.J,
+            "acc_max": self.acc_max,
+            "iterations": self.iterations,
+            "solve_s": self.solve_s,
+            "max_violation": self.max_violation,
+            "violations": [
+                {"name": v.name, "value": v.value, "t": v.t} for v in self.violations[:5]
+            ],
+        }
+
+
+def make_solution(ocp: LandingOCP, result: NLPResult) -> LandingSolution:
+    """Unpack an NLP result into a :class:`LandingSolution`."""
+    X = result.x_points
+    t = result.t_points
+    states, controls = X[:, :7], X[:, 7:9]
+    ws = float(result.params[PARAM_NAMES.index("wind_scale")])
+    _, out = ocp.dyn.evaluate(states, controls, ws)
+    Y = np.column_stack([out[k] for k in OUTPUT_NAMES])
+    traj = Trajectory(t=t, states=states, controls=controls, outputs=Y, label="optimal")
+    J = result.integrals.get("J_integral", np.nan) + float(
+        ocp.terminal_J(result.x_nodes[-1], result.params)
+    )
+    return LandingSolution(
+        status=result.status,
+        success=result.success,
+        iterations=result.iterations,
+        solve_s=result.solve_s,
+        J=float(J),
+        acc_max=float(np.max(out["acc"])),
+        a_max=float(result.v[0]),
+        trajectory=traj,
+        max_violation=result.max_violation,
+        violations=result.violations,
+        result=result,
+    )
+
+
+def control_history(result: NLPResult, per_interval: int = 10) -> ControlHistory:
+    """The optimal elevator and throttle as a dense piecewise-linear history.
+
+    Within each mesh interval the rates are linear in time (the OCP's control
+    representation), so ``delta_e`` and ``throttle`` are the exact integrals
+    ``c(t) = c_k + r_k s + (r_{k+1} - r_k) s^2 / (2 h)``, sampled ``per_interval`` times.
+    """
+    tn, X, R = result.t_nodes, result.x_nodes, result.u_nodes
+    ts, us = [], []
+    for k in range(tn.size - 1):
+        h = tn[k + 1] - tn[k]
+        s = np.linspace(0.0, h, per_interval, endpoint=False)
+        c = X[k, 7:9] + np.outer(s, R[k]) + np.outer(s**2 / (2 * h), R[k + 1] - R[k])
+        ts.append(tn[k] + s)
+        us.append(c)
+    ts.append([tn[-1]])
+    us.append(X[-1:, 7:9])
+    return ControlHistory(np.concatenate(ts), np.vstack(us), kind="linear")
+
+
+@dataclass(frozen=True)
+class Resimulation:
+    """Re-simulated optimal controls vs the collocated trajectory."""
+
+    trajectory: Trajectory
+    max_dh_m: float
+    max_dV_mps: float
+
+
+def resimulate(ocp: LandingOCP, sol: LandingSolution, sim: Simulator | None = None) -> Resimulation:
+    """Fly the optimal control history with CVODES and compare at the constraint points."""
+    res = sol.result
+    sim = sim or Simulator(ocp.dyn)
+    ws = float(res.params[PARAM_NAMES.index("wind_scale")])
+    t = sol.trajectory.t
+    traj = sim.run(res.x_nodes[0, :7], t, control_history(res), wind_scale=ws, label="re-simulated")
+    n = len(traj)
+    dh = np.abs(traj["h"] - sol.trajectory["h"][:n])
+    dV = np.abs(traj["V"] - sol.trajectory["V"][:n])
+    return Resimulation(traj, float(dh.max()), float(dV.max()))

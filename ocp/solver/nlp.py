@@ -1,0 +1,571 @@
+"""Transcribe an :class:`~ocp.problem.OptimalControlProblem` into one NLP and solve it
+with IPOPT, rebuilding nothing between solves.
+
+The NLP is built once.  One per-point function (dynamics, path constraints and running
+costs, with common subexpressions eliminated) is mapped over every mesh point; by default
+the graph is MX with that function JIT-compiled (``ocp.jit_cache``), or SX with
+everything inlined (``SolverOptions.symbolic``).  Decision variables are scaled by the
+problem's nominal magnitudes.  Parameters (initial state, weights, epsilon, wind
+intensity, ...) are NLP parameters: :meth:`CollocationNLP.solve` changes them and
+re-solves, optionally warm-started (primal and dual) from a previous result.
+
+Layout of the (scaled) decision vector: node states ``X`` (n_x, N+1), node controls ``U``
+(n_u, N+1), interior collocation states ``XI`` (n_x, N * n_interior) (Hermite-Simpson
+midpoints, Radau interior points), static variables ``V`` (n_v); each matrix stored
+column-major.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from ocp.solver.collocation import Transcription
+from ocp.solver.problem import OptimalControlProblem
+
+__all__ = ["SolverOptions", "Guess", "NLPResult", "Violation", "CollocationNLP"]
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """What the toolkit relies on; anything else goes through ``ipopt_options`` untouched.
+
+    Attributes
+    ----------
+    max_iter
+        IPOPT iteration limit.
+    tol
+        IPOPT convergence tolerance (scaled NLP).  1e-7: with the Kriging aerodynamics
+        the pitch-moment evaluation noise (cond(R) up to 1e10) leaves defects of about
+        1e-8, so a tighter tolerance ends "acceptable" after 3x the iterations.
+    constr_viol_tol
+        Absolute constraint violation tolerance (scaled NLP; states are divided by their
+        nominal magnitudes, so 1e-6 is 0.3 mm of altitude and 5e-8 rad/s of pitch rate).
+    print_level
+        IPOPT verbosity 0..12 (0 silent).
+    linear_solver
+        IPOPT linear solver (``"mumps"`` ships with CasADi).
+    symbolic
+        ``"MX"``: the per-point model is one mapped function call (fast to build; with
+        ``jit`` compiled to C, the fastest per iteration); ``"SX"``: everything inlined
+        (no compiler needed, slower build, 3x the MX+JIT time per iteration here).
+    expand
+        Expand an MX graph to SX inside ``nlpsol``.
+    jit
+        Compile the per-point model to C, cached on disk (``ocp.jit_cache``); ``None``
+        compiles when ``symbolic == "MX"`` and gcc is available.
+    warm_mu_init, warm_mu_strategy
+        IPOPT barrier start of warm solves.  The default (1e-6, adaptive) suits small
+        parameter steps such as an epsilon sweep (7-30 iterations instead of 50); for
+        steps in the initial condition or the weight, (1e-4, "monotone") measured better
+        (about 30 instead of 50); large jumps of the weight are new problems and gain
+        little from any warm start (``docs/ocp.md``).
+    ipopt_options
+        Raw IPOPT options, passed as given (keys without the ``ipopt.`` prefix).
+    """
+
+    max_iter: int = 1000
+    tol: float = 1e-7
+    constr_viol_tol: float = 1e-6
+    print_level: int = 0
+    linear_solver: str = "mumps"
+    symbolic: str = "MX"
+    expand: bool = False
+    jit: bool | None = None
+    warm_mu_init: float = 1e-6
+    warm_mu_strategy: str = "adaptive"
+    ipopt_options: dict[str, Any] = field(default_factory=dict)
+
+    def jit_function_options(self) -> dict[str, Any]:
+        """Function options of the per-point model: JIT-compiled (cached) when ``jit``.
+
+        ``jit=None`` (default) compiles when the graph is MX and gcc is available.
+        """
+        from ocp.solver.jit_cache import compiler_available, jit_options
+
+        use = self.jit
+        if use is None:
+            use = self.symbolic == "MX" and compiler_available()
+        return jit_options() if use else {}
+
+    def to_casadi(self, warm: bool) -> dict[str, Any]:
+        """The option dict for ``casadi.nlpsol``."""
+        ip = {
+            "max_iter": int(self.max_iter),
+            "tol": float(self.tol),
+            "constr_viol_tol": float(self.constr_viol_tol),
+            "print_level": int(self.print_level),
+            "linear_solver": self.linear_solver,
+            "sb": "yes",
+            "mu_strategy": "monotone",
+        }
+        if warm:
+            ip.update(
+                {
+                    "warm_start_init_point": "yes",
+                    "warm_start_bound_push": 1e-9,
+                    "warm_start_bound_frac": 1e-9,
+                    "warm_start_slack_bound_frac": 1e-9,
+                    "warm_start_slack_bound_push": 1e-9,
+                    "warm_start_mult_bound_push": 1e-9,
+                    "mu_init": float(self.warm_mu_init),
+                    "mu_strategy": self.warm_mu_strategy,
+                }
+            )
+        ip.update(self.ipopt_options)
+        return {
+            "ipopt": ip,
+            "print_time": False,
+            "error_on_fail": False,
+            "expand": bool(self.expand),
+        }
+
+
+@dataclass(frozen=True)
+class Guess:
+    """An initial guess as time series, interpolated linearly onto the mesh.
+
+    Attributes
+    ----------
+    t
+        Times, s, shape (n,), increasing (``n = 1`` means constant).
+    x
+        States, shape (n, n_x).
+    u
+        Controls, shape (n, n_u).
+    v
+        Static variables, shape (n_v,).
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    u: np.ndarray
+    v: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def at(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """States (m, n_x) and controls (m, n_u) at times ``t`` (m,)."""
+        t = np.asarray(t, dtype=float)
+        tg = np.asarray(self.t, dtype=float).ravel()
+        xg, ug = np.atleast_2d(self.x), np.atleast_2d(self.u)
+        if tg.size == 1:
+            return np.repeat(xg, t.size, axis=0), np.repeat(ug, t.size, axis=0)
+        xi = np.column_stack([np.interp(t, tg, xg[:, j]) for j in range(xg.shape[1])])
+        ui = np.column_stack([np.interp(t, tg, ug[:, j]) for j in range(ug.shape[1])])
+        return xi, ui
+
+
+@dataclass(frozen=True)
+class Violation:
+    """One constraint violation of a result (absolute, in problem units)."""
+
+    name: str
+    value: float
+    t: float | None
+
+
+@dataclass(frozen=True)
+class NLPResult:
+    """IPOPT's answer, unpacked into named arrays (problem units, not scaled).
+
+    Attributes
+    ----------
+    status
+        IPOPT return status (e.g. ``"Solve_Succeeded"``, ``"Infeasible_Problem_Detected"``).
+    success
+        Whether IPOPT reports success (including ``Solved_To_Acceptable_Level``).
+    iterations
+        IPOPT iterations.
+    solve_s
+        Wall time of the solver call, s.
+    objective
+        Objective value (unscaled).
+    t_nodes
+        Mesh node times, s, (N+1,).
+    x_nodes, u_nodes
+        States (N+1, n_x) and controls (N+1, n_u) at the nodes.
+    v
+        Static variables (n_v,).
+    t_points, x_points, u_points
+        Times, states and controls at all constraint points (nodes and interior points).
+    max_violation
+        Largest absolute constraint violation (problem units; defects scaled).
+    violations
+        The largest violations, named, largest first (at most 10).
+    z, lam_x, lam_g
+        Scaled primal solution (the NLP decision vector z) and multipliers, for warm starts.
+    params
+        The parameter vector of the solve.
+    """
+
+    status: str
+    success: bool
+    iterations: int
+    solve_s: float
+    objective: float
+    t_nodes: np.ndarray
+    x_nodes: np.ndarray
+    u_nodes: np.ndarray
+    v: np.ndarray
+    t_points: np.ndarray
+    x_points: np.ndarray
+    u_points: np.ndarray
+    max_violation: float
+    violations: tuple[Violation, ...]
+    z: np.ndarray
+    lam_x: np.ndarray
+    lam_g: np.ndarray
+    params: np.ndarray
+    integrals: dict[str, float] = field(default_factory=dict)
+
+
+_SUCCESS = {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
+
+
+class CollocationNLP:
+    """The NLP of ``problem`` transcribed by ``transcription``; build once, solve often.
+
+    Parameters
+    ----------
+    problem
+        The optimal control problem.
+    transcription
+        A transcription object (``HermiteSimpson(50)``, ``Radau(30, degree=3)``, ...).
+    options
+        Solver options.
+
+    Attributes
+    ----------
+    build_s
+        Wall time to build the NLP and create the IPOPT solver, s.
+    n_z, n_g
+        Numbers of decision variables (length of z) and constraints.
+    """
+
+    def __init__(
+        self,
+        problem: OptimalControlProblem,
+        transcription: Transcription,
+        options: SolverOptions | None = None,
+        integrals: dict[str, ca.Function] | None = None,
+    ) -> None:
+        t0 = time.perf_counter()
+        self._integrand_fns = dict(integrals or {})
+        self.problem = problem
+        self.transcription = transcription
+        self.options = options or SolverOptions()
+        self._build()
+        self._solver_cold = ca.nlpsol("cold", "ipopt", self._nlp, self.options.to_casadi(False))
+        self._solver_warm: dict[tuple[float, str], ca.Function] = {}
+        self.build_s = time.perf_counter() - t0
+
+    # ------------------------------------------------------------------------------------
+    def _sym(self, name: str, n: int, m: int = 1):
+        return (ca.MX if self.options.symbolic == "MX" else ca.SX).sym(name, n, m)
+
+    def _point_function(self) -> ca.Function:
+        """Dynamics, path constraints and running costs of one point, in one SX function.
+
+        Evaluated exactly once at every mesh point (nodes and interior points), so shared
+        subexpressions of the three (the aerodynamics, typically) are computed once
+        (common-subexpression elimination), and with ``SolverOptions.jit`` the whole
+        per-point model is compiled to C (cached on disk by a hash of its code).
+        """
+        pr = self.problem
+        x = ca.SX.sym("x", pr.n_x)
+        u = ca.SX.sym("u", pr.n_u)
+        v = ca.SX.sym("v", pr.n_v)
+        p = ca.SX.sym("p", pr.n_p)
+        outs = [pr.dynamics(x, u, p)]
+        names = ["xdot"]
+        if pr.path is not None:
+            outs.append(pr.path(x, u, v, p))
+            names.append("c")
+        integrands = ([pr.lagrange] if pr.lagrange is not None else []) + list(
+            self._integrand_fns.values()
+        )
+        if integrands:
+            outs.append(ca.vertcat(*[fn(x, u, v, p) for fn in integrands]))
+            names.append("L")
+        sizes = [int(o.size1()) for o in outs]
+        flat = ca.cse(ca.vertcat(*outs)) if hasattr(ca, "cse") else ca.vertcat(*outs)
+        parts = ca.vertsplit(flat, np.cumsum([0, *sizes]).tolist())
+        opts = self.options.jit_function_options()
+        return ca.Function("point", [x, u, v, p], parts, ["x", "u", "v", "p"], names, opts)
+
+    def _build(self) -> None:
+        pr, tr = self.problem, self.transcription
+        N = tr.n_intervals
+        nx, nu, nv, n_p = pr.n_x, pr.n_u, pr.n_v, pr.n_p
+        ni = tr.n_interior_states
+        xs = np.asarray(pr.x_scale, dtype=float)
+        us = np.asarray(pr.u_scale, dtype=float)
+        vs = np.asarray(pr.v_scale, dtype=float)
+
+        Xz = self._sym("X", nx, N + 1)
+        Uz = self._sym("U", nu, N + 1)
+        XIz = self._sym("XI", nx, N * ni)
+        Vz = self._sym("V", nv)
+        P = self._sym("p", n_p)
+        X = ca.diag(ca.DM(xs)) @ Xz
+        U = ca.diag(ca.DM(us)) @ Uz
+        XI = ca.diag(ca.DM(xs)) @ XIz if ni else XIz
+        V = Vz * ca.DM(vs) if nv else Vz
+
+        if pr.free_final_time:
+            tf = V[pr.static_names.index(pr.tf)]
+        else:
+            tf = float(pr.tf)
+        mesh = tr.mesh
+        t_frac_nodes = np.concatenate([[0.0], np.cumsum(mesh)])
+        t_frac_nodes[-1] = 1.0
+        tau = np.asarray(tr.tau, dtype=float)
+
+        # All points: the N+1 nodes, then the N*ni interior points (interval-major).
+        if ni:
+            UI = ca.horzcat(*[U[:, k] + t * (U[:, k + 1] - U[:, k]) for k in range(N) for t in tau])
+            XP, UP = ca.horzcat(X, XI), ca.horzcat(U, UI)
+            frac_inner = (t_frac_nodes[:-1, None] + mesh[:, None] * tau[None, :]).ravel()
+        else:
+            XP, UP = X, U
+            frac_inner = np.zeros(0)
+        M = N + 1 + N * ni
+        point = self._point_function()
+        self._point = point
+        res = point.map(M)(XP, UP, ca.repmat(V, 1, M), ca.repmat(P, 1, M))
+        out = dict(zip(point.name_out(), res, strict=True))
+        F = out["xdot"]
+        FN, FI = F[:, : N + 1], F[:, N + 1 :]
+
+        defects, labels = [], []
+        for k in range(N):
+            h = tf * mesh[k]
+            d = tr.defects(
+                X[:, k],
+                X[:, k + 1],
+                XI[:, k * ni : (k + 1) * ni] if ni else XI,
+                FN[:, k],
+                FN[:, k + 1],
+                FI[:, k * ni : (k + 1) * ni] if ni else FI,
+                h,
+            )
+            n_blocks = d.size1() // nx
+            defects.append(d / ca.DM(np.tile(xs, n_blocks)))
+            for _ in range(n_blocks):
+                labels.extend(("defect", j, k) for j in range(nx))
+        self._c_frac = np.concatenate([t_frac_nodes, frac_inner])
+
+        g_parts = [ca.vertcat(*defects)]
+        lbg = [np.zeros(g_parts[0].size1())]
+        ubg = [np.zeros(g_parts[0].size1())]
+        if pr.path is not None:
+            C = out["c"]
+            nc = C.shape[0]
+            g_parts.append(ca.vec(C))
+            lbg.append(np.tile(pr.path_bounds.lower, M))
+            ubg.append(np.tile(pr.path_bounds.upper, M))
+            labels.extend(("path", j, m) for m in range(M) for j in range(nc))
+        if pr.boundary is not None:
+            B = pr.boundary(X[:, 0], X[:, N], U[:, 0], U[:, N], V, P)
+            g_parts.append(B)
+            lbg.append(pr.boundary_bounds.lower)
+            ubg.append(pr.boundary_bounds.upper)
+            labels.extend(("boundary", j, -1) for j in range(B.size1()))
+
+        # Quadrature weights of every point (fractions of tf): node k collects the
+        # start weight of interval k and the end weight of interval k-1.
+        q = np.asarray(tr.quadrature, dtype=float)
+        w_nodes = np.zeros(N + 1)
+        w_nodes[:-1] += q[0] * mesh
+        w_nodes[1:] += q[-1] * mesh
+        w_inner = (mesh[:, None] * q[None, 1:-1]).ravel() if ni else np.zeros(0)
+        weights = ca.DM(np.concatenate([w_nodes, w_inner]))
+        J = 0.0
+        integrals = []
+        if "L" in out:
+            Q = tf * ca.mtimes(out["L"], weights)
+            if pr.lagrange is not None:
+                J = J + Q[0]
+                integrals = [Q[i] for i in range(1, Q.size1())]
+            else:
+                integrals = [Q[i] for i in range(Q.size1())]
+        if pr.mayer is not None:
+            J = J + pr.mayer(X[:, 0], X[:, N], V, P)
+
+        z = ca.vertcat(ca.vec(Xz), ca.vec(Uz), ca.vec(XIz), Vz)
+        g = ca.vertcat(*g_parts)
+        self._nlp = {"x": z, "p": P, "f": J / pr.objective_scale, "g": g}
+        self._lbg = np.concatenate(lbg)
+        self._ubg = np.concatenate(ubg)
+        self._labels = labels
+        self._points_fn = ca.Function("points", [z, P], [XP, UP, tf])
+        self._g_fn = ca.Function("g", [z, P], [g])
+        self._integrals_fn = ca.Function(
+            "integrals", [z, P], [ca.vertcat(*integrals) if integrals else ca.DM.zeros(0, 1)]
+        )
+        self.n_z = int(z.size1())
+        self.n_g = int(g.size1())
+        self._sizes = (nx * (N + 1), nu * (N + 1), nx * N * ni, nv)
+
+        # Variable bounds (scaled).
+        xlb, xub = pr.x_bounds.lower / xs, pr.x_bounds.upper / xs
+        ulb, uub = pr.u_bounds.lower / us, pr.u_bounds.upper / us
+        parts_lb = [np.tile(xlb, N + 1), np.tile(ulb, N + 1), np.tile(xlb, N * ni)]
+        parts_ub = [np.tile(xub, N + 1), np.tile(uub, N + 1), np.tile(xub, N * ni)]
+        if nv:
+            parts_lb.append(pr.v_bounds.lower / vs)
+            parts_ub.append(pr.v_bounds.upper / vs)
+        self._lbz = np.concatenate(parts_lb)
+        self._ubz = np.concatenate(parts_ub)
+
+    # ------------------------------------------------------------------------------------
+    def _unpack(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        pr, N = self.problem, self.transcription.n_intervals
+        a, b, c, _ = self._sizes
+        X = z[:a].reshape(N + 1, pr.n_x) * pr.x_scale
+        U = z[a : a + b].reshape(N + 1, pr.n_u) * pr.u_scale
+        XI = z[a + b : a + b + c].reshape(-1, pr.n_x) * pr.x_scale
+        V = z[a + b + c :] * pr.v_scale
+        return X, U, XI, V
+
+    def pack_guess(self, guess: Guess, tf_guess: float | None = None) -> np.ndarray:
+        """Scaled decision vector from a time-series guess."""
+        pr, tr = self.problem, self.transcription
+        ni = tr.n_interior_states
+        v = np.asarray(guess.v, dtype=float).ravel()
+        if v.size != pr.n_v:
+            raise ValueError(f"guess.v has {v.size} entries, expected {pr.n_v}")
+        if pr.free_final_time:
+            tf = float(v[pr.static_names.index(pr.tf)]) if tf_guess is None else tf_guess
+        else:
+            tf = float(pr.tf)
+        t_nodes = tf * np.concatenate([[0.0], np.cumsum(tr.mesh)])
+        xn, un = guess.at(t_nodes)
+        parts = [(xn / pr.x_scale).ravel(), (un / pr.u_scale).ravel()]
+        if ni:
+            tau = np.asarray(tr.tau, dtype=float)
+            t_in = (t_nodes[:-1, None] + np.outer(tf * tr.mesh, np.ones(ni)) * tau).ravel()
+            xi, _ = guess.at(t_in)
+            parts.append((xi / pr.x_scale).ravel())
+        parts.append(v / pr.v_scale)
+        return np.clip(np.concatenate(parts), self._lbz, self._ubz)
+
+    def solve(
+        self,
+        params: np.ndarray,
+        guess: Guess | NLPResult,
+        warm_start: bool = True,
+        warm_barrier: tuple[float, str] | None = None,
+    ) -> NLPResult:
+        """Solve for the parameter vector ``params``.
+
+        Parameters
+        ----------
+        params
+            NLP parameters, shape (n_p,).
+        guess
+            A :class:`Guess`, or a previous :class:`NLPResult` (primal start; with
+            ``warm_start`` also its multipliers and IPOPT's warm-start settings).
+        warm_start
+            Use the multipliers of a previous result.
+        warm_barrier
+            ``(mu_init, mu_strategy)`` of this warm solve; default the options'
+            ``(warm_mu_init, warm_mu_strategy)``.  One IPOPT instance is kept per setting.
+        """
+        p = np.asarray(params, dtype=float).ravel()
+        if p.size != self.problem.n_p:
+            raise ValueError(f"params has {p.size} entries, expected {self.problem.n_p}")
+        args: dict[str, Any] = {"p": p, "lbx": self._lbz, "ubx": self._ubz}
+        args["lbg"], args["ubg"] = self._lbg, self._ubg
+        if isinstance(guess, NLPResult):
+            if guess.z.size != self.n_z:
+                raise ValueError("previous result comes from an NLP of another size")
+            args["x0"] = guess.z
+            if warm_start:
+                args["lam_x0"], args["lam_g0"] = guess.lam_x, guess.lam_g
+                key = warm_barrier or (self.options.warm_mu_init, self.options.warm_mu_strategy)
+                if key not in self._solver_warm:
+                    opts = replace(self.options, warm_mu_init=key[0], warm_mu_strategy=key[1])
+                    self._solver_warm[key] = ca.nlpsol(
+                        "warm", "ipopt", self._nlp, opts.to_casadi(True)
+                    )
+                solver = self._solver_warm[key]
+            else:
+                solver = self._solver_cold
+        else:
+            args["x0"] = self.pack_guess(guess)
+            solver = self._solver_cold
+        t0 = time.perf_counter()
+        try:
+            sol = solver(**args)
+            stats = solver.stats()
+        except RuntimeError as exc:  # NaN in the model, evaluation errors
+            return self._failed(p, args["x0"], f"Error: {exc}".splitlines()[0], t0)
+        wall = time.perf_counter() - t0
+        return self._result(sol, stats, p, wall)
+
+    def _failed(self, p: np.ndarray, w0: np.ndarray, status: str, t0: float) -> NLPResult:
+        fake = {
+            "x": ca.DM(w0),
+            "lam_x": ca.DM.zeros(self.n_z),
+            "lam_g": ca.DM.zeros(self.n_g),
+            "f": ca.DM(np.nan),
+        }
+        stats = {"return_status": status, "success": False, "iter_count": 0}
+        return self._result(fake, stats, p, time.perf_counter() - t0)
+
+    def _result(self, sol: dict, stats: dict, p: np.ndarray, wall: float) -> NLPResult:
+        z = np.asarray(sol["x"]).ravel()
+        X, U, _, V = self._unpack(z)
+        CX, CU, tf = self._points_fn(z, p)
+        tf = float(tf)
+        g = np.asarray(self._g_fn(z, p)).ravel()
+        viol = np.maximum(self._lbg - g, 0.0) + np.maximum(g - self._ubg, 0.0)
+        viol = np.where(np.isfinite(viol), viol, np.inf)
+        t_nodes = tf * np.concatenate([[0.0], np.cumsum(self.transcription.mesh)])
+        t_points = tf * self._c_frac
+        order = np.argsort(-viol)[:10]
+        named = tuple(
+            self._violation(int(i), float(viol[i]), t_nodes, t_points) for i in order if viol[i] > 0
+        )
+        status = str(stats.get("return_status", "unknown"))
+        by_time = np.argsort(self._c_frac, kind="stable")
+        return NLPResult(
+            status=status,
+            success=status in _SUCCESS,
+            iterations=int(stats.get("iter_count", 0)),
+            solve_s=float(stats.get("t_wall_total", wall)) if "t_wall_total" in stats else wall,
+            objective=float(np.asarray(sol["f"]).ravel()[0]) * self.problem.objective_scale,
+            t_nodes=t_nodes,
+            x_nodes=X,
+            u_nodes=U,
+            v=V,
+            t_points=t_points[by_time],
+            x_points=np.asarray(CX).T[by_time],
+            u_points=np.asarray(CU).T[by_time],
+            max_violation=float(viol.max()) if viol.size else 0.0,
+            violations=named,
+            z=z,
+            lam_x=np.asarray(sol["lam_x"]).ravel(),
+            lam_g=np.asarray(sol["lam_g"]).ravel(),
+            params=p,
+            integrals=dict(
+                zip(
+                    self._integrand_fns,
+                    np.asarray(self._integrals_fn(z, p)).ravel().tolist(),
+                    strict=True,
+                )
+            ),
+        )
+
+    def _violation(self, i: int, value: float, t_nodes, t_points) -> Violation:
+        kind, j, k = self._labels[i]
+        pr = self.problem
+        if kind == "defect":
+            return Violation(f"defect {pr.state_names[j]}", value, float(t_nodes[k]))
+        if kind == "path":
+            return Violation(f"path {pr.path_names[j]}", value, float(t_points[k]))
+        return Violation(f"boundary {pr.boundary_names[j]}", value, None)
