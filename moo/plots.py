@@ -9,6 +9,8 @@ from pathlib import Path
 import numpy as np
 
 from moo.metrics import DEFAULT_NORMALIZATION, Normalization, hypervolume_history, pareto_mask
+from moo.sensitivity import design_sensitivity
+from ocp.plots.trajectories import new_figure, save_figure
 
 __all__ = ["plot_fronts", "plot_parallel", "plot_hv_history", "plot_sensitivity", "plot_run"]
 
@@ -18,7 +20,6 @@ _UNITS = {"alpha0": "deg", "theta0": "deg", "mach0": "-", "delta_e0": "rad", "w"
 def _figure(width: float, height: float, ncols: int | None = None):
     """A figure on its own Agg canvas (no pyplot state) with one axes, or a row of
     ``ncols`` axes (an array) when ``ncols`` is given."""
-    from ocp.plots.trajectories import new_figure
 
     fig = new_figure(width, height)
     axes = fig.subplots(1, ncols or 1, squeeze=False)[0]
@@ -26,13 +27,16 @@ def _figure(width: float, height: float, ncols: int | None = None):
 
 
 def _save(fig, path: str | Path) -> Path:
-    from ocp.plots.trajectories import save_figure
 
     return save_figure(fig, path, dpi=90)
 
 
-def plot_fronts(fronts: Mapping[str, np.ndarray], path: str | Path, title: str = "",
-                all_points: Mapping[str, np.ndarray] | None = None) -> Path:
+def plot_fronts(
+    fronts: Mapping[str, np.ndarray],
+    path: str | Path,
+    title: str = "",
+    all_points: Mapping[str, np.ndarray] | None = None,
+) -> Path:
     """Overlay the non-dominated sets of several methods (J on a log axis)."""
     fig, ax = _figure(6.4, 4.4)
     for i, (label, F) in enumerate(fronts.items()):
@@ -55,8 +59,15 @@ def plot_fronts(fronts: Mapping[str, np.ndarray], path: str | Path, title: str =
     return _save(fig, path)
 
 
-def plot_parallel(X: np.ndarray, F: np.ndarray, names: Sequence[str], lower: np.ndarray,
-                  upper: np.ndarray, path: str | Path, title: str = "") -> Path:
+def plot_parallel(
+    X: np.ndarray,
+    F: np.ndarray,
+    names: Sequence[str],
+    lower: np.ndarray,
+    upper: np.ndarray,
+    path: str | Path,
+    title: str = "",
+) -> Path:
     """Parallel coordinates of the non-dominated designs (axes scaled to the design box,
     then J (log) and acc_max scaled to their ranges), coloured by acc_max."""
     from matplotlib import colormaps
@@ -93,8 +104,13 @@ def plot_parallel(X: np.ndarray, F: np.ndarray, names: Sequence[str], lower: np.
     return _save(fig, path)
 
 
-def plot_hv_history(curves: Mapping[str, tuple[np.ndarray, np.ndarray]], path: str | Path,
-                    xlabel: str, title: str = "", logx: bool = False) -> Path:
+def plot_hv_history(
+    curves: Mapping[str, tuple[np.ndarray, np.ndarray]],
+    path: str | Path,
+    xlabel: str,
+    title: str = "",
+    logx: bool = False,
+) -> Path:
     """Hypervolume against evaluations or wall time, one curve per method."""
     fig, ax = _figure(6.0, 3.8)
     for label, (x, hv) in curves.items():
@@ -134,8 +150,11 @@ def history(records, norm: Normalization = DEFAULT_NORMALIZATION):  # noqa: ANN0
     return counts, wall, hv
 
 
-def plot_run(store, names: Sequence[str], norm: Normalization = DEFAULT_NORMALIZATION  # noqa: ANN001
-             ) -> list[Path]:
+def plot_run(
+    store,
+    names: Sequence[str],
+    norm: Normalization = DEFAULT_NORMALIZATION,  # noqa: ANN001
+) -> list[Path]:
     """The figures of one run folder: front, parallel coordinates, hypervolume history,
     and (with enough samples) the Sobol indices."""
     s = store.settings
@@ -150,19 +169,24 @@ def plot_run(store, names: Sequence[str], norm: Normalization = DEFAULT_NORMALIZ
     hi = np.array([*s["box_upper"], *([s["w_bounds"][1]] if len(names) == 5 else [])])
     paths.append(plot_parallel(X, F, names, lo, hi, folder / "parallel.png", method))
     counts, wall, hv = history(recs, norm)
-    paths.append(plot_hv_history({method: (counts, hv)}, folder / "hypervolume.png",
-                                 "model evaluations", method))
+    paths.append(
+        plot_hv_history(
+            {method: (counts, hv)}, folder / "hypervolume.png", "model evaluations", method
+        )
+    )
     if not method.endswith("sweep") and len(ok) >= 2 * len(names) + 2:
-        from moo.sensitivity import design_sensitivity
-
         try:
             sJ, sa = design_sensitivity(ok, names, lo, hi, n=2048, seed=0)
         except (ValueError, np.linalg.LinAlgError):
             return paths
-        paths.append(plot_sensitivity([sJ, sa], folder / "sensitivity.png",
-                                      f"{method}: Sobol indices (Kriging of the evaluations)"))
+        paths.append(
+            plot_sensitivity(
+                [sJ, sa],
+                folder / "sensitivity.png",
+                f"{method}: Sobol indices (Kriging of the evaluations)",
+            )
+        )
         import json
 
-        (folder / "sensitivity.json").write_text(
-            json.dumps([sJ.as_dict(), sa.as_dict()], indent=2))
+        (folder / "sensitivity.json").write_text(json.dumps([sJ.as_dict(), sa.as_dict()], indent=2))
     return paths

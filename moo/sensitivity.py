@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from moo.baseline import fit_objective_models
+
 __all__ = ["SobolIndices", "sobol_indices", "design_sensitivity"]
 
 
@@ -47,14 +49,23 @@ class SobolIndices:
     variance: float
 
     def as_dict(self) -> dict:
-        return {"output": self.output, "variance": self.variance,
-                "first": dict(zip(self.names, map(float, self.first), strict=True)),
-                "total": dict(zip(self.names, map(float, self.total), strict=True))}
+        return {
+            "output": self.output,
+            "variance": self.variance,
+            "first": dict(zip(self.names, map(float, self.first), strict=True)),
+            "total": dict(zip(self.names, map(float, self.total), strict=True)),
+        }
 
 
-def sobol_indices(f: Callable[[np.ndarray], np.ndarray], lower: np.ndarray, upper: np.ndarray,
-                  n: int = 4096, seed: int = 0, names: Sequence[str] | None = None,
-                  output: str = "f") -> SobolIndices:
+def sobol_indices(
+    f: Callable[[np.ndarray], np.ndarray],
+    lower: np.ndarray,
+    upper: np.ndarray,
+    n: int = 4096,
+    seed: int = 0,
+    names: Sequence[str] | None = None,
+    output: str = "f",
+) -> SobolIndices:
     """Sobol indices of a vectorized ``f`` (X (m, d) -> (m,)) over the box ``[lower, upper]``."""
     lower, upper = np.asarray(lower, float), np.asarray(upper, float)
     d = lower.size
@@ -77,16 +88,22 @@ def sobol_indices(f: Callable[[np.ndarray], np.ndarray], lower: np.ndarray, uppe
     return SobolIndices(output, names, first, total, V)
 
 
-def design_sensitivity(records, names: Sequence[str], lower: np.ndarray,  # noqa: ANN001
-                       upper: np.ndarray, n: int = 4096, seed: int = 0
-                       ) -> tuple[SobolIndices, SobolIndices]:
+def design_sensitivity(
+    records,
+    names: Sequence[str],
+    lower: np.ndarray,  # noqa: ANN001
+    upper: np.ndarray,
+    n: int = 4096,
+    seed: int = 0,
+) -> tuple[SobolIndices, SobolIndices]:
     """Sobol indices of ``log10 J`` and ``acc_max`` from Kriging models of ``records``."""
-    from moo.baseline import fit_objective_models
 
-    model, _ = fit_objective_models(list(records), np.asarray(lower), np.asarray(upper),
-                                    log_J=True, seed=seed)
+    model, _ = fit_objective_models(
+        list(records), np.asarray(lower), np.asarray(upper), log_J=True, seed=seed
+    )
     out = []
     for k, name in enumerate(("log10 J", "acc_max")):
-        out.append(sobol_indices(lambda X, k=k: model.predict(X)[:, k], lower, upper, n,
-                                 seed, names, name))
+        out.append(
+            sobol_indices(lambda X, k=k: model.predict(X)[:, k], lower, upper, n, seed, names, name)
+        )
     return out[0], out[1]

@@ -30,6 +30,8 @@ from typing import Any
 
 import numpy as np
 
+from moo.metrics import pareto_mask
+
 __all__ = ["EvalRecord", "RunStore", "design_hash", "StoreError"]
 
 _SCHEMA = """
@@ -271,7 +273,6 @@ class RunStore:
     # ------------------------------------------------------------------ files
     def write_pareto_csv(self, names: tuple[str, ...], path: Path | None = None) -> Path:
         """Write the non-dominated feasible evaluations as CSV (design in SI units)."""
-        from moo.metrics import pareto_mask
 
         recs = [r for r in self.records() if r.success]
         path = path or self.folder / "pareto.csv"
@@ -282,8 +283,16 @@ class RunStore:
             wr = csv.writer(fh)
             wr.writerow(["key", *names, "J", "acc_max", "status", "iterations"])
             for r in front:
-                wr.writerow([r.key, *(f"{v:.10g}" for v in r.x), f"{r.J:.10g}",
-                             f"{r.acc_max:.10g}", r.status, r.iterations])
+                wr.writerow(
+                    [
+                        r.key,
+                        *(f"{v:.10g}" for v in r.x),
+                        f"{r.J:.10g}",
+                        f"{r.acc_max:.10g}",
+                        r.status,
+                        r.iterations,
+                    ]
+                )
         return path
 
 

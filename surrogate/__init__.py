@@ -4,15 +4,7 @@ Knows nothing about aircraft; must not import ``ocp`` or ``moo``.
 """
 
 from .adaptive import AdaptiveResult, AdaptiveSampler, RoundRecord
-from .export import (
-    NotSmoothError,
-    SmoothnessReport,
-    check_smoothness,
-    load_function,
-    load_model,
-    save_model,
-    to_casadi,
-)
+from .export import NotSmoothError, SmoothnessReport, check_smoothness, to_casadi
 from .infill import (
     expected_improvement,
     expected_improvement_criterion,
@@ -22,6 +14,7 @@ from .infill import (
 from .kernels import GaussianKernel, Kernel, Matern52Kernel
 from .kriging import FitReport, Kriging, OutputFitReport
 from .likelihood import concentrated_nll
+from .persistence import load_function, load_model, save_model
 from .plots import plot_loo
 from .sampling import latin_hypercube, scale_from_unit, scale_to_unit
 from .validation import LOOReport, LOOResult, loo_errors, loo_report

@@ -1,4 +1,4 @@
-"""Export a fitted Kriging model to a CasADi SX Function, smoothness check, save/load.
+"""Export a fitted Kriging model to a CasADi SX Function, and the smoothness check.
 
 The exported mean is ``y_mean + y_scale (mu + r(u)^T gamma)`` with the normalized input
 ``u = (x - lower) / width`` and the precomputed weights ``gamma = R^-1 (y - 1 mu)``.
@@ -13,26 +13,24 @@ smoothly clipped at zero exactly like :meth:`Kriging.predict` (``VAR_SMOOTH_EPS`
 
 from __future__ import annotations
 
-import json
-from dataclasses import asdict, dataclass
-from pathlib import Path
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import solve_triangular
 
-from .kernels import make_kernel
-from .kriging import VAR_SMOOTH_EPS, Kriging
+from .kernels import VAR_SMOOTH_EPS
+
+if TYPE_CHECKING:
+    from .kriging import Kriging
 
 __all__ = [
     "to_casadi",
     "SmoothnessReport",
     "check_smoothness",
     "NotSmoothError",
-    "save_model",
-    "load_model",
-    "load_function",
 ]
 
 #: Default tolerance of the smoothness check (fraction of the output range).
@@ -193,7 +191,10 @@ def check_smoothness_fn(
 
 
 def check_smoothness(
-    model: Kriging, n_points: int = 32, step: float = 1e-6, tol: float = SMOOTHNESS_TOL,
+    model: Kriging,
+    n_points: int = 32,
+    step: float = 1e-6,
+    tol: float = SMOOTHNESS_TOL,
     seed: int = 0,
 ) -> SmoothnessReport:
     """Smoothness check of the model's exported mean (see :func:`check_smoothness_fn`)."""
@@ -202,78 +203,3 @@ def check_smoothness(
 
 
 # ---------------------------------------------------------------------- persistence
-_ARRAYS = (
-    "X_train_ y_train_ input_lower_ input_width_ X_unit_ y_mean_ y_scale_ y_range_ "
-    "length_scale_ nugget_ condition_number_ mu_ sigma2_ gamma_ chol_ rinv_one_ "
-    "one_rinv_one_"
-).split()
-
-
-def save_model(
-    model: Kriging, path: str | Path, with_function: bool = False, with_std: bool = False
-) -> Path:
-    """Save a fitted model to ``<path>.npz`` (and optionally ``<path>.casadi``).
-
-    Parameters
-    ----------
-    model : Kriging
-        Fitted model.
-    path : str or Path
-        Target; the suffix is replaced by ``.npz``.
-    with_function : bool
-        Also serialize the exported CasADi Function (``Function.save``) next to it.
-    with_std : bool
-        Export the std output too (only with ``with_function``).
-
-    Returns
-    -------
-    Path
-        The ``.npz`` path written.
-    """
-    model._check_fitted()
-    p = Path(path).with_suffix(".npz")
-    names = [kern.name for kern in model.kernels_]
-    meta = {
-        "kernel": model.kernel if isinstance(model.kernel, str) else names[0],
-        "kernels": names,
-        "y_ndim": model.y_ndim_,
-        "sample_spacing": model.sample_spacing_,
-        "params": {k: v for k, v in model.get_params().items() if k not in ("kernel", "bounds")},
-        "fit_report": asdict(model.fit_report_),
-    }
-    arrays = {k: getattr(model, k) for k in _ARRAYS}
-    np.savez(p, meta=np.array(json.dumps(meta)), **arrays)
-    if with_function:
-        to_casadi(model, with_std=with_std).save(str(p.with_suffix(".casadi")))
-    return p
-
-
-def load_model(path: str | Path) -> Kriging:
-    """Load a model written by :func:`save_model` (predictions identical)."""
-    from .kriging import FitReport, OutputFitReport
-
-    p = Path(path).with_suffix(".npz")
-    with np.load(p, allow_pickle=False) as data:
-        meta = json.loads(str(data["meta"]))
-        model = Kriging(kernel=meta["kernel"], **meta["params"])
-        for k in _ARRAYS:
-            setattr(model, k, np.array(data[k]))
-    model.y_ndim_ = int(meta["y_ndim"])
-    model.n_features_in_ = model.X_unit_.shape[1]
-    model.n_outputs_ = model.y_train_.shape[1]
-    names = meta.get("kernels", [meta["kernel"]] * model.n_outputs_)  # older files: one name
-    ones = np.ones(model.n_features_in_)
-    model.kernels_ = tuple(make_kernel(nm).with_length_scale(ones) for nm in names)
-    model.sample_spacing_ = float(meta["sample_spacing"])
-    rep = meta["fit_report"]
-    outs = []
-    for o in rep["outputs"]:
-        o = {k: tuple(v) if isinstance(v, list) else v for k, v in o.items()}
-        outs.append(OutputFitReport(**o))
-    model.fit_report_ = FitReport(outputs=tuple(outs), fit_time=float(rep["fit_time"]))
-    return model
-
-
-def load_function(path: str | Path) -> ca.Function:
-    """Load a CasADi Function saved by :func:`save_model` (``<path>.casadi``)."""
-    return ca.Function.load(str(Path(path).with_suffix(".casadi")))

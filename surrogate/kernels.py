@@ -29,7 +29,19 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["Kernel", "GaussianKernel", "Matern52Kernel", "make_kernel", "KernelName"]
+__all__ = [
+    "Kernel",
+    "GaussianKernel",
+    "Matern52Kernel",
+    "make_kernel",
+    "KernelName",
+    "VAR_SMOOTH_EPS",
+]
+
+#: Width of the smooth clipping of the normalized Kriging variance at zero (shared by
+#: prediction and export): ``v_c = (v + sqrt(v^2 + eps^2)) / 2``; the error is <= eps/2
+#: (relative to sigma^2).
+VAR_SMOOTH_EPS = 1e-12
 
 KernelName = Literal["gaussian", "matern52"]
 
@@ -39,6 +51,7 @@ KernelName = Literal["gaussian", "matern52"]
 #: eps / sqrt(tiny)) and changes the correlation by at most tiny / 6 ~ 1.7e-11 (numpy and
 #: CasADi use the same formula, so fit, prediction and export agree exactly).
 MATERN_SQRT_TINY = 1e-10
+
 
 @dataclass(frozen=True)
 class Kernel:
@@ -70,9 +83,7 @@ class Kernel:
         if not (isinstance(b, str) and b == "auto"):
             lo, hi = (float(v) for v in b)
             if not (0.0 < lo < hi < np.inf):
-                raise ValueError(
-                    f"length_scale_bounds={b!r} must satisfy 0 < lower < upper < inf"
-                )
+                raise ValueError(f"length_scale_bounds={b!r} must satisfy 0 < lower < upper < inf")
             object.__setattr__(self, "length_scale_bounds", (lo, hi))
 
     # -- hyperparameters in log space -------------------------------------------------

@@ -19,7 +19,8 @@ from scipy.linalg import cho_solve, solve_triangular
 from scipy.optimize import minimize
 from scipy.spatial.distance import cdist, pdist
 
-from .kernels import GaussianKernel, Kernel, Matern52Kernel, make_kernel
+from .export import to_casadi
+from .kernels import VAR_SMOOTH_EPS, GaussianKernel, Kernel, Matern52Kernel, make_kernel
 from .likelihood import LikelihoodData, concentrated_nll, raise_nugget, safe_nugget
 from .sampling import as_bounds
 
@@ -42,6 +43,7 @@ def single_threaded_blas() -> AbstractContextManager:
         return nullcontext()
     return _threadpool_limits(limits=1, user_api="blas")
 
+
 __all__ = [
     "Kriging",
     "FitReport",
@@ -53,10 +55,6 @@ __all__ = [
 
 #: Kernel argument of :class:`Kriging`: a kernel, a kernel name, or "auto" (selection by LOO).
 KernelChoice = Literal["gaussian", "matern52", "auto"]
-
-#: Width of the smooth clipping of the normalized variance at zero:
-#: ``v_c = (v + sqrt(v^2 + eps^2)) / 2``; the error is <= eps/2 (relative to sigma^2).
-VAR_SMOOTH_EPS = 1e-12
 
 #: Points per block in vectorized prediction (bounds memory to ~ block * n * d doubles).
 _BLOCK = 4096
@@ -324,8 +322,10 @@ class Kriging:
         if kernel is None or self.optimize_nugget == "auto":
             kernels = (GaussianKernel(), Matern52Kernel()) if kernel is None else (kernel,)
             if kernel is not None and kernel.length_scale is not None:
-                raise ValueError("optimize_nugget='auto' ignores kernel.length_scale; "
-                                 "give a kernel without length_scale")
+                raise ValueError(
+                    "optimize_nugget='auto' ignores kernel.length_scale; "
+                    "give a kernel without length_scale"
+                )
             modes = (False, True) if self.optimize_nugget == "auto" else (self.optimize_nugget,)
             sols = [self._select_auto(k, rng, kernels, modes) for k in range(y2.shape[1])]
         else:
@@ -488,9 +488,7 @@ class Kriging:
         lo, hi = info["bounds"]
         at_b = tuple(int(j) for j in np.flatnonzero((ls <= lo * 1.0001) | (ls >= hi * 0.9999)))
         if at_b and self.optimizer is not None:
-            msgs.append(
-                f"length scale(s) of input(s) {list(at_b)} at a bound [{lo:.3g}, {hi:.3g}]"
-            )
+            msgs.append(f"length scale(s) of input(s) {list(at_b)} at a bound [{lo:.3g}, {hi:.3g}]")
         rinv_one = cho_solve(chol, np.ones(n), check_finite=False)
         one_rinv_one = float(rinv_one.sum())
         mu = float(rinv_one @ yk) / one_rinv_one
@@ -674,9 +672,7 @@ class Kriging:
         inv = 1.0 / self.length_scale_[k]
         return cdist(ub * inv, self.X_unit_ * inv, "sqeuclidean")
 
-    def predict(
-        self, X: ArrayLike, return_std: bool = False
-    ) -> NDArray | tuple[NDArray, NDArray]:
+    def predict(self, X: ArrayLike, return_std: bool = False) -> NDArray | tuple[NDArray, NDArray]:
         """Predicted mean (and optionally standard deviation).
 
         Parameters
@@ -741,6 +737,4 @@ class Kriging:
 
     def to_casadi(self, with_std: bool = False, check_smoothness: bool = True) -> ca.Function:
         """Export as a ``casadi.Function``; see :func:`surrogate.export.to_casadi`."""
-        from .export import to_casadi
-
         return to_casadi(self, with_std=with_std, check_smoothness=check_smoothness)

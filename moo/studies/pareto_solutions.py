@@ -16,8 +16,9 @@ from pathlib import Path
 import numpy as np
 
 from moo.metrics import pareto_mask
-from moo.problems import EvalTask, OCPEvaluator, ProblemSpec
+from moo.problems import EvalTask, OCPEvaluator, ProblemSpec, decode_warm
 from moo.store import RunStore
+from ocp.landing.solution import make_solution
 
 __all__ = ["write_pareto_solutions", "knee_index"]
 
@@ -33,7 +34,6 @@ def knee_index(F: np.ndarray) -> int:
 
 def write_pareto_solutions(store: RunStore, spec: ProblemSpec) -> list[Path]:
     """Re-solve the Pareto designs of an OCP run warm and write their trajectories."""
-    from ocp.landing.solution import make_solution
 
     recs = [r for r in store.records(with_warm=True) if r.success and r.warm is not None]
     if not recs:
@@ -46,10 +46,17 @@ def write_pareto_solutions(store: RunStore, spec: ProblemSpec) -> list[Path]:
     paths, objs = [], []
     for r in front:
         extra = r.extra or {}
-        task = EvalTask(r.key, r.generation, r.index, np.asarray(r.x, float), r.key, r.warm,
-                        extra.get("w"), extra.get("eps"))
+        task = EvalTask(
+            r.key,
+            r.generation,
+            r.index,
+            np.asarray(r.x, float),
+            r.key,
+            r.warm,
+            extra.get("w"),
+            extra.get("eps"),
+        )
         p = ev.params(task.x, w=task.w, eps=task.eps)
-        from moo.problems import decode_warm
 
         res = ev.ocp.solve(p, warm=decode_warm(task.warm, p))
         sol = make_solution(ev.ocp, res)

@@ -20,6 +20,7 @@ import numpy as np
 
 from ocp.landing.config import OCPConfig, ocp_config, with_aero_box
 from ocp.landing.problem import LandingOCP
+from ocp.landing.solution import LandingSolution, make_solution
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import LongitudinalDynamics, state_from_paper_variables
 from ocp.model.trim import TrimResult, trim_glide
@@ -137,6 +138,13 @@ class LandingSetup:
             x0, float(de0), trim.throttle, wind_scale=wind_scale, w=float(weight), eps=eps,
             J_ref=opts.J_ref, acc_ref=opts.acc_ref,
         )
+
+    def solve(self, params: np.ndarray | None = None) -> LandingSolution:
+        """Solve from the default guess for ``params`` (default: :meth:`params` ``()``, the
+        trimmed approach in the configured objective mode) and name the result.  A solver
+        failure is a solution with its status and violations, not an exception."""
+        p = self.params() if params is None else params
+        return make_solution(self.ocp, self.ocp.solve(p))
 
 
 def build_landing_ocp(

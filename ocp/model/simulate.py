@@ -21,7 +21,7 @@ from typing import Literal
 import casadi as ca
 import numpy as np
 
-from ocp.model.dynamics import LongitudinalDynamics
+from ocp.model.dynamics import OUTPUT_NAMES, LongitudinalDynamics
 from ocp.model.trajectory import Trajectory
 
 __all__ = ["ControlHistory", "Simulator", "simulate"]
@@ -179,7 +179,6 @@ class Simulator:
         X = np.array(xs)
         U = np.array(us)
         _, out = self.dyn.evaluate(X, U, wind_scale)
-        from ocp.model.dynamics import OUTPUT_NAMES
 
         Y = np.column_stack([out[k] for k in OUTPUT_NAMES])
         return Trajectory(t=t[:n], states=X, controls=U, outputs=Y, label=label)

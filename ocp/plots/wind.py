@@ -12,7 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ocp.model.wind import WindField
+from ocp.model.wind import PaperMicroburst, WindField
+from ocp.model.wind_models import MieleWindshear, OsegueraBowles
 
 __all__ = ["plot_wind_field", "glide_path_altitude", "write_doc_figures"]
 
@@ -147,7 +148,6 @@ def plot_wind_field(
 
 def write_doc_figures(out_dir: str | Path) -> list[Path]:
     """Write the figures of ``docs/wind.md`` (default parameters of each model)."""
-    from ocp.model.wind import MieleWindshear, OsegueraBowles, PaperMicroburst
 
     out = Path(out_dir)
     g3 = math.radians(3.0)
