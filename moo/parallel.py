@@ -7,9 +7,9 @@ caches it per process), never per individual.
 
 - ``workers == 1`` and no scheduler: :class:`SerialExecutor`, in this process.
 - ``workers > 1``: :class:`PoolExecutor`, ``concurrent.futures.ProcessPoolExecutor`` with
-  the ``spawn`` start method (no fork of a process holding CasADi/IPOPT state).  A crashed
-  worker (``BrokenProcessPool``) is replaced and its unfinished tasks resubmitted, twice
-  at most.
+  the ``spawn`` start method (no fork of a process holding CasADi/IPOPT state).  A task
+  that kills its worker is retried once, alone; if it kills it again it is recorded as
+  failed with the exit code or signal, and the run goes on.
 - ``scheduler="tcp://host:8786"``: :class:`DaskExecutor` on a ``dask.distributed``
   cluster (optional extra ``landing-opt[dask]``).  Start workers with ``--nthreads 1``
   (each evaluator also serializes its solves with a lock).
@@ -19,15 +19,24 @@ Results never depend on which worker ran what: every task carries its own warm s
 
 from __future__ import annotations
 
+import multiprocessing as mp
 import os
-from collections.abc import Iterable, Iterator
+import signal
+import threading
+import time
+from collections import Counter, deque
+from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Protocol
 
-from moo.problems import EvalResult, EvalTask, ProblemSpec, run_task
+from moo.problems import EvalResult, EvalTask, ProblemSpec, failed_result, run_task
 
 __all__ = ["Executor", "SerialExecutor", "PoolExecutor", "DaskExecutor", "make_executor"]
+
+
+#: What the executors run for a task (default :func:`moo.problems.run_task`).
+TaskFunction = Callable[[ProblemSpec, EvalTask], EvalResult]
 
 
 class Executor(Protocol):
@@ -35,7 +44,8 @@ class Executor(Protocol):
 
     n_workers: int
 
-    def run(self, spec: ProblemSpec, tasks: Iterable[EvalTask]) -> Iterator[EvalResult]: ...
+    def run(self, spec: ProblemSpec, tasks: Iterable[EvalTask],
+            fn: TaskFunction = ...) -> Iterator[EvalResult]: ...
 
     def close(self) -> None: ...
 
@@ -50,10 +60,8 @@ class SerialExecutor:
 
     n_workers = 1
 
-    def run(self, spec: ProblemSpec, tasks: Iterable[EvalTask]) -> Iterator[EvalResult]:
-        import signal
-        import threading
-
+    def run(self, spec: ProblemSpec, tasks: Iterable[EvalTask],
+            fn: TaskFunction = run_task) -> Iterator[EvalResult]:
         interrupted = []
 
         def handler(signum, frame):  # noqa: ANN001
@@ -64,7 +72,7 @@ class SerialExecutor:
         old = signal.signal(signal.SIGINT, handler) if main else None
         try:
             for task in tasks:
-                res = run_task(spec, task)
+                res = fn(spec, task)
                 if interrupted:
                     raise KeyboardInterrupt
                 yield res
@@ -80,10 +88,6 @@ def _worker_init(parent: int) -> None:
     """Pool workers ignore Ctrl-C (the main process stops the run, and a solve cut short
     by IPOPT's interrupt handling is never reported as a failed design), and exit when
     the main process has died (killed runs leave no orphans)."""
-    import signal
-    import threading
-    import time
-
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
     def watch() -> None:
@@ -94,52 +98,116 @@ def _worker_init(parent: int) -> None:
     threading.Thread(target=watch, daemon=True).start()
 
 
-class PoolExecutor:
-    """A local pool of ``workers`` processes."""
+def _exit_codes(processes: Iterable[mp.process.BaseProcess]) -> list[int]:
+    """Non-zero exit codes of dead worker processes (negative: killed by that signal)."""
+    return sorted({p.exitcode for p in processes if p.exitcode not in (None, 0)})
 
-    def __init__(self, workers: int, max_restarts: int = 2) -> None:
+
+def _describe_exit(codes: list[int]) -> str:
+    if not codes:
+        return "worker process died"
+    parts = []
+    for c in codes:
+        if c < 0:
+            try:
+                parts.append(f"killed by {signal.Signals(-c).name}")
+            except ValueError:
+                parts.append(f"killed by signal {-c}")
+        else:
+            parts.append(f"exit code {c}")
+    return "worker process died (" + ", ".join(parts) + ")"
+
+
+class PoolExecutor:
+    """A local pool of ``workers`` processes that survives crashed workers.
+
+    A task whose worker dies (segfault, ``os._exit``, the out-of-memory killer) breaks the
+    whole ``ProcessPoolExecutor``; every task in flight at that moment is a suspect.  The
+    pool is replaced and the suspects are run again *one at a time*; a task that kills its
+    worker again, alone, is recorded as failed with the reason (exit code or signal), and
+    the run goes on.  An innocent task in flight next to a crashing one is only re-run.
+    """
+
+    def __init__(self, workers: int, max_attempts: int = 2) -> None:
         if workers < 1:
             raise ValueError(f"workers = {workers!r} must be at least 1")
+        if max_attempts < 1:
+            raise ValueError(f"max_attempts = {max_attempts!r} must be at least 1")
         self.n_workers = int(workers)
-        self.max_restarts = max_restarts
+        self.max_attempts = int(max_attempts)
+        self.crashes = 0  # pool breakdowns seen over this executor's life
         self._pool: ProcessPoolExecutor | None = None
+        self._workers: set[mp.process.BaseProcess] = set()  # of the current pool
 
     def _get_pool(self) -> ProcessPoolExecutor:
         if self._pool is None:
-            import multiprocessing as mp
-
             self._pool = ProcessPoolExecutor(self.n_workers, mp_context=mp.get_context("spawn"),
                                              initializer=_worker_init,
                                              initargs=(os.getpid(),))
+            self._workers = set()
         return self._pool
 
-    def run(self, spec: ProblemSpec, tasks: Iterable[EvalTask]) -> Iterator[EvalResult]:
-        pending = {t.key: t for t in tasks}
-        restarts = 0
-        while pending:
-            pool = self._get_pool()
-            futs: dict[Future, str] = {pool.submit(run_task, spec, t): k
-                                       for k, t in pending.items()}
-            try:
-                while futs:
-                    done, _ = wait(futs, return_when=FIRST_COMPLETED)
-                    for f in done:
-                        key = futs.pop(f)
+    def _submit(self, spec: ProblemSpec, task: EvalTask, fn: TaskFunction) -> Future:
+        pool = self._get_pool()
+        fut = pool.submit(fn, spec, task)
+        # Remember the worker processes: a broken pool forgets them, and their exit codes
+        # say why they died.  (``_processes`` is CPython's; without it the reason is vaguer.)
+        self._workers.update((getattr(pool, "_processes", None) or {}).values())
+        return fut
+
+    def _discard_pool(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = None
+
+    def run(self, spec: ProblemSpec, tasks: Iterable[EvalTask],
+            fn: TaskFunction = run_task) -> Iterator[EvalResult]:
+        fresh = deque(tasks)
+        suspects: deque[EvalTask] = deque()
+        attempts: Counter[str] = Counter()
+        inflight: dict[Future, EvalTask] = {}
+        try:
+            while fresh or suspects or inflight:
+                if suspects:  # isolate: a suspect runs alone
+                    if not inflight:
+                        t = suspects.popleft()
+                        inflight[self._submit(spec, t, fn)] = t
+                else:
+                    while fresh and len(inflight) < self.n_workers + 1:
+                        t = fresh.popleft()
+                        inflight[self._submit(spec, t, fn)] = t
+                done, _ = wait(inflight, return_when=FIRST_COMPLETED)
+                broken = False
+                for f in done:
+                    try:
                         res = f.result()
-                        pending.pop(key, None)
-                        yield res
-            except BrokenProcessPool:
-                self._pool = None
-                restarts += 1
-                if restarts > self.max_restarts:
-                    raise RuntimeError(
-                        f"worker processes crashed {restarts} times; the finished "
-                        "evaluations are stored, continue with --resume"
-                    ) from None
-            except BaseException:
-                for f in futs:
-                    f.cancel()
-                raise
+                    except BrokenProcessPool:
+                        broken = True
+                        continue
+                    except Exception as exc:  # noqa: BLE001 - e.g. an unpicklable result
+                        res = failed_result(inflight[f], f"error: {type(exc).__name__}: {exc}")
+                    inflight.pop(f)
+                    yield res
+                if broken:
+                    self.crashes += 1
+                    self._discard_pool()
+                    for proc in self._workers:
+                        proc.join(timeout=5.0)
+                    reason = _describe_exit(_exit_codes(self._workers))
+                    alone = len(inflight) == 1
+                    for t in inflight.values():
+                        attempts[t.key] += 1
+                        if alone and attempts[t.key] >= self.max_attempts:
+                            yield failed_result(
+                                t, f"{reason}; {attempts[t.key]} attempts", crashes=attempts[t.key]
+                            )
+                        else:
+                            suspects.append(t)
+                    inflight.clear()
+        except BaseException:
+            for f in inflight:
+                f.cancel()
+            raise
 
     def close(self) -> None:
         if self._pool is not None:
@@ -148,7 +216,17 @@ class PoolExecutor:
 
 
 class DaskExecutor:
-    """Tasks on a ``dask.distributed`` cluster at ``address`` (or a given ``Client``)."""
+    """Tasks on a ``dask.distributed`` cluster at ``address`` (or a given ``Client``).
+
+    A worker lost mid-task: the scheduler first moves the task to other workers, up to its
+    ``distributed.scheduler.allowed-failures`` (default 3), then gives up on it
+    (``KilledWorker``), and so on every task that was queued on the dying workers.  Those
+    suspects are run again here after the rest of the batch, one at a time, alone on the
+    cluster; one that loses its worker again is recorded as failed ("worker lost") and the
+    run goes on.  Any other task error is recorded as failed with its text.  Stopping the
+    iteration (Ctrl-C, an error in the caller) cancels the remaining futures; everything
+    yielded before is already stored, so the run resumes.
+    """
 
     def __init__(self, address: str | None = None, client=None) -> None:  # noqa: ANN001
         try:
@@ -164,19 +242,35 @@ class DaskExecutor:
         info = self.client.scheduler_info()
         self.n_workers = max(1, len(info.get("workers", {})))
 
-    def run(self, spec: ProblemSpec, tasks: Iterable[EvalTask]) -> Iterator[EvalResult]:
+    def run(self, spec: ProblemSpec, tasks: Iterable[EvalTask],
+            fn: TaskFunction = run_task) -> Iterator[EvalResult]:
         from distributed import as_completed
+        from distributed.scheduler import KilledWorker
 
         tasks = list(tasks)
         if not tasks:
             return
-        futs = [self.client.submit(run_task, spec, t, pure=False) for t in tasks]
+        futs = {self.client.submit(fn, spec, t, pure=False): t for t in tasks}
+        suspects: list[EvalTask] = []
         try:
-            for f in as_completed(futs):
-                yield f.result()
-        except BaseException:
-            self.client.cancel(futs)
-            raise
+            for f in as_completed(list(futs)):
+                try:
+                    yield f.result()
+                except KilledWorker:
+                    suspects.append(futs[f])
+                except Exception as exc:  # noqa: BLE001 - recorded, not fatal
+                    yield failed_result(futs[f], f"error: {type(exc).__name__}: {exc}")
+            for t in suspects:  # alone, one after another
+                f = self.client.submit(fn, spec, t, pure=False)
+                futs[f] = t
+                try:
+                    yield f.result()
+                except KilledWorker as exc:
+                    yield failed_result(t, f"worker lost twice: {exc}")
+                except Exception as exc:  # noqa: BLE001 - recorded, not fatal
+                    yield failed_result(t, f"error: {type(exc).__name__}: {exc}")
+        finally:
+            self.client.cancel([f for f in futs if not f.done()])
 
     def close(self) -> None:
         if self._own:

@@ -50,6 +50,7 @@ __all__ = [
     "pymoo_problem",
     "encode_warm",
     "decode_warm",
+    "failed_result",
     "FAILED_F",
 ]
 
@@ -154,6 +155,15 @@ class EvalResult:
     warm: bytes | None = None
 
 
+def failed_result(task: EvalTask, status: str, time_s: float = 0.0, **extra: Any) -> EvalResult:
+    """A failed evaluation of ``task`` with its reason ``status`` (at most 200 characters,
+    first line); the study stores it and the optimizer sees an infeasible design."""
+    reason = (status.splitlines() or [""])[0][:200]
+    return EvalResult(task.key, task.generation, task.index, np.asarray(task.x, float),
+                      np.nan, np.nan, reason, False, 0, float(time_s), task.warm_key,
+                      {"pid": os.getpid(), **extra})
+
+
 def encode_warm(result: NLPResult) -> bytes:
     """Primal and dual solution of an :class:`ocp.solver.nlp.NLPResult` as bytes."""
     z, lx, lg = (np.asarray(a, dtype=np.float64).ravel() for a in (
@@ -189,9 +199,7 @@ class _Base:
         self.lock = threading.Lock()  # CasADi solvers are not re-entrant
 
     def _fail(self, task: EvalTask, status: str, t0: float, **extra: Any) -> EvalResult:
-        return EvalResult(task.key, task.generation, task.index, np.asarray(task.x, float),
-                          np.nan, np.nan, status, False, 0, time.perf_counter() - t0,
-                          task.warm_key, {"pid": os.getpid(), **extra})
+        return failed_result(task, status, time.perf_counter() - t0, **extra)
 
 
 class OCPEvaluator(_Base):
@@ -294,9 +302,7 @@ def run_task(spec: ProblemSpec, task: EvalTask) -> EvalResult:
     try:
         return get_evaluator(spec).evaluate(task)
     except Exception as exc:  # noqa: BLE001 - recorded, not fatal
-        return EvalResult(task.key, task.generation, task.index, np.asarray(task.x, float),
-                          np.nan, np.nan, f"error: {type(exc).__name__}: {exc}"[:200], False,
-                          0, time.perf_counter() - t0, task.warm_key, {"pid": os.getpid()})
+        return failed_result(task, f"error: {type(exc).__name__}: {exc}", time.perf_counter() - t0)
 
 
 def pymoo_problem(spec: ProblemSpec):

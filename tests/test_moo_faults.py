@@ -1,0 +1,119 @@
+"""Crashed workers and failing tasks are recorded, retried once, and never stop a run."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+from fault_tasks import CRASH_ONCE, EXIT, OK, RAISE, SEGFAULT, SIGKILL, SLOW, faulty
+
+from moo.parallel import DaskExecutor, PoolExecutor, SerialExecutor
+from moo.problems import EvalTask, ProblemSpec
+from ocp.landing.design import DEFAULT_DESIGN_BOX
+
+
+def _spec(folder) -> ProblemSpec:
+    # scenario_source carries the folder for the crash-once marker; nothing is evaluated.
+    return ProblemSpec("fixed-control", {}, str(folder), DEFAULT_DESIGN_BOX)
+
+
+def _tasks(modes: list[int]) -> list[EvalTask]:
+    return [EvalTask(f"g0-i{i}", 0, i, np.array([m, 10.0 + i, 1.0 + i])) for i, m in
+            enumerate(modes)]
+
+
+def _by_key(results) -> dict:
+    out = {}
+    for r in results:
+        assert r.key not in out, f"{r.key} reported twice"
+        out[r.key] = r
+    return out
+
+
+@pytest.mark.parametrize(
+    "crash", [EXIT, pytest.param(SIGKILL, marks=pytest.mark.slow),
+              pytest.param(SEGFAULT, marks=pytest.mark.slow)]
+)
+def test_pool_records_a_crashing_design_and_goes_on(tmp_path, crash):
+    modes = [OK, crash, OK, OK]
+    ex = PoolExecutor(2)
+    try:
+        res = _by_key(ex.run(_spec(tmp_path), _tasks(modes), fn=faulty))
+    finally:
+        ex.close()
+    assert set(res) == {f"g0-i{i}" for i in range(len(modes))}
+    bad = res["g0-i1"]
+    assert not bad.success and "worker process died" in bad.status
+    assert "2 attempts" in bad.status and bad.extra["crashes"] == 2
+    expected = {EXIT: "exit code 3", SIGKILL: "SIGKILL", SEGFAULT: "SIGSEGV"}[crash]
+    assert expected in bad.status
+    for i in (0, 2, 3):  # innocent neighbours are re-run, not blamed
+        r = res[f"g0-i{i}"]
+        assert r.success and r.J == 10.0 + i and r.acc_max == 1.0 + i
+    assert ex.crashes == 2  # the first crash among others, the isolated retry
+
+
+def test_pool_retries_a_crash_once_and_keeps_the_second_result(tmp_path):
+    ex = PoolExecutor(2)
+    try:
+        res = _by_key(ex.run(_spec(tmp_path), _tasks([OK, CRASH_ONCE, OK]), fn=faulty))
+    finally:
+        ex.close()
+    assert all(r.success for r in res.values())
+    assert (tmp_path / "g0-i1.attempted").exists()
+    assert ex.crashes == 1
+
+
+def test_an_uncaught_task_error_is_a_failed_design(tmp_path):
+    for ex in (SerialExecutor(), PoolExecutor(2)):
+        try:
+            if isinstance(ex, SerialExecutor):
+                with pytest.raises(MemoryError):  # in-process: the evaluator's own guard
+                    list(ex.run(_spec(tmp_path), _tasks([RAISE]), fn=faulty))
+                continue
+            res = _by_key(ex.run(_spec(tmp_path), _tasks([OK, RAISE, OK]), fn=faulty))
+        finally:
+            ex.close()
+        assert not res["g0-i1"].success
+        assert res["g0-i1"].status == "error: MemoryError: no memory left for this design"
+        assert res["g0-i0"].success and res["g0-i2"].success
+
+
+@pytest.fixture(scope="module")
+def dask_client():
+    distributed = pytest.importorskip("distributed")
+    import cloudpickle
+    import dask
+    import fault_tasks
+
+    cloudpickle.register_pickle_by_value(fault_tasks)  # workers need not import tests/
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+        with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                      host="127.0.0.1", dashboard_address=None) as cluster:
+            with distributed.Client(cluster) as client:
+                yield client
+
+
+@pytest.mark.slow
+def test_dask_lost_worker_and_task_error_are_recorded(tmp_path, dask_client):
+    ex = DaskExecutor(client=dask_client)
+    res = _by_key(ex.run(_spec(tmp_path), _tasks([OK, EXIT, RAISE, OK]), fn=faulty))
+    assert set(res) == {"g0-i0", "g0-i1", "g0-i2", "g0-i3"}
+    assert not res["g0-i1"].success and res["g0-i1"].status.startswith("worker lost")
+    assert res["g0-i2"].status == "error: MemoryError: no memory left for this design"
+    assert res["g0-i0"].success and res["g0-i3"].success
+    dask_client.wait_for_workers(2, timeout=60)  # the nanny replaced the lost worker
+
+
+@pytest.mark.slow
+def test_dask_stopping_the_run_cancels_what_is_left(tmp_path, dask_client):
+    ex = DaskExecutor(client=dask_client)
+    it = ex.run(_spec(tmp_path), _tasks([SLOW] * 40), fn=faulty)  # 20 s of work
+    first = next(it)
+    assert first.success
+    it.close()  # what Ctrl-C (KeyboardInterrupt in the caller) does to the generator
+    deadline = time.monotonic() + 10.0
+    while any(dask_client.processing().values()) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not any(dask_client.processing().values()), "tasks still running after the stop"
