@@ -6,7 +6,8 @@ Public entry points (import the submodules for the rest)::
 """
 
 from ocp.config import ConfigError
-from ocp.model.aircraft import Aircraft, Limits, aircraft_from_toml, default_aircraft
+from ocp.jsbsim.b737 import default_aircraft
+from ocp.model.aircraft import Aircraft, Limits, aircraft_from_toml
 from ocp.model.dynamics import (
     CONTROL_NAMES,
     OUTPUT_NAMES,

@@ -6,6 +6,17 @@ values, converting units at the edge (degrees -> radians, knots -> m/s, ...), an
 :class:`ConfigError` with a one-line message naming the key, the offending value and the
 allowed range.  Unknown keys are errors, never silently ignored.
 
+A tunable is declared on the dataclass that uses it, with :func:`tunable` (one key) or
+:func:`tunable_tuple` (a tuple field fed by several keys)::
+
+    @dataclass(frozen=True)
+    class ApproachSpec:
+        glide_slope: float = tunable(3.0, "deg", 0.0, 10.0, doc="glide-path angle")
+
+The field's default is the SI value of the declared default (here 3 deg in rad) and its
+metadata carries the :class:`Key`; :func:`schema_of` collects the keys of a dataclass,
+:func:`parse_dataclass` parses a table straight into it.
+
 Units are given per key by ``unit``; a TOML value may also carry an explicit unit as a
 ``{value = 3.0, unit = "deg"}`` table or as a string ``"3 deg"``.  The library always
 works in SI units and radians.
@@ -13,12 +24,13 @@ works in SI units and radians.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import tomllib
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 __all__ = [
     "ConfigError",
@@ -27,7 +39,15 @@ __all__ = [
     "parse_table",
     "load_toml",
     "to_si",
+    "tunable",
+    "tunable_tuple",
+    "key_of",
+    "schema_of",
+    "field_values",
+    "parse_dataclass",
 ]
+
+T = TypeVar("T")
 
 
 class ConfigError(ValueError):
@@ -54,6 +74,9 @@ UNIT_TO_SI: dict[str, tuple[str, float]] = {
     "kt": ("m/s", 1852.0 / 3600.0),
     "ft/s": ("m/s", 0.3048),
     "km/h": ("m/s", 1.0 / 3.6),
+    # acceleration
+    "m/s^2": ("m/s^2", 1.0),
+    "ft/s^2": ("m/s^2", 0.3048),
     # time
     "s": ("s", 1.0),
     "min": ("s", 60.0),
@@ -106,13 +129,19 @@ class Key:
         Unit the value is written in by default (e.g. ``"deg"``); the parsed value is in the
         matching SI unit.  ``None`` for non-numeric keys (strings, booleans, lists).
     lo, hi
-        Allowed closed range, in ``unit``.  ``None`` means unbounded on that side.
+        Allowed range, in ``unit``, closed unless ``lo_open``.  ``None`` means unbounded on
+        that side.
     choices
         Allowed values for string keys.
     kind
         ``"float"``, ``"int"``, ``"bool"``, ``"str"`` or ``"list"`` (list of floats).
     doc
         One-line description for documentation and ``--help`` text.
+    lo_open
+        The lower bound is excluded: the range is ``(lo, hi]``.
+    values
+        What each of ``choices`` parses to (same order), e.g. ``(None, True, False)`` for
+        ``("auto", "on", "off")``; ``None``: a choice parses to itself.
     """
 
     default: Any
@@ -122,10 +151,20 @@ class Key:
     choices: tuple[str, ...] | None = None
     kind: str = "float"
     doc: str = ""
+    lo_open: bool = False
+    values: tuple[Any, ...] | None = None
 
     @property
     def si_unit(self) -> str | None:
         return None if self.unit is None else UNIT_TO_SI[self.unit][0]
+
+    def si_bounds(self) -> tuple[float | None, float | None]:
+        """``(lo, hi)`` converted to the SI unit (``None`` stays unbounded)."""
+        factor = UNIT_TO_SI[self.unit or "-"][1]
+        return (
+            None if self.lo is None else self.lo * factor,
+            None if self.hi is None else self.hi * factor,
+        )
 
     def range_text(self) -> str:
         if self.choices is not None:
@@ -133,7 +172,12 @@ class Key:
         lo = "-inf" if self.lo is None else f"{self.lo:g}"
         hi = "inf" if self.hi is None else f"{self.hi:g}"
         unit = f" {self.unit}" if self.unit and self.unit != "-" else ""
-        return f"[{lo}, {hi}]{unit}"
+        left = "(" if self.lo_open else "["
+        return f"{left}{lo}, {hi}]{unit}"
+
+    def parse(self, raw: Any, key: str) -> Any:
+        """Parse one TOML value of this key (named ``key`` in messages) to SI."""
+        return _parse_value(key, self, raw)
 
 
 def _split_unit(raw: Any, key: str, default_unit: str) -> tuple[Any, str]:
@@ -166,6 +210,8 @@ def _parse_value(key: str, spec: Key, raw: Any) -> Any:
             raise ConfigError(f"{key}: expected a string, got {raw!r}")
         if spec.choices is not None and raw not in spec.choices:
             raise ConfigError(f"{key}: value {raw!r} not allowed; allowed: {spec.range_text()}")
+        if spec.choices is not None and spec.values is not None:
+            return spec.values[spec.choices.index(raw)]
         return raw
     if spec.kind == "list":
         if not isinstance(raw, Sequence) or isinstance(raw, str):
@@ -194,9 +240,10 @@ def _parse_number(key: str, spec: Key, raw: Any) -> float | int:
         in_declared = si / UNIT_TO_SI[declared][1]
     else:
         in_declared = float(value)
-    if (spec.lo is not None and in_declared < spec.lo) or (
-        spec.hi is not None and in_declared > spec.hi
-    ):
+    below = spec.lo is not None and (
+        in_declared <= spec.lo if spec.lo_open else in_declared < spec.lo
+    )
+    if below or (spec.hi is not None and in_declared > spec.hi):
         shown = f"{value!r} {unit}" if unit != "-" else f"{value!r}"
         raise ConfigError(f"{key}: value {shown} out of range; allowed {spec.range_text()}")
     if spec.kind == "int":
@@ -251,3 +298,180 @@ def load_toml(path: str | Path) -> dict[str, Any]:
         raise ConfigError(f"{path}: file not found") from exc
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: invalid TOML: {exc}") from exc
+
+
+# ----------------------------------------------------------------------------------------
+# Tunables: keys declared on the dataclass fields that use them
+# ----------------------------------------------------------------------------------------
+
+#: Field-metadata entry holding the :class:`Key` of a :func:`tunable` field.
+KEY_METADATA = "ocp.config.key"
+#: Field-metadata entry holding the ``{toml name: Key}`` of a :func:`tunable_tuple` field.
+KEYS_METADATA = "ocp.config.keys"
+
+
+class _FromKey:
+    """Sentinel: the field default is the SI value of the key's default."""
+
+    def __repr__(self) -> str:
+        return "FROM_KEY"
+
+
+FROM_KEY: Any = _FromKey()
+
+
+def _infer_kind(default: Any, choices: Any) -> str:
+    if choices is not None or isinstance(default, str):
+        return "str"
+    if isinstance(default, bool):
+        return "bool"
+    if isinstance(default, int):
+        return "int"
+    return "float"
+
+
+def tunable(
+    default: Any,
+    unit: str | None = None,
+    lo: float | None = None,
+    hi: float | None = None,
+    *,
+    doc: str = "",
+    choices: Sequence[str] | Mapping[str, Any] | None = None,
+    kind: str | None = None,
+    lo_open: bool = False,
+    field_default: Any = FROM_KEY,
+) -> Any:
+    """A dataclass field declared as a configuration key (a ``dataclasses.Field``).
+
+    Parameters
+    ----------
+    default, unit, lo, hi, doc, lo_open
+        As in :class:`Key`: default, unit and range in the unit users write.
+    choices
+        Allowed strings; a mapping ``{choice: value}`` also says what each parses to
+        (``{"auto": None, "on": True, "off": False}``).
+    kind
+        ``"float"``, ``"int"``, ``"bool"`` or ``"str"``; by default from ``default``
+        (``str`` when ``choices`` are given).
+    field_default
+        The dataclass default.  By default the parsed (SI) value of ``default``, so
+        ``tunable(3.0, "deg")`` defaults to 0.0524 rad; ``dataclasses.MISSING`` makes the
+        field required; any other value is taken as is (for a key the owner converts).
+
+    Returns
+    -------
+    dataclasses.Field
+        Its metadata holds the :class:`Key` (:func:`key_of`) and the SI ``"unit"``.
+    """
+    values = None
+    names = None
+    if choices is not None:
+        names = tuple(choices)
+        if isinstance(choices, Mapping):
+            values = tuple(choices.values())
+    spec = Key(
+        default,
+        unit,
+        lo,
+        hi,
+        names,
+        kind or _infer_kind(default, choices),
+        doc,
+        lo_open,
+        values,
+    )
+    if field_default is FROM_KEY:
+        field_default = dataclasses.MISSING if default is None else spec.parse(default, "default")
+    metadata = {KEY_METADATA: spec, "unit": spec.si_unit or ""}
+    return dataclasses.field(default=field_default, metadata=metadata)
+
+
+def tunable_tuple(**keys: Key) -> Any:
+    """A tuple dataclass field fed by several keys, one per component, in order.
+
+    ``w_bounds: tuple[float, float] = tunable_tuple(w_min=Key(0.0, ...), w_max=Key(...))``
+    reads the TOML keys ``w_min`` and ``w_max``; the default is the tuple of their SI
+    defaults.
+    """
+    if any(k.default is None for k in keys.values()):
+        raise ValueError("tunable_tuple: every component needs a default")
+    default = tuple(spec.parse(spec.default, name) for name, spec in keys.items())
+    return dataclasses.field(default=default, metadata={KEYS_METADATA: dict(keys)})
+
+
+def key_of(f: dataclasses.Field) -> Key | None:
+    """The :class:`Key` a :func:`tunable` field carries, else ``None``."""
+    return f.metadata.get(KEY_METADATA)
+
+
+def _fields(cls: Any) -> tuple[dataclasses.Field, ...]:
+    if not dataclasses.is_dataclass(cls):
+        raise TypeError(f"{cls!r} is not a dataclass")
+    return dataclasses.fields(cls)
+
+
+def schema_of(
+    cls: Any,
+    *,
+    only: Collection[str] | None = None,
+    exclude: Collection[str] = (),
+    rename: Mapping[str, str] | None = None,
+) -> dict[str, Key]:
+    """The keys declared on the fields of dataclass ``cls``, by TOML name, in field order.
+
+    Parameters
+    ----------
+    only, exclude
+        Field names to keep / to leave out.
+    rename
+        TOML name of a :func:`tunable` field when it differs from the field name
+        (``{"aircraft_model": "model"}``); :func:`tunable_tuple` keys carry their own.
+    """
+    rename = rename or {}
+    out: dict[str, Key] = {}
+    for f in _fields(cls):
+        if (only is not None and f.name not in only) or f.name in exclude:
+            continue
+        spec = key_of(f)
+        if spec is not None:
+            out[rename.get(f.name, f.name)] = spec
+        elif KEYS_METADATA in f.metadata:
+            out.update(f.metadata[KEYS_METADATA])
+    return out
+
+
+def field_values(
+    cls: Any, values: Mapping[str, Any], *, rename: Mapping[str, str] | None = None
+) -> dict[str, Any]:
+    """Constructor keywords of ``cls`` from parsed TOML ``values`` (tuples assembled).
+
+    Fields whose keys are absent from ``values`` are left out (their defaults apply).
+    """
+    rename = rename or {}
+    out: dict[str, Any] = {}
+    for f in _fields(cls):
+        if key_of(f) is not None:
+            name = rename.get(f.name, f.name)
+            if name in values:
+                out[f.name] = values[name]
+        elif KEYS_METADATA in f.metadata:
+            names = list(f.metadata[KEYS_METADATA])
+            if all(n in values for n in names):
+                out[f.name] = tuple(values[n] for n in names)
+    return out
+
+
+def parse_dataclass(cls: type[T], table: Mapping[str, Any] | None, prefix: str, **fixed: Any) -> T:
+    """Parse the TOML ``table`` against the keys declared on ``cls`` and build it.
+
+    ``fixed`` are further constructor keywords (fields not read from the table); a field
+    named there is excluded from the table's schema.
+
+    Raises
+    ------
+    ConfigError
+        As :func:`parse_table`.
+    """
+    values = parse_table(table, schema_of(cls, exclude=fixed), prefix)
+    return cls(**field_values(cls, values), **fixed)

@@ -9,40 +9,23 @@ the equations and the conditioning strategy.
 from __future__ import annotations
 
 import time
-from contextlib import AbstractContextManager, nullcontext
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.linalg import cho_solve, solve_triangular
+from scipy.linalg import cho_solve
 from scipy.optimize import minimize
-from scipy.spatial.distance import cdist, pdist
+from scipy.spatial.distance import pdist
 
 from .export import to_casadi
+from .fit_report import FitReport, OutputFitReport, single_threaded_blas
 from .kernels import VAR_SMOOTH_EPS, GaussianKernel, Kernel, Matern52Kernel, make_kernel
 from .likelihood import LikelihoodData, concentrated_nll, raise_nugget, safe_nugget
+from .prediction import KrigingPredictor
 from .sampling import as_bounds
 
 if TYPE_CHECKING:  # pragma: no cover
     import casadi as ca
-
-try:  # small dense linear algebra is much faster single-threaded (no BLAS thread contention)
-    from threadpoolctl import threadpool_limits as _threadpool_limits
-except ImportError:  # pragma: no cover - optional
-    _threadpool_limits = None
-
-
-def single_threaded_blas() -> AbstractContextManager:
-    """Context limiting BLAS to one thread (if threadpoolctl is installed).
-
-    Matrices of a few hundred rows are factorized several times faster this way; with
-    multi-threaded OpenBLAS on a busy machine a fit can otherwise be 10-100x slower.
-    """
-    if _threadpool_limits is None:  # pragma: no cover
-        return nullcontext()
-    return _threadpool_limits(limits=1, user_api="blas")
-
 
 __all__ = [
     "Kriging",
@@ -56,87 +39,9 @@ __all__ = [
 #: Kernel argument of :class:`Kriging`: a kernel, a kernel name, or "auto" (selection by LOO).
 KernelChoice = Literal["gaussian", "matern52", "auto"]
 
-#: Points per block in vectorized prediction (bounds memory to ~ block * n * d doubles).
-_BLOCK = 4096
 
 
-@dataclass(frozen=True)
-class OutputFitReport:
-    """What the fit of one output did.
-
-    Attributes
-    ----------
-    output : int
-        Output column.
-    length_scale : tuple of float
-        Fitted length scales (normalized input units).
-    length_scale_bounds : (float, float)
-        Bounds used for every length scale (normalized input units).
-    at_bounds : tuple of int
-        Inputs whose length scale ended on a bound.
-    nugget_floor, nugget_mle, nugget : float
-        Smallest allowed nugget, nugget used while maximizing the likelihood, final nugget.
-    condition_at_floor, condition_number : float
-        cond(R) with the floor nugget and with the final nugget.
-    nugget_steps : int
-        0 if the floor was kept, 1 if the nugget was raised to the closed-form smallest
-        value meeting ``max_condition``, more if Cholesky retries (x10) were needed.
-    log_likelihood : float
-        Concentrated log-likelihood at the optimum (constants dropped).
-    n_evaluations : int
-        Likelihood evaluations over all starts.
-    messages : tuple of str
-        Human-readable notes (nugget raised, bound hit, optimizer warnings).
-    kernel : str
-        Kernel of this output ("gaussian", "matern52").
-    nugget_optimized : bool
-        Whether the nugget was a likelihood parameter (regression) for this output.
-    selection : tuple of str
-        With ``kernel="auto"``: one line per candidate with its closed-form LOO RMSE
-        (percent of the output range), the kept one marked ``*``; empty otherwise.
-    """
-
-    output: int
-    length_scale: tuple[float, ...]
-    length_scale_bounds: tuple[float, float]
-    at_bounds: tuple[int, ...]
-    nugget_floor: float
-    nugget_mle: float
-    nugget: float
-    condition_at_floor: float
-    condition_number: float
-    nugget_steps: int
-    log_likelihood: float
-    n_evaluations: int
-    messages: tuple[str, ...]
-    kernel: str = ""
-    nugget_optimized: bool = False
-    selection: tuple[str, ...] = ()
-
-
-@dataclass(frozen=True)
-class FitReport:
-    """Fit summary of all outputs, plus the wall time in seconds."""
-
-    outputs: tuple[OutputFitReport, ...]
-    fit_time: float
-
-    def summary(self) -> str:
-        """Multi-line text summary."""
-        lines = [f"Kriging fit of {len(self.outputs)} output(s) in {self.fit_time:.3f} s"]
-        for o in self.outputs:
-            ls = ", ".join(f"{v:.3g}" for v in o.length_scale)
-            lines.append(
-                f"  output {o.output}: {o.kernel} kernel, length scales [{ls}], "
-                f"nugget {o.nugget:.1e}{' (MLE)' if o.nugget_optimized else ''}, "
-                f"cond(R) {o.condition_number:.2e}, logL {o.log_likelihood:.4g}"
-            )
-            lines.extend(f"    - {m}" for m in o.messages)
-            lines.extend(f"    {s}" for s in o.selection)
-        return "\n".join(lines)
-
-
-class Kriging:
+class Kriging(KrigingPredictor):
     """Ordinary Kriging (constant trend) with an anisotropic stationary kernel.
 
     Parameters
@@ -641,99 +546,6 @@ class Kriging:
             "bounds normalize_y duplicate_tol max_iter seed"
         ).split()
         return {k: getattr(self, k) for k in keys}
-
-    # ------------------------------------------------------------------ prediction
-    def _check_fitted(self) -> None:
-        if not hasattr(self, "gamma_"):
-            raise RuntimeError("this Kriging model is not fitted yet; call fit(X, y) first")
-
-    def _unit(self, X: ArrayLike) -> NDArray:
-        self._check_fitted()
-        x = np.asarray(X, dtype=float)
-        if x.ndim == 1 and x.size == self.n_features_in_:
-            x = x[None, :]
-        if x.ndim != 2 or x.shape[1] != self.n_features_in_:
-            raise ValueError(f"X must have shape (n, {self.n_features_in_}); got {x.shape}")
-        return (x - self.input_lower_) / self.input_width_
-
-    def _kernel(self, k: int) -> Kernel:
-        """Kernel of output ``k``."""
-        return self.kernels_[k]
-
-    def _shape(self, a: NDArray) -> NDArray:
-        return a[:, 0, ...] if self.y_ndim_ == 1 else a
-
-    def _blocks(self, u: NDArray):  # noqa: ANN202
-        for i0 in range(0, u.shape[0], _BLOCK):
-            yield i0, u[i0 : i0 + _BLOCK]
-
-    def _scaled_sq_dist(self, ub: NDArray, k: int) -> NDArray:
-        """``s_ij = sum_l (ub_il - X_jl)^2 / ell_kl^2`` of shape (N, n), via ``cdist``."""
-        inv = 1.0 / self.length_scale_[k]
-        return cdist(ub * inv, self.X_unit_ * inv, "sqeuclidean")
-
-    def predict(self, X: ArrayLike, return_std: bool = False) -> NDArray | tuple[NDArray, NDArray]:
-        """Predicted mean (and optionally standard deviation).
-
-        Parameters
-        ----------
-        X : array_like of shape (N, d)
-            Raw inputs.
-        return_std : bool
-            Also return the predictive standard deviation.
-
-        Returns
-        -------
-        mean : ndarray of shape (N,) for 1-D training y, else (N, m)
-        std : ndarray of the same shape, only if ``return_std``
-        """
-        u = self._unit(X)
-        mean = np.empty((u.shape[0], self.n_outputs_))
-        var = np.empty_like(mean) if return_std else None
-        for i0, ub in self._blocks(u):
-            for k in range(self.n_outputs_):
-                r = self._kernel(k).profile(self._scaled_sq_dist(ub, k))
-                mean[i0 : i0 + len(ub), k] = self.mu_[k] + r @ self.gamma_[k]
-                if var is not None:
-                    var[i0 : i0 + len(ub), k] = self._var_norm(k, r)
-        mean = self.y_mean_ + self.y_scale_ * mean
-        if var is None:
-            return self._shape(mean)
-        std = self.y_scale_ * np.sqrt(self.sigma2_ * var)
-        return self._shape(mean), self._shape(std)
-
-    def _var_norm(self, k: int, r: NDArray) -> NDArray:
-        """Smoothly clipped normalized OK variance for correlation rows ``r`` (N, n)."""
-        v = solve_triangular(self.chol_[k], r.T, lower=True, check_finite=False)
-        t = 1.0 - r @ self.rinv_one_[k]
-        var = 1.0 - np.sum(v * v, axis=0) + t * t / self.one_rinv_one_[k]
-        return 0.5 * (var + np.sqrt(var * var + VAR_SMOOTH_EPS**2))
-
-    def predict_variance(self, X: ArrayLike) -> NDArray:
-        """Predictive variance (raw output units squared), shape like :meth:`predict`.
-
-        ``sigma^2 [1 - r^T R^-1 r + (1 - 1^T R^-1 r)^2 / (1^T R^-1 1)]``, smoothly clipped
-        at zero (see ``VAR_SMOOTH_EPS``).
-        """
-        return self.predict(X, return_std=True)[1] ** 2
-
-    def predict_gradient(self, X: ArrayLike) -> NDArray:
-        """Gradient of the predicted mean w.r.t. the raw inputs.
-
-        Returns
-        -------
-        ndarray of shape (N, d) for 1-D training y, else (N, m, d)
-        """
-        u = self._unit(X)
-        grad = np.empty((u.shape[0], self.n_outputs_, self.n_features_in_))
-        for i0, ub in self._blocks(u):
-            for k in range(self.n_outputs_):
-                # d r_i / d u = 2 f'(s_i) (u - X_i) / ell^2, contracted with gamma:
-                w = self._kernel(k).dprofile(self._scaled_sq_dist(ub, k)) * self.gamma_[k]
-                g = ub * w.sum(axis=1)[:, None] - w @ self.X_unit_
-                grad[i0 : i0 + len(ub), k] = 2.0 * g / self.length_scale_[k] ** 2
-        grad *= self.y_scale_[None, :, None] / self.input_width_[None, None, :]
-        return self._shape(grad)
 
     def to_casadi(self, with_std: bool = False, check_smoothness: bool = True) -> ca.Function:
         """Export as a ``casadi.Function``; see :func:`surrogate.export.to_casadi`."""

@@ -11,26 +11,16 @@ import numpy as np
 import pytest
 
 from ocp.aero.base import AeroBox
-from ocp.aero.database import (
-    CACHE_ENV,
-    AeroDatabase,
-    DatabaseSettings,
-    KrigingAero,
-    build_database,
-    cache_dir,
-    cache_key,
-    database_aircraft,
-    error_map,
-    get_database,
-    make_source,
-    plot_coefficient_curves,
-    plot_database_loo,
-    plot_error_map,
-    source_fingerprint,
-    validate_database,
-)
+from ocp.aero.build import build_database, get_database, make_source
+from ocp.aero.cache import CACHE_ENV, cache_dir, cache_key, source_fingerprint
+from ocp.aero.database import AeroDatabase, DatabaseSettings
 from ocp.aero.jsbsim_source import JSBSimAeroSource
+from ocp.aero.kriging_aero import KrigingAero, database_aircraft
+from ocp.aero.plots import plot_coefficient_curves, plot_database_loo, plot_error_map
 from ocp.aero.sources import CallableSource
+from ocp.aero.validation import error_map, validate_database
+from ocp.landing.config import with_aero_box
+from ocp.landing.problem import LandingOptions
 
 REPO = Path(__file__).resolve().parents[1]
 DATCOM = Path(__file__).resolve().parents[2] / "shared" / "data" / "datcom" / "B-737.out"
@@ -311,6 +301,18 @@ def test_ground_effect_from_the_jsbsim_model(small_db, ac):
     assert plain(a, m, d, 0.0, 0.0, 3.0) == pytest.approx(far, abs=1e-12)
     with pytest.raises(ValueError, match="ground_effect=True needs a JSBSim"):
         database_aircraft(ac.with_aero(plain), small_db, ground_effect=True)
+
+
+def test_database_box_travels_with_the_aircraft(small_db, ac):
+    """``database_aircraft`` sets ``aero_box``; the OCP bounds are read from it."""
+    assert ac.aero_box is None
+    assert with_aero_box(LandingOptions(), ac) == LandingOptions()
+    acd = database_aircraft(ac, small_db)
+    assert acd.aero_box == small_db.box and "aero_box" not in acd.metadata
+    opts = with_aero_box(LandingOptions(), acd)
+    box = small_db.box
+    assert (opts.alpha_box, opts.mach_box, opts.delta_e_box) == (box.alpha, box.mach,
+                                                                 box.delta_e)
 
 
 def test_trim_close_to_the_symbolic_jsbsim_model(db60, ac):

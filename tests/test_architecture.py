@@ -22,7 +22,7 @@ ALLOWED: dict[str, set[str]] = {
     "ocp.config": set(),
     "ocp.aero.base": set(),
     "ocp.model": {"ocp.config", "ocp.aero.base"},
-    "ocp.solver": set(),
+    "ocp.solver": {"ocp.config"},
     "ocp.jsbsim": {"ocp.config", "ocp.aero.base", "ocp.model"},
     "ocp.aero": {"ocp.config", "ocp.aero.base", "ocp.model", "ocp.jsbsim", "surrogate"},
     "ocp.scenario": {"ocp.config", "ocp.model", "ocp.aero", "ocp.jsbsim"},

@@ -4,13 +4,30 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import fields
 
 import pytest
 from conftest import EXAMPLE_AIRCRAFT
 
-from ocp.config import ConfigError, Key, parse_table
+from moo.studies.runs import RunSettings
+from ocp.config import (
+    ConfigError,
+    Key,
+    field_values,
+    key_of,
+    parse_dataclass,
+    parse_table,
+    schema_of,
+)
+from ocp.landing.config import OCPConfig, ocp_config, ocp_schema
+from ocp.landing.design import DEFAULT_DESIGN_BOX, DesignBox, design_box_from_config
+from ocp.landing.problem import LandingOptions
 from ocp.model.aircraft import aircraft_from_toml
-from ocp.scenario import load_scenario
+from ocp.model.objectives import ObjectiveSpec
+from ocp.model.wind import PaperMicroburst
+from ocp.model.wind_models import MieleWindshear, OsegueraBowles
+from ocp.scenario import AeroSpec, ApproachSpec, load_scenario
+from ocp.solver.nlp import SolverOptions
 
 
 def _write(tmp_path, text: str, name: str = "s.toml"):
@@ -115,3 +132,90 @@ def test_cli_simulate_json_keys(tmp_path, capsys):
     assert (tmp_path / "sim" / "trajectory_wind.csv").exists()
     # The microburst with fixed controls is far worse than still air.
     assert out["acc_max"] > 10 * out["still_air"]["acc_max"]
+
+
+# ------------------------------------------------------------------ tunables
+
+
+def test_tunable_default_is_si_and_declared_once():
+    ap = ApproachSpec()
+    assert ap.glide_slope == pytest.approx(math.radians(3.0))
+    assert ap.airspeed == pytest.approx(140 * 1852 / 3600)
+    spec = key_of({f.name: f for f in fields(ApproachSpec)}["glide_slope"])
+    assert (spec.default, spec.unit, spec.lo, spec.hi) == (3.0, "deg", 0.0, 10.0)
+
+
+@pytest.mark.parametrize(
+    ("cls", "fixed"),
+    [
+        (ApproachSpec, {}),
+        (AeroSpec, {}),
+        (ObjectiveSpec, {"reference_angle": None}),
+        (LandingOptions, {}),
+        (SolverOptions, {}),
+        (OCPConfig, {}),
+        (DesignBox, {}),
+        (RunSettings, {"method": "ocp-nsga2"}),
+        (PaperMicroburst, {}),
+        (OsegueraBowles, {}),
+        (MieleWindshear, {}),
+    ],
+)
+def test_empty_table_gives_the_dataclass_defaults(cls, fixed):
+    assert parse_dataclass(cls, {}, "t", **fixed) == cls(**fixed)
+
+
+def test_choices_map_to_values_and_open_lower_bound():
+    assert SolverOptions().jit is None
+    assert parse_dataclass(SolverOptions, {"jit": "on"}, "solver").jit is True
+    assert parse_dataclass(SolverOptions, {"jit": "off"}, "solver").jit is False
+    with pytest.raises(ConfigError, match=r"solver\.jit: value 'yes' not allowed"):
+        parse_dataclass(SolverOptions, {"jit": "yes"}, "solver")
+    key = Key(1.0, "m", 0.0, 10.0, lo_open=True)
+    assert parse_table({"a": "1 ft"}, {"a": key}, "t")["a"] == pytest.approx(0.3048)
+    with pytest.raises(ConfigError, match=r"t\.a: value 0 m out of range; allowed \(0, 10\] m"):
+        parse_table({"a": 0}, {"a": key}, "t")
+
+
+def test_tuple_tunables_read_several_keys():
+    assert {"w_min", "w_max", "hv_J_min", "hv_J_max", "hv_acc_max"} <= set(
+        schema_of(RunSettings)
+    )
+    v = parse_table({"w_min": 0.2, "hv_J_max": 1e6}, schema_of(RunSettings), "moo")
+    kw = field_values(RunSettings, v)
+    assert kw["w_bounds"] == (0.2, 1.0) and kw["hv"] == (1e-4, 1e6, 10.0)
+    assert DEFAULT_DESIGN_BOX == DesignBox() == design_box_from_config(None)
+    box = design_box_from_config({"alpha0_min": "0.05 rad", "mach0_max": 0.25})
+    assert box.lower[0] == 0.05 and box.upper[1] == 0.25
+
+
+def test_ocp_table_is_the_union_of_its_dataclasses():
+    keys = set(ocp_schema())
+    assert keys == set(schema_of(OCPConfig)) | set(schema_of(LandingOptions))
+    assert {"intervals", "mode", "eps", "V_min", "horizon", "J_ref"} <= keys
+    assert "duration" not in keys  # from [approach]
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("[ocp]\nV_min = 120\n", "ocp.V_min: must be below ocp.V_max"),
+        ("[aero]\nn_initial = 40\nn_max = 30\n", "aero.n_max: must be at least aero.n_initial"),
+        ("[ocp]\neps = '2 kt'\n", r"ocp.eps: wrong unit 'kt' for a value in m/s\^2"),
+        ("[ocp]\nacc_ref = 0\n", r"ocp.acc_ref: value 0 m/s\^2 out of range"),
+    ],
+)
+def test_cross_key_checks_and_units(tmp_path, text, message):
+    with pytest.raises(ConfigError, match=message):
+        ocp_config(load_scenario(_write(tmp_path, text)))
+
+
+def test_ocp_config_values(tmp_path):
+    text = "[ocp]\nmode = 'epsilon'\neps = 2.5\nhorizon = 'distance'\ndistance = '2 km'\n"
+    text += "[solver]\njit = 'off'\nmax_iter = 7\n[solver.ipopt]\nmu_init = 0.1\n"
+    cfg = ocp_config(load_scenario(_write(tmp_path, text)))
+    assert cfg.weight_and_eps() == (1.0, 2.5)
+    assert cfg.options.horizon == "distance" and cfg.options.distance == 2000.0
+    assert cfg.options.duration == 60.0
+    assert cfg.solver.jit is False and cfg.solver.max_iter == 7
+    assert cfg.solver.ipopt_options == {"mu_init": 0.1}

@@ -10,19 +10,20 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from ocp.jsbsim.b737 import (
+from ocp.jsbsim.b737 import load_jsbsim_737
+from ocp.jsbsim.engine import TAU_DOWN_S, TAU_UP_S, jsbsim_thrust, measure_spool_lag
+from ocp.jsbsim.fdm import (
+    FT,
     IN,
     LB,
     LBF,
     SLUGFT2,
-    TAU_DOWN_S,
-    TAU_UP_S,
-    _landing_fdm,
-    jsbsim_thrust,
-    load_jsbsim_737,
-    measure_spool_lag,
+    landing_fdm,
+    make_fdm,
+    set_initial_state,
+    set_landing_configuration,
+    trim,
 )
-from ocp.jsbsim.fdm import FT, make_fdm, set_initial_state, set_landing_configuration, trim
 from ocp.model.aircraft import Aircraft
 
 psutil = pytest.importorskip("psutil")
@@ -35,7 +36,7 @@ def ac() -> Aircraft:
 
 @pytest.fixture(scope="module")
 def fdm():
-    return _landing_fdm("737", None)
+    return landing_fdm("737", None)
 
 
 def _jsbsim_coefficients(fdm):
@@ -224,7 +225,7 @@ def test_spool_lag_constants_match_measurement():
 
 
 def test_jsbsim_trim_of_the_glide_agrees_with_the_model(ac):
-    f = _landing_fdm("737", None)
+    f = landing_fdm("737", None)
     f["ic/lat-gc-deg"] = 0.0
     f["ic/long-gc-deg"] = 0.0
     f["ic/terrain-elevation-ft"] = 0.0

@@ -45,5 +45,5 @@ def test_pareto_run_writes_front_trajectories_and_validates(tmp_path):
         assert o.acc_max == pytest.approx(float(rows[f.stem]["acc_max"]), rel=1e-3)
     assert (out / "solution.csv").exists()
     result = validate_run(out, all_points=True, plots=False)
-    assert len(result["rows"]) == len(files) + 1
-    assert result["chosen"]["max_dV_mps"] < 2.0
+    assert len(result.rows) == len(files) + 1
+    assert result.chosen.max_dV_mps < 2.0

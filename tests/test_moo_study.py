@@ -3,6 +3,8 @@ recorded, results do not depend on the number of workers, Dask equals the pool."
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from conftest import TINY
@@ -10,7 +12,7 @@ from conftest import TINY
 from moo.metrics import dominates_front, pareto_mask
 from moo.problems import EvalTask, ProblemSpec, run_task
 from moo.store import RunStore
-from moo.studies.runs import make_settings, run_study
+from moo.studies.runs import RunSettings, RunSummary, make_settings, run_study, run_summary
 from ocp.config import ConfigError
 from ocp.scenario import load_scenario
 
@@ -64,7 +66,7 @@ def test_results_do_not_depend_on_workers(serial_run, tiny, tmp_path):
 def test_dask_cluster_gives_the_pool_results(serial_run, tiny, tmp_path):
     distributed = pytest.importorskip("distributed")
     from moo.parallel import DaskExecutor
-    from moo.studies.runs import RunSettings, Session, run_ga
+    from moo.studies.runs import Session, run_ga
 
     out, _ = serial_run
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
@@ -129,4 +131,62 @@ def test_moo_table_is_validated(tmp_path):
     path = tmp_path / "bad.toml"
     path.write_text(TINY + "[moo]\npop = 2\n")
     with pytest.raises(ConfigError, match="moo.pop"):
+        make_settings(load_scenario(path), "ocp-nsga2")
+
+
+SUMMARY_KEYS = ["run_dir", "method", "evaluations_total", "evaluations_new", "failed",
+                "n_pareto", "hypervolume", "wall_s"]
+SETTINGS_KEYS = ["method", "seed", "pop", "generations", "evaluations", "wind_scale",
+                 "w_bounds", "box_lower", "box_upper", "kriging_initial", "kriging_infill",
+                 "kriging_generations", "kriging_log_J", "sweep_points", "hv",
+                 "scenario_source", "scenario_doc"]
+
+
+def test_run_summary_is_typed_and_keeps_its_json(serial_run):
+    out, s = serial_run
+    assert list(s) == SUMMARY_KEYS
+    assert json.loads((out / "summary.json").read_text()) == s
+    with RunStore.open(out) as st:
+        summ = run_summary(st)
+    assert isinstance(summ, RunSummary) and summ.method == "ocp-nsga2"
+    d = summ.to_json()
+    assert list(d) == SUMMARY_KEYS and d["evaluations_new"] == 0
+    assert {k: v for k, v in d.items() if k not in ("evaluations_new", "wall_s")} == {
+        k: v for k, v in s.items() if k not in ("evaluations_new", "wall_s")}
+
+
+def test_settings_json_keeps_its_keys_and_values(serial_run, tiny):
+    out, _ = serial_run
+    saved = json.loads((out / "settings.json").read_text())
+    assert list(saved) == SETTINGS_KEYS
+    assert saved["w_bounds"] == [0.0, 1.0] and saved["hv"] == [1e-4, 1e8, 10.0]
+    assert (saved["pop"], saved["generations"], saved["seed"]) == (6, 2, 3)
+    assert (saved["kriging_initial"], saved["kriging_infill"]) == (6, 3)
+    again = RunSettings.from_dict(saved)
+    assert json.loads(json.dumps(again.to_dict())) == saved  # resumes write it back unchanged
+    assert again == make_settings(tiny, "ocp-nsga2", pop=6, generations=2, seed=3)
+    d = RunSettings("eps-sweep", pop=8, w_bounds=(0.1, 0.9)).to_dict()
+    assert list(d) == SETTINGS_KEYS and d["w_bounds"] == (0.1, 0.9)
+    assert d["hv"] == (1e-4, 1e8, 10.0) and d["kriging_generations"] == 30
+
+
+@pytest.mark.parametrize(
+    ("table", "message"),
+    [
+        ("w_min = 0.8\nw_max = 0.2\n", "moo.w_min: must not exceed moo.w_max"),
+        ("hv_J_min = 1e9\n", "moo.hv_J_min: must be below moo.hv_J_max"),
+        ("hv_acc_max = '3 m/s'\n", r"moo.hv_acc_max: wrong unit 'm/s'"),
+    ],
+)
+def test_moo_cross_key_checks(tmp_path, table, message):
+    path = tmp_path / "bad.toml"
+    path.write_text(TINY + "[moo]\n" + table)
+    with pytest.raises(ConfigError, match=message):
+        make_settings(load_scenario(path), "ocp-nsga2")
+
+
+def test_design_table_cross_check(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text(TINY + "[design]\nalpha0_min = 8\n")
+    with pytest.raises(ConfigError, match="design.alpha0_min: must be below design.alpha0_max"):
         make_settings(load_scenario(path), "ocp-nsga2")

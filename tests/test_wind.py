@@ -10,12 +10,15 @@ import pytest
 
 from ocp.config import ConfigError
 from ocp.model.wind import (
+    WIND_MODELS,
     MieleWindshear,
     NoWind,
     OsegueraBowles,
     PaperMicroburst,
     WindField,
     wind_from_config,
+    wind_model_class,
+    wind_schema,
 )
 from ocp.model.wind_models import (
     FT,
@@ -339,6 +342,27 @@ def test_config_errors_name_the_key(table: dict, pattern: str) -> None:
     with pytest.raises(ConfigError, match=pattern) as info:
         wind_from_config(table)
     assert "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize("model", [m for m in WIND_MODELS if m != "none"])
+def test_class_ranges_are_the_config_ranges(model: str) -> None:
+    """One declaration: the constructor rejects exactly what the [wind] table rejects."""
+    cls = wind_model_class(model)
+    assert set(wind_schema(model)) == {f for f in cls().parameters()}
+    for name, spec in wind_schema(model).items():
+        assert getattr(cls(), name) == spec.default  # SI units: unit = declared unit
+        for bad in (spec.lo - 1e-3 * max(1.0, abs(spec.lo)), spec.hi * 1.001 + 1e-3):
+            with pytest.raises(ValueError, match=rf"{cls.__name__}\.{name} = "):
+                cls(**{name: bad})
+            with pytest.raises(ConfigError, match=rf"wind\.{name}: value .* out of range"):
+                wind_from_config({"model": model, name: bad})
+
+
+def test_microburst_h_top_range_is_the_schema_range() -> None:
+    PaperMicroburst(h_top=1.0, w_top=1.0)
+    pattern = r"PaperMicroburst\.h_top = 0\.5 out of range; allowed \[1, 100000\] m"
+    with pytest.raises(ValueError, match=pattern):
+        PaperMicroburst(h_top=0.5)
 
 
 def test_config_prefix_is_used() -> None:

@@ -1,5 +1,33 @@
 """The ``landing-opt`` command line: one module per group of subcommands, each paired
-with the study of the same name in :mod:`moo.studies`; :mod:`.main` builds the parser."""
+with the study it runs.
+
+========================  ============================================================
+module                    runs
+========================  ============================================================
+:mod:`.simulate`          :mod:`moo.studies.simulate`
+:mod:`.solve`             :mod:`moo.studies.solve`
+:mod:`.wind`              :mod:`ocp.plots.wind`
+:mod:`.runs`              :mod:`moo.studies.runs` (and :mod:`moo.studies.report`)
+:mod:`.validate`          :mod:`moo.studies.validate`
+:mod:`.benchmark`         :mod:`moo.studies.robustness`, :mod:`ocp.examples.abort_landing`
+:mod:`.aero`              :mod:`ocp.aero` (:mod:`ocp.aero.database`)
+========================  ============================================================
+
+Each module has ``register(subparsers, common)``, adding its subcommands, and one
+``cmd_*`` handler per subcommand; :mod:`.common` holds the shared options, JSON printing,
+scenario loading and one-line error reports; :mod:`.app` builds the parser from the
+modules (``_EXTENSIONS``) and dispatches.
+
+Lazy entry point (the only place in the project where imports are deferred on purpose):
+the handlers import their study (and ``ocp``, ``tqdm``) inside the function, and
+:func:`.app.main` imports ``ocp.config.ConfigError`` only after parsing; at the top, the
+CLI modules import only the standard library and :mod:`.common`.  Measured on the 2-core
+development machine: importing all the studies (CasADi, SciPy, pymoo, matplotlib) takes
+about 4 s and ``import ocp`` alone about 0.4 s, while
+``python -X importtime -c "import moo.cli"`` gives about 30 ms for ``moo.cli``, and
+``landing-opt --help`` (or a bad option) returns in 0.1-0.15 s of wall time (0.6-0.9 s
+when ``main`` imported ``ocp.config`` before parsing).
+"""
 
 from moo.cli.app import build_parser, main
 

@@ -1,19 +1,21 @@
 """``landing-opt aero build|validate|plot``: the Kriging aerodynamic database on the CLI.
 
-Thin: parses, calls :mod:`ocp.aero.database`, prints.  Registered in :mod:`moo.cli`
-through ``_EXTENSIONS`` (see :func:`register`).  Angles are in degrees on the command
-line.  ``--json`` prints one JSON object on the last stdout line.  Bad options are
+Thin: parses, calls :mod:`ocp.aero.build` (the study of :mod:`ocp.aero`), prints.
+Registered in :mod:`moo.cli.app` (see :func:`register`).  Angles are in degrees on the
+command line.  ``--json`` prints one JSON object on the last stdout line.  Bad options are
 reported on one stderr line with exit status 2.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
+
+from moo.cli.common import Common, add_json_options, fail, human, print_json
 
 __all__ = ["register", "validation_json"]
 
@@ -46,22 +48,23 @@ def _add_source_options(sp: argparse.ArgumentParser) -> None:
     b.add_argument("--no-cache", action="store_true", help="neither read nor write the cache")
     b.add_argument("--cache-dir", default=None,
                    help="cache folder (default $LANDING_OPT_CACHE/aero or ~/.cache/...)")
-    sp.add_argument("--json", action="store_true", help="print one JSON object last")
-    sp.add_argument("-v", "--verbose", action="store_true", help="human output with --json")
+    add_json_options(sp)
 
 
-def _source(args: argparse.Namespace):
-    from ocp.aero.database import make_source
+def _source(args: argparse.Namespace) -> Any:
+    """``(source, box)`` of the options (:func:`ocp.aero.build.make_source`)."""
+    from ocp.aero.build import make_source  # lazy (see moo.cli)
 
     return make_source(args.source, args.file, mach=args.mach,
                        alpha_range_deg=args.alpha_range, delta_range_deg=args.delta_range,
                        aircraft=args.aircraft, root=args.jsbsim_root)
 
 
-def _database(args: argparse.Namespace, source: Any, box: Any):
-    from tqdm import tqdm
+def _database(args: argparse.Namespace, source: Any, box: Any) -> Any:
+    """The database of the options, built or read from the cache, progress on stderr."""
+    from tqdm import tqdm  # lazy (see moo.cli)
 
-    from ocp.aero.database import get_database
+    from ocp.aero.build import get_database
 
     rounds = 1 + math.ceil(max(args.n_max - args.n_initial, 0) / max(args.k, 1))
     with tqdm(total=rounds, desc="aero database", unit="round", file=sys.stderr,
@@ -76,45 +79,42 @@ def _database(args: argparse.Namespace, source: Any, box: Any):
                             rebuild=args.rebuild, directory=args.cache_dir, progress=progress)
 
 
-def _human(args: argparse.Namespace) -> bool:
-    return not args.json or args.verbose
-
-
 def _run(fn: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
+    """``fn`` reporting a ``ValueError`` on one stderr line with exit status 2."""
+
     def wrapped(args: argparse.Namespace) -> int:
         try:
             return fn(args)
         except ValueError as exc:
-            print(f"landing-opt aero: error: {exc}", file=sys.stderr)
-            return 2
+            return fail("landing-opt aero: error", exc)
 
     return wrapped
 
 
 def cmd_build(args: argparse.Namespace) -> int:
     """Build (or load) the database and print its CV figures."""
-    from ocp.aero.database import database_path
+    from ocp.aero.cache import database_path  # lazy (see moo.cli)
 
     source, box = _source(args)
     db = _database(args, source, box)
     path = None if args.no_cache else database_path(db.key, args.cache_dir)
-    if _human(args):
+    if human(args):
         print(db.summary())
         print(f"cache file: {path}" if path else "not cached (--no-cache)")
     if args.json:
-        print(json.dumps({
+        print_json({
             "source": db.source_name, "n_samples": db.n_samples, "key": db.key,
             "path": None if path is None else str(path), "build_time_s": db.build_time_s,
             "stop_reason": db.stop_reason,
             "outputs": {c: {"loo_rmse_pct": db.loo_rmse_pct[i], "loo_max_pct": db.loo_max_pct[i],
                             "cond": db.condition_number[i], "nugget": db.nugget[i]}
                         for i, c in enumerate(_COEFFS)},
-        }))
+        })
     return 0
 
 
 def validation_json(report: dict) -> dict:
-    """The ``aero validate --json`` object from :func:`ocp.aero.database.validate_database`."""
+    """The ``aero validate --json`` object from :func:`ocp.aero.validation.validate_database`."""
     return {
         "source": report["source"],
         "n_samples": report["n_samples"],
@@ -124,12 +124,12 @@ def validation_json(report: dict) -> dict:
 
 def cmd_validate(args: argparse.Namespace) -> int:
     """Compare the database with its exact source on a dense alpha x delta_e grid."""
-    from ocp.aero.database import validate_database
+    from ocp.aero.validation import validate_database  # lazy (see moo.cli)
 
     source, box = _source(args)
     db = _database(args, source, box)
     rep = validate_database(db, source, n_grid=args.n_grid, machs=args.machs)
-    if _human(args):
+    if human(args):
         print(f"{rep['source']}: {rep['n_samples']} samples; {args.n_grid}x{args.n_grid} grid "
               f"at Mach {', '.join(f'{m:.3g}' for m in rep['machs'])} (% of range)")
         print(f"{'':4s}{'LOO RMSE':>10s}{'LOO max':>10s}{'grid RMSE':>11s}{'grid max':>10s}"
@@ -139,15 +139,17 @@ def cmd_validate(args: argparse.Namespace) -> int:
             print(f"{c:4s}{o['loo_rmse_pct']:10.3f}{o['loo_max_pct']:10.3f}"
                   f"{o['grid_rmse_pct']:11.3f}{o['grid_max_err_pct']:10.3f}{o['cond']:10.2e}")
     if args.json:
-        print(json.dumps(validation_json(rep)))
+        print_json(validation_json(rep))
     return 0
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
     """LOO, error-map and coefficient-curve figures into ``--out``."""
-    from pathlib import Path
-
-    from ocp.aero.database import plot_coefficient_curves, plot_database_loo, plot_error_map
+    from ocp.aero.plots import (  # lazy (see moo.cli)
+        plot_coefficient_curves,
+        plot_database_loo,
+        plot_error_map,
+    )
 
     source, box = _source(args)
     db = _database(args, source, box)
@@ -157,14 +159,14 @@ def cmd_plot(args: argparse.Namespace) -> int:
     plot_error_map(db, source, paths["error_map"], n_grid=args.n_grid)
     plot_coefficient_curves(db, source, paths["curves"])
     paths = {k: str(v) for k, v in paths.items()}
-    if _human(args):
+    if human(args):
         print("wrote " + ", ".join(paths.values()))
     if args.json:
-        print(json.dumps({"source": db.source_name, "n_samples": db.n_samples, "files": paths}))
+        print_json({"source": db.source_name, "n_samples": db.n_samples, "files": paths})
     return 0
 
 
-def register(subparsers: Any, common: Callable[[argparse.ArgumentParser], None]) -> None:
+def register(subparsers: Any, common: Common) -> None:
     """Add ``aero build|validate|plot`` to the ``landing-opt`` subparsers.
 
     ``common`` (the scenario positional and --json of other commands) is not used: the

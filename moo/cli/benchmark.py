@@ -1,13 +1,13 @@
 """``landing-opt benchmark ...``: literature benchmarks of the optimal-control machinery.
 
-Thin: parses, calls the library, prints.  Registered in :mod:`moo.cli` through
-``_EXTENSIONS`` (see :func:`register`).  Each benchmark is one sub-subcommand listed in
+Thin: parses, calls the studies, prints.  Registered in :mod:`moo.cli.app` (see
+:func:`register`).  Each benchmark is one sub-subcommand listed in
 :data:`BENCHMARKS` (name -> function adding its parser), so further benchmarks are added
 by appending to that dict.  ``--json`` prints one JSON object on the last stdout line.
 Bad options are reported on one stderr line with exit status 2.
 
 * ``robustness``: the landing OCP from random initial conditions of the design box,
-  each from the default guess (``ocp.robustness``).
+  each from the default guess (:mod:`moo.studies.robustness`).
 * ``windshear``: the abort-landing maximin problem (``ocp.examples.abort_landing``),
   solved on N, 2N, 4N, ... intervals, each warm-started from the previous mesh, until
   ``h_min`` changes by less than ``--tol-ft``.
@@ -16,10 +16,11 @@ Bad options are reported on one stderr line with exit status 2.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from collections.abc import Callable
 from typing import Any
+
+from moo.cli.common import Common, add_json_options, fail, human, load_scenario, print_json
 
 __all__ = [
     "register",
@@ -32,17 +33,15 @@ __all__ = [
 
 WINDSHEAR_JSON_KEYS = ("h_min_ft", "status", "iterations", "solve_s", "N", "transcription")
 
-Common = Callable[[argparse.ArgumentParser], None]
-
 
 def _error(msg: str) -> int:
-    print(f"landing-opt benchmark: {msg}", file=sys.stderr)
-    return 2
+    """One stderr line ``landing-opt benchmark: msg``; exit status 2."""
+    return fail("landing-opt benchmark", msg)
 
 
 def cmd_windshear(args: argparse.Namespace) -> int:
     """Run the windshear mesh-convergence study and print it (JSON last with ``--json``)."""
-    from ocp.examples.abort_landing import mesh_convergence
+    from ocp.examples.abort_landing import mesh_convergence  # lazy (see moo.cli)
 
     if args.N < 2:
         return _error(f"--N {args.N}: need an integer >= 2")
@@ -59,7 +58,7 @@ def cmd_windshear(args: argparse.Namespace) -> int:
     except ValueError as exc:
         return _error(str(exc))
     final = conv or runs[-1]
-    if not args.json or args.verbose:
+    if human(args):
         print(f"windshear abort landing, {args.transcription}, k = {args.k:g}")
         print(f"{'N':>6s}{'h_min ft':>13s}{'change ft':>11s}{'iter':>6s}{'solve s':>9s}"
               f"{'build s':>9s}  status")
@@ -86,7 +85,7 @@ def cmd_windshear(args: argparse.Namespace) -> int:
             "tol_ft": args.tol_ft,
             "history": [[s.N, s.h_min_ft] for s in runs],
         }
-        print(json.dumps(out))
+        print_json(out)
     return 0 if conv is not None and conv.success else 1
 
 
@@ -104,8 +103,7 @@ def _add_windshear(sub: Any, common: Common) -> None:
     sp.add_argument("--tol-ft", type=float, default=0.01,
                     help="stop when h_min changes by less than this, ft (default 0.01)")
     sp.add_argument("--k", type=float, default=1.0, help="windshear intensity (default 1)")
-    sp.add_argument("--json", action="store_true", help="print one JSON object last")
-    sp.add_argument("-v", "--verbose", action="store_true", help="human output with --json")
+    add_json_options(sp)
     sp.set_defaults(func=cmd_windshear)
 
 
@@ -114,11 +112,10 @@ ROBUSTNESS_JSON_KEYS = ("attempted", "solved", "median_iterations", "median_solv
 
 def cmd_robustness(args: argparse.Namespace) -> int:
     """Solve the scenario's OCP from ``--n`` random initial conditions of the design box."""
-    from tqdm import tqdm
+    from tqdm import tqdm  # lazy (see moo.cli)
 
     from moo.studies.robustness import run_robustness
     from ocp.landing.design import DEFAULT_DESIGN_BOX, design_box_from_config
-    from ocp.scenario import load_scenario
 
     if args.n < 1:
         return _error(f"--n {args.n}: need an integer >= 1")
@@ -138,7 +135,7 @@ def cmd_robustness(args: argparse.Namespace) -> int:
             bar.update(1)
 
         report = run_robustness(scenario, n=args.n, seed=args.seed, box=box, progress=progress)
-    if not args.json or args.verbose:
+    if human(args):
         print(
             f"{report.solved}/{report.attempted} solved from the default guess "
             f"(seed {args.seed}); median {report.median_iterations:.0f} iterations, "
@@ -147,7 +144,7 @@ def cmd_robustness(args: argparse.Namespace) -> int:
         for status, count in sorted(report.failures.items()):
             print(f"  {count} x {status}")
     if args.json:
-        print(json.dumps(report.as_json()))
+        print_json(report.to_json())
     return 0
 
 

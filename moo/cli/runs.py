@@ -1,26 +1,39 @@
 """``landing-opt`` subcommands of the multiobjective layer: ``pareto``, ``baseline``,
 ``sweep``, ``compare``, ``report RUN`` and ``status RUN``.
 
-Registered by :func:`register` (``moo.cli._register_extensions``).  With ``--json`` the
-last line of stdout is one JSON object; progress bars go to stderr.
+Thin: parses, calls :mod:`moo.studies.runs` (and :mod:`moo.studies.report` for
+``compare`` and ``report``), prints.  Registered in :mod:`moo.cli.app` (see
+:func:`register`).  With ``--json`` the last line of stdout is one JSON object; progress
+bars go to stderr.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import sys
-from collections.abc import Callable
+from collections.abc import Mapping
 from typing import Any
+
+from moo.cli.common import (
+    Common,
+    SupportsJson,
+    add_json_options,
+    fail,
+    human,
+    json_dict,
+    load_scenario,
+    print_json,
+)
 
 __all__ = ["register"]
 
 
-def _print(args: argparse.Namespace, obj: dict[str, Any], human: str) -> None:
-    if not args.json or args.verbose:
-        print(human)
+def _print(args: argparse.Namespace, obj: dict[str, Any], lines: str) -> None:
+    """``lines`` for humans, ``obj`` as the JSON line (NumPy numbers as floats)."""
+    if human(args):
+        print(lines)
     if args.json:
-        print(json.dumps(obj, default=float))
+        print_json(obj, default=float)
 
 
 def _budget(sp: argparse.ArgumentParser, out_default: str) -> None:
@@ -43,59 +56,63 @@ def _overrides(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _human(s: dict[str, Any]) -> str:
+    """The one line about a finished study (its summary)."""
     return (f"{s['method']}: {s['evaluations_total']} evaluations ({s['evaluations_new']} new, "
             f"{s['failed']} failed), {s['n_pareto']} non-dominated, hypervolume "
             f"{s['hypervolume']:.4f}, {s['wall_s']:.1f} s; run folder {s['run_dir']}")
 
 
 def _run(args: argparse.Namespace, method: str) -> int:
-    from moo.store import StoreError
+    """Run (or ``--resume``) the study of ``method``; print its summary."""
+    from moo.store import StoreError  # lazy (see moo.cli)
     from moo.studies.runs import resume_study, run_study
-    from ocp.scenario import load_scenario
+    from ocp.config import ConfigError
 
     progress = not args.no_progress
+    result: Mapping[str, Any] | SupportsJson
     try:
         if getattr(args, "resume", None):
-            s = resume_study(args.resume, args.workers, args.scheduler, progress)
+            result = resume_study(args.resume, args.workers, args.scheduler, progress)
         else:
             scenario = load_scenario(args.scenario)
-            s = run_study(scenario, method, args.out, args.workers, args.scheduler, progress,
-                          **_overrides(args))
+            result = run_study(scenario, method, args.out, args.workers, args.scheduler,
+                               progress, **_overrides(args))
+    except ConfigError:
+        raise
     except (StoreError, ValueError) as exc:
-        from ocp.config import ConfigError
-
-        if isinstance(exc, ConfigError):
-            raise
-        print(f"landing-opt: {exc}", file=sys.stderr)
-        return 2
+        return fail("landing-opt", exc)
     except KeyboardInterrupt:
         print(f"landing-opt: interrupted; continue with --resume {args.resume or args.out}",
               file=sys.stderr)
         raise
+    s = json_dict(result)
     _print(args, s, _human(s))
     return 0
 
 
 def cmd_pareto(args: argparse.Namespace) -> int:
+    """``pareto``: NSGA-II with the OCP in the loop."""
     return _run(args, "ocp-nsga2")
 
 
 def cmd_baseline(args: argparse.Namespace) -> int:
+    """``baseline``: the paper's GA (plain, or on a Kriging model)."""
     method = "kriging" if args.kriging else args.method
     return _run(args, "ga-kriging" if method == "kriging" else "ga-baseline")
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
+    """``sweep``: epsilon-constraint or weighted-sum sweep."""
     return _run(args, "eps-sweep" if args.kind == "epsilon" else "weighted-sweep")
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    from moo.studies.report import run_comparison
-    from ocp.scenario import load_scenario
+    """``compare``: every method on one scenario, one table."""
+    from moo.studies.report import run_comparison  # lazy (see moo.cli)
 
     scenario = load_scenario(args.scenario)
-    c = run_comparison(scenario, args.out, args.workers, args.scheduler,
-                       not args.no_progress, **_overrides(args))
+    c = json_dict(run_comparison(scenario, args.out, args.workers, args.scheduler,
+                                 not args.no_progress, **_overrides(args)))
     lines = [f"{'method':<13}{'hypervolume':>12}{'igd':>9}{'evals':>7}{'wall_s':>9}"
              f"{'n_pareto':>9}"]
     for m, d in c["methods"].items():
@@ -108,7 +125,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from moo.studies.report import write_report
+    """``report RUN``: the HTML report of a run folder."""
+    from moo.studies.report import write_report  # lazy (see moo.cli)
 
     path = write_report(args.run, args.output)
     _print(args, {"run_dir": args.run, "report": str(path)}, f"wrote {path}")
@@ -116,20 +134,20 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cmd_status(args: argparse.Namespace) -> int:
-    from moo.store import StoreError
+    """``status RUN``: progress of a run folder."""
+    from moo.store import StoreError  # lazy (see moo.cli)
     from moo.studies.runs import run_status
 
     try:
-        s = run_status(args.run)
+        s = json_dict(run_status(args.run))
     except StoreError as exc:
-        print(f"landing-opt: {exc}", file=sys.stderr)
-        return 2
+        return fail("landing-opt", exc)
     _print(args, s, f"{s['method']}: {s['evaluations_done']} evaluations done, "
            f"{s['failed']} failed, {'finished' if s['finished'] else 'not finished'}")
     return 0
 
 
-def register(sub: Any, common: Callable[[argparse.ArgumentParser], None]) -> None:
+def register(sub: Any, common: Common) -> None:
     """Add the subcommands to the ``landing-opt`` parser's ``sub`` (subparsers action)."""
     sp = sub.add_parser("pareto", help="NSGA-II over the initial conditions and the weight, "
                         "optimal control problem in the loop")
@@ -161,12 +179,10 @@ def register(sub: Any, common: Callable[[argparse.ArgumentParser], None]) -> Non
     sp = sub.add_parser("report", help="self-contained HTML report of a run folder")
     sp.add_argument("run", metavar="RUN")
     sp.add_argument("--output", default=None, help="HTML file (default RUN/report.html)")
-    sp.add_argument("--json", action="store_true", help="print one JSON object last")
-    sp.add_argument("-v", "--verbose", action="store_true", help="human output with --json")
+    add_json_options(sp)
     sp.set_defaults(func=cmd_report)
 
     sp = sub.add_parser("status", help="progress of a run folder")
     sp.add_argument("run", metavar="RUN")
-    sp.add_argument("--json", action="store_true", help="print one JSON object last")
-    sp.add_argument("-v", "--verbose", action="store_true", help="human output with --json")
+    add_json_options(sp)
     sp.set_defaults(func=cmd_status)

@@ -20,7 +20,9 @@ from typing import Any
 import numpy as np
 
 from moo.metrics import Normalization, hypervolume, igd, pareto_mask
+from moo.plots import history, plot_fronts, plot_hv_history
 from moo.store import RunStore, StoreError
+from moo.studies.runs import RunSettings, resume_study, run_study, run_summary
 
 __all__ = ["COMPARED", "run_comparison", "comparison_metrics", "write_report"]
 
@@ -33,8 +35,6 @@ def _feasible(store: RunStore) -> np.ndarray:
 
 def comparison_metrics(folder: str | Path, methods=COMPARED) -> dict[str, Any]:  # noqa: ANN001
     """Metrics of the method sub-folders of a comparison folder (same reference point)."""
-    from moo.plots import history, plot_fronts, plot_hv_history
-    from moo.studies.runs import RunSettings
 
     folder = Path(folder)
     stores = {m: RunStore.open(folder / m) for m in methods if (folder / m).exists()}
@@ -63,22 +63,31 @@ def comparison_metrics(folder: str | Path, methods=COMPARED) -> dict[str, Any]: 
         wind = "still air" if s0.wind_scale == 0 else f"wind x{s0.wind_scale:g}"
         title = f"{(s0.scenario_doc or {}).get('scenario', {}).get('name', '')} ({wind})"
         plot_fronts(F, folder / "fronts.png", title, F)
-        plot_hv_history(curves_n, folder / "hv_evaluations.png", "model evaluations", title,
-                        logx=True)
-        plot_hv_history(curves_t, folder / "hv_wall_time.png", "wall time (s)", title,
-                        logx=True)
-        return {"reference_point": list(norm.reference_point), "methods": out,
-                "wind_scale": s0.wind_scale, "title": title}
+        plot_hv_history(
+            curves_n, folder / "hv_evaluations.png", "model evaluations", title, logx=True
+        )
+        plot_hv_history(curves_t, folder / "hv_wall_time.png", "wall time (s)", title, logx=True)
+        return {
+            "reference_point": list(norm.reference_point),
+            "methods": out,
+            "wind_scale": s0.wind_scale,
+            "title": title,
+        }
     finally:
         for s in stores.values():
             s._con.close()
 
 
-def run_comparison(scenario, out: str | Path, workers: int | None = None,  # noqa: ANN001
-                   scheduler: str | None = None, progress: bool = False,
-                   methods=COMPARED, **overrides: Any) -> dict[str, Any]:  # noqa: ANN001
+def run_comparison(
+    scenario,
+    out: str | Path,
+    workers: int | None = None,  # noqa: ANN001
+    scheduler: str | None = None,
+    progress: bool = False,
+    methods=COMPARED,
+    **overrides: Any,
+) -> dict[str, Any]:  # noqa: ANN001
     """Run (or resume) every method of ``methods`` into ``out/<method>`` and compare."""
-    from moo.studies.runs import resume_study, run_study
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -89,8 +98,12 @@ def run_comparison(scenario, out: str | Path, workers: int | None = None,  # noq
         else:
             run_study(scenario, m, d, workers, scheduler, progress, **overrides)
     result = comparison_metrics(out, methods)
-    result = {"reference_point": result["reference_point"], "scenario": scenario.name,
-              "wind_scale": result["wind_scale"], "methods": result["methods"]}
+    result = {
+        "reference_point": result["reference_point"],
+        "scenario": scenario.name,
+        "wind_scale": result["wind_scale"],
+        "methods": result["methods"],
+    }
     (out / "comparison.json").write_text(json.dumps(result, indent=2))
     with (out / "comparison.csv").open("w", newline="") as fh:
         w = csv.writer(fh)
@@ -103,8 +116,10 @@ def run_comparison(scenario, out: str | Path, workers: int | None = None,  # noq
 
 def _img(path: Path) -> str:
     data = base64.b64encode(path.read_bytes()).decode()
-    return (f'<figure><img alt="{html.escape(path.stem)}" src="data:image/png;base64,{data}">'
-            f"<figcaption>{html.escape(path.name)}</figcaption></figure>")
+    return (
+        f'<figure><img alt="{html.escape(path.stem)}" src="data:image/png;base64,{data}">'
+        f"<figcaption>{html.escape(path.name)}</figcaption></figure>"
+    )
 
 
 def _table(rows: list[list[Any]], head: list[str]) -> str:
@@ -151,12 +166,15 @@ def write_report(folder: str | Path, path: str | Path | None = None) -> Path:
     parts = [f"<h1>landing-opt: {html.escape(str(folder))}</h1>"]
     if (folder / "comparison.json").exists():
         c = json.loads((folder / "comparison.json").read_text())
-        parts.append(f"<p>Scenario: {html.escape(c['scenario'])}; wind scale "
-                     f"{c['wind_scale']}; reference point (J, acc_max) = "
-                     f"{c['reference_point']}</p>")
+        parts.append(
+            f"<p>Scenario: {html.escape(c['scenario'])}; wind scale "
+            f"{c['wind_scale']}; reference point (J, acc_max) = "
+            f"{c['reference_point']}</p>"
+        )
         cols = ["hypervolume", "igd", "evaluations", "failed", "wall_s", "n_pareto"]
-        parts.append(_table([[m, *(d[k] for k in cols)] for m, d in c["methods"].items()],
-                            ["method", *cols]))
+        parts.append(
+            _table([[m, *(d[k] for k in cols)] for m, d in c["methods"].items()], ["method", *cols])
+        )
         figs = [folder / n for n in ("fronts.png", "hv_evaluations.png", "hv_wall_time.png")]
         subs = [folder / m for m in c["methods"]]
     else:
@@ -164,8 +182,6 @@ def write_report(folder: str | Path, path: str | Path | None = None) -> Path:
     parts += [_img(f) for f in figs if f.exists()]
     for sub in subs:
         try:
-            from moo.studies.runs import run_summary
-
             store = RunStore.open(sub)
         except StoreError:
             continue
@@ -174,10 +190,19 @@ def write_report(folder: str | Path, path: str | Path | None = None) -> Path:
             st = store.settings
         finally:
             store._con.close()
-        parts.append(f"<h2>{html.escape(summ['method'])}</h2>")
-        parts.append(_table([[k, v] for k, v in summ.items()], ["key", "value"]))
-        keep = ("seed", "pop", "generations", "evaluations", "wind_scale", "w_bounds",
-                "box_lower", "box_upper", "hv")
+        parts.append(f"<h2>{html.escape(summ.method)}</h2>")
+        parts.append(_table([[k, v] for k, v in summ.to_json().items()], ["key", "value"]))
+        keep = (
+            "seed",
+            "pop",
+            "generations",
+            "evaluations",
+            "wind_scale",
+            "w_bounds",
+            "box_lower",
+            "box_upper",
+            "hv",
+        )
         parts.append(_table([[k, st[k]] for k in keep], ["setting", "value"]))
         pareto = sub / "pareto.csv"
         if pareto.exists():
@@ -185,13 +210,20 @@ def write_report(folder: str | Path, path: str | Path | None = None) -> Path:
             if rows:
                 head, body = _pareto_for_people(rows[0], rows[1:])
                 parts.append(_table(body, head))
-        parts += [_img(sub / n) for n in ("front.png", "parallel.png", "hypervolume.png",
-                                           "sensitivity.png") if (sub / n).exists()]
-    style = ("body{font-family:sans-serif;max-width:1000px;margin:auto}"
-             "table{border-collapse:collapse;margin:1em 0;font-size:12px}"
-             "td,th{border:1px solid #ccc;padding:2px 6px}img{max-width:100%}")
-    page = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>landing-opt report"
-            f"</title><style>{style}</style></head><body>{''.join(parts)}</body></html>")
+        parts += [
+            _img(sub / n)
+            for n in ("front.png", "parallel.png", "hypervolume.png", "sensitivity.png")
+            if (sub / n).exists()
+        ]
+    style = (
+        "body{font-family:sans-serif;max-width:1000px;margin:auto}"
+        "table{border-collapse:collapse;margin:1em 0;font-size:12px}"
+        "td,th{border:1px solid #ccc;padding:2px 6px}img{max-width:100%}"
+    )
+    page = (
+        f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>landing-opt report"
+        f"</title><style>{style}</style></head><body>{''.join(parts)}</body></html>"
+    )
     path = Path(path) if path else folder / "report.html"
     path.write_text(page)
     return path

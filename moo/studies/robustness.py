@@ -13,6 +13,7 @@ import time
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -52,7 +53,7 @@ class RobustnessReport:
     statuses: tuple[str, ...] = field(repr=False)
     build_s: float = 0.0
 
-    def as_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         """The ``--json`` object of ``landing-opt benchmark robustness``."""
         return {
             "attempted": self.attempted,

@@ -24,23 +24,27 @@ import json
 import math
 import sys
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from moo.baseline import run_kriging
 from moo.metrics import Normalization, hypervolume, hypervolume_2d, pareto_mask
 from moo.parallel import Executor, SerialExecutor, make_executor
+from moo.plots import plot_run
 from moo.problems import FAILED_F, EvalTask, ProblemSpec, pymoo_problem
 from moo.store import EvalRecord, RunStore
 from moo.studies.pareto_solutions import OCP_METHODS, write_pareto_solutions
-from ocp.config import ConfigError, Key, parse_table
+from moo.sweep import run_sweep
+from ocp.config import ConfigError, Key, parse_table, schema_of, tunable, tunable_tuple
 from ocp.landing.design import DesignBox, design_box_from_config
 
 __all__ = [
     "METHODS",
     "RunSettings",
+    "RunSummary",
     "moo_config",
     "make_settings",
     "Session",
@@ -53,24 +57,6 @@ __all__ = [
 
 METHODS = ("ocp-nsga2", "eps-sweep", "weighted-sweep", "ga-baseline", "ga-kriging")
 
-_MOO_KEYS = {
-    "pop": Key(16, "-", 4, 10000, kind="int", doc="population size"),
-    "generations": Key(6, "-", 1, 10000, kind="int", doc="generations (rounds for ga-kriging)"),
-    "evaluations": Key(0, "-", 0, 10**7, kind="int", doc="budget; 0 = from pop x generations"),
-    "seed": Key(0, "-", 0, 2**31 - 1, kind="int"),
-    "w_min": Key(0.0, "-", 0.0, 1.0, doc="lower bound of the weight w of J"),
-    "w_max": Key(1.0, "-", 0.0, 1.0, doc="upper bound of the weight w of J"),
-    "kriging_initial": Key(0, "-", 0, 100000, kind="int", doc="LHS samples; 0 = pop"),
-    "kriging_infill": Key(0, "-", 0, 100000, kind="int", doc="samples per round; 0 = pop/2"),
-    "kriging_generations": Key(30, "-", 1, 10000, kind="int", doc="inner NSGA-II on EI"),
-    "kriging_log_J": Key(True, kind="bool", doc="Kriging model of log10 J instead of J"),
-    "sweep_points": Key(12, "-", 3, 10000, kind="int", doc="points of the sweeps"),
-    "hv_J_min": Key(1e-4, "-", 1e-12, 1e15, doc="J mapped to 0 (log scale)"),
-    "hv_J_max": Key(1e8, "-", 1e-12, 1e15, doc="J of the reference point"),
-    "hv_acc_max": Key(10.0, "-", 1e-6, 1e4, doc="acc_max of the reference point, m/s^2"),
-}
-
-
 @dataclass(frozen=True)
 class RunSettings:
     """Settings of one run (saved as ``settings.json``; CLI options override ``[moo]``).
@@ -80,23 +66,34 @@ class RunSettings:
     ``kriging_initial`` LHS samples and then ``kriging_infill`` per round up to
     ``evaluations`` (or ``generations`` rounds); the sweeps evaluate ``evaluations`` (or
     ``sweep_points``) points.
+
+    The tunables are the keys of the scenario's ``[moo]`` table (``w_bounds`` is
+    ``w_min``/``w_max``, ``hv`` is ``hv_J_min``/``hv_J_max``/``hv_acc_max``); the field
+    names and order are those of ``settings.json``.
     """
 
     method: str
-    seed: int = 0
-    pop: int = 16
-    generations: int = 6
-    evaluations: int = 0
+    seed: int = tunable(0, "-", 0, 2**31 - 1, doc="seed of NSGA-II and of the samplings")
+    pop: int = tunable(16, "-", 4, 10000, doc="population size")
+    generations: int = tunable(6, "-", 1, 10000, doc="generations (rounds for ga-kriging)")
+    evaluations: int = tunable(0, "-", 0, 10**7, doc="budget; 0 = from pop x generations")
     wind_scale: float = 1.0
-    w_bounds: tuple[float, float] = (0.0, 1.0)
+    w_bounds: tuple[float, float] = tunable_tuple(
+        w_min=Key(0.0, "-", 0.0, 1.0, doc="lower bound of the weight w of J"),
+        w_max=Key(1.0, "-", 0.0, 1.0, doc="upper bound of the weight w of J"),
+    )
     box_lower: tuple[float, ...] = ()
     box_upper: tuple[float, ...] = ()
-    kriging_initial: int = 0
-    kriging_infill: int = 0
-    kriging_generations: int = 30
-    kriging_log_J: bool = True
-    sweep_points: int = 12
-    hv: tuple[float, float, float] = (1e-4, 1e8, 10.0)
+    kriging_initial: int = tunable(0, "-", 0, 100000, doc="LHS samples; 0 = pop")
+    kriging_infill: int = tunable(0, "-", 0, 100000, doc="samples per round; 0 = pop/2")
+    kriging_generations: int = tunable(30, "-", 1, 10000, doc="inner NSGA-II on EI")
+    kriging_log_J: bool = tunable(True, doc="Kriging model of log10 J instead of J")
+    sweep_points: int = tunable(12, "-", 3, 10000, doc="points of the sweeps")
+    hv: tuple[float, float, float] = tunable_tuple(
+        hv_J_min=Key(1e-4, "-", 1e-12, 1e15, doc="J mapped to 0 (log scale)"),
+        hv_J_max=Key(1e8, "-", 1e-12, 1e15, doc="J of the reference point"),
+        hv_acc_max=Key(10.0, "m/s^2", 1e-6, 1e4, doc="acc_max of the reference point"),
+    )
     scenario_source: str = ""
     scenario_doc: Mapping[str, Any] | None = None
 
@@ -133,7 +130,7 @@ class RunSettings:
 
 def moo_config(scenario) -> dict[str, Any]:  # noqa: ANN001
     """Parse the scenario's ``[moo]`` table (defaults when absent)."""
-    m = parse_table(scenario.raw.get("moo"), _MOO_KEYS, "moo")
+    m = parse_table(scenario.raw.get("moo"), schema_of(RunSettings), "moo")
     if m["w_min"] > m["w_max"]:
         raise ConfigError("moo.w_min: must not exceed moo.w_max")
     if m["hv_J_min"] >= m["hv_J_max"]:
@@ -283,12 +280,8 @@ def _run_method(session: Session) -> None:
     if m in ("ocp-nsga2", "ga-baseline"):
         run_ga(session)
     elif m == "ga-kriging":
-        from moo.baseline import run_kriging
-
         run_kriging(session)
     else:
-        from moo.sweep import run_sweep
-
         run_sweep(session, "epsilon" if m == "eps-sweep" else "weighted")
 
 
@@ -314,14 +307,11 @@ def _execute(store: RunStore, settings: RunSettings, workers: int | None,
             # Optimal trajectories of the Pareto designs, for `landing-opt validate RUN`.
             write_pareto_solutions(store, session.spec)
         if plots:
-            from moo.plots import plot_run
-
             plot_run(store, session.spec.names, settings.normalization)
     finally:
         session.close()
         executor.close()
-    summary = run_summary(store)
-    summary["evaluations_new"] = session.new
+    summary = replace(run_summary(store), evaluations_new=session.new).to_json()
     (store.folder / "summary.json").write_text(json.dumps(summary, indent=2))
     return summary
 
@@ -350,22 +340,60 @@ def resume_study(run_dir: str | Path, workers: int | None = None, scheduler: str
         store.close()
 
 
-def run_summary(store: RunStore) -> dict[str, Any]:
+@dataclass(frozen=True)
+class RunSummary:
+    """The machine-readable summary of a run folder (``summary.json``, ``--json``).
+
+    Attributes
+    ----------
+    run_dir
+        The run folder.
+    method
+        One of :data:`METHODS`.
+    evaluations_total
+        Evaluations in the store (successful or failed).
+    evaluations_new
+        Evaluations done by this session (0 when only read).
+    failed
+        Failed evaluations.
+    n_pareto
+        Non-dominated successful evaluations.
+    hypervolume
+        Normalized hypervolume of the successful evaluations, -.
+    wall_s
+        Wall time of the run, s.
+    """
+
+    run_dir: str
+    method: str
+    evaluations_total: int
+    evaluations_new: int
+    failed: int
+    n_pareto: int
+    hypervolume: float
+    wall_s: float
+
+    def to_json(self) -> dict[str, Any]:
+        """The summary as a JSON object (keys in field order)."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+def run_summary(store: RunStore) -> RunSummary:
     """The machine-readable summary of a run folder."""
     s = RunSettings.from_dict(store.settings)
     recs = store.records()
     F = np.array([r.objectives for r in recs if r.success]).reshape(-1, 2)
     done, failed = store.count()
-    return {
-        "run_dir": str(store.folder),
-        "method": s.method,
-        "evaluations_total": done,
-        "evaluations_new": 0,
-        "failed": failed,
-        "n_pareto": int(pareto_mask(F).sum()) if F.size else 0,
-        "hypervolume": hypervolume(F, s.normalization) if F.size else 0.0,
-        "wall_s": store.wall_s() if not store.finished else float(store.get_meta("wall_s")),
-    }
+    return RunSummary(
+        run_dir=str(store.folder),
+        method=s.method,
+        evaluations_total=done,
+        evaluations_new=0,
+        failed=failed,
+        n_pareto=int(pareto_mask(F).sum()) if F.size else 0,
+        hypervolume=hypervolume(F, s.normalization) if F.size else 0.0,
+        wall_s=store.wall_s() if not store.finished else float(store.get_meta("wall_s")),
+    )
 
 
 def run_status(run_dir: str | Path) -> dict[str, Any]:

@@ -15,17 +15,107 @@ from ocp.landing.fixed_control import PaperDesign, fixed_control_run
 from ocp.landing.recipe import flight_setup
 from ocp.model.objectives import glide_deviation
 from ocp.model.simulate import Simulator
+from ocp.model.trajectory import Trajectory
 from ocp.plots.trajectories import plot_trajectories
-from ocp.scenario import Scenario
+from ocp.scenario import ApproachSpec, Scenario
 
-__all__ = ["SimulationStudy", "run_simulation_study"]
+__all__ = [
+    "TrimSummary",
+    "StillAirFlight",
+    "SimulationSummary",
+    "SimulationStudy",
+    "run_simulation_study",
+]
+
+
+@dataclass(frozen=True)
+class TrimSummary:
+    """The trim of the approach: alpha and theta (deg), elevator (rad), throttle (-)."""
+
+    alpha_deg: float
+    theta_deg: float
+    elevator_rad: float
+    throttle: float
+
+    def to_json(self) -> dict[str, Any]:
+        """``{"alpha_deg", "theta_deg", "elevator_rad", "throttle"}``."""
+        return {
+            "alpha_deg": self.alpha_deg,
+            "theta_deg": self.theta_deg,
+            "elevator_rad": self.elevator_rad,
+            "throttle": self.throttle,
+        }
+
+
+@dataclass(frozen=True)
+class StillAirFlight:
+    """The fixed trim controls flown in still air: J (-), acc_max (m/s^2), h(tf) and the
+    largest glide-path deviation (m)."""
+
+    J: float
+    acc_max: float
+    h_final_m: float
+    max_glide_dev_m: float
+
+    def to_json(self) -> dict[str, Any]:
+        """``{"J", "acc_max", "h_final_m", "max_glide_dev_m"}``."""
+        return {
+            "J": self.J,
+            "acc_max": self.acc_max,
+            "h_final_m": self.h_final_m,
+            "max_glide_dev_m": self.max_glide_dev_m,
+        }
+
+
+@dataclass(frozen=True)
+class SimulationSummary:
+    """``summary.json`` of :func:`run_simulation_study` (the ``simulate --json`` object).
+
+    Attributes
+    ----------
+    J, acc_max
+        Objectives of the fixed trim controls through the wind: J (-), acc_max (m/s^2).
+    t_final_s, h_final_m, max_glide_dev_m
+        Final time (s), final altitude (m) and largest glide-path deviation (m).
+    trim, still_air
+        The trim, and the same controls flown in still air.
+    scenario, aircraft, wind
+        Names of the scenario and the aircraft, one-line description of the wind.
+    """
+
+    J: float
+    acc_max: float
+    t_final_s: float
+    h_final_m: float
+    max_glide_dev_m: float
+    trim: TrimSummary
+    still_air: StillAirFlight
+    scenario: str
+    aircraft: str
+    wind: str
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``summary.json`` object."""
+        return {
+            "J": self.J,
+            "acc_max": self.acc_max,
+            "t_final_s": self.t_final_s,
+            "h_final_m": self.h_final_m,
+            "max_glide_dev_m": self.max_glide_dev_m,
+            "trim": self.trim.to_json(),
+            "still_air": self.still_air.to_json(),
+            "scenario": self.scenario,
+            "aircraft": self.aircraft,
+            "wind": self.wind,
+        }
 
 
 @dataclass(frozen=True)
 class SimulationStudy:
-    """Summary of :func:`run_simulation_study` (what ``landing-opt simulate`` prints)."""
+    """Outcome of :func:`run_simulation_study` (what ``landing-opt simulate`` prints):
+    the summary and the files written (name -> path)."""
 
-    summary: dict[str, Any]
+    summary: SimulationSummary
     files: dict[str, str]
 
 
@@ -72,34 +162,36 @@ def run_simulation_study(
                 title=f"{scenario.name}: {aircraft.name}, fixed trim controls",
             )
         )
-    main = runs["wind"]
-    summary = {
-        "J": main.objectives.J,
-        "acc_max": main.objectives.acc_max,
-        "t_final_s": float(main.trajectory.t[-1]),
-        "h_final_m": float(main.trajectory["h"][-1]),
-        "max_glide_dev_m": _glide_dev(main.trajectory, ap),
-        "trim": {
-            k: v
-            for k, v in trim.as_dict().items()
-            if k in ("alpha_deg", "theta_deg", "elevator_rad", "throttle")
-        },
-        "still_air": {
-            "J": runs["calm"].objectives.J,
-            "acc_max": runs["calm"].objectives.acc_max,
-            "h_final_m": float(runs["calm"].trajectory["h"][-1]),
-            "max_glide_dev_m": _glide_dev(runs["calm"].trajectory, ap),
-        },
-        "scenario": scenario.name,
-        "aircraft": aircraft.name,
-        "wind": wind.describe() if hasattr(wind, "describe") else str(wind),
-    }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=str))
+    main, calm = runs["wind"], runs["calm"]
+    trim_d = trim.as_dict()
+    summary = SimulationSummary(
+        J=main.objectives.J,
+        acc_max=main.objectives.acc_max,
+        t_final_s=float(main.trajectory.t[-1]),
+        h_final_m=float(main.trajectory["h"][-1]),
+        max_glide_dev_m=_glide_dev(main.trajectory, ap),
+        trim=TrimSummary(
+            alpha_deg=trim_d["alpha_deg"],
+            theta_deg=trim_d["theta_deg"],
+            elevator_rad=trim_d["elevator_rad"],
+            throttle=trim_d["throttle"],
+        ),
+        still_air=StillAirFlight(
+            J=calm.objectives.J,
+            acc_max=calm.objectives.acc_max,
+            h_final_m=float(calm.trajectory["h"][-1]),
+            max_glide_dev_m=_glide_dev(calm.trajectory, ap),
+        ),
+        scenario=scenario.name,
+        aircraft=aircraft.name,
+        wind=wind.describe() if hasattr(wind, "describe") else str(wind),
+    )
+    (out / "summary.json").write_text(json.dumps(summary.to_json(), indent=2, default=str))
     files["summary"] = str(out / "summary.json")
     return SimulationStudy(summary=summary, files=files)
 
 
-def _glide_dev(traj, ap) -> float:
+def _glide_dev(traj: Trajectory, ap: ApproachSpec) -> float:
     """Largest distance (m) from the scenario's glide path through the initial point."""
     d = glide_deviation(traj["x"], traj["h"], ap.x0, ap.h0, ap.glide_slope)
     return float(np.max(np.abs(d)))

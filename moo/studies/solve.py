@@ -6,6 +6,7 @@ OCP in still air and with the paper's fixed-control trajectory from the same ini
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -14,15 +15,128 @@ from ocp.landing.recipe import build_landing_ocp
 from ocp.landing.refine import solve_with_refinement
 from ocp.landing.solution import make_solution, resimulate
 from ocp.model.simulate import Simulator
+from ocp.model.trajectory import Trajectory
 from ocp.plots.trajectories import plot_trajectories
 from ocp.scenario import Scenario
 
-__all__ = ["run_solve_study"]
+__all__ = ["MeshRoundSummary", "StillAirSummary", "SolveSummary", "run_solve_study"]
+
+#: IPOPT statuses counted as solved.
+SUCCESS_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+
+@dataclass(frozen=True)
+class MeshRoundSummary:
+    """One round of the mesh refinement: the mesh and its re-simulation error."""
+
+    n_intervals: int
+    status: str
+    max_dh_m: float
+    max_dV_mps: float
+
+    def to_json(self) -> dict[str, Any]:
+        """``{"N", "status", "max_dh_m", "max_dV_mps"}`` (an entry of ``mesh_rounds``)."""
+        return {
+            "N": self.n_intervals,
+            "status": self.status,
+            "max_dh_m": self.max_dh_m,
+            "max_dV_mps": self.max_dV_mps,
+        }
+
+
+@dataclass(frozen=True)
+class StillAirSummary:
+    """The same OCP solved in still air (``--compare``)."""
+
+    status: str
+    J: float
+    acc_max: float
+
+    def to_json(self) -> dict[str, Any]:
+        """``{"status", "J", "acc_max"}``."""
+        return {"status": self.status, "J": self.J, "acc_max": self.acc_max}
+
+
+@dataclass(frozen=True)
+class SolveSummary:
+    """Outcome of :func:`run_solve_study` (``summary.json`` of the run folder).
+
+    Attributes
+    ----------
+    status, iterations, solve_s
+        IPOPT status, iterations and solver wall time (s) of the final mesh.
+    J, acc_max
+        Objectives of the optimum: J (-) and the largest acceleration, m/s^2.
+    resim_max_dh_m, resim_max_dV_mps
+        Largest altitude (m) and airspeed (m/s) error of the optimal controls re-simulated.
+    J_fixed_control, acc_max_fixed_control
+        The same objectives of the paper's fixed trim controls from the same state.
+    build_s, transcription, n_variables, mode
+        NLP build time (s), transcription, decision variables and objective mode.
+    mesh_rounds, resim_within_tolerance
+        The mesh refinement rounds and whether the last one met the tolerances.
+    violations
+        The largest constraint violations (``LandingSolution.summary()["violations"]``).
+    still_air
+        The still-air solve, with ``compare`` only.
+    """
+
+    status: str
+    J: float
+    acc_max: float
+    iterations: int
+    solve_s: float
+    resim_max_dh_m: float
+    resim_max_dV_mps: float
+    J_fixed_control: float
+    acc_max_fixed_control: float
+    build_s: float
+    transcription: str
+    n_variables: int
+    mode: str
+    mesh_rounds: tuple[MeshRoundSummary, ...]
+    resim_within_tolerance: bool
+    violations: tuple[dict[str, Any], ...]
+    still_air: StillAirSummary | None = None
+
+    @property
+    def success(self) -> bool:
+        """IPOPT solved (to the requested or the acceptable level)."""
+        return self.status in SUCCESS_STATUSES
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``summary.json`` object (``still_air`` only with ``compare``)."""
+        out: dict[str, Any] = {
+            "status": self.status,
+            "J": self.J,
+            "acc_max": self.acc_max,
+            "iterations": self.iterations,
+            "solve_s": self.solve_s,
+            "resim_max_dh_m": self.resim_max_dh_m,
+            "resim_max_dV_mps": self.resim_max_dV_mps,
+            "J_fixed_control": self.J_fixed_control,
+            "acc_max_fixed_control": self.acc_max_fixed_control,
+            "build_s": self.build_s,
+            "transcription": self.transcription,
+            "n_variables": self.n_variables,
+            "mode": self.mode,
+            "mesh_rounds": [r.to_json() for r in self.mesh_rounds],
+            "resim_within_tolerance": self.resim_within_tolerance,
+            "violations": [dict(v) for v in self.violations],
+        }
+        if self.still_air is not None:
+            out["still_air"] = self.still_air.to_json()
+        return out
+
 
 def run_solve_study(
     scenario: Scenario, out_dir: str | Path, compare: bool = False, plots: bool = True
-) -> dict[str, Any]:
-    """Solve the scenario's landing OCP and write the run folder; returns the summary."""
+) -> SolveSummary:
+    """Solve the scenario's landing OCP and write the run folder; returns the summary.
+
+    Writes ``scenario.toml``, ``solution.csv``, ``resimulated.csv``, ``summary.json``,
+    with ``compare`` ``solution_still_air.csv`` and with ``plots`` ``solution.png``.
+    """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     setup = build_landing_ocp(scenario)
@@ -46,38 +160,34 @@ def run_solve_study(
     fixed = fixed_control_run(
         dyn, sim, design, trim.throttle, ap.h0, ap.time_grid, scenario.objective, x0=ap.x0
     )
-    summary: dict[str, Any] = {
-        "status": sol.status,
-        "J": sol.J,
-        "acc_max": sol.acc_max,
-        "iterations": sol.iterations,
-        "solve_s": sol.solve_s,
-        "resim_max_dh_m": rs.max_dh_m,
-        "resim_max_dV_mps": rs.max_dV_mps,
-        "J_fixed_control": fixed.objectives.J,
-        "acc_max_fixed_control": fixed.objectives.acc_max,
-        "build_s": ocp.nlp.build_s,
-        "transcription": tr.describe(),
-        "n_variables": ocp.nlp.n_z,
-        "mode": cfg.mode,
-        "mesh_rounds": [
-            {
-                "N": r.n_intervals,
-                "status": r.status,
-                "max_dh_m": r.max_dh_m,
-                "max_dV_mps": r.max_dV_mps,
-            }
+    summary = SolveSummary(
+        status=sol.status,
+        J=sol.J,
+        acc_max=sol.acc_max,
+        iterations=sol.iterations,
+        solve_s=sol.solve_s,
+        resim_max_dh_m=rs.max_dh_m,
+        resim_max_dV_mps=rs.max_dV_mps,
+        J_fixed_control=fixed.objectives.J,
+        acc_max_fixed_control=fixed.objectives.acc_max,
+        build_s=ocp.nlp.build_s,
+        transcription=tr.describe(),
+        n_variables=ocp.nlp.n_z,
+        mode=cfg.mode,
+        mesh_rounds=tuple(
+            MeshRoundSummary(r.n_intervals, r.status, r.max_dh_m, r.max_dV_mps)
             for r in refined.rounds
-        ],
-        "resim_within_tolerance": refined.converged,
-        "violations": sol.summary()["violations"],
-    }
+        ),
+        resim_within_tolerance=refined.converged,
+        violations=tuple(sol.summary()["violations"]),
+    )
     trajs = [sol.trajectory]
     if compare:
         calm_p = setup.params(wind_scale=0.0)
         calm = make_solution(ocp, ocp.solve(calm_p))
         calm.trajectory.to_csv(out / "solution_still_air.csv")
-        summary["still_air"] = {"status": calm.status, "J": calm.J, "acc_max": calm.acc_max}
+        still_air = StillAirSummary(status=calm.status, J=calm.J, acc_max=calm.acc_max)
+        summary = replace(summary, still_air=still_air)
         trajs.append(_relabel(calm.trajectory, "optimal, still air"))
         trajs.append(_relabel(fixed.trajectory, "fixed control (paper)"))
     if plots:
@@ -88,11 +198,10 @@ def run_solve_study(
             wind_region=wind.region(),
             title=f"{scenario.name}: optimal approach ({tr.describe()})",
         )
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
+    (out / "summary.json").write_text(json.dumps(summary.to_json(), indent=2, default=float))
     return summary
 
 
-def _relabel(traj, label: str):
-    from dataclasses import replace
-
+def _relabel(traj: Trajectory, label: str) -> Trajectory:
+    """The same trajectory under another legend label."""
     return replace(traj, label=label)

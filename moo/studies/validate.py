@@ -11,6 +11,7 @@ replayed with ``all_points=True``.  Results go to ``RUN/validation/`` by default
 from __future__ import annotations
 
 import csv
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -18,12 +19,28 @@ import numpy as np
 
 from ocp.model.trajectory import Trajectory
 from ocp.plots.trajectories import new_figure, save_figure
-from ocp.scenario import load_scenario
+from ocp.scenario import Scenario, load_scenario
 from ocp.validate.closed_loop import TrackingController, TrackingGains
-from ocp.validate.compare import BREAKDOWN_ROWS, breakdown, compare_objectives, deviation
+from ocp.validate.compare import (
+    BREAKDOWN_ROWS,
+    Deviation,
+    breakdown,
+    compare_objectives,
+    deviation,
+)
 from ocp.validate.replay import ReplayOptions, check_jsbsim_aircraft, replay
 
-__all__ = ["JSON_KEYS", "validate_run", "validate_solution", "plot_overlay"]
+__all__ = [
+    "JSON_KEYS",
+    "ValidationFigures",
+    "FlownPlan",
+    "SolutionValidation",
+    "DeviationRow",
+    "ValidationRun",
+    "validate_run",
+    "validate_solution",
+    "plot_overlay",
+]
 
 #: Keys of the ``--json`` object (per solution and mode).
 JSON_KEYS = (
@@ -37,25 +54,133 @@ JSON_KEYS = (
 )
 
 
+@dataclass(frozen=True)
+class ValidationFigures:
+    """The ``--json`` figures of one solution flown one way (:data:`JSON_KEYS`).
+
+    Largest altitude (m), airspeed (m/s) and pitch (deg) deviation of JSBSim from the
+    plan, and J (-) and acc_max (m/s^2) of the plan (``_opt``) and of the flight.
+    """
+
+    max_dh_m: float
+    max_dV_mps: float
+    max_dtheta_deg: float
+    J_opt: float
+    J_jsbsim: float
+    acc_max_opt: float
+    acc_max_jsbsim: float
+
+    def to_json(self) -> dict[str, Any]:
+        """``{JSON_KEYS...}`` in that order."""
+        return {
+            "max_dh_m": self.max_dh_m,
+            "max_dV_mps": self.max_dV_mps,
+            "max_dtheta_deg": self.max_dtheta_deg,
+            "J_opt": self.J_opt,
+            "J_jsbsim": self.J_jsbsim,
+            "acc_max_opt": self.acc_max_opt,
+            "acc_max_jsbsim": self.acc_max_jsbsim,
+        }
+
+
+@dataclass(frozen=True)
+class FlownPlan:
+    """One solution flown in JSBSim one way: its figures, deviation and trajectory."""
+
+    figures: ValidationFigures
+    deviation: Deviation
+    trajectory: Trajectory
+
+
+@dataclass(frozen=True)
+class SolutionValidation:
+    """Outcome of :func:`validate_solution`: open loop, and closed loop when asked."""
+
+    open_loop: FlownPlan
+    closed_loop: FlownPlan | None = None
+
+    def modes(self) -> list[tuple[str, FlownPlan]]:
+        """``[("open_loop", ...), ("closed_loop", ...)]`` (the flights made)."""
+        out = [("open_loop", self.open_loop)]
+        if self.closed_loop is not None:
+            out.append(("closed_loop", self.closed_loop))
+        return out
+
+
+@dataclass(frozen=True)
+class DeviationRow:
+    """One row of ``deviations.csv``: one solution flown one way."""
+
+    solution: str
+    mode: str
+    engine_command: str
+    figures: ValidationFigures
+    deviation: Deviation
+
+    def to_json(self) -> dict[str, Any]:
+        """The row: names, :data:`JSON_KEYS`, ``max_dalpha_deg`` (deg), ``t_max_dh_s`` (s),
+        ``final_dh_m`` (m)."""
+        d = self.deviation
+        return {
+            "solution": self.solution,
+            "mode": self.mode,
+            "engine_command": self.engine_command,
+            **self.figures.to_json(),
+            "max_dalpha_deg": d.max_dalpha_deg,
+            "t_max_dh_s": d.t_max_dh_s,
+            "final_dh_m": d.final_dh_m,
+        }
+
+
+@dataclass(frozen=True)
+class ValidationRun:
+    """Outcome of :func:`validate_run`.
+
+    Attributes
+    ----------
+    chosen, chosen_closed_loop
+        Figures of ``solution.csv`` open loop, and closed loop when asked.
+    rows
+        One per solution and mode (``deviations.csv``).
+    files
+        Paths written.
+    breakdown
+        Row of :data:`~ocp.validate.compare.BREAKDOWN_ROWS` -> deviation, when asked.
+    """
+
+    chosen: ValidationFigures
+    chosen_closed_loop: ValidationFigures | None
+    rows: tuple[DeviationRow, ...]
+    files: tuple[str, ...]
+    breakdown: dict[str, Deviation] | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        """``breakdown`` (when asked: ``{row: Deviation.as_dict()}``), ``chosen`` (the
+        figures, with ``closed_loop`` when asked), ``rows`` and ``files``."""
+        out: dict[str, Any] = {}
+        if self.breakdown is not None:
+            out["breakdown"] = {k: v.as_dict() for k, v in self.breakdown.items()}
+        chosen = self.chosen.to_json()
+        if self.chosen_closed_loop is not None:
+            chosen["closed_loop"] = self.chosen_closed_loop.to_json()
+        out.update(
+            {"chosen": chosen, "rows": [r.to_json() for r in self.rows], "files": list(self.files)}
+        )
+        return out
+
+
 def validate_solution(
     plan: Trajectory,
-    scenario: Any,
+    scenario: Scenario,
     closed_loop: bool = False,
     options: ReplayOptions | None = None,
     gains: TrackingGains | None = None,
-) -> dict[str, Any]:
-    """Replay one solution open loop (and closed loop); deviations and objectives.
-
-    Returns
-    -------
-    dict
-        ``open_loop``/``closed_loop``: ``{"figures": {JSON_KEYS...}, "deviation":
-        Deviation, "trajectory": Trajectory}`` (``closed_loop`` only when asked).
-    """
+) -> SolutionValidation:
+    """Replay one solution open loop (and closed loop); deviations and objectives."""
     check_jsbsim_aircraft(scenario.aircraft_model)
     wind = scenario.wind()
     opts = options or ReplayOptions()
-    out: dict[str, Any] = {}
+    flown: dict[str, FlownPlan] = {}
     modes = [("open_loop", None)]
     if closed_loop:
         modes.append(("closed_loop", TrackingController(plan, gains)))
@@ -63,14 +188,14 @@ def validate_solution(
         label = "JSBSim, open loop" if law is None else "JSBSim, closed loop"
         tr = replay(plan, wind, opts, law=law, label=label).trajectory
         dev = deviation(plan, tr)
-        fig = {
-            "max_dh_m": dev.max_dh_m,
-            "max_dV_mps": dev.max_dV_mps,
-            "max_dtheta_deg": dev.max_dtheta_deg,
+        fig = ValidationFigures(
+            max_dh_m=dev.max_dh_m,
+            max_dV_mps=dev.max_dV_mps,
+            max_dtheta_deg=dev.max_dtheta_deg,
             **compare_objectives(plan, tr, scenario.objective),
-        }
-        out[mode] = {"figures": fig, "deviation": dev, "trajectory": tr}
-    return out
+        )
+        flown[mode] = FlownPlan(figures=fig, deviation=dev, trajectory=tr)
+    return SolutionValidation(flown["open_loop"], flown.get("closed_loop"))
 
 
 def plot_overlay(plan: Trajectory, flown: list[Trajectory], path: Path, title: str = "") -> Path:
@@ -131,16 +256,8 @@ def validate_run(
     with_breakdown: bool = False,
     plots: bool = True,
     options: ReplayOptions | None = None,
-) -> dict[str, Any]:
-    """Validate a run folder; writes the deviation table, trajectories and plots.
-
-    Returns
-    -------
-    dict
-        ``chosen``: the JSON figures of ``solution.csv`` (with ``closed_loop`` if asked),
-        ``rows``: one dict per solution and mode (the CSV table), ``files``, and
-        ``breakdown`` (``{row: Deviation.as_dict()}``) if ``with_breakdown``.
-    """
+) -> ValidationRun:
+    """Validate a run folder; writes the deviation table, trajectories and plots."""
     run = Path(run_dir)
     scen_path = run / "scenario.toml"
     if not scen_path.is_file():
@@ -149,51 +266,52 @@ def validate_run(
     check_jsbsim_aircraft(scenario.aircraft_model)
     out = Path(out_dir) if out_dir is not None else run / "validation"
     out.mkdir(parents=True, exist_ok=True)
-    rows: list[dict[str, Any]] = []
+    eng = (options or ReplayOptions()).engine_command
+    rows: list[DeviationRow] = []
     files: list[str] = []
-    chosen: dict[str, Any] = {}
-    result: dict[str, Any] = {}
+    chosen: SolutionValidation | None = None
+    parts: dict[str, Deviation] | None = None
     for name, path in _solutions(run, all_points):
         plan = Trajectory.from_csv(path, label="optimizer")
         res = validate_solution(plan, scenario, closed_loop, options)
-        for mode, r in res.items():
-            d = r["deviation"]
-            eng = (options or ReplayOptions()).engine_command
-            rows.append({"solution": name, "mode": mode, "engine_command": eng, **r["figures"],
-                         "max_dalpha_deg": d.max_dalpha_deg, "t_max_dh_s": d.t_max_dh_s,
-                         "final_dh_m": d.final_dh_m})
+        for mode, r in res.modes():
+            rows.append(DeviationRow(name, mode, eng, r.figures, r.deviation))
             suffix = "" if mode == "open_loop" else "_closed_loop"
-            files.append(str(r["trajectory"].to_csv(out / f"jsbsim_{name}{suffix}.csv")))
+            files.append(str(r.trajectory.to_csv(out / f"jsbsim_{name}{suffix}.csv")))
         if plots:
             files.append(str(plot_overlay(
-                plan, [r["trajectory"] for r in res.values()], out / f"overlay_{name}.png",
+                plan, [r.trajectory for _, r in res.modes()], out / f"overlay_{name}.png",
                 title=f"{scenario.name}: {name}, optimizer vs JSBSim 737",
             )))
         if name == "solution":
-            chosen = dict(res["open_loop"]["figures"])
-            if closed_loop:
-                chosen["closed_loop"] = dict(res["closed_loop"]["figures"])
+            chosen = res
             if with_breakdown:
-                b = breakdown(plan, scenario.wind(), scenario.aircraft(),
-                              scenario.base_aircraft(), options,
-                              jsbsim=res["open_loop"]["trajectory"])
-                result["breakdown"] = {k: v.as_dict() for k, v in b.items()}
+                parts = breakdown(plan, scenario.wind(), scenario.aircraft(),
+                                  scenario.base_aircraft(), options,
+                                  jsbsim=res.open_loop.trajectory)
+    assert chosen is not None  # _solutions() puts solution.csv first
     table = out / "deviations.csv"
     with table.open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        lines = [r.to_json() for r in rows]
+        w = csv.DictWriter(fh, fieldnames=list(lines[0]))
         w.writeheader()
-        for r in rows:
-            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+        for line in lines:
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in line.items()})
     files.append(str(table))
-    if "breakdown" in result:
+    if parts is not None:
         bfile = out / "breakdown.csv"
         with bfile.open("w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["row", "description", "max_dh_m", "max_dV_mps", "max_dtheta_deg"])
             desc = dict(BREAKDOWN_ROWS)
-            for k, v in result["breakdown"].items():
-                w.writerow([k, desc[k], f"{v['max_dh_m']:.4g}", f"{v['max_dV_mps']:.4g}",
-                            f"{v['max_dtheta_deg']:.4g}"])
+            for k, v in parts.items():
+                w.writerow([k, desc[k], f"{v.max_dh_m:.4g}", f"{v.max_dV_mps:.4g}",
+                            f"{v.max_dtheta_deg:.4g}"])
         files.append(str(bfile))
-    result.update({"chosen": chosen, "rows": rows, "files": files})
-    return result
+    return ValidationRun(
+        chosen=chosen.open_loop.figures,
+        chosen_closed_loop=None if chosen.closed_loop is None else chosen.closed_loop.figures,
+        rows=tuple(rows),
+        files=tuple(files),
+        breakdown=parts,
+    )

@@ -1,7 +1,7 @@
 """JSBSim itself as an exact aerodynamic source (landing configuration, Cm about the CG).
 
 Each point is evaluated by a reused, quiet JSBSim executive
-(:func:`ocp.jsbsim_exec.make_fdm`): initial conditions (position, altitude, Mach,
+(:func:`ocp.jsbsim.fdm.landing_fdm`): initial conditions (position, altitude, Mach,
 ``alpha``, ``theta = alpha``, ``q = 0``) and the elevator position are set, ``run_ic()``
 computes the aerodynamics, and the totals are read back:
 
@@ -29,8 +29,10 @@ import jsbsim
 import numpy as np
 
 from ocp.aero.base import AeroBox
-from ocp.jsbsim.b737 import _landing_fdm, _model_paths, elevator_range_rad, read_aero
-from ocp.jsbsim.fdm import FT, set_initial_state
+from ocp.jsbsim.aero import read_aero
+from ocp.jsbsim.b737 import elevator_range_rad
+from ocp.jsbsim.fdm import FT, landing_fdm, set_initial_state
+from ocp.jsbsim.tables import model_xml
 
 __all__ = ["JSBSimAeroSource", "DEFAULT_BOX"]
 
@@ -90,8 +92,8 @@ class JSBSimAeroSource:
         self._de_max = elevator_range_rad(aircraft, root)
         if self.box.delta_e[0] < -self._de_max - 1e-12 or self.box.delta_e[1] > self._de_max:
             raise ValueError(f"box.delta_e {self.box.delta_e}: outside +-{self._de_max} rad")
-        self._fdm = _landing_fdm(aircraft, root)
-        _, xml = _model_paths(aircraft, root)
+        self._fdm = landing_fdm(aircraft, root)
+        _, xml = model_xml(aircraft, root)
         self._rate_terms = _rate_functions(xml)
         if any(a != "PITCH" for a, _ in self._rate_terms):
             # Removing them from L and D would not remove their share of the CG transfer.

@@ -1,8 +1,7 @@
 """Figures of a Kriging aerodynamic database (matplotlib object API, no pyplot state).
 
 Leave-one-out plot, error map over alpha x delta_e and coefficient curves with the
-Kriging 95 % band, each optionally saved as ``.png`` or ``.svg``.  Everything here is
-also importable from :mod:`ocp.aero.database`.
+Kriging 95 % band, each optionally saved as ``.png`` or ``.svg``.
 """
 
 from __future__ import annotations

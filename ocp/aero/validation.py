@@ -3,7 +3,7 @@
 The Kriging means of an :class:`~ocp.aero.database.AeroDatabase` are compared with the
 exact source on alpha x delta_e grids (:func:`error_map`), and summarised with the
 database's own leave-one-out figures (:func:`validate_database`, the ``aero validate``
-command).  Everything here is also importable from :mod:`ocp.aero.database`.
+command).
 """
 
 from __future__ import annotations

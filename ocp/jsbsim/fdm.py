@@ -33,7 +33,12 @@ import jsbsim
 __all__ = [
     "FT",
     "KT",
+    "LB",
+    "LBF",
+    "SLUGFT2",
+    "IN",
     "make_fdm",
+    "landing_fdm",
     "quiet_jsbsim",
     "set_landing_configuration",
     "start_engines",
@@ -46,6 +51,10 @@ __all__ = [
 
 FT = 0.3048  # metres per foot
 KT = 1852.0 / 3600.0  # metres per second per knot
+LB = 0.45359237  # kg per pound mass
+LBF = 4.4482216152605  # N per pound force
+SLUGFT2 = 14.59390294 * FT**2  # kg m^2 per slug ft^2
+IN = 0.0254  # m per inch
 
 
 class _NullLogger(jsbsim.FGLogger):  # type: ignore[misc]
@@ -175,6 +184,16 @@ def set_controls(
             raise ValueError(f"throttle = {throttle}: must be in [0, 1]")
         for i in range(num_engines(fdm)):
             fdm[f"fcs/throttle-cmd-norm[{i}]"] = throttle
+
+
+def landing_fdm(aircraft: str = "737", root: str | Path | None = None) -> jsbsim.FGFDMExec:
+    """A quiet executive (:func:`make_fdm`) in the landing configuration, fuel frozen,
+    engines started (they run from the next ``run_ic()``)."""
+    fdm = make_fdm(aircraft, root)
+    set_landing_configuration(fdm)
+    freeze_fuel(fdm)
+    start_engines(fdm)
+    return fdm
 
 
 def num_engines(fdm: jsbsim.FGFDMExec) -> int:

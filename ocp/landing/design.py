@@ -16,30 +16,32 @@ from typing import Any
 
 import numpy as np
 
-from ocp.config import ConfigError, Key, parse_table
+from ocp.config import ConfigError, Key, field_values, parse_table, schema_of, tunable_tuple
 
 __all__ = ["DesignBox", "DESIGN_NAMES", "design_box_from_config", "DEFAULT_DESIGN_BOX"]
 
 DESIGN_NAMES = ("alpha0", "mach0", "theta0", "delta_e0")
 
-_KEYS = {
-    "alpha0_min": Key(2.0, "deg", -5.0, 15.0),
-    "alpha0_max": Key(7.0, "deg", -5.0, 15.0),
-    "mach0_min": Key(0.19, "-", 0.05, 0.9),
-    "mach0_max": Key(0.23, "-", 0.05, 0.9),
-    "theta0_min": Key(-1.0, "deg", -15.0, 20.0),
-    "theta0_max": Key(4.0, "deg", -15.0, 20.0),
-    "delta_e0_min": Key(-0.2, "rad", -0.5, 0.5),
-    "delta_e0_max": Key(-0.06, "rad", -0.5, 0.5),
-}
-
-
 @dataclass(frozen=True)
 class DesignBox:
-    """Lower and upper bounds of (alpha0 rad, mach0 -, theta0 rad, delta_e0 rad)."""
+    """Lower and upper bounds of (alpha0 rad, mach0 -, theta0 rad, delta_e0 rad).
 
-    lower: tuple[float, float, float, float]
-    upper: tuple[float, float, float, float]
+    The defaults (the ``[design]`` keys ``<name>_min`` and ``<name>_max``) are the
+    paper's box around the 737's trimmed approach (:data:`DEFAULT_DESIGN_BOX`).
+    """
+
+    lower: tuple[float, float, float, float] = tunable_tuple(
+        alpha0_min=Key(2.0, "deg", -5.0, 15.0, doc="lower bound of alpha(0)"),
+        mach0_min=Key(0.19, "-", 0.05, 0.9, doc="lower bound of Ma(0)"),
+        theta0_min=Key(-1.0, "deg", -15.0, 20.0, doc="lower bound of theta(0)"),
+        delta_e0_min=Key(-0.2, "rad", -0.5, 0.5, doc="lower bound of delta_e(0)"),
+    )
+    upper: tuple[float, float, float, float] = tunable_tuple(
+        alpha0_max=Key(7.0, "deg", -5.0, 15.0, doc="upper bound of alpha(0)"),
+        mach0_max=Key(0.23, "-", 0.05, 0.9, doc="upper bound of Ma(0)"),
+        theta0_max=Key(4.0, "deg", -15.0, 20.0, doc="upper bound of theta(0)"),
+        delta_e0_max=Key(-0.06, "rad", -0.5, 0.5, doc="upper bound of delta_e(0)"),
+    )
 
     def __post_init__(self) -> None:
         for name, lo, hi in zip(DESIGN_NAMES, self.lower, self.upper, strict=True):
@@ -60,18 +62,13 @@ class DesignBox:
         return self.lower_array + rng.random((n, 4)) * (self.upper_array - self.lower_array)
 
 
-DEFAULT_DESIGN_BOX = DesignBox(
-    lower=(np.radians(2.0), 0.19, np.radians(-1.0), -0.2),
-    upper=(np.radians(7.0), 0.23, np.radians(4.0), -0.06),
-)
+DEFAULT_DESIGN_BOX = DesignBox()
 
 
 def design_box_from_config(table: Mapping[str, Any] | None, prefix: str = "design") -> DesignBox:
     """Parse a ``[design]`` table (bounds with units) into a :class:`DesignBox`."""
-    v = parse_table(table, _KEYS, prefix)
-    lower = tuple(v[f"{n}_min"] for n in DESIGN_NAMES)
-    upper = tuple(v[f"{n}_max"] for n in DESIGN_NAMES)
-    for n, lo, hi in zip(DESIGN_NAMES, lower, upper, strict=True):
+    b = field_values(DesignBox, parse_table(table, schema_of(DesignBox), prefix))
+    for n, lo, hi in zip(DESIGN_NAMES, b["lower"], b["upper"], strict=True):
         if not lo < hi:
             raise ConfigError(f"{prefix}.{n}_min: must be below {prefix}.{n}_max")
-    return DesignBox(lower, upper)  # type: ignore[arg-type]
+    return DesignBox(**b)

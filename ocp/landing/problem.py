@@ -38,6 +38,7 @@ from typing import Literal
 import casadi as ca
 import numpy as np
 
+from ocp.config import tunable
 from ocp.model.dynamics import OUTPUT_NAMES, STATE_NAMES, LongitudinalDynamics
 from ocp.model.objectives import ObjectiveSpec, running_cost, terminal_cost
 from ocp.solver.collocation import HermiteSimpson, Transcription
@@ -92,19 +93,27 @@ class LandingOptions:
         Default normalizations of J and acc_max in the weighted objective.
     """
 
-    horizon: Literal["time", "distance"] = "time"
+    # Tunables are keys of the scenario's [ocp] table (ocp.landing.config); duration comes
+    # from [approach], the boxes from the aerodynamic database.
+    horizon: Literal["time", "distance"] = tunable(
+        "time",
+        choices=("time", "distance"),
+        doc="fixed final time (approach.duration) or fixed distance (free final time)",
+    )
     duration: float = 60.0
     duration_bounds: tuple[float, float] = (20.0, 200.0)
-    distance: float = 4000.0
-    h_floor: float = 15.0
-    V_min: float = 55.0
-    V_max: float = 110.0
+    distance: float = tunable(4000.0, "m", 10.0, 1e6, doc="distance to fly in 'distance' mode")
+    h_floor: float = tunable(15.0, "m", -100.0, 3000.0, doc="altitude floor")
+    V_min: float = tunable(55.0, "m/s", 1.0, 400.0, doc="lower airspeed bound")
+    V_max: float = tunable(110.0, "m/s", 1.0, 400.0, doc="upper airspeed bound")
     alpha_box: tuple[float, float] = (-np.inf, np.inf)
     mach_box: tuple[float, float] = (0.0, 1.0)
     delta_e_box: tuple[float, float] = (-np.inf, np.inf)
-    rate_regularization: float = 1e-4
-    J_ref: float = 1e4
-    acc_ref: float = 1.0
+    rate_regularization: float = tunable(
+        1e-4, "-", 0.0, 10.0, doc="weight of the squared normalized control rates"
+    )
+    J_ref: float = tunable(1e4, "-", 1e-9, 1e12, doc="normalization of J")
+    acc_ref: float = tunable(1.0, "m/s^2", 1e-6, 100.0, doc="normalization of acc_max")
 
 
 @dataclass(frozen=True, eq=False)

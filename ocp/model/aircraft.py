@@ -38,10 +38,11 @@ aerodynamic model (:class:`DerivativeAero`) and a density-lapse thrust model
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
+from ocp.aero.base import AeroBox
 from ocp.config import ConfigError, Key, load_toml, parse_table
 from ocp.model import atmosphere
 
@@ -54,7 +55,6 @@ __all__ = [
     "LapseThrust",
     "aircraft_from_toml",
     "aircraft_from_dict",
-    "default_aircraft",
 ]
 
 
@@ -145,6 +145,10 @@ class Aircraft:
         (JSBSim 737: 1/0.3); 0 when the source has no such mapping.
     metadata
         Free-form provenance (CG and reference-point locations, etc.).
+    aero_box
+        Validity box (alpha rad, Mach, delta_e rad) of the aerodynamic model when it is a
+        database fitted over a box (:func:`ocp.aero.kriging_aero.database_aircraft`);
+        None for models valid everywhere they are used.
     """
 
     name: str
@@ -159,17 +163,14 @@ class Aircraft:
     source: str = ""
     elevator_cmd_per_rad: float = 0.0
     metadata: Mapping[str, Any] = field(default_factory=dict)
+    aero_box: AeroBox | None = None
 
     def with_aero(self, aero: AeroModel, source: str | None = None) -> Aircraft:
         """Return a copy with another aerodynamic model (e.g. a Kriging database)."""
-        from dataclasses import replace
-
         return replace(self, aero=aero, source=self.source if source is None else source)
 
     def with_limits(self, **changes: float) -> Aircraft:
         """Return a copy with some limits changed (keyword names of :class:`Limits`)."""
-        from dataclasses import replace
-
         unknown = set(changes) - set(Limits.__dataclass_fields__)
         if unknown:
             raise ValueError(f"unknown limit {sorted(unknown)[0]!r}")
@@ -348,10 +349,3 @@ def aircraft_from_toml(path: str | Path) -> Aircraft:
         if not msg.startswith(str(path)):
             msg = f"{path}: {msg}"
         raise ConfigError(msg) from None
-
-
-def default_aircraft() -> Aircraft:
-    """The built-in default: the Boeing 737 of the installed ``jsbsim`` package."""
-    from ocp.jsbsim.b737 import load_jsbsim_737
-
-    return load_jsbsim_737()

@@ -35,6 +35,7 @@ from typing import Any
 
 import numpy as np
 
+from ocp.config import tunable
 from ocp.model import symbolic as sym
 from ocp.model.trajectory import Trajectory
 
@@ -67,10 +68,18 @@ class ObjectiveSpec:
         Weight of the final path-angle penalty ``phi``, 1/deg^2 (ours: 100).
     """
 
-    reference_angle: float | None = None
-    w_distance: float = 2.0
-    w_elevator: float = 0.04
-    w_terminal: float = 100.0
+    # The [objective] table writes the angle as a string, which the scenario resolves
+    # (it needs the glide slope): its default there is "glide_slope", here alpha(0).
+    reference_angle: float | None = tunable(
+        "glide_slope",
+        doc="'alpha0' (the paper), 'glide_slope', or a number of degrees as '3.5 deg'",
+        field_default=None,
+    )
+    w_distance: float = tunable(2.0, "-", 0.0, 1e6, doc="weight of the squared distance, 1/m^2")
+    w_elevator: float = tunable(0.04, "-", 0.0, 1e6, doc="weight of the elevator term, 1/deg^2")
+    w_terminal: float = tunable(
+        100.0, "-", 0.0, 1e9, doc="weight of the final path-angle penalty, 1/deg^2"
+    )
 
     def angle(self, alpha0: float) -> float:
         """The reference angle a0 (rad) for an approach starting at ``alpha0``."""

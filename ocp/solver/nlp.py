@@ -24,7 +24,9 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from ocp.config import tunable
 from ocp.solver.collocation import Transcription
+from ocp.solver.jit_cache import compiler_available, jit_options
 from ocp.solver.problem import OptimalControlProblem
 
 __all__ = ["SolverOptions", "Guess", "NLPResult", "Violation", "CollocationNLP"]
@@ -68,14 +70,25 @@ class SolverOptions:
         Raw IPOPT options, passed as given (keys without the ``ipopt.`` prefix).
     """
 
-    max_iter: int = 1000
-    tol: float = 1e-7
+    # Tunables are keys of the scenario's [solver] table (ocp.landing.config).
+    max_iter: int = tunable(1000, "-", 1, 100000, doc="IPOPT iteration limit")
+    tol: float = tunable(
+        1e-7, "-", 1e-14, 1e-2, doc="IPOPT tolerance (constraint violation tolerance 1e-6)"
+    )
     constr_viol_tol: float = 1e-6
-    print_level: int = 0
+    print_level: int = tunable(0, "-", 0, 12, doc="IPOPT verbosity")
     linear_solver: str = "mumps"
-    symbolic: str = "MX"
+    symbolic: str = tunable(
+        "MX",
+        choices=("MX", "SX"),
+        doc="NLP graph: MX (one mapped per-point function) or SX (all inlined)",
+    )
     expand: bool = False
-    jit: bool | None = None
+    jit: bool | None = tunable(
+        "auto",
+        choices={"auto": None, "on": True, "off": False},
+        doc="compile the per-point model to C (MX; cached on disk)",
+    )
     warm_mu_init: float = 1e-6
     warm_mu_strategy: str = "adaptive"
     ipopt_options: dict[str, Any] = field(default_factory=dict)
@@ -85,8 +98,6 @@ class SolverOptions:
 
         ``jit=None`` (default) compiles when the graph is MX and gcc is available.
         """
-        from ocp.solver.jit_cache import compiler_available, jit_options
-
         use = self.jit
         if use is None:
             use = self.symbolic == "MX" and compiler_available()

@@ -77,7 +77,7 @@ def compare_objectives(
 ) -> dict[str, float]:
     """J and acc_max of the plan and of the flown trajectory, same spec and reference.
 
-    Both use :func:`ocp.objectives.objectives` (trapezoid on each trajectory's own grid)
+    Both use :func:`ocp.model.objectives.objectives` (trapezoid on each trajectory's own grid)
     with the plan's initial elevator as ``delta_e0`` and the plan's initial point as the
     origin of the reference line, so the two J differ only by the flight.
     """
@@ -114,7 +114,7 @@ class ForcedEngine:
     """A thrust model whose engine state follows its throttle with a short lag.
 
     Wraps the aircraft's thrust (same ``T(power, mach, h)`` and thrust line) but has no
-    ``power_rate``: :class:`~ocp.dynamics.LongitudinalDynamics` then uses the first-order
+    ``power_rate``: :class:`~ocp.model.dynamics.LongitudinalDynamics` then uses the first-order
     lag of ``tau_up_s = tau_down_s = tau``, so a throttle history ``N2(t) + tau dN2/dt``
     forces ``power`` onto ``N2(t)``.  (Replacing only ``tau_*`` of a thrust model with its
     own ``power_rate`` would leave its rate-limited spool in place.)

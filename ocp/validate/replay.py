@@ -1,6 +1,6 @@
 """Replay of a planned approach in JSBSim's nonlinear 6-DoF Boeing 737.
 
-The plan is a :class:`~ocp.trajectory.Trajectory` (the optimizer's solution): its initial
+The plan is a :class:`~ocp.model.trajectory.Trajectory` (the optimizer's solution): its initial
 state starts JSBSim, its elevator and throttle histories drive JSBSim (open loop, or with
 a tracking controller added, see :mod:`ocp.validate.closed_loop`), and the wind field that
 the optimizer used is evaluated at JSBSim's *current* position at every step.
@@ -33,6 +33,7 @@ from typing import Any
 import jsbsim
 import numpy as np
 
+from ocp.jsbsim.engine import read_thrust
 from ocp.jsbsim.fdm import (
     FT,
     freeze_fuel,
@@ -85,7 +86,7 @@ def check_jsbsim_aircraft(aircraft: Any) -> None:
     ----------
     aircraft
         A scenario's ``aircraft.model`` string (``"jsbsim:737"`` or a TOML path) or an
-        :class:`~ocp.aircraft.Aircraft`.
+        :class:`~ocp.model.aircraft.Aircraft`.
 
     Raises
     ------
@@ -226,7 +227,7 @@ def plan_controls(plan: Trajectory, per_interval: int = 12) -> ControlHistory:
 
     A Hermite-Simpson solution lists nodes and interval midpoints (an odd number of samples
     with every odd sample at the middle of its neighbours); its controls are quadratic in
-    each interval (``ocp.solution.control_history``), so the parabola through the three
+    each interval (``ocp.landing.solution.control_history``), so the parabola through the three
     samples of an interval reproduces them exactly; it is sampled ``per_interval`` times.
     Other grids are interpolated linearly.  Duplicate times are dropped.
     """
@@ -257,7 +258,7 @@ def plan_controls(plan: Trajectory, per_interval: int = 12) -> ControlHistory:
 def _lag_rate(thrust: Any, power: float, throttle: float, h: float) -> float:
     if hasattr(thrust, "power_rate"):
         return float(thrust.power_rate(power, throttle, h))
-    # First-order lag with the up/down blend of ocp.dynamics (width 0.01).
+    # First-order lag with the up/down blend of ocp.model.dynamics (width 0.01).
     s = 0.5 * (1.0 + math.tanh((throttle - power) / 0.01))
     tau = thrust.tau_down_s + (thrust.tau_up_s - thrust.tau_down_s) * s
     return (throttle - power) / tau
@@ -418,7 +419,7 @@ def replay(
         Trajectory label.
     thrust
         The plan aircraft's thrust model for :func:`n2_command`; default read from the
-        JSBSim files (:func:`ocp.jsbsim_737.read_thrust`).
+        JSBSim files (:func:`ocp.jsbsim.engine.read_thrust`).
 
     Returns
     -------
@@ -429,8 +430,6 @@ def replay(
         u_ff = controls
     elif opts.engine_command == "n2":
         if thrust is None:
-            from ocp.jsbsim.b737 import read_thrust
-
             fdm0 = make_fdm(opts.aircraft, opts.root, opts.dt)
             thrust = read_thrust(fdm0, opts.aircraft, opts.root)
         u_ff = n2_command(plan, thrust, opts.dt)
