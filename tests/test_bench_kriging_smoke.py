@@ -22,8 +22,9 @@ pytestmark = pytest.mark.skipif(not DATCOM.is_file(), reason="DATCOM B-737 data 
 
 @pytest.fixture(scope="module")
 def bench():
-    spec = importlib.util.spec_from_file_location("bench_kriging",
-                                                  REPO / "benchmarks" / "bench_kriging.py")
+    spec = importlib.util.spec_from_file_location(
+        "bench_kriging", REPO / "benchmarks" / "bench_kriging.py"
+    )
     mod = importlib.util.module_from_spec(spec)
     sys.modules["bench_kriging"] = mod
     spec.loader.exec_module(mod)
@@ -52,9 +53,7 @@ def test_samples_are_seeded_and_replicates_differ(bench, datcom):
 
 
 def test_rebuilt_condition_numbers_match_each_library(bench, datcom):
-    # The anchors are the optional "bench" extra (pip install -e ".[bench]").
-    pytest.importorskip("sklearn")
-    pytest.importorskip("smt")
+    # scikit-learn and SMT are in the "test" extra (pip install -e ".[test]"): no skip.
     U = bench.samples(datcom, 15)
     y = datcom.fn(datcom.lower + U * (datcom.upper - datcom.lower))[:, 0]
     ours = bench.fit_ours(U, y, {})

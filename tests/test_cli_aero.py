@@ -14,6 +14,28 @@ from moo.cli.aero import register
 DATCOM = Path(__file__).resolve().parents[2] / "shared" / "data" / "datcom" / "B-737.out"
 SMALL = ["--n-initial", "12", "--n-max", "17"]
 
+# Accuracy of the SMALL databases (seed 0, 12 + 5 samples, 20 x 20 grid at the middle Mach),
+# measured: (LOO RMSE, grid RMSE, grid max error) in percent of each coefficient's range.
+# The bounds are 1.5 x these: a refit on another BLAS moves them by a few percent, a broken
+# database does not pass (predicting with length scales 1.5 x the fitted ones gives grid
+# max errors of 17, 16 and 45 %, all under the former 50 % bound).
+MEASURED_PCT = {
+    "jsbsim": {"CL": (1.73, 0.84, 4.30), "CD": (4.49, 2.46, 8.93), "Cm": (1.21, 0.49, 1.72)},
+    "datcom": {"CL": (1.45, 0.34, 1.53), "CD": (5.55, 1.84, 10.04), "Cm": (0.71, 0.56, 1.92)},
+}
+MARGIN = 1.5
+
+
+def _check_accuracy(outputs: dict, measured: dict) -> None:
+    assert set(outputs) == set(measured) == {"CL", "CD", "Cm"}
+    for c, o in outputs.items():
+        assert set(o) == {"loo_rmse_pct", "grid_rmse_pct", "grid_max_err_pct", "cond"}, c
+        loo, rmse, mx = measured[c]
+        assert 0.0 < o["loo_rmse_pct"] <= MARGIN * loo, (c, o)
+        assert 0.0 < o["grid_rmse_pct"] <= MARGIN * rmse, (c, o)
+        assert o["grid_rmse_pct"] <= o["grid_max_err_pct"] <= MARGIN * mx, (c, o)
+        assert o["cond"] >= 1.0, c
+
 
 @pytest.fixture(autouse=True)
 def _cache(tmp_path, monkeypatch):
@@ -30,8 +52,23 @@ def test_register_on_a_plain_parser():
     p = argparse.ArgumentParser()
     sub = p.add_subparsers(dest="command", required=True)
     register(sub, lambda sp: None)
-    args = p.parse_args(["aero", "validate", "--source", "datcom", "--file", "x.out",
-                         "--alpha-range", "-8", "16", "--delta-range", "-30", "30", "--json"])
+    args = p.parse_args(
+        [
+            "aero",
+            "validate",
+            "--source",
+            "datcom",
+            "--file",
+            "x.out",
+            "--alpha-range",
+            "-8",
+            "16",
+            "--delta-range",
+            "-30",
+            "30",
+            "--json",
+        ]
+    )
     assert args.source == "datcom" and args.alpha_range == [-8.0, 16.0]
     assert args.n_initial == 30 and args.n_max == 60 and args.seed == 0 and args.json
     with pytest.raises(SystemExit):
@@ -44,11 +81,7 @@ def test_validate_json_keys(capsys):
     obj = json.loads(out.strip().splitlines()[-1])
     assert set(obj) == {"source", "n_samples", "outputs"}
     assert obj["n_samples"] == 17 and obj["source"].startswith("JSBSim 737")
-    assert set(obj["outputs"]) == {"CL", "CD", "Cm"}
-    for c, o in obj["outputs"].items():
-        assert set(o) == {"loo_rmse_pct", "grid_rmse_pct", "grid_max_err_pct", "cond"}, c
-        assert 0.0 < o["grid_rmse_pct"] <= o["grid_max_err_pct"] < 50.0
-        assert o["cond"] >= 1.0
+    _check_accuracy(obj["outputs"], MEASURED_PCT["jsbsim"])
 
 
 def test_build_caches_and_reloads(capsys, tmp_path):
@@ -77,8 +110,9 @@ def test_bad_options_exit_2(capsys):
 
 
 def test_plot_writes_files(capsys, tmp_path):
-    rc, out, _ = _run(capsys, "aero", "plot", "--json", "--out", str(tmp_path / "figs"),
-                      "--n-grid", "10", *SMALL)
+    rc, out, _ = _run(
+        capsys, "aero", "plot", "--json", "--out", str(tmp_path / "figs"), "--n-grid", "10", *SMALL
+    )
     assert rc == 0
     files = json.loads(out.strip().splitlines()[-1])["files"]
     assert set(files) == {"loo", "error_map", "curves"}
@@ -88,9 +122,22 @@ def test_plot_writes_files(capsys, tmp_path):
 
 @pytest.mark.skipif(not DATCOM.is_file(), reason="shared DATCOM data absent")
 def test_validate_datcom(capsys):
-    rc, out, _ = _run(capsys, "aero", "validate", "--source", "datcom", "--file", str(DATCOM),
-                      "--json", "-v", "--n-grid", "20", *SMALL)
+    rc, out, _ = _run(
+        capsys,
+        "aero",
+        "validate",
+        "--source",
+        "datcom",
+        "--file",
+        str(DATCOM),
+        "--json",
+        "-v",
+        "--n-grid",
+        "20",
+        *SMALL,
+    )
     assert rc == 0
     assert "Mach 0.2" in out
     obj = json.loads(out.strip().splitlines()[-1])
     assert obj["source"] == "datcom:B-737.out@M0.2" and obj["n_samples"] == 17
+    _check_accuracy(obj["outputs"], MEASURED_PCT["datcom"])

@@ -26,7 +26,29 @@ def test_trim_is_an_equilibrium(example_dyn, trim):
     assert out["alpha"] == pytest.approx(trim.alpha, abs=1e-12)
     assert out["gamma"] == pytest.approx(GAMMA, abs=1e-12)
     assert out["acc"] < 1e-9
-    assert out["load_factor"] == pytest.approx(np.cos(GAMMA) - 0.0, abs=0.01)
+    # In equilibrium the aerodynamic force balances the weight's body-normal part:
+    # n = cos(theta) = 0.99696 here (cos(gamma) = 0.99863 and 1 are 100x the tolerance off).
+    assert out["load_factor"] == pytest.approx(np.cos(trim.theta), abs=1e-5)
+
+
+def test_load_factor_is_the_body_normal_specific_force(example_dyn):
+    """n = -(a - g) . z_b / g0, with z_b = (sin theta, -cos theta) in (x, h): thrust acts
+    along x_b and adds nothing.  Checked in a trimmed climb at theta = 12.1 deg, where
+    n = cos(theta) = 0.9776 differs from cos(gamma) = 0.9976, cos(alpha) = 0.9899 and 1 by
+    0.012 to 0.022, and at a state far from equilibrium (pitching, sinking, gusty)."""
+    climb = trim_glide(example_dyn, 70.0, np.radians(4.0), 400.0)
+    assert np.degrees(climb.theta) == pytest.approx(12.15, abs=0.01)
+    _, out = example_dyn.evaluate(climb.state, climb.control, wind_scale=0.0)
+    assert out["load_factor"] == pytest.approx(np.cos(climb.theta), abs=1e-6)
+    for other in (np.cos(climb.gamma), np.cos(climb.alpha), 1.0):
+        assert abs(other - np.cos(climb.theta)) > 0.01
+    dyn = LongitudinalDynamics(example_dyn.aircraft, wind=UniformWind(-6.0, 2.0))
+    x = climb.state + np.array([0.0, -50.0, 4.0, -6.0, 0.05, 0.03, -0.2])
+    xdot, out = dyn.evaluate(x, climb.control + np.array([-0.05, 0.2]))
+    theta, g0 = x[4], dyn.g0
+    n = (-xdot[2] * np.sin(theta) + (xdot[3] + g0) * np.cos(theta)) / g0
+    assert abs(n - np.cos(theta)) > 0.05  # not an equilibrium
+    assert out["load_factor"] == pytest.approx(n, abs=1e-9)
 
 
 def test_trimmed_glide_stays_on_glide_path(example_dyn, trim):

@@ -1,9 +1,11 @@
-"""JSBSimAeroSource: JSBSim as the exact source, against the symbolic 737 model."""
+"""JSBSimAeroSource: JSBSim as the exact source, against the symbolic 737 model.
+
+Its cost per point (target < 1 ms) is measured by benchmarks/bench_surrogate_timing.py.
+"""
 
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -80,12 +82,3 @@ def test_dynamic_derivatives_match_jsbsim(src):
     q_hat = 0.04 * fdm["aero/ci2vel"]
     assert (m[1] - m[0]) / qsc / q_hat == pytest.approx(d["Cmq"], rel=1e-9)
     assert d["Cmadot"] < 0.0
-
-
-def test_speed_per_point(src):
-    X = _points(300, 2)
-    t0 = time.perf_counter()
-    src.evaluate(X)
-    per_point = (time.perf_counter() - t0) / len(X)
-    print(f"JSBSimAeroSource: {per_point * 1e6:.1f} us per point")
-    assert per_point < 1e-3

@@ -94,7 +94,13 @@ def test_infeasible_scenario_reports_named_constraints(setup):
     res = bad.solve(bad.params(trim.state, trim.delta_e, trim.throttle))
     assert not res.success
     assert "Infeasible" in res.status or "Restoration" in res.status
-    assert any("initial h" in v.name or "h" in v.name for v in res.violations)
+    # The floor (400 m) is above the initial altitude (300 m).  IPOPT keeps the state bound
+    # h >= h_floor at every node, so what breaks is the initial-value constraint h(0) = h0,
+    # by the whole 100 m: it is named, largest, and has no time (a boundary constraint).
+    assert trim.state[1] == pytest.approx(300.0)
+    worst = res.violations[0]
+    assert worst.name == "boundary initial h" and worst.t is None
+    assert worst.value == pytest.approx(400.0 - trim.state[1], abs=1e-3)
 
 
 @pytest.mark.parametrize("make", [lambda: Radau(10, degree=3), lambda: Trapezoidal(40)])

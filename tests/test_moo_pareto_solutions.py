@@ -15,8 +15,13 @@ from ocp.scenario import load_scenario
 
 
 def test_knee_of_a_front():
-    F = np.array([[1.0, 10.0], [2.0, 3.0], [3.0, 2.5], [10.0, 1.0]])
-    assert knee_index(F) in (1, 2)
+    # Five points of a front, not in J order.  Ranks (0 .. 1 per objective) put the knee at
+    # the middle point (J = 50: rank distance 0.71 against 0.79 and 1.0 for the others),
+    # which is unique; the raw objectives would pick (1, 5), single argsorts row 0 or 4.
+    F = np.array([[100.0, 0.5], [0.1, 9.0], [1000.0, 0.1], [50.0, 4.0], [1.0, 5.0]])
+    assert knee_index(F) == 3
+    order = np.array([4, 2, 0, 3, 1])
+    assert knee_index(F[order]) == int(np.flatnonzero(order == 3)[0])
 
 
 def test_pareto_run_writes_front_trajectories_and_validates(tmp_path):
@@ -25,8 +30,9 @@ def test_pareto_run_writes_front_trajectories_and_validates(tmp_path):
     path = tmp_path / "tiny.toml"
     path.write_text(TINY)
     out = tmp_path / "run"
-    s = run_study(load_scenario(path), "ocp-nsga2", out, workers=1, plots=False,
-                  pop=6, generations=2, seed=3)
+    s = run_study(
+        load_scenario(path), "ocp-nsga2", out, workers=1, plots=False, pop=6, generations=2, seed=3
+    )
     files = sorted((out / "pareto").glob("*.csv"))
     assert len(files) == s["n_pareto"] >= 1
     keys = [row["key"] for row in csv.DictReader((out / "pareto.csv").open())]

@@ -3,7 +3,9 @@ recorded, results do not depend on the number of workers, Dask equals the pool."
 
 from __future__ import annotations
 
+import csv
 import json
+import os
 
 import numpy as np
 import pytest
@@ -26,13 +28,49 @@ def tiny(tmp_path_factory):
 
 def _rows(folder):
     with RunStore.open(folder) as st:
-        return {r.key: (tuple(r.x), r.J, r.acc_max, r.status, r.iterations, r.warm_key)
-                for r in st.records()}
+        return {
+            r.key: (tuple(r.x), r.J, r.acc_max, r.status, r.iterations, r.warm_key)
+            for r in st.records()
+        }
 
 
 def _front(folder):
     with RunStore.open(folder) as st:
         return np.array([r.objectives for r in st.records() if r.success])
+
+
+def _hv_by_hand(F, J_min=1e-4, J_max=1e8, acc_hi=10.0):
+    """Hypervolume of raw ``F = [[J, acc_max], ...]`` without moo.metrics: the staircase
+    area up to the reference point (1, 1) of (log10 J from J_min to J_max, acc_max/acc_hi)
+    (the documented normalization, defaults of the [moo] hv_* keys)."""
+    f1 = np.maximum(np.log10(F[:, 0] / J_min) / np.log10(J_max / J_min), 0.0)
+    f2 = F[:, 1] / acc_hi
+    area, best = 0.0, 1.0
+    for a, b in sorted(zip(f1, f2, strict=True)):
+        if a < 1.0 and b < best:
+            area += (1.0 - a) * (best - b)
+            best = b
+    return area
+
+
+def _non_dominated_keys(folder):
+    with RunStore.open(folder) as st:
+        recs = [r for r in st.records() if r.success]
+
+    def dominated(r):
+        return any(
+            o.J <= r.J and o.acc_max <= r.acc_max and (o.J, o.acc_max) != (r.J, r.acc_max)
+            for o in recs
+        )
+
+    return {r.key for r in recs if not dominated(r)}
+
+
+# Measured (this repository, CasADi/IPOPT of the dev venv, 2 cores) for TINY, pop 6, 2 generations,
+# seed 3.  The tolerance 1e-3 admits J changes of ~3 % on another BLAS/platform; another
+# front (another optimum, objective or normalization) moves the value by more.
+HV_OCP_NSGA2 = 0.5395083
+HV_GA_BASELINE = 0.1754354
 
 
 @pytest.fixture(scope="module")
@@ -45,7 +83,16 @@ def serial_run(tiny, tmp_path_factory):
 def test_ocp_run_summary_and_warm_starts(serial_run):
     out, s = serial_run
     assert s["evaluations_total"] == 12 and s["evaluations_new"] == 12
-    assert s["failed"] == 0 and 0.5 < s["hypervolume"] < 1.0
+    assert s["failed"] == 0
+    # The stored front (pareto.csv) is the non-dominated set of the evaluations, and the
+    # summary's hypervolume is that front's area, recomputed here without moo.metrics.
+    with (out / "pareto.csv").open() as fh:
+        front = list(csv.DictReader(fh))
+    assert {r["key"] for r in front} == _non_dominated_keys(out)
+    assert s["n_pareto"] == len(front) == 4
+    F = np.array([[float(r["J"]), float(r["acc_max"])] for r in front])
+    assert s["hypervolume"] == pytest.approx(_hv_by_hand(F), abs=1e-8)  # CSV: 10 digits
+    assert s["hypervolume"] == pytest.approx(HV_OCP_NSGA2, abs=1e-3)
     rows = _rows(out)
     # generation 0 cold, generation 1 warm-started from generation 0 only
     assert all(r[5] is None for k, r in rows.items() if k.startswith("g0000"))
@@ -56,8 +103,9 @@ def test_ocp_run_summary_and_warm_starts(serial_run):
 @pytest.mark.slow
 def test_results_do_not_depend_on_workers(serial_run, tiny, tmp_path):
     out, _ = serial_run
-    s2 = run_study(tiny, "ocp-nsga2", tmp_path / "two", workers=2, plots=False, pop=6,
-                   generations=2, seed=3)
+    s2 = run_study(
+        tiny, "ocp-nsga2", tmp_path / "two", workers=2, plots=False, pop=6, generations=2, seed=3
+    )
     assert s2["evaluations_total"] == 12
     assert _rows(tmp_path / "two") == _rows(out)
 
@@ -65,25 +113,41 @@ def test_results_do_not_depend_on_workers(serial_run, tiny, tmp_path):
 @pytest.mark.slow
 def test_dask_cluster_gives_the_pool_results(serial_run, tiny, tmp_path):
     distributed = pytest.importorskip("distributed")
-    from moo.parallel import DaskExecutor
-    from moo.studies.runs import Session, run_ga
 
     out, _ = serial_run
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  host="127.0.0.1", dashboard_address=None) as cluster:
-        s = run_study(tiny, "ocp-nsga2", tmp_path / "dask", scheduler=cluster.scheduler_address,
-                      plots=False, pop=6, generations=2, seed=3)
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
+        s = run_study(
+            tiny,
+            "ocp-nsga2",
+            tmp_path / "dask",
+            scheduler=cluster.scheduler_address,
+            plots=False,
+            pop=6,
+            generations=2,
+            seed=3,
+        )
+        with distributed.Client(cluster) as client:
+            worker_pids = set(client.run(os.getpid).values())
     assert s["evaluations_total"] == 12
     assert _rows(tmp_path / "dask") == _rows(out)
-    assert RunSettings and Session and run_ga and DaskExecutor  # public names exist
+    # ... and the evaluations really ran on the cluster's worker processes.
+    with RunStore.open(tmp_path / "dask") as st:
+        pids = {r.extra["pid"] for r in st.records()}
+    assert len(worker_pids) == 2 and os.getpid() not in worker_pids
+    assert pids <= worker_pids
 
 
 def test_ocp_front_dominates_the_paper_baseline(serial_run, tiny, tmp_path):
     out, s = serial_run
-    b = run_study(tiny, "ga-baseline", tmp_path / "ga", workers=1, plots=False, pop=6,
-                  generations=2, seed=3)
+    b = run_study(
+        tiny, "ga-baseline", tmp_path / "ga", workers=1, plots=False, pop=6, generations=2, seed=3
+    )
     ocp_F, ga_F = _front(out), _front(tmp_path / "ga")
     assert dominates_front(ocp_F, ga_F) == 1.0
+    assert b["hypervolume"] == pytest.approx(_hv_by_hand(ga_F), abs=1e-12)
+    assert b["hypervolume"] == pytest.approx(HV_GA_BASELINE, abs=1e-3)
     assert s["hypervolume"] > b["hypervolume"] + 0.3
     assert ocp_F[pareto_mask(ocp_F)][:, 0].min() < 0.01 * ga_F[:, 0].min()
 
@@ -92,8 +156,7 @@ def test_failed_solves_are_recorded_not_fatal(tiny, tmp_path):
     path = tmp_path / "hard.toml"
     path.write_text(TINY + "[solver]\nmax_iter = 3\n")
     sc = load_scenario(path)
-    s = run_study(sc, "ocp-nsga2", tmp_path / "hard", workers=1, plots=False, pop=4,
-                  generations=1)
+    s = run_study(sc, "ocp-nsga2", tmp_path / "hard", workers=1, plots=False, pop=4, generations=1)
     assert s["evaluations_total"] == 4 and s["failed"] == 4
     with RunStore.open(tmp_path / "hard") as st:
         statuses = {r.status for r in st.records()}
@@ -119,8 +182,9 @@ def test_sweeps_and_kriging_baseline(tiny, tmp_path):
     assert recs["eps-0001"].warm_key == "eps-0000"
     w = run_study(tiny, "weighted-sweep", tmp_path / "ws", plots=False, evaluations=4)
     assert w["evaluations_total"] == 4
-    k = run_study(tiny, "ga-kriging", tmp_path / "kr", workers=1, plots=False, pop=6,
-                  evaluations=12)
+    k = run_study(
+        tiny, "ga-kriging", tmp_path / "kr", workers=1, plots=False, pop=6, evaluations=12
+    )
     assert k["evaluations_total"] == 12
     with RunStore.open(tmp_path / "kr") as st:
         gens = sorted({r.generation for r in st.records()})
@@ -134,12 +198,35 @@ def test_moo_table_is_validated(tmp_path):
         make_settings(load_scenario(path), "ocp-nsga2")
 
 
-SUMMARY_KEYS = ["run_dir", "method", "evaluations_total", "evaluations_new", "failed",
-                "n_pareto", "hypervolume", "wall_s"]
-SETTINGS_KEYS = ["method", "seed", "pop", "generations", "evaluations", "wind_scale",
-                 "w_bounds", "box_lower", "box_upper", "kriging_initial", "kriging_infill",
-                 "kriging_generations", "kriging_log_J", "sweep_points", "hv",
-                 "scenario_source", "scenario_doc"]
+SUMMARY_KEYS = [
+    "run_dir",
+    "method",
+    "evaluations_total",
+    "evaluations_new",
+    "failed",
+    "n_pareto",
+    "hypervolume",
+    "wall_s",
+]
+SETTINGS_KEYS = [
+    "method",
+    "seed",
+    "pop",
+    "generations",
+    "evaluations",
+    "wind_scale",
+    "w_bounds",
+    "box_lower",
+    "box_upper",
+    "kriging_initial",
+    "kriging_infill",
+    "kriging_generations",
+    "kriging_log_J",
+    "sweep_points",
+    "hv",
+    "scenario_source",
+    "scenario_doc",
+]
 
 
 def test_run_summary_is_typed_and_keeps_its_json(serial_run):
@@ -152,7 +239,8 @@ def test_run_summary_is_typed_and_keeps_its_json(serial_run):
     d = summ.to_json()
     assert list(d) == SUMMARY_KEYS and d["evaluations_new"] == 0
     assert {k: v for k, v in d.items() if k not in ("evaluations_new", "wall_s")} == {
-        k: v for k, v in s.items() if k not in ("evaluations_new", "wall_s")}
+        k: v for k, v in s.items() if k not in ("evaluations_new", "wall_s")
+    }
 
 
 def test_settings_json_keeps_its_keys_and_values(serial_run, tiny):

@@ -1,7 +1,5 @@
 """Tests of Kriging(kernel="auto"): per-output choice of kernel and nugget mode by LOO."""
 
-import time
-
 import numpy as np
 import pytest
 
@@ -12,8 +10,7 @@ BOX = np.array([[-1.0, 1.0], [0.0, 2.0]])
 
 def mixed(X):
     """Output 0 analytic (Gaussian kernel wins), output 1 with a kink (|x| ridge)."""
-    return np.c_[np.sin(1.5 * X[:, 0]) + 0.3 * X[:, 1] ** 2,
-                 np.abs(X[:, 0] - 0.1) + 0.2 * X[:, 1]]
+    return np.c_[np.sin(1.5 * X[:, 0]) + 0.3 * X[:, 1] ** 2, np.abs(X[:, 0] - 0.1) + 0.2 * X[:, 1]]
 
 
 @pytest.fixture(scope="module")
@@ -50,8 +47,9 @@ def test_auto_better_than_fixed_gaussian_on_kink():
     yt = mixed(Xt)[:, 1]
     err = {}
     for kern in ("gaussian", "auto"):
-        m = Kriging(kernel=kern, optimize_nugget="auto" if kern == "auto" else False,
-                    bounds=BOX).fit(X, mixed(X)[:, 1])
+        m = Kriging(
+            kernel=kern, optimize_nugget="auto" if kern == "auto" else False, bounds=BOX
+        ).fit(X, mixed(X)[:, 1])
         err[kern] = np.sqrt(np.mean((m.predict(Xt) - yt) ** 2))
     assert err["auto"] < 0.8 * err["gaussian"]
 
@@ -59,8 +57,7 @@ def test_auto_better_than_fixed_gaussian_on_kink():
 def test_auto_model_export_persistence_and_with_data(auto_model, tmp_path):
     Xt = latin_hypercube(30, BOX, seed=5)
     f = to_casadi(auto_model)
-    np.testing.assert_allclose(np.asarray(f.map(30)(Xt.T)).T, auto_model.predict(Xt),
-                               atol=1e-10)
+    np.testing.assert_allclose(np.asarray(f.map(30)(Xt.T)).T, auto_model.predict(Xt), atol=1e-10)
     m2 = load_model(save_model(auto_model, tmp_path / "m"))
     assert [k.name for k in m2.kernels_] == ["gaussian", "matern52"]
     np.testing.assert_array_equal(m2.predict(Xt), auto_model.predict(Xt))
@@ -71,18 +68,12 @@ def test_auto_model_export_persistence_and_with_data(auto_model, tmp_path):
     np.testing.assert_allclose(m3.length_scale_, auto_model.length_scale_)
 
 
-def test_auto_fit_time_and_validation():
+def test_auto_validation():
+    # The cost of "auto" against one fit (target < 8x + 0.2 s, about 3x measured) is
+    # measured by benchmarks/bench_surrogate_timing.py, not asserted here.
     X = latin_hypercube(60, BOX, seed=3)
     y = mixed(X)
-    Kriging().fit(X, y)  # warm-up
-    t0 = time.perf_counter()
-    Kriging().fit(X, y)
-    t_one = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    Kriging(kernel="auto", optimize_nugget="auto").fit(X, y)
-    t_auto = time.perf_counter() - t0
-    assert t_auto < 8.0 * t_one + 0.2  # measured about 3x (4 candidates, fewer starts)
-    with pytest.raises(ValueError, match="auto"):
+    with pytest.raises(ValueError, match="kernel='auto' needs optimizer='L-BFGS-B'"):
         Kriging(kernel="auto", optimizer=None).fit(X, y)
     with pytest.raises(ValueError, match="not supported"):
         Kriging(kernel="cubic").fit(X, y)

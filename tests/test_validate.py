@@ -6,6 +6,7 @@ import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -14,8 +15,10 @@ pytest.importorskip("jsbsim")
 
 from moo.studies.validate import JSON_KEYS
 from ocp.model.dynamics import LongitudinalDynamics
+from ocp.model.objectives import objectives
 from ocp.model.simulate import ControlHistory, Simulator
 from ocp.model.trajectory import Trajectory
+from ocp.scenario import load_scenario
 from ocp.validate import ReplayOptions, check_jsbsim_aircraft, plan_controls, replay
 from ocp.validate.closed_loop import TrackingController
 from ocp.validate.compare import deviation
@@ -47,8 +50,9 @@ def trimmed_plan(dyn737):
 
     tr = trim_glide(dyn737, V0, -np.radians(3.0), 300.0)
     t = np.linspace(0.0, DURATION, int(DURATION / 0.1) + 1)
-    return Simulator(dyn737).run(tr.state, t, ControlHistory.constant(tr.control),
-                                 wind_scale=0.0, label="model")
+    return Simulator(dyn737).run(
+        tr.state, t, ControlHistory.constant(tr.control), wind_scale=0.0, label="model"
+    )
 
 
 def test_still_air_trimmed_approach_matches_model(trimmed_plan):
@@ -83,8 +87,11 @@ def test_no_listening_socket_and_no_files(trimmed_plan, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     replay(trimmed_plan, None, duration=2.0)
     me = psutil.Process()
-    conns = me.net_connections(kind="inet") if hasattr(me, "net_connections") else \
-        me.connections(kind="inet")
+    conns = (
+        me.net_connections(kind="inet")
+        if hasattr(me, "net_connections")
+        else me.connections(kind="inet")
+    )
     assert not [c for c in conns if c.status == psutil.CONN_LISTEN]
     assert not [c for c in conns if c.laddr and c.laddr.port in (5137, 5138, 5139)]
     for table in ("/proc/net/tcp", "/proc/net/tcp6", "/proc/net/udp", "/proc/net/udp6"):
@@ -172,14 +179,27 @@ def test_cli_json_keys(tmp_path, trimmed_plan, monkeypatch, capsys):
     (run / "pareto").mkdir()
     trimmed_plan.to_csv(run / "pareto" / "p0.csv")
     out = tmp_path / "val"
-    rc = cli.main(["validate", str(run), "--json", "--closed-loop", "--all", "--no-plots",
-                   "--out", str(out)])
+    rc = cli.main(
+        ["validate", str(run), "--json", "--closed-loop", "--all", "--no-plots", "--out", str(out)]
+    )
     assert rc == 0
     obj = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert set(obj) == {*JSON_KEYS, "closed_loop"}
     assert set(obj["closed_loop"]) == set(JSON_KEYS)
     assert obj["max_dh_m"] < 0.3 and obj["closed_loop"]["max_dh_m"] < 0.3
-    assert obj["J_jsbsim"] >= 0.0
+    # The objectives are the plan's and the flight's, each recomputed here from its own
+    # trajectory (the plan in memory, not the CSV the command read; a fresh replay): the
+    # CSV round trip changes J by ~1e-8.  They differ (-0.6 % measured: the flight is
+    # 5 mm lower), so the JSBSim figures cannot be the plan's own.
+    spec = load_scenario(run / "scenario.toml").objective
+    de0 = float(trimmed_plan["delta_e"][0])
+    plan_o = objectives(trimmed_plan, spec, delta_e0=de0)
+    flown_o = objectives(replay(trimmed_plan, None).trajectory, spec, delta_e0=de0)
+    assert obj["J_opt"] == pytest.approx(plan_o.J, rel=1e-6)
+    assert obj["acc_max_opt"] == pytest.approx(plan_o.acc_max, rel=1e-6)
+    assert obj["J_jsbsim"] == pytest.approx(flown_o.J, rel=1e-6)
+    assert obj["acc_max_jsbsim"] == pytest.approx(flown_o.acc_max, rel=1e-6)
+    assert abs(obj["J_jsbsim"] - obj["J_opt"]) > 1e-3 * obj["J_opt"]
     rows = (out / "deviations.csv").read_text().splitlines()
     assert len(rows) == 1 + 4  # solution and one Pareto point, open and closed loop
     rc = cli.main(["validate", str(run), "--json", "--no-plots", "--out", str(out)])
@@ -193,6 +213,18 @@ def test_cli_refusal_is_one_line(tmp_path, trimmed_plan, monkeypatch, capsys):
     assert cli.main(["validate", str(run), "--json"]) == 2
     err = capsys.readouterr().err.strip()
     assert "my_plane.toml" in err and len(err.splitlines()) == 1
+
+
+@dataclass(frozen=True)
+class _CLOffset:
+    """An aerodynamic model with a constant lift-coefficient error (floats and CasADi)."""
+
+    base: Any
+    dCL: float
+
+    def __call__(self, alpha, mach, delta_e, q_hat, alpha_dot_hat, h_agl):
+        CL, CD, Cm = self.base(alpha, mach, delta_e, q_hat, alpha_dot_hat, h_agl)
+        return CL + self.dCL, CD, Cm
 
 
 @pytest.fixture(scope="module")
@@ -232,10 +264,23 @@ def test_breakdown_rows_isolate_engine_and_airframe(spool_plan, dyn737):
 
     ac = dyn737.aircraft
     b_thr = breakdown(spool_plan, None, ac, ac, ReplayOptions(engine_command="throttle"))
-    b_n2 = breakdown(spool_plan, None, ac, ac)
+    jsb = replay(spool_plan, None).trajectory
+    b_n2 = breakdown(spool_plan, None, ac, ac, jsbsim=jsb)
     for b in (b_thr, b_n2):
-        assert b["aero_database"].max_dh_m < 1e-6  # same model twice
+        assert b["aero_database"].max_dh_m < 1e-6  # no database error: nothing to attribute
         assert b["airframe"].max_dh_m < 0.1
+    # A known "database error" (CL + 0.01 everywhere in the optimizer's aircraft) lands in
+    # the aero-database row and nowhere else.  The plan was flown with the exact model, so
+    # that row must equal the transcription row (plan vs the offset model) up to the exact
+    # model's own re-simulation error (6e-5 m measured); 3.57 m measured after 14 s.
+    off = ac.with_aero(_CLOffset(ac.aero, 0.01))
+    b_off = breakdown(spool_plan, None, off, ac, jsbsim=jsb)
+    assert b_off["aero_database"].max_dh_m > 2.0
+    assert b_off["aero_database"].max_dh_m == pytest.approx(
+        b_off["transcription"].max_dh_m, abs=10 * b_n2["transcription"].max_dh_m + 1e-4
+    )
+    for row in ("spool", "airframe", "total"):  # rows without the optimizer's aircraft
+        assert b_off[row] == b_n2[row], row
     assert b_thr["spool"].max_dh_m > 3 * b_thr["airframe"].max_dh_m
     assert b_n2["spool"].max_dh_m < 0.5 * b_thr["spool"].max_dh_m
     # The forced engine state follows the given history.

@@ -1,0 +1,120 @@
+"""Timing targets that the tests no longer assert (they flake on a loaded machine).
+
+Two measurements, each the median of ``--runs`` repetitions after a warm-up:
+
+* ``Kriging(kernel="auto", optimize_nugget="auto")`` against one default ``Kriging()`` fit
+  on the same data: 60 Latin-hypercube points in [-1, 1] x [0, 2] (seed 3), two outputs
+  (a smooth one and one with a kink, as ``tests/test_surrogate_auto.py``).  Target:
+  ``t_auto < 8 t_one + 0.2 s`` (4 candidate fits with fewer starts; measured 1.7x:
+  172 ms and 295 ms on a 2-core Xeon at 2.0 GHz).
+* ``ocp.aero.jsbsim_source.JSBSimAeroSource.evaluate`` on 300 points of its default box
+  (alpha, Mach, delta_e; seed 2, away from the table kinks, as
+  ``tests/test_jsbsim_source.py``).  Target: below 1 ms per point (measured 100 us on the
+  same machine).
+
+Run from the repository root::
+
+    python benchmarks/bench_surrogate_timing.py [--runs 5]
+
+Prints the machine, the problem sizes, every median and PASS/FAIL against the targets;
+exit status 0 whatever the verdicts (a benchmark, not a test).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import jsbsim
+import numpy as np
+
+from ocp.aero.jsbsim_source import DEFAULT_BOX, JSBSimAeroSource
+from surrogate import Kriging, latin_hypercube
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _machine import cpu_model  # noqa: E402
+
+BOX = np.array([[-1.0, 1.0], [0.0, 2.0]])
+N_FIT = 60
+N_POINTS = 300
+AUTO_RATIO_MAX, AUTO_OFFSET_S = 8.0, 0.2  # t_auto < 8 t_one + 0.2 s
+PER_POINT_MAX_S = 1e-3
+
+
+def mixed(X: np.ndarray) -> np.ndarray:
+    """Output 0 analytic, output 1 with a kink (|x| ridge), shape (n, 2)."""
+    return np.c_[np.sin(1.5 * X[:, 0]) + 0.3 * X[:, 1] ** 2, np.abs(X[:, 0] - 0.1) + 0.2 * X[:, 1]]
+
+
+def source_points(n: int, seed: int) -> np.ndarray:
+    """``n`` points of the JSBSim source's box, away from the alpha kinks, (n, 3)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < n:
+        x = DEFAULT_BOX.lower + rng.random(3) * (DEFAULT_BOX.upper - DEFAULT_BOX.lower)
+        if all(abs(x[0] - k) > 0.04 for k in (0.0, 0.23, 0.26)) and abs(x[2]) > 0.02:
+            out.append(x)
+    return np.array(out)
+
+
+def median_time(fn: Callable[[], object], runs: int) -> float:
+    """Median wall time (s) of ``runs`` calls of ``fn`` after one warm-up call."""
+    fn()
+    times = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def _verdict(ok: bool) -> str:
+    return "PASS" if ok else "FAIL"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument("--runs", type=int, default=5, help="repetitions per median (default 5)")
+    args = ap.parse_args()
+    threads = os.environ.get("OMP_NUM_THREADS", "unset")
+    print(
+        f"machine: {cpu_model()}, {os.cpu_count()} cores, Python "
+        f"{platform.python_version()}, numpy {np.__version__}, jsbsim {jsbsim.__version__}, "
+        f"OMP_NUM_THREADS={threads}"
+    )
+    print(f"medians of {args.runs} runs after one warm-up")
+
+    X = latin_hypercube(N_FIT, BOX, seed=3)
+    y = mixed(X)
+    t_one = median_time(lambda: Kriging().fit(X, y), args.runs)
+    t_auto = median_time(
+        lambda: Kriging(kernel="auto", optimize_nugget="auto").fit(X, y), args.runs
+    )
+    limit = AUTO_RATIO_MAX * t_one + AUTO_OFFSET_S
+    print(
+        f"Kriging fit, n = {N_FIT} points, d = 2 inputs, 2 outputs: one fit "
+        f"{t_one * 1e3:.1f} ms, kernel='auto' {t_auto * 1e3:.1f} ms "
+        f"({t_auto / t_one:.1f}x); target < {AUTO_RATIO_MAX:g} x one + {AUTO_OFFSET_S:g} s "
+        f"= {limit * 1e3:.0f} ms: {_verdict(t_auto < limit)}"
+    )
+
+    src = JSBSimAeroSource()
+    P = source_points(N_POINTS, 2)
+    t_src = median_time(lambda: src.evaluate(P), args.runs)
+    per_point = t_src / N_POINTS
+    print(
+        f"JSBSimAeroSource.evaluate, {N_POINTS} points: {per_point * 1e6:.1f} us per point; "
+        f"target < {PER_POINT_MAX_S * 1e6:.0f} us: {_verdict(per_point < PER_POINT_MAX_S)}"
+    )
+
+
+if __name__ == "__main__":
+    main()
