@@ -53,8 +53,7 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 
-__all__ = ["DataSet", "Row", "bspline_on_table", "load_datasets", "run_fits", "run_casadi",
-           "main"]
+__all__ = ["DataSet", "Row", "bspline_on_table", "load_datasets", "run_fits", "run_casadi", "main"]
 
 REPO = Path(__file__).resolve().parents[1]
 DATCOM_FILE = REPO.parent / "shared" / "data" / "datcom" / "B-737.out"
@@ -120,8 +119,10 @@ def _datcom() -> DataSet | None:
 
     a = np.radians(src.case.alpha_deg)
     dl = np.radians(src.flap.delta_deg)
-    axes = [a[(a >= lo[0] - 1e-12) & (a <= hi[0] + 1e-12)],
-            dl[(dl >= lo[1] - 1e-12) & (dl <= hi[1] + 1e-12)]]
+    axes = [
+        a[(a >= lo[0] - 1e-12) & (a <= hi[0] + 1e-12)],
+        dl[(dl >= lo[1] - 1e-12) & (dl <= hi[1] + 1e-12)],
+    ]
     return DataSet("datcom", ("alpha", "delta_e"), lo, hi, fn, axes)
 
 
@@ -241,8 +242,11 @@ def fit_sklearn(U: NDArray, y: NDArray, setting: dict) -> Fitted:
     if setting["white"]:
         kern = kern + WhiteKernel(1e-8, (1e-12, 1e-2))
     gpr = GaussianProcessRegressor(
-        kern, alpha=setting["alpha"], normalize_y=True,
-        n_restarts_optimizer=setting["restarts"], random_state=0,
+        kern,
+        alpha=setting["alpha"],
+        normalize_y=True,
+        n_restarts_optimizer=setting["restarts"],
+        random_state=0,
     )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -262,8 +266,12 @@ def fit_smt(U: NDArray, y: NDArray, setting: dict) -> Fitted:
 
     d = U.shape[1]
     sm = KRG(
-        theta0=[setting["theta0"]] * d, poly="constant", corr="squar_exp",
-        nugget=setting["nugget"], n_start=setting["n_start"], hyper_opt=setting["opt"],
+        theta0=[setting["theta0"]] * d,
+        poly="constant",
+        corr="squar_exp",
+        nugget=setting["nugget"],
+        n_start=setting["n_start"],
+        hyper_opt=setting["opt"],
         print_global=False,
     )
     sm.set_training_values(U, y)
@@ -293,8 +301,18 @@ METHODS: list[tuple[str, Callable[..., Fitted], dict]] = [
     ("sklearn-white", fit_sklearn, {"white": True, "alpha": 1e-10, "restarts": 3}),
     ("sklearn-fixed", fit_sklearn, {"white": False, "alpha": 1e-10, "restarts": 3}),
     ("smt-tnc", fit_smt, {"theta0": 1e-2, "nugget": 1e-10, "n_start": 10, "opt": "TNC"}),
-    ("smt-noise", fit_smt, {"theta0": 1e-2, "nugget": 1e-10, "n_start": 10, "opt": "TNC",
-                            "eval_noise": True, "noise0": 1e-6}),
+    (
+        "smt-noise",
+        fit_smt,
+        {
+            "theta0": 1e-2,
+            "nugget": 1e-10,
+            "n_start": 10,
+            "opt": "TNC",
+            "eval_noise": True,
+            "noise0": 1e-6,
+        },
+    ),
 ]
 
 
@@ -335,8 +353,9 @@ def samples(ds: DataSet, n: int, replicate: int = 0) -> NDArray:
     return latin_hypercube(n, [[0.0, 1.0]] * ds.d, seed=1000 + n + 100 * replicate)
 
 
-def run_fits(ds: DataSet, sizes: tuple[int, ...], repeats: int = REPEATS,
-             replicates: int = 1) -> list[Row]:
+def run_fits(
+    ds: DataSet, sizes: tuple[int, ...], repeats: int = REPEATS, replicates: int = 1
+) -> list[Row]:
     """All methods, outputs and sample sizes on one data set.
 
     Replicate 0 is timed (median of ``repeats`` fits); replicates 1.. are other Latin
@@ -360,14 +379,27 @@ def run_fits(ds: DataSet, sizes: tuple[int, ...], repeats: int = REPEATS,
                     )
                     pred_s = _median_time(lambda f=fitted: f.predict(Up), 3)[0]
                     err = np.abs(fitted.predict(Ug) - Yg[:, k]) / yrange[k] * 100.0
-                    r = Row(ds.name, n, label, out, fit_s, pred_s,
-                            float(np.sqrt(np.mean(err**2))), float(err.max()),
-                            fitted.cond, fitted.info, rep)
+                    r = Row(
+                        ds.name,
+                        n,
+                        label,
+                        out,
+                        fit_s,
+                        pred_s,
+                        float(np.sqrt(np.mean(err**2))),
+                        float(err.max()),
+                        fitted.cond,
+                        fitted.info,
+                        rep,
+                    )
                     rows.append(r)
                     if rep == 0:
-                        print(f"  {ds.name:8s} n={n:3d} {label:14s} {out:3s} fit {fit_s:7.3f} s"
-                              f"  RMSE {r.rmse_pct:8.4f} %  max {r.max_pct:8.3f} %  "
-                              f"cond {r.cond:8.1e}", flush=True)
+                        print(
+                            f"  {ds.name:8s} n={n:3d} {label:14s} {out:3s} fit {fit_s:7.3f} s"
+                            f"  RMSE {r.rmse_pct:8.4f} %  max {r.max_pct:8.3f} %  "
+                            f"cond {r.cond:8.1e}",
+                            flush=True,
+                        )
         if rep:
             print(f"  {ds.name}: replicate {rep} done", flush=True)
     return rows
@@ -407,8 +439,11 @@ def _casadi_costs(label: str, f, d: int, m: int, Xp: NDArray, jit: dict | None) 
         "jacobian_s": _time_call(lambda: mj(Xp)),
         "hessian_s": _time_call(lambda: mh(Xp, lam)),
     }
-    print(f"  {label:22s} {res['mode']:11s} build {build_s:7.2f} s  value {res['value_s']:.4f}"
-          f"  jac {res['jacobian_s']:.4f}  hess {res['hessian_s']:.4f} s", flush=True)
+    print(
+        f"  {label:22s} {res['mode']:11s} build {build_s:7.2f} s  value {res['value_s']:.4f}"
+        f"  jac {res['jacobian_s']:.4f}  hess {res['hessian_s']:.4f} s",
+        flush=True,
+    )
     return res
 
 
@@ -456,15 +491,20 @@ def run_casadi(ds: DataSet, sizes: tuple[int, ...], jit: bool = True) -> tuple[l
         spl, pts = bspline_on_table(ds)
         axes = ds.grid_axes
         for mode in modes:
-            out.append(_casadi_costs(f"bspline {'x'.join(str(a.size) for a in axes)} grid", spl,
-                                     ds.d, 3, Xp, mode) | {"n": int(pts.shape[0])})
+            out.append(
+                _casadi_costs(
+                    f"bspline {'x'.join(str(a.size) for a in axes)} grid", spl, ds.d, 3, Xp, mode
+                )
+                | {"n": int(pts.shape[0])}
+            )
         Xg = ds.grid()
         Yg = ds.fn(Xg)
         err = np.abs(np.asarray(spl(Xg.T)).T - Yg) / np.ptp(Yg, axis=0) * 100.0
         extra = {
             "bspline_grid_points": int(pts.shape[0]),
-            "bspline_rmse_pct": dict(zip(OUTPUTS, np.sqrt(np.mean(err**2, 0)).tolist(),
-                                         strict=True)),
+            "bspline_rmse_pct": dict(
+                zip(OUTPUTS, np.sqrt(np.mean(err**2, 0)).tolist(), strict=True)
+            ),
             "bspline_max_pct": dict(zip(OUTPUTS, err.max(0).tolist(), strict=True)),
         }
     return out, extra
@@ -482,18 +522,29 @@ def machine_info() -> dict:
     from _machine import cpu_model
 
     return {
-        "platform": platform.platform(), "python": platform.python_version(),
+        "platform": platform.platform(),
+        "python": platform.python_version(),
         "cpu": cpu_model(),
-        "cores": os.cpu_count(), "numpy": np.__version__, "scipy": scipy.__version__,
-        "casadi": casadi.__version__, "smt": smt.__version__, "sklearn": sklearn.__version__,
+        "cores": os.cpu_count(),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "casadi": casadi.__version__,
+        "smt": smt.__version__,
+        "sklearn": sklearn.__version__,
     }
 
 
-def best_of(rows: list[Row], prefix: str, ds: str, n: int, out: str, seed: int = 0
-            ) -> Row | None:
+def best_of(rows: list[Row], prefix: str, ds: str, n: int, out: str, seed: int = 0) -> Row | None:
     """The row of the setting of one library with the lowest RMSE (one replicate)."""
-    cand = [r for r in rows if r.dataset == ds and r.n == n and r.output == out
-            and r.method.startswith(prefix) and r.seed == seed]
+    cand = [
+        r
+        for r in rows
+        if r.dataset == ds
+        and r.n == n
+        and r.output == out
+        and r.method.startswith(prefix)
+        and r.seed == seed
+    ]
     return min(cand, key=lambda r: r.rmse_pct) if cand else None
 
 
@@ -503,8 +554,10 @@ def format_table(rows: list[Row]) -> str:
     ``fit/skl``: fit time over that of the most accurate scikit-learn setting;
     ``RMSE/anc``: grid RMSE over the best anchor RMSE at that n (DATCOM only).
     """
-    head = (f"{'data':8s} {'n':>3s} {'method':14s} {'out':3s} {'fit_s':>8s} {'pred10k_s':>9s} "
-            f"{'RMSE%':>8s} {'max%':>8s} {'cond':>8s} {'fit/skl':>7s} {'RMSE/anc':>8s}")
+    head = (
+        f"{'data':8s} {'n':>3s} {'method':14s} {'out':3s} {'fit_s':>8s} {'pred10k_s':>9s} "
+        f"{'RMSE%':>8s} {'max%':>8s} {'cond':>8s} {'fit/skl':>7s} {'RMSE/anc':>8s}"
+    )
     lines = [head, "-" * len(head)]
     for r in (r for r in rows if r.seed == 0):
         skl = best_of(rows, "sklearn", r.dataset, r.n, r.output)
@@ -512,17 +565,21 @@ def format_table(rows: list[Row]) -> str:
         ratio = f"{r.fit_s / skl.fit_s:7.2f}" if (skl and ours) else " " * 7
         anc = ANCHOR_RMSE.get(r.n, {}).get(r.output) if r.dataset == "datcom" else None
         ar = f"{r.rmse_pct / anc:8.2f}" if (anc and ours) else " " * 8
-        lines.append(f"{r.dataset:8s} {r.n:3d} {r.method:14s} {r.output:3s} {r.fit_s:8.3f} "
-                     f"{r.predict_10k_s:9.4f} {r.rmse_pct:8.4f} {r.max_pct:8.3f} "
-                     f"{r.cond:8.1e} {ratio} {ar}")
+        lines.append(
+            f"{r.dataset:8s} {r.n:3d} {r.method:14s} {r.output:3s} {r.fit_s:8.3f} "
+            f"{r.predict_10k_s:9.4f} {r.rmse_pct:8.4f} {r.max_pct:8.3f} "
+            f"{r.cond:8.1e} {ratio} {ar}"
+        )
     return "\n".join(lines)
 
 
 def format_summary(rows: list[Row]) -> str:
     """Per (data set, n, output): ours vs the best setting of each library."""
-    head = (f"{'data':8s} {'n':>3s} {'out':3s} | {'ours RMSE%':>10s} {'skl best':>9s} "
-            f"{'smt best':>9s} {'anchor':>7s} | {'ours fit':>8s} {'skl fit':>8s} "
-            f"{'smt fit':>8s} | {'ours cond':>9s}")
+    head = (
+        f"{'data':8s} {'n':>3s} {'out':3s} | {'ours RMSE%':>10s} {'skl best':>9s} "
+        f"{'smt best':>9s} {'anchor':>7s} | {'ours fit':>8s} {'skl fit':>8s} "
+        f"{'smt fit':>8s} | {'ours cond':>9s}"
+    )
     lines = [head, "-" * len(head)]
     for ds, n, out in _keys(rows):
         o = best_of(rows, "ours", ds, n, out)
@@ -539,8 +596,10 @@ def format_summary(rows: list[Row]) -> str:
 
 def _keys(rows: list[Row]) -> list[tuple[str, int, str]]:
     order = {"datcom": 0, "jsbsim": 1, "jsbsim3d": 2}
-    return sorted({(r.dataset, r.n, r.output) for r in rows},
-                  key=lambda t: (order.get(t[0], 9), t[1], OUTPUTS.index(t[2])))
+    return sorted(
+        {(r.dataset, r.n, r.output) for r in rows},
+        key=lambda t: (order.get(t[0], 9), t[1], OUTPUTS.index(t[2])),
+    )
 
 
 def _method_names(rows: list[Row]) -> list[str]:
@@ -561,15 +620,22 @@ def format_spread(rows: list[Row]) -> str:
         lines.append(f"{ds:8s} {n:3d} {out:3s} " + " ".join(cells))
     bad = {m: sum(r.cond >= COND_TARGET for r in rows if r.method == m) for m in methods}
     tot = {m: sum(r.method == m for r in rows) for m in methods}
-    lines.append("fits with cond(R) >= 1e10: "
-                 + ", ".join(f"{m} {bad[m]}/{tot[m]}" for m in methods))
+    lines.append(
+        "fits with cond(R) >= 1e10: " + ", ".join(f"{m} {bad[m]}/{tot[m]}" for m in methods)
+    )
     return "\n".join(lines)
 
 
-def _select(rows: list[Row], ds: str, n: int, out: str, method: str | None = None,
-            seed: int | None = None) -> list[Row]:
-    return [r for r in rows if (r.dataset, r.n, r.output) == (ds, n, out)
-            and (method is None or r.method == method) and (seed is None or r.seed == seed)]
+def _select(
+    rows: list[Row], ds: str, n: int, out: str, method: str | None = None, seed: int | None = None
+) -> list[Row]:
+    return [
+        r
+        for r in rows
+        if (r.dataset, r.n, r.output) == (ds, n, out)
+        and (method is None or r.method == method)
+        and (seed is None or r.seed == seed)
+    ]
 
 
 def verdicts(rows: list[Row]) -> list[str]:
@@ -583,36 +649,48 @@ def verdicts(rows: list[Row]) -> list[str]:
                     continue
                 r0 = [x for x in r if x.seed == 0][0].rmse_pct
                 med = float(np.median([x.rmse_pct for x in r]))
-                out.append(f"RMSE {label:8s} datcom n={n} {o:2s}: {r0:.3f} % (median over "
-                           f"replicates {med:.3f} %) vs anchor {anc:.3f} % -> "
-                           f"{'MET' if r0 <= anc else 'NOT MET'}")
+                out.append(
+                    f"RMSE {label:8s} datcom n={n} {o:2s}: {r0:.3f} % (median over "
+                    f"replicates {med:.3f} %) vs anchor {anc:.3f} % -> "
+                    f"{'MET' if r0 <= anc else 'NOT MET'}"
+                )
         slower = []
         for ds, n, o in _keys(rows):
             mine = _select(rows, ds, n, o, label, 0)
             skl = best_of(rows, "sklearn", ds, n, o)
             if mine and skl and mine[0].fit_s > skl.fit_s:
                 slower.append(f"{ds} n={n} {o} ({mine[0].fit_s:.3f} s vs {skl.fit_s:.3f} s)")
-        out.append(f"fit time {label} vs the most accurate sklearn setting: "
-                   + ("never slower -> MET" if not slower else "slower in " + "; ".join(slower)))
+        out.append(
+            f"fit time {label} vs the most accurate sklearn setting: "
+            + ("never slower -> MET" if not slower else "slower in " + "; ".join(slower))
+        )
         worst = max((x for x in rows if x.method == label), key=lambda x: x.cond)
-        out.append(f"cond {label}: max {worst.cond:.2e} over all fits and replicates -> "
-                   f"{'MET' if worst.cond < COND_TARGET else 'NOT MET'} (target < 1e10)")
+        out.append(
+            f"cond {label}: max {worst.cond:.2e} over all fits and replicates -> "
+            f"{'MET' if worst.cond < COND_TARGET else 'NOT MET'} (target < 1e10)"
+        )
     return out
 
 
 def format_casadi(rows: list[dict], extra: dict) -> str:
     """Plain-text table of the CasADi evaluation costs."""
-    head = (f"{'function':22s} {'mode':11s} {'build_s':>8s} {'value_s':>8s} {'jac_s':>8s} "
-            f"{'hess_s':>8s}")
+    head = (
+        f"{'function':22s} {'mode':11s} {'build_s':>8s} {'value_s':>8s} {'jac_s':>8s} "
+        f"{'hess_s':>8s}"
+    )
     lines = [head, "-" * len(head)]
     for r in rows:
-        lines.append(f"{r['function']:22s} {r['mode']:11s} {r['build_s']:8.2f} "
-                     f"{r['value_s']:8.4f} {r['jacobian_s']:8.4f} {r['hessian_s']:8.4f}")
+        lines.append(
+            f"{r['function']:22s} {r['mode']:11s} {r['build_s']:8.2f} "
+            f"{r['value_s']:8.4f} {r['jacobian_s']:8.4f} {r['hessian_s']:8.4f}"
+        )
     if extra:
         rm = ", ".join(f"{k} {v:.3f}" for k, v in extra["bspline_rmse_pct"].items())
         mx = ", ".join(f"{k} {v:.3f}" for k, v in extra["bspline_max_pct"].items())
-        lines.append(f"bspline on the {extra['bspline_grid_points']}-point table grid vs the "
-                     f"PCHIP source, 50x50 grid: RMSE % {rm}; max % {mx}")
+        lines.append(
+            f"bspline on the {extra['bspline_grid_points']}-point table grid vs the "
+            f"PCHIP source, 50x50 grid: RMSE % {rm}; max % {mx}"
+        )
     return "\n".join(lines)
 
 
@@ -622,8 +700,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--quick", action="store_true", help="DATCOM only, n = 15, 30 (smoke test)")
     p.add_argument("--mach-3d", action="store_true", help="also the JSBSim 3-D case (Mach free)")
     p.add_argument("--no-jit", action="store_true", help="skip the JIT-compiled CasADi runs")
-    p.add_argument("--replicates", type=int, default=None,
-                   help="Latin hypercubes per n for the error spread (default 5, quick 1)")
+    p.add_argument(
+        "--replicates",
+        type=int,
+        default=None,
+        help="Latin hypercubes per n for the error spread (default 5, quick 1)",
+    )
     p.add_argument("--json-out", type=Path, default=None, help="write all results as JSON")
     a = p.parse_args(argv)
     from threadpoolctl import threadpool_limits
@@ -666,12 +748,22 @@ def main(argv: list[str] | None = None) -> int:
     total = time.perf_counter() - t_start
     print(f"\ntotal wall time {total:.1f} s")
     if json_out is not None:
-        json_out.write_text(json.dumps({
-            "machine": info, "argv": sys.argv[1:], "total_s": total,
-            "anchors_rmse_pct": ANCHOR_RMSE, "methods": {m: s for m, _, s in METHODS},
-            "fits": [asdict(r) for r in rows], "casadi": cas, "bspline": extra,
-            "verdicts": verdicts(rows),
-        }, indent=1))
+        json_out.write_text(
+            json.dumps(
+                {
+                    "machine": info,
+                    "argv": sys.argv[1:],
+                    "total_s": total,
+                    "anchors_rmse_pct": ANCHOR_RMSE,
+                    "methods": {m: s for m, _, s in METHODS},
+                    "fits": [asdict(r) for r in rows],
+                    "casadi": cas,
+                    "bspline": extra,
+                    "verdicts": verdicts(rows),
+                },
+                indent=1,
+            )
+        )
     return 0
 
 

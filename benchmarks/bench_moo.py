@@ -6,7 +6,7 @@ microburst; and the parallel speed-up of OCP-NSGA-II from 1 to 2 workers.
     python benchmarks/bench_moo.py [--out runs/bench_moo] [--figures docs/figures]
 
 Scenario (written to OUT/bench.toml): the JSBSim 737 with its analytic aerodynamics,
-40 s horizon, Hermite-Simpson with 20 intervals, the paper's microburst (KW 15 m/s,
+40 s horizon, Hermite-Simpson with 20 intervals, the KW/X1/XL microburst (KW 15 m/s,
 X1 1 km, XL 3 km).  Budgets: GA methods pop 12 x 5 generations (60 evaluations), the
 Kriging GA 12 LHS + 8 rounds of 6, the sweep 12 points.
 """
@@ -50,8 +50,6 @@ sweep_points = 12
 """
 
 
-
-
 def main() -> None:
     from moo.studies.report import run_comparison
     from moo.studies.runs import run_study
@@ -73,20 +71,27 @@ def main() -> None:
         t0 = time.perf_counter()
         c = run_comparison(sc, out / label, workers=args.workers, **kw)
         results[label] = c
-        print(f"\n{label}: ({time.perf_counter() - t0:.0f} s) reference point "
-              f"(J, acc_max) = {tuple(c['reference_point'])}")
-        print(f"{'method':<12}{'HV':>8}{'IGD':>8}{'evals':>7}{'failed':>7}{'wall_s':>8}"
-              f"{'n_pareto':>9}")
+        print(
+            f"\n{label}: ({time.perf_counter() - t0:.0f} s) reference point "
+            f"(J, acc_max) = {tuple(c['reference_point'])}"
+        )
+        print(
+            f"{'method':<12}{'HV':>8}{'IGD':>8}{'evals':>7}{'failed':>7}{'wall_s':>8}"
+            f"{'n_pareto':>9}"
+        )
         for m, d in c["methods"].items():
-            print(f"{m:<12}{d['hypervolume']:>8.4f}{d['igd']:>8.4f}{d['evaluations']:>7}"
-                  f"{d['failed']:>7}{d['wall_s']:>8.1f}{d['n_pareto']:>9}")
+            print(
+                f"{m:<12}{d['hypervolume']:>8.4f}{d['igd']:>8.4f}{d['evaluations']:>7}"
+                f"{d['failed']:>7}{d['wall_s']:>8.1f}{d['n_pareto']:>9}"
+            )
     speed = {}
     for w in (1, 2):
-        s = run_study(sc, "ocp-nsga2", out / f"speedup_{w}", workers=w, plots=False,
-                      generations=3)
+        s = run_study(sc, "ocp-nsga2", out / f"speedup_{w}", workers=w, plots=False, generations=3)
         speed[w] = s["wall_s"]
-    print(f"\nOCP-NSGA-II, 36 evaluations: 1 worker {speed[1]:.1f} s, 2 workers "
-          f"{speed[2]:.1f} s, speed-up {speed[1] / speed[2]:.2f}")
+    print(
+        f"\nOCP-NSGA-II, 36 evaluations: 1 worker {speed[1]:.1f} s, 2 workers "
+        f"{speed[2]:.1f} s, speed-up {speed[1] / speed[2]:.2f}"
+    )
     results["speedup"] = speed
     (out / "bench.json").write_text(json.dumps(results, indent=2))
     if args.figures:

@@ -1,7 +1,7 @@
 """Landing-OCP benchmark: build time, solve time (median of runs) and IPOPT iterations for
 N = 25, 50, 100, 200, Hermite-Simpson vs Radau, Kriging vs analytic (symbolic JSBSim)
 aerodynamics, MX+JIT vs SX vs plain MX graphs, and warm re-solves for a changed weight and
-for an epsilon step.  Default scenario: JSBSim 737 through the paper's microburst, 60 s.
+for an epsilon step.  Default scenario: JSBSim 737 through the KW/X1/XL microburst, 60 s.
 
     python benchmarks/bench_ocp.py [--runs 3] [--sizes 25 50 100 200] [--quick]
 
@@ -36,8 +36,6 @@ GRAPHS = {
     "SX": SolverOptions(symbolic="SX"),
     "MX": SolverOptions(symbolic="MX", jit=False),
 }
-
-
 
 
 def bench(dyn, sc, trim, opts, tr, graph, runs):
@@ -84,15 +82,19 @@ def main() -> None:
         models[aero] = (dyn, with_aero_box(LandingOptions(), ac))
         trims[aero] = trim_scenario(sc, dyn)
     print(f"machine: {cpu_model()}, {platform.python_version()}, casadi {ca.__version__}")
-    print("scenario: default (JSBSim 737, microburst KW = 15 m/s), 60 s horizon; "
-          f"median of {args.runs} solves; warm: w 1 -> 0.9 and eps = 0.9 a_max")
-    head = (f"{'aero':<9}{'method':<24}{'graph':<8}{'n_w':>6}{'build_s':>8}{'solve_s':>8}"
-            f"{'iters':>6}{'warm_w_s':>9}{'it':>5}{'warm_e_s':>9}{'it':>5}  status")
+    print(
+        "scenario: default (JSBSim 737, microburst KW = 15 m/s), 60 s horizon; "
+        f"median of {args.runs} solves; warm: w 1 -> 0.9 and eps = 0.9 a_max"
+    )
+    head = (
+        f"{'aero':<9}{'method':<24}{'graph':<8}{'n_w':>6}{'build_s':>8}{'solve_s':>8}"
+        f"{'iters':>6}{'warm_w_s':>9}{'it':>5}{'warm_e_s':>9}{'it':>5}  status"
+    )
     print(head)
     sizes = [50] if args.quick else args.sizes
     rows = []
     for N in sizes:
-        for name in (("hs",) if args.quick else ("hs", "radau")):
+        for name in ("hs",) if args.quick else ("hs", "radau"):
             tr = HermiteSimpson(N) if name == "hs" else Radau(max(N // 2, 2), degree=3)
             graphs = ["MX+JIT"] + (["SX", "MX"] if N == 50 else [])
             for graph in graphs:
@@ -100,10 +102,13 @@ def main() -> None:
                     dyn, opts = models[aero]
                     r = bench(dyn, sc, trims[aero], opts, tr, graph, args.runs)
                     rows.append((aero, r))
-                    print(f"{aero:<9}{r['method']:<24}{r['graph']:<8}{r['n_w']:>6}"
-                          f"{r['build_s']:>8.2f}{r['solve_s']:>8.2f}{r['iters']:>6}"
-                          f"{r['warm_w_s']:>9.2f}{r['warm_w_it']:>5}{r['warm_eps_s']:>9.2f}"
-                          f"{r['warm_eps_it']:>5}  {r['status']}", flush=True)
+                    print(
+                        f"{aero:<9}{r['method']:<24}{r['graph']:<8}{r['n_w']:>6}"
+                        f"{r['build_s']:>8.2f}{r['solve_s']:>8.2f}{r['iters']:>6}"
+                        f"{r['warm_w_s']:>9.2f}{r['warm_w_it']:>5}{r['warm_eps_s']:>9.2f}"
+                        f"{r['warm_eps_it']:>5}  {r['status']}",
+                        flush=True,
+                    )
     # Kriging / analytic cost ratio per iteration, same method and graph.
     by = {(r["method"], r["graph"], a): r for a, r in rows}
     print("\nKriging / analytic, time per iteration:")

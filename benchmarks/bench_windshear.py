@@ -50,8 +50,6 @@ SCALE_U = 0.05
 SCALE_H = 100.0
 
 
-
-
 def machine() -> dict[str, Any]:
     return {
         "cpu": cpu_model(),
@@ -150,24 +148,43 @@ def direct_nlp(
     lo = np.array([-1e4, 0.0, 100.0, -0.6, -c.alpha_max]) / SCALE_X
     hi = np.array([2e4, 2e3, 500.0, 0.6, c.alpha_max]) / SCALE_X
     nm = N if hs else 0
-    lbx = np.concatenate([np.tile(lo, N + 1), np.full(N + 1, -c.u_max / SCALE_U),
-                          np.tile(lo, nm), [0.0]])
-    ubx = np.concatenate([np.tile(hi, N + 1), np.full(N + 1, c.u_max / SCALE_U),
-                          np.tile(hi, nm), [2e3 / SCALE_H]])
+    lbx = np.concatenate(
+        [np.tile(lo, N + 1), np.full(N + 1, -c.u_max / SCALE_U), np.tile(lo, nm), [0.0]]
+    )
+    ubx = np.concatenate(
+        [np.tile(hi, N + 1), np.full(N + 1, c.u_max / SCALE_U), np.tile(hi, nm), [2e3 / SCALE_H]]
+    )
     # Same crude guess as landing-opt's initial_guess (level flight, h_min = 500 ft).
     tm = 0.5 * (tn[:-1] + tn[1:])
 
     def level(t: np.ndarray) -> np.ndarray:
         n = t.size
-        return np.column_stack([c.x0 + c.V0 * t, np.full(n, c.h0), np.full(n, c.V0),
-                                np.zeros(n), np.full(n, c.alpha0)]) / SCALE_X
+        return (
+            np.column_stack(
+                [
+                    c.x0 + c.V0 * t,
+                    np.full(n, c.h0),
+                    np.full(n, c.V0),
+                    np.zeros(n),
+                    np.full(n, c.alpha0),
+                ]
+            )
+            / SCALE_X
+        )
 
-    x0 = np.concatenate([level(tn).ravel(), np.zeros(N + 1),
-                         level(tm).ravel() if hs else [], [500.0 / SCALE_H]])
+    x0 = np.concatenate(
+        [level(tn).ravel(), np.zeros(N + 1), level(tm).ravel() if hs else [], [500.0 / SCALE_H]]
+    )
     x0 = np.clip(x0, lbx, ubx)
     return {
-        "solver": solver, "lbx": lbx, "ubx": ubx, "lbg": np.array(lbg), "ubg": np.array(ubg),
-        "x0": x0, "n_w": int(w.numel()), "build_s": time.perf_counter() - t0,
+        "solver": solver,
+        "lbx": lbx,
+        "ubx": ubx,
+        "lbg": np.array(lbg),
+        "ubg": np.array(ubg),
+        "x0": x0,
+        "n_w": int(w.numel()),
+        "build_s": time.perf_counter() - t0,
     }
 
 
@@ -255,30 +272,46 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--N", type=int, default=100, help="mesh intervals (default 100)")
     ap.add_argument("--runs", type=int, default=5, help="solves per variant (default 5)")
-    ap.add_argument("--transcription", choices=("hermite-simpson", "trapezoidal"),
-                    default="hermite-simpson")
-    ap.add_argument("--symbolic", choices=("SX", "MX"), default="SX",
-                    help="landing-opt NLP graph (MX: mapped, JIT-compiled with gcc)")
-    ap.add_argument("--forward-difference", action="store_true",
-                    help="also solve with the 1-s forward-difference wind rate")
+    ap.add_argument(
+        "--transcription", choices=("hermite-simpson", "trapezoidal"), default="hermite-simpson"
+    )
+    ap.add_argument(
+        "--symbolic",
+        choices=("SX", "MX"),
+        default="SX",
+        help="landing-opt NLP graph (MX: mapped, JIT-compiled with gcc)",
+    )
+    ap.add_argument(
+        "--forward-difference",
+        action="store_true",
+        help="also solve with the 1-s forward-difference wind rate",
+    )
     ap.add_argument("--out", default=None, help="also write the JSON here")
     args = ap.parse_args()
     if args.N < 2 or args.runs < 1:
         ap.error(f"--N {args.N} must be >= 2 and --runs {args.runs} >= 1")
     res = run(args.N, args.transcription, args.runs, args.forward_difference, args.symbolic)
     lo, di = res["landing_opt"], res["direct_casadi"]
-    print(f"windshear abort landing, {args.transcription}, N = {args.N}, {args.symbolic}, "
-          f"median of {args.runs}; {res['machine']['cpu']}")
-    print(f"{'':14s}{'h_min ft':>12s}{'iter':>6s}{'solve s':>9s}{'call s':>9s}"
-          f"{'build s':>9s}{'n_w':>7s}")
+    print(
+        f"windshear abort landing, {args.transcription}, N = {args.N}, {args.symbolic}, "
+        f"median of {args.runs}; {res['machine']['cpu']}"
+    )
+    print(
+        f"{'':14s}{'h_min ft':>12s}{'iter':>6s}{'solve s':>9s}{'call s':>9s}"
+        f"{'build s':>9s}{'n_w':>7s}"
+    )
     for name, r in (("landing-opt", lo), ("direct CasADi", di)):
-        print(f"{name:14s}{r['h_min_ft']:12.5f}{r['iterations']:6d}{r['solve_s_median']:9.4f}"
-              f"{r['call_s_median']:9.4f}{r['build_s']:9.3f}{r['n_variables']:7d}")
+        print(
+            f"{name:14s}{r['h_min_ft']:12.5f}{r['iterations']:6d}{r['solve_s_median']:9.4f}"
+            f"{r['call_s_median']:9.4f}{r['build_s']:9.3f}{r['n_variables']:7d}"
+        )
     print(f"overhead: solver {res['overhead_solve']:.2f}x, call {res['overhead_call']:.2f}x")
     if "forward_difference_1s" in res:
         fd = res["forward_difference_1s"]
-        print(f"1-s forward-difference wind rate: h_min {fd['h_min_ft']:.3f} ft "
-              f"({fd['shift_ft']:+.3f} ft)")
+        print(
+            f"1-s forward-difference wind rate: h_min {fd['h_min_ft']:.3f} ft "
+            f"({fd['shift_ft']:+.3f} ft)"
+        )
     if args.out:
         with open(args.out, "w") as fh:
             json.dump(res, fh, indent=2)

@@ -12,6 +12,14 @@ both objectives and a genetic algorithm maximizing their expected improvements:
    expected improvements; add ``kriging_infill`` designs spread evenly along the EI front
    (sorted by the EI of J), skipping near-duplicates of existing samples; evaluate them.
 
+Crashed designs (ground contact before the end of the horizon, ``docs/moo.md``) are
+infeasible, never a large J.  A third Kriging model, of the *crash margin* ``c`` (the
+fraction of the horizon not flown for a crash, ``-h_min / h0`` for a flight that lands its
+horizon: ``c <= 0`` is feasible), is fitted on every sample; each EI is multiplied by the
+probability of feasibility ``P(c <= 0) = Phi(-mu_c / s_c)`` (Schonlau's constrained EI).
+While fewer than 3 samples are feasible there is nothing to improve on: the round adds the
+designs most likely to survive (NSGA-II on ``-P(c <= 0)``, spread along the front).
+
 The plain GA baseline (``ga-baseline``) is NSGA-II over the same simulations, run by
 :func:`moo.study.run_ga`.
 """
@@ -21,16 +29,51 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from pymoo.algorithms.moo.nsga2 import NSGA2
+from pymoo.core.problem import Problem
+from pymoo.optimize import minimize
+from scipy.stats import norm
 
 from moo.problems import EvalTask
 from moo.store import EvalRecord
 from surrogate import Kriging, expected_improvement, latin_hypercube
 
-__all__ = ["run_kriging", "fit_objective_models", "select_infill"]
+__all__ = [
+    "run_kriging",
+    "fit_objective_models",
+    "fit_margin_model",
+    "crash_margin",
+    "select_infill",
+]
 
 
-def fit_objective_models(records: list[EvalRecord], lower: np.ndarray, upper: np.ndarray,
-                         log_J: bool = True, seed: int = 0) -> tuple[Kriging, np.ndarray]:
+def crash_margin(record: EvalRecord, h0: float) -> float:
+    """``c`` of a record (see the module docstring): > 0 crashed, <= 0 feasible."""
+    extra = record.extra or {}
+    if record.success:
+        return -float(extra.get("h_min", 0.0)) / h0
+    return float(extra.get("violation", 1.0))
+
+
+def fit_margin_model(
+    records: list[EvalRecord], lower: np.ndarray, upper: np.ndarray, h0: float, seed: int = 0
+) -> Kriging:
+    """Kriging of the crash margin ``c`` on all records (key order)."""
+    recs = sorted(records, key=lambda r: r.key)
+    X = np.array([r.x for r in recs])
+    c = np.array([crash_margin(r, h0) for r in recs])
+    X, keep = np.unique(X, axis=0, return_index=True)
+    model = Kriging("gaussian", bounds=np.column_stack([lower, upper]), n_starts=2, seed=seed)
+    return model.fit(X, c[keep])
+
+
+def fit_objective_models(
+    records: list[EvalRecord],
+    lower: np.ndarray,
+    upper: np.ndarray,
+    log_J: bool = True,
+    seed: int = 0,
+) -> tuple[Kriging, np.ndarray]:
     """Kriging of ``[log10 J or J, acc_max]`` on the successful ``records`` (key order).
 
     Returns the model (2 outputs) and the training outputs, shape (n, 2).
@@ -40,32 +83,54 @@ def fit_objective_models(records: list[EvalRecord], lower: np.ndarray, upper: np
         raise ValueError(f"need at least 3 successful samples for Kriging, got {len(ok)}")
     X = np.array([r.x for r in ok])
     J = np.array([r.J for r in ok])
-    Y = np.column_stack([np.log10(np.maximum(J, 1e-12)) if log_J else J,
-                         [r.acc_max for r in ok]])
+    Y = np.column_stack([np.log10(np.maximum(J, 1e-12)) if log_J else J, [r.acc_max for r in ok]])
     X, keep = np.unique(X, axis=0, return_index=True)
     Y = Y[keep]
     model = Kriging("gaussian", bounds=np.column_stack([lower, upper]), n_starts=2, seed=seed)
     return model.fit(X, Y), Y
 
 
-def _ei_problem(model: Kriging, f_min: np.ndarray, lower: np.ndarray, upper: np.ndarray):
-    from pymoo.core.problem import Problem
+def _feasibility(margin: Kriging, X: np.ndarray) -> np.ndarray:
+    """``P(c <= 0)`` under the Kriging model of the crash margin."""
+    mu, sd = margin.predict(X, return_std=True)
+    mu, sd = np.ravel(mu), np.ravel(sd)
+    return norm.cdf(-mu / np.maximum(sd, 1e-12))
+
+
+def _ei_problem(
+    model: Kriging | None,
+    f_min: np.ndarray | None,
+    margin: Kriging,
+    lower: np.ndarray,
+    upper: np.ndarray,
+) -> Problem:
+    """Maximize both constrained EIs, or (``model is None``) the feasibility alone."""
 
     class EIProblem(Problem):
         def __init__(self) -> None:
             super().__init__(n_var=lower.size, n_obj=2, xl=lower, xu=upper)
 
         def _evaluate(self, X, out, *args, **kwargs):  # noqa: ANN001, ANN002, ANN003
+            pof = _feasibility(margin, X)
+            if model is None:
+                out["F"] = -np.column_stack([pof, pof])
+                return
             mean, std = model.predict(X, return_std=True)
             ei = [expected_improvement(mean[:, k], std[:, k], float(f_min[k])) for k in (0, 1)]
-            out["F"] = -np.column_stack(ei)
+            out["F"] = -np.column_stack(ei) * pof[:, None]
 
     return EIProblem()
 
 
-def select_infill(candidates: np.ndarray, scores: np.ndarray, existing: np.ndarray,
-                  n: int, lower: np.ndarray, upper: np.ndarray, tol: float = 1e-3
-                  ) -> np.ndarray:
+def select_infill(
+    candidates: np.ndarray,
+    scores: np.ndarray,
+    existing: np.ndarray,
+    n: int,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    tol: float = 1e-3,
+) -> np.ndarray:
     """Up to ``n`` candidates spread evenly along the EI front, none within ``tol``
     (normalized distance) of ``existing`` or of each other."""
     width = upper - lower
@@ -87,10 +152,8 @@ def select_infill(candidates: np.ndarray, scores: np.ndarray, existing: np.ndarr
 
 def run_kriging(session) -> None:  # noqa: ANN001
     """The Kriging-assisted exploration in ``session`` (finished samples are read back)."""
-    from pymoo.algorithms.moo.nsga2 import NSGA2
-    from pymoo.optimize import minimize
-
     s, spec = session.settings, session.spec
+    h0 = float(spec.scenario().approach.h0)
     lo, hi = spec.lower, spec.upper
     n0, n_add = s.kriging_initial, s.kriging_infill
     if s.evaluations:
@@ -104,10 +167,19 @@ def run_kriging(session) -> None:  # noqa: ANN001
         n_left = (s.evaluations - len(recs)) if s.evaluations else n_add
         if n_left <= 0:
             break
-        model, Y = fit_objective_models(recs, lo, hi, s.kriging_log_J, seed=s.seed)
-        f_min = Y.min(axis=0)
-        res = minimize(_ei_problem(model, f_min, lo, hi), NSGA2(pop_size=s.pop),
-                       ("n_gen", s.kriging_generations), seed=s.seed + r, verbose=False)
+        margin = fit_margin_model(recs, lo, hi, h0, seed=s.seed)
+        if sum(r.success for r in recs) >= 3:
+            model, Y = fit_objective_models(recs, lo, hi, s.kriging_log_J, seed=s.seed)
+            f_min = Y.min(axis=0)
+        else:
+            model, f_min = None, None
+        res = minimize(
+            _ei_problem(model, f_min, margin, lo, hi),
+            NSGA2(pop_size=s.pop),
+            ("n_gen", s.kriging_generations),
+            seed=s.seed + r,
+            verbose=False,
+        )
         cand = np.atleast_2d(res.X)
         scores = np.atleast_2d(res.F)
         existing = np.array([q.x for q in recs])
@@ -115,5 +187,6 @@ def run_kriging(session) -> None:  # noqa: ANN001
         if new.shape[0] == 0:  # EI front collapsed on existing samples: explore randomly
             rng = np.random.default_rng(s.seed + r)
             new = lo + rng.random((min(n_add, n_left), lo.size)) * (hi - lo)
-        session.evaluate([EvalTask(f"g{r:04d}-i{i:04d}", r, i, np.asarray(x, float))
-                          for i, x in enumerate(new)])
+        session.evaluate(
+            [EvalTask(f"g{r:04d}-i{i:04d}", r, i, np.asarray(x, float)) for i, x in enumerate(new)]
+        )

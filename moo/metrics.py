@@ -171,7 +171,5 @@ def dominates_front(A: np.ndarray, B: np.ndarray) -> float:
         return 1.0
     if A.shape[0] == 0:
         return 0.0
-    hit = [
-        bool(np.any(np.all(A <= b, axis=1) & np.any(A < b, axis=1))) for b in B
-    ]
+    hit = [bool(np.any(np.all(A <= b, axis=1) & np.any(A < b, axis=1))) for b in B]
     return float(np.mean(hit))

@@ -44,8 +44,9 @@ class Executor(Protocol):
 
     n_workers: int
 
-    def run(self, spec: ProblemSpec, tasks: Iterable[EvalTask],
-            fn: TaskFunction = ...) -> Iterator[EvalResult]: ...
+    def run(
+        self, spec: ProblemSpec, tasks: Iterable[EvalTask], fn: TaskFunction = ...
+    ) -> Iterator[EvalResult]: ...
 
     def close(self) -> None: ...
 
@@ -60,8 +61,9 @@ class SerialExecutor:
 
     n_workers = 1
 
-    def run(self, spec: ProblemSpec, tasks: Iterable[EvalTask],
-            fn: TaskFunction = run_task) -> Iterator[EvalResult]:
+    def run(
+        self, spec: ProblemSpec, tasks: Iterable[EvalTask], fn: TaskFunction = run_task
+    ) -> Iterator[EvalResult]:
         interrupted = []
 
         def handler(signum, frame):  # noqa: ANN001
@@ -141,9 +143,12 @@ class PoolExecutor:
 
     def _get_pool(self) -> ProcessPoolExecutor:
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(self.n_workers, mp_context=mp.get_context("spawn"),
-                                             initializer=_worker_init,
-                                             initargs=(os.getpid(),))
+            self._pool = ProcessPoolExecutor(
+                self.n_workers,
+                mp_context=mp.get_context("spawn"),
+                initializer=_worker_init,
+                initargs=(os.getpid(),),
+            )
             self._workers = set()
         return self._pool
 
@@ -160,8 +165,9 @@ class PoolExecutor:
             self._pool.shutdown(wait=False, cancel_futures=True)
             self._pool = None
 
-    def run(self, spec: ProblemSpec, tasks: Iterable[EvalTask],
-            fn: TaskFunction = run_task) -> Iterator[EvalResult]:
+    def run(
+        self, spec: ProblemSpec, tasks: Iterable[EvalTask], fn: TaskFunction = run_task
+    ) -> Iterator[EvalResult]:
         fresh = deque(tasks)
         suspects: deque[EvalTask] = deque()
         attempts: Counter[str] = Counter()
@@ -242,8 +248,9 @@ class DaskExecutor:
         info = self.client.scheduler_info()
         self.n_workers = max(1, len(info.get("workers", {})))
 
-    def run(self, spec: ProblemSpec, tasks: Iterable[EvalTask],
-            fn: TaskFunction = run_task) -> Iterator[EvalResult]:
+    def run(
+        self, spec: ProblemSpec, tasks: Iterable[EvalTask], fn: TaskFunction = run_task
+    ) -> Iterator[EvalResult]:
         from distributed import as_completed
         from distributed.scheduler import KilledWorker
 

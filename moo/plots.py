@@ -50,6 +50,8 @@ def plot_fronts(
             P = P[np.argsort(P[:, 0])]
             ax.step(P[:, 0], P[:, 1], where="post", color=color, lw=1)
             ax.plot(P[:, 0], P[:, 1], "o", ms=4, color=color, label=f"{label} ({len(P)})")
+        else:  # no feasible design (e.g. every fixed-control flight crashed): say so
+            ax.plot([], [], "o", ms=4, color=color, label=f"{label} (no feasible design)")
     ax.set_xscale("log")
     ax.set_xlabel("J (-)")
     ax.set_ylabel("acc_max (m/s$^2$)")

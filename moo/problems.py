@@ -51,10 +51,11 @@ __all__ = [
     "encode_warm",
     "decode_warm",
     "failed_result",
+    "constraint_violation",
     "FAILED_F",
 ]
 
-FAILED_F = (1e12, 1e3)  # objectives given to pymoo for a failed evaluation (also G = 1)
+FAILED_F = (1e12, 1e3)  # objectives given to pymoo for a failed evaluation (G > 0)
 Kind = Literal["ocp", "fixed-control"]
 
 
@@ -112,9 +113,17 @@ class ProblemSpec:
     def key(self) -> str:
         """Digest identifying the evaluator (the per-process cache key)."""
         blob = json.dumps(
-            [self.kind, self.scenario_doc, self.scenario_source, list(self.box.lower),
-             list(self.box.upper), list(self.w_bounds), self.wind_scale],
-            sort_keys=True, default=str,
+            [
+                self.kind,
+                self.scenario_doc,
+                self.scenario_source,
+                list(self.box.lower),
+                list(self.box.upper),
+                list(self.w_bounds),
+                self.wind_scale,
+            ],
+            sort_keys=True,
+            default=str,
         )
         return hashlib.sha1(blob.encode()).hexdigest()[:16]
 
@@ -159,15 +168,27 @@ def failed_result(task: EvalTask, status: str, time_s: float = 0.0, **extra: Any
     """A failed evaluation of ``task`` with its reason ``status`` (at most 200 characters,
     first line); the study stores it and the optimizer sees an infeasible design."""
     reason = (status.splitlines() or [""])[0][:200]
-    return EvalResult(task.key, task.generation, task.index, np.asarray(task.x, float),
-                      np.nan, np.nan, reason, False, 0, float(time_s), task.warm_key,
-                      {"pid": os.getpid(), **extra})
+    return EvalResult(
+        task.key,
+        task.generation,
+        task.index,
+        np.asarray(task.x, float),
+        np.nan,
+        np.nan,
+        reason,
+        False,
+        0,
+        float(time_s),
+        task.warm_key,
+        {"pid": os.getpid(), **extra},
+    )
 
 
 def encode_warm(result: NLPResult) -> bytes:
     """Primal and dual solution of an :class:`ocp.solver.nlp.NLPResult` as bytes."""
-    z, lx, lg = (np.asarray(a, dtype=np.float64).ravel() for a in (
-        result.z, result.lam_x, result.lam_g))
+    z, lx, lg = (
+        np.asarray(a, dtype=np.float64).ravel() for a in (result.z, result.lam_x, result.lam_g)
+    )
     return np.concatenate([[z.size, lg.size], z, lx, lg]).astype(np.float64).tobytes()
 
 
@@ -178,9 +199,23 @@ def decode_warm(blob: bytes, params: np.ndarray) -> NLPResult:
     z, lx, lg = a[2 : 2 + n_z], a[2 + n_z : 2 + 2 * n_z], a[2 + 2 * n_z : 2 + 2 * n_z + n_g]
     e = np.zeros(0)
     return NLPResult(
-        status="warm", success=True, iterations=0, solve_s=0.0, objective=np.nan,
-        t_nodes=e, x_nodes=e, u_nodes=e, v=e, t_points=e, x_points=e, u_points=e,
-        max_violation=0.0, violations=(), z=z.copy(), lam_x=lx.copy(), lam_g=lg.copy(),
+        status="warm",
+        success=True,
+        iterations=0,
+        solve_s=0.0,
+        objective=np.nan,
+        t_nodes=e,
+        x_nodes=e,
+        u_nodes=e,
+        v=e,
+        t_points=e,
+        x_points=e,
+        u_points=e,
+        max_violation=0.0,
+        violations=(),
+        z=z.copy(),
+        lam_x=lx.copy(),
+        lam_g=lg.copy(),
         params=np.asarray(params, dtype=float),
     )
 
@@ -219,8 +254,7 @@ class OCPEvaluator(_Base):
             (x[0], x[1], x[2], x[3]), weight=weight, eps=eps, wind_scale=self.spec.wind_scale
         )
 
-    def solve(self, task: EvalTask, w: float | None = None, eps: float | None = None
-              ) -> EvalResult:
+    def solve(self, task: EvalTask, w: float | None = None, eps: float | None = None) -> EvalResult:
         """Solve the OCP for ``task`` (optionally with a given ``w`` and ``eps``)."""
         t0 = time.perf_counter()
         try:
@@ -235,12 +269,25 @@ class OCPEvaluator(_Base):
             return self._fail(task, f"error: {exc}".splitlines()[0][:200], t0)
         ok = bool(sol.success and np.isfinite(sol.J) and np.isfinite(sol.acc_max))
         return EvalResult(
-            task.key, task.generation, task.index, np.asarray(task.x, float),
-            float(sol.J), float(sol.acc_max), sol.status, ok, int(sol.iterations),
-            time.perf_counter() - t0, task.warm_key if warm is not None else None,
-            {"pid": os.getpid(), "w": float(p[PARAM_NAMES.index("w")]), "eps": eps,
-             "solve_s": sol.solve_s, "max_violation": sol.max_violation,
-             "h_min": float(np.min(sol.trajectory["h"]))},
+            task.key,
+            task.generation,
+            task.index,
+            np.asarray(task.x, float),
+            float(sol.J),
+            float(sol.acc_max),
+            sol.status,
+            ok,
+            int(sol.iterations),
+            time.perf_counter() - t0,
+            task.warm_key if warm is not None else None,
+            {
+                "pid": os.getpid(),
+                "w": float(p[PARAM_NAMES.index("w")]),
+                "eps": eps,
+                "solve_s": sol.solve_s,
+                "max_violation": sol.max_violation,
+                "h_min": float(np.min(sol.trajectory["h"])),
+            },
             encode_warm(res) if ok else None,
         )
 
@@ -263,19 +310,62 @@ class FixedControlEvaluator(_Base):
         try:
             with self.lock:
                 run = fixed_control_run(
-                    self.dyn, self.sim, PaperDesign(*x[:4]), self.trim.throttle, ap.h0,
-                    ap.time_grid, self.scenario.objective, x0=ap.x0,
+                    self.dyn,
+                    self.sim,
+                    PaperDesign(*x[:4]),
+                    self.trim.throttle,
+                    ap.h0,
+                    ap.time_grid,
+                    self.scenario.objective,
+                    x0=ap.x0,
                     wind_scale=self.spec.wind_scale,
                 )
         except (ValueError, RuntimeError, ArithmeticError) as exc:
             return self._fail(task, f"error: {exc}".splitlines()[0][:200], t0)
         J, acc = run.objectives.J, run.objectives.acc_max
+        elapsed = time.perf_counter() - t0
+        h_min = float(np.min(run.trajectory["h"]))
+        if run.crashed:
+            # Infeasible, not a large J: the flown part of a crashed flight is short, so its
+            # J says nothing.  The violation grows with how early the aircraft hit the
+            # ground, so the GA's constraint domination prefers flights that last longer.
+            horizon = float(ap.time_grid[-1] - ap.time_grid[0])
+            return self._fail(
+                task,
+                run.describe_crash(),
+                t0,
+                h_min=h_min,
+                crashed=True,
+                contact_time_s=run.contact_time_s,
+                contact_x_m=run.contact_x_m,
+                J_flown=float(J),
+                acc_max_flown=float(acc),
+                violation=float(1.0 - (run.contact_time_s - ap.time_grid[0]) / horizon),
+            )
         ok = bool(np.isfinite(J) and np.isfinite(acc))
         return EvalResult(
-            task.key, task.generation, task.index, x, float(J), float(acc),
-            "simulated" if ok else "simulation_not_finite", ok, 0, time.perf_counter() - t0,
-            None, {"pid": os.getpid(), "h_min": float(np.min(run.trajectory["h"]))},
+            task.key,
+            task.generation,
+            task.index,
+            x,
+            float(J),
+            float(acc),
+            "simulated" if ok else "simulation_not_finite",
+            ok,
+            0,
+            elapsed,
+            None,
+            {"pid": os.getpid(), "h_min": h_min},
         )
+
+
+def constraint_violation(success: bool, extra: Mapping[str, Any] | None) -> float:
+    """The constraint value ``G`` given to pymoo (``G <= 0`` feasible): -1 for a successful
+    evaluation; for a crashed fixed-control flight the fraction of the horizon it did not
+    fly, in (0, 1]; 1 for any other failure (solver failure, error, lost worker)."""
+    if success:
+        return -1.0
+    return float((extra or {}).get("violation", 1.0))
 
 
 _CACHE: dict[str, OCPEvaluator | FixedControlEvaluator] = {}
@@ -310,5 +400,4 @@ def pymoo_problem(spec: ProblemSpec):
 
     Evaluation happens outside pymoo (ask-and-tell), so ``_evaluate`` is never called.
     """
-    return Problem(n_var=len(spec.names), n_obj=2, n_ieq_constr=1,
-                   xl=spec.lower, xu=spec.upper)
+    return Problem(n_var=len(spec.names), n_obj=2, n_ieq_constr=1, xl=spec.lower, xu=spec.upper)

@@ -181,8 +181,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     new = render(text)
     if args.check:
         if new != text:
-            print(f"{args.path}: key tables are stale; run python -m moo.scenario_docs --write",
-                  file=sys.stderr)
+            print(
+                f"{args.path}: key tables are stale; run python -m moo.scenario_docs --write",
+                file=sys.stderr,
+            )
             return 1
         return 0
     if new != text:

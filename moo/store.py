@@ -14,6 +14,11 @@ the GA regenerates the same populations on ``--resume``, so finished keys are re
 instead of re-evaluated; the design hash stored with each row detects a run whose
 settings changed in between.  SQLite runs in WAL mode and commits every row, so a killed
 process loses at most the evaluations that were still running.
+
+A folder is checked, without writing anything, before it is opened (:meth:`RunStore.check`:
+a JSON ``settings.json``, an SQLite file with the run tables) or a new run starts in it
+(:meth:`RunStore.check_new`: no run, no other run's files), so a foreign or corrupted
+folder is refused in one line (:class:`StoreError`) and left as it was.
 """
 
 from __future__ import annotations
@@ -32,7 +37,7 @@ import numpy as np
 
 from moo.metrics import pareto_mask
 
-__all__ = ["EvalRecord", "RunStore", "design_hash", "StoreError"]
+__all__ = ["EvalRecord", "RunStore", "design_hash", "StoreError", "FOREIGN_FILES"]
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS evaluations (
@@ -58,6 +63,70 @@ CREATE TABLE IF NOT EXISTS meta (name TEXT PRIMARY KEY, value TEXT NOT NULL);
 
 class StoreError(ValueError):
     """A run folder is missing, incomplete, or inconsistent with the settings."""
+
+
+#: Files of other kinds of run folders (``solve``, ``simulate``, ``compare``) that a new
+#: multiobjective run would overwrite or be confused with.
+FOREIGN_FILES = (
+    "settings.json",
+    "scenario.toml",
+    "summary.json",
+    "solution.csv",
+    "comparison.json",
+)
+
+#: Columns of the ``evaluations`` table, in order.
+_COLUMNS = (
+    "key",
+    "generation",
+    "idx",
+    "design_hash",
+    "x",
+    "J",
+    "acc_max",
+    "status",
+    "success",
+    "iterations",
+    "time_s",
+    "wall_at",
+    "warm_key",
+    "extra",
+    "warm",
+)
+
+
+def _why(exc: BaseException) -> str:
+    """The one-line reason of a reading error."""
+    if isinstance(exc, OSError) and exc.strerror:
+        return exc.strerror
+    return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+
+
+def _check_database(path: Path) -> None:
+    """Raise :class:`StoreError` unless ``path`` is an SQLite file (its header is read).
+
+    No connection of its own: the tables are checked by the connection that opens the
+    store (:func:`_check_tables`).  Extra short-lived connections to a run that another
+    process is writing made a concurrent reader see "database disk image is malformed"
+    now and then (``tests/test_moo_resume.py``)."""
+    if not path.is_file():
+        raise StoreError(f"{path}: not a run database (not a file)")
+    with path.open("rb") as fh:
+        header = fh.read(16)
+    if header != b"SQLite format 3\x00":
+        raise StoreError(f"{path}: not a run database (not an SQLite file)")
+
+
+def _check_tables(con: sqlite3.Connection, path: Path) -> None:
+    """Raise :class:`StoreError` unless the database of ``con`` has the run tables (only
+    read: a foreign database is left as it was)."""
+    try:
+        cols = [r[1] for r in con.execute("PRAGMA table_info(evaluations)").fetchall()]
+        meta = con.execute("PRAGMA table_info(meta)").fetchall()
+    except sqlite3.Error as exc:
+        raise StoreError(f"{path}: not a run database ({_why(exc)})") from None
+    if tuple(cols) != _COLUMNS or not meta:
+        raise StoreError(f"{path}: not a run database (no evaluations and meta tables)")
 
 
 def design_hash(x: np.ndarray) -> str:
@@ -127,7 +196,14 @@ class RunStore:
     def __init__(self, folder: Path) -> None:
         self.folder = Path(folder)
         self.db_path = self.folder / "evaluations.sqlite"
+        existed = self.db_path.exists()
         self._con = sqlite3.connect(self.db_path, timeout=30.0)
+        if existed:  # a run database, checked before anything is written to it
+            try:
+                _check_tables(self._con, self.db_path)
+            except StoreError:
+                self._con.close()
+                raise
         self._con.execute("PRAGMA journal_mode=WAL")
         self._con.execute("PRAGMA synchronous=NORMAL")
         self._con.executescript(_SCHEMA)
@@ -140,27 +216,82 @@ class RunStore:
     def create(
         cls, folder: str | Path, settings: Mapping[str, Any], scenario_text: str = ""
     ) -> RunStore:
-        """Start a new run in ``folder`` (must not hold a run yet)."""
+        """Start a new run in ``folder`` (must not hold a run, or any other run's files:
+        :meth:`check_new`)."""
         folder = Path(folder)
-        if (folder / "evaluations.sqlite").exists():
+        cls.check_new(folder)
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
             raise StoreError(
-                f"{folder}: already holds a run; continue it with --resume {folder} "
-                "or choose another --out"
-            )
-        folder.mkdir(parents=True, exist_ok=True)
+                f"{folder}: cannot create the run folder ({exc.strerror or exc})"
+            ) from None
         (folder / "scenario.toml").write_text(scenario_text)
         (folder / "settings.json").write_text(json.dumps(dict(settings), indent=2))
         store = cls(folder)
         store.set_meta("finished", "0")
         return store
 
+    @staticmethod
+    def check_new(folder: str | Path) -> None:
+        """Raise :class:`StoreError` unless a new run can start in ``folder``: absent, or a
+        folder holding neither a run nor the files of another kind of run
+        (:data:`FOREIGN_FILES`)."""
+        folder = Path(folder)
+        if (folder / "evaluations.sqlite").exists():
+            raise StoreError(
+                f"{folder}: already holds a run; continue it with --resume {folder} "
+                "or choose another --out"
+            )
+        if folder.exists() and not folder.is_dir():
+            raise StoreError(f"{folder}: is a file, not a folder; choose another --out")
+        foreign = [n for n in FOREIGN_FILES if (folder / n).exists()]
+        if foreign:
+            raise StoreError(
+                f"{folder}: holds the files of another run ({', '.join(foreign)}); "
+                "choose another --out"
+            )
+
+    @classmethod
+    def check(cls, folder: str | Path, tables: bool = False) -> dict[str, Any]:
+        """The saved settings of the run folder ``folder``, after checking, without
+        writing anything, that it is one: ``settings.json`` a JSON object and
+        ``evaluations.sqlite`` an SQLite file, with ``tables`` (or when it is opened)
+        holding the run tables (``tables`` opens a short read connection: for folders no
+        process is writing).
+
+        Raises
+        ------
+        StoreError
+            One line naming the folder or the file and what is wrong.
+        """
+        folder = Path(folder)
+        settings_path, db_path = folder / "settings.json", folder / "evaluations.sqlite"
+        if not settings_path.exists() or not db_path.exists():
+            raise StoreError(f"{folder}: not a run folder (no settings.json / evaluations.sqlite)")
+        try:
+            settings = json.loads(settings_path.read_text())
+        except (OSError, UnicodeDecodeError, ValueError) as exc:
+            raise StoreError(f"{settings_path}: corrupted run settings ({_why(exc)})") from None
+        if not isinstance(settings, dict):
+            raise StoreError(
+                f"{settings_path}: corrupted run settings (a JSON object expected, got "
+                f"{type(settings).__name__})"
+            )
+        _check_database(db_path)
+        if tables:
+            con = sqlite3.connect(db_path, timeout=30.0)
+            try:
+                _check_tables(con, db_path)
+            finally:
+                con.close()
+        return settings
+
     @classmethod
     def open(cls, folder: str | Path) -> RunStore:
-        """Open an existing run folder."""
-        folder = Path(folder)
-        if not (folder / "settings.json").exists() or not (folder / "evaluations.sqlite").exists():
-            raise StoreError(f"{folder}: not a run folder (no settings.json / evaluations.sqlite)")
-        return cls(folder)
+        """Open an existing run folder (checked first: :meth:`check`)."""
+        cls.check(folder)
+        return cls(Path(folder))
 
     @property
     def settings(self) -> dict[str, Any]:

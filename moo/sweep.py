@@ -49,8 +49,16 @@ def weight_grid(n: int) -> np.ndarray:
     return np.linspace(1.0, 0.0, n)
 
 
-def _task(key: str, g: int, i: int, x: np.ndarray, prev: EvalRecord | None, store,  # noqa: ANN001
-          w: float, eps: float | None) -> EvalTask:
+def _task(
+    key: str,
+    g: int,
+    i: int,
+    x: np.ndarray,
+    prev: EvalRecord | None,
+    store,  # noqa: ANN001
+    w: float,
+    eps: float | None,
+) -> EvalTask:
     warm_key = prev.key if prev is not None and prev.success else None
     warm = store.warm_data(warm_key) if warm_key else None
     return EvalTask(key, g, i, x, warm_key, warm, w=w, eps=eps)
@@ -80,5 +88,6 @@ def run_sweep(session, kind: Literal["epsilon", "weighted"]) -> None:  # noqa: A
     prev = aJ
     for k, eps in enumerate(eps_grid(aJ.acc_max, aA.acc_max, n - 2)):
         (rec,) = session.evaluate(
-            [_task(f"eps-{k:04d}", 1 + k, 0, x1, prev, store, 1.0, float(eps))])
+            [_task(f"eps-{k:04d}", 1 + k, 0, x1, prev, store, 1.0, float(eps))]
+        )
         prev = rec if rec.success else prev

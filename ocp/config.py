@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import tomllib
 from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
@@ -45,6 +46,9 @@ __all__ = [
     "schema_of",
     "field_values",
     "parse_dataclass",
+    "show_value",
+    "key_text",
+    "path_text",
 ]
 
 T = TypeVar("T")
@@ -167,10 +171,16 @@ class Key:
         )
 
     def range_text(self) -> str:
+        """The allowed values as messages show them: ``[0, 10] deg``, ``one of 'a', 'b'``
+        (integer keys' bounds written out in full)."""
         if self.choices is not None:
             return "one of " + ", ".join(repr(c) for c in self.choices)
-        lo = "-inf" if self.lo is None else f"{self.lo:g}"
-        hi = "inf" if self.hi is None else f"{self.hi:g}"
+
+        def bound(v: float) -> str:
+            return str(int(v)) if self.kind == "int" and float(v).is_integer() else f"{v:g}"
+
+        lo = "-inf" if self.lo is None else bound(self.lo)
+        hi = "inf" if self.hi is None else bound(self.hi)
         unit = f" {self.unit}" if self.unit and self.unit != "-" else ""
         left = "(" if self.lo_open else "["
         return f"{left}{lo}, {hi}]{unit}"
@@ -180,13 +190,27 @@ class Key:
         return _parse_value(key, self, raw)
 
 
-def _split_unit(raw: Any, key: str, default_unit: str) -> tuple[Any, str]:
+def show_value(raw: Any, limit: int = 60) -> str:
+    """``repr(raw)`` on one line, cut to about ``limit`` characters (for messages)."""
+    text = repr(raw)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def key_text(name: Any) -> str:
+    """A TOML key as written in messages: plain keys as they are, others quoted."""
+    if isinstance(name, str) and re.fullmatch(r"[A-Za-z0-9_.\-]+", name):
+        return name
+    return show_value(name)
+
+
+def _split_unit(raw: Any, key: str, default_unit: str, allowed: str) -> tuple[Any, str]:
     """Accept ``3.0``, ``"3 deg"`` or ``{value = 3, unit = "deg"}``."""
     if isinstance(raw, Mapping):
         extra = set(raw) - {"value", "unit"}
         if extra or "value" not in raw:
             raise ConfigError(
-                f"{key}: a unit table needs exactly 'value' and 'unit', got {dict(raw)}"
+                f"{key}: a unit table needs exactly 'value' and 'unit', got "
+                f"{show_value(dict(raw))}; {allowed}"
             )
         return raw["value"], str(raw.get("unit", default_unit))
     if isinstance(raw, str):
@@ -196,56 +220,75 @@ def _split_unit(raw: Any, key: str, default_unit: str) -> tuple[Any, str]:
                 return float(parts[0]), parts[1]
             except ValueError:
                 pass
-        raise ConfigError(f"{key}: expected a number (optionally '<number> <unit>'), got {raw!r}")
+        raise ConfigError(
+            f"{key}: expected a number (optionally '<number> <unit>'), got {show_value(raw)}; "
+            f"{allowed}"
+        )
     return raw, default_unit
 
 
 def _parse_value(key: str, spec: Key, raw: Any) -> Any:
     if spec.kind == "bool":
         if not isinstance(raw, bool):
-            raise ConfigError(f"{key}: expected true or false, got {raw!r}")
+            raise ConfigError(f"{key}: expected true or false, got {show_value(raw)}")
         return raw
     if spec.kind == "str":
         if not isinstance(raw, str):
-            raise ConfigError(f"{key}: expected a string, got {raw!r}")
+            allowed = "" if spec.choices is None else f"; allowed: {spec.range_text()}"
+            raise ConfigError(f"{key}: expected a string, got {show_value(raw)}{allowed}")
         if spec.choices is not None and raw not in spec.choices:
-            raise ConfigError(f"{key}: value {raw!r} not allowed; allowed: {spec.range_text()}")
+            raise ConfigError(
+                f"{key}: value {show_value(raw)} not allowed; allowed: {spec.range_text()}"
+            )
         if spec.choices is not None and spec.values is not None:
             return spec.values[spec.choices.index(raw)]
         return raw
     if spec.kind == "list":
         if not isinstance(raw, Sequence) or isinstance(raw, str):
-            raise ConfigError(f"{key}: expected a list of numbers, got {raw!r}")
+            raise ConfigError(f"{key}: expected a list of numbers, got {show_value(raw)}")
         return [_parse_number(f"{key}[{i}]", spec, v) for i, v in enumerate(raw)]
     return _parse_number(key, spec, raw)
 
 
+def _as_float(value: int | float) -> float:
+    """``float(value)``; integers too large for a float become infinite."""
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf if value > 0 else -math.inf
+
+
 def _parse_number(key: str, spec: Key, raw: Any) -> float | int:
-    unit = spec.unit or "-"
-    value, unit = _split_unit(raw, key, unit)
+    declared = spec.unit or "-"
+    allowed = f"allowed {spec.range_text()}"
+    value, unit = _split_unit(raw, key, declared, allowed)
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ConfigError(f"{key}: expected a number, got {value!r}")
+        raise ConfigError(f"{key}: expected a number, got {show_value(raw)}; {allowed}")
+    number = _as_float(value)
     if spec.kind == "int":
-        if not isinstance(value, int) and not float(value).is_integer():
-            raise ConfigError(f"{key}: expected an integer, got {value!r}")
-        value = int(value)
-    if not math.isfinite(float(value)):
+        if not number.is_integer() and math.isfinite(number):
+            raise ConfigError(f"{key}: expected an integer, got {show_value(raw)}; {allowed}")
+        if math.isfinite(number):
+            value = int(value)
+    if not math.isfinite(number):
         raise ConfigError(
-            f"{key}: value {value!r} is not finite; allowed range {spec.range_text()}"
+            f"{key}: value {show_value(value)} is not finite; allowed range {spec.range_text()}"
         )
     # Range check in the key's declared unit, so the message speaks the user's unit.
-    declared = spec.unit or "-"
     if unit != declared:
-        si = to_si(value, unit, UNIT_TO_SI[declared][0], key)
+        try:
+            si = to_si(number, unit, UNIT_TO_SI[declared][0], key)
+        except ConfigError as exc:
+            raise ConfigError(f"{exc}; got {show_value(raw)}, {allowed}") from None
         in_declared = si / UNIT_TO_SI[declared][1]
     else:
-        in_declared = float(value)
+        in_declared = number
     below = spec.lo is not None and (
         in_declared <= spec.lo if spec.lo_open else in_declared < spec.lo
     )
     if below or (spec.hi is not None and in_declared > spec.hi):
-        shown = f"{value!r} {unit}" if unit != "-" else f"{value!r}"
-        raise ConfigError(f"{key}: value {shown} out of range; allowed {spec.range_text()}")
+        shown = f"{show_value(value)} {unit}" if unit != "-" else f"{show_value(value)}"
+        raise ConfigError(f"{key}: value {shown} out of range; {allowed}")
     if spec.kind == "int":
         return int(value)
     return to_si(value, unit, UNIT_TO_SI[declared][0], key)
@@ -270,11 +313,19 @@ def parse_table(
     ConfigError
         Unknown key, missing required key, wrong type or unit, value out of range.
     """
-    table = dict(table or {})
-    unknown = sorted(set(table) - set(schema))
-    if unknown:
+    if table is None:
+        table = {}
+    if not isinstance(table, Mapping):
         raise ConfigError(
-            f"{prefix}.{unknown[0]}: unknown key (allowed keys: {', '.join(sorted(schema))})"
+            f"{prefix}: expected a table ([{prefix}] with keys {', '.join(sorted(schema))}), "
+            f"got {show_value(table)}"
+        )
+    table = dict(table)
+    unknown = sorted(set(table) - set(schema), key=str)
+    if unknown:
+        name = key_text(unknown[0])
+        raise ConfigError(
+            f"{prefix}.{name}: unknown key (allowed keys: {', '.join(sorted(schema))})"
         )
     out: dict[str, Any] = {}
     for name, spec in schema.items():
@@ -289,15 +340,37 @@ def parse_table(
 
 
 def load_toml(path: str | Path) -> dict[str, Any]:
-    """Read a TOML file, turning syntax errors into a :class:`ConfigError` with the line."""
+    """Read a TOML file, turning every reading problem into a one-line :class:`ConfigError`
+    naming the file (and, for syntax errors, the line)."""
     path = Path(path)
+    name = path_text(path)
     try:
         with path.open("rb") as fh:
             return tomllib.load(fh)
     except FileNotFoundError as exc:
-        raise ConfigError(f"{path}: file not found") from exc
+        raise ConfigError(f"{name}: file not found") from exc
+    except IsADirectoryError as exc:
+        raise ConfigError(f"{name}: is a folder, not a TOML file") from exc
+    except OSError as exc:
+        raise ConfigError(f"{name}: cannot read the file ({exc.strerror or exc})") from exc
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            f"{name}: not a TOML text file (byte {exc.object[exc.start]:#04x} at offset "
+            f"{exc.start} is not UTF-8)"
+        ) from exc
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{path}: invalid TOML: {exc}") from exc
+        raise ConfigError(f"{name}: invalid TOML: {exc}") from exc
+    except RecursionError as exc:
+        raise ConfigError(f"{name}: invalid TOML: nested too deeply") from exc
+    except ValueError as exc:  # e.g. a NUL character in the path
+        raise ConfigError(f"{name}: not a valid path ({exc})") from exc
+
+
+def path_text(path: str | Path) -> str:
+    """A path as written in messages: as is, or quoted when it holds unprintable
+    characters (a newline would break the one-line message)."""
+    text = str(path)
+    return text if text.isprintable() else show_value(text, limit=200)
 
 
 # ----------------------------------------------------------------------------------------

@@ -12,6 +12,7 @@ allowed range, in one line.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from dataclasses import MISSING, dataclass, field
 from importlib import resources
@@ -25,10 +26,13 @@ from ocp.aero.kriging_aero import database_aircraft
 from ocp.config import (
     ConfigError,
     field_values,
+    key_text,
     load_toml,
     parse_dataclass,
     parse_table,
+    path_text,
     schema_of,
+    show_value,
     tunable,
 )
 from ocp.jsbsim.b737 import default_aircraft
@@ -43,6 +47,7 @@ __all__ = [
     "load_scenario",
     "default_scenario_path",
     "scenario_from_dict",
+    "file_error",
 ]
 
 
@@ -172,8 +177,9 @@ class Scenario:
         db = self.database(progress=progress)
         return database_aircraft(base, db)
 
-    def database(self, progress: Any = None):
-        """The Kriging aerodynamic database of the ``[aero]`` table (cached)."""
+    def _aero_file(self) -> str | None:
+        """The ``[aero]`` file, relative to the scenario file; checks the source fits the
+        aircraft."""
         a = self.aero
         if a.source == "jsbsim" and self.aircraft_model != "jsbsim:737":
             raise ConfigError(
@@ -184,6 +190,45 @@ class Scenario:
         file = a.file or None
         if file is not None and not Path(file).is_absolute() and self.source:
             file = str(Path(self.source).parent / file)
+        return file
+
+    def check_inputs(self) -> None:
+        """Check, cheaply and before any long work, the files the scenario names: the
+        aircraft TOML is read, the ``[aero]`` source file must exist (nothing is built).
+
+        Raises
+        ------
+        ConfigError
+            One line naming the key and the file.
+        """
+        if self.aircraft_model != "jsbsim:737":
+            path = Path(self.aircraft_model)
+            if not path.is_absolute() and self.source:
+                path = Path(self.source).parent / path
+            if not path.is_file():
+                what = "is a folder, not a TOML file" if path.is_dir() else "file not found"
+                raise ConfigError(f"aircraft.model: {path_text(path)}: {what}")
+            try:
+                self.base_aircraft()
+            except ConfigError as exc:
+                msg = str(exc).replace("\n", "\\n")  # a path may hold a newline
+                raise ConfigError(f"aircraft.model: {msg}") from None
+        if self.aero.model != "kriging":
+            return
+        file = self._aero_file()
+        if self.aero.source == "jsbsim":
+            return
+        if file is None:
+            raise ConfigError(
+                f"aero.file: source {self.aero.source!r} needs a file (aero.file = PATH)"
+            )
+        if not Path(file).is_file():
+            raise ConfigError(f"aero.file: {file}: file not found")
+
+    def database(self, progress: Any = None):
+        """The Kriging aerodynamic database of the ``[aero]`` table (cached)."""
+        a = self.aero
+        file = self._aero_file()
         try:
             source, box = make_source(a.source, file)
         except ValueError as exc:
@@ -227,7 +272,15 @@ def _reference_angle(value: str, glide_slope: float) -> float | None:
 
 
 _TABLES = (
-    "scenario", "aircraft", "approach", "wind", "objective", "aero", "ocp", "solver", "design",
+    "scenario",
+    "aircraft",
+    "approach",
+    "wind",
+    "objective",
+    "aero",
+    "ocp",
+    "solver",
+    "design",
     "moo",
 )
 #: Keys of the ``[scenario]`` and ``[aircraft]`` tables (declared on :class:`Scenario`).
@@ -237,9 +290,16 @@ AIRCRAFT_SCHEMA = schema_of(Scenario, only=("aircraft_model",), rename={"aircraf
 
 def scenario_from_dict(doc: Mapping[str, Any], source: str = "") -> Scenario:
     """Validate a parsed scenario document; see :func:`load_scenario`."""
-    unknown = sorted(set(doc) - set(_TABLES))
+    if not isinstance(doc, Mapping):
+        raise ConfigError(f"scenario: expected a TOML document (tables), got {show_value(doc)}")
+    unknown = sorted(set(doc) - set(_TABLES), key=str)
     if unknown:
-        raise ConfigError(f"{unknown[0]}: unknown table (allowed: {', '.join(_TABLES)})")
+        raise ConfigError(f"{key_text(unknown[0])}: unknown table (allowed: {', '.join(_TABLES)})")
+    for name in _TABLES:
+        if name in doc and not isinstance(doc[name], Mapping):
+            raise ConfigError(
+                f"{name}: expected a table ([{name}] with its keys), got {show_value(doc[name])}"
+            )
     meta = parse_table(doc.get("scenario"), SCENARIO_SCHEMA, "scenario")
     ac = parse_table(doc.get("aircraft"), AIRCRAFT_SCHEMA, "aircraft")
     approach = parse_dataclass(ApproachSpec, doc.get("approach"), "approach")
@@ -248,7 +308,10 @@ def scenario_from_dict(doc: Mapping[str, Any], source: str = "") -> Scenario:
     objective = ObjectiveSpec(**field_values(ObjectiveSpec, ob))
     aero = parse_dataclass(AeroSpec, doc.get("aero"), "aero")
     if aero.n_max < aero.n_initial:
-        raise ConfigError("aero.n_max: must be at least aero.n_initial")
+        raise ConfigError(
+            f"aero.n_max: must be at least aero.n_initial (n_max = {aero.n_max}, "
+            f"n_initial = {aero.n_initial})"
+        )
     wind_table = dict(doc.get("wind", {"model": "none"}))
     scenario = Scenario(
         name=meta["name"],
@@ -275,11 +338,53 @@ def load_scenario(path: str | Path | None = None) -> Scenario:
     Raises
     ------
     ConfigError
-        One line naming the file, the key, the value and the allowed range.
+        One line naming the file, the key, the value and the allowed range (and the line
+        of the key in the file, when it is written there).
     """
     path = default_scenario_path() if path is None else Path(path)
     try:
-        return scenario_from_dict(load_toml(path), source=str(path))
+        doc = load_toml(path)
+        if not doc:
+            raise ConfigError(
+                f"{path_text(path)}: empty scenario file (no tables; give no file for the "
+                "built-in default scenario)"
+            )
+        return scenario_from_dict(doc, source=str(path))
     except ConfigError as exc:
-        msg = str(exc)
-        raise ConfigError(msg if msg.startswith(str(path)) else f"{path}: {msg}") from None
+        raise file_error(path, exc) from None
+
+
+_HEADER = re.compile(r"\s*\[\s*([A-Za-z0-9_.\-]+)\s*\]\s*(#.*)?$")
+
+
+def _line_of(text: str, key: str) -> int | None:
+    """Line (1-based) where the dotted ``key`` (``"approach.h0"``; a table name alone: its
+    header) is written in the TOML ``text``, or ``None`` when not found plainly."""
+    table, _, name = key.partition(".")
+    current = ""
+    assign = re.compile(rf"\s*[\"']?{re.escape(name)}[\"']?\s*=") if name else None
+    for number, line in enumerate(text.splitlines(), start=1):
+        header = _HEADER.match(line)
+        if header:
+            current = header.group(1)
+            if not name and current == table:
+                return number
+        elif assign is not None and current == table and assign.match(line):
+            return number
+    return None
+
+
+def file_error(path: str | Path, exc: ConfigError) -> ConfigError:
+    """``exc`` of the scenario file ``path`` as one line starting with the file, ending with
+    the line of the key it names (`` (line 12)``) when that is found in the file."""
+    msg, name = str(exc), path_text(path)
+    if msg.startswith(name):
+        return ConfigError(msg)
+    key = re.match(r"([A-Za-z0-9_.\-]+): ", msg)
+    line = None
+    if key is not None:
+        try:
+            line = _line_of(Path(path).read_text(), key.group(1))
+        except (OSError, UnicodeDecodeError, ValueError):
+            line = None
+    return ConfigError(f"{name}: {msg}" + ("" if line is None else f" (line {line})"))

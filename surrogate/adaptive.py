@@ -163,8 +163,7 @@ class AdaptiveSampler:
                 raise ValueError(f"{name}={v!r} must be an integer >= {lo}")
         if int(self.max_samples) != self.max_samples or self.max_samples < self.n_initial:
             raise ValueError(
-                f"max_samples={self.max_samples!r} must be an integer >= n_initial="
-                f"{self.n_initial}"
+                f"max_samples={self.max_samples!r} must be an integer >= n_initial={self.n_initial}"
             )
         if self.target_loo_pct is not None and not self.target_loo_pct > 0.0:
             raise ValueError(f"target_loo_pct={self.target_loo_pct!r} must be > 0 or None")
@@ -216,7 +215,10 @@ class AdaptiveSampler:
             best_u, best_val = None, -np.inf
             for idx in order[: int(self.n_polish)]:
                 res = minimize(
-                    neg, cand[idx], method="L-BFGS-B", bounds=[(0.0, 1.0)] * d,
+                    neg,
+                    cand[idx],
+                    method="L-BFGS-B",
+                    bounds=[(0.0, 1.0)] * d,
                     options={"maxiter": 30},
                 )
                 u = np.clip(res.x, 0.0, 1.0)

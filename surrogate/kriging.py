@@ -40,7 +40,6 @@ __all__ = [
 KernelChoice = Literal["gaussian", "matern52", "auto"]
 
 
-
 class Kriging(KrigingPredictor):
     """Ordinary Kriging (constant trend) with an anisotropic stationary kernel.
 

@@ -57,8 +57,16 @@ def plot_loo(
     for k, ax in enumerate(axes):
         exact = model.y_train_[:, k]
         pred = loo.predictions[:, k]
-        ax.errorbar(exact, pred, yerr=2.0 * loo.std[:, k], fmt="o", ms=3, lw=0.8,
-                    alpha=0.8, label="LOO prediction (±2σ)")
+        ax.errorbar(
+            exact,
+            pred,
+            yerr=2.0 * loo.std[:, k],
+            fmt="o",
+            ms=3,
+            lw=0.8,
+            alpha=0.8,
+            label="LOO prediction (±2σ)",
+        )
         lims = [min(exact.min(), pred.min()), max(exact.max(), pred.max())]
         ax.plot(lims, lims, "k--", lw=0.8, label="exact")
         ax.set_xlabel("exact")

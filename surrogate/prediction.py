@@ -112,4 +112,3 @@ class KrigingPredictor:
                 grad[i0 : i0 + len(ub), k] = 2.0 * g / self.length_scale_[k] ** 2
         grad *= self.y_scale_[None, :, None] / self.input_width_[None, None, :]
         return self._shape(grad)
-

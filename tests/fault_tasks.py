@@ -42,5 +42,17 @@ def faulty(spec: ProblemSpec, task: EvalTask) -> EvalResult:
     if mode == SLOW:
         time.sleep(1.0)
     x = np.asarray(task.x, float)
-    return EvalResult(task.key, task.generation, task.index, x, float(x[1]), float(x[2]),
-                      "simulated", True, 0, 0.0, None, {"pid": os.getpid()})
+    return EvalResult(
+        task.key,
+        task.generation,
+        task.index,
+        x,
+        float(x[1]),
+        float(x[2]),
+        "simulated",
+        True,
+        0,
+        0.0,
+        None,
+        {"pid": os.getpid()},
+    )

@@ -61,8 +61,12 @@ def _path_points(n: int = 200, seed: int = 3):
     keep = np.min(np.abs(x[:, None] - joins[None, :]), axis=1) > 2.0
     x = x[keep]
     m = x.size
-    return (x, rng.uniform(300.0, 700.0, m), rng.uniform(180.0, 260.0, m),
-            rng.uniform(-0.15, 0.15, m))
+    return (
+        x,
+        rng.uniform(300.0, 700.0, m),
+        rng.uniform(180.0, 260.0, m),
+        rng.uniform(-0.15, 0.15, m),
+    )
 
 
 def _wind(x, h, k=1.0):
@@ -165,8 +169,7 @@ def test_constraints_are_satisfied(sol50):
     assert np.min(r.x_points[:, 1]) == pytest.approx(h_min, abs=1e-6)  # maximin is active
     assert np.all(r.x_nodes[:, 4] <= C.alpha_max + 1e-8)
     assert np.all(np.abs(r.u_nodes[:, 0]) <= C.u_max + 1e-8)
-    np.testing.assert_allclose(r.x_nodes[0], [C.x0, C.h0, C.V0, C.gamma0, C.alpha0, 0.0],
-                               atol=1e-7)
+    np.testing.assert_allclose(r.x_nodes[0], [C.x0, C.h0, C.V0, C.gamma0, C.alpha0, 0.0], atol=1e-7)
     assert r.x_nodes[-1, 3] == pytest.approx(C.gamma_f, abs=1e-7)
     np.testing.assert_allclose(r.x_nodes[:, 5], r.t_nodes, atol=1e-7)  # time state == time
     # the rate limit is active somewhere (bang arcs) and alpha reaches alpha_max
@@ -182,8 +185,15 @@ def test_resimulation_matches_collocation(sol100):
     def rhs(t, y):
         return np.asarray(f(y, [np.interp(t, tn, un)], [1.0])).ravel()
 
-    sim = solve_ivp(rhs, (0.0, C.tf), r.x_nodes[0], t_eval=np.linspace(0, C.tf, 2001),
-                    rtol=1e-9, atol=1e-9, max_step=0.05)
+    sim = solve_ivp(
+        rhs,
+        (0.0, C.tf),
+        r.x_nodes[0],
+        t_eval=np.linspace(0, C.tf, 2001),
+        rtol=1e-9,
+        atol=1e-9,
+        max_step=0.05,
+    )
     assert sim.success
     assert np.min(sim.y[1]) == pytest.approx(sol100.h_min_ft, abs=0.5)
     assert np.max(np.abs(np.interp(tn, sim.t, sim.y[1]) - r.x_nodes[:, 1])) < 0.5

@@ -45,8 +45,11 @@ class CountingSource:
 
 
 def _smooth_fn(a, m, d):
-    return (0.2 + 5.0 * a + 0.4 * d, 0.03 + 0.05 * (0.2 + 5 * a) ** 2 + 0.1 * d**2,
-            -0.05 - 1.2 * a - 1.5 * d + 0.3 * np.sin(2 * a))
+    return (
+        0.2 + 5.0 * a + 0.4 * d,
+        0.03 + 0.05 * (0.2 + 5 * a) ** 2 + 0.1 * d**2,
+        -0.05 - 1.2 * a - 1.5 * d + 0.3 * np.sin(2 * a),
+    )
 
 
 SMOOTH_BOX = AeroBox(alpha=(-0.1, 0.25), mach=(0.2, 0.2), delta_e=(-0.3, 0.3))
@@ -119,8 +122,9 @@ def test_bad_settings_and_box(src):
 
 
 def test_fixed_coordinate_is_dropped():
-    src = CallableSource("smooth", _smooth_fn, SMOOTH_BOX, {"CLq": 4.0, "Cmq": -20.0,
-                                                              "CLadot": 1.5, "Cmadot": -6.0})
+    src = CallableSource(
+        "smooth", _smooth_fn, SMOOTH_BOX, {"CLq": 4.0, "Cmq": -20.0, "CLadot": 1.5, "Cmadot": -6.0}
+    )
     db = build_database(src, n_initial=12, n_max=22, k_per_round=5)
     assert db.free == (True, False, True)
     assert db.model.n_features_in_ == 2
@@ -209,8 +213,14 @@ def test_cache_key_changes_with_settings(src):
     base = DatabaseSettings()
     k0 = cache_key(src, base)
     assert k0 == cache_key(JSBSimAeroSource(), DatabaseSettings())
-    changes = [{"n_initial": 20}, {"n_max": 80}, {"k_per_round": 4}, {"target_loo_pct": 0.2},
-               {"seed": 1}, {"kernel": "matern52"}]
+    changes = [
+        {"n_initial": 20},
+        {"n_max": 80},
+        {"k_per_round": 4},
+        {"target_loo_pct": 0.2},
+        {"seed": 1},
+        {"kernel": "matern52"},
+    ]
     keys = {cache_key(src, DatabaseSettings(**{**base.__dict__, **c})) for c in changes}
     assert len(keys) == len(changes) and k0 not in keys
     sub = AeroBox(alpha=(-0.1, 0.2), mach=src.box.mach, delta_e=src.box.delta_e)
@@ -232,16 +242,18 @@ def test_default_cache_is_outside_the_repo(monkeypatch, tmp_path):
 def test_fingerprint_follows_callable_code():
     a = CallableSource("f", _smooth_fn, SMOOTH_BOX)
     b = CallableSource("f", lambda a, m, d: _smooth_fn(a, m, 2 * d), SMOOTH_BOX)
-    assert source_fingerprint(a) == source_fingerprint(CallableSource("f", _smooth_fn,
-                                                                      SMOOTH_BOX))
+    assert source_fingerprint(a) == source_fingerprint(CallableSource("f", _smooth_fn, SMOOTH_BOX))
     assert source_fingerprint(a) != source_fingerprint(b)
 
 
 # ------------------------------------------------------------------------------ KrigingAero
 def test_kriging_aero_floats_numpy_sx_mx(small_db):
     aero = small_db.aero()
-    pts = [(0.05, 0.2, -0.1, 0.01, 0.02), (-0.1, 0.27, 0.25, -0.02, 0.0),
-           (0.2, 0.16, 0.0, 0.0, -0.01)]
+    pts = [
+        (0.05, 0.2, -0.1, 0.01, 0.02),
+        (-0.1, 0.27, 0.25, -0.02, 0.0),
+        (0.2, 0.16, 0.0, 0.0, -0.01),
+    ]
     floats = np.array([aero(*p, None) for p in pts])
     arr = np.array(aero(*(np.array(c) for c in zip(*pts, strict=True)), None)).T
     np.testing.assert_allclose(arr, floats, rtol=0, atol=1e-14)
@@ -311,8 +323,7 @@ def test_database_box_travels_with_the_aircraft(small_db, ac):
     assert acd.aero_box == small_db.box and "aero_box" not in acd.metadata
     opts = with_aero_box(LandingOptions(), acd)
     box = small_db.box
-    assert (opts.alpha_box, opts.mach_box, opts.delta_e_box) == (box.alpha, box.mach,
-                                                                 box.delta_e)
+    assert (opts.alpha_box, opts.mach_box, opts.delta_e_box) == (box.alpha, box.mach, box.delta_e)
 
 
 def test_trim_close_to_the_symbolic_jsbsim_model(db60, ac):

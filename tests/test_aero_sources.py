@@ -11,8 +11,11 @@ import pytest
 from ocp.aero.base import AeroBox, AeroSource
 from ocp.aero.sources import CallableSource, TableSource, check_points
 
-BOX = AeroBox(alpha=(math.radians(-10), math.radians(20)), mach=(0.1, 0.3),
-              delta_e=(math.radians(-20), math.radians(20)))
+BOX = AeroBox(
+    alpha=(math.radians(-10), math.radians(20)),
+    mach=(0.1, 0.3),
+    delta_e=(math.radians(-20), math.radians(20)),
+)
 
 
 def _linear(alpha, mach, delta):
@@ -76,11 +79,20 @@ def test_callable_source_broadcasts_scalars_and_checks_output():
 
 def test_out_of_box_names_first_point_in_degrees():
     s = CallableSource("lin", _linear, BOX)
-    X = np.array([[0.0, 0.2, 0.0], [0.0, 0.2, 0.0], [math.radians(30), 0.2, math.radians(5)],
-                  [math.radians(40), 0.2, 0.0]])
-    with pytest.raises(ValueError, match=r"lin: point 2 \(alpha=30 deg, mach=0.2, "
-                                         r"delta_e=5 deg\) is outside the valid box alpha "
-                                         r"\[-10, 20\] deg"):
+    X = np.array(
+        [
+            [0.0, 0.2, 0.0],
+            [0.0, 0.2, 0.0],
+            [math.radians(30), 0.2, math.radians(5)],
+            [math.radians(40), 0.2, 0.0],
+        ]
+    )
+    with pytest.raises(
+        ValueError,
+        match=r"lin: point 2 \(alpha=30 deg, mach=0.2, "
+        r"delta_e=5 deg\) is outside the valid box alpha "
+        r"\[-10, 20\] deg",
+    ):
         s.evaluate(X)
     with pytest.raises(ValueError, match=r"shape \(n, 3\)"):
         check_points(np.zeros((2, 2)), BOX, "lin")
@@ -100,8 +112,9 @@ def test_csv_grid_round_trip(tmp_path):
     assert np.degrees(s.box.delta_e) == pytest.approx((-20, 20))
     # at the data points: exact
     rows = _grid_rows()
-    X = np.array([[math.radians(r["alpha_deg"]), r["mach"], math.radians(r["delta_e_deg"])]
-                  for r in rows])
+    X = np.array(
+        [[math.radians(r["alpha_deg"]), r["mach"], math.radians(r["delta_e_deg"])] for r in rows]
+    )
     got = s.evaluate(X)
     for k in ("CL", "CD", "Cm"):
         np.testing.assert_allclose(got[k], [r[k] for r in rows], atol=1e-12)
@@ -157,8 +170,16 @@ def test_csv_scattered_and_missing_mach_column(tmp_path):
 
 
 def test_scattered_outside_hull_is_an_error():
-    P = np.radians([[0.0, 0, 0.0], [10.0, 0, 0.0], [0.0, 0, 10.0], [10.0, 0, 10.0],
-                    [5.0, 0, 5.0], [10.0, 0, 9.0]])
+    P = np.radians(
+        [
+            [0.0, 0, 0.0],
+            [10.0, 0, 0.0],
+            [0.0, 0, 10.0],
+            [10.0, 0, 10.0],
+            [5.0, 0, 5.0],
+            [10.0, 0, 9.0],
+        ]
+    )
     P[:, 1] = 0.2
     P = P[[0, 1, 2, 4, 5]]  # drop the (10, 10) corner: its neighbourhood is outside the hull
     s = TableSource("hull", P, {"CL": P[:, 0], "CD": P[:, 0], "Cm": P[:, 2]})
@@ -180,20 +201,34 @@ def test_pchip_grid_method(tmp_path):
 @pytest.mark.parametrize(
     ("edit", "message"),
     [
-        (lambda L: L.__setitem__(3, L[3].replace(L[3].split(",")[3], "abc", 1)),
-         r"bad\.csv:4: column 'CL': cannot parse 'abc' as a number"),
+        (
+            lambda L: L.__setitem__(3, L[3].replace(L[3].split(",")[3], "abc", 1)),
+            r"bad\.csv:4: column 'CL': cannot parse 'abc' as a number",
+        ),
         (lambda L: L.__setitem__(2, L[2] + ",7"), r"bad\.csv:3: expected 6 fields"),
-        (lambda L: L.__setitem__(5, ",".join(L[5].split(",")[:-1])),
-         r"bad\.csv:6: expected 6 fields .* got 5"),
-        (lambda L: L.__setitem__(4, L[4].replace(L[4].split(",")[4], "nan", 1)),
-         r"bad\.csv:5: column 'CD': value nan is not finite"),
-        (lambda L: L.__setitem__(0, L[0].replace("CD", "Cdrag")),
-         r"bad\.csv:1: missing column\(s\) CD"),
-        (lambda L: L.__setitem__(0, L[0] + ",alpha_rad") or [
-            L.__setitem__(i, L[i] + ",0") for i in range(1, len(L))],
-         r"bad\.csv:1: give exactly one of \('alpha_deg', 'alpha_rad'\)"),
-        (lambda L: L.insert(1, "# comment") or L.append(L[2]),
-         r"duplicate point at line 38 \(same as line 3\)"),
+        (
+            lambda L: L.__setitem__(5, ",".join(L[5].split(",")[:-1])),
+            r"bad\.csv:6: expected 6 fields .* got 5",
+        ),
+        (
+            lambda L: L.__setitem__(4, L[4].replace(L[4].split(",")[4], "nan", 1)),
+            r"bad\.csv:5: column 'CD': value nan is not finite",
+        ),
+        (
+            lambda L: L.__setitem__(0, L[0].replace("CD", "Cdrag")),
+            r"bad\.csv:1: missing column\(s\) CD",
+        ),
+        (
+            lambda L: (
+                L.__setitem__(0, L[0] + ",alpha_rad")
+                or [L.__setitem__(i, L[i] + ",0") for i in range(1, len(L))]
+            ),
+            r"bad\.csv:1: give exactly one of \('alpha_deg', 'alpha_rad'\)",
+        ),
+        (
+            lambda L: L.insert(1, "# comment") or L.append(L[2]),
+            r"duplicate point at line 38 \(same as line 3\)",
+        ),
     ],
 )
 def test_bad_csv_rows(tmp_path, edit, message):

@@ -24,7 +24,7 @@ from ocp.landing.design import DEFAULT_DESIGN_BOX, DesignBox, design_box_from_co
 from ocp.landing.problem import LandingOptions
 from ocp.model.aircraft import aircraft_from_toml
 from ocp.model.objectives import ObjectiveSpec
-from ocp.model.wind import PaperMicroburst
+from ocp.model.wind import KWMicroburst
 from ocp.model.wind_models import MieleWindshear, OsegueraBowles
 from ocp.scenario import AeroSpec, ApproachSpec, load_scenario
 from ocp.solver.nlp import SolverOptions
@@ -37,8 +37,11 @@ def _write(tmp_path, text: str, name: str = "s.toml"):
 
 
 def test_units_are_converted_to_si():
-    v = parse_table({"a": "3 deg", "b": {"value": 140, "unit": "kt"}}, {
-        "a": Key(0.0, "rad", -1, 1), "b": Key(0.0, "m/s", 0, 200)}, "t")
+    v = parse_table(
+        {"a": "3 deg", "b": {"value": 140, "unit": "kt"}},
+        {"a": Key(0.0, "rad", -1, 1), "b": Key(0.0, "m/s", 0, 200)},
+        "t",
+    )
     assert v["a"] == pytest.approx(math.radians(3.0))
     assert v["b"] == pytest.approx(140 * 1852 / 3600)
 
@@ -128,7 +131,12 @@ def test_cli_simulate_json_keys(tmp_path, capsys):
     # alpha 4.4 deg (JSBSim's own trim at 1500 ft: 4.6 deg), throttle about 0.47.
     assert 3.5 < out["trim"]["alpha_deg"] < 5.5
     assert 0.35 < out["trim"]["throttle"] < 0.6
-    assert out["t_final_s"] == pytest.approx(60.0)
+    # The trim controls held through the microburst fly into the ground (x about 2.9 km,
+    # t about 47 s, docs/equations.md): the flight ends there, recorded as a crash.
+    assert out["crashed"] is True and out["h_final_m"] == 0.0
+    assert 40.0 < out["t_final_s"] == out["contact_time_s"] < 55.0
+    assert 2500.0 < out["contact_x_m"] < 3500.0
+    assert out["still_air"]["crashed"] is False and out["still_air"]["h_final_m"] > 50.0
     assert (tmp_path / "sim" / "trajectory_wind.csv").exists()
     # The microburst with fixed controls is far worse than still air.
     assert out["acc_max"] > 10 * out["still_air"]["acc_max"]
@@ -156,7 +164,7 @@ def test_tunable_default_is_si_and_declared_once():
         (OCPConfig, {}),
         (DesignBox, {}),
         (RunSettings, {"method": "ocp-nsga2"}),
-        (PaperMicroburst, {}),
+        (KWMicroburst, {}),
         (OsegueraBowles, {}),
         (MieleWindshear, {}),
     ],
@@ -178,9 +186,7 @@ def test_choices_map_to_values_and_open_lower_bound():
 
 
 def test_tuple_tunables_read_several_keys():
-    assert {"w_min", "w_max", "hv_J_min", "hv_J_max", "hv_acc_max"} <= set(
-        schema_of(RunSettings)
-    )
+    assert {"w_min", "w_max", "hv_J_min", "hv_J_max", "hv_acc_max"} <= set(schema_of(RunSettings))
     v = parse_table({"w_min": 0.2, "hv_J_max": 1e6}, schema_of(RunSettings), "moo")
     kw = field_values(RunSettings, v)
     assert kw["w_bounds"] == (0.2, 1.0) and kw["hv"] == (1e-4, 1e6, 10.0)

@@ -23,8 +23,11 @@ BOX = np.array([[-5.0, 15.0], [0.2, 0.6], [-0.3, 0.3]])  # e.g. deg, Mach, rad
 
 def source(X):
     u = (X - BOX[:, 0]) / (BOX[:, 1] - BOX[:, 0])
-    return np.c_[0.1 + np.sin(2.5 * u[:, 0]) * (1 + 0.3 * u[:, 1]), 0.02 + 0.05 * u[:, 0] ** 2
-                 + 0.01 * u[:, 2], -0.1 * u[:, 0] + 0.2 * np.cos(3 * u[:, 2])]
+    return np.c_[
+        0.1 + np.sin(2.5 * u[:, 0]) * (1 + 0.3 * u[:, 1]),
+        0.02 + 0.05 * u[:, 0] ** 2 + 0.01 * u[:, 2],
+        -0.1 * u[:, 0] + 0.2 * np.cos(3 * u[:, 2]),
+    ]
 
 
 @pytest.fixture(scope="module", params=["gaussian", "matern52"])
@@ -116,8 +119,9 @@ def test_ill_conditioned_model_is_not_exportable(monkeypatch):
     monkeypatch.setattr(kriging_module, "raise_nugget", _no_conditioning)
     X = np.linspace(0.0, 1.0, 40)[:, None]
     y = np.sin(5 * X[:, 0])
-    bad = Kriging(kernel=GaussianKernel(length_scale=1.0), optimizer=None, nugget=1e-15,
-                  max_condition=1e18).fit(X, y)
+    bad = Kriging(
+        kernel=GaussianKernel(length_scale=1.0), optimizer=None, nugget=1e-15, max_condition=1e18
+    ).fit(X, y)
     assert bad.condition_number_[0] > 1e15
     rep = check_smoothness(bad)
     assert not rep.ok and rep.max_error[0] > 1e-8
@@ -151,8 +155,9 @@ def test_pickle_model_and_function(model, points):
     m2 = pickle.loads(pickle.dumps(model))
     np.testing.assert_array_equal(m2.predict(points), model.predict(points))
     f2 = pickle.loads(pickle.dumps(to_casadi(m2)))
-    np.testing.assert_allclose(np.asarray(f2(points[0])).ravel(), model.predict(points[:1])[0],
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        np.asarray(f2(points[0])).ravel(), model.predict(points[:1])[0], atol=1e-12
+    )
 
 
 def test_single_output_function_is_scalar():
@@ -191,8 +196,10 @@ def test_matern_hessian_exact_at_and_near_samples():
     rng = np.random.default_rng(0)
     width = BOX[:, 1] - BOX[:, 0]
     pts = [model.X_train_[i] for i in range(5)]
-    pts += [model.X_train_[i] + 10.0**-e * width * rng.standard_normal(3) for i, e in
-            zip(range(5), (3, 6, 9, 12, 15), strict=True)]
+    pts += [
+        model.X_train_[i] + 10.0**-e * width * rng.standard_normal(3)
+        for i, e in zip(range(5), (3, 6, 9, 12, 15), strict=True)
+    ]
     for p in pts:
         H, Ha = np.asarray(hess(p)), _analytic_hessian(model, p)
         np.testing.assert_allclose(H, Ha, rtol=0, atol=3e-8 * np.abs(Ha).max())  # measured 7e-9

@@ -141,8 +141,9 @@ def test_pitch_rate_term_is_checked(ac, fdm):
     qs_c = fdm["aero/qbar-psf"] * fdm["metrics/Sw-sqft"] * fdm["metrics/cbarw-ft"]
     dcm = (fdm["moments/m-aero-lbsft"] - cm0) / qs_c
     assert abs(dcm) > 1e-3  # the rate matters (alphadot also differs slightly: compared below)
-    np.testing.assert_allclose(_model_at_jsbsim_state(ac, fdm), _jsbsim_coefficients(fdm),
-                               atol=1e-6)
+    np.testing.assert_allclose(
+        _model_at_jsbsim_state(ac, fdm), _jsbsim_coefficients(fdm), atol=1e-6
+    )
 
 
 def test_ground_effect_at_low_height(ac, fdm):
@@ -152,8 +153,9 @@ def test_ground_effect_at_low_height(ac, fdm):
         set_initial_state(fdm, h, 0.0, 0.08, 0.0, 0.0, mach=0.2, delta_e_rad=-0.1)
         assert fdm["aero/h_b-mac-ft"] == pytest.approx(hb, abs=1e-9)
         assert fdm["aero/function/kCLge"] > 1.0
-        np.testing.assert_allclose(_model_at_jsbsim_state(ac, fdm), _jsbsim_coefficients(fdm),
-                                   atol=1e-6)
+        np.testing.assert_allclose(
+            _model_at_jsbsim_state(ac, fdm), _jsbsim_coefficients(fdm), atol=1e-6
+        )
 
 
 def test_cm_is_about_the_cg(ac, fdm):
@@ -173,10 +175,16 @@ def test_casadi_equals_numpy(ac):
     x = ca.SX.sym("x", 6)
     f = ca.Function("aero", [x], [ca.vertcat(*ac.aero(x[0], x[1], x[2], x[3], x[4], x[5]))])
     rng = np.random.default_rng(3)
-    P = np.column_stack([
-        rng.uniform(-0.14, 0.28, 30), rng.uniform(0.15, 0.3, 30), rng.uniform(-0.3, 0.3, 30),
-        rng.uniform(-0.02, 0.02, 30), rng.uniform(-0.02, 0.02, 30), rng.uniform(1, 300, 30),
-    ])
+    P = np.column_stack(
+        [
+            rng.uniform(-0.14, 0.28, 30),
+            rng.uniform(0.15, 0.3, 30),
+            rng.uniform(-0.3, 0.3, 30),
+            rng.uniform(-0.02, 0.02, 30),
+            rng.uniform(-0.02, 0.02, 30),
+            rng.uniform(1, 300, 30),
+        ]
+    )
     num = np.array(ac.aero(*P.T)).T
     sx = np.array([np.asarray(f(p)).ravel() for p in P])
     np.testing.assert_allclose(sx, num, rtol=1e-12, atol=1e-13)
@@ -198,9 +206,7 @@ def test_thrust_matches_jsbsim(ac, fdm):
         T = jsbsim_thrust(power, mach, h, fdm=fdm)
         assert fdm["atmosphere/density-altitude"] * FT == pytest.approx(h, abs=0.01)
         assert ac.thrust(power, mach, h) == pytest.approx(T, rel=1e-6)
-    assert ac.thrust.z_offset_m == pytest.approx(
-        (fdm["inertia/cg-z-in"] - _thruster_z(fdm)) * IN
-    )
+    assert ac.thrust.z_offset_m == pytest.approx((fdm["inertia/cg-z-in"] - _thruster_z(fdm)) * IN)
 
 
 def _thruster_z(fdm) -> float:
@@ -216,9 +222,11 @@ def _thruster_z(fdm) -> float:
 def test_spool_lag_constants_match_measurement():
     up = measure_spool_lag(+0.3)
     down = measure_spool_lag(-0.3)
-    print(f"tau up {up['tau_fit_s']:.3f} s (63%: {up['t63_power_s']:.3f} s power, "
-          f"{up['t63_thrust_s']:.3f} s thrust); tau down {down['tau_fit_s']:.3f} s "
-          f"(63%: {down['t63_power_s']:.3f}, {down['t63_thrust_s']:.3f})")
+    print(
+        f"tau up {up['tau_fit_s']:.3f} s (63%: {up['t63_power_s']:.3f} s power, "
+        f"{up['t63_thrust_s']:.3f} s thrust); tau down {down['tau_fit_s']:.3f} s "
+        f"(63%: {down['t63_power_s']:.3f}, {down['t63_thrust_s']:.3f})"
+    )
     assert up["tau_fit_s"] == pytest.approx(TAU_UP_S, abs=0.02)
     assert down["tau_fit_s"] == pytest.approx(TAU_DOWN_S, abs=0.02)
     assert up["power"][-1] == pytest.approx(up["throttle0"] + 0.3)
@@ -244,8 +252,9 @@ def test_jsbsim_trim_of_the_glide_agrees_with_the_model(ac):
     T = ac.thrust(t["throttle"], f["velocities/mach"], f["atmosphere/density-altitude"] * FT)
     # Mach 0.213 is 6 smoothing widths from the table's Mach-0.2 kink: 1e-4, not 1e-6
     assert T == pytest.approx(f["forces/fbx-prop-lbs"] * LBF, rel=1e-4)
-    CL, CD, Cm = ac.aero(f["aero/alpha-rad"], f["velocities/mach"], f["fcs/elevator-pos-rad"],
-                         0.0, 0.0, h_agl)
+    CL, CD, Cm = ac.aero(
+        f["aero/alpha-rad"], f["velocities/mach"], f["fcs/elevator-pos-rad"], 0.0, 0.0, h_agl
+    )
     # pitch balance: aerodynamic moment + thrust moment = 0 in the trimmed state
     m_thrust = T * ac.thrust.z_offset_m / (qs * LBF * f["metrics/cbarw-ft"] * FT)
     assert Cm + m_thrust == pytest.approx(0.0, abs=1e-4)

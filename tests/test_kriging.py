@@ -151,8 +151,11 @@ def test_likelihood_gradient_matches_fd(kernel, opt_nugget):
     h = 1e-6
     fd = np.array(
         [
-            (concentrated_nll(p + h * e, data, y, kernel, 1e-6, opt_nugget)[0]
-             - concentrated_nll(p - h * e, data, y, kernel, 1e-6, opt_nugget)[0]) / (2 * h)
+            (
+                concentrated_nll(p + h * e, data, y, kernel, 1e-6, opt_nugget)[0]
+                - concentrated_nll(p - h * e, data, y, kernel, 1e-6, opt_nugget)[0]
+            )
+            / (2 * h)
             for e in np.eye(p.size)
         ]
     )
@@ -306,13 +309,15 @@ def test_predict_matches_explicit_correlation(kernel, data3):
         np.testing.assert_allclose(m.predict(Xt)[:, k], mean, rtol=0, atol=1e-10 * np.ptp(y[:, k]))
         g = np.einsum("ind,n->id", kern.grad_x(diff, m.length_scale_[k]), m.gamma_[k])
         g *= m.y_scale_[k] / m.input_width_
-        np.testing.assert_allclose(m.predict_gradient(Xt)[:, k], g, rtol=1e-9,
-                                   atol=1e-12 * np.abs(g).max())
+        np.testing.assert_allclose(
+            m.predict_gradient(Xt)[:, k], g, rtol=1e-9, atol=1e-12 * np.abs(g).max()
+        )
 
 
 def test_huge_max_condition_still_factorizes():
     X = np.linspace(0.0, 1.0, 40)[:, None]
-    m = Kriging(kernel=GaussianKernel(length_scale=1.0), optimizer=None, nugget=0.0,
-                max_condition=1e30).fit(X, np.sin(5 * X[:, 0]))
+    m = Kriging(
+        kernel=GaussianKernel(length_scale=1.0), optimizer=None, nugget=0.0, max_condition=1e30
+    ).fit(X, np.sin(5 * X[:, 0]))
     assert np.isfinite(m.condition_number_[0]) and m.nugget_[0] > 0.0
     assert np.all(np.isfinite(m.predict(X)))

@@ -9,8 +9,16 @@ from conftest import TINY
 
 import moo.cli.app
 
-RUN_KEYS = {"run_dir", "method", "evaluations_total", "evaluations_new", "failed", "n_pareto",
-            "hypervolume", "wall_s"}
+RUN_KEYS = {
+    "run_dir",
+    "method",
+    "evaluations_total",
+    "evaluations_new",
+    "failed",
+    "n_pareto",
+    "hypervolume",
+    "wall_s",
+}
 
 
 @pytest.fixture
@@ -34,15 +42,20 @@ def test_pareto_baseline_sweep_status_report(cli, tmp_path):
     assert p["evaluations_total"] == 4
     code, b, _ = cli("baseline", "SCEN", "--out", str(tmp_path / "b"), *budget)
     assert code == 0 and set(b) == RUN_KEYS and b["method"] == "ga-baseline"
-    code, k, _ = cli("baseline", "SCEN", "--kriging", "--evaluations", "6", "--out",
-                     str(tmp_path / "k"), *budget)
+    code, k, _ = cli(
+        "baseline", "SCEN", "--kriging", "--evaluations", "6", "--out", str(tmp_path / "k"), *budget
+    )
     assert code == 0 and k["method"] == "ga-kriging" and k["evaluations_total"] == 6
-    code, s, _ = cli("sweep", "SCEN", "--evaluations", "4", "--out", str(tmp_path / "s"),
-                     *budget)
+    code, s, _ = cli("sweep", "SCEN", "--evaluations", "4", "--out", str(tmp_path / "s"), *budget)
     assert code == 0 and set(s) == RUN_KEYS and s["method"] == "eps-sweep"
     code, st, _ = cli("status", str(tmp_path / "p"), "--json")
-    assert code == 0 and st == {"run_dir": str(tmp_path / "p"), "method": "ocp-nsga2",
-                                "evaluations_done": 4, "failed": 0, "finished": True}
+    assert code == 0 and st == {
+        "run_dir": str(tmp_path / "p"),
+        "method": "ocp-nsga2",
+        "evaluations_done": 4,
+        "failed": 0,
+        "finished": True,
+    }
     # resuming a finished run evaluates nothing new
     code, r, _ = cli("pareto", "--resume", str(tmp_path / "p"), *budget)
     assert code == 0 and r["evaluations_new"] == 0 and r["evaluations_total"] == 4
@@ -53,9 +66,23 @@ def test_pareto_baseline_sweep_status_report(cli, tmp_path):
 
 
 def test_compare_still_air(cli, tmp_path):
-    code, c, _ = cli("compare", "SCEN", "--no-wind", "--pop", "4", "--generations", "1",
-                     "--evaluations", "4", "--workers", "1", "--out", str(tmp_path / "c"),
-                     "--json", "--no-progress")
+    code, c, _ = cli(
+        "compare",
+        "SCEN",
+        "--no-wind",
+        "--pop",
+        "4",
+        "--generations",
+        "1",
+        "--evaluations",
+        "4",
+        "--workers",
+        "1",
+        "--out",
+        str(tmp_path / "c"),
+        "--json",
+        "--no-progress",
+    )
     assert code == 0
     assert set(c) >= {"reference_point", "scenario", "methods"}
     assert c["reference_point"] == [1e8, 10.0] and c["scenario"] == "tiny"

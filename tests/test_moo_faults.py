@@ -19,8 +19,9 @@ def _spec(folder) -> ProblemSpec:
 
 
 def _tasks(modes: list[int]) -> list[EvalTask]:
-    return [EvalTask(f"g0-i{i}", 0, i, np.array([m, 10.0 + i, 1.0 + i])) for i, m in
-            enumerate(modes)]
+    return [
+        EvalTask(f"g0-i{i}", 0, i, np.array([m, 10.0 + i, 1.0 + i])) for i, m in enumerate(modes)
+    ]
 
 
 def _by_key(results) -> dict:
@@ -32,8 +33,12 @@ def _by_key(results) -> dict:
 
 
 @pytest.mark.parametrize(
-    "crash", [EXIT, pytest.param(SIGKILL, marks=pytest.mark.slow),
-              pytest.param(SEGFAULT, marks=pytest.mark.slow)]
+    "crash",
+    [
+        EXIT,
+        pytest.param(SIGKILL, marks=pytest.mark.slow),
+        pytest.param(SEGFAULT, marks=pytest.mark.slow),
+    ],
 )
 def test_pool_records_a_crashing_design_and_goes_on(tmp_path, crash):
     modes = [OK, crash, OK, OK]
@@ -89,8 +94,13 @@ def dask_client():
 
     cloudpickle.register_pickle_by_value(fault_tasks)  # workers need not import tests/
     with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
-        with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                      host="127.0.0.1", dashboard_address=None) as cluster:
+        with distributed.LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+        ) as cluster:
             with distributed.Client(cluster) as client:
                 yield client
 

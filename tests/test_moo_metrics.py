@@ -69,8 +69,14 @@ def test_normalization_rejects_bad_values():
 
 def test_sobol_indices_of_an_additive_function():
     # f = x0 + 2 x1 (+ 0 x2) on [0, 1]^3: V_i = c_i^2 / 12 -> S = (0.2, 0.8, 0) = ST.
-    s = sobol_indices(lambda X: X[:, 0] + 2.0 * X[:, 1], np.zeros(3), np.ones(3), n=8192,
-                      seed=1, names=("a", "b", "c"))
+    s = sobol_indices(
+        lambda X: X[:, 0] + 2.0 * X[:, 1],
+        np.zeros(3),
+        np.ones(3),
+        n=8192,
+        seed=1,
+        names=("a", "b", "c"),
+    )
     np.testing.assert_allclose(s.first, [0.2, 0.8, 0.0], atol=0.04)
     np.testing.assert_allclose(s.total, [0.2, 0.8, 0.0], atol=0.04)
     assert s.as_dict()["total"]["b"] == pytest.approx(s.total[1])

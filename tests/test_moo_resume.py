@@ -36,9 +36,14 @@ def _count(db: Path) -> int:
 
 
 def _start(args: list[str]) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-c", LAUNCH, *args], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True,
-                            cwd=Path(__file__).resolve().parents[1])
+    return subprocess.Popen(
+        [sys.executable, "-c", LAUNCH, *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+        cwd=Path(__file__).resolve().parents[1],
+    )
 
 
 def _stop_after(proc: subprocess.Popen, db: Path, n: int, sig: int) -> int:
@@ -53,8 +58,10 @@ def _stop_after(proc: subprocess.Popen, db: Path, n: int, sig: int) -> int:
 
 def _snapshot(folder: Path) -> dict:
     with RunStore.open(folder) as st:
-        return {r.key: (tuple(r.x), r.J, r.acc_max, r.status, r.iterations, r.warm_key)
-                for r in st.records()}
+        return {
+            r.key: (tuple(r.x), r.J, r.acc_max, r.status, r.iterations, r.warm_key)
+            for r in st.records()
+        }
 
 
 @pytest.mark.slow
@@ -97,8 +104,17 @@ def test_kill_and_resume_loses_and_repeats_nothing(tmp_path):
     p.communicate(timeout=300)
     assert p.returncode == 0
     assert final == _snapshot(ref)
-    status = subprocess.run([sys.executable, "-c", LAUNCH, "status", str(run), "--json"],
-                            capture_output=True, text=True, check=True)
+    status = subprocess.run(
+        [sys.executable, "-c", LAUNCH, "status", str(run), "--json"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     st = json.loads(status.stdout.strip().splitlines()[-1])
-    assert st == {"run_dir": str(run), "method": "ocp-nsga2", "evaluations_done": TOTAL,
-                  "failed": 0, "finished": True}
+    assert st == {
+        "run_dir": str(run),
+        "method": "ocp-nsga2",
+        "evaluations_done": TOTAL,
+        "failed": 0,
+        "finished": True,
+    }

@@ -11,9 +11,20 @@ from moo.store import EvalRecord, RunStore, StoreError, design_hash
 
 
 def _rec(key: str, x, J: float, acc: float, ok: bool = True) -> EvalRecord:
-    return EvalRecord(key, 0, int(key[-1]), np.asarray(x, float), J, acc,
-                      "Solve_Succeeded" if ok else "Infeasible_Problem_Detected", ok, 7, 0.5,
-                      extra={"pid": 1}, warm=b"\x00\x01" if ok else None)
+    return EvalRecord(
+        key,
+        0,
+        int(key[-1]),
+        np.asarray(x, float),
+        J,
+        acc,
+        "Solve_Succeeded" if ok else "Infeasible_Problem_Detected",
+        ok,
+        7,
+        0.5,
+        extra={"pid": 1},
+        warm=b"\x00\x01" if ok else None,
+    )
 
 
 def test_put_get_and_reopen(tmp_path):

@@ -31,9 +31,7 @@ def test_readme_python_quickstart_runs(tmp_path: Path) -> None:
     finally:
         os.chdir(cwd)
     printed = out.getvalue()
-    status, J, acc = re.search(
-        r"(\w+): J = ([\d.]+), acc_max = ([\d.]+) m/s\^2", printed
-    ).groups()
+    status, J, acc = re.search(r"(\w+): J = ([\d.]+), acc_max = ([\d.]+) m/s\^2", printed).groups()
     assert status == "Solve_Succeeded"
     # The default optimum (docs/ocp.md): J about 8.8, acc_max about 1.96 m/s^2.
     assert 5.0 < float(J) < 15.0 and 1.0 < float(acc) < 3.0

@@ -36,8 +36,11 @@ def test_scale_round_trip():
 
 @pytest.mark.parametrize(
     "bounds, match",
-    [([[0.0, 1.0], [2.0, 2.0]], "lower must be < upper"), ([[0.0, np.nan]], "finite"),
-     ([[0.0, 1.0, 2.0]], "shape")],
+    [
+        ([[0.0, 1.0], [2.0, 2.0]], "lower must be < upper"),
+        ([[0.0, np.nan]], "finite"),
+        ([[0.0, 1.0, 2.0]], "shape"),
+    ],
 )
 def test_bad_bounds(bounds, match):
     with pytest.raises(ValueError, match=match):

@@ -38,9 +38,9 @@ def test_table_rows_show_default_unit_and_range():
     assert "| `glide_slope` | 3 | deg | [0, 10] | glide-path angle, descending positive |" in (
         approach
     )
-    assert "| `jit` | `\"auto\"` |  | `auto`, `on`, `off` |" in markdown_table(s["solver"])
+    assert '| `jit` | `"auto"` |  | `auto`, `on`, `off` |' in markdown_table(s["solver"])
     assert "| `eps` | 1 | m/s^2 | [0.001, 100] |" in markdown_table(s["ocp"])
-    assert "## `[wind]` with `model = \"miele\"`" in markdown_tables()
+    assert '## `[wind]` with `model = "miele"`' in markdown_tables()
 
 
 def test_render_rejects_unknown_and_missing_regions():

@@ -15,8 +15,16 @@ def branin_like(X):
 @pytest.fixture(scope="module")
 def run_target():
     records = []
-    sampler = AdaptiveSampler(branin_like, BOX, n_initial=8, batch_size=3, max_samples=60,
-                              target_loo_pct=0.5, criterion="variance", seed=2)
+    sampler = AdaptiveSampler(
+        branin_like,
+        BOX,
+        n_initial=8,
+        batch_size=3,
+        max_samples=60,
+        target_loo_pct=0.5,
+        criterion="variance",
+        seed=2,
+    )
     return sampler.run(progress=records.append), records
 
 
@@ -44,8 +52,9 @@ def test_no_duplicates_and_min_distance(run_target):
 
 @pytest.mark.parametrize("criterion", ["accuracy", "ei"])
 def test_budget_stop_and_determinism(criterion):
-    kw = dict(n_initial=6, batch_size=3, max_samples=10, criterion=criterion, seed=4,
-              n_candidates=300)
+    kw = dict(
+        n_initial=6, batch_size=3, max_samples=10, criterion=criterion, seed=4, n_candidates=300
+    )
     a = AdaptiveSampler(branin_like, BOX, **kw).run()
     b = AdaptiveSampler(branin_like, BOX, **kw).run()
     assert a.stop_reason == "budget"

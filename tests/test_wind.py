@@ -11,10 +11,10 @@ import pytest
 from ocp.config import ConfigError
 from ocp.model.wind import (
     WIND_MODELS,
+    KWMicroburst,
     MieleWindshear,
     NoWind,
     OsegueraBowles,
-    PaperMicroburst,
     WindField,
     wind_from_config,
     wind_model_class,
@@ -34,8 +34,8 @@ from ocp.model.wind_models import (
 
 MODELS: list[WindField] = [
     NoWind(),
-    PaperMicroburst(),
-    PaperMicroburst(KW=20.0, X1=-300.0, XL=2500.0, h_top=500.0, w_top=60.0, h_bl=25.0),
+    KWMicroburst(),
+    KWMicroburst(KW=20.0, X1=-300.0, XL=2500.0, h_top=500.0, w_top=60.0, h_bl=25.0),
     OsegueraBowles(),
     OsegueraBowles(u_max=25.0, R=600.0, zstar=400.0, eps=50.0, x_core=1000.0),
     MieleWindshear(),
@@ -97,16 +97,16 @@ def test_no_wind_is_zero_everywhere() -> None:
 
 
 def test_describe_names_parameters_and_units() -> None:
-    text = PaperMicroburst(KW=12.0).describe()
+    text = KWMicroburst(KW=12.0).describe()
     assert text.startswith("microburst(") and "KW=12 m/s" in text and "XL=4000 m" in text
     assert "k=1," in MieleWindshear().describe()
 
 
-# ------------------------------------------------------------------ paper microburst
+# ------------------------------------------------------------------ KW/X1/XL microburst
 
 
 def test_microburst_peaks_equal_kw_and_sit_at_thirds() -> None:
-    m = PaperMicroburst(KW=15.0, X1=1500.0, XL=4000.0)
+    m = KWMicroburst(KW=15.0, X1=1500.0, XL=4000.0)
     x = np.linspace(0.0, 7000.0, 70001)
     for h in (30.0, 300.0, 600.0):
         wx, _ = m.wind(x, h)
@@ -118,7 +118,7 @@ def test_microburst_peaks_equal_kw_and_sit_at_thirds() -> None:
 
 
 def test_microburst_antisymmetric_about_core_and_zero_outside() -> None:
-    m = PaperMicroburst()
+    m = KWMicroburst()
     d = np.linspace(0.0, 2500.0, 51)
     h = 250.0
     wl, hl = m.wind(m.x_core - d, h)
@@ -133,14 +133,14 @@ def test_microburst_antisymmetric_about_core_and_zero_outside() -> None:
 
 def test_microburst_kw_scales_linearly() -> None:
     x, h = _points(2)
-    w1 = np.array(PaperMicroburst(KW=10.0).wind(x, h))
-    w2 = np.array(PaperMicroburst(KW=25.0).wind(x, h))
+    w1 = np.array(KWMicroburst(KW=10.0).wind(x, h))
+    w2 = np.array(KWMicroburst(KW=25.0).wind(x, h))
     np.testing.assert_allclose(w2, 2.5 * w1, rtol=1e-12, atol=1e-12)
 
 
 @pytest.mark.parametrize("h_bl", [0.0, 25.0])
 def test_microburst_continuity_exact(h_bl: float) -> None:
-    m = PaperMicroburst(h_bl=h_bl)
+    m = KWMicroburst(h_bl=h_bl)
     x, h = _points(3, 200)
     jac = m.jacobian(x, h)
     div = jac[:, 0, 0] + jac[:, 1, 1]
@@ -150,16 +150,16 @@ def test_microburst_continuity_exact(h_bl: float) -> None:
 
 def test_microburst_ground_and_saturation() -> None:
     x = np.linspace(1500.0, 5500.0, 41)
-    assert np.all(PaperMicroburst().wind(x, 0.0)[1] == 0.0)
-    wx_bl, wh_bl = PaperMicroburst(h_bl=25.0).wind(x, 0.0)
+    assert np.all(KWMicroburst().wind(x, 0.0)[1] == 0.0)
+    wx_bl, wh_bl = KWMicroburst(h_bl=25.0).wind(x, 0.0)
     assert np.max(np.abs(wx_bl)) < 1e-9 and np.max(np.abs(wh_bl)) < 1e-12
-    m = PaperMicroburst()
+    m = KWMicroburst()
     assert m.wind(m.x_core, 3000.0)[1] == pytest.approx(m.wind(m.x_core, 6000.0)[1], rel=1e-9)
     assert abs(m.wind(2833.0, 3000.0)[0]) < 1e-6  # outflow has decayed aloft
 
 
 def test_microburst_c1_across_edges() -> None:
-    m = PaperMicroburst()
+    m = KWMicroburst()
     for xe in (m.X1, m.X1 + m.XL):
         jl = m.jacobian(xe - 1e-6, 300.0)
         jr = m.jacobian(xe + 1e-6, 300.0)
@@ -167,12 +167,12 @@ def test_microburst_c1_across_edges() -> None:
 
 
 def test_microburst_validation_names_parameter() -> None:
-    with pytest.raises(ValueError, match=r"PaperMicroburst\.XL = -5"):
-        PaperMicroburst(XL=-5.0)
-    with pytest.raises(ValueError, match=r"PaperMicroburst\.KW"):
-        PaperMicroburst(KW=float("nan"))
+    with pytest.raises(ValueError, match=r"KWMicroburst\.XL = -5"):
+        KWMicroburst(XL=-5.0)
+    with pytest.raises(ValueError, match=r"KWMicroburst\.KW"):
+        KWMicroburst(KW=float("nan"))
     with pytest.raises(ValueError, match=r"h_bl"):
-        PaperMicroburst(h_bl=-1.0)
+        KWMicroburst(h_bl=-1.0)
 
 
 # ------------------------------------------------------------------ Oseguera-Bowles
@@ -309,7 +309,7 @@ def test_miele_k_scaling_and_offset() -> None:
 
 def test_config_defaults_and_models() -> None:
     m = wind_from_config(None)
-    assert m == PaperMicroburst(KW=15.0, X1=1500.0, XL=4000.0)
+    assert m == KWMicroburst(KW=15.0, X1=1500.0, XL=4000.0)
     assert isinstance(wind_from_config({"model": "none"}), NoWind)
     ob = wind_from_config({"model": "oseguera_bowles", "R": "1.2 km", "x_core": 3000})
     assert ob == OsegueraBowles(R=1200.0, x_core=3000.0)
@@ -318,7 +318,7 @@ def test_config_defaults_and_models() -> None:
 
 def test_config_units_kt() -> None:
     m = wind_from_config({"model": "microburst", "KW": "30 kt", "XL": {"value": 2, "unit": "nmi"}})
-    assert isinstance(m, PaperMicroburst)
+    assert isinstance(m, KWMicroburst)
     assert m.KW == pytest.approx(30 * 1852.0 / 3600.0)
     assert m.XL == pytest.approx(3704.0)
 
@@ -359,10 +359,10 @@ def test_class_ranges_are_the_config_ranges(model: str) -> None:
 
 
 def test_microburst_h_top_range_is_the_schema_range() -> None:
-    PaperMicroburst(h_top=1.0, w_top=1.0)
-    pattern = r"PaperMicroburst\.h_top = 0\.5 out of range; allowed \[1, 100000\] m"
+    KWMicroburst(h_top=1.0, w_top=1.0)
+    pattern = r"KWMicroburst\.h_top = 0\.5 out of range; allowed \[1, 100000\] m"
     with pytest.raises(ValueError, match=pattern):
-        PaperMicroburst(h_top=0.5)
+        KWMicroburst(h_top=0.5)
 
 
 def test_config_prefix_is_used() -> None:
@@ -409,7 +409,7 @@ def test_plot_rejects_bad_arguments(tmp_path) -> None:
 
 def test_regions() -> None:
     assert NoWind().region() is None
-    assert PaperMicroburst(X1=100.0, XL=900.0).region() == (100.0, 1000.0)
+    assert KWMicroburst(X1=100.0, XL=900.0).region() == (100.0, 1000.0)
     assert OsegueraBowles(R=500.0, x_core=2000.0).region() == (500.0, 3500.0)
     lo, hi = MieleWindshear(x0=10.0).region()
     assert lo == 10.0 and hi == pytest.approx(10.0 + 4600 * FT)

@@ -15,7 +15,16 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from moo.cli.common import Common, add_json_options, fail, human, print_json
+from moo.cli.common import (
+    Common,
+    add_json_options,
+    fail,
+    finite_float,
+    folder_problem,
+    human,
+    int_at_least,
+    print_json,
+)
 
 __all__ = ["register", "validation_json"]
 
@@ -25,29 +34,53 @@ _VALIDATE_KEYS = ("loo_rmse_pct", "grid_rmse_pct", "grid_max_err_pct", "cond")
 
 def _add_source_options(sp: argparse.ArgumentParser) -> None:
     g = sp.add_argument_group("exact source")
-    g.add_argument("--source", choices=("jsbsim", "datcom", "csv"), default="jsbsim",
-                   help="exact aerodynamic source (default jsbsim: JSBSim's 737)")
+    g.add_argument(
+        "--source",
+        choices=("jsbsim", "datcom", "csv"),
+        default="jsbsim",
+        help="exact aerodynamic source (default jsbsim: JSBSim's 737)",
+    )
     g.add_argument("--file", default=None, help="DATCOM output (for006) or CSV table")
-    g.add_argument("--mach", type=float, default=None,
-                   help="DATCOM case Mach / constant Mach of a CSV without a mach column")
+    g.add_argument(
+        "--mach",
+        type=finite_float(0.0, lo_open=True),
+        default=None,
+        help="DATCOM case Mach / constant Mach of a CSV without a mach column",
+    )
     g.add_argument("--aircraft", default="737", help="JSBSim aircraft (default 737)")
     g.add_argument("--jsbsim-root", default=None, help="JSBSim root folder (default: wheel)")
-    g.add_argument("--alpha-range", type=float, nargs=2, metavar=("LO", "HI"), default=None,
-                   help="alpha sub-range, deg (DATCOM default -16 19)")
-    g.add_argument("--delta-range", type=float, nargs=2, metavar=("LO", "HI"), default=None,
-                   help="elevator sub-range, deg (DATCOM default -30 30)")
+    g.add_argument(
+        "--alpha-range",
+        type=finite_float(),
+        nargs=2,
+        metavar=("LO", "HI"),
+        default=None,
+        help="alpha sub-range, deg (DATCOM default -16 19)",
+    )
+    g.add_argument(
+        "--delta-range",
+        type=finite_float(),
+        nargs=2,
+        metavar=("LO", "HI"),
+        default=None,
+        help="elevator sub-range, deg (DATCOM default -30 30)",
+    )
     b = sp.add_argument_group("database build")
     b.add_argument("--n-initial", type=int, default=30, help="Latin hypercube size (30)")
     b.add_argument("--n-max", type=int, default=60, help="sample budget (60)")
     b.add_argument("--k", type=int, default=5, help="infill points per round (5)")
-    b.add_argument("--target", type=float, default=0.5,
-                   help="stop at this LOO RMSE, %% of range (0.5)")
+    b.add_argument(
+        "--target", type=float, default=0.5, help="stop at this LOO RMSE, %% of range (0.5)"
+    )
     b.add_argument("--seed", type=int, default=0, help="seed (0)")
     b.add_argument("--kernel", choices=("auto", "gaussian", "matern52"), default="auto")
     b.add_argument("--rebuild", action="store_true", help="build even if cached")
     b.add_argument("--no-cache", action="store_true", help="neither read nor write the cache")
-    b.add_argument("--cache-dir", default=None,
-                   help="cache folder (default $LANDING_OPT_CACHE/aero or ~/.cache/...)")
+    b.add_argument(
+        "--cache-dir",
+        default=None,
+        help="cache folder (default $LANDING_OPT_CACHE/aero or ~/.cache/...)",
+    )
     add_json_options(sp)
 
 
@@ -55,9 +88,23 @@ def _source(args: argparse.Namespace) -> Any:
     """``(source, box)`` of the options (:func:`ocp.aero.build.make_source`)."""
     from ocp.aero.build import make_source  # lazy (see moo.cli)
 
-    return make_source(args.source, args.file, mach=args.mach,
-                       alpha_range_deg=args.alpha_range, delta_range_deg=args.delta_range,
-                       aircraft=args.aircraft, root=args.jsbsim_root)
+    return make_source(
+        args.source,
+        args.file,
+        mach=args.mach,
+        alpha_range_deg=args.alpha_range,
+        delta_range_deg=args.delta_range,
+        aircraft=args.aircraft,
+        root=args.jsbsim_root,
+    )
+
+
+def _check_folders(args: argparse.Namespace) -> None:
+    """Refuse, before any build, a ``--cache-dir`` or ``--out`` that cannot be a folder."""
+    for option, path in (("--cache-dir", args.cache_dir), ("--out", getattr(args, "out", None))):
+        problem = None if path is None else folder_problem(path)
+        if problem is not None:
+            raise ValueError(f"{option} {path}: {problem}")
 
 
 def _database(args: argparse.Namespace, source: Any, box: Any) -> Any:
@@ -65,18 +112,35 @@ def _database(args: argparse.Namespace, source: Any, box: Any) -> Any:
     from tqdm import tqdm  # lazy (see moo.cli)
 
     from ocp.aero.build import get_database
+    from ocp.aero.database import DatabaseSettings
+
+    _check_folders(args)
+    # the build settings' own checks, before the (long) build
+    DatabaseSettings(args.n_initial, args.n_max, args.k, args.target, args.seed, args.kernel)
 
     rounds = 1 + math.ceil(max(args.n_max - args.n_initial, 0) / max(args.k, 1))
-    with tqdm(total=rounds, desc="aero database", unit="round", file=sys.stderr,
-              disable=None, leave=False) as bar:
+    with tqdm(
+        total=rounds, desc="aero database", unit="round", file=sys.stderr, disable=None, leave=False
+    ) as bar:
 
         def progress(rec: Any) -> None:
             bar.update(1)
             bar.set_postfix(n=rec.n_samples, loo=f"{max(rec.loo_rmse_pct):.3g}%")
 
-        return get_database(source, args.n_initial, args.n_max, args.k, args.target,
-                            args.seed, args.kernel, box=box, cache=not args.no_cache,
-                            rebuild=args.rebuild, directory=args.cache_dir, progress=progress)
+        return get_database(
+            source,
+            args.n_initial,
+            args.n_max,
+            args.k,
+            args.target,
+            args.seed,
+            args.kernel,
+            box=box,
+            cache=not args.no_cache,
+            rebuild=args.rebuild,
+            directory=args.cache_dir,
+            progress=progress,
+        )
 
 
 def _run(fn: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
@@ -102,14 +166,25 @@ def cmd_build(args: argparse.Namespace) -> int:
         print(db.summary())
         print(f"cache file: {path}" if path else "not cached (--no-cache)")
     if args.json:
-        print_json({
-            "source": db.source_name, "n_samples": db.n_samples, "key": db.key,
-            "path": None if path is None else str(path), "build_time_s": db.build_time_s,
-            "stop_reason": db.stop_reason,
-            "outputs": {c: {"loo_rmse_pct": db.loo_rmse_pct[i], "loo_max_pct": db.loo_max_pct[i],
-                            "cond": db.condition_number[i], "nugget": db.nugget[i]}
-                        for i, c in enumerate(_COEFFS)},
-        })
+        print_json(
+            {
+                "source": db.source_name,
+                "n_samples": db.n_samples,
+                "key": db.key,
+                "path": None if path is None else str(path),
+                "build_time_s": db.build_time_s,
+                "stop_reason": db.stop_reason,
+                "outputs": {
+                    c: {
+                        "loo_rmse_pct": db.loo_rmse_pct[i],
+                        "loo_max_pct": db.loo_max_pct[i],
+                        "cond": db.condition_number[i],
+                        "nugget": db.nugget[i],
+                    }
+                    for i, c in enumerate(_COEFFS)
+                },
+            }
+        )
     return 0
 
 
@@ -127,17 +202,27 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from ocp.aero.validation import validate_database  # lazy (see moo.cli)
 
     source, box = _source(args)
+    lo, hi = (box or source.box).mach
+    for m in args.machs or ():
+        if not lo - 1e-12 <= m <= hi + 1e-12:
+            raise ValueError(f"--machs {m:g}: outside the database's Mach range [{lo:g}, {hi:g}]")
     db = _database(args, source, box)
     rep = validate_database(db, source, n_grid=args.n_grid, machs=args.machs)
     if human(args):
-        print(f"{rep['source']}: {rep['n_samples']} samples; {args.n_grid}x{args.n_grid} grid "
-              f"at Mach {', '.join(f'{m:.3g}' for m in rep['machs'])} (% of range)")
-        print(f"{'':4s}{'LOO RMSE':>10s}{'LOO max':>10s}{'grid RMSE':>11s}{'grid max':>10s}"
-              f"{'cond(R)':>10s}")
+        print(
+            f"{rep['source']}: {rep['n_samples']} samples; {args.n_grid}x{args.n_grid} grid "
+            f"at Mach {', '.join(f'{m:.3g}' for m in rep['machs'])} (% of range)"
+        )
+        print(
+            f"{'':4s}{'LOO RMSE':>10s}{'LOO max':>10s}{'grid RMSE':>11s}{'grid max':>10s}"
+            f"{'cond(R)':>10s}"
+        )
         for c in _COEFFS:
             o = rep["outputs"][c]
-            print(f"{c:4s}{o['loo_rmse_pct']:10.3f}{o['loo_max_pct']:10.3f}"
-                  f"{o['grid_rmse_pct']:11.3f}{o['grid_max_err_pct']:10.3f}{o['cond']:10.2e}")
+            print(
+                f"{c:4s}{o['loo_rmse_pct']:10.3f}{o['loo_max_pct']:10.3f}"
+                f"{o['grid_rmse_pct']:11.3f}{o['grid_max_err_pct']:10.3f}{o['cond']:10.2e}"
+            )
     if args.json:
         print_json(validation_json(rep))
     return 0
@@ -172,21 +257,27 @@ def register(subparsers: Any, common: Common) -> None:
     ``common`` (the scenario positional and --json of other commands) is not used: the
     database does not depend on a scenario.
     """
-    ap = subparsers.add_parser("aero", help="Kriging aerodynamic database (build, validate, "
-                               "plot)")
+    ap = subparsers.add_parser("aero", help="Kriging aerodynamic database (build, validate, plot)")
     asub = ap.add_subparsers(dest="aero_command", required=True)
     sp = asub.add_parser("build", help="build the database (or load it from the cache)")
     _add_source_options(sp)
     sp.set_defaults(func=_run(cmd_build))
     sp = asub.add_parser("validate", help="grid and LOO errors against the exact source")
     _add_source_options(sp)
-    sp.add_argument("--n-grid", type=int, default=50, help="grid points per axis (50)")
-    sp.add_argument("--machs", type=float, nargs="+", default=None,
-                    help="Mach numbers of the grids (default: middle of the box)")
+    sp.add_argument("--n-grid", type=int_at_least(2), default=50, help="grid points per axis (50)")
+    sp.add_argument(
+        "--machs",
+        type=finite_float(0.0, lo_open=True),
+        nargs="+",
+        default=None,
+        help="Mach numbers of the grids (default: middle of the box)",
+    )
     sp.set_defaults(func=_run(cmd_validate))
     sp = asub.add_parser("plot", help="LOO, error-map and coefficient-curve figures")
     _add_source_options(sp)
     sp.add_argument("--out", default="runs/aero", help="output folder (default runs/aero)")
     sp.add_argument("--format", choices=("png", "svg"), default="png")
-    sp.add_argument("--n-grid", type=int, default=50, help="error-map grid points per axis")
+    sp.add_argument(
+        "--n-grid", type=int_at_least(2), default=50, help="error-map grid points per axis"
+    )
     sp.set_defaults(func=_run(cmd_plot))

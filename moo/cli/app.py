@@ -52,6 +52,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except ConfigError as exc:
         return fail("landing-opt: configuration error", exc)
+    except OSError as exc:  # a path that cannot be read or written: one line, no traceback
+        return fail("landing-opt: error", exc)
     except KeyboardInterrupt:
         print("landing-opt: interrupted", file=sys.stderr)
         return 130

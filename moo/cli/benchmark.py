@@ -20,7 +20,15 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
-from moo.cli.common import Common, add_json_options, fail, human, load_scenario, print_json
+from moo.cli.common import (
+    Common,
+    add_json_options,
+    fail,
+    human,
+    int_at_least,
+    load_scenario,
+    print_json,
+)
 
 __all__ = [
     "register",
@@ -52,27 +60,31 @@ def cmd_windshear(args: argparse.Namespace) -> int:
     if not 0.0 <= args.k <= 5.0:
         return _error(f"--k {args.k}: allowed range [0, 5]")
     try:
-        runs, conv = mesh_convergence(
-            args.transcription, args.N, args.max_N, args.tol_ft, k=args.k
-        )
+        runs, conv = mesh_convergence(args.transcription, args.N, args.max_N, args.tol_ft, k=args.k)
     except ValueError as exc:
         return _error(str(exc))
     final = conv or runs[-1]
     if human(args):
         print(f"windshear abort landing, {args.transcription}, k = {args.k:g}")
-        print(f"{'N':>6s}{'h_min ft':>13s}{'change ft':>11s}{'iter':>6s}{'solve s':>9s}"
-              f"{'build s':>9s}  status")
+        print(
+            f"{'N':>6s}{'h_min ft':>13s}{'change ft':>11s}{'iter':>6s}{'solve s':>9s}"
+            f"{'build s':>9s}  status"
+        )
         prev = None
         for s in runs:
             d = "" if prev is None else f"{s.h_min_ft - prev:+.4f}"
             prev = s.h_min_ft
-            print(f"{s.N:6d}{s.h_min_ft:13.4f}{d:>11s}{s.iterations:6d}{s.solve_s:9.3f}"
-                  f"{s.build_s:9.3f}  {s.status}")
+            print(
+                f"{s.N:6d}{s.h_min_ft:13.4f}{d:>11s}{s.iterations:6d}{s.solve_s:9.3f}"
+                f"{s.build_s:9.3f}  {s.status}"
+            )
         if conv is None:
             print(f"not converged to {args.tol_ft:g} ft up to N = {runs[-1].N}")
         else:
-            print(f"converged: h_min = {conv.h_min_ft:.4f} ft at N = {conv.N} "
-                  f"(change below {args.tol_ft:g} ft)")
+            print(
+                f"converged: h_min = {conv.h_min_ft:.4f} ft at N = {conv.N} "
+                f"(change below {args.tol_ft:g} ft)"
+            )
     if args.json:
         out: dict[str, Any] = {
             "h_min_ft": final.h_min_ft,
@@ -96,12 +108,20 @@ def _add_windshear(sub: Any, common: Common) -> None:
         description="Maximize the minimum altitude of the Boeing 727 abort landing in the "
         "Miele windshear (Bulirsch, Montrone, Pesch 1991) with the generic OCP machinery.",
     )
-    sp.add_argument("--transcription", choices=("hermite-simpson", "radau", "trapezoidal"),
-                    default="hermite-simpson", help="collocation (default hermite-simpson)")
+    sp.add_argument(
+        "--transcription",
+        choices=("hermite-simpson", "radau", "trapezoidal"),
+        default="hermite-simpson",
+        help="collocation (default hermite-simpson)",
+    )
     sp.add_argument("--N", type=int, default=50, help="first mesh, intervals (default 50)")
     sp.add_argument("--max-N", type=int, default=400, help="largest mesh (default 400)")
-    sp.add_argument("--tol-ft", type=float, default=0.01,
-                    help="stop when h_min changes by less than this, ft (default 0.01)")
+    sp.add_argument(
+        "--tol-ft",
+        type=float,
+        default=0.01,
+        help="stop when h_min changes by less than this, ft (default 0.01)",
+    )
     sp.add_argument("--k", type=float, default=1.0, help="windshear intensity (default 1)")
     add_json_options(sp)
     sp.set_defaults(func=cmd_windshear)
@@ -155,7 +175,7 @@ def _add_robustness(sub: Any, common: Common) -> None:
     )
     common(sp)
     sp.add_argument("--n", type=int, default=100, help="initial conditions (default 100)")
-    sp.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    sp.add_argument("--seed", type=int_at_least(0), default=0, help="random seed (default 0)")
     sp.set_defaults(func=cmd_robustness)
 
 

@@ -42,48 +42,91 @@ def _budget(sp: argparse.ArgumentParser, out_default: str) -> None:
     sp.add_argument("--pop", type=int, default=None, help="population size")
     sp.add_argument("--seed", type=int, default=None, help="random seed")
     sp.add_argument("--out", default=out_default, help=f"run folder (default {out_default})")
-    sp.add_argument("--workers", type=int, default=None, help="local worker processes "
-                    "(default: number of cores; 1 = in this process)")
-    sp.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                    help="Dask scheduler address (tcp://host:8786) instead of local workers")
+    sp.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="local worker processes (default: number of cores; 1 = in this process)",
+    )
+    sp.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="Dask scheduler address (tcp://host:8786) instead of local workers",
+    )
     sp.add_argument("--no-wind", action="store_true", help="still air (wind scale 0)")
     sp.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
 def _overrides(args: argparse.Namespace) -> dict[str, Any]:
-    return {"evaluations": args.evaluations, "generations": args.generations, "pop": args.pop,
-            "seed": args.seed, "wind_scale": 0.0 if args.no_wind else None}
+    return {
+        "evaluations": args.evaluations,
+        "generations": args.generations,
+        "pop": args.pop,
+        "seed": args.seed,
+        "wind_scale": 0.0 if args.no_wind else None,
+    }
 
 
 def _human(s: dict[str, Any]) -> str:
     """The one line about a finished study (its summary)."""
-    return (f"{s['method']}: {s['evaluations_total']} evaluations ({s['evaluations_new']} new, "
-            f"{s['failed']} failed), {s['n_pareto']} non-dominated, hypervolume "
-            f"{s['hypervolume']:.4f}, {s['wall_s']:.1f} s; run folder {s['run_dir']}")
+    return (
+        f"{s['method']}: {s['evaluations_total']} evaluations ({s['evaluations_new']} new, "
+        f"{s['failed']} failed), {s['n_pareto']} non-dominated, hypervolume "
+        f"{s['hypervolume']:.4f}, {s['wall_s']:.1f} s; run folder {s['run_dir']}"
+    )
+
+
+#: The methods whose runs each subcommand continues with ``--resume``.
+_RESUMES = {
+    "pareto": ("ocp-nsga2",),
+    "baseline": ("ga-baseline", "ga-kriging"),
+    "sweep": ("eps-sweep", "weighted-sweep"),
+}
+#: The subcommand that continues a run of each method.
+_RESUMED_BY = {m: cmd for cmd, methods in _RESUMES.items() for m in methods}
 
 
 def _run(args: argparse.Namespace, method: str) -> int:
     """Run (or ``--resume``) the study of ``method``; print its summary."""
     from moo.store import StoreError  # lazy (see moo.cli)
-    from moo.studies.runs import resume_study, run_study
+    from moo.studies.runs import load_settings, resume_study, run_study
     from ocp.config import ConfigError
 
     progress = not args.no_progress
     result: Mapping[str, Any] | SupportsJson
     try:
         if getattr(args, "resume", None):
+            saved = load_settings(args.resume).method
+            if saved not in _RESUMES.get(args.command, (saved,)):
+                other = _RESUMED_BY.get(saved, "?")
+                return fail(
+                    "landing-opt",
+                    f"--resume {args.resume}: a run of {saved!r}, not "
+                    f"of '{args.command}'; continue it with landing-opt {other} "
+                    f"--resume {args.resume}",
+                )
             result = resume_study(args.resume, args.workers, args.scheduler, progress)
         else:
             scenario = load_scenario(args.scenario)
-            result = run_study(scenario, method, args.out, args.workers, args.scheduler,
-                               progress, **_overrides(args))
+            result = run_study(
+                scenario,
+                method,
+                args.out,
+                args.workers,
+                args.scheduler,
+                progress,
+                **_overrides(args),
+            )
     except ConfigError:
         raise
     except (StoreError, ValueError) as exc:
         return fail("landing-opt", exc)
     except KeyboardInterrupt:
-        print(f"landing-opt: interrupted; continue with --resume {args.resume or args.out}",
-              file=sys.stderr)
+        print(
+            f"landing-opt: interrupted; continue with --resume {args.resume or args.out}",
+            file=sys.stderr,
+        )
         raise
     s = json_dict(result)
     _print(args, s, _human(s))
@@ -108,27 +151,46 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 def cmd_compare(args: argparse.Namespace) -> int:
     """``compare``: every method on one scenario, one table."""
-    from moo.studies.report import run_comparison  # lazy (see moo.cli)
+    from moo.store import StoreError  # lazy (see moo.cli)
+    from moo.studies.report import run_comparison
+    from ocp.config import ConfigError
 
     scenario = load_scenario(args.scenario)
-    c = json_dict(run_comparison(scenario, args.out, args.workers, args.scheduler,
-                                 not args.no_progress, **_overrides(args)))
-    lines = [f"{'method':<13}{'hypervolume':>12}{'igd':>9}{'evals':>7}{'wall_s':>9}"
-             f"{'n_pareto':>9}"]
+    try:
+        c = json_dict(
+            run_comparison(
+                scenario,
+                args.out,
+                args.workers,
+                args.scheduler,
+                not args.no_progress,
+                **_overrides(args),
+            )
+        )
+    except ConfigError:
+        raise
+    except (StoreError, ValueError) as exc:
+        return fail("landing-opt", exc)
+    lines = [f"{'method':<13}{'hypervolume':>12}{'igd':>9}{'evals':>7}{'wall_s':>9}{'n_pareto':>9}"]
     for m, d in c["methods"].items():
-        lines.append(f"{m:<13}{d['hypervolume']:>12.4f}{d['igd']:>9.4f}{d['evaluations']:>7}"
-                     f"{d['wall_s']:>9.1f}{d['n_pareto']:>9}")
-    lines.append(f"reference point (J, acc_max) = {tuple(c['reference_point'])}; "
-                 f"folder {args.out}")
+        lines.append(
+            f"{m:<13}{d['hypervolume']:>12.4f}{d['igd']:>9.4f}{d['evaluations']:>7}"
+            f"{d['wall_s']:>9.1f}{d['n_pareto']:>9}"
+        )
+    lines.append(f"reference point (J, acc_max) = {tuple(c['reference_point'])}; folder {args.out}")
     _print(args, c, "\n".join(lines))
     return 0
 
 
 def cmd_report(args: argparse.Namespace) -> int:
     """``report RUN``: the HTML report of a run folder."""
-    from moo.studies.report import write_report  # lazy (see moo.cli)
+    from moo.store import StoreError  # lazy (see moo.cli)
+    from moo.studies.report import write_report
 
-    path = write_report(args.run, args.output)
+    try:
+        path = write_report(args.run, args.output)
+    except StoreError as exc:
+        return fail("landing-opt", exc)
     _print(args, {"run_dir": args.run, "report": str(path)}, f"wrote {path}")
     return 0
 
@@ -142,15 +204,22 @@ def cmd_status(args: argparse.Namespace) -> int:
         s = json_dict(run_status(args.run))
     except StoreError as exc:
         return fail("landing-opt", exc)
-    _print(args, s, f"{s['method']}: {s['evaluations_done']} evaluations done, "
-           f"{s['failed']} failed, {'finished' if s['finished'] else 'not finished'}")
+    _print(
+        args,
+        s,
+        f"{s['method']}: {s['evaluations_done']} evaluations done, "
+        f"{s['failed']} failed, {'finished' if s['finished'] else 'not finished'}",
+    )
     return 0
 
 
 def register(sub: Any, common: Common) -> None:
     """Add the subcommands to the ``landing-opt`` parser's ``sub`` (subparsers action)."""
-    sp = sub.add_parser("pareto", help="NSGA-II over the initial conditions and the weight, "
-                        "optimal control problem in the loop")
+    sp = sub.add_parser(
+        "pareto",
+        help="NSGA-II over the initial conditions and the weight, "
+        "optimal control problem in the loop",
+    )
     common(sp)
     _budget(sp, "runs/pareto")
     sp.add_argument("--resume", metavar="RUN", default=None, help="continue the run in RUN")

@@ -10,7 +10,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from moo.cli.common import Common, human, load_scenario, print_json
+from moo.cli.common import Common, fail, foreign_out, human, load_scenario, print_json
 
 __all__ = ["register", "cmd_simulate"]
 
@@ -19,6 +19,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     """Fly the scenario's trimmed approach and print the summary."""
     from moo.studies.simulate import run_simulation_study  # lazy (see moo.cli)
 
+    problem = foreign_out(args.out, "simulate")
+    if problem is not None:
+        return fail("landing-opt", f"--out {args.out}: {problem}; choose another --out")
     scenario = load_scenario(args.scenario)
     study = run_simulation_study(scenario, args.out, plots=not args.no_plots)
     s = study.summary
@@ -34,6 +37,11 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             f"acc_max = {s.acc_max:.3f} m/s^2, "
             f"h(tf) = {s.h_final_m:.1f} m, max glide deviation {s.max_glide_dev_m:.1f} m"
         )
+        if s.crashed:
+            print(
+                f"crashed: ground contact at t = {s.contact_time_s:.2f} s, "
+                f"x = {s.contact_x_m:.0f} m (J and acc_max of the flown part)"
+            )
         print(f"files in {args.out}: " + ", ".join(Path(f).name for f in study.files.values()))
     if args.json:
         print_json(s.to_json())

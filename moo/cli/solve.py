@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from moo.cli.common import Common, human, load_scenario, print_json
+from moo.cli.common import Common, fail, foreign_out, human, load_scenario, print_json
 
 __all__ = ["register", "cmd_solve", "JSON_KEYS"]
 
@@ -32,6 +32,9 @@ def cmd_solve(args: argparse.Namespace) -> int:
     """Solve, verify and write the run folder; print the summary."""
     from moo.studies.solve import run_solve_study  # lazy (see moo.cli)
 
+    problem = foreign_out(args.out, "solve")
+    if problem is not None:
+        return fail("landing-opt", f"--out {args.out}: {problem}; choose another --out")
     scenario = load_scenario(args.scenario)
     s = run_solve_study(scenario, args.out, compare=args.compare, plots=not args.no_plots)
     if human(args):

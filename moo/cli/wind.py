@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from moo.cli.common import Common, load_scenario, print_json
+from moo.cli.common import Common, image_path, load_scenario, print_json
 
 __all__ = ["register", "cmd_wind_plot"]
 
@@ -44,6 +44,8 @@ def register(subparsers: Any, common: Common) -> None:
     wsub = wp.add_subparsers(dest="wind_command", required=True)
     sp = wsub.add_parser("plot", help="draw the scenario's wind field (PNG or SVG)")
     common(sp)
-    sp.add_argument("--out", default="runs/wind.png", help="output file (.png or .svg)")
+    sp.add_argument(
+        "--out", default="runs/wind.png", type=image_path, help="output file (.png or .svg)"
+    )
     sp.add_argument("--kind", choices=("quiver", "streamlines"), default="streamlines")
     sp.set_defaults(func=cmd_wind_plot)

@@ -14,6 +14,7 @@ import base64
 import csv
 import html
 import json
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -21,8 +22,15 @@ import numpy as np
 
 from moo.metrics import Normalization, hypervolume, igd, pareto_mask
 from moo.plots import history, plot_fronts, plot_hv_history
-from moo.store import RunStore, StoreError
-from moo.studies.runs import RunSettings, resume_study, run_study, run_summary
+from moo.store import FOREIGN_FILES, RunStore, StoreError
+from moo.studies.runs import (
+    check_executor,
+    load_settings,
+    make_settings,
+    resume_study,
+    run_study,
+    run_summary,
+)
 
 __all__ = ["COMPARED", "run_comparison", "comparison_metrics", "write_report"]
 
@@ -37,9 +45,9 @@ def comparison_metrics(folder: str | Path, methods=COMPARED) -> dict[str, Any]: 
     """Metrics of the method sub-folders of a comparison folder (same reference point)."""
 
     folder = Path(folder)
-    stores = {m: RunStore.open(folder / m) for m in methods if (folder / m).exists()}
+    settings = {m: load_settings(folder / m) for m in methods if (folder / m).exists()}
+    stores = {m: RunStore.open(folder / m) for m in settings}
     try:
-        settings = {m: RunSettings.from_dict(s.settings) for m, s in stores.items()}
         norm: Normalization = next(iter(settings.values())).normalization
         F = {m: _feasible(s) for m, s in stores.items()}
         allF = np.vstack([f for f in F.values() if f.size] or [np.zeros((0, 2))])
@@ -87,16 +95,26 @@ def run_comparison(
     methods=COMPARED,
     **overrides: Any,
 ) -> dict[str, Any]:  # noqa: ANN001
-    """Run (or resume) every method of ``methods`` into ``out/<method>`` and compare."""
+    """Run (or resume) every method of ``methods`` into ``out/<method>`` and compare.
+
+    Everything is checked before the first evaluation: ``out`` (a new folder or a
+    comparison folder), each ``out/<method>`` (new, or a run of that method),
+    ``workers``, ``scheduler`` and the settings.
+    """
 
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    _check_comparison_folder(out, methods)
+    check_executor(workers, scheduler)
     for m in methods:
+        make_settings(scenario, m, **overrides)
+    scenario.check_inputs()
+    for m in methods:  # the first new run makes ``out`` (after connecting its executor)
         d = out / m
         if (d / "evaluations.sqlite").exists():
             resume_study(d, workers, scheduler, progress)
         else:
             run_study(scenario, m, d, workers, scheduler, progress, **overrides)
+    out.mkdir(parents=True, exist_ok=True)
     result = comparison_metrics(out, methods)
     result = {
         "reference_point": result["reference_point"],
@@ -112,6 +130,48 @@ def run_comparison(
         for m, d in result["methods"].items():
             w.writerow([m, *(d[c] for c in cols)])
     return result
+
+
+def _check_comparison_folder(out: Path, methods: Sequence[str]) -> None:
+    """Raise :class:`StoreError` unless ``out`` can hold (or holds) a comparison."""
+    if out.exists() and not out.is_dir():
+        raise StoreError(f"{out}: is a file, not a folder; choose another --out")
+    if not (out / "comparison.json").exists():
+        foreign = [n for n in FOREIGN_FILES if (out / n).exists()]
+        if (out / "evaluations.sqlite").exists() or foreign:
+            files = ", ".join(foreign) or "evaluations.sqlite"
+            raise StoreError(
+                f"{out}: holds another run ({files}), not a comparison; choose another --out"
+            )
+    for m in methods:
+        d = out / m
+        if (d / "evaluations.sqlite").exists():
+            method = load_settings(d).method
+            RunStore.check(d, tables=True)
+            if method != m:
+                raise StoreError(f"{d}: holds a run of {method!r}, not of {m!r}")
+        else:
+            RunStore.check_new(d)
+
+
+def _read_comparison(path: Path) -> dict[str, Any]:
+    """``comparison.json``, checked (one-line :class:`StoreError` when corrupted)."""
+    cols = ("hypervolume", "igd", "evaluations", "failed", "wall_s", "n_pareto")
+    try:
+        c = json.loads(path.read_text())
+        ok = (
+            isinstance(c, dict)
+            and {"scenario", "wind_scale", "reference_point", "methods"} <= set(c)
+            and isinstance(c["methods"], dict)
+            and all(isinstance(d, dict) and set(cols) <= set(d) for d in c["methods"].values())
+            and isinstance(c["scenario"], str)
+            and all(isinstance(m, str) and m.strip(".") and "/" not in m for m in c["methods"])
+        )
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise StoreError(f"{path}: corrupted comparison ({exc})") from None
+    if not ok:
+        raise StoreError(f"{path}: corrupted comparison (missing keys)")
+    return c
 
 
 def _img(path: Path) -> str:
@@ -163,9 +223,19 @@ def write_report(folder: str | Path, path: str | Path | None = None) -> Path:
     """One self-contained HTML page (figures as base64 PNG, tables) of a run folder or a
     comparison folder (one with ``comparison.json``)."""
     folder = Path(folder)
+    path = Path(path) if path else folder / "report.html"
+    if not folder.is_dir():
+        raise StoreError(f"{folder}: not a run folder (no such folder)")
+    if path.is_dir() or not path.parent.is_dir():
+        raise StoreError(f"{path}: cannot write the report there (a folder, or no such folder)")
+    if path.exists() and path.suffix.lower() not in (".html", ".htm"):
+        raise StoreError(f"{path}: exists and is not an HTML file; not overwritten")
+    is_comparison = (folder / "comparison.json").exists()
+    if not is_comparison:
+        load_settings(folder)  # a run folder, or one line saying why not
     parts = [f"<h1>landing-opt: {html.escape(str(folder))}</h1>"]
-    if (folder / "comparison.json").exists():
-        c = json.loads((folder / "comparison.json").read_text())
+    if is_comparison:
+        c = _read_comparison(folder / "comparison.json")
         parts.append(
             f"<p>Scenario: {html.escape(c['scenario'])}; wind scale "
             f"{c['wind_scale']}; reference point (J, acc_max) = "
@@ -182,8 +252,11 @@ def write_report(folder: str | Path, path: str | Path | None = None) -> Path:
     parts += [_img(f) for f in figs if f.exists()]
     for sub in subs:
         try:
+            load_settings(sub)
             store = RunStore.open(sub)
         except StoreError:
+            if sub == folder:
+                raise
             continue
         try:
             summ = run_summary(store)
@@ -206,7 +279,11 @@ def write_report(folder: str | Path, path: str | Path | None = None) -> Path:
         parts.append(_table([[k, st[k]] for k in keep], ["setting", "value"]))
         pareto = sub / "pareto.csv"
         if pareto.exists():
-            rows = list(csv.reader(pareto.open()))
+            try:
+                with pareto.open(newline="") as fh:
+                    rows = list(csv.reader(fh))
+            except (OSError, UnicodeDecodeError, csv.Error) as exc:
+                raise StoreError(f"{pareto}: unreadable ({exc})") from None
             if rows:
                 head, body = _pareto_for_people(rows[0], rows[1:])
                 parts.append(_table(body, head))
@@ -224,6 +301,8 @@ def write_report(folder: str | Path, path: str | Path | None = None) -> Path:
         f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>landing-opt report"
         f"</title><style>{style}</style></head><body>{''.join(parts)}</body></html>"
     )
-    path = Path(path) if path else folder / "report.html"
-    path.write_text(page)
+    try:
+        path.write_text(page)
+    except OSError as exc:
+        raise StoreError(f"{path}: cannot write the report ({exc.strerror or exc})") from None
     return path

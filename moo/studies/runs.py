@@ -20,8 +20,10 @@ store instead of being evaluated again.
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import math
+import numbers
 import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, fields, replace
@@ -34,11 +36,12 @@ from moo.baseline import run_kriging
 from moo.metrics import Normalization, hypervolume, hypervolume_2d, pareto_mask
 from moo.parallel import Executor, SerialExecutor, make_executor
 from moo.plots import plot_run
-from moo.problems import FAILED_F, EvalTask, ProblemSpec, pymoo_problem
-from moo.store import EvalRecord, RunStore
+from moo.problems import FAILED_F, EvalTask, ProblemSpec, constraint_violation, pymoo_problem
+from moo.store import EvalRecord, RunStore, StoreError
 from moo.studies.pareto_solutions import OCP_METHODS, write_pareto_solutions
 from moo.sweep import run_sweep
-from ocp.config import ConfigError, Key, parse_table, schema_of, tunable, tunable_tuple
+from ocp.config import ConfigError, Key, key_of, parse_table, schema_of, tunable, tunable_tuple
+from ocp.landing.config import ocp_config
 from ocp.landing.design import DesignBox, design_box_from_config
 
 __all__ = [
@@ -53,9 +56,13 @@ __all__ = [
     "run_summary",
     "run_status",
     "problem_spec",
+    "check_executor",
+    "check_tables",
+    "load_settings",
 ]
 
 METHODS = ("ocp-nsga2", "eps-sweep", "weighted-sweep", "ga-baseline", "ga-kriging")
+
 
 @dataclass(frozen=True)
 class RunSettings:
@@ -132,10 +139,85 @@ def moo_config(scenario) -> dict[str, Any]:  # noqa: ANN001
     """Parse the scenario's ``[moo]`` table (defaults when absent)."""
     m = parse_table(scenario.raw.get("moo"), schema_of(RunSettings), "moo")
     if m["w_min"] > m["w_max"]:
-        raise ConfigError("moo.w_min: must not exceed moo.w_max")
+        raise ConfigError(
+            f"moo.w_min: must not exceed moo.w_max (w_min = {m['w_min']:g}, w_max = {m['w_max']:g})"
+        )
     if m["hv_J_min"] >= m["hv_J_max"]:
-        raise ConfigError("moo.hv_J_min: must be below moo.hv_J_max")
+        raise ConfigError(
+            f"moo.hv_J_min: must be below moo.hv_J_max (hv_J_min = {m['hv_J_min']:g}, "
+            f"hv_J_max = {m['hv_J_max']:g})"
+        )
     return m
+
+
+def check_tables(scenario) -> None:  # noqa: ANN001
+    """Parse the ``[ocp]``, ``[solver]``, ``[design]`` and ``[moo]`` tables (left by
+    :func:`ocp.scenario.scenario_from_dict` to their users): a bad key is reported by every
+    command, at once (:class:`ConfigError`, one line)."""
+    ocp_config(scenario)
+    design_box_from_config(scenario.raw.get("design"))
+    moo_config(scenario)
+
+
+#: The run settings a command-line option may override, checked against their ``[moo]`` keys.
+_OVERRIDDEN = ("pop", "generations", "evaluations", "seed")
+
+
+def check_executor(workers: int | None, scheduler: str | None) -> None:
+    """Refuse ``--workers`` below 1 and ``--scheduler`` without ``dask.distributed``, before
+    a run folder is made.
+
+    Raises
+    ------
+    ConfigError
+        One line naming the option, the value and the allowed range.
+    """
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1
+    ):
+        raise ConfigError(f"--workers: value {workers!r} out of range; allowed an integer >= 1")
+    if scheduler and importlib.util.find_spec("distributed") is None:
+        raise ConfigError("--scheduler: needs dask.distributed: pip install 'landing-opt[dask]'")
+
+
+def load_settings(run_dir: str | Path) -> RunSettings:
+    """The settings of the run folder ``run_dir``, checked without writing anything: a
+    foreign folder or a hand-edited or corrupted ``settings.json`` is refused in one line
+    (:class:`~moo.store.StoreError`) before any work."""
+    folder = Path(run_dir)
+    return _parse_settings(RunStore.check(folder), folder / "settings.json")
+
+
+def _parse_settings(raw: Mapping[str, Any], where: Path) -> RunSettings:
+    """:meth:`RunSettings.from_dict` of a saved ``settings.json`` (``where``), checked."""
+    missing = [f.name for f in fields(RunSettings) if f.name not in raw]
+    if missing:
+        raise StoreError(f"{where}: corrupted run settings (no {missing[0]!r})")
+    try:
+        for f in fields(RunSettings):
+            spec = key_of(f)
+            if spec is not None:
+                spec.parse(raw[f.name], f.name)
+        settings = RunSettings.from_dict(raw)
+        for name, n in (("w_bounds", 2), ("hv", 3), ("box_lower", 4), ("box_upper", 4)):
+            v = getattr(settings, name)
+            if len(v) != n or not all(
+                isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
+                for x in v
+            ):
+                raise ValueError(f"{name} = {list(v)!r}: expected {n} finite numbers")
+        settings.box  # noqa: B018 - checks lower < upper
+        ws = settings.wind_scale
+        if isinstance(ws, bool) or not isinstance(ws, int | float) or not 0 <= ws < math.inf:
+            raise ValueError(f"wind_scale = {ws!r}: expected a finite number >= 0")
+        if not (isinstance(settings.scenario_doc, Mapping | None)
+                and isinstance(settings.scenario_source, str)):
+            raise ValueError("scenario_doc / scenario_source: expected a table and a path")
+    except KeyError as exc:
+        raise StoreError(f"{where}: corrupted run settings (no {exc})") from None
+    except (TypeError, ValueError) as exc:
+        raise StoreError(f"{where}: corrupted run settings ({exc})") from None
+    return settings
 
 
 def make_settings(scenario, method: str, **overrides: Any) -> RunSettings:  # noqa: ANN001
@@ -144,9 +226,10 @@ def make_settings(scenario, method: str, **overrides: Any) -> RunSettings:  # no
     m = moo_config(scenario)
     box = design_box_from_config(scenario.raw.get("design"))
     o = {k: v for k, v in overrides.items() if v is not None}
-    for k in ("pop", "generations", "evaluations", "seed"):
-        if k in o and int(o[k]) < (4 if k == "pop" else 0 if k != "generations" else 1):
-            raise ConfigError(f"--{k}: value {o[k]} out of range")
+    schema = schema_of(RunSettings)
+    for k in _OVERRIDDEN:
+        if k in o:
+            o[k] = schema[k].parse(o[k], f"--{k}")
     pop = int(o.get("pop", m["pop"]))
     return RunSettings(
         method=method,
@@ -172,15 +255,27 @@ def make_settings(scenario, method: str, **overrides: Any) -> RunSettings:  # no
 def problem_spec(settings: RunSettings) -> ProblemSpec:
     """The evaluation problem of a run."""
     kind = "fixed-control" if settings.method.startswith("ga-") else "ocp"
-    return ProblemSpec(kind, settings.scenario_doc or {}, settings.scenario_source,
-                       settings.box, settings.w_bounds, settings.wind_scale)
+    return ProblemSpec(
+        kind,
+        settings.scenario_doc or {},
+        settings.scenario_source,
+        settings.box,
+        settings.w_bounds,
+        settings.wind_scale,
+    )
 
 
 class Session:
     """A run in progress: store, executor, progress bar and the warm-start index."""
 
-    def __init__(self, store: RunStore, settings: RunSettings, executor: Executor,
-                 progress: bool = False, total: int = 0) -> None:
+    def __init__(
+        self,
+        store: RunStore,
+        settings: RunSettings,
+        executor: Executor,
+        progress: bool = False,
+        total: int = 0,
+    ) -> None:
         self.store, self.settings, self.executor = store, settings, executor
         self.spec = problem_spec(settings)
         self.norm = settings.normalization
@@ -191,8 +286,14 @@ class Session:
             from tqdm import tqdm
 
             done, _ = store.count()
-            self._bar = tqdm(total=total, initial=done, file=sys.stderr, unit="eval",
-                             desc=settings.method, dynamic_ncols=True)
+            self._bar = tqdm(
+                total=total,
+                initial=done,
+                file=sys.stderr,
+                unit="eval",
+                desc=settings.method,
+                dynamic_ncols=True,
+            )
             self._postfix()
 
     def _postfix(self) -> None:
@@ -204,8 +305,9 @@ class Session:
         Z = self.norm(np.array(self._F).reshape(-1, 2))
         return hypervolume_2d(Z, (1.0, 1.0))
 
-    def evaluate(self, tasks: Sequence[EvalTask], executor: Executor | None = None
-                 ) -> list[EvalRecord]:
+    def evaluate(
+        self, tasks: Sequence[EvalTask], executor: Executor | None = None
+    ) -> list[EvalRecord]:
         """Records of ``tasks`` in task order: stored ones read back, the rest evaluated
         (each stored as soon as it completes)."""
         out: dict[str, EvalRecord] = {}
@@ -217,10 +319,24 @@ class Session:
             else:
                 out[t.key] = rec
         for res in (executor or self.executor).run(self.spec, todo):
-            rec = self.store.put(EvalRecord(
-                res.key, res.generation, res.index, res.x, res.J, res.acc_max, res.status,
-                res.success, res.iterations, res.time_s, 0.0, res.warm_key, res.extra,
-                res.warm))
+            rec = self.store.put(
+                EvalRecord(
+                    res.key,
+                    res.generation,
+                    res.index,
+                    res.x,
+                    res.J,
+                    res.acc_max,
+                    res.status,
+                    res.success,
+                    res.iterations,
+                    res.time_s,
+                    0.0,
+                    res.warm_key,
+                    res.extra,
+                    res.warm,
+                )
+            )
             out[rec.key] = rec
             self.new += 1
             if rec.success:
@@ -270,7 +386,7 @@ def run_ga(session: Session) -> None:
             tasks.append(EvalTask(key, g, i, np.asarray(x, float), warm_key, warm))
         recs = session.evaluate(tasks)
         F = np.array([r.objectives if r.success else FAILED_F for r in recs], dtype=float)
-        G = np.array([[-1.0] if r.success else [1.0] for r in recs])
+        G = np.array([[constraint_violation(r.success, r.extra)] for r in recs])
         Evaluator().eval(StaticProblem(problem, F=F, G=G), pop)
         algo.tell(infills=pop)
 
@@ -285,7 +401,6 @@ def _run_method(session: Session) -> None:
         run_sweep(session, "epsilon" if m == "eps-sweep" else "weighted")
 
 
-
 def _expected_total(s: RunSettings) -> int:
     if s.method in ("eps-sweep", "weighted-sweep"):
         return s.evaluations or s.sweep_points
@@ -294,10 +409,29 @@ def _expected_total(s: RunSettings) -> int:
     return s.n_generations * s.pop
 
 
-def _execute(store: RunStore, settings: RunSettings, workers: int | None,
-             scheduler: str | None, progress: bool, plots: bool) -> dict[str, Any]:
+def _connect(settings: RunSettings, scheduler: str | None) -> Executor | None:
+    """The Dask executor of ``scheduler``, connected before the run folder is touched
+    (``None`` without a scheduler, or for the sweeps, which run in this process)."""
+    if not scheduler or settings.method.endswith("sweep"):
+        return None
+    try:
+        return make_executor(None, scheduler)
+    except (OSError, ValueError) as exc:
+        raise ConfigError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
+
+
+def _execute(
+    store: RunStore,
+    settings: RunSettings,
+    workers: int | None,
+    scheduler: str | None,
+    progress: bool,
+    plots: bool,
+    executor: Executor | None = None,
+) -> dict[str, Any]:
     sweep = settings.method.endswith("sweep")
-    executor = SerialExecutor() if sweep else make_executor(workers, scheduler)
+    if executor is None:
+        executor = SerialExecutor() if sweep else make_executor(workers, scheduler)
     session = Session(store, settings, executor, progress, _expected_total(settings))
     try:
         _run_method(session)
@@ -316,26 +450,62 @@ def _execute(store: RunStore, settings: RunSettings, workers: int | None,
     return summary
 
 
-def run_study(scenario, method: str, out: str | Path, workers: int | None = None,  # noqa: ANN001
-              scheduler: str | None = None, progress: bool = False, plots: bool = True,
-              **overrides: Any) -> dict[str, Any]:
-    """Start a run of ``method`` on ``scenario`` in the new folder ``out``; its summary."""
+def run_study(
+    scenario,
+    method: str,
+    out: str | Path,
+    workers: int | None = None,  # noqa: ANN001
+    scheduler: str | None = None,
+    progress: bool = False,
+    plots: bool = True,
+    **overrides: Any,
+) -> dict[str, Any]:
+    """Start a run of ``method`` on ``scenario`` in the new folder ``out``; its summary.
+
+    Everything is checked before the folder is made: the settings, ``workers`` and
+    ``scheduler``, the scenario's files (:meth:`~ocp.scenario.Scenario.check_inputs`).
+    """
     settings = make_settings(scenario, method, **overrides)
+    check_executor(workers, scheduler)
+    scenario.check_inputs()
     text = Path(scenario.source).read_text() if scenario.source else ""
-    store = RunStore.create(out, settings.to_dict(), text)
+    RunStore.check_new(out)
+    executor = _connect(settings, scheduler)
     try:
-        return _execute(store, settings, workers, scheduler, progress, plots)
+        store = RunStore.create(out, settings.to_dict(), text)
+    except BaseException:
+        if executor is not None:
+            executor.close()
+        raise
+    try:
+        return _execute(store, settings, workers, scheduler, progress, plots, executor)
     finally:
         store.close()
 
 
-def resume_study(run_dir: str | Path, workers: int | None = None, scheduler: str | None = None,
-                 progress: bool = False, plots: bool = True) -> dict[str, Any]:
+def resume_study(
+    run_dir: str | Path,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: bool = False,
+    plots: bool = True,
+) -> dict[str, Any]:
     """Continue the run in ``run_dir`` without redoing finished evaluations."""
-    store = RunStore.open(run_dir)
+    check_executor(workers, scheduler)
+    settings = load_settings(run_dir)
+    try:  # the saved scenario, as the evaluations will read it
+        problem_spec(settings).scenario().check_inputs()
+    except ConfigError as exc:
+        raise StoreError(f"{Path(run_dir) / 'settings.json'}: saved scenario: {exc}") from None
+    executor = _connect(settings, scheduler)
     try:
-        settings = RunSettings.from_dict(store.settings)
-        return _execute(store, settings, workers, scheduler, progress, plots)
+        store = RunStore.open(run_dir)
+    except BaseException:
+        if executor is not None:
+            executor.close()
+        raise
+    try:
+        return _execute(store, settings, workers, scheduler, progress, plots, executor)
     finally:
         store.close()
 
@@ -380,7 +550,7 @@ class RunSummary:
 
 def run_summary(store: RunStore) -> RunSummary:
     """The machine-readable summary of a run folder."""
-    s = RunSettings.from_dict(store.settings)
+    s = _parse_settings(store.settings, store.folder / "settings.json")
     recs = store.records()
     F = np.array([r.objectives for r in recs if r.success]).reshape(-1, 2)
     done, failed = store.count()
@@ -398,11 +568,17 @@ def run_summary(store: RunStore) -> RunSummary:
 
 def run_status(run_dir: str | Path) -> dict[str, Any]:
     """``{"run_dir", "method", "evaluations_done", "failed", "finished"}`` of a run."""
+    method = load_settings(run_dir).method
     store = RunStore.open(run_dir)
     try:
         done, failed = store.count()
-        return {"run_dir": str(store.folder), "method": store.settings["method"],
-                "evaluations_done": done, "failed": failed, "finished": store.finished}
+        return {
+            "run_dir": str(store.folder),
+            "method": method,
+            "evaluations_done": done,
+            "failed": failed,
+            "finished": store.finished,
+        }
     finally:
         store._con.close()  # read-only: do not add this session's time
 

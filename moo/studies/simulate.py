@@ -56,14 +56,16 @@ class StillAirFlight:
     acc_max: float
     h_final_m: float
     max_glide_dev_m: float
+    crashed: bool = False
 
     def to_json(self) -> dict[str, Any]:
-        """``{"J", "acc_max", "h_final_m", "max_glide_dev_m"}``."""
+        """``{"J", "acc_max", "h_final_m", "max_glide_dev_m", "crashed"}``."""
         return {
             "J": self.J,
             "acc_max": self.acc_max,
             "h_final_m": self.h_final_m,
             "max_glide_dev_m": self.max_glide_dev_m,
+            "crashed": self.crashed,
         }
 
 
@@ -76,7 +78,11 @@ class SimulationSummary:
     J, acc_max
         Objectives of the fixed trim controls through the wind: J (-), acc_max (m/s^2).
     t_final_s, h_final_m, max_glide_dev_m
-        Final time (s), final altitude (m) and largest glide-path deviation (m).
+        Final time (s), final altitude (m) and largest glide-path deviation (m); a flight
+        that hits the ground ends there (``h_final_m = 0``).
+    crashed, contact_time_s, contact_x_m
+        Whether it hit the ground before the horizon, when (s) and where (m); ``None``
+        (JSON ``null``) without a crash.
     trim, still_air
         The trim, and the same controls flown in still air.
     scenario, aircraft, wind
@@ -93,6 +99,9 @@ class SimulationSummary:
     scenario: str
     aircraft: str
     wind: str
+    crashed: bool = False
+    contact_time_s: float | None = None
+    contact_x_m: float | None = None
 
     def to_json(self) -> dict[str, Any]:
         """The ``summary.json`` object."""
@@ -107,6 +116,9 @@ class SimulationSummary:
             "scenario": self.scenario,
             "aircraft": self.aircraft,
             "wind": self.wind,
+            "crashed": self.crashed,
+            "contact_time_s": self.contact_time_s,
+            "contact_x_m": self.contact_x_m,
         }
 
 
@@ -181,10 +193,14 @@ def run_simulation_study(
             acc_max=calm.objectives.acc_max,
             h_final_m=float(calm.trajectory["h"][-1]),
             max_glide_dev_m=_glide_dev(calm.trajectory, ap),
+            crashed=calm.crashed,
         ),
         scenario=scenario.name,
         aircraft=aircraft.name,
         wind=wind.describe() if hasattr(wind, "describe") else str(wind),
+        crashed=main.crashed,
+        contact_time_s=main.contact_time_s if main.crashed else None,
+        contact_x_m=main.contact_x_m if main.crashed else None,
     )
     (out / "summary.json").write_text(json.dumps(summary.to_json(), indent=2, default=str))
     files["summary"] = str(out / "summary.json")

@@ -248,6 +248,20 @@ def _solutions(run: Path, all_points: bool) -> list[tuple[str, Path]]:
     return sols
 
 
+def _read_plan(path: Path) -> Trajectory:
+    """A solution CSV of a run folder (``ValueError`` naming the file when unreadable)."""
+    try:
+        plan = Trajectory.from_csv(path, label="optimizer")
+    except (OSError, UnicodeDecodeError, csv.Error, IndexError) as exc:
+        raise ValueError(f"{path}: not a trajectory CSV ({exc})") from None
+    except ValueError as exc:
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise ValueError(msg if msg.startswith(str(path)) else f"{path}: {msg}") from None
+    if plan.t.size < 2 or not np.all(np.isfinite(plan.t)):
+        raise ValueError(f"{path}: not a trajectory CSV (need at least two finite times)")
+    return plan
+
+
 def validate_run(
     run_dir: str | Path,
     all_points: bool = False,
@@ -257,38 +271,60 @@ def validate_run(
     plots: bool = True,
     options: ReplayOptions | None = None,
 ) -> ValidationRun:
-    """Validate a run folder; writes the deviation table, trajectories and plots."""
+    """Validate a run folder; writes the deviation table, trajectories and plots.
+
+    The run folder, its scenario and every solution CSV are read and checked before
+    anything is flown or written (a bad one: ``ValueError``, one line).
+    """
     run = Path(run_dir)
+    if not run.is_dir():
+        what = "a file, not a folder" if run.exists() else "no such folder"
+        raise ValueError(f"run folder {run}: {what}")
     scen_path = run / "scenario.toml"
     if not scen_path.is_file():
         raise ValueError(f"run folder {run}: no scenario.toml")
+    solutions = _solutions(run, all_points)
     scenario = load_scenario(scen_path)
     check_jsbsim_aircraft(scenario.aircraft_model)
+    plans = [(name, _read_plan(path)) for name, path in solutions]
     out = Path(out_dir) if out_dir is not None else run / "validation"
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"--out {out}: cannot create the folder ({exc.strerror or exc})") from None
     eng = (options or ReplayOptions()).engine_command
     rows: list[DeviationRow] = []
     files: list[str] = []
     chosen: SolutionValidation | None = None
     parts: dict[str, Deviation] | None = None
-    for name, path in _solutions(run, all_points):
-        plan = Trajectory.from_csv(path, label="optimizer")
+    for name, plan in plans:
         res = validate_solution(plan, scenario, closed_loop, options)
         for mode, r in res.modes():
             rows.append(DeviationRow(name, mode, eng, r.figures, r.deviation))
             suffix = "" if mode == "open_loop" else "_closed_loop"
             files.append(str(r.trajectory.to_csv(out / f"jsbsim_{name}{suffix}.csv")))
         if plots:
-            files.append(str(plot_overlay(
-                plan, [r.trajectory for _, r in res.modes()], out / f"overlay_{name}.png",
-                title=f"{scenario.name}: {name}, optimizer vs JSBSim 737",
-            )))
+            files.append(
+                str(
+                    plot_overlay(
+                        plan,
+                        [r.trajectory for _, r in res.modes()],
+                        out / f"overlay_{name}.png",
+                        title=f"{scenario.name}: {name}, optimizer vs JSBSim 737",
+                    )
+                )
+            )
         if name == "solution":
             chosen = res
             if with_breakdown:
-                parts = breakdown(plan, scenario.wind(), scenario.aircraft(),
-                                  scenario.base_aircraft(), options,
-                                  jsbsim=res.open_loop.trajectory)
+                parts = breakdown(
+                    plan,
+                    scenario.wind(),
+                    scenario.aircraft(),
+                    scenario.base_aircraft(),
+                    options,
+                    jsbsim=res.open_loop.trajectory,
+                )
     assert chosen is not None  # _solutions() puts solution.csv first
     table = out / "deviations.csv"
     with table.open("w", newline="") as fh:
@@ -305,8 +341,15 @@ def validate_run(
             w.writerow(["row", "description", "max_dh_m", "max_dV_mps", "max_dtheta_deg"])
             desc = dict(BREAKDOWN_ROWS)
             for k, v in parts.items():
-                w.writerow([k, desc[k], f"{v.max_dh_m:.4g}", f"{v.max_dV_mps:.4g}",
-                            f"{v.max_dtheta_deg:.4g}"])
+                w.writerow(
+                    [
+                        k,
+                        desc[k],
+                        f"{v.max_dh_m:.4g}",
+                        f"{v.max_dV_mps:.4g}",
+                        f"{v.max_dtheta_deg:.4g}",
+                    ]
+                )
         files.append(str(bfile))
     return ValidationRun(
         chosen=chosen.open_loop.figures,

@@ -47,8 +47,10 @@ _Progress = Callable[[RoundRecord], None]
 def _describe(source: Any) -> str:
     kind = type(source).__name__
     if kind == "JSBSimAeroSource":
-        return (f"JSBSim aircraft {source.aircraft!r} evaluated by JSBSim at h_agl = "
-                f"{source.h_agl_m:.1f} m (out of ground effect)")
+        return (
+            f"JSBSim aircraft {source.aircraft!r} evaluated by JSBSim at h_agl = "
+            f"{source.h_agl_m:.1f} m (out of ground effect)"
+        )
     if kind == "DatcomSource":
         return f"Digital DATCOM case Mach {source.mach:g}, PCHIP of the printed tables"
     return f"{kind} {source.name}"
@@ -60,8 +62,9 @@ def _check_box(box: AeroBox, outer: AeroBox, name: str) -> None:
     lo_ok = box.lower >= outer.lower - 1e-12
     hi_ok = box.upper <= outer.upper + 1e-12
     if not (np.all(lo_ok) and np.all(hi_ok)):
-        raise ValueError(f"box {box_list(box)} is not inside the box of {name} "
-                         f"{box_list(outer)} (rad, -, rad)")
+        raise ValueError(
+            f"box {box_list(box)} is not inside the box of {name} {box_list(outer)} (rad, -, rad)"
+        )
 
 
 def build_database(
@@ -106,8 +109,14 @@ def build_database(
     return _build(source, settings, box=box, fingerprint=fingerprint, progress=progress)
 
 
-def _build(source: Any, settings: DatabaseSettings, *, box: AeroBox | None,
-           fingerprint: str | None, progress: _Progress | None) -> AeroDatabase:
+def _build(
+    source: Any,
+    settings: DatabaseSettings,
+    *,
+    box: AeroBox | None,
+    fingerprint: str | None,
+    progress: _Progress | None,
+) -> AeroDatabase:
     """:func:`build_database` from validated ``settings`` (shared with :func:`get_database`)."""
     box = source.box if box is None else box
     _check_box(box, source.box, str(source.name))
@@ -116,8 +125,10 @@ def _build(source: Any, settings: DatabaseSettings, *, box: AeroBox | None,
         raise ValueError(f"box {box_list(box)} has no free coordinate: nothing to fit")
     lower, upper = box.lower, box.upper
     if settings.n_initial < int(free.sum()) + 1:
-        raise ValueError(f"n_initial={settings.n_initial}: need >= {int(free.sum()) + 1} "
-                         f"samples for {int(free.sum())} free coordinates")
+        raise ValueError(
+            f"n_initial={settings.n_initial}: need >= {int(free.sum()) + 1} "
+            f"samples for {int(free.sum())} free coordinates"
+        )
     t0 = time.perf_counter()
 
     def full(Xf: np.ndarray) -> np.ndarray:
@@ -134,10 +145,15 @@ def _build(source: Any, settings: DatabaseSettings, *, box: AeroBox | None,
         return np.round(Y, SOURCE_DECIMALS)
 
     sampler = AdaptiveSampler(
-        evaluate, np.column_stack([lower[free], upper[free]]),
-        n_initial=settings.n_initial, batch_size=settings.k_per_round,
-        max_samples=settings.n_max, target_loo_pct=settings.target_loo_pct,
-        criterion="accuracy", kernel=settings.kernel, seed=settings.seed,
+        evaluate,
+        np.column_stack([lower[free], upper[free]]),
+        n_initial=settings.n_initial,
+        batch_size=settings.k_per_round,
+        max_samples=settings.n_max,
+        target_loo_pct=settings.target_loo_pct,
+        criterion="accuracy",
+        kernel=settings.kernel,
+        seed=settings.seed,
     )
     res = sampler.run(progress=progress)
     _to_casadi(res.model, check_smoothness=True)  # refuse a non-smooth model now
@@ -210,8 +226,7 @@ def get_database(
             db = AeroDatabase.load(path)
             if db.key == key:
                 return db
-            warnings.warn(f"{path}: key {db.key!r} differs from {key!r}; rebuilding",
-                          stacklevel=2)
+            warnings.warn(f"{path}: key {db.key!r} differs from {key!r}; rebuilding", stacklevel=2)
         except ValueError as exc:
             warnings.warn(f"{exc}; rebuilding", stacklevel=2)
     db = _build(source, settings, box=box, fingerprint=fp, progress=progress)
@@ -228,8 +243,9 @@ DATCOM_ALPHA_RANGE_DEG = (-16.0, 19.0)
 DATCOM_DELTA_RANGE_DEG = (-30.0, 30.0)
 
 
-def _sub_range(full: tuple[float, float], deg: tuple[float, float] | None,
-               name: str) -> tuple[float, float]:
+def _sub_range(
+    full: tuple[float, float], deg: tuple[float, float] | None, name: str
+) -> tuple[float, float]:
     if deg is None:
         return full
     lo, hi = (math.radians(float(v)) for v in deg)
@@ -237,23 +253,31 @@ def _sub_range(full: tuple[float, float], deg: tuple[float, float] | None,
         raise ValueError(f"{name} range {tuple(deg)} deg: need finite lower < upper")
     tol = 1e-9
     if lo < full[0] - tol or hi > full[1] + tol:
-        raise ValueError(f"{name} range {tuple(deg)} deg outside the source's range "
-                         f"[{math.degrees(full[0]):g}, {math.degrees(full[1]):g}] deg")
+        raise ValueError(
+            f"{name} range {tuple(deg)} deg outside the source's range "
+            f"[{math.degrees(full[0]):g}, {math.degrees(full[1]):g}] deg"
+        )
     return max(lo, full[0]), min(hi, full[1])
 
 
-def _clip_deg(default: tuple[float, float],
-              full: tuple[float, float]) -> tuple[float, float] | None:
+def _clip_deg(
+    default: tuple[float, float], full: tuple[float, float]
+) -> tuple[float, float] | None:
     lo = max(default[0], math.degrees(full[0]))
     hi = min(default[1], math.degrees(full[1]))
     return (lo, hi) if lo < hi else None
 
 
-def make_source(kind: Literal["jsbsim", "datcom", "csv"] = "jsbsim", file: str | Path | None = None,
-                *, mach: float | None = None,
-                alpha_range_deg: tuple[float, float] | None = None,
-                delta_range_deg: tuple[float, float] | None = None,
-                aircraft: str = "737", root: str | Path | None = None) -> tuple[Any, AeroBox]:
+def make_source(
+    kind: Literal["jsbsim", "datcom", "csv"] = "jsbsim",
+    file: str | Path | None = None,
+    *,
+    mach: float | None = None,
+    alpha_range_deg: tuple[float, float] | None = None,
+    delta_range_deg: tuple[float, float] | None = None,
+    aircraft: str = "737",
+    root: str | Path | None = None,
+) -> tuple[Any, AeroBox]:
     """An exact source and the box to sample, from command-line style options.
 
     Parameters
@@ -277,8 +301,11 @@ def make_source(kind: Literal["jsbsim", "datcom", "csv"] = "jsbsim", file: str |
     (source, AeroBox)
     """
     if kind == "jsbsim":
-        box = AeroBox(_sub_range(DEFAULT_BOX.alpha, alpha_range_deg, "alpha"), DEFAULT_BOX.mach,
-                      _sub_range(DEFAULT_BOX.delta_e, delta_range_deg, "delta_e"))
+        box = AeroBox(
+            _sub_range(DEFAULT_BOX.alpha, alpha_range_deg, "alpha"),
+            DEFAULT_BOX.mach,
+            _sub_range(DEFAULT_BOX.delta_e, delta_range_deg, "delta_e"),
+        )
         src = JSBSimAeroSource(aircraft=aircraft, root=root, box=box)
         return src, box
     if kind not in ("datcom", "csv"):
@@ -297,7 +324,11 @@ def make_source(kind: Literal["jsbsim", "datcom", "csv"] = "jsbsim", file: str |
             delta_range_deg = _clip_deg(DATCOM_DELTA_RANGE_DEG, src.box.delta_e)
     else:
         src = TableSource.from_csv(file, mach=mach)
-    box = AeroBox(_sub_range(src.box.alpha, alpha_range_deg, "alpha"), src.box.mach,
-                  _sub_range(src.box.delta_e, delta_range_deg, "delta_e")
-                  if src.box.free[2] else src.box.delta_e)
+    box = AeroBox(
+        _sub_range(src.box.alpha, alpha_range_deg, "alpha"),
+        src.box.mach,
+        _sub_range(src.box.delta_e, delta_range_deg, "delta_e")
+        if src.box.free[2]
+        else src.box.delta_e,
+    )
     return src, box

@@ -111,8 +111,9 @@ def source_fingerprint(source: Any) -> str:
     fp = getattr(source, "fingerprint", None)
     if callable(fp):
         fp = fp()
-    _update(h, [type(source).__name__, str(source.name), box_list(source.box),
-                source_dynamics(source)])
+    _update(
+        h, [type(source).__name__, str(source.name), box_list(source.box), source_dynamics(source)]
+    )
     if isinstance(fp, str):
         _update(h, fp)
         return h.hexdigest()
@@ -126,16 +127,23 @@ def source_fingerprint(source: Any) -> str:
     elif kind == "TableSource":
         it = source._interp
         if hasattr(it, "grid"):
-            _update(h, [tuple(np.asarray(g) for g in it.grid), np.asarray(it.values),
-                        str(it.method)])
+            _update(
+                h, [tuple(np.asarray(g) for g in it.grid), np.asarray(it.values), str(it.method)]
+            )
         elif hasattr(it, "points"):
             _update(h, [np.asarray(it.points), np.asarray(it.values)])
     elif kind == "CallableSource":
         fn = source.fn
         code = getattr(fn, "__code__", None)
-        _update(h, [getattr(fn, "__module__", "") or "", getattr(fn, "__qualname__", ""),
-                    code.co_code if code is not None else b"",
-                    repr(code.co_consts) if code is not None else ""])
+        _update(
+            h,
+            [
+                getattr(fn, "__module__", "") or "",
+                getattr(fn, "__qualname__", ""),
+                code.co_code if code is not None else b"",
+                repr(code.co_consts) if code is not None else "",
+            ],
+        )
     return h.hexdigest()
 
 
@@ -154,15 +162,22 @@ def database_path(key: str, directory: str | Path | None = None) -> Path:
     return (Path(directory) if directory is not None else cache_dir()) / f"{key}.npz"
 
 
-def cache_key(source: Any, settings: DatabaseSettings, box: AeroBox | None = None,
-              fingerprint: str | None = None) -> str:
+def cache_key(
+    source: Any,
+    settings: DatabaseSettings,
+    box: AeroBox | None = None,
+    fingerprint: str | None = None,
+) -> str:
     """Hex key (24 characters) of a database: source, fingerprint, box, settings, format."""
     h = hashlib.sha256()
-    _update(h, {
-        "format": FORMAT_VERSION,
-        "source": str(source.name),
-        "fingerprint": fingerprint if fingerprint is not None else source_fingerprint(source),
-        "box": box_list(source.box if box is None else box),
-        "settings": asdict(settings),
-    })
+    _update(
+        h,
+        {
+            "format": FORMAT_VERSION,
+            "source": str(source.name),
+            "fingerprint": fingerprint if fingerprint is not None else source_fingerprint(source),
+            "box": box_list(source.box if box is None else box),
+            "settings": asdict(settings),
+        },
+    )
     return h.hexdigest()[:24]

@@ -85,13 +85,16 @@ class DatabaseSettings:
             if isinstance(v, bool) or int(v) != v or v < lo:
                 raise ValueError(f"{name}={v!r}: must be an integer >= {lo}")
         if int(self.n_max) != self.n_max or self.n_max < self.n_initial:
-            raise ValueError(f"n_max={self.n_max!r}: must be an integer >= n_initial="
-                             f"{self.n_initial}")
+            raise ValueError(
+                f"n_max={self.n_max!r}: must be an integer >= n_initial={self.n_initial}"
+            )
         if not (math.isfinite(self.target_loo_pct) and self.target_loo_pct > 0.0):
             raise ValueError(f"target_loo_pct={self.target_loo_pct!r}: must be > 0 (percent)")
         if self.kernel not in ("gaussian", "matern52", "auto"):
-            raise ValueError(f"kernel={self.kernel!r}: allowed 'gaussian', 'matern52' or "
-                             "'auto' (per output by LOO, see surrogate.Kriging)")
+            raise ValueError(
+                f"kernel={self.kernel!r}: allowed 'gaussian', 'matern52' or "
+                "'auto' (per output by LOO, see surrogate.Kriging)"
+            )
 
 
 @dataclass(frozen=True, eq=False)
@@ -167,19 +170,28 @@ class AeroDatabase:
 
     def aero(self, ground_effect: Any = None) -> KrigingAero:
         """The :class:`KrigingAero` of this database (CLadot dropped, see there)."""
-        return KrigingAero(self.model, self.free, CLq=self.dynamic.get("CLq", 0.0),
-                           Cmq=self.dynamic.get("Cmq", 0.0),
-                           Cmadot=self.dynamic.get("Cmadot", 0.0), ground_effect=ground_effect)
+        return KrigingAero(
+            self.model,
+            self.free,
+            CLq=self.dynamic.get("CLq", 0.0),
+            Cmq=self.dynamic.get("Cmq", 0.0),
+            Cmadot=self.dynamic.get("Cmadot", 0.0),
+            ground_effect=ground_effect,
+        )
 
     def summary(self) -> str:
         """A few lines: source, samples, CV figures."""
-        lines = [f"aero database of {self.source_name}: {self.n_samples} samples, "
-                 f"{len(self.rounds)} rounds ({self.stop_reason}), built in "
-                 f"{self.build_time_s:.1f} s"]
+        lines = [
+            f"aero database of {self.source_name}: {self.n_samples} samples, "
+            f"{len(self.rounds)} rounds ({self.stop_reason}), built in "
+            f"{self.build_time_s:.1f} s"
+        ]
         for i, c in enumerate(COEFFICIENTS):
-            lines.append(f"  {c}: LOO RMSE {self.loo_rmse_pct[i]:.3g} %, max "
-                         f"{self.loo_max_pct[i]:.3g} % of range, cond(R) "
-                         f"{self.condition_number[i]:.2e}, nugget {self.nugget[i]:.1e}")
+            lines.append(
+                f"  {c}: LOO RMSE {self.loo_rmse_pct[i]:.3g} %, max "
+                f"{self.loo_max_pct[i]:.3g} % of range, cond(R) "
+                f"{self.condition_number[i]:.2e}, nugget {self.nugget[i]:.1e}"
+            )
         return "\n".join(lines)
 
     # ------------------------------------------------------------------ persistence
@@ -213,8 +225,13 @@ class AeroDatabase:
         fd, tmp_name = tempfile.mkstemp(prefix=p.stem + ".", suffix=".tmp", dir=p.parent)
         try:
             with os.fdopen(fd, "wb") as fh:
-                np.savez(fh, X=self.X, Y=self.Y, meta=np.array(json.dumps(self._meta())),
-                         kriging=np.frombuffer(model_bytes, dtype=np.uint8))
+                np.savez(
+                    fh,
+                    X=self.X,
+                    Y=self.Y,
+                    meta=np.array(json.dumps(self._meta())),
+                    kriging=np.frombuffer(model_bytes, dtype=np.uint8),
+                )
             os.replace(tmp_name, p)
         except BaseException:
             Path(tmp_name).unlink(missing_ok=True)
@@ -239,8 +256,10 @@ class AeroDatabase:
         except (KeyError, OSError, ValueError, json.JSONDecodeError) as exc:
             raise ValueError(f"{p}: not an aero database file ({exc})") from None
         if meta.get("format_version") != FORMAT_VERSION:
-            raise ValueError(f"{p}: database format {meta.get('format_version')!r}, "
-                             f"this landing-opt reads format {FORMAT_VERSION}")
+            raise ValueError(
+                f"{p}: database format {meta.get('format_version')!r}, "
+                f"this landing-opt reads format {FORMAT_VERSION}"
+            )
         with tempfile.TemporaryDirectory() as tmp:
             mp = Path(tmp) / "kriging.npz"
             mp.write_bytes(model_bytes)
@@ -250,10 +269,14 @@ class AeroDatabase:
             source_description=meta["source_description"],
             fingerprint=meta["fingerprint"],
             box=AeroBox(*(tuple(v) for v in meta["box"])),
-            X=X, Y=Y, model=model,
+            X=X,
+            Y=Y,
+            model=model,
             dynamic={k: float(v) for k, v in meta["dynamic"].items()},
-            rounds=tuple(RoundRecord(**{k: tuple(v) if isinstance(v, list) else v
-                                        for k, v in r.items()}) for r in meta["rounds"]),
+            rounds=tuple(
+                RoundRecord(**{k: tuple(v) if isinstance(v, list) else v for k, v in r.items()})
+                for r in meta["rounds"]
+            ),
             stop_reason=meta["stop_reason"],
             loo_rmse_pct=tuple(meta["loo_rmse_pct"]),
             loo_max_pct=tuple(meta["loo_max_pct"]),

@@ -258,18 +258,23 @@ class DatcomOutput:
         """Flight conditions that have a static table, in file order."""
         return [s.condition for s in self.static]
 
-    def _pick(self, pages: Sequence[_Page], what: str, mach: float | None,
-              altitude: float | None) -> list[_Page]:
+    def _pick(
+        self, pages: Sequence[_Page], what: str, mach: float | None, altitude: float | None
+    ) -> list[_Page]:
         found = [
-            p for p in pages
+            p
+            for p in pages
             if (mach is None or math.isclose(p.condition.mach, mach, rel_tol=0, abs_tol=1e-9))
-            and (altitude is None
-                 or math.isclose(p.condition.altitude, altitude, rel_tol=1e-9, abs_tol=1e-9))
+            and (
+                altitude is None
+                or math.isclose(p.condition.altitude, altitude, rel_tol=1e-9, abs_tol=1e-9)
+            )
         ]
         return found
 
-    def static_case(self, mach: float | None = None,
-                    altitude: float | None = None) -> StaticLongitudinal:
+    def static_case(
+        self, mach: float | None = None, altitude: float | None = None
+    ) -> StaticLongitudinal:
         """The unique static case at ``mach`` (and ``altitude``, in the file's unit).
 
         Raises ``ValueError`` when none or several match (listing the available cases).
@@ -333,8 +338,7 @@ class _Reader:
                 return float(f"{m.group(1)}e{m.group(2)}")
         raise self.error(f"non-numeric value {token!r} in column {column!r}", index)
 
-    def assign(self, index: int, header: list[tuple[int, int, str]], start: int = 0
-               ) -> list[float]:
+    def assign(self, index: int, header: list[tuple[int, int, str]], start: int = 0) -> list[float]:
         """Values of line ``index`` by character position under ``header`` labels."""
         values = [math.nan] * len(header)
         filled = [False] * len(header)
@@ -346,11 +350,13 @@ class _Reader:
                 best = int(np.argmin(gaps))
                 if gaps[best] > _MAX_GAP:
                     raise self.error(
-                        f"value {tok!r} at columns {s + 1}-{e} lines up with no header "
-                        f"column", index)
+                        f"value {tok!r} at columns {s + 1}-{e} lines up with no header column",
+                        index,
+                    )
             if filled[best]:
                 raise self.error(
-                    f"two values under column {header[best][2]!r} (second is {tok!r})", index)
+                    f"two values under column {header[best][2]!r} (second is {tok!r})", index
+                )
             filled[best] = True
             values[best] = self.number(tok, header[best][2], index)
         return values
@@ -373,16 +379,20 @@ class _Reader:
                 return True
         return False
 
-    def rows(self, start: int, header: list[tuple[int, int, str]], what: str,
-             header_index: int) -> tuple[DatcomTable, int]:
+    def rows(
+        self, start: int, header: list[tuple[int, int, str]], what: str, header_index: int
+    ) -> tuple[DatcomTable, int]:
         """Read data rows after the header; return the table and the next line index."""
         n = len(self.lines)
         i = start
         while i < n and self.is_blank(i):
             i += 1
         if i >= n:
-            raise self.error(f"file ends inside the {what} table (header at line "
-                             f"{header_index + 1}) before any row", n - 1)
+            raise self.error(
+                f"file ends inside the {what} table (header at line "
+                f"{header_index + 1}) before any row",
+                n - 1,
+            )
         rows: list[list[float]] = []
         while i < n and not self.is_end(i):
             row = self.assign(i, header, start=1)
@@ -391,20 +401,26 @@ class _Reader:
             rows.append(row)
             i += 1
         if i >= n:
-            raise self.error(f"file ends inside the {what} table (header at line "
-                             f"{header_index + 1}); truncated?", n - 1)
+            raise self.error(
+                f"file ends inside the {what} table (header at line "
+                f"{header_index + 1}); truncated?",
+                n - 1,
+            )
         if not rows:
             raise self.error(f"{what} table (header at line {header_index + 1}) has no rows", i)
-        table = DatcomTable(tuple(h[2] for h in header), np.array(rows, dtype=float),
-                            header_index + 1)
+        table = DatcomTable(
+            tuple(h[2] for h in header), np.array(rows, dtype=float), header_index + 1
+        )
         return table, i
 
     def find(self, start: int, stop: int, predicate, what: str) -> int:
         for i in range(start, stop):
             if predicate(self.lines[i]):
                 return i
-        raise self.error(f"{what} not found on the page (truncated or unexpected format?)",
-                         min(stop, len(self.lines)) - 1)
+        raise self.error(
+            f"{what} not found on the page (truncated or unexpected format?)",
+            min(stop, len(self.lines)) - 1,
+        )
 
     def page_end(self, start: int) -> int:
         for i in range(start + 1, len(self.lines)):
@@ -413,8 +429,9 @@ class _Reader:
         return len(self.lines)
 
     def condition(self, start: int, stop: int, unit: str) -> tuple[FlightCondition, int]:
-        h = self.find(start, stop, lambda t: "MACH" in t and "ALTITUDE" in t,
-                      "flight-condition header")
+        h = self.find(
+            start, stop, lambda t: "MACH" in t and "ALTITUDE" in t, "flight-condition header"
+        )
         if h + 3 >= len(self.lines):
             raise self.error("file ends inside the flight-condition header", len(self.lines) - 1)
         first = _spans(self.lines[h])
@@ -422,8 +439,19 @@ class _Reader:
         labels = [sp for sp in first if sp[0] < cut]
         labels += [sp for sp in _spans(self.lines[h + 1]) if sp[2] != "NUMBER"]
         names = [t for _, _, t in labels]
-        if names != ["MACH", "ALTITUDE", "VELOCITY", "PRESSURE", "TEMPERATURE", "REYNOLDS",
-                     "AREA", "LONG.", "LAT.", "HORIZ", "VERT"]:
+        if names != [
+            "MACH",
+            "ALTITUDE",
+            "VELOCITY",
+            "PRESSURE",
+            "TEMPERATURE",
+            "REYNOLDS",
+            "AREA",
+            "LONG.",
+            "LAT.",
+            "HORIZ",
+            "VERT",
+        ]:
             raise self.error(f"unexpected flight-condition header {names}", h)
         v = self.assign(h + 3, labels, start=1)
         if math.isnan(v[0]):
@@ -432,7 +460,7 @@ class _Reader:
 
     def title(self, page: int, header: int) -> tuple[str, ...]:
         out = []
-        for t in self.lines[page + 1:header]:
+        for t in self.lines[page + 1 : header]:
             t = t[1:].strip()
             if t and "FLIGHT CONDITIONS" not in t:
                 out.append(t)
@@ -445,31 +473,43 @@ def _unit_of(text: str) -> str:
 
 def _static(r: _Reader, page: int, stop: int, unit: str) -> StaticLongitudinal:
     cond, i = r.condition(page, stop, unit)
-    h = r.find(i + 1, stop, lambda t: {"ALPHA", "CD", "CL", "CM"} <= set(t[1:].split()),
-               "static table header (ALPHA CD CL CM ...)")
+    h = r.find(
+        i + 1,
+        stop,
+        lambda t: {"ALPHA", "CD", "CL", "CM"} <= set(t[1:].split()),
+        "static table header (ALPHA CD CL CM ...)",
+    )
     header = _merge_labels(_spans(r.lines[h], 1))
     table, j = r.rows(h + 1, header, "static", h)
     downwash = None
     if j < stop and "Q/QINF" in r.lines[j]:
         downwash, _ = r.rows(j + 1, _merge_labels(_spans(r.lines[j], 1)), "downwash", j)
-    return StaticLongitudinal(cond, r.title(page, i - 3), page + 1, table,
-                              _unit_of(r.lines[h - 1]), downwash)
+    return StaticLongitudinal(
+        cond, r.title(page, i - 3), page + 1, table, _unit_of(r.lines[h - 1]), downwash
+    )
 
 
 def _dynamic(r: _Reader, page: int, stop: int, unit: str) -> DynamicDerivatives:
     cond, i = r.condition(page, stop, unit)
-    h = r.find(i + 1, stop, lambda t: {"ALPHA", "CLQ", "CMQ"} <= set(t[1:].split()),
-               "dynamic-derivative header (ALPHA CLQ CMQ ...)")
+    h = r.find(
+        i + 1,
+        stop,
+        lambda t: {"ALPHA", "CLQ", "CMQ"} <= set(t[1:].split()),
+        "dynamic-derivative header (ALPHA CLQ CMQ ...)",
+    )
     u = r.find(i + 1, h, lambda t: "DYNAMIC DERIVATIVES" in t, "dynamic-derivative unit")
     table, _ = r.rows(h + 1, _merge_labels(_spans(r.lines[h], 1)), "dynamic-derivative", h)
-    return DynamicDerivatives(cond, r.title(page, i - 3), page + 1, table,
-                              _unit_of(r.lines[u]))
+    return DynamicDerivatives(cond, r.title(page, i - 3), page + 1, table, _unit_of(r.lines[u]))
 
 
 def _flap(r: _Reader, page: int, stop: int, unit: str) -> SymmetricFlap:
     cond, i = r.condition(page, stop, unit)
-    h = r.find(i + 1, stop, lambda t: t[1:].split()[:2] == ["DELTA", "D(CL)"],
-               "flap increment header (DELTA D(CL) ...)")
+    h = r.find(
+        i + 1,
+        stop,
+        lambda t: t[1:].split()[:2] == ["DELTA", "D(CL)"],
+        "flap increment header (DELTA D(CL) ...)",
+    )
     header = _merge_labels(_spans(r.lines[h], 1))
     inc, j = r.rows(h + 1, header, "flap increment", h)
     kw: dict = {}
@@ -479,28 +519,37 @@ def _flap(r: _Reader, page: int, stop: int, unit: str) -> SymmetricFlap:
         line = r.lines[d]
         eq = line.index("=")
         deltas = _spans(line, eq + 1)
-        a = r.find(d + 1, min(d + 3, stop), lambda t: t.split() == ["ALPHA"],
-                   "D(CDI) ALPHA label")
+        a = r.find(d + 1, min(d + 3, stop), lambda t: t.split() == ["ALPHA"], "D(CDI) ALPHA label")
         alpha_label = _spans(r.lines[a])[0]
         cols = [(s, e, f"DELTA={t}") for s, e, t in deltas]
         table, _ = r.rows(a + 1, [alpha_label, *cols], "D(CDI)", d)
         delta = np.array([r.number(t, "DELTA", d) for _, _, t in deltas])
         if len(delta) != inc.n_rows or not np.allclose(delta, inc["DELTA"]):
-            raise r.error(f"D(CDI) deflections {delta.tolist()} differ from the increment "
-                          f"table's {inc['DELTA'].tolist()}", d)
-        kw = dict(cdi_alpha_deg=table.data[:, 0], cdi_delta_deg=delta,
-                  cdi=table.data[:, 1:], cdi_line=d + 1)
-    return SymmetricFlap(cond, r.title(page, i - 3), page + 1, inc,
-                         _unit_of(r.lines[h - 1]), **kw)
+            raise r.error(
+                f"D(CDI) deflections {delta.tolist()} differ from the increment "
+                f"table's {inc['DELTA'].tolist()}",
+                d,
+            )
+        kw = dict(
+            cdi_alpha_deg=table.data[:, 0],
+            cdi_delta_deg=delta,
+            cdi=table.data[:, 1:],
+            cdi_line=d + 1,
+        )
+    return SymmetricFlap(cond, r.title(page, i - 3), page + 1, inc, _unit_of(r.lines[h - 1]), **kw)
 
 
-def _check_alphas(r: _Reader, static: StaticLongitudinal, alpha: np.ndarray, what: str,
-                  line: int) -> None:
+def _check_alphas(
+    r: _Reader, static: StaticLongitudinal, alpha: np.ndarray, what: str, line: int
+) -> None:
     ref = static.alpha_deg
     if alpha.shape != ref.shape or not np.allclose(alpha, ref):
         raise DatcomParseError(
             f"{what} alphas ({alpha.size} rows) differ from the static table's "
-            f"({ref.size} rows, header at line {static.table.line})", r.path, line)
+            f"({ref.size} rows, header at line {static.table.line})",
+            r.path,
+            line,
+        )
 
 
 def parse_datcom(text: str, name: str = "<string>") -> DatcomOutput:

@@ -110,7 +110,14 @@ class JSBSimAeroSource:
     def _point(self, alpha: float, mach: float, delta_e: float) -> tuple[float, float, float]:
         fdm = self._fdm
         set_initial_state(
-            fdm, self.h_agl_m, 0.0, alpha, alpha, 0.0, mach=mach, delta_e_rad=delta_e,
+            fdm,
+            self.h_agl_m,
+            0.0,
+            alpha,
+            alpha,
+            0.0,
+            mach=mach,
+            delta_e_rad=delta_e,
             elevator_cmd_per_rad=self._cmd_per_rad,
         )
         for _ in range(5):  # cl-squared consistency (normally already at the 1st pass)

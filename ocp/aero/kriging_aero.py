@@ -101,8 +101,9 @@ class KrigingAero:
             k = _to_casadi(self.model, check_smoothness=False)
             x = [ca.SX.sym(n) for n in ("alpha", "mach", "delta_e")]
             y = k(ca.vertcat(*[xi for xi, f in zip(x, self.free, strict=True) if f]))
-            fn = ca.Function(self.name, x, [y[0], y[1], y[2]],
-                             ["alpha", "mach", "delta_e"], list(COEFFICIENTS))
+            fn = ca.Function(
+                self.name, x, [y[0], y[1], y[2]], ["alpha", "mach", "delta_e"], list(COEFFICIENTS)
+            )
             object.__setattr__(self, "_fn", fn)
         return fn
 
@@ -110,8 +111,7 @@ class KrigingAero:
         """Kriging means (CL, CD, Cm) at zero rates, out of ground effect."""
         if any(isinstance(v, ca.SX | ca.MX | ca.DM) for v in (alpha, mach, delta_e)):
             return tuple(self.function(alpha, mach, delta_e))
-        a, m, d = np.broadcast_arrays(*(np.asarray(v, dtype=float)
-                                        for v in (alpha, mach, delta_e)))
+        a, m, d = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (alpha, mach, delta_e)))
         shape = a.shape
         n = max(a.size, 1)
         fm = self.function if n == 1 else self.function.map(n)
@@ -121,8 +121,9 @@ class KrigingAero:
             return tuple(float(r) for r in res)
         return tuple(res)
 
-    def __call__(self, alpha: Any, mach: Any, delta_e: Any, q_hat: Any, alpha_dot_hat: Any,
-                 h_agl: Any = None) -> tuple[Any, Any, Any]:
+    def __call__(
+        self, alpha: Any, mach: Any, delta_e: Any, q_hat: Any, alpha_dot_hat: Any, h_agl: Any = None
+    ) -> tuple[Any, Any, Any]:
         """``(CL, CD, Cm)``, Cm about the CG; ``h_agl=None``: out of ground effect."""
         CL, CD, Cm = self.static(alpha, mach, delta_e)
         CL = CL + self.CLq * q_hat
@@ -137,8 +138,9 @@ class KrigingAero:
         return {"CLq": self.CLq, "Cmq": self.Cmq, "CLadot": 0.0, "Cmadot": self.Cmadot}
 
 
-def database_aircraft(aircraft: Aircraft, database: AeroDatabase,
-                      ground_effect: bool | Literal["auto"] = "auto") -> Aircraft:
+def database_aircraft(
+    aircraft: Aircraft, database: AeroDatabase, ground_effect: bool | Literal["auto"] = "auto"
+) -> Aircraft:
     """``aircraft`` with the database as its aerodynamics (:class:`KrigingAero`).
 
     Parameters
@@ -155,12 +157,13 @@ def database_aircraft(aircraft: Aircraft, database: AeroDatabase,
     """
     is_jsb = isinstance(aircraft.aero, JSBSimAero)
     if ground_effect is True and not is_jsb:
-        raise ValueError(f"ground_effect=True needs a JSBSim aircraft model; "
-                         f"{aircraft.name!r} has {type(aircraft.aero).__name__}")
+        raise ValueError(
+            f"ground_effect=True needs a JSBSim aircraft model; "
+            f"{aircraft.name!r} has {type(aircraft.aero).__name__}"
+        )
     if ground_effect not in (True, False, "auto"):
         raise ValueError(f"ground_effect={ground_effect!r}: allowed True, False, 'auto'")
     ge = JSBSimGroundEffect(aircraft.aero) if (ground_effect and is_jsb) else None
-    desc = (f"aero: Kriging database of {database.source_name} "
-            f"({database.n_samples} samples)")
+    desc = f"aero: Kriging database of {database.source_name} ({database.n_samples} samples)"
     ac = aircraft.with_aero(database.aero(ge), source=f"{aircraft.source}; {desc}")
     return replace(ac, aero_box=database.box)

@@ -39,8 +39,13 @@ def plot_database_loo(db: AeroDatabase, path: str | Path | None = None) -> Figur
     return _save(fig, path)
 
 
-def plot_error_map(db: AeroDatabase, source: Any, path: str | Path | None = None,
-                   n_grid: int = 50, mach: float | None = None) -> Figure:
+def plot_error_map(
+    db: AeroDatabase,
+    source: Any,
+    path: str | Path | None = None,
+    n_grid: int = 50,
+    mach: float | None = None,
+) -> Figure:
     """Kriging error (percent of the exact range) over alpha x delta_e, per coefficient.
 
     Samples are drawn as dots (all Machs projected on the plane).
@@ -54,8 +59,9 @@ def plot_error_map(db: AeroDatabase, source: Any, path: str | Path | None = None
     for i, ax in enumerate(axes):
         lim = max(float(np.max(np.abs(pct[..., i]))), 1e-12)
         if a_deg.size > 1 and d_deg.size > 1:
-            im = ax.pcolormesh(a_deg, d_deg, pct[..., i].T, cmap="RdBu_r", vmin=-lim,
-                               vmax=lim, shading="auto")
+            im = ax.pcolormesh(
+                a_deg, d_deg, pct[..., i].T, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto"
+            )
             fig.colorbar(im, ax=ax, label="error, % of range")
             ax.set_ylabel("elevator delta_e (deg)")
         else:
@@ -63,15 +69,23 @@ def plot_error_map(db: AeroDatabase, source: Any, path: str | Path | None = None
             ax.set_ylabel("error, % of range")
         ax.plot(np.degrees(db.X[:, 0]), np.degrees(db.X[:, 2]), "k.", ms=3)
         ax.set_xlabel("alpha (deg)")
-        ax.set_title(f"{COEFFICIENTS[i]}: RMSE {np.sqrt(np.mean(pct[..., i] ** 2)):.2g} %, "
-                     f"max {np.max(np.abs(pct[..., i])):.2g} %", fontsize=9)
+        ax.set_title(
+            f"{COEFFICIENTS[i]}: RMSE {np.sqrt(np.mean(pct[..., i] ** 2)):.2g} %, "
+            f"max {np.max(np.abs(pct[..., i])):.2g} %",
+            fontsize=9,
+        )
     fig.suptitle(f"Kriging - exact, {db.source_name}, Mach {em.mach:.3g}", fontsize=9)
     return _save(fig, path)
 
 
-def plot_coefficient_curves(db: AeroDatabase, source: Any, path: str | Path | None = None,
-                            delta_e: Sequence[float] | None = None,
-                            mach: float | None = None, n: int = 121) -> Figure:
+def plot_coefficient_curves(
+    db: AeroDatabase,
+    source: Any,
+    path: str | Path | None = None,
+    delta_e: Sequence[float] | None = None,
+    mach: float | None = None,
+    n: int = 121,
+) -> Figure:
     """CL, CD, Cm vs alpha: exact (lines) and Kriging mean with 95 % band (mean +- 1.96 std).
 
     ``delta_e`` (rad) defaults to the box's lower end, 0 (if inside) and upper end.
@@ -90,12 +104,30 @@ def plot_coefficient_curves(db: AeroDatabase, source: Any, path: str | Path | No
         mean, std = db.predict(X, return_std=True)
         colour = f"C{j}"
         for i, ax in enumerate(axes):
-            ax.plot(np.degrees(a), ex[COEFFICIENTS[i]], "-", color=colour, lw=1.2,
-                    label=f"exact, delta_e {np.degrees(de):.0f} deg")
-            ax.plot(np.degrees(a), mean[:, i], "--", color=colour, lw=1.0,
-                    label="Kriging mean, 95 % band" if j == 0 else None)
-            ax.fill_between(np.degrees(a), mean[:, i] - 1.96 * std[:, i],
-                            mean[:, i] + 1.96 * std[:, i], color=colour, alpha=0.2, lw=0)
+            ax.plot(
+                np.degrees(a),
+                ex[COEFFICIENTS[i]],
+                "-",
+                color=colour,
+                lw=1.2,
+                label=f"exact, delta_e {np.degrees(de):.0f} deg",
+            )
+            ax.plot(
+                np.degrees(a),
+                mean[:, i],
+                "--",
+                color=colour,
+                lw=1.0,
+                label="Kriging mean, 95 % band" if j == 0 else None,
+            )
+            ax.fill_between(
+                np.degrees(a),
+                mean[:, i] - 1.96 * std[:, i],
+                mean[:, i] + 1.96 * std[:, i],
+                color=colour,
+                alpha=0.2,
+                lw=0,
+            )
     for i, ax in enumerate(axes):
         ax.set_xlabel("alpha (deg)")
         ax.set_ylabel(COEFFICIENTS[i])

@@ -40,9 +40,11 @@ _DATCOM_DYNAMIC = {"CLq": "CLQ", "Cmq": "CMQ", "CLadot": "CLAD", "Cmadot": "CMAD
 
 def _fmt_box(box: AeroBox) -> str:
     a, m, d = box.alpha, box.mach, box.delta_e
-    return (f"alpha [{math.degrees(a[0]):g}, {math.degrees(a[1]):g}] deg, "
-            f"mach [{m[0]:g}, {m[1]:g}], "
-            f"delta_e [{math.degrees(d[0]):g}, {math.degrees(d[1]):g}] deg")
+    return (
+        f"alpha [{math.degrees(a[0]):g}, {math.degrees(a[1]):g}] deg, "
+        f"mach [{m[0]:g}, {m[1]:g}], "
+        f"delta_e [{math.degrees(d[0]):g}, {math.degrees(d[1]):g}] deg"
+    )
 
 
 def check_points(X: np.ndarray, box: AeroBox, name: str) -> np.ndarray:
@@ -70,15 +72,17 @@ def check_points(X: np.ndarray, box: AeroBox, name: str) -> np.ndarray:
     if X.ndim == 1 and X.size == 3:
         X = X[None, :]
     if X.ndim != 2 or X.shape[1] != 3:
-        raise ValueError(f"{name}: X must have shape (n, 3) = (alpha, mach, delta_e), "
-                         f"got {X.shape}")
+        raise ValueError(
+            f"{name}: X must have shape (n, 3) = (alpha, mach, delta_e), got {X.shape}"
+        )
     bad = ~np.all(np.isfinite(X), axis=1) | ~box.contains(X, tol=_BOX_TOL)
     if np.any(bad):
         i = int(np.argmax(bad))
         a, m, d = X[i]
         raise ValueError(
             f"{name}: point {i} (alpha={math.degrees(a):g} deg, mach={m:g}, "
-            f"delta_e={math.degrees(d):g} deg) is outside the valid box {_fmt_box(box)}")
+            f"delta_e={math.degrees(d):g} deg) is outside the valid box {_fmt_box(box)}"
+        )
     return np.clip(X, box.lower, box.upper)
 
 
@@ -144,18 +148,30 @@ class DatcomSource:
     (XCG), coefficients refer to ``sref_m2`` and ``cbar_m``.
     """
 
-    def __init__(self, output: DatcomOutput, mach: float | None = None,
-                 altitude: float | None = None, *, name: str | None = None,
-                 alpha_range_deg: tuple[float, float] | None = None,
-                 dynamic_alpha: float = 0.0) -> None:
-        cases = [s for s in output.static
-                 if (mach is None or abs(s.condition.mach - mach) <= 1e-9)
-                 and (altitude is None or abs(s.condition.altitude_m - altitude) <= 0.01)]
+    def __init__(
+        self,
+        output: DatcomOutput,
+        mach: float | None = None,
+        altitude: float | None = None,
+        *,
+        name: str | None = None,
+        alpha_range_deg: tuple[float, float] | None = None,
+        dynamic_alpha: float = 0.0,
+    ) -> None:
+        cases = [
+            s
+            for s in output.static
+            if (mach is None or abs(s.condition.mach - mach) <= 1e-9)
+            and (altitude is None or abs(s.condition.altitude_m - altitude) <= 0.01)
+        ]
         if len(cases) != 1:
-            avail = ", ".join(f"(mach={c.mach:g}, altitude={c.altitude_m:.2f} m)"
-                              for c in output.conditions)
-            raise ValueError(f"{output.path}: {len(cases)} DATCOM cases match mach={mach}, "
-                             f"altitude={altitude} m; available: {avail}")
+            avail = ", ".join(
+                f"(mach={c.mach:g}, altitude={c.altitude_m:.2f} m)" for c in output.conditions
+            )
+            raise ValueError(
+                f"{output.path}: {len(cases)} DATCOM cases match mach={mach}, "
+                f"altitude={altitude} m; available: {avail}"
+            )
         self.case = cases[0]
         cond = self.case.condition
         self.condition = cond
@@ -173,8 +189,10 @@ class DatcomSource:
         if alpha_range_deg is not None:
             lo, hi = alpha_range_deg
             if not (a_deg[keep[0]] - 1e-9 <= lo < hi <= a_deg[keep[-1]] + 1e-9):
-                raise ValueError(f"{self.name}: alpha_range_deg={alpha_range_deg} must lie in "
-                                 f"[{a_deg[keep[0]]:g}, {a_deg[keep[-1]]:g}] with lower < upper")
+                raise ValueError(
+                    f"{self.name}: alpha_range_deg={alpha_range_deg} must lie in "
+                    f"[{a_deg[keep[0]]:g}, {a_deg[keep[-1]]:g}] with lower < upper"
+                )
         else:
             lo, hi = a_deg[keep[0]], a_deg[keep[-1]]
         a = np.radians(a_deg[keep])
@@ -200,21 +218,34 @@ class DatcomSource:
         self._dynamic = self._dynamic_values(dynamic_alpha)
 
     @classmethod
-    def from_file(cls, path: str | Path, mach: float | None = None,
-                  altitude: float | None = None, *, name: str | None = None,
-                  alpha_range_deg: tuple[float, float] | None = None,
-                  dynamic_alpha: float = 0.0) -> DatcomSource:
+    def from_file(
+        cls,
+        path: str | Path,
+        mach: float | None = None,
+        altitude: float | None = None,
+        *,
+        name: str | None = None,
+        alpha_range_deg: tuple[float, float] | None = None,
+        dynamic_alpha: float = 0.0,
+    ) -> DatcomSource:
         """Read ``path`` with :func:`read_datcom` and build the source (same arguments)."""
-        return cls(read_datcom(path), mach, altitude, name=name,
-                   alpha_range_deg=alpha_range_deg, dynamic_alpha=dynamic_alpha)
+        return cls(
+            read_datcom(path),
+            mach,
+            altitude,
+            name=name,
+            alpha_range_deg=alpha_range_deg,
+            dynamic_alpha=dynamic_alpha,
+        )
 
-    def _cdi_interpolant(self, f: SymmetricFlap) -> Callable[[np.ndarray, np.ndarray],
-                                                             np.ndarray]:
+    def _cdi_interpolant(self, f: SymmetricFlap) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
         a, d, z = np.radians(f.cdi_alpha_deg), np.radians(f.cdi_delta_deg), f.cdi
         if not np.all(np.isfinite(z)):
             i, j = np.argwhere(~np.isfinite(z))[0]
-            raise ValueError(f"{self.name}: D(CDI) missing at alpha={f.cdi_alpha_deg[i]:g} deg, "
-                             f"delta={f.cdi_delta_deg[j]:g} deg (line {f.cdi_line})")
+            raise ValueError(
+                f"{self.name}: D(CDI) missing at alpha={f.cdi_alpha_deg[i]:g} deg, "
+                f"delta={f.cdi_delta_deg[j]:g} deg (line {f.cdi_line})"
+            )
         if a.size == 1 or d.size == 1:
             g = _interp1(d, z[0]) if a.size == 1 else _interp1(a, z[:, 0])
             return (lambda aa, dd: g(dd)) if a.size == 1 else (lambda aa, dd: g(aa))
@@ -278,8 +309,13 @@ class CallableSource:
         Any of ``CLq, Cmq, CLadot, Cmadot`` (per radian); missing keys are 0.
     """
 
-    def __init__(self, name: str, fn: Callable[..., Sequence[np.ndarray]], box: AeroBox,
-                 dynamic: Mapping[str, float] | None = None) -> None:
+    def __init__(
+        self,
+        name: str,
+        fn: Callable[..., Sequence[np.ndarray]],
+        box: AeroBox,
+        dynamic: Mapping[str, float] | None = None,
+    ) -> None:
         if not callable(fn):
             raise ValueError(f"{name}: fn must be callable, got {type(fn).__name__}")
         if not isinstance(box, AeroBox):
@@ -311,7 +347,9 @@ _CSV_ALIASES = {
     "alpha": ("alpha_deg", "alpha_rad"),
     "mach": ("mach",),
     "delta_e": ("delta_e_deg", "delta_e_rad"),
-    "CL": ("CL",), "CD": ("CD",), "Cm": ("Cm",),
+    "CL": ("CL",),
+    "CD": ("CD",),
+    "Cm": ("Cm",),
 }
 
 
@@ -339,15 +377,20 @@ class TableSource:
         File line of each row, used in messages.
     """
 
-    def __init__(self, name: str, points: np.ndarray, values: Mapping[str, np.ndarray], *,
-                 method: Literal["linear", "pchip", "cubic"] = "linear",
-                 dynamic: Mapping[str, float] | None = None,
-                 row_lines: Sequence[int] | None = None) -> None:
+    def __init__(
+        self,
+        name: str,
+        points: np.ndarray,
+        values: Mapping[str, np.ndarray],
+        *,
+        method: Literal["linear", "pchip", "cubic"] = "linear",
+        dynamic: Mapping[str, float] | None = None,
+        row_lines: Sequence[int] | None = None,
+    ) -> None:
         P = np.asarray(points, dtype=float)
         if P.ndim != 2 or P.shape[1] != 3 or P.shape[0] == 0:
             raise ValueError(f"{name}: points must have shape (n>0, 3), got {P.shape}")
-        Y = np.column_stack([np.asarray(values[k], dtype=float).reshape(-1)
-                             for k in COEFFICIENTS])
+        Y = np.column_stack([np.asarray(values[k], dtype=float).reshape(-1) for k in COEFFICIENTS])
         if Y.shape[0] != P.shape[0]:
             raise ValueError(f"{name}: {Y.shape[0]} values for {P.shape[0]} points")
         if not (np.all(np.isfinite(P)) and np.all(np.isfinite(Y))):
@@ -359,13 +402,16 @@ class TableSource:
         self._free = np.flatnonzero(self.box.free)
         self._dynamic = _dynamic_dict(dynamic, name)
         Q = P[:, self._free]
-        label = (lambda i: f"line {row_lines[i]}") if row_lines is not None else (
-            lambda i: f"row {i}")
+        label = (
+            (lambda i: f"line {row_lines[i]}") if row_lines is not None else (lambda i: f"row {i}")
+        )
         _, first, inverse = np.unique(Q, axis=0, return_index=True, return_inverse=True)
         if first.size < P.shape[0]:
             dup = int(np.flatnonzero(np.arange(P.shape[0]) != first[inverse.ravel()])[0])
-            raise ValueError(f"{name}: duplicate point at {label(dup)} "
-                             f"(same as {label(int(first[inverse.ravel()[dup]]))})")
+            raise ValueError(
+                f"{name}: duplicate point at {label(dup)} "
+                f"(same as {label(int(first[inverse.ravel()[dup]]))})"
+            )
         axes = [np.unique(Q[:, j]) for j in range(Q.shape[1])]
         self.gridded = int(np.prod([ax.size for ax in axes])) == P.shape[0]
         if self._free.size == 0:
@@ -384,10 +430,16 @@ class TableSource:
             self._interp = LinearNDInterpolator(Q, Y, rescale=True)
 
     @classmethod
-    def from_csv(cls, path: str | Path, *, name: str | None = None,
-                 method: Literal["linear", "pchip", "cubic"] = "linear",
-                 mach: float | None = None, delta_e: float | None = None,
-                 dynamic: Mapping[str, float] | None = None) -> TableSource:
+    def from_csv(
+        cls,
+        path: str | Path,
+        *,
+        name: str | None = None,
+        method: Literal["linear", "pchip", "cubic"] = "linear",
+        mach: float | None = None,
+        delta_e: float | None = None,
+        dynamic: Mapping[str, float] | None = None,
+    ) -> TableSource:
         """Read a CSV table (see docs/datcom.md, "CSV format").
 
         Header (case-insensitive, any order, extra columns ignored): ``alpha_deg`` or
@@ -417,8 +469,10 @@ class TableSource:
                     cols = cls._columns(path, ln, header, mach, delta_e)
                     continue
                 if len(fields) != len(header):
-                    raise ValueError(f"{path}:{ln}: expected {len(header)} fields "
-                                     f"({','.join(header)}), got {len(fields)}")
+                    raise ValueError(
+                        f"{path}:{ln}: expected {len(header)} fields "
+                        f"({','.join(header)}), got {len(fields)}"
+                    )
                 row = []
                 for key in ("alpha", "mach", "delta_e", *COEFFICIENTS):
                     j, scale = cols[key]
@@ -428,24 +482,33 @@ class TableSource:
                     try:
                         v = float(fields[j])
                     except ValueError:
-                        raise ValueError(f"{path}:{ln}: column {header[j]!r}: cannot parse "
-                                         f"{fields[j].strip()!r} as a number") from None
+                        raise ValueError(
+                            f"{path}:{ln}: column {header[j]!r}: cannot parse "
+                            f"{fields[j].strip()!r} as a number"
+                        ) from None
                     if not math.isfinite(v):
-                        raise ValueError(f"{path}:{ln}: column {header[j]!r}: value {v} "
-                                         f"is not finite")
+                        raise ValueError(
+                            f"{path}:{ln}: column {header[j]!r}: value {v} is not finite"
+                        )
                     row.append(v * scale)
                 rows.append(row)
                 lines.append(ln)
         if header is None or not rows:
             raise ValueError(f"{path}: no {'header' if header is None else 'data rows'} found")
         A = np.array(rows)
-        return cls(name or f"csv:{path.name}", A[:, :3],
-                   {k: A[:, 3 + i] for i, k in enumerate(COEFFICIENTS)},
-                   method=method, dynamic=dynamic, row_lines=lines)
+        return cls(
+            name or f"csv:{path.name}",
+            A[:, :3],
+            {k: A[:, 3 + i] for i, k in enumerate(COEFFICIENTS)},
+            method=method,
+            dynamic=dynamic,
+            row_lines=lines,
+        )
 
     @staticmethod
-    def _columns(path: Path, ln: int, header: list[str], mach: float | None,
-                 delta_e: float | None) -> dict[str, tuple[int, float]]:
+    def _columns(
+        path: Path, ln: int, header: list[str], mach: float | None, delta_e: float | None
+    ) -> dict[str, tuple[int, float]]:
         """Map each quantity to (column index or -1 for a constant, scale or constant)."""
         low = [h.lower() for h in header]
         out: dict[str, tuple[int, float]] = {}
@@ -454,19 +517,22 @@ class TableSource:
         for key, names in _CSV_ALIASES.items():
             hits = [n for n in names if n.lower() in low]
             if len(hits) > 1 or any(low.count(n.lower()) > 1 for n in hits):
-                raise ValueError(f"{path}:{ln}: give exactly one of {names} columns, "
-                                 f"found {hits}")
+                raise ValueError(f"{path}:{ln}: give exactly one of {names} columns, found {hits}")
             if hits:
-                out[key] = (low.index(hits[0].lower()),
-                            math.pi / 180 if hits[0].endswith("_deg") else 1.0)
+                out[key] = (
+                    low.index(hits[0].lower()),
+                    math.pi / 180 if hits[0].endswith("_deg") else 1.0,
+                )
             elif defaults.get(key) is not None:
                 out[key] = (-1, float(defaults[key]))  # type: ignore[arg-type]
             else:
                 missing.append(" or ".join(names))
         if missing:
-            raise ValueError(f"{path}:{ln}: missing column(s) {', '.join(missing)}; header "
-                             f"has {header} (need alpha_deg|alpha_rad, mach, "
-                             f"delta_e_deg|delta_e_rad, CL, CD, Cm)")
+            raise ValueError(
+                f"{path}:{ln}: missing column(s) {', '.join(missing)}; header "
+                f"has {header} (need alpha_deg|alpha_rad, mach, "
+                f"delta_e_deg|delta_e_rad, CL, CD, Cm)"
+            )
         return out
 
     def evaluate(self, X: np.ndarray) -> dict[str, np.ndarray]:
@@ -480,10 +546,10 @@ class TableSource:
             raise ValueError(
                 f"{self.name}: point {i} (alpha={math.degrees(a):g} deg, mach={m:g}, "
                 f"delta_e={math.degrees(d):g} deg) is inside the box but outside the convex "
-                f"hull of the scattered data")
+                f"hull of the scattered data"
+            )
         return {k: Y[:, i].copy() for i, k in enumerate(COEFFICIENTS)}
 
     def dynamic_derivatives(self) -> dict[str, float]:
         """CLq, Cmq, CLadot, Cmadot (per radian)."""
         return dict(self._dynamic)
-

@@ -56,8 +56,9 @@ def _axis(lo: float, hi: float, n: int) -> np.ndarray:
     return np.array([lo]) if hi <= lo else np.linspace(lo, hi, n)
 
 
-def error_map(db: AeroDatabase, source: Any, n_grid: int = 50,
-              mach: float | None = None) -> ErrorMap:
+def error_map(
+    db: AeroDatabase, source: Any, n_grid: int = 50, mach: float | None = None
+) -> ErrorMap:
     """Kriging means vs ``source`` on an ``n_grid`` x ``n_grid`` alpha x delta_e grid.
 
     ``mach`` defaults to the middle of the database's Mach range.
@@ -78,8 +79,9 @@ def error_map(db: AeroDatabase, source: Any, n_grid: int = 50,
     return ErrorMap(a, d, m, exact, mean.reshape(exact.shape), std.reshape(exact.shape))
 
 
-def validate_database(db: AeroDatabase, source: Any, n_grid: int = 50,
-                      machs: Sequence[float] | None = None) -> dict:
+def validate_database(
+    db: AeroDatabase, source: Any, n_grid: int = 50, machs: Sequence[float] | None = None
+) -> dict:
     """Accuracy of a database against its exact source.
 
     Parameters
@@ -118,6 +120,10 @@ def validate_database(db: AeroDatabase, source: Any, n_grid: int = 50,
         }
         for i, c in enumerate(COEFFICIENTS)
     }
-    return {"source": db.source_name, "n_samples": db.n_samples, "n_grid": int(n_grid),
-            "machs": [e.mach for e in maps], "outputs": outputs}
-
+    return {
+        "source": db.source_name,
+        "n_samples": db.n_samples,
+        "n_grid": int(n_grid),
+        "machs": [e.mach for e in maps],
+        "outputs": outputs,
+    }

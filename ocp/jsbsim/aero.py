@@ -111,8 +111,14 @@ class JSBSimAero:
     def __call__(self, alpha, mach, delta_e, q_hat, alpha_dot_hat, h_agl):
         """``(CL, CD, Cm)``; Cm about the CG.  ``h_agl=None`` means out of ground effect."""
         hb = 1.0e3 if h_agl is None else self.h_over_b(h_agl)
-        env = {"alpha": alpha, "mach": mach, "delta_e": delta_e, "q_hat": q_hat,
-               "alpha_dot_hat": alpha_dot_hat, "hb": hb}
+        env = {
+            "alpha": alpha,
+            "mach": mach,
+            "delta_e": delta_e,
+            "q_hat": q_hat,
+            "alpha_dot_hat": alpha_dot_hat,
+            "hb": hb,
+        }
         memo: dict = {}
         CL = self._axis("LIFT", env, memo)
         env["cl2"] = CL * CL  # self-consistent CL^2 (JSBSim: previous frame's value)
@@ -226,9 +232,11 @@ def read_aero(
     rp_x, rp_z = float(rp.findtext("x")), float(rp.findtext("z"))
     cg_x, cg_z = fdm["inertia/cg-x-in"], fdm["inertia/cg-z-in"]
     functions = {f.get("name"): f for f in aero.findall("function")}
-    dims_needed = {"LIFT": ["aero/qbar-psf", "metrics/Sw-sqft"],
-                   "DRAG": ["aero/qbar-psf", "metrics/Sw-sqft"],
-                   "PITCH": ["aero/qbar-psf", "metrics/Sw-sqft", "metrics/cbarw-ft"]}
+    dims_needed = {
+        "LIFT": ["aero/qbar-psf", "metrics/Sw-sqft"],
+        "DRAG": ["aero/qbar-psf", "metrics/Sw-sqft"],
+        "PITCH": ["aero/qbar-psf", "metrics/Sw-sqft", "metrics/cbarw-ft"],
+    }
     terms = []
     for axis in aero.findall("axis"):
         name = axis.get("name")

@@ -166,8 +166,12 @@ def read_thrust(
 
 
 def jsbsim_thrust(
-    power: float, mach: float, h_m: float, fdm: jsbsim.FGFDMExec | None = None,
-    aircraft: str = "737", root: str | Path | None = None,
+    power: float,
+    mach: float,
+    h_m: float,
+    fdm: jsbsim.FGFDMExec | None = None,
+    aircraft: str = "737",
+    root: str | Path | None = None,
 ) -> float:
     """Steady thrust (N, all engines) computed by JSBSim itself at throttle = ``power``.
 
@@ -176,15 +180,18 @@ def jsbsim_thrust(
     """
     if fdm is None:
         fdm = landing_fdm(aircraft, root)
-    set_initial_state(fdm, h_m, 0.0, 0.0, 0.0, above_ground=False, mach=mach,
-                      throttle=power)
+    set_initial_state(fdm, h_m, 0.0, 0.0, 0.0, above_ground=False, mach=mach, throttle=power)
     n = num_engines(fdm)
     return sum(fdm[f"propulsion/engine[{i}]/thrust-lbs"] for i in range(n)) * LBF
 
 
 def measure_spool_lag(
-    step: float, aircraft: str = "737", root: str | Path | None = None,
-    V_kt: float = 140.0, gamma_deg: float = -3.0, h_agl_ft: float = 1500.0,
+    step: float,
+    aircraft: str = "737",
+    root: str | Path | None = None,
+    V_kt: float = 140.0,
+    gamma_deg: float = -3.0,
+    h_agl_ft: float = 1500.0,
     duration_s: float = 4.0,
 ) -> dict[str, Any]:
     """Throttle step from the trimmed glide; N2norm and thrust histories and fits.

@@ -127,9 +127,7 @@ def make_fdm(
     return fdm
 
 
-def set_landing_configuration(
-    fdm: jsbsim.FGFDMExec, flaps: float = 1.0, gear: float = 1.0
-) -> None:
+def set_landing_configuration(fdm: jsbsim.FGFDMExec, flaps: float = 1.0, gear: float = 1.0) -> None:
     """Flaps and gear commanded AND positioned (no kinematic travel); spoilers retracted.
 
     The kinematic "Flaps Control" takes seconds to travel; writing the output property
@@ -240,8 +238,13 @@ def set_initial_state(
     run
         Call ``run_ic()`` at the end.
     """
-    for name, v in (("h_m", h_m), ("V_true_mps", V_true_mps), ("alpha_rad", alpha_rad),
-                    ("theta_rad", theta_rad), ("q_rad_s", q_rad_s)):
+    for name, v in (
+        ("h_m", h_m),
+        ("V_true_mps", V_true_mps),
+        ("alpha_rad", alpha_rad),
+        ("theta_rad", theta_rad),
+        ("q_rad_s", q_rad_s),
+    ):
         if not math.isfinite(v):
             raise ValueError(f"{name} = {v}: must be finite")
     if mach is None and V_true_mps <= 0.0:

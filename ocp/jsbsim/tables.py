@@ -120,16 +120,20 @@ class Table2D:
         Ac = np.column_stack([_ramp_coefficients(cols, e) for e in np.eye(len(cols))])
         C = Ar @ V @ Ac.T
         C[np.abs(C) < 1e-15 * max(1.0, np.abs(V).max())] = 0.0
-        return cls(tuple(map(float, rows)), tuple(map(float, cols)),
-                   tuple(tuple(map(float, r)) for r in C), row_width, col_width,
-                   row_domain, col_domain)
+        return cls(
+            tuple(map(float, rows)),
+            tuple(map(float, cols)),
+            tuple(tuple(map(float, r)) for r in C),
+            row_width,
+            col_width,
+            row_domain,
+            col_domain,
+        )
 
     def __call__(self, r: Any, c: Any) -> Any:
         """Evaluate at row coordinate ``r`` and column coordinate ``c``."""
         C = np.asarray(self.coef)
-        br = ramp_basis(
-            r, self.rows, self.row_width, np.any(C[1:] != 0, axis=1), self.row_domain
-        )
+        br = ramp_basis(r, self.rows, self.row_width, np.any(C[1:] != 0, axis=1), self.row_domain)
         bc = ramp_basis(
             c, self.cols, self.col_width, np.any(C[:, 1:] != 0, axis=0), self.col_domain
         )

@@ -20,6 +20,7 @@ from ocp.config import (
     parse_dataclass,
     parse_table,
     schema_of,
+    show_value,
     tunable,
 )
 from ocp.landing.problem import LandingOptions
@@ -98,13 +99,21 @@ def ocp_config(scenario: Scenario) -> OCPConfig:
     """Parse the scenario's ``[ocp]`` and ``[solver]`` tables (defaults when absent)."""
     raw = scenario.raw
     o = parse_table(raw.get("ocp"), ocp_schema(), "ocp")
-    solver_t = dict(raw.get("solver", {}))
+    solver_t = raw.get("solver", {})
+    if not isinstance(solver_t, Mapping):
+        raise ConfigError(f"solver: expected a table ([solver]), got {show_value(solver_t)}")
+    solver_t = dict(solver_t)
     ipopt = solver_t.pop("ipopt", {})
     if not isinstance(ipopt, Mapping):
-        raise ConfigError("solver.ipopt: must be a table of raw IPOPT options")
+        raise ConfigError(
+            f"solver.ipopt: must be a table of raw IPOPT options, got {show_value(ipopt)}"
+        )
     solver = parse_dataclass(SolverOptions, solver_t, "solver", ipopt_options=dict(ipopt))
     if o["V_min"] >= o["V_max"]:
-        raise ConfigError("ocp.V_min: must be below ocp.V_max")
+        raise ConfigError(
+            f"ocp.V_min: must be below ocp.V_max (V_min = {o['V_min']:g} m/s, "
+            f"V_max = {o['V_max']:g} m/s)"
+        )
     opts = LandingOptions(**field_values(LandingOptions, o), duration=scenario.approach.duration)
     return OCPConfig(options=opts, solver=solver, **field_values(OCPConfig, o))
 

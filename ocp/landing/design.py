@@ -16,11 +16,20 @@ from typing import Any
 
 import numpy as np
 
-from ocp.config import ConfigError, Key, field_values, parse_table, schema_of, tunable_tuple
+from ocp.config import (
+    UNIT_TO_SI,
+    ConfigError,
+    Key,
+    field_values,
+    parse_table,
+    schema_of,
+    tunable_tuple,
+)
 
 __all__ = ["DesignBox", "DESIGN_NAMES", "design_box_from_config", "DEFAULT_DESIGN_BOX"]
 
 DESIGN_NAMES = ("alpha0", "mach0", "theta0", "delta_e0")
+
 
 @dataclass(frozen=True)
 class DesignBox:
@@ -67,8 +76,15 @@ DEFAULT_DESIGN_BOX = DesignBox()
 
 def design_box_from_config(table: Mapping[str, Any] | None, prefix: str = "design") -> DesignBox:
     """Parse a ``[design]`` table (bounds with units) into a :class:`DesignBox`."""
-    b = field_values(DesignBox, parse_table(table, schema_of(DesignBox), prefix))
+    schema = schema_of(DesignBox)
+    b = field_values(DesignBox, parse_table(table, schema, prefix))
     for n, lo, hi in zip(DESIGN_NAMES, b["lower"], b["upper"], strict=True):
         if not lo < hi:
-            raise ConfigError(f"{prefix}.{n}_min: must be below {prefix}.{n}_max")
+            unit = schema[f"{n}_min"].unit or "-"
+            factor = UNIT_TO_SI[unit][1]
+            shown = "" if unit == "-" else f" {unit}"
+            raise ConfigError(
+                f"{prefix}.{n}_min: must be below {prefix}.{n}_max ({n}_min = "
+                f"{lo / factor:g}{shown}, {n}_max = {hi / factor:g}{shown})"
+            )
     return DesignBox(**b)

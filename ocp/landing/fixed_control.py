@@ -49,11 +49,38 @@ class PaperDesign:
 
 @dataclass(frozen=True)
 class FixedControlResult:
-    """Trajectory and objectives of one fixed-control flight."""
+    """Trajectory and objectives of one fixed-control flight.
+
+    Attributes
+    ----------
+    design
+        The design flown.
+    trajectory
+        The flight, ending at ground contact if there was one.
+    objectives
+        J and acc_max of the flown part (a crashed flight is short: its J is no measure of
+        a good approach, so the optimizers treat it as infeasible, ``docs/moo.md``).
+    crashed
+        Whether the aircraft reached the ground (``h = 0``) before the end of the horizon.
+    contact_time_s, contact_x_m
+        Time (s) and along-track position (m) of the ground contact; ``nan`` if none.
+    """
 
     design: PaperDesign
     trajectory: Trajectory
     objectives: Objectives
+    crashed: bool = False
+    contact_time_s: float = float("nan")
+    contact_x_m: float = float("nan")
+
+    def describe_crash(self) -> str:
+        """One line for a crashed flight (``""`` otherwise)."""
+        if not self.crashed:
+            return ""
+        return (
+            f"crashed: ground contact at t = {self.contact_time_s:.2f} s, "
+            f"x = {self.contact_x_m:.0f} m"
+        )
 
 
 def fixed_control_run(
@@ -86,6 +113,9 @@ def fixed_control_run(
         Objective definition.
     wind_scale
         Wind multiplier (0 = still air).
+
+    The flight ends at ground contact (``Simulator.run(stop_at_ground=True)``), recorded in
+    the result as a crash with its time and distance.
     """
     state0 = state_from_paper_variables(
         design.alpha0,
@@ -98,5 +128,8 @@ def fixed_control_run(
         wind_scale=wind_scale,
     )
     controls = ControlHistory.constant((design.delta_e0, throttle))
-    traj = sim.run(state0, t, controls, wind_scale=wind_scale, label=label)
-    return FixedControlResult(design, traj, objectives(traj, spec, delta_e0=design.delta_e0))
+    traj = sim.run(state0, t, controls, wind_scale=wind_scale, label=label, stop_at_ground=True)
+    obj = objectives(traj, spec, delta_e0=design.delta_e0)
+    if traj["h"][-1] > 0.0:
+        return FixedControlResult(design, traj, obj)
+    return FixedControlResult(design, traj, obj, True, float(traj.t[-1]), float(traj["x"][-1]))

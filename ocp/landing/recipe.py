@@ -70,8 +70,14 @@ class FlightSetup:
         ``x0``, engine at the trim throttle, through the scenario's wind (scaled)."""
         ap = self.scenario.approach
         return state_from_paper_variables(
-            alpha0, mach0, theta0, ap.h0, x0=ap.x0, power0=self.trim.throttle,
-            wind=self.wind, wind_scale=wind_scale,
+            alpha0,
+            mach0,
+            theta0,
+            ap.h0,
+            x0=ap.x0,
+            power0=self.trim.throttle,
+            wind=self.wind,
+            wind_scale=wind_scale,
         )
 
 
@@ -135,8 +141,14 @@ class LandingSetup:
             x0 = self.flight.initial_state(alpha0, mach0, theta0, wind_scale=wind_scale)
         opts = self.config.options
         return self.ocp.params(
-            x0, float(de0), trim.throttle, wind_scale=wind_scale, w=float(weight), eps=eps,
-            J_ref=opts.J_ref, acc_ref=opts.acc_ref,
+            x0,
+            float(de0),
+            trim.throttle,
+            wind_scale=wind_scale,
+            w=float(weight),
+            eps=eps,
+            J_ref=opts.J_ref,
+            acc_ref=opts.acc_ref,
         )
 
     def solve(self, params: np.ndarray | None = None) -> LandingSolution:

@@ -14,7 +14,14 @@ from ocp.model.simulate import ControlHistory, Simulator
 from ocp.model.trajectory import Trajectory
 from ocp.solver.nlp import NLPResult, Violation
 
-__all__ = ["LandingSolution", "make_solution", "control_history", "resimulate"]
+__all__ = [
+    "AccelerationCheck",
+    "LandingSolution",
+    "acceleration_check",
+    "control_history",
+    "make_solution",
+    "resimulate",
+]
 
 
 @dataclass(frozen=True)
@@ -136,3 +143,43 @@ def resimulate(ocp: LandingOCP, sol: LandingSolution, sim: Simulator | None = No
     dh = np.abs(traj["h"] - sol.trajectory["h"][:n])
     dV = np.abs(traj["V"] - sol.trajectory["V"][:n])
     return Resimulation(traj, float(dh.max()), float(dV.max()))
+
+
+@dataclass(frozen=True)
+class AccelerationCheck:
+    """The OCP's acc_max against the acceleration flown between its constraint points.
+
+    Attributes
+    ----------
+    acc_max_ocp
+        The epigraph bound of the solution (at the constraint points), m/s^2.
+    acc_max_fine
+        Largest acceleration of the re-simulated flight on a grid of ``dt_s``, m/s^2.
+    t_at_s
+        When the fine-grid maximum occurs, s.
+    excess
+        ``acc_max_fine / acc_max_ocp - 1`` (fraction; negative: the bound holds).
+    dt_s
+        Re-simulation grid step, s.
+    """
+
+    acc_max_ocp: float
+    acc_max_fine: float
+    t_at_s: float
+    excess: float
+    dt_s: float
+
+
+def acceleration_check(
+    ocp: LandingOCP, sol: LandingSolution, dt: float = 0.01, sim: Simulator | None = None
+) -> AccelerationCheck:
+    """Re-simulate ``sol``'s controls on a ``dt`` grid (s) and compare the acceleration
+    between the collocation points with the OCP's acc_max."""
+    res = sol.result
+    sim = sim or Simulator(ocp.dyn)
+    ws = float(res.params[PARAM_NAMES.index("wind_scale")])
+    t = np.arange(0.0, float(sol.trajectory.t[-1]) + 0.5 * dt, dt)
+    traj = sim.run(res.x_nodes[0, :7], t, control_history(res), wind_scale=ws)
+    k = int(np.argmax(traj["acc"]))
+    fine = float(traj["acc"][k])
+    return AccelerationCheck(sol.acc_max, fine, float(traj.t[k]), fine / sol.acc_max - 1.0, dt)

@@ -122,6 +122,7 @@ class Simulator:
         wind_scale: float = 1.0,
         label: str = "",
         stop_altitude: float | None = None,
+        stop_at_ground: bool = False,
     ) -> Trajectory:
         """Simulate from ``x0`` over the output grid ``t``.
 
@@ -142,6 +143,11 @@ class Simulator:
         stop_altitude
             Stop (and truncate the trajectory) at the first output time with ``h`` below
             this altitude, m; ``None`` runs to ``t[-1]``.
+        stop_at_ground
+            End the flight at ground contact (``h = 0``): the last sample is the contact
+            point, interpolated linearly inside the output interval where ``h`` changes
+            sign (its time is then not on ``t``).  Below the ground the model means
+            nothing (the microburst's downdraft turns into an updraft there).
         """
         t = np.asarray(t, dtype=float).ravel()
         if t.size < 2 or np.any(np.diff(t) <= 0):
@@ -151,6 +157,7 @@ class Simulator:
             raise ValueError(f"x0 has {x.size} entries, expected {self.dyn.n_x}")
         xs = [x]
         us = []
+        contact_t: float | None = None
         is_history = isinstance(controls, ControlHistory)
         for k in range(t.size - 1):
             ta, tb = t[k], t[k + 1]
@@ -168,20 +175,28 @@ class Simulator:
                 x = self.step(x, uk, uk, tb - ta, wind_scale)
             if not np.all(np.isfinite(x)):
                 raise FloatingPointError(f"simulation diverged at t = {tb:.3f} s (state {x})")
+            if stop_at_ground and x[1] <= 0.0 < xs[-1][1]:
+                frac = xs[-1][1] / (xs[-1][1] - x[1])  # linear inside the output interval
+                x = xs[-1] + frac * (x - xs[-1])
+                x[1] = 0.0
+                contact_t = ta + frac * (tb - ta)
+                xs.append(x)
+                break
             xs.append(x)
             if stop_altitude is not None and x[1] < stop_altitude:
                 break
         n = len(xs)
+        times = t[:n] if contact_t is None else np.append(t[: n - 1], contact_t)
         if is_history:
-            us.append(controls(t[n - 1]))
+            us.append(controls(times[-1]))
         else:
-            us.append(np.asarray(controls(t[n - 1], xs[-1]), dtype=float).ravel())
+            us.append(np.asarray(controls(times[-1], xs[-1]), dtype=float).ravel())
         X = np.array(xs)
         U = np.array(us)
         _, out = self.dyn.evaluate(X, U, wind_scale)
 
         Y = np.column_stack([out[k] for k in OUTPUT_NAMES])
-        return Trajectory(t=t[:n], states=X, controls=U, outputs=Y, label=label)
+        return Trajectory(t=times, states=X, controls=U, outputs=Y, label=label)
 
 
 def simulate(

@@ -16,7 +16,7 @@ the constructor.  Its :meth:`WindField.wind` evaluates on Python floats, NumPy a
 can differentiate it.  :meth:`WindField.casadi_function` returns the field as a
 ``casadi.Function`` and :meth:`WindField.jacobian` its exact Jacobian at numeric points.
 
-Models: :class:`NoWind`, :class:`PaperMicroburst`, :class:`OsegueraBowles` and
+Models: :class:`NoWind`, :class:`KWMicroburst`, :class:`OsegueraBowles` and
 :class:`MieleWindshear`, with the :class:`WindField` base, live in
 :mod:`ocp.model.wind_models` and are re-exported here.  This module adds the model
 registry (:data:`WIND_MODELS`) and :func:`wind_from_config`, which builds a model from a
@@ -30,10 +30,10 @@ from typing import Any
 
 from ocp.config import ConfigError, Key, parse_table, schema_of
 from ocp.model.wind_models import (
+    KWMicroburst,
     MieleWindshear,
     NoWind,
     OsegueraBowles,
-    PaperMicroburst,
     WindField,
     check_range,
 )
@@ -41,7 +41,7 @@ from ocp.model.wind_models import (
 __all__ = [
     "WindField",
     "NoWind",
-    "PaperMicroburst",
+    "KWMicroburst",
     "OsegueraBowles",
     "MieleWindshear",
     "WIND_MODELS",
@@ -55,7 +55,7 @@ __all__ = [
 
 # The models of a [wind] table, by their ``name``; add a new model here.
 _CLASSES: dict[str, type[WindField]] = {
-    cls.name: cls for cls in (NoWind, PaperMicroburst, OsegueraBowles, MieleWindshear)
+    cls.name: cls for cls in (NoWind, KWMicroburst, OsegueraBowles, MieleWindshear)
 }
 DEFAULT_WIND_MODEL = "microburst"
 WIND_MODELS: tuple[str, ...] = tuple(_CLASSES)  # ("none", "microburst", "oseguera_bowles", "miele")

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ocp.model.wind import PaperMicroburst, WindField
+from ocp.model.wind import KWMicroburst, WindField
 from ocp.model.wind_models import MieleWindshear, OsegueraBowles
 
 __all__ = ["plot_wind_field", "glide_path_altitude", "write_doc_figures"]
@@ -153,7 +153,7 @@ def write_doc_figures(out_dir: str | Path) -> list[Path]:
     g3 = math.radians(3.0)
     return [
         plot_wind_field(
-            PaperMicroburst(),
+            KWMicroburst(),
             (0.0, 8000.0),
             (0.0, 800.0),
             out / "wind_microburst.png",

@@ -96,8 +96,11 @@ def compare_objectives(
 BREAKDOWN_ROWS = (
     ("transcription", "optimizer vs its own model re-simulated (CVODES), same controls"),
     ("aero_database", "optimizer's model vs the exact symbolic 737 model (aero database error)"),
-    ("spool", "symbolic model with the plan's engine model vs the same forced to JSBSim's "
-              "N2norm(t) (spool model and engine command)"),
+    (
+        "spool",
+        "symbolic model with the plan's engine model vs the same forced to JSBSim's "
+        "N2norm(t) (spool model and engine command)",
+    ),
     ("airframe", "symbolic model forced to JSBSim's N2norm(t) vs JSBSim (all other differences)"),
     ("total", "optimizer vs JSBSim, open loop (everything)"),
 )

@@ -235,8 +235,10 @@ def plan_controls(plan: Trajectory, per_interval: int = 12) -> ControlHistory:
     keep = np.concatenate([[True], np.diff(t) > 1e-12])
     t, u = t[keep], np.asarray(plan.controls, float)[keep]
     n = t.size
-    hs = n >= 3 and n % 2 == 1 and np.allclose(
-        t[1::2], 0.5 * (t[0:-1:2] + t[2::2]), rtol=0.0, atol=1e-9
+    hs = (
+        n >= 3
+        and n % 2 == 1
+        and np.allclose(t[1::2], 0.5 * (t[0:-1:2] + t[2::2]), rtol=0.0, atol=1e-9)
     )
     if not hs:
         return ControlHistory(t, u, kind="linear")
@@ -364,8 +366,12 @@ def _initial_conditions(fdm, plan: Trajectory, opts: ReplayOptions, de0: float) 
     if not (h0 > 0.0 and vx0 > 1.0):
         raise ValueError(f"plan initial state h = {h0} m, vx = {vx0} m/s: need h > 0, vx > 1")
     cmd_lim = 1.0 / opts.elevator_cmd_per_rad
-    set_controls(fdm, float(np.clip(de0, -cmd_lim, cmd_lim)), float(np.clip(p0, 0.0, 1.0)),
-                 opts.elevator_cmd_per_rad)
+    set_controls(
+        fdm,
+        float(np.clip(de0, -cmd_lim, cmd_lim)),
+        float(np.clip(p0, 0.0, 1.0)),
+        opts.elevator_cmd_per_rad,
+    )
     # Order: position, altitude, speed (NED ground velocity, heading north), angles, rates.
     fdm["ic/lat-geod-deg"] = opts.lat_deg
     fdm["ic/long-gc-deg"] = opts.lon_deg
@@ -483,13 +489,20 @@ def replay(
         fine_vx.append(vx)
         fine_vh.append(vh)
         m = Measurement(
-            t=t, x=x, h=fdm["position/h-agl-ft"] * FT, vx=vx, vh=vh,
-            theta=fdm["attitude/theta-rad"], q=fdm["velocities/q-rad_sec"],
-            V=fdm["velocities/vt-fps"] * FT, alpha=fdm["aero/alpha-rad"],
+            t=t,
+            x=x,
+            h=fdm["position/h-agl-ft"] * FT,
+            vx=vx,
+            vh=vh,
+            theta=fdm["attitude/theta-rad"],
+            q=fdm["velocities/q-rad_sec"],
+            V=fdm["velocities/vt-fps"] * FT,
+            alpha=fdm["aero/alpha-rad"],
             # run_ic() spools the engines to the IC throttle (thrust steady) but shows
             # N2 only after the first integrated step: use the IC throttle at t = 0.
-            power=p_start if not fine_t[:-1] else
-            (fdm["propulsion/engine[0]/n2"] - idle_n2) / (max_n2 - idle_n2),
+            power=p_start
+            if not fine_t[:-1]
+            else (fdm["propulsion/engine[0]/n2"] - idle_n2) / (max_n2 - idle_n2),
         )
         if rec:
             qbar = fdm["aero/qbar-psf"] * PSF
@@ -502,16 +515,37 @@ def replay(
             wh = -fdm["atmosphere/wind-down-fps"] * FT
             mass = fdm["inertia/weight-lbs"] * LB
             a = m.alpha
-            rows.append([
-                t, m.x, m.h, m.vx, m.vh, m.theta, m.q, m.power,
-                fdm["fcs/elevator-pos-rad"], fdm["fcs/throttle-cmd-norm[0]"],
-                a, m.V, fdm["velocities/mach"], math.atan2(vh - wh, vx - wx),
-                math.atan2(vh, vx), 0.0, 0.0, 0.0,
-                (lift * math.cos(a) + drag * math.sin(a)) / (mass * 9.80665),
-                wx, wh, thrust, qbar, lift / (qbar * S), drag / (qbar * S),
-                fdm["moments/m-aero-lbsft"] * LBF * FT / (qbar * S * c),
-                fdm["aero/alphadot-rad_sec"],
-            ])
+            rows.append(
+                [
+                    t,
+                    m.x,
+                    m.h,
+                    m.vx,
+                    m.vh,
+                    m.theta,
+                    m.q,
+                    m.power,
+                    fdm["fcs/elevator-pos-rad"],
+                    fdm["fcs/throttle-cmd-norm[0]"],
+                    a,
+                    m.V,
+                    fdm["velocities/mach"],
+                    math.atan2(vh - wh, vx - wx),
+                    math.atan2(vh, vx),
+                    0.0,
+                    0.0,
+                    0.0,
+                    (lift * math.cos(a) + drag * math.sin(a)) / (mass * 9.80665),
+                    wx,
+                    wh,
+                    thrust,
+                    qbar,
+                    lift / (qbar * S),
+                    drag / (qbar * S),
+                    fdm["moments/m-aero-lbsft"] * LBF * FT / (qbar * S * c),
+                    fdm["aero/alphadot-rad_sec"],
+                ]
+            )
         return m
 
     meas = read(0.0, x, True)
@@ -551,6 +585,11 @@ def replay(
     Yo[:, io("acc_x")] = ax[idx]
     Yo[:, io("acc_z")] = az[idx]
     Yo[:, io("acc")] = np.hypot(ax[idx], az[idx])
-    traj = Trajectory(t=Y[:, 0], states=Y[:, 1 : 1 + ns], controls=Y[:, 1 + ns : 1 + ns + nc],
-                      outputs=Yo, label=label)
+    traj = Trajectory(
+        t=Y[:, 0],
+        states=Y[:, 1 : 1 + ns],
+        controls=Y[:, 1 + ns : 1 + ns + nc],
+        outputs=Yo,
+        label=label,
+    )
     return Replay(traj, (w0, w1), float(sim_time), float(dist))
