@@ -210,8 +210,10 @@ def _parse_settings(raw: Mapping[str, Any], where: Path) -> RunSettings:
         ws = settings.wind_scale
         if isinstance(ws, bool) or not isinstance(ws, int | float) or not 0 <= ws < math.inf:
             raise ValueError(f"wind_scale = {ws!r}: expected a finite number >= 0")
-        if not (isinstance(settings.scenario_doc, Mapping | None)
-                and isinstance(settings.scenario_source, str)):
+        if not (
+            isinstance(settings.scenario_doc, Mapping | None)
+            and isinstance(settings.scenario_source, str)
+        ):
             raise ValueError("scenario_doc / scenario_source: expected a table and a path")
     except KeyError as exc:
         raise StoreError(f"{where}: corrupted run settings (no {exc})") from None
