@@ -24,116 +24,11 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from ocp.config import tunable
 from ocp.solver.collocation import Transcription
-from ocp.solver.jit_cache import compiler_available, jit_options
+from ocp.solver.options import SolverOptions
 from ocp.solver.problem import OptimalControlProblem
 
 __all__ = ["SolverOptions", "Guess", "NLPResult", "Violation", "CollocationNLP"]
-
-
-@dataclass(frozen=True)
-class SolverOptions:
-    """What the toolkit relies on; anything else goes through ``ipopt_options`` untouched.
-
-    Attributes
-    ----------
-    max_iter
-        IPOPT iteration limit.
-    tol
-        IPOPT convergence tolerance (scaled NLP).  1e-7: with the Kriging aerodynamics
-        the pitch-moment evaluation noise (cond(R) up to 1e10) leaves defects of about
-        1e-8, so a tighter tolerance ends "acceptable" after 3x the iterations.
-    constr_viol_tol
-        Absolute constraint violation tolerance (scaled NLP; states are divided by their
-        nominal magnitudes, so 1e-6 is 0.3 mm of altitude and 5e-8 rad/s of pitch rate).
-    print_level
-        IPOPT verbosity 0..12 (0 silent).
-    linear_solver
-        IPOPT linear solver (``"mumps"`` ships with CasADi).
-    symbolic
-        ``"MX"``: the per-point model is one mapped function call (fast to build; with
-        ``jit`` compiled to C, the fastest per iteration); ``"SX"``: everything inlined
-        (no compiler needed, slower build, 3x the MX+JIT time per iteration here).
-    expand
-        Expand an MX graph to SX inside ``nlpsol``.
-    jit
-        Compile the per-point model to C, cached on disk (``ocp.jit_cache``); ``None``
-        compiles when ``symbolic == "MX"`` and gcc is available.
-    warm_mu_init, warm_mu_strategy
-        IPOPT barrier start of warm solves.  The default (1e-6, adaptive) suits small
-        parameter steps such as an epsilon sweep (7-30 iterations instead of 50); for
-        steps in the initial condition or the weight, (1e-4, "monotone") measured better
-        (about 30 instead of 50); large jumps of the weight are new problems and gain
-        little from any warm start (``docs/ocp.md``).
-    ipopt_options
-        Raw IPOPT options, passed as given (keys without the ``ipopt.`` prefix).
-    """
-
-    # Tunables are keys of the scenario's [solver] table (ocp.landing.config).
-    max_iter: int = tunable(1000, "-", 1, 100000, doc="IPOPT iteration limit")
-    tol: float = tunable(
-        1e-7, "-", 1e-14, 1e-2, doc="IPOPT tolerance (constraint violation tolerance 1e-6)"
-    )
-    constr_viol_tol: float = 1e-6
-    print_level: int = tunable(0, "-", 0, 12, doc="IPOPT verbosity")
-    linear_solver: str = "mumps"
-    symbolic: str = tunable(
-        "MX",
-        choices=("MX", "SX"),
-        doc="NLP graph: MX (one mapped per-point function) or SX (all inlined)",
-    )
-    expand: bool = False
-    jit: bool | None = tunable(
-        "auto",
-        choices={"auto": None, "on": True, "off": False},
-        doc="compile the per-point model to C (MX; cached on disk)",
-    )
-    warm_mu_init: float = 1e-6
-    warm_mu_strategy: str = "adaptive"
-    ipopt_options: dict[str, Any] = field(default_factory=dict)
-
-    def jit_function_options(self) -> dict[str, Any]:
-        """Function options of the per-point model: JIT-compiled (cached) when ``jit``.
-
-        ``jit=None`` (default) compiles when the graph is MX and gcc is available.
-        """
-        use = self.jit
-        if use is None:
-            use = self.symbolic == "MX" and compiler_available()
-        return jit_options() if use else {}
-
-    def to_casadi(self, warm: bool) -> dict[str, Any]:
-        """The option dict for ``casadi.nlpsol``."""
-        ip = {
-            "max_iter": int(self.max_iter),
-            "tol": float(self.tol),
-            "constr_viol_tol": float(self.constr_viol_tol),
-            "print_level": int(self.print_level),
-            "linear_solver": self.linear_solver,
-            "sb": "yes",
-            "mu_strategy": "monotone",
-        }
-        if warm:
-            ip.update(
-                {
-                    "warm_start_init_point": "yes",
-                    "warm_start_bound_push": 1e-9,
-                    "warm_start_bound_frac": 1e-9,
-                    "warm_start_slack_bound_frac": 1e-9,
-                    "warm_start_slack_bound_push": 1e-9,
-                    "warm_start_mult_bound_push": 1e-9,
-                    "mu_init": float(self.warm_mu_init),
-                    "mu_strategy": self.warm_mu_strategy,
-                }
-            )
-        ip.update(self.ipopt_options)
-        return {
-            "ipopt": ip,
-            "print_time": False,
-            "error_on_fail": False,
-            "expand": bool(self.expand),
-        }
 
 
 @dataclass(frozen=True)
@@ -273,6 +168,19 @@ class CollocationNLP:
         self._solver_warm: dict[tuple[float, str], ca.Function] = {}
         self.build_s = time.perf_counter() - t0
 
+    @property
+    def point_function(self) -> ca.Function:
+        """The per-point model ``(x, u, v, p) -> (xdot, [c], [L])`` (compiled with JIT when
+        the options say so), for re-flying plans at the same cost per evaluation."""
+        return self._point
+
+    @property
+    def interior_node(self) -> int:
+        """Index of the mesh node of the problem's interior constraint (the node nearest
+        ``interior_fraction * tf``)."""
+        frac = np.concatenate([[0.0], np.cumsum(self.transcription.mesh)])
+        return int(np.argmin(np.abs(frac - float(self.problem.interior_fraction))))
+
     # ------------------------------------------------------------------------------------
     def _sym(self, name: str, n: int, m: int = 1):
         return (ca.MX if self.options.symbolic == "MX" else ca.SX).sym(name, n, m)
@@ -385,6 +293,13 @@ class CollocationNLP:
             lbg.append(pr.boundary_bounds.lower)
             ubg.append(pr.boundary_bounds.upper)
             labels.extend(("boundary", j, -1) for j in range(B.size1()))
+        if pr.interior is not None:
+            k_gate = self.interior_node
+            C_gate = pr.interior(X[:, k_gate], V, P)
+            g_parts.append(C_gate)
+            lbg.append(pr.interior_bounds.lower)
+            ubg.append(pr.interior_bounds.upper)
+            labels.extend(("interior", j, k_gate) for j in range(C_gate.size1()))
 
         # Quadrature weights of every point (fractions of tf): node k collects the
         # start weight of interval k and the end weight of interval k-1.
@@ -518,6 +433,15 @@ class CollocationNLP:
         wall = time.perf_counter() - t0
         return self._result(sol, stats, p, wall)
 
+    def result_of(
+        self, z: np.ndarray, params: np.ndarray, lam_x: np.ndarray, lam_g: np.ndarray, status: str
+    ) -> NLPResult:
+        """The :class:`NLPResult` of a stored solution ``z`` (scaled decision vector) for
+        ``params``, without solving (its constraint violations recomputed)."""
+        p = np.asarray(params, dtype=float).ravel()
+        sol = {"x": ca.DM(z), "lam_x": ca.DM(lam_x), "lam_g": ca.DM(lam_g), "f": ca.DM(np.nan)}
+        return self._result(sol, {"return_status": status, "iter_count": 0}, p, 0.0)
+
     def _failed(self, p: np.ndarray, w0: np.ndarray, status: str, t0: float) -> NLPResult:
         fake = {
             "x": ca.DM(w0),
@@ -579,4 +503,6 @@ class CollocationNLP:
             return Violation(f"defect {pr.state_names[j]}", value, float(t_nodes[k]))
         if kind == "path":
             return Violation(f"path {pr.path_names[j]}", value, float(t_points[k]))
+        if kind == "interior":
+            return Violation(f"interior {pr.interior_names[j]}", value, float(t_nodes[k]))
         return Violation(f"boundary {pr.boundary_names[j]}", value, None)

@@ -11,6 +11,8 @@ All callables are ``casadi.Function`` objects with these signatures (column vect
     lagrange(x, u, v, p)                              -> L           (running cost)
     mayer(x0, xf, v, p)                               -> phi         (end-point cost)
     boundary(x0, xf, u0, uf, v, p)                    -> b[n_b]      b_lb <= b <= b_ub
+    interior(x_k, v, p)                               -> c[n_i]      c_lb <= c <= c_ub
+                                     at the node k nearest interior_fraction * tf
 
 ``v`` are static decision variables (epigraph variables, a free final time, ...);
 ``p`` are parameters, fixed during a solve and changed between solves without rebuilding.
@@ -76,9 +78,14 @@ class OptimalControlProblem:
         Running and end-point costs (either may be ``None``).
     boundary, boundary_bounds
         End-point constraints.
+    interior, interior_bounds, interior_fraction
+        Interior-point constraints on the state of one mesh node: the node nearest
+        ``interior_fraction * tf`` (a gate the trajectory passes, e.g. the end of an entry
+        segment).
     objective_scale
         The objective is divided by this before IPOPT sees it.
-    state_names, control_names, static_names, param_names, path_names, boundary_names
+    state_names, control_names, static_names, param_names, path_names, boundary_names,
+    interior_names
         Names used in results and in constraint-violation reports.
     """
 
@@ -96,6 +103,9 @@ class OptimalControlProblem:
     mayer: ca.Function | None = None
     boundary: ca.Function | None = None
     boundary_bounds: Bounds | None = None
+    interior: ca.Function | None = None
+    interior_bounds: Bounds | None = None
+    interior_fraction: float = 0.0
     objective_scale: float = 1.0
     state_names: tuple[str, ...] | None = None
     control_names: tuple[str, ...] | None = None
@@ -103,6 +113,7 @@ class OptimalControlProblem:
     param_names: tuple[str, ...] | None = None
     path_names: tuple[str, ...] | None = None
     boundary_names: tuple[str, ...] | None = None
+    interior_names: tuple[str, ...] | None = None
     n_x: int = field(init=False)
     n_u: int = field(init=False)
     n_p: int = field(init=False)
@@ -153,6 +164,13 @@ class OptimalControlProblem:
             if self.boundary_bounds is None or self.boundary_bounds.lower.size != n_b:
                 raise ValueError(f"boundary_bounds must have {n_b} entries")
             object.__setattr__(self, "boundary_names", _names(self.boundary_names, n_b, "boundary"))
+        if self.interior is not None:
+            n_i = self.interior.size1_out(0)
+            if self.interior_bounds is None or self.interior_bounds.lower.size != n_i:
+                raise ValueError(f"interior_bounds must have {n_i} entries")
+            if not 0.0 <= float(self.interior_fraction) <= 1.0:
+                raise ValueError(f"interior_fraction = {self.interior_fraction!r} outside [0, 1]")
+            object.__setattr__(self, "interior_names", _names(self.interior_names, n_i, "interior"))
 
     @property
     def free_final_time(self) -> bool:

@@ -1,0 +1,116 @@
+"""Solver options of the collocation NLP: what the toolkit relies on, plus raw IPOPT
+options passed through untouched."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from ocp.config import tunable
+from ocp.solver.jit_cache import compiler_available, jit_options
+
+__all__ = ["SolverOptions"]
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """What the toolkit relies on; anything else goes through ``ipopt_options`` untouched.
+
+    Attributes
+    ----------
+    max_iter
+        IPOPT iteration limit.
+    tol
+        IPOPT convergence tolerance (scaled NLP).  1e-7: with the Kriging aerodynamics
+        the pitch-moment evaluation noise (cond(R) up to 1e10) leaves defects of about
+        1e-8, so a tighter tolerance ends "acceptable" after 3x the iterations.
+    constr_viol_tol
+        Absolute constraint violation tolerance (scaled NLP; states are divided by their
+        nominal magnitudes, so 1e-6 is 0.3 mm of altitude and 5e-8 rad/s of pitch rate).
+    print_level
+        IPOPT verbosity 0..12 (0 silent).
+    linear_solver
+        IPOPT linear solver (``"mumps"`` ships with CasADi).
+    symbolic
+        ``"MX"``: the per-point model is one mapped function call (fast to build; with
+        ``jit`` compiled to C, the fastest per iteration); ``"SX"``: everything inlined
+        (no compiler needed, slower build, 3x the MX+JIT time per iteration here).
+    expand
+        Expand an MX graph to SX inside ``nlpsol``.
+    jit
+        Compile the per-point model to C, cached on disk (``ocp.jit_cache``); ``None``
+        compiles when ``symbolic == "MX"`` and gcc is available.
+    warm_mu_init, warm_mu_strategy
+        IPOPT barrier start of warm solves.  The default (1e-6, adaptive) suits small
+        parameter steps such as an epsilon sweep (7-30 iterations instead of 50); for
+        steps in the initial condition or the weight, (1e-4, "monotone") measured better
+        (about 30 instead of 50); large jumps of the weight are new problems and gain
+        little from any warm start (``docs/ocp.md``).
+    ipopt_options
+        Raw IPOPT options, passed as given (keys without the ``ipopt.`` prefix).
+    """
+
+    # Tunables are keys of the scenario's [solver] table (ocp.landing.config).
+    max_iter: int = tunable(1000, "-", 1, 100000, doc="IPOPT iteration limit")
+    tol: float = tunable(
+        1e-7, "-", 1e-14, 1e-2, doc="IPOPT tolerance (constraint violation tolerance 1e-6)"
+    )
+    constr_viol_tol: float = 1e-6
+    print_level: int = tunable(0, "-", 0, 12, doc="IPOPT verbosity")
+    linear_solver: str = "mumps"
+    symbolic: str = tunable(
+        "MX",
+        choices=("MX", "SX"),
+        doc="NLP graph: MX (one mapped per-point function) or SX (all inlined)",
+    )
+    expand: bool = False
+    jit: bool | None = tunable(
+        "auto",
+        choices={"auto": None, "on": True, "off": False},
+        doc="compile the per-point model to C (MX; cached on disk)",
+    )
+    warm_mu_init: float = 1e-6
+    warm_mu_strategy: str = "adaptive"
+    ipopt_options: dict[str, Any] = field(default_factory=dict)
+
+    def jit_function_options(self) -> dict[str, Any]:
+        """Function options of the per-point model: JIT-compiled (cached) when ``jit``.
+
+        ``jit=None`` (default) compiles when the graph is MX and gcc is available.
+        """
+        use = self.jit
+        if use is None:
+            use = self.symbolic == "MX" and compiler_available()
+        return jit_options() if use else {}
+
+    def to_casadi(self, warm: bool) -> dict[str, Any]:
+        """The option dict for ``casadi.nlpsol``."""
+        ip = {
+            "max_iter": int(self.max_iter),
+            "tol": float(self.tol),
+            "constr_viol_tol": float(self.constr_viol_tol),
+            "print_level": int(self.print_level),
+            "linear_solver": self.linear_solver,
+            "sb": "yes",
+            "mu_strategy": "monotone",
+        }
+        if warm:
+            ip.update(
+                {
+                    "warm_start_init_point": "yes",
+                    "warm_start_bound_push": 1e-9,
+                    "warm_start_bound_frac": 1e-9,
+                    "warm_start_slack_bound_frac": 1e-9,
+                    "warm_start_slack_bound_push": 1e-9,
+                    "warm_start_mult_bound_push": 1e-9,
+                    "mu_init": float(self.warm_mu_init),
+                    "mu_strategy": self.warm_mu_strategy,
+                }
+            )
+        ip.update(self.ipopt_options)
+        return {
+            "ipopt": ip,
+            "print_time": False,
+            "error_on_fail": False,
+            "expand": bool(self.expand),
+        }
