@@ -64,7 +64,7 @@ class OCPConfig:
         choices=("hermite-simpson", "trapezoidal", "radau"),
         doc="collocation method",
     )
-    intervals: int = tunable(50, "-", 2, 2000, doc="mesh intervals N")
+    intervals: int = tunable(100, "-", 2, 2000, doc="mesh intervals N")
     degree: int = tunable(3, "-", 1, 9, doc="Radau points per interval")
     mode: str = tunable("J", choices=("J", "acc", "weighted", "epsilon"), doc="objective mode")
     w: float = tunable(0.5, "-", 0.0, 1.0, doc="weight of J in 'weighted' mode")

@@ -7,13 +7,35 @@ engine's spool lag sits between the throttle command and the thrust.
 
 Parameters of the NLP (changed between solves without rebuilding)::
 
-    x0[7]            initial flight state
-    delta_e0, thr0   initial elevator (rad) and throttle (-)
+    x0[7]            initial flight state (entry "paper"); the entry point and the guess
+                     (entry "trimmed")
+    delta_e0, thr0   initial elevator (rad) and throttle (-) ("paper"); J's elevator
+                     reference and the guess ("trimmed")
     wind_scale       wind multiplier (0 = still air)
     w                weight of J against acc_max (1 = J only, 0 = acc_max only)
     eps              epsilon-constraint bound on the acceleration, m/s^2 (large = off)
     a0               reference path angle of J, rad (descending positive)
     J_ref, acc_ref   normalizations of the weighted objective
+    design_*[4]      the design (alpha0 rad, mach0 -, theta0 rad, delta_e0 rad); with
+                     ``free_design`` only the initial guess of the design variables
+    acc_scale        back-off of the acceleration bounds (1 = none; below 1 the bounds
+                     hold with a margin between the constraint points)
+    entry_gamma      air-relative path angle of a trimmed entry, rad (negative descends;
+                     the scenario's glide slope)
+
+Entry (``LandingOptions.entry``), how the design sets the start of the approach:
+
+* ``"paper"`` (the paper's literal reading): the initial state *is* the design, possibly
+  untrimmed, so its acceleration at t = 0 is fixed before any control acts.
+* ``"trimmed"`` (default): the aircraft enters at ``(x0, h0)`` in steady flight (zero
+  acceleration, pitch rate and spool rate, in the local wind) at Mach ``mach0`` on the
+  approach's path angle ``entry_gamma``; the controls must then bring it to ``alpha0``,
+  ``theta0`` and ``delta_e0`` at the gate ``entry_s`` (the mesh node nearest to it).  The
+  entry segment is part of the trajectory: its accelerations count.
+
+With ``free_design`` the four design variables are bounded static decision variables of
+the NLP (``design_lower``/``design_upper``): one solve optimizes the design and the
+controls together (the exact front of ``landing-opt pareto --method exact``).
 
 Objective (one NLP for all four modes)::
 
@@ -26,8 +48,9 @@ regularization of the control rates (default 1e-4), reported separately from J.
 
 Path constraints at every constraint point: angle of attack within the aircraft's limits
 *and* the aerodynamic database's box, airspeed and Mach bounds, the acceleration
-epigraph and the epsilon bound.  State bounds: altitude floor, elevator and throttle
-ranges.  Horizon: fixed time, or fixed distance to a point (free final time).
+epigraph ``acc <= acc_scale a_max`` and the epsilon bound ``acc <= acc_scale eps``.
+State bounds: altitude floor, elevator and throttle ranges.  Horizon: fixed time, or fixed
+distance to a point (free final time).
 """
 
 from __future__ import annotations
@@ -39,13 +62,15 @@ import casadi as ca
 import numpy as np
 
 from ocp.config import tunable
+from ocp.landing.design import DESIGN_NAMES
+from ocp.model import atmosphere
 from ocp.model.dynamics import OUTPUT_NAMES, STATE_NAMES, LongitudinalDynamics
 from ocp.model.objectives import ObjectiveSpec, running_cost, terminal_cost
 from ocp.solver.collocation import HermiteSimpson, Transcription
 from ocp.solver.nlp import CollocationNLP, Guess, NLPResult, SolverOptions
 from ocp.solver.problem import Bounds, OptimalControlProblem
 
-__all__ = ["LandingOptions", "LandingOCP", "PARAM_NAMES", "AUG_STATE_NAMES"]
+__all__ = ["LandingOptions", "LandingOCP", "PARAM_NAMES", "AUG_STATE_NAMES", "DESIGN_PARAMS"]
 
 AUG_STATE_NAMES = (*STATE_NAMES, "delta_e", "throttle")
 RATE_NAMES = ("delta_e_rate", "throttle_rate")
@@ -59,7 +84,14 @@ PARAM_NAMES = (
     "a0",
     "J_ref",
     "acc_ref",
+    "design_alpha0",
+    "design_mach0",
+    "design_theta0",
+    "design_delta_e0",
+    "acc_scale",
+    "entry_gamma",
 )
+DESIGN_PARAMS = ("design_alpha0", "design_mach0", "design_theta0", "design_delta_e0")
 EPS_OFF = 1e3  # m/s^2: an epsilon this large never binds
 
 
@@ -91,6 +123,14 @@ class LandingOptions:
         ``rho``: weight of the squared normalized control rates.
     J_ref, acc_ref
         Default normalizations of J and acc_max in the weighted objective.
+    entry
+        ``"trimmed"`` (steady entry, then a gate at ``entry_s``) or ``"paper"`` (the
+        design is the initial state); see the module docstring.
+    entry_s
+        Time of the entry gate, s (snapped to the nearest mesh node).
+    free_design
+        The design variables are decision variables of the NLP, bounded by
+        ``design_lower``/``design_upper`` (alpha0 rad, mach0 -, theta0 rad, delta_e0 rad).
     """
 
     # Tunables are keys of the scenario's [ocp] table (ocp.landing.config); duration comes
@@ -114,6 +154,16 @@ class LandingOptions:
     )
     J_ref: float = tunable(1e4, "-", 1e-9, 1e12, doc="normalization of J")
     acc_ref: float = tunable(1.0, "m/s^2", 1e-6, 100.0, doc="normalization of acc_max")
+    entry: Literal["trimmed", "paper"] = tunable(
+        "trimmed",
+        choices=("trimmed", "paper"),
+        doc="'trimmed': steady entry at Ma(0) on theta(0) - alpha(0), gate at entry_s; "
+        "'paper': the design is the (untrimmed) initial state",
+    )
+    entry_s: float = tunable(6.0, "s", 0.0, 60.0, doc="time of the entry gate ('trimmed')")
+    free_design: bool = False
+    design_lower: tuple[float, float, float, float] = (-np.inf, 0.05, -np.inf, -np.inf)
+    design_upper: tuple[float, float, float, float] = (np.inf, 0.9, np.inf, np.inf)
 
 
 @dataclass(frozen=True, eq=False)
@@ -170,6 +220,11 @@ class LandingOCP:
         terminal part of J."""
         dyn, opt, spec = self.dyn, self.options, self.objective
         lim = dyn.aircraft.limits
+        if opt.free_design and spec.reference_angle is None:
+            raise ValueError(
+                "free design variables need a fixed reference angle of J "
+                "([objective] reference_angle = 'glide_slope' or a number of degrees)"
+            )
         xa = ca.SX.sym("xa", 9)
         r = ca.SX.sym("rates", 2)
         p = ca.SX.sym("p", len(PARAM_NAMES))
@@ -183,12 +238,24 @@ class LandingOCP:
         alpha, V, mach = y[idx["alpha"]], y[idx["V"]], y[idx["mach"]]
         acc2 = y[idx["acc_x"]] ** 2 + y[idx["acc_z"]] ** 2
         n_v_names = ["a_max"] + (["tf"] if opt.horizon == "distance" else [])
+        if opt.free_design:
+            n_v_names += list(DESIGN_NAMES)
         v = ca.SX.sym("v", len(n_v_names))
         a_max = v[0]
+        # The design: static decision variables (free) or parameters (fixed).
+        if opt.free_design:
+            D = [v[n_v_names.index(n)] for n in DESIGN_NAMES]
+        else:
+            D = [P[n] for n in DESIGN_PARAMS]
+        kappa = P["acc_scale"]
         path = ca.Function(
             "path",
             [xa, r, v, p],
-            [ca.vertcat(alpha, V, mach, acc2 - a_max**2, acc2 - P["eps"] ** 2)],
+            [
+                ca.vertcat(
+                    alpha, V, mach, acc2 - (kappa * a_max) ** 2, acc2 - (kappa * P["eps"]) ** 2
+                )
+            ],
         )
         alpha_lo = max(lim.alpha_min_rad, opt.alpha_box[0])
         alpha_hi = min(lim.alpha_max_rad, opt.alpha_box[1])
@@ -200,7 +267,9 @@ class LandingOCP:
         )
 
         w = P["w"]
-        L = running_cost(x[0], x[1], u[0], P["x0"], P["h0"], P["a0"], P["delta_e0"], spec)
+        # J's elevator reference: the initial elevator (paper), fixed or free.
+        de_ref = D[3] if (opt.entry == "paper" and opt.free_design) else P["delta_e0"]
+        L = running_cost(x[0], x[1], u[0], P["x0"], P["h0"], P["a0"], de_ref, spec)
         reg = opt.rate_regularization * (
             (r[0] / lim.delta_e_rate_max_rad_s) ** 2 + (r[1] / lim.throttle_rate_max_per_s) ** 2
         )
@@ -216,10 +285,8 @@ class LandingOCP:
             [w * phi / P["J_ref"] + (1 - w) * a_max / P["acc_ref"] + 1e-6 * a_max],
         )
         u0s, ufs = ca.SX.sym("u0", 2), ca.SX.sym("uf", 2)
-        init = [x0s[i] - P[f"{n}0"] for i, n in enumerate(STATE_NAMES)]
-        init += [x0s[7] - P["delta_e0"], x0s[8] - P["throttle0"]]
-        b_names = [f"initial {n}" for n in AUG_STATE_NAMES]
-        b_lo, b_hi = [0.0] * 9, [0.0] * 9
+        init, b_names = self._initial_constraints(x0s, D, P)
+        b_lo, b_hi = [0.0] * len(init), [0.0] * len(init)
         # a_max <= eps (the epsilon-constraint), as a boundary-type constraint on v.
         init.append(a_max - P["eps"])
         b_names.append("a_max <= eps")
@@ -231,6 +298,12 @@ class LandingOCP:
             b_lo.append(0.0)
             b_hi.append(0.0)
         boundary = ca.Function("b", [x0s, xfs, u0s, ufs, v, p], [ca.vertcat(*init)])
+        gate = None
+        if opt.entry == "trimmed":
+            # The gate: the design's attitude and elevator at the end of the entry segment.
+            gate = ca.Function(
+                "gate", [xa, v, p], [ca.vertcat(alpha - D[0], xa[4] - D[2], xa[7] - D[3])]
+            )
 
         de_lo = max(lim.delta_e_min_rad, opt.delta_e_box[0])
         de_hi = min(lim.delta_e_max_rad, opt.delta_e_box[1])
@@ -238,6 +311,11 @@ class LandingOCP:
         x_hi = [np.inf, np.inf, np.inf, np.inf, 0.6, 1.0, 1.0, de_hi, lim.throttle_max]
         v_lo = [0.0] + ([opt.duration_bounds[0]] if opt.horizon == "distance" else [])
         v_hi = [50.0] + ([opt.duration_bounds[1]] if opt.horizon == "distance" else [])
+        v_sc = [1.0] + ([opt.duration] if opt.horizon == "distance" else [])
+        if opt.free_design:
+            v_lo += list(opt.design_lower)
+            v_hi += list(opt.design_upper)
+            v_sc += [0.05, 0.02, 0.05, 0.05]
         V_nom = 0.5 * (opt.V_min + opt.V_max)
         problem = OptimalControlProblem(
             dynamics=dynamics,
@@ -252,21 +330,64 @@ class LandingOCP:
             u_scale=np.array([lim.delta_e_rate_max_rad_s, lim.throttle_rate_max_per_s]),
             tf="tf" if opt.horizon == "distance" else opt.duration,
             v_bounds=Bounds.of(v_lo, v_hi, len(n_v_names), "v"),
-            v_scale=np.array([1.0] + ([opt.duration] if opt.horizon == "distance" else [])),
+            v_scale=np.array(v_sc),
             path=path,
             path_bounds=path_bounds,
             lagrange=lagrange,
             mayer=mayer,
             boundary=boundary,
             boundary_bounds=Bounds.of(b_lo, b_hi, len(b_lo), "boundary"),
+            interior=gate,
+            interior_bounds=Bounds.of(0.0, 0.0, 3, "gate") if gate is not None else None,
+            interior_fraction=min(1.0, opt.entry_s / opt.duration),
             state_names=AUG_STATE_NAMES,
             control_names=RATE_NAMES,
             static_names=tuple(n_v_names),
             param_names=PARAM_NAMES,
             path_names=("alpha", "airspeed", "mach", "acc <= a_max", "acc <= eps"),
             boundary_names=tuple(b_names),
+            interior_names=("gate alpha", "gate theta", "gate delta_e"),
         )
         return problem, integrals, terminal_J
+
+    def _initial_constraints(
+        self, x0s: ca.SX, D: list[ca.SX], P: dict[str, ca.SX]
+    ) -> tuple[list[ca.SX], list[str]]:
+        """Equality constraints (= 0) on the augmented initial state ``x0s`` (9) of the
+        entry mode, given the design ``D`` (4 expressions) and the parameters ``P``."""
+        opt, dyn = self.options, self.dyn
+        if opt.entry == "paper" and not opt.free_design:
+            init = [x0s[i] - P[f"{n}0"] for i, n in enumerate(STATE_NAMES)]
+            init += [x0s[7] - P["delta_e0"], x0s[8] - P["throttle0"]]
+            return init, [f"initial {n}" for n in AUG_STATE_NAMES]
+        # The entry velocity: Mach at h0, air-relative path angle theta0 - alpha0 (paper)
+        # or the approach's (trimmed), plus the wind at the entry point (as
+        # ocp.model.dynamics.state_from_paper_variables).
+        V0 = D[1] * atmosphere.speed_of_sound(P["h0"])
+        gamma0 = D[2] - D[0] if opt.entry == "paper" else P["entry_gamma"]
+        if dyn.wind is None:
+            Wx, Wh = 0.0, 0.0
+        else:
+            Wx, Wh = dyn.wind.wind(P["x0"], P["h0"])
+            Wx, Wh = Wx * P["wind_scale"], Wh * P["wind_scale"]
+        init = [
+            x0s[0] - P["x0"],
+            x0s[1] - P["h0"],
+            (x0s[2] - (V0 * ca.cos(gamma0) + Wx)) / 100.0,
+            (x0s[3] - (V0 * ca.sin(gamma0) + Wh)) / 100.0,
+            x0s[5] - P["q0"],
+        ]
+        names = ["initial x", "initial h", "initial vx", "initial vh", "initial q"]
+        if opt.entry == "paper":  # free design, the paper's initial state
+            init += [x0s[4] - D[2], x0s[6] - P["power0"], x0s[7] - D[3], x0s[8] - P["throttle0"]]
+            names += ["initial theta", "initial power", "initial delta_e", "initial throttle"]
+            return init, names
+        # Trimmed entry: steady at t = 0 (no acceleration, pitch or spool rate).
+        xdot0 = dyn.f(x0s[:7], x0s[7:9], P["wind_scale"])
+        init += [xdot0[2] / dyn.g0, xdot0[3] / dyn.g0, xdot0[5], xdot0[6]]
+        names += ["trimmed entry acc_x", "trimmed entry acc_z", "trimmed entry q_dot"]
+        names += ["trimmed entry spool"]
+        return init, names
 
     # ------------------------------------------------------------------------------------
     def params(
@@ -279,12 +400,23 @@ class LandingOCP:
         eps: float | None = None,
         J_ref: float | None = None,
         acc_ref: float | None = None,
+        design: tuple[float, float, float, float] | None = None,
+        acc_scale: float = 1.0,
+        entry_gamma: float | None = None,
     ) -> np.ndarray:
-        """The NLP parameter vector for one solve (see the module docstring)."""
+        """The NLP parameter vector for one solve (see the module docstring).
+
+        ``design`` is ``(alpha0 rad, mach0 -, theta0 rad, delta_e0 rad)``; ``None`` takes it
+        from ``x0`` and ``delta_e0`` (alpha, Mach and theta of the state).  ``acc_scale`` in
+        (0, 1] backs the acceleration bounds off.  ``entry_gamma`` (rad) is the path angle
+        of a trimmed entry; ``None``: the air-relative path angle of ``x0``.
+        """
         if not 0.0 <= w <= 1.0:
             raise ValueError(f"weight w = {w!r} outside [0, 1]")
         if eps is not None and not eps > 0:
             raise ValueError(f"eps = {eps!r} m/s^2 must be positive")
+        if not 0.0 < acc_scale <= 1.0:
+            raise ValueError(f"acc_scale = {acc_scale!r} outside (0, 1]")
         x0 = np.asarray(x0, dtype=float).ravel()
         if x0.size != 7:
             raise ValueError(f"x0 has {x0.size} entries, expected 7")
@@ -292,7 +424,9 @@ class LandingOCP:
         if V0 <= 0:
             raise ValueError("initial velocity must be non-zero")
         _, out = self.dyn.evaluate(x0, np.array([delta_e0, throttle0]), wind_scale)
-        a0 = self.objective.angle(out["alpha"])
+        if design is None:
+            design = (float(out["alpha"]), float(out["mach"]), float(x0[4]), float(delta_e0))
+        a0 = self.objective.angle(design[0])
         return np.concatenate(
             [
                 x0,
@@ -306,6 +440,8 @@ class LandingOCP:
                     self.options.J_ref if J_ref is None else J_ref,
                     self.options.acc_ref if acc_ref is None else acc_ref,
                 ],
+                np.asarray(design, dtype=float),
+                [acc_scale, float(out["gamma"]) if entry_gamma is None else entry_gamma],
             ]
         )
 
@@ -337,6 +473,9 @@ class LandingOCP:
         xs[1, 1] = max(xs[1, 1], opt.h_floor + 1.0)
         us = np.zeros((2, 2))
         v = [1.0] + ([tf] if opt.horizon == "distance" else [])
+        if opt.free_design:
+            d = p[[PARAM_NAMES.index(n) for n in DESIGN_PARAMS]]
+            v += list(np.clip(d, opt.design_lower, opt.design_upper))
         return Guess(t=t, x=xs, u=us, v=np.array(v))
 
     def solve(

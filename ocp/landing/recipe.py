@@ -21,6 +21,7 @@ import numpy as np
 from ocp.landing.config import OCPConfig, ocp_config, with_aero_box
 from ocp.landing.problem import LandingOCP
 from ocp.landing.solution import LandingSolution, make_solution
+from ocp.model import atmosphere
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import LongitudinalDynamics, state_from_paper_variables
 from ocp.model.trim import TrimResult, trim_glide
@@ -80,6 +81,20 @@ class FlightSetup:
             wind_scale=wind_scale,
         )
 
+    def entry_state(
+        self, design: tuple[float, float, float, float], wind_scale: float = 1.0
+    ) -> np.ndarray:
+        """State (7,) of the still-air trim at the design's entry flight condition (Mach
+        ``mach0`` on the approach's glide slope at ``h0``, ``x0``): the initial guess of a
+        trimmed entry.  Where no trim exists, the paper's initial state."""
+        alpha0, mach0, theta0, _ = design
+        ap = self.scenario.approach
+        V = mach0 * float(atmosphere.speed_of_sound(ap.h0))
+        try:
+            return trim_glide(self.dyn, V, -ap.glide_slope, ap.h0, x0=ap.x0).state
+        except ValueError:
+            return self.initial_state(alpha0, mach0, theta0, wind_scale)
+
 
 def flight_setup(scenario: Scenario, progress: Any = None) -> FlightSetup:
     """Build the scenario's aircraft, wind, dynamics and trim (the database from the cache,
@@ -115,6 +130,9 @@ class LandingSetup:
         weight: float | None = None,
         eps: float | None = None,
         wind_scale: float = 1.0,
+        acc_scale: float = 1.0,
+        J_ref: float | None = None,
+        acc_ref: float | None = None,
     ) -> np.ndarray:
         """NLP parameters for one solve.
 
@@ -122,24 +140,36 @@ class LandingSetup:
         ----------
         design
             ``(alpha0 rad, mach0 -, theta0 rad, delta_e0 rad)``; ``None``: the trimmed
-            approach itself (state and elevator of the trim).
+            approach itself (state and elevator of the trim).  With the ``"paper"`` entry
+            it is the initial state; with ``"trimmed"`` (default) the entry flight
+            condition and the gate (:mod:`ocp.landing.problem`).
         weight, eps
             Weight of J against acc_max and the acceleration bound (m/s^2); ``None`` for
             both: the configured objective mode (``[ocp] mode``).
         wind_scale
             Wind multiplier (0 = still air).
+        acc_scale
+            Back-off of the acceleration bounds, in (0, 1] (1 = none).
+        J_ref, acc_ref
+            Normalizations of J (-) and acc_max (m/s^2) in the weighted objective;
+            ``None``: the scenario's ``[ocp]`` values.
         """
         trim = self.flight.trim
         if weight is None and eps is None:
             weight, eps = self.config.weight_and_eps()
         elif weight is None:
             weight = 1.0
+        opts = self.ocp.options
         if design is None:
             x0, de0 = trim.state, trim.delta_e
-        else:
+            design = (trim.alpha, trim.mach, trim.theta, trim.delta_e)
+        elif opts.entry == "paper":
             alpha0, mach0, theta0, de0 = design
             x0 = self.flight.initial_state(alpha0, mach0, theta0, wind_scale=wind_scale)
-        opts = self.config.options
+        else:
+            # Trimmed entry: the guess starts from the still-air trim of the entry flight
+            # condition; J's elevator reference is the trimmed approach's elevator.
+            x0, de0 = self.flight.entry_state(design, wind_scale), trim.delta_e
         return self.ocp.params(
             x0,
             float(de0),
@@ -147,8 +177,11 @@ class LandingSetup:
             wind_scale=wind_scale,
             w=float(weight),
             eps=eps,
-            J_ref=opts.J_ref,
-            acc_ref=opts.acc_ref,
+            J_ref=opts.J_ref if J_ref is None else J_ref,
+            acc_ref=opts.acc_ref if acc_ref is None else acc_ref,
+            design=tuple(float(d) for d in design),  # type: ignore[arg-type]
+            acc_scale=acc_scale,
+            entry_gamma=-self.flight.scenario.approach.glide_slope,
         )
 
     def solve(self, params: np.ndarray | None = None) -> LandingSolution:

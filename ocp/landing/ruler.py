@@ -1,0 +1,253 @@
+"""One ruler for every front: an optimal plan re-flown on a fine time grid, and the
+acceleration bound enforced between the collocation points.
+
+The OCP measures acc_max at its constraint points (0.6 s apart at the default mesh) and J
+by the transcription's quadrature; simulations measure both on their own grid.  Here every
+optimal plan is re-flown from its initial state with its own control representation (the
+elevator and throttle *rates* linear inside each mesh interval, so the elevator and the
+throttle are exactly the plan's quadratic pieces) by fixed-step RK4 on a grid of at most
+``dt`` (default 0.05 s), aligned with the mesh nodes, and J and acc_max are evaluated on
+that grid (trapezoidal J, the same integrand, references and terminal penalty as the
+OCP).  RK4 at 0.05 s against CVODES at 1e-9: below 1 mm of altitude on the default plan
+(tests/test_ruler.py).
+
+Where the fine-grid acceleration exceeds the OCP's bound by more than ``tol`` (2 %), the
+bound is backed off (``acc_scale = 1 / (1 + excess)`` times the previous scale) and the
+problem re-solved, warm, until it holds (:func:`solve_on_ruler`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from ocp.landing.problem import DESIGN_PARAMS, EPS_OFF, PARAM_NAMES, LandingOCP
+from ocp.landing.solution import LandingSolution, make_solution
+from ocp.model.dynamics import OUTPUT_NAMES
+from ocp.model.objectives import running_cost, terminal_cost
+from ocp.model.trajectory import Trajectory
+from ocp.solver.nlp import NLPResult
+
+__all__ = ["FineGrid", "Measurement", "RulerSolution", "solve_on_ruler", "RULER_DT_S"]
+
+RULER_DT_S = 0.05  # s: the largest step of the ruler's grid
+_I = {n: i for i, n in enumerate(PARAM_NAMES)}
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """An optimal plan measured on the fine grid.
+
+    Attributes
+    ----------
+    J, acc_max
+        The objectives on the fine grid (J in m^2 s + deg^2 s, acc_max in m/s^2).
+    t_acc_max_s
+        When acc_max occurs, s.
+    J_ocp, acc_max_ocp
+        The same from the OCP (quadrature; largest acceleration at its constraint points).
+    excess
+        ``acc_max / acc_max_ocp - 1``: how far the acceleration between the constraint
+        points exceeds the OCP's (fraction).
+    bound_excess
+        ``acc_max / bound - 1`` for the OCP's acceleration bound (``eps`` when finite,
+        else the epigraph ``a_max``).
+    dt_s
+        Largest step of the grid, s.
+    trajectory
+        The re-flown trajectory on the fine grid.
+    """
+
+    J: float
+    acc_max: float
+    t_acc_max_s: float
+    J_ocp: float
+    acc_max_ocp: float
+    excess: float
+    bound_excess: float
+    dt_s: float
+    trajectory: Trajectory
+
+
+class FineGrid:
+    """Fixed-step RK4 re-flight of landing-OCP plans (build once per OCP, reuse).
+
+    Parameters
+    ----------
+    ocp
+        The landing OCP whose plans are measured.
+    dt
+        Largest step, s; each mesh interval is split into ``ceil(h / dt)`` equal steps.
+    """
+
+    def __init__(self, ocp: LandingOCP, dt: float = RULER_DT_S) -> None:
+        if not 0.0 < dt <= 1.0:
+            raise ValueError(f"ruler step dt = {dt!r} s outside (0, 1]")
+        self.ocp, self.dt = ocp, float(dt)
+        # The NLP's per-point model (JIT-compiled like the NLP): augmented dynamics.
+        point = ocp.nlp.point_function
+        n_v = ocp.problem.n_v
+
+        def f(x, r, p):  # noqa: ANN001, ANN202
+            return point(x, r, ca.MX.zeros(n_v), p)[0]
+
+        x = ca.MX.sym("x", 9)
+        ra, rb = ca.MX.sym("ra", 2), ca.MX.sym("rb", 2)
+        h = ca.MX.sym("h")
+        p = ca.MX.sym("p", len(PARAM_NAMES))
+        k1 = f(x, ra, p)
+        rm = 0.5 * (ra + rb)
+        k2 = f(x + 0.5 * h * k1, rm, p)
+        k3 = f(x + 0.5 * h * k2, rm, p)
+        k4 = f(x + h * k3, rb, p)
+        xn = x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        self._step = ca.Function("rk4", [x, ra, rb, h, p], [xn])
+        self._runs: dict[int, ca.Function] = {}
+
+    def _run_fn(self, n: int) -> ca.Function:
+        if n not in self._runs:
+            self._runs[n] = self._step.mapaccum("fly", n, [0], [0])
+        return self._runs[n]
+
+    def grid(self, result: NLPResult) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Fine times (n+1,), rates at the step starts and ends ((n, 2) each)."""
+        tn, R = result.t_nodes, result.u_nodes
+        ts, ra, rb = [np.zeros(0)], [], []
+        for k in range(tn.size - 1):
+            h = tn[k + 1] - tn[k]
+            m = max(1, int(np.ceil(h / self.dt - 1e-9)))
+            s = np.linspace(0.0, 1.0, m + 1)
+            r = R[k] + np.outer(s, R[k + 1] - R[k])
+            ts.append(tn[k] + h * s[:-1])
+            ra.append(r[:-1])
+            rb.append(r[1:])
+        t = np.append(np.concatenate(ts), tn[-1])
+        return t, np.vstack(ra), np.vstack(rb)
+
+    def fly(self, result: NLPResult) -> Trajectory:
+        """The plan of ``result`` re-flown from its initial state on the fine grid."""
+        t, ra, rb = self.grid(result)
+        n = t.size - 1
+        X = self._run_fn(n)(result.x_nodes[0], ra.T, rb.T, np.diff(t)[None, :], result.params)
+        X = np.column_stack([result.x_nodes[0], np.asarray(X)]).T
+        ws = float(result.params[_I["wind_scale"]])
+        _, out = self.ocp.dyn.evaluate(X[:, :7], X[:, 7:9], ws)
+        Y = np.column_stack([out[k] for k in OUTPUT_NAMES])
+        return Trajectory(t=t, states=X[:, :7], controls=X[:, 7:9], outputs=Y, label="ruler")
+
+    def measure(self, sol: LandingSolution) -> Measurement:
+        """J and acc_max of ``sol``'s plan on the fine grid, against the OCP's."""
+        res = sol.result
+        traj = self.fly(res)
+        p = res.params
+        spec, opt = self.ocp.objective, self.ocp.options
+        if opt.entry == "paper" and opt.free_design:
+            de_ref = float(res.v[self.ocp.problem.static_names.index("delta_e0")])
+        else:
+            de_ref = float(p[_I["delta_e0"]])
+        a0 = float(p[_I["a0"]])
+        L = running_cost(
+            traj["x"], traj["h"], traj["delta_e"], p[_I["x0"]], p[_I["h0"]], a0, de_ref, spec
+        )
+        J = float(np.trapezoid(L, traj.t)) + float(
+            terminal_cost(traj["vx"][-1], traj["vh"][-1], a0, spec)
+        )
+        acc = traj["acc"]
+        k = int(np.argmax(acc))
+        eps = float(p[_I["eps"]])
+        bound = eps if eps < EPS_OFF else float(sol.a_max)
+        return Measurement(
+            J=J,
+            acc_max=float(acc[k]),
+            t_acc_max_s=float(traj.t[k]),
+            J_ocp=float(sol.J),
+            acc_max_ocp=float(sol.acc_max),
+            excess=float(acc[k] / sol.acc_max - 1.0),
+            bound_excess=float(acc[k] / bound - 1.0) if bound > 0 else np.inf,
+            dt_s=self.dt,
+            trajectory=traj,
+        )
+
+
+@dataclass(frozen=True)
+class RulerSolution:
+    """A solve measured on the ruler, after the back-off rounds.
+
+    Attributes
+    ----------
+    solution
+        The last solve.
+    measurement
+        Its fine-grid measurement.
+    rounds
+        Back-off re-solves done (0: the bound held within ``tol`` at once).
+    first_excess
+        ``bound_excess`` of the first solve (before any back-off).
+    iterations
+        IPOPT iterations of all solves.
+    """
+
+    solution: LandingSolution
+    measurement: Measurement
+    rounds: int
+    first_excess: float
+    iterations: int
+
+    @property
+    def design(self) -> tuple[float, float, float, float]:
+        """The design of the solve: the static variables (free design) or parameters."""
+        ocp_v = self.solution.result
+        names = ("alpha0", "mach0", "theta0", "delta_e0")
+        return tuple(float(d) for d in _design_of(ocp_v, names))  # type: ignore[return-value]
+
+
+def _design_of(res: NLPResult, names: tuple[str, ...]) -> np.ndarray:
+    n_v = res.v.size
+    if n_v >= 5:  # free design: a_max, [tf], the four design variables last
+        return np.asarray(res.v[-4:], dtype=float)
+    return np.asarray([res.params[_I[n]] for n in DESIGN_PARAMS], dtype=float)
+
+
+def bound_is_active(params: np.ndarray) -> bool:
+    """Whether the solve has an acceleration bound to enforce: a finite ``eps`` or a
+    weight on acc_max (``w < 1``)."""
+    return bool(params[_I["eps"]] < EPS_OFF or params[_I["w"]] < 1.0)
+
+
+def solve_on_ruler(
+    ocp: LandingOCP,
+    params: np.ndarray,
+    ruler: FineGrid,
+    warm: NLPResult | None = None,
+    tol: float = 0.02,
+    max_rounds: int = 4,
+) -> RulerSolution:
+    """Solve, measure on the ruler, and back the acceleration bound off while the fine-grid
+    acceleration exceeds it by more than ``tol`` (only where a bound is active), at most
+    ``max_rounds`` times and while each round lowers the excess.
+
+    A failed solve is returned as it is (measured from its last iterate); a failed or
+    useless back-off round keeps the previous solve (its ``bound_excess`` tells by how much
+    the bound is exceeded on the ruler: near the least acceleration, where the
+    acceleration between the collocation points is of the size of the bound)."""
+    p = np.array(params, dtype=float)
+    res = ocp.solve(p, warm=warm)
+    sol = make_solution(ocp, res)
+    m = ruler.measure(sol)
+    first, its, rounds = m.bound_excess, sol.iterations, 0
+    while sol.success and bound_is_active(p) and m.bound_excess > tol and rounds < max_rounds:
+        p = p.copy()
+        p[_I["acc_scale"]] = p[_I["acc_scale"]] / (1.0 + m.bound_excess)
+        res2 = ocp.solve(p, warm=sol.result)
+        rounds += 1
+        its += res2.iterations
+        if not res2.success:
+            break
+        sol2 = make_solution(ocp, res2)
+        m2 = ruler.measure(sol2)
+        if m2.bound_excess >= m.bound_excess:
+            break
+        sol, m = sol2, m2
+    return RulerSolution(sol, m, rounds, first, its)

@@ -1,0 +1,150 @@
+"""The ruler (plans re-flown on a 0.05 s grid, bounds backed off) and the entry modes of the
+landing OCP (trimmed entry with a gate, the paper's initial state, free design), on the
+small analytic scenario."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from conftest import TINY
+
+from ocp.config import ConfigError
+from ocp.landing.config import ocp_config
+from ocp.landing.problem import PARAM_NAMES
+from ocp.landing.recipe import build_landing_ocp
+from ocp.landing.ruler import FineGrid, solve_on_ruler
+from ocp.landing.solution import control_history, make_solution
+from ocp.model.objectives import running_cost, terminal_cost
+from ocp.model.simulate import Simulator
+from ocp.scenario import load_scenario, scenario_from_dict
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    path = tmp_path_factory.mktemp("scen") / "tiny.toml"
+    path.write_text(TINY)
+    return load_scenario(path)
+
+
+def _setup(scenario, **options):
+    cfg = ocp_config(scenario)
+    cfg = dataclasses.replace(cfg, options=dataclasses.replace(cfg.options, **options))
+    return build_landing_ocp(scenario, config=cfg)
+
+
+@pytest.fixture(scope="module")
+def trimmed(tiny):
+    return _setup(tiny)
+
+
+@pytest.fixture(scope="module")
+def paper(tiny):
+    return _setup(tiny, entry="paper")
+
+
+def _off_trim(setup):
+    tr = setup.flight.trim
+    return (tr.alpha + np.radians(1.0), tr.mach + 0.005, tr.theta + np.radians(0.5), tr.delta_e)
+
+
+def test_rk4_ruler_matches_cvodes(trimmed):
+    """The fixed-step RK4 re-flight equals CVODES (1e-9) flying the same control history."""
+    sol = trimmed.solve(trimmed.params(weight=1.0))
+    assert sol.success
+    fine = FineGrid(trimmed.ocp).fly(sol.result)
+    assert np.max(np.diff(fine.t)) <= 0.05 + 1e-12
+    ref = Simulator(trimmed.ocp.dyn).run(
+        sol.result.x_nodes[0, :7], fine.t, control_history(sol.result, per_interval=50)
+    )
+    assert np.max(np.abs(fine["h"] - ref["h"])) < 5e-3
+    assert np.max(np.abs(fine["V"] - ref["V"])) < 1e-3
+    assert np.max(np.abs(fine["acc"] - ref["acc"])) < 2e-3
+
+
+def test_ruler_J_is_the_papers_J_on_the_fine_grid(trimmed):
+    """J recomputed by hand (trapezoid of the integrand, terminal penalty) from the re-flown
+    trajectory, with the NLP's references, equals the measurement."""
+    sol = trimmed.solve(trimmed.params(weight=1.0))
+    m = FineGrid(trimmed.ocp).measure(sol)
+    t, p = m.trajectory, sol.result.params
+    ix = {n: i for i, n in enumerate(PARAM_NAMES)}
+    spec = trimmed.ocp.objective
+    L = running_cost(
+        t["x"], t["h"], t["delta_e"], p[ix["x0"]], p[ix["h0"]], p[ix["a0"]], p[ix["delta_e0"]], spec
+    )
+    J = np.trapezoid(L, t.t) + terminal_cost(t["vx"][-1], t["vh"][-1], p[ix["a0"]], spec)
+    assert m.J == pytest.approx(float(J), rel=1e-12)
+    assert m.acc_max == pytest.approx(float(np.max(t["acc"])))
+    assert m.J == pytest.approx(sol.J, rel=0.2)  # the same plan, another quadrature
+
+
+def test_backoff_enforces_the_bound_between_collocation_points(trimmed):
+    """On a coarse mesh (2.5 s intervals) the acc-only optimum exceeds its bound between
+    the constraint points by far more than 2 %; the back-off rounds bring it within 2 %."""
+    p = trimmed.params(weight=0.0)
+    rs = solve_on_ruler(trimmed.ocp, p, FineGrid(trimmed.ocp))
+    assert rs.solution.success
+    assert rs.first_excess > 0.02 and rs.rounds >= 1
+    assert rs.measurement.bound_excess <= 0.02
+    # and the eps bound: J subject to acc <= eps holds on the fine grid
+    eps = 1.2 * rs.measurement.acc_max
+    rs2 = solve_on_ruler(trimmed.ocp, trimmed.params(weight=1.0, eps=eps), FineGrid(trimmed.ocp))
+    assert rs2.solution.success and rs2.measurement.acc_max <= eps * 1.02
+
+
+def test_trimmed_entry_is_steady_and_passes_the_gate(trimmed):
+    design = _off_trim(trimmed)
+    sol = make_solution(trimmed.ocp, trimmed.ocp.solve(trimmed.params(design, weight=1.0)))
+    assert sol.success, sol.status
+    res = sol.result
+    _, out = trimmed.ocp.dyn.evaluate(res.x_nodes[0, :7], res.x_nodes[0, 7:9], 1.0)
+    assert float(out["acc"]) < 1e-6  # no acceleration at t = 0
+    assert abs(res.x_nodes[0, 5]) < 1e-9  # no pitch rate
+    assert float(out["mach"]) == pytest.approx(design[1], abs=1e-8)
+    gamma0 = float(out["gamma"])  # the approach's glide slope
+    assert gamma0 == pytest.approx(-trimmed.flight.scenario.approach.glide_slope, abs=1e-7)
+    k = trimmed.ocp.nlp.interior_node
+    assert res.t_nodes[k] == pytest.approx(5.0)  # 6 s gate, nearest node of the 2.5 s mesh
+    _, gate = trimmed.ocp.dyn.evaluate(res.x_nodes[k, :7], res.x_nodes[k, 7:9], 1.0)
+    assert float(gate["alpha"]) == pytest.approx(design[0], abs=1e-6)
+    assert res.x_nodes[k, 4] == pytest.approx(design[2], abs=1e-6)
+    assert res.x_nodes[k, 7] == pytest.approx(design[3], abs=1e-6)
+
+
+def test_paper_entry_fixes_the_initial_acceleration(paper):
+    """The paper's literal reading: the untrimmed design is the initial state, and its
+    acceleration at t = 0 is what it is, whatever the controls do."""
+    design = _off_trim(paper)
+    p = paper.params(design, weight=0.0)
+    sol = paper.solve(p)
+    assert sol.success
+    x0 = p[:7]
+    _, out = paper.ocp.dyn.evaluate(x0, np.array([design[3], paper.flight.trim.throttle]), 1.0)
+    assert float(out["acc"]) > 0.5
+    assert sol.acc_max == pytest.approx(float(out["acc"]), rel=1e-6)
+    assert sol.trajectory.t[np.argmax(sol.trajectory["acc"])] == 0.0
+
+
+def test_free_design_stays_in_its_box_and_beats_the_fixed_start(tiny, trimmed):
+    box_lo = (0.03, 0.19, -0.02, -0.2)
+    box_hi = (0.12, 0.23, 0.07, -0.06)
+    free = _setup(tiny, free_design=True, design_lower=box_lo, design_upper=box_hi)
+    start = tuple(0.5 * (np.array(box_lo) + np.array(box_hi)))
+    fixed = trimmed.solve(trimmed.params(start, weight=1.0))
+    sol = free.solve(free.params(start, weight=1.0))
+    assert sol.success and fixed.success
+    d = sol.result.v[-4:]
+    assert np.all(d >= np.array(box_lo) - 1e-9) and np.all(d <= np.array(box_hi) + 1e-9)
+    assert sol.J <= fixed.J + 1e-9
+
+
+def test_entry_key_is_checked(tiny):
+    doc = dict(tiny.raw)
+    doc["ocp"] = {**doc.get("ocp", {}), "entry": "sideways"}
+    with pytest.raises(ConfigError, match="ocp.entry"):
+        ocp_config(scenario_from_dict(doc))
+    doc["ocp"] = {**doc.get("ocp", {}), "entry": "paper", "entry_s": "3 s"}
+    cfg = ocp_config(scenario_from_dict(doc))
+    assert cfg.options.entry == "paper" and cfg.options.entry_s == 3.0
