@@ -156,9 +156,11 @@ def plot_run(
     store,
     names: Sequence[str],
     norm: Normalization = DEFAULT_NORMALIZATION,  # noqa: ANN001
+    exact=None,  # noqa: ANN001
 ) -> list[Path]:
-    """The figures of one run folder: front, parallel coordinates, hypervolume history,
-    and (with enough samples) the Sobol indices."""
+    """The figures of one run folder: front (with the exact front of ``exact``, a run
+    store, beside it), parallel coordinates, hypervolume history, and (with enough
+    samples) the Sobol indices."""
     s = store.settings
     recs = store.records()
     ok = [r for r in recs if r.success]
@@ -166,9 +168,18 @@ def plot_run(
     method = s["method"]
     F = np.array([r.objectives for r in ok]).reshape(-1, 2)
     X = np.array([r.x for r in ok]).reshape(-1, len(names))
-    paths = [plot_fronts({method: F}, folder / "front.png", method, {method: F})]
-    lo = np.array([*s["box_lower"], *([s["w_bounds"][0]] if len(names) == 5 else [])])
-    hi = np.array([*s["box_upper"], *([s["w_bounds"][1]] if len(names) == 5 else [])])
+    fronts = {method: F}
+    if exact is not None:
+        fronts["exact"] = np.array([r.objectives for r in exact.records() if r.success])
+    paths = [plot_fronts(fronts, folder / "front.png", method, {method: F})]
+    lo, hi = np.array(s["box_lower"], float), np.array(s["box_upper"], float)
+    if len(names) == 5:
+        if names[4] == "w":
+            fifth = s["w_bounds"]
+        else:  # eps: the range of the evaluations
+            col = X[:, 4][np.isfinite(X[:, 4])] if X.size else np.zeros(0)
+            fifth = (float(col.min()), float(col.max()) + 1e-9) if col.size else (0.0, 1.0)
+        lo, hi = np.append(lo, fifth[0]), np.append(hi, fifth[1])
     paths.append(plot_parallel(X, F, names, lo, hi, folder / "parallel.png", method))
     counts, wall, hv = history(recs, norm)
     paths.append(
@@ -176,7 +187,7 @@ def plot_run(
             {method: (counts, hv)}, folder / "hypervolume.png", "model evaluations", method
         )
     )
-    if not method.endswith("sweep") and len(ok) >= 2 * len(names) + 2:
+    if method not in ("exact", "eps-sweep", "weighted-sweep") and len(ok) >= 2 * len(names) + 2:
         try:
             sJ, sa = design_sensitivity(ok, names, lo, hi, n=2048, seed=0)
         except (ValueError, np.linalg.LinAlgError):

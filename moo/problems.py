@@ -2,18 +2,22 @@
 paper's fixed-control problem, their evaluators (built once per process) and the pymoo
 problem definitions.
 
-OCP in the loop (``kind="ocp"``): the design is ``(alpha0, mach0, theta0, delta_e0, w)``.
-The initial state comes from :func:`ocp.dynamics.state_from_paper_variables` with the
-scenario's ``h0``/``x0`` and its wind; the initial throttle is the trim throttle of the
-scenario's approach (the throttle of the steady glide at the approach speed, also what the
-paper's fixed-control flight holds).  The prebuilt :class:`ocp.landing.LandingOCP` is
-re-solved with weight ``w`` of ``J / J_ref`` against ``acc_max / acc_ref``; the objectives
-are ``(J, acc_max)`` of the optimal trajectory.  An IPOPT failure is infeasible and
-recorded with its status.
+OCP in the loop (``kind="ocp"``): the design is ``(alpha0, mach0, theta0, delta_e0, w)``
+(or ``eps`` instead of ``w``: ``ProblemSpec.fifth``).  How the four design variables start
+the approach is the scenario's ``[ocp] entry`` (:mod:`ocp.landing.problem`: a trimmed
+entry with a gate by default, the paper's initial state with ``"paper"``).  The prebuilt
+:class:`ocp.landing.LandingOCP` is re-solved with weight ``w`` of ``J / J_ref`` against
+``acc_max / acc_ref``, the references being the scenario's anchors carried by the task
+(``EvalTask.J_ref``/``acc_ref``, from :mod:`moo.anchors`), or with ``w = 1`` and the bound
+``eps``.  The objectives ``(J, acc_max)`` are measured on the ruler
+(:mod:`ocp.landing.ruler`: the plan re-flown on a 0.05 s grid, the acceleration bound
+backed off where it is exceeded between the collocation points).  An IPOPT failure is
+infeasible and recorded with its status.
 
 Fixed control (``kind="fixed-control"``): the design is ``(alpha0, mach0, theta0,
 delta_e0)``, the aircraft flies with the elevator held at ``delta_e0`` and the trim
-throttle (:func:`ocp.fixed_control.fixed_control_run`), the paper's evaluation.
+throttle (:func:`ocp.fixed_control.fixed_control_run`), the paper's evaluation, on an
+output grid of at most the ruler's 0.05 s.
 """
 
 from __future__ import annotations
@@ -24,17 +28,19 @@ import os
 import threading
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
 import numpy as np
 from pymoo.core.problem import Problem
 
+from ocp.landing.config import ocp_config
 from ocp.landing.design import DESIGN_NAMES, DesignBox
 from ocp.landing.fixed_control import PaperDesign, fixed_control_run
-from ocp.landing.problem import PARAM_NAMES
+from ocp.landing.problem import EPS_OFF, PARAM_NAMES
 from ocp.landing.recipe import build_landing_ocp, flight_setup
-from ocp.landing.solution import make_solution
+from ocp.landing.ruler import RULER_DT_S, FineGrid, solve_on_ruler
+from ocp.landing.weights import nlp_refs
 from ocp.model.simulate import Simulator
 from ocp.scenario import Scenario, scenario_from_dict
 from ocp.solver.nlp import NLPResult
@@ -46,6 +52,8 @@ __all__ = [
     "OCPEvaluator",
     "FixedControlEvaluator",
     "get_evaluator",
+    "evaluator_class",
+    "ExactEvaluator",
     "run_task",
     "pymoo_problem",
     "encode_warm",
@@ -56,7 +64,7 @@ __all__ = [
 ]
 
 FAILED_F = (1e12, 1e3)  # objectives given to pymoo for a failed evaluation (G > 0)
-Kind = Literal["ocp", "fixed-control"]
+Kind = Literal["ocp", "fixed-control", "exact"]
 
 
 @dataclass(frozen=True)
@@ -77,6 +85,11 @@ class ProblemSpec:
         Bounds of the weight ``w`` (OCP only).
     wind_scale
         Wind multiplier (0 = still air).
+    fifth
+        The fifth OCP design variable: ``"w"`` (weight of J) or ``"eps"`` (acceleration
+        bound, m/s^2, with ``w = 1``).
+    eps_bounds
+        Bounds of ``eps`` when it is the fifth variable, m/s^2 (from the anchors).
     """
 
     kind: Kind
@@ -85,29 +98,40 @@ class ProblemSpec:
     box: DesignBox
     w_bounds: tuple[float, float] = (0.0, 1.0)
     wind_scale: float = 1.0
+    fifth: Literal["w", "eps"] = "w"
+    eps_bounds: tuple[float, float] = (0.0, 0.0)
 
     def __post_init__(self) -> None:
-        if self.kind not in ("ocp", "fixed-control"):
-            raise ValueError(f"kind {self.kind!r} not allowed; allowed 'ocp', 'fixed-control'")
+        if self.kind not in ("ocp", "fixed-control", "exact"):
+            raise ValueError(
+                f"kind {self.kind!r} not allowed; allowed 'ocp', 'fixed-control', 'exact'"
+            )
         lo, hi = self.w_bounds
         if not 0.0 <= lo <= hi <= 1.0:
             raise ValueError(f"w bounds {self.w_bounds!r} must satisfy 0 <= lo <= hi <= 1")
         if not 0.0 <= self.wind_scale <= 10.0:
             raise ValueError(f"wind_scale = {self.wind_scale!r} outside [0, 10]")
+        if self.fifth not in ("w", "eps"):
+            raise ValueError(f"fifth = {self.fifth!r} not allowed; allowed 'w', 'eps'")
+
+    @property
+    def fifth_bounds(self) -> tuple[float, float]:
+        """Bounds of the fifth OCP design variable."""
+        return self.w_bounds if self.fifth == "w" else self.eps_bounds
 
     @property
     def names(self) -> tuple[str, ...]:
-        return (*DESIGN_NAMES, "w") if self.kind == "ocp" else DESIGN_NAMES
+        return DESIGN_NAMES if self.kind == "fixed-control" else (*DESIGN_NAMES, self.fifth)
 
     @property
     def lower(self) -> np.ndarray:
         lo = self.box.lower_array
-        return np.append(lo, self.w_bounds[0]) if self.kind == "ocp" else lo
+        return lo if self.kind == "fixed-control" else np.append(lo, self.fifth_bounds[0])
 
     @property
     def upper(self) -> np.ndarray:
         hi = self.box.upper_array
-        return np.append(hi, self.w_bounds[1]) if self.kind == "ocp" else hi
+        return hi if self.kind == "fixed-control" else np.append(hi, self.fifth_bounds[1])
 
     @property
     def key(self) -> str:
@@ -121,6 +145,7 @@ class ProblemSpec:
                 list(self.box.upper),
                 list(self.w_bounds),
                 self.wind_scale,
+                self.fifth,
             ],
             sort_keys=True,
             default=str,
@@ -133,7 +158,11 @@ class ProblemSpec:
 
 @dataclass(frozen=True)
 class EvalTask:
-    """One evaluation to run: its key, position, design and optional warm start."""
+    """One evaluation to run: its key, position, design and optional warm start.
+
+    ``w`` and ``eps`` override the design's fifth variable; ``J_ref`` and ``acc_ref`` are
+    the normalizations of the weighted objective (the anchors' ranges; ``None``: the
+    scenario's ``[ocp]`` values)."""
 
     key: str
     generation: int
@@ -143,6 +172,8 @@ class EvalTask:
     warm: bytes | None = None
     w: float | None = None
     eps: float | None = None
+    J_ref: float | None = None
+    acc_ref: float | None = None
 
 
 @dataclass(frozen=True)
@@ -238,61 +269,128 @@ class _Base:
 
 
 class OCPEvaluator(_Base):
-    """The landing OCP built once, re-solved per design (warm-started when given)."""
+    """The landing OCP built once, re-solved per design (warm-started when given) and
+    measured on the ruler."""
 
     def __init__(self, spec: ProblemSpec) -> None:
         super().__init__(spec)
         self.setup = build_landing_ocp(self.scenario, flight=self.flight)
         self.cfg = self.setup.config
         self.ocp = self.setup.ocp
+        self.ruler = FineGrid(self.ocp)
         self.build_s = self.ocp.nlp.build_s
 
-    def params(self, x: np.ndarray, w: float | None = None, eps: float | None = None):
-        """NLP parameters for design ``x`` (4 or 5 entries; ``w`` overrides ``x[4]``)."""
-        weight = float(x[4]) if w is None else float(w)
+    def params(
+        self,
+        x: np.ndarray,
+        w: float | None = None,
+        eps: float | None = None,
+        J_ref: float | None = None,
+        acc_ref: float | None = None,
+    ) -> np.ndarray:
+        """NLP parameters for design ``x`` (4 or 5 entries; ``w``/``eps`` override
+        ``x[4]``)."""
+        if w is None and eps is None:
+            if self.spec.fifth == "eps" and len(x) > 4:
+                w, eps = 1.0, float(x[4])
+            else:
+                w = float(x[4])
+        weight = 1.0 if w is None else float(w)
+        if J_ref is not None and acc_ref is not None:  # the anchors' ranges
+            opts = self.cfg.options
+            J_ref, acc_ref = nlp_refs(weight, J_ref, acc_ref, opts.J_ref, opts.acc_ref)
         return self.setup.params(
-            (x[0], x[1], x[2], x[3]), weight=weight, eps=eps, wind_scale=self.spec.wind_scale
+            (x[0], x[1], x[2], x[3]),
+            weight=weight,
+            eps=eps,
+            wind_scale=self.spec.wind_scale,
+            J_ref=J_ref,
+            acc_ref=acc_ref,
         )
 
     def solve(self, task: EvalTask, w: float | None = None, eps: float | None = None) -> EvalResult:
         """Solve the OCP for ``task`` (optionally with a given ``w`` and ``eps``)."""
         t0 = time.perf_counter()
         try:
-            p = self.params(np.asarray(task.x, float), w=w, eps=eps)
+            p = self.params(np.asarray(task.x, float), w, eps, task.J_ref, task.acc_ref)
             warm = decode_warm(task.warm, p) if task.warm is not None else None
             if warm is not None and warm.z.size != self.ocp.nlp.n_z:
                 warm = None
             with self.lock:
-                res = self.ocp.solve(p, warm=warm)
-            sol = make_solution(self.ocp, res)
+                rs = solve_on_ruler(self.ocp, p, self.ruler, warm=warm)
         except (ValueError, RuntimeError, ArithmeticError) as exc:
             return self._fail(task, f"error: {exc}".splitlines()[0][:200], t0)
-        ok = bool(sol.success and np.isfinite(sol.J) and np.isfinite(sol.acc_max))
+        sol, m = rs.solution, rs.measurement
+        ok = bool(sol.success and np.isfinite(m.J) and np.isfinite(m.acc_max))
         return EvalResult(
             task.key,
             task.generation,
             task.index,
             np.asarray(task.x, float),
-            float(sol.J),
-            float(sol.acc_max),
+            float(m.J),
+            float(m.acc_max),
             sol.status,
             ok,
-            int(sol.iterations),
+            int(rs.iterations),
             time.perf_counter() - t0,
             task.warm_key if warm is not None else None,
             {
                 "pid": os.getpid(),
                 "w": float(p[PARAM_NAMES.index("w")]),
-                "eps": eps,
+                "eps": (
+                    None
+                    if p[PARAM_NAMES.index("eps")] >= EPS_OFF
+                    else float(p[PARAM_NAMES.index("eps")])
+                ),
                 "solve_s": sol.solve_s,
                 "max_violation": sol.max_violation,
-                "h_min": float(np.min(sol.trajectory["h"])),
+                "h_min": float(np.min(m.trajectory["h"])),
+                "J_ocp": m.J_ocp,
+                "acc_max_ocp": m.acc_max_ocp,
+                "t_acc_max_s": m.t_acc_max_s,
+                "acc_excess": m.excess,
+                "bound_excess_first": rs.first_excess,
+                "bound_excess": m.bound_excess,
+                "backoff_rounds": rs.rounds,
+                "design": list(rs.design),
+                "params": [float(v) for v in rs.solution.result.params],
             },
-            encode_warm(res) if ok else None,
+            encode_warm(sol.result) if ok else None,
         )
 
     def evaluate(self, task: EvalTask) -> EvalResult:
         return self.solve(task, w=task.w, eps=task.eps)
+
+
+class ExactEvaluator(OCPEvaluator):
+    """The landing OCP with the four design variables as bounded decision variables (the
+    design box): one solve optimizes design and controls together.  The task's design is
+    the initial guess; the result's ``x`` is the optimal design and ``eps``."""
+
+    def __init__(self, spec: ProblemSpec) -> None:
+        _Base.__init__(self, spec)
+        cfg = ocp_config(self.scenario)
+        opts = replace(
+            cfg.options,
+            free_design=True,
+            design_lower=tuple(spec.box.lower),
+            design_upper=tuple(spec.box.upper),
+        )
+        self.setup = build_landing_ocp(
+            self.scenario, flight=self.flight, config=replace(cfg, options=opts)
+        )
+        self.cfg = self.setup.config
+        self.ocp = self.setup.ocp
+        self.ruler = FineGrid(self.ocp)
+        self.build_s = self.ocp.nlp.build_s
+
+    def evaluate(self, task: EvalTask) -> EvalResult:
+        res = self.solve(task, w=task.w, eps=task.eps)
+        if not res.success:
+            return res
+        eps = res.extra.get("eps")
+        x = np.append(np.asarray(res.extra["design"], float), np.nan if eps is None else eps)
+        return replace(res, x=x)
 
 
 class FixedControlEvaluator(_Base):
@@ -302,6 +400,10 @@ class FixedControlEvaluator(_Base):
         super().__init__(spec)
         self.sim = Simulator(self.dyn)
         self.build_s = 0.0
+        # The ruler's grid: the approach's output grid, refined to at most 0.05 s.
+        ap = self.scenario.approach
+        n = int(np.ceil((ap.duration - 1e-9) / min(ap.dt, RULER_DT_S)))
+        self.time_grid = np.linspace(0.0, ap.duration, n + 1)
 
     def evaluate(self, task: EvalTask) -> EvalResult:
         t0 = time.perf_counter()
@@ -315,7 +417,7 @@ class FixedControlEvaluator(_Base):
                     PaperDesign(*x[:4]),
                     self.trim.throttle,
                     ap.h0,
-                    ap.time_grid,
+                    self.time_grid,
                     self.scenario.objective,
                     x0=ap.x0,
                     wind_scale=self.spec.wind_scale,
@@ -355,7 +457,11 @@ class FixedControlEvaluator(_Base):
             0,
             elapsed,
             None,
-            {"pid": os.getpid(), "h_min": h_min},
+            {
+                "pid": os.getpid(),
+                "h_min": h_min,
+                "t_acc_max_s": float(run.trajectory.t[int(np.argmax(run.trajectory["acc"]))]),
+            },
         )
 
 
@@ -368,8 +474,14 @@ def constraint_violation(success: bool, extra: Mapping[str, Any] | None) -> floa
     return float((extra or {}).get("violation", 1.0))
 
 
+_EVALUATORS = {"ocp": OCPEvaluator, "exact": ExactEvaluator, "fixed-control": FixedControlEvaluator}
 _CACHE: dict[str, OCPEvaluator | FixedControlEvaluator] = {}
 _CACHE_LOCK = threading.Lock()
+
+
+def evaluator_class(spec: ProblemSpec) -> type[OCPEvaluator] | type[FixedControlEvaluator]:
+    """The evaluator class of ``spec.kind``."""
+    return _EVALUATORS[spec.kind]
 
 
 def get_evaluator(spec: ProblemSpec) -> OCPEvaluator | FixedControlEvaluator:
@@ -377,7 +489,7 @@ def get_evaluator(spec: ProblemSpec) -> OCPEvaluator | FixedControlEvaluator:
     with _CACHE_LOCK:
         ev = _CACHE.get(spec.key)
         if ev is None:
-            ev = OCPEvaluator(spec) if spec.kind == "ocp" else FixedControlEvaluator(spec)
+            ev = _EVALUATORS[spec.kind](spec)
             _CACHE[spec.key] = ev
         return ev
 

@@ -12,10 +12,13 @@ Epsilon-constraint sweep (``eps-sweep``), ``n`` evaluations:
 Every point of the sweep is Pareto-optimal for the OCP from the trim (J minimal for its
 acceleration bound), also in the non-convex parts of the front.
 
-Weighted-sum sweep (``weighted-sweep``): minimize ``w J / J_ref + (1 - w) acc_max /
-acc_ref`` for ``n`` weights from 1 down to 0, warm-started along the sweep.  It only
-finds points on the convex hull of the front: where the front is not convex, weights
-jump across it and the points bunch (compare the two in ``landing-opt compare``).
+Weighted-sum sweep (``weighted-sweep``): first the three anchors (:mod:`moo.anchors`),
+then minimize ``w J / J_range + (1 - w) acc_max / acc_range`` (the anchors' ranges) for
+``n`` weights from 1 down to ``W_LAST = 1e-3``, warm-started along the sweep.  The last
+weight is not 0: at ``w = 0`` J is free and the optimum only weakly Pareto-optimal (J of
+1e3 where the front ends near 36).  It only finds points on the convex hull of the front:
+where the front is not convex, weights jump across it and the points bunch (compare the
+two in ``landing-opt compare``).
 
 The sweeps are a chain of warm starts, so they run sequentially in this process
 (``--workers`` and ``--scheduler`` do not apply).
@@ -30,7 +33,7 @@ import numpy as np
 from moo.problems import EvalTask, get_evaluator
 from moo.store import EvalRecord
 
-__all__ = ["run_sweep", "eps_grid", "weight_grid"]
+__all__ = ["run_sweep", "eps_grid", "weight_grid", "W_LAST"]
 
 
 def eps_grid(acc_J: float, acc_min: float, n: int) -> np.ndarray:
@@ -42,11 +45,14 @@ def eps_grid(acc_J: float, acc_min: float, n: int) -> np.ndarray:
     return np.linspace(hi, lo, n + 1)[1:]
 
 
+W_LAST = 1e-3  # the last weight of the weighted sweep (w = 0 leaves J free)
+
+
 def weight_grid(n: int) -> np.ndarray:
-    """``n`` weights of J from 1 to 0."""
+    """``n`` weights of J from 1 down to :data:`W_LAST`."""
     if n < 2:
         raise ValueError(f"n = {n} must be at least 2")
-    return np.linspace(1.0, 0.0, n)
+    return np.linspace(1.0, W_LAST, n)
 
 
 def _task(

@@ -12,7 +12,8 @@ SHARED = REPO.parent / "shared"
 EXAMPLE_AIRCRAFT = REPO / "ocp" / "data" / "example_aircraft.toml"
 
 # A small, fast scenario for the multiobjective tests: 30 s through a short microburst,
-# the symbolic 737 (no database build), 12 mesh intervals.
+# the symbolic 737 (no database build), 12 mesh intervals; pareto without the exact front
+# (tests/test_exact_front.py runs it).  [moo] stays the last table: tests append keys to it.
 TINY = """
 [scenario]
 name = "tiny"
@@ -28,6 +29,8 @@ X1 = "500 m"
 XL = "2000 m"
 [ocp]
 intervals = 12
+[moo]
+exact_front = false
 """
 
 

@@ -163,7 +163,7 @@ def world(tmp_path_factory) -> dict[str, Path]:
         "binary": b"\xff\xfe\x00\x01garbage",
         "empty_toml": b"",
         "syntax": b"[ocp]\nN = = 1\n",
-        "badkey": (TINY + "[moo]\npop = 'many'\n").encode(),
+        "badkey": (TINY + "pop = 'many'\n").encode(),
         "afile": b"x",
         "noaircraft": (TINY + "[aircraft]\nmodel = 'nowhere.toml'\n").encode(),
     }.items():

@@ -18,6 +18,11 @@ RUN_KEYS = {
     "n_pareto",
     "hypervolume",
     "wall_s",
+    "front_acc_max_at_start",
+    "anchors",
+    "exact_run_dir",
+    "igd_to_exact",
+    "dominating_exact",
 }
 
 
@@ -39,7 +44,7 @@ def test_pareto_baseline_sweep_status_report(cli, tmp_path):
     budget = ["--pop", "4", "--generations", "1", "--workers", "1", "--json", "--no-progress"]
     code, p, _ = cli("pareto", "SCEN", "--out", str(tmp_path / "p"), *budget)
     assert code == 0 and set(p) == RUN_KEYS and p["method"] == "ocp-nsga2"
-    assert p["evaluations_total"] == 4
+    assert p["evaluations_total"] == 3 + 4  # the anchors, then the designs
     code, b, _ = cli("baseline", "SCEN", "--out", str(tmp_path / "b"), *budget)
     assert code == 0 and set(b) == RUN_KEYS and b["method"] == "ga-baseline"
     code, k, _ = cli(
@@ -52,13 +57,13 @@ def test_pareto_baseline_sweep_status_report(cli, tmp_path):
     assert code == 0 and st == {
         "run_dir": str(tmp_path / "p"),
         "method": "ocp-nsga2",
-        "evaluations_done": 4,
+        "evaluations_done": 7,
         "failed": 0,
         "finished": True,
     }
     # resuming a finished run evaluates nothing new
     code, r, _ = cli("pareto", "--resume", str(tmp_path / "p"), *budget)
-    assert code == 0 and r["evaluations_new"] == 0 and r["evaluations_total"] == 4
+    assert code == 0 and r["evaluations_new"] == 0 and r["evaluations_total"] == 7
     code, rep, _ = cli("report", str(tmp_path / "p"), "--json")
     page = (tmp_path / "p" / "report.html").read_text()
     assert code == 0 and rep["report"].endswith("report.html")
@@ -98,7 +103,7 @@ def test_errors_exit_2_in_one_line(cli, tmp_path):
     code, _, err = cli("status", str(tmp_path / "none"))
     assert code == 2 and "not a run folder" in err and len(err.strip().splitlines()) == 1
     bad = tmp_path / "bad.toml"
-    bad.write_text(TINY + "[moo]\nseed = -1\n")
+    bad.write_text(TINY + "seed = -1\n")
     code, _, err = cli("pareto", str(bad), "--out", str(tmp_path / "x"), "--no-progress")
     assert code == 2 and "moo.seed" in err
     (tmp_path / "p").mkdir()

@@ -37,18 +37,21 @@ def test_pareto_run_writes_front_trajectories_and_validates(tmp_path):
     assert len(files) == s["n_pareto"] >= 1
     keys = [row["key"] for row in csv.DictReader((out / "pareto.csv").open())]
     assert sorted(f.stem for f in files) == sorted(keys)
-    # Each trajectory is its evaluation's optimum: its J (trapezoid on the collocation
-    # points instead of Simpson) and acc_max match the stored objectives.
+    # Each trajectory is its evaluation's optimum re-flown on the ruler (0.05 s): its J
+    # (recomputed here by ocp.model.objectives, reference elevator the trimmed approach's,
+    # as the trimmed entry defines J) and acc_max are the stored objectives.
+    from ocp.landing.recipe import flight_setup
     from ocp.model.objectives import objectives
 
     sc = load_scenario(path)
+    de_ref = flight_setup(sc).trim.delta_e
     rows = {r["key"]: r for r in csv.DictReader((out / "pareto.csv").open())}
     for f in files:
         traj = Trajectory.from_csv(f)
-        assert traj.t[-1] > 29.0
-        o = objectives(traj, sc.objective, delta_e0=float(rows[f.stem]["delta_e0"]))
-        assert o.J == pytest.approx(float(rows[f.stem]["J"]), rel=0.05)
-        assert o.acc_max == pytest.approx(float(rows[f.stem]["acc_max"]), rel=1e-3)
+        assert traj.t[-1] > 29.0 and np.max(np.diff(traj.t)) <= 0.05 + 1e-9
+        o = objectives(traj, sc.objective, delta_e0=de_ref)
+        assert o.J == pytest.approx(float(rows[f.stem]["J"]), rel=1e-4)  # CSV: 10 digits
+        assert o.acc_max == pytest.approx(float(rows[f.stem]["acc_max"]), rel=1e-6)
     assert (out / "solution.csv").exists()
     result = validate_run(out, all_points=True, plots=False)
     assert len(result.rows) == len(files) + 1

@@ -20,7 +20,7 @@ from moo.store import RunStore
 # The landing-opt command line, in a child process that the test can kill.
 LAUNCH = "import sys, moo.cli; sys.exit(moo.cli.main(sys.argv[1:]))"
 BUDGET = ["--pop", "6", "--generations", "4", "--seed", "5", "--workers", "1", "--no-progress"]
-TOTAL = 24
+TOTAL = 3 + 24  # the anchors, then 6 x 4 designs
 
 
 def _count(db: Path) -> int:

@@ -69,7 +69,7 @@ def _non_dominated_keys(folder):
 # Measured (this repository, CasADi/IPOPT of the dev venv, 2 cores) for TINY, pop 6, 2 generations,
 # seed 3.  The tolerance 1e-3 admits J changes of ~3 % on another BLAS/platform; another
 # front (another optimum, objective or normalization) moves the value by more.
-HV_OCP_NSGA2 = 0.5395083
+HV_OCP_NSGA2 = 0.5617505  # trimmed entry, anchors, ruler (0.5395083 before: paper entry)
 HV_GA_BASELINE = 0.1754354
 
 
@@ -82,21 +82,25 @@ def serial_run(tiny, tmp_path_factory):
 
 def test_ocp_run_summary_and_warm_starts(serial_run):
     out, s = serial_run
-    assert s["evaluations_total"] == 12 and s["evaluations_new"] == 12
+    # 3 anchors (moo.anchors) + 6 x 2 designs
+    assert s["evaluations_total"] == 15 and s["evaluations_new"] == 15
     assert s["failed"] == 0
+    assert set(s["anchors"]) == {"J_utopia", "acc_nadir", "acc_utopia", "J_nadir"}
     # The stored front (pareto.csv) is the non-dominated set of the evaluations, and the
     # summary's hypervolume is that front's area, recomputed here without moo.metrics.
     with (out / "pareto.csv").open() as fh:
         front = list(csv.DictReader(fh))
     assert {r["key"] for r in front} == _non_dominated_keys(out)
-    assert s["n_pareto"] == len(front) == 4
+    assert s["n_pareto"] == len(front) == 3  # the anchors: 12 random gates cost more
     F = np.array([[float(r["J"]), float(r["acc_max"])] for r in front])
     assert s["hypervolume"] == pytest.approx(_hv_by_hand(F), abs=1e-8)  # CSV: 10 digits
     assert s["hypervolume"] == pytest.approx(HV_OCP_NSGA2, abs=1e-3)
     rows = _rows(out)
-    # generation 0 cold, generation 1 warm-started from generation 0 only
-    assert all(r[5] is None for k, r in rows.items() if k.startswith("g0000"))
-    assert all(r[5].startswith("g0000") for k, r in rows.items() if k.startswith("g0001"))
+    # generation 0 warm-started from the anchors, generation 1 from generations < 1
+    assert all(r[5].startswith("anchor-") for k, r in rows.items() if k.startswith("g0000"))
+    assert all(
+        r[5].startswith(("anchor-", "g0000")) for k, r in rows.items() if k.startswith("g0001")
+    )
     assert (out / "pareto.csv").exists() and (out / "settings.json").exists()
 
 
@@ -106,7 +110,7 @@ def test_results_do_not_depend_on_workers(serial_run, tiny, tmp_path):
     s2 = run_study(
         tiny, "ocp-nsga2", tmp_path / "two", workers=2, plots=False, pop=6, generations=2, seed=3
     )
-    assert s2["evaluations_total"] == 12
+    assert s2["evaluations_total"] == 15
     assert _rows(tmp_path / "two") == _rows(out)
 
 
@@ -130,7 +134,7 @@ def test_dask_cluster_gives_the_pool_results(serial_run, tiny, tmp_path):
         )
         with distributed.Client(cluster) as client:
             worker_pids = set(client.run(os.getpid).values())
-    assert s["evaluations_total"] == 12
+    assert s["evaluations_total"] == 15
     assert _rows(tmp_path / "dask") == _rows(out)
     # ... and the evaluations really ran on the cluster's worker processes.
     with RunStore.open(tmp_path / "dask") as st:
@@ -157,7 +161,8 @@ def test_failed_solves_are_recorded_not_fatal(tiny, tmp_path):
     path.write_text(TINY + "[solver]\nmax_iter = 3\n")
     sc = load_scenario(path)
     s = run_study(sc, "ocp-nsga2", tmp_path / "hard", workers=1, plots=False, pop=4, generations=1)
-    assert s["evaluations_total"] == 4 and s["failed"] == 4
+    # the anchors fail too (the run keeps the [ocp] normalizations and says so: anchors None)
+    assert s["evaluations_total"] == 2 + 4 and s["failed"] == 6 and s["anchors"] is None
     with RunStore.open(tmp_path / "hard") as st:
         statuses = {r.status for r in st.records()}
     assert statuses == {"Maximum_Iterations_Exceeded"}
@@ -176,24 +181,26 @@ def test_sweeps_and_kriging_baseline(tiny, tmp_path):
     assert e["evaluations_total"] == 6 and e["failed"] == 0 and e["n_pareto"] >= 5
     with RunStore.open(tmp_path / "eps") as st:
         recs = {r.key: r for r in st.records()}
-    # each epsilon point honours its bound; the sweep is warm-started along the chain
+    # each epsilon point honours its bound on the ruler (within its 2 % tolerance); the
+    # sweep is warm-started along the chain
     for k in ("eps-0000", "eps-0001", "eps-0002", "eps-0003"):
-        assert recs[k].acc_max <= recs[k].extra["eps"] + 1e-4
+        assert recs[k].acc_max <= recs[k].extra["eps"] * 1.02
     assert recs["eps-0001"].warm_key == "eps-0000"
     w = run_study(tiny, "weighted-sweep", tmp_path / "ws", plots=False, evaluations=4)
-    assert w["evaluations_total"] == 4
+    assert w["evaluations_total"] == 3 + 4  # the anchors, then the weights
     k = run_study(
         tiny, "ga-kriging", tmp_path / "kr", workers=1, plots=False, pop=6, evaluations=12
     )
-    assert k["evaluations_total"] == 12
+    # 6 LHS samples + 2 rounds of up to 3 infill samples (near-duplicates are skipped)
+    assert 6 + 2 <= k["evaluations_total"] <= 12
     with RunStore.open(tmp_path / "kr") as st:
         gens = sorted({r.generation for r in st.records()})
-    assert gens == [0, 1, 2]  # 6 LHS samples + 2 rounds of 3 infill samples
+    assert gens == [0, 1, 2]
 
 
 def test_moo_table_is_validated(tmp_path):
     path = tmp_path / "bad.toml"
-    path.write_text(TINY + "[moo]\npop = 2\n")
+    path.write_text(TINY + "pop = 2\n")
     with pytest.raises(ConfigError, match="moo.pop"):
         make_settings(load_scenario(path), "ocp-nsga2")
 
@@ -207,6 +214,11 @@ SUMMARY_KEYS = [
     "n_pareto",
     "hypervolume",
     "wall_s",
+    "front_acc_max_at_start",
+    "anchors",
+    "exact_run_dir",
+    "igd_to_exact",
+    "dominating_exact",
 ]
 SETTINGS_KEYS = [
     "method",
@@ -224,6 +236,10 @@ SETTINGS_KEYS = [
     "kriging_log_J",
     "sweep_points",
     "hv",
+    "fifth",
+    "exact_points",
+    "exact_starts",
+    "exact_front",
     "scenario_source",
     "scenario_doc",
 ]
@@ -268,7 +284,7 @@ def test_settings_json_keeps_its_keys_and_values(serial_run, tiny):
 )
 def test_moo_cross_key_checks(tmp_path, table, message):
     path = tmp_path / "bad.toml"
-    path.write_text(TINY + "[moo]\n" + table)
+    path.write_text(TINY + "" + table)
     with pytest.raises(ConfigError, match=message):
         make_settings(load_scenario(path), "ocp-nsga2")
 

@@ -65,6 +65,9 @@ def _overrides(args: argparse.Namespace) -> dict[str, Any]:
         "pop": args.pop,
         "seed": args.seed,
         "wind_scale": 0.0 if args.no_wind else None,
+        "points": getattr(args, "points", None),
+        "exact_starts": getattr(args, "starts", None),
+        "exact_front": False if getattr(args, "no_exact", False) else None,
     }
 
 
@@ -79,7 +82,7 @@ def _human(s: dict[str, Any]) -> str:
 
 #: The methods whose runs each subcommand continues with ``--resume``.
 _RESUMES = {
-    "pareto": ("ocp-nsga2",),
+    "pareto": ("ocp-nsga2", "exact"),
     "baseline": ("ga-baseline", "ga-kriging"),
     "sweep": ("eps-sweep", "weighted-sweep"),
 }
@@ -129,13 +132,21 @@ def _run(args: argparse.Namespace, method: str) -> int:
         )
         raise
     s = json_dict(result)
-    _print(args, s, _human(s))
+    lines = _human(s)
+    if s.get("exact_run_dir"):
+        lines += (
+            f"\nexact front: {s['exact_run_dir']}; IGD of this run to it "
+            f"{s['igd_to_exact']:.4f}, {len(s['dominating_exact'] or [])} designs dominate it"
+        )
+    if "front_acc_max_at_start" in s:
+        lines += f"\nfront designs with acc_max in the first second: {s['front_acc_max_at_start']}"
+    _print(args, s, lines)
     return 0
 
 
 def cmd_pareto(args: argparse.Namespace) -> int:
-    """``pareto``: NSGA-II with the OCP in the loop."""
-    return _run(args, "ocp-nsga2")
+    """``pareto``: NSGA-II with the OCP in the loop, or the exact front."""
+    return _run(args, "exact" if args.method == "exact" else "ocp-nsga2")
 
 
 def cmd_baseline(args: argparse.Namespace) -> int:
@@ -222,6 +233,22 @@ def register(sub: Any, common: Common) -> None:
     )
     common(sp)
     _budget(sp, "runs/pareto")
+    sp.add_argument(
+        "--method",
+        choices=("nsga2", "exact"),
+        default="nsga2",
+        help="nsga2 (default): NSGA-II, OCP in the loop; exact: design variables in the "
+        "NLP, epsilon-constraint continuation",
+    )
+    sp.add_argument("--points", type=int, default=None, help="points of the exact front (50)")
+    sp.add_argument(
+        "--starts", type=int, default=None, help="starting designs of each exact end (1)"
+    )
+    sp.add_argument(
+        "--no-exact",
+        action="store_true",
+        help="nsga2: do not compute the exact front in RUN/exact",
+    )
     sp.add_argument("--resume", metavar="RUN", default=None, help="continue the run in RUN")
     sp.set_defaults(func=cmd_pareto)
 
@@ -237,6 +264,7 @@ def register(sub: Any, common: Common) -> None:
     common(sp)
     _budget(sp, "runs/sweep")
     sp.add_argument("--kind", choices=("epsilon", "weighted"), default="epsilon")
+    sp.add_argument("--points", type=int, default=None, help="points of the sweep")
     sp.add_argument("--resume", metavar="RUN", default=None, help="continue the run in RUN")
     sp.set_defaults(func=cmd_sweep)
 

@@ -1,8 +1,10 @@
 """Optimal trajectories of a run's Pareto designs, written for validation and plots.
 
-Each finished OCP evaluation stores its own primal/dual solution, so the trajectory of a
-Pareto design is recovered by re-solving its NLP warm from that solution (a few IPOPT
-iterations) — nothing is approximated.  Written as ``RUN/pareto/<key>.csv`` (Trajectory
+Each finished OCP evaluation stores its own primal/dual solution and its final NLP
+parameters, so the trajectory of a Pareto design is its stored solution unpacked (no solve) and
+re-flown on the ruler
+(:mod:`ocp.landing.ruler`, 0.05 s): the CSV is the trajectory its stored J and acc_max
+were measured on.  Written as ``RUN/pareto/<key>.csv`` (Trajectory
 CSVs); ``RUN/solution.csv`` is the knee of the front (the design closest to the ideal
 point in rank-normalized objectives).  ``landing-opt validate RUN [--all]`` replays them
 in JSBSim.
@@ -16,13 +18,13 @@ from pathlib import Path
 import numpy as np
 
 from moo.metrics import pareto_mask
-from moo.problems import EvalTask, OCPEvaluator, ProblemSpec, decode_warm
+from moo.problems import EvalTask, ProblemSpec, decode_warm, evaluator_class
 from moo.store import RunStore
 from ocp.landing.solution import make_solution
 
 __all__ = ["write_pareto_solutions", "knee_index"]
 
-OCP_METHODS = ("ocp-nsga2", "eps-sweep", "weighted-sweep")
+OCP_METHODS = ("ocp-nsga2", "eps-sweep", "weighted-sweep", "exact")
 
 
 def knee_index(F: np.ndarray) -> int:
@@ -40,7 +42,7 @@ def write_pareto_solutions(store: RunStore, spec: ProblemSpec) -> list[Path]:
         return []
     F = np.array([r.objectives for r in recs]).reshape(-1, 2)
     front = [r for r, m in zip(recs, pareto_mask(F), strict=True) if m]
-    ev = OCPEvaluator(spec)
+    ev = evaluator_class(spec)(spec)
     out_dir = store.folder / "pareto"
     out_dir.mkdir(exist_ok=True)
     paths, objs = [], []
@@ -56,15 +58,22 @@ def write_pareto_solutions(store: RunStore, spec: ProblemSpec) -> list[Path]:
             extra.get("w"),
             extra.get("eps"),
         )
-        p = ev.params(task.x, w=task.w, eps=task.eps)
+        if "params" in extra:  # the NLP parameters of the final solve (refs, back-off)
+            p = np.asarray(extra["params"], dtype=float)
+        else:
+            p = ev.params(task.x, w=task.w, eps=task.eps)
 
-        res = ev.ocp.solve(p, warm=decode_warm(task.warm, p))
+        stored = decode_warm(task.warm, p)
+        if stored.z.size != ev.ocp.nlp.n_z:
+            continue
+        res = ev.ocp.nlp.result_of(stored.z, p, stored.lam_x, stored.lam_g, r.status)
         sol = make_solution(ev.ocp, res)
         if not sol.success:
             continue
-        path = sol.trajectory.to_csv(out_dir / f"{r.key}.csv")
+        m = ev.ruler.measure(sol)
+        path = m.trajectory.to_csv(out_dir / f"{r.key}.csv")
         paths.append(path)
-        objs.append((sol.J, sol.acc_max))
+        objs.append((m.J, m.acc_max))
     if paths:
         shutil.copyfile(paths[knee_index(np.array(objs))], store.folder / "solution.csv")
     return paths

@@ -1,9 +1,14 @@
-"""Orchestration of a multiobjective run: settings, the resumable evaluation session, the
-ask-and-tell NSGA-II loop, and the dispatch of the five methods.
+"""Orchestration of a multiobjective run: the resumable evaluation session, the
+ask-and-tell NSGA-II loop, and the dispatch of the six methods (settings:
+:mod:`moo.studies.settings`).
 
 Methods (the ``method`` of a run)::
 
-    ocp-nsga2       NSGA-II over (alpha0, Ma0, theta0, delta_e0, w), OCP in the loop
+    ocp-nsga2       NSGA-II over (alpha0, Ma0, theta0, delta_e0, w or eps), OCP in the
+                    loop, weights normalized by the anchors (moo.anchors); with
+                    ``exact_front`` the exact front in RUN/exact and the gap to it
+    exact           the exact front: design variables in the NLP, eps continuation
+                    (moo.exact)
     eps-sweep       epsilon-constraint sweep of the OCP at the trim (moo.sweep)
     weighted-sweep  weighted-sum sweep of the OCP at the trim (moo.sweep)
     ga-baseline     the paper's GA: NSGA-II over fixed-control simulations
@@ -20,29 +25,39 @@ store instead of being evaluated again.
 
 from __future__ import annotations
 
-import importlib.util
 import json
-import math
-import numbers
 import sys
-from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass, fields, replace
+from collections.abc import Sequence
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from moo.anchors import ANCHOR_KEYS, Anchors, run_anchors
 from moo.baseline import run_kriging
-from moo.metrics import Normalization, hypervolume, hypervolume_2d, pareto_mask
+from moo.exact import front_gap, run_exact
+from moo.metrics import hypervolume, hypervolume_2d, pareto_mask
 from moo.parallel import Executor, SerialExecutor, make_executor
 from moo.plots import plot_run
-from moo.problems import FAILED_F, EvalTask, ProblemSpec, constraint_violation, pymoo_problem
+from moo.problems import FAILED_F, EvalTask, constraint_violation, pymoo_problem
 from moo.store import EvalRecord, RunStore, StoreError
 from moo.studies.pareto_solutions import OCP_METHODS, write_pareto_solutions
+from moo.studies.settings import (
+    METHODS,
+    RunSettings,
+    _parse_settings,
+    check_executor,
+    check_tables,
+    load_settings,
+    make_settings,
+    moo_config,
+    problem_spec,
+    with_method,
+)
 from moo.sweep import run_sweep
-from ocp.config import ConfigError, Key, key_of, parse_table, schema_of, tunable, tunable_tuple
-from ocp.landing.config import ocp_config
-from ocp.landing.design import DesignBox, design_box_from_config
+from ocp.config import ConfigError
+from ocp.landing.recipe import flight_setup
 
 __all__ = [
     "METHODS",
@@ -59,212 +74,12 @@ __all__ = [
     "check_executor",
     "check_tables",
     "load_settings",
+    "with_method",
+    "AT_START_S",
 ]
 
-METHODS = ("ocp-nsga2", "eps-sweep", "weighted-sweep", "ga-baseline", "ga-kriging")
-
-
-@dataclass(frozen=True)
-class RunSettings:
-    """Settings of one run (saved as ``settings.json``; CLI options override ``[moo]``).
-
-    Budgets: the GA methods run ``generations`` generations of ``pop`` (``evaluations``,
-    when non-zero, sets ``generations = ceil(evaluations / pop)``); ``ga-kriging`` spends
-    ``kriging_initial`` LHS samples and then ``kriging_infill`` per round up to
-    ``evaluations`` (or ``generations`` rounds); the sweeps evaluate ``evaluations`` (or
-    ``sweep_points``) points.
-
-    The tunables are the keys of the scenario's ``[moo]`` table (``w_bounds`` is
-    ``w_min``/``w_max``, ``hv`` is ``hv_J_min``/``hv_J_max``/``hv_acc_max``); the field
-    names and order are those of ``settings.json``.
-    """
-
-    method: str
-    seed: int = tunable(0, "-", 0, 2**31 - 1, doc="seed of NSGA-II and of the samplings")
-    pop: int = tunable(16, "-", 4, 10000, doc="population size")
-    generations: int = tunable(6, "-", 1, 10000, doc="generations (rounds for ga-kriging)")
-    evaluations: int = tunable(0, "-", 0, 10**7, doc="budget; 0 = from pop x generations")
-    wind_scale: float = 1.0
-    w_bounds: tuple[float, float] = tunable_tuple(
-        w_min=Key(0.0, "-", 0.0, 1.0, doc="lower bound of the weight w of J"),
-        w_max=Key(1.0, "-", 0.0, 1.0, doc="upper bound of the weight w of J"),
-    )
-    box_lower: tuple[float, ...] = ()
-    box_upper: tuple[float, ...] = ()
-    kriging_initial: int = tunable(0, "-", 0, 100000, doc="LHS samples; 0 = pop")
-    kriging_infill: int = tunable(0, "-", 0, 100000, doc="samples per round; 0 = pop/2")
-    kriging_generations: int = tunable(30, "-", 1, 10000, doc="inner NSGA-II on EI")
-    kriging_log_J: bool = tunable(True, doc="Kriging model of log10 J instead of J")
-    sweep_points: int = tunable(12, "-", 3, 10000, doc="points of the sweeps")
-    hv: tuple[float, float, float] = tunable_tuple(
-        hv_J_min=Key(1e-4, "-", 1e-12, 1e15, doc="J mapped to 0 (log scale)"),
-        hv_J_max=Key(1e8, "-", 1e-12, 1e15, doc="J of the reference point"),
-        hv_acc_max=Key(10.0, "m/s^2", 1e-6, 1e4, doc="acc_max of the reference point"),
-    )
-    scenario_source: str = ""
-    scenario_doc: Mapping[str, Any] | None = None
-
-    def __post_init__(self) -> None:
-        if self.method not in METHODS:
-            raise ValueError(f"method {self.method!r} unknown; allowed {', '.join(METHODS)}")
-        if self.pop < 4:
-            raise ValueError(f"pop = {self.pop} must be at least 4")
-
-    @property
-    def normalization(self) -> Normalization:
-        return Normalization(*self.hv)
-
-    @property
-    def box(self) -> DesignBox:
-        return DesignBox(tuple(self.box_lower), tuple(self.box_upper))  # type: ignore[arg-type]
-
-    @property
-    def n_generations(self) -> int:
-        if self.evaluations:
-            return max(1, math.ceil(self.evaluations / self.pop))
-        return self.generations
-
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
-
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> RunSettings:
-        d = dict(d)
-        for k in ("w_bounds", "box_lower", "box_upper", "hv"):
-            d[k] = tuple(d[k])
-        return cls(**d)
-
-
-def moo_config(scenario) -> dict[str, Any]:  # noqa: ANN001
-    """Parse the scenario's ``[moo]`` table (defaults when absent)."""
-    m = parse_table(scenario.raw.get("moo"), schema_of(RunSettings), "moo")
-    if m["w_min"] > m["w_max"]:
-        raise ConfigError(
-            f"moo.w_min: must not exceed moo.w_max (w_min = {m['w_min']:g}, w_max = {m['w_max']:g})"
-        )
-    if m["hv_J_min"] >= m["hv_J_max"]:
-        raise ConfigError(
-            f"moo.hv_J_min: must be below moo.hv_J_max (hv_J_min = {m['hv_J_min']:g}, "
-            f"hv_J_max = {m['hv_J_max']:g})"
-        )
-    return m
-
-
-def check_tables(scenario) -> None:  # noqa: ANN001
-    """Parse the ``[ocp]``, ``[solver]``, ``[design]`` and ``[moo]`` tables (left by
-    :func:`ocp.scenario.scenario_from_dict` to their users): a bad key is reported by every
-    command, at once (:class:`ConfigError`, one line)."""
-    ocp_config(scenario)
-    design_box_from_config(scenario.raw.get("design"))
-    moo_config(scenario)
-
-
-#: The run settings a command-line option may override, checked against their ``[moo]`` keys.
-_OVERRIDDEN = ("pop", "generations", "evaluations", "seed")
-
-
-def check_executor(workers: int | None, scheduler: str | None) -> None:
-    """Refuse ``--workers`` below 1 and ``--scheduler`` without ``dask.distributed``, before
-    a run folder is made.
-
-    Raises
-    ------
-    ConfigError
-        One line naming the option, the value and the allowed range.
-    """
-    if workers is not None and (
-        isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1
-    ):
-        raise ConfigError(f"--workers: value {workers!r} out of range; allowed an integer >= 1")
-    if scheduler and importlib.util.find_spec("distributed") is None:
-        raise ConfigError("--scheduler: needs dask.distributed: pip install 'landing-opt[dask]'")
-
-
-def load_settings(run_dir: str | Path) -> RunSettings:
-    """The settings of the run folder ``run_dir``, checked without writing anything: a
-    foreign folder or a hand-edited or corrupted ``settings.json`` is refused in one line
-    (:class:`~moo.store.StoreError`) before any work."""
-    folder = Path(run_dir)
-    return _parse_settings(RunStore.check(folder), folder / "settings.json")
-
-
-def _parse_settings(raw: Mapping[str, Any], where: Path) -> RunSettings:
-    """:meth:`RunSettings.from_dict` of a saved ``settings.json`` (``where``), checked."""
-    missing = [f.name for f in fields(RunSettings) if f.name not in raw]
-    if missing:
-        raise StoreError(f"{where}: corrupted run settings (no {missing[0]!r})")
-    try:
-        for f in fields(RunSettings):
-            spec = key_of(f)
-            if spec is not None:
-                spec.parse(raw[f.name], f.name)
-        settings = RunSettings.from_dict(raw)
-        for name, n in (("w_bounds", 2), ("hv", 3), ("box_lower", 4), ("box_upper", 4)):
-            v = getattr(settings, name)
-            if len(v) != n or not all(
-                isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
-                for x in v
-            ):
-                raise ValueError(f"{name} = {list(v)!r}: expected {n} finite numbers")
-        settings.box  # noqa: B018 - checks lower < upper
-        ws = settings.wind_scale
-        if isinstance(ws, bool) or not isinstance(ws, int | float) or not 0 <= ws < math.inf:
-            raise ValueError(f"wind_scale = {ws!r}: expected a finite number >= 0")
-        if not (
-            isinstance(settings.scenario_doc, Mapping | None)
-            and isinstance(settings.scenario_source, str)
-        ):
-            raise ValueError("scenario_doc / scenario_source: expected a table and a path")
-    except KeyError as exc:
-        raise StoreError(f"{where}: corrupted run settings (no {exc})") from None
-    except (TypeError, ValueError) as exc:
-        raise StoreError(f"{where}: corrupted run settings ({exc})") from None
-    return settings
-
-
-def make_settings(scenario, method: str, **overrides: Any) -> RunSettings:  # noqa: ANN001
-    """Run settings from the scenario's ``[moo]``/``[design]`` tables and CLI overrides
-    (``None`` values are ignored)."""
-    m = moo_config(scenario)
-    box = design_box_from_config(scenario.raw.get("design"))
-    o = {k: v for k, v in overrides.items() if v is not None}
-    schema = schema_of(RunSettings)
-    for k in _OVERRIDDEN:
-        if k in o:
-            o[k] = schema[k].parse(o[k], f"--{k}")
-    pop = int(o.get("pop", m["pop"]))
-    return RunSettings(
-        method=method,
-        seed=int(o.get("seed", m["seed"])),
-        pop=pop,
-        generations=int(o.get("generations", m["generations"])),
-        evaluations=int(o.get("evaluations", m["evaluations"])),
-        wind_scale=float(o.get("wind_scale", 1.0)),
-        w_bounds=(m["w_min"], m["w_max"]),
-        box_lower=tuple(box.lower),
-        box_upper=tuple(box.upper),
-        kriging_initial=m["kriging_initial"] or pop,
-        kriging_infill=m["kriging_infill"] or max(2, pop // 2),
-        kriging_generations=m["kriging_generations"],
-        kriging_log_J=m["kriging_log_J"],
-        sweep_points=m["sweep_points"],
-        hv=(m["hv_J_min"], m["hv_J_max"], m["hv_acc_max"]),
-        scenario_source=scenario.source,
-        scenario_doc=dict(scenario.raw),
-    )
-
-
-def problem_spec(settings: RunSettings) -> ProblemSpec:
-    """The evaluation problem of a run."""
-    kind = "fixed-control" if settings.method.startswith("ga-") else "ocp"
-    return ProblemSpec(
-        kind,
-        settings.scenario_doc or {},
-        settings.scenario_source,
-        settings.box,
-        settings.w_bounds,
-        settings.wind_scale,
-    )
+#: A front design whose acc_max occurs before this time (s) is set by its entry.
+AT_START_S = 1.0
 
 
 class Session:
@@ -282,6 +97,7 @@ class Session:
         self.spec = problem_spec(settings)
         self.norm = settings.normalization
         self.new = 0
+        self.anchors: Anchors | None = None  # set by use_anchors
         self._F = [r.objectives for r in store.records() if r.success]
         self._bar = None
         if progress:
@@ -303,6 +119,13 @@ class Session:
             _, failed = self.store.count()
             self._bar.set_postfix(failed=failed, hv=f"{self.hypervolume():.4f}")
 
+    def use_anchors(self, anchors: Anchors | None) -> None:
+        """Normalize the weighted objective of every later task by ``anchors`` (and bound
+        the fifth variable ``eps`` by them)."""
+        self.anchors = anchors
+        if anchors is not None and self.spec.fifth == "eps":
+            self.spec = replace(self.spec, eps_bounds=anchors.eps_bounds)
+
     def hypervolume(self) -> float:
         Z = self.norm(np.array(self._F).reshape(-1, 2))
         return hypervolume_2d(Z, (1.0, 1.0))
@@ -314,8 +137,16 @@ class Session:
         (each stored as soon as it completes)."""
         out: dict[str, EvalRecord] = {}
         todo = []
+        a = self.anchors
+        if a is not None:
+            tasks = [
+                t if t.J_ref is not None else replace(t, J_ref=a.J_range, acc_ref=a.acc_range)
+                for t in tasks
+            ]
         for t in tasks:
-            rec = self.store.check_design(t.key, t.x)
+            # exact: the stored design is the optimum, not the task's guess
+            exact = self.spec.kind == "exact"
+            rec = self.store.get(t.key) if exact else self.store.check_design(t.key, t.x)
             if rec is None:
                 todo.append(t)
             else:
@@ -393,22 +224,40 @@ def run_ga(session: Session) -> None:
         algo.tell(infills=pop)
 
 
+def trim_design(session: Session) -> np.ndarray:
+    """``(alpha0, mach0, theta0, delta_e0)`` of the scenario's trimmed approach."""
+    tr = flight_setup(session.spec.scenario()).trim
+    return np.array([tr.alpha, tr.mach, tr.theta, tr.delta_e])
+
+
 def _run_method(session: Session) -> None:
     m = session.settings.method
-    if m in ("ocp-nsga2", "ga-baseline"):
+    if m == "ocp-nsga2":
+        session.use_anchors(run_anchors(session, trim_design(session)))
+        run_ga(session)
+    elif m == "exact":
+        run_exact(session)
+    elif m == "ga-baseline":
         run_ga(session)
     elif m == "ga-kriging":
         run_kriging(session)
     else:
+        if m == "weighted-sweep":
+            session.use_anchors(run_anchors(session, trim_design(session)))
         run_sweep(session, "epsilon" if m == "eps-sweep" else "weighted")
 
 
 def _expected_total(s: RunSettings) -> int:
-    if s.method in ("eps-sweep", "weighted-sweep"):
+    if s.method == "eps-sweep":
         return s.evaluations or s.sweep_points
+    if s.method == "weighted-sweep":
+        return (s.evaluations or s.sweep_points) + len(ANCHOR_KEYS)
     if s.method == "ga-kriging":
         return s.evaluations or s.kriging_initial + s.generations * s.kriging_infill
-    return s.n_generations * s.pop
+    if s.method == "exact":
+        return 2 * s.exact_starts + s.exact_points - 2
+    anchors = len(ANCHOR_KEYS) if s.method == "ocp-nsga2" else 0
+    return s.n_generations * s.pop + anchors
 
 
 def _connect(settings: RunSettings, scheduler: str | None) -> Executor | None:
@@ -447,9 +296,44 @@ def _execute(
     finally:
         session.close()
         executor.close()
-    summary = replace(run_summary(store), evaluations_new=session.new).to_json()
+    summary = replace(run_summary(store), evaluations_new=session.new)
+    if settings.method == "ocp-nsga2" and settings.exact_front:
+        summary = _with_exact(summary, store, settings, workers, scheduler, progress, plots)
+    summary = summary.to_json()
     (store.folder / "summary.json").write_text(json.dumps(summary, indent=2))
     return summary
+
+
+def _with_exact(
+    summary: RunSummary,
+    store: RunStore,
+    settings: RunSettings,
+    workers: int | None,
+    scheduler: str | None,
+    progress: bool,
+    plots: bool,
+) -> RunSummary:
+    """Compute (or finish) the exact front in ``RUN/exact`` and measure this run against
+    it; the front plot of the run shows both."""
+    folder = store.folder / "exact"
+    exact_settings = replace(settings, method="exact")
+    if (folder / "settings.json").exists():
+        ex_store = RunStore.open(folder)
+    else:
+        ex_store = RunStore.create(folder, exact_settings.to_dict(), "")
+    try:
+        _execute(ex_store, exact_settings, workers, scheduler, progress, plots)
+        gap = front_gap(store.records(), ex_store.records())
+        if plots:
+            plot_run(store, problem_spec(settings).names, settings.normalization, exact=ex_store)
+    finally:
+        ex_store.close()
+    return replace(
+        summary,
+        exact_run_dir=str(folder),
+        igd_to_exact=gap.igd,
+        dominating_exact=list(gap.dominating),
+    )
 
 
 def run_study(
@@ -534,6 +418,15 @@ class RunSummary:
         Normalized hypervolume of the successful evaluations, -.
     wall_s
         Wall time of the run, s.
+    front_acc_max_at_start
+        Non-dominated designs whose acc_max (on the ruler) occurs in the first second.
+    anchors
+        Utopia and nadir of the anchors (:class:`moo.anchors.Anchors`), when the run has
+        them.
+    exact_run_dir, igd_to_exact, dominating_exact
+        With the exact front (``ocp-nsga2`` with ``exact_front``): its run folder, the
+        IGD of this run's evaluations to it (:func:`moo.exact.front_gap`) and the keys of
+        the evaluations dominating it.
     """
 
     run_dir: str
@@ -544,6 +437,11 @@ class RunSummary:
     n_pareto: int
     hypervolume: float
     wall_s: float
+    front_acc_max_at_start: int = 0
+    anchors: dict[str, float] | None = None
+    exact_run_dir: str | None = None
+    igd_to_exact: float | None = None
+    dominating_exact: list[str] | None = None
 
     def to_json(self) -> dict[str, Any]:
         """The summary as a JSON object (keys in field order)."""
@@ -554,8 +452,26 @@ def run_summary(store: RunStore) -> RunSummary:
     """The machine-readable summary of a run folder."""
     s = _parse_settings(store.settings, store.folder / "settings.json")
     recs = store.records()
-    F = np.array([r.objectives for r in recs if r.success]).reshape(-1, 2)
+    ok = [r for r in recs if r.success]
+    F = np.array([r.objectives for r in ok]).reshape(-1, 2)
     done, failed = store.count()
+    front = [r for r, m in zip(ok, pareto_mask(F), strict=True) if m] if F.size else []
+    at_start = sum(
+        1 for r in front if float((r.extra or {}).get("t_acc_max_s", np.inf)) < AT_START_S
+    )
+    by_key = {r.key: r for r in ok}
+    anchors = None
+    if all(k in by_key for k in ANCHOR_KEYS):
+        aJ, aA, aN = (by_key[k] for k in ANCHOR_KEYS)
+        anchors = Anchors(aJ.J, aJ.acc_max, aA.acc_max, aN.J).to_json()
+    gap, exact_dir = None, store.folder / "exact"
+    if s.method == "ocp-nsga2" and (exact_dir / "settings.json").exists():
+        ex = RunStore.open(exact_dir)
+        try:
+            if ex.finished:
+                gap = front_gap(ok, ex.records())
+        finally:
+            ex._con.close()  # read-only: do not add this session's time
     return RunSummary(
         run_dir=str(store.folder),
         method=s.method,
@@ -565,6 +481,11 @@ def run_summary(store: RunStore) -> RunSummary:
         n_pareto=int(pareto_mask(F).sum()) if F.size else 0,
         hypervolume=hypervolume(F, s.normalization) if F.size else 0.0,
         wall_s=store.wall_s() if not store.finished else float(store.get_meta("wall_s")),
+        front_acc_max_at_start=at_start,
+        anchors=anchors,
+        exact_run_dir=str(exact_dir) if gap is not None else None,
+        igd_to_exact=gap.igd if gap is not None else None,
+        dominating_exact=list(gap.dominating) if gap is not None else None,
     )
 
 
@@ -583,8 +504,3 @@ def run_status(run_dir: str | Path) -> dict[str, Any]:
         }
     finally:
         store._con.close()  # read-only: do not add this session's time
-
-
-def with_method(settings: RunSettings, method: str) -> RunSettings:
-    """The same settings for another method (used by ``compare``)."""
-    return replace(settings, method=method)

@@ -1,0 +1,134 @@
+"""The exact front of the landing problem: design variables inside the NLP, an
+epsilon-constraint continuation from the J-only end to the acc-only end.
+
+``landing-opt pareto --method exact [--points N]`` (method ``exact``), ``N`` points:
+
+1. the two ends, each from ``exact_starts`` starting designs (the design box's centre,
+   then seeded uniform draws), keeping the best: ``end-J`` minimizes J over the design and
+   the controls (``w = 1``), ``end-acc`` minimizes acc_max (``w = 0``);
+2. ``N - 2`` epsilon points, ``eps`` spaced evenly from the J-end's acc_max down to
+   ``1.02 acc_min`` (the ruler's tolerance): minimize J subject to ``acc(t) <= eps``.
+   The list is cut in two continuation chains, one from each end towards the middle,
+   warm-started along the chain; the chains' steps run in pairs, one per worker.
+
+Every point is measured on the ruler (:mod:`ocp.landing.ruler`), the epsilon bound backed
+off where the fine grid exceeds it.  Every eps point is Pareto-optimal for the problem
+(NSGA-II's four design variables plus the optimal controls) up to local optimality: an
+NSGA-II design that dominates a point of this front marks a local optimum of the
+continuation (:func:`front_gap`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from moo.anchors import NADIR_EPS_FACTOR
+from moo.metrics import pareto_mask
+from moo.problems import EvalTask
+from moo.store import EvalRecord
+
+__all__ = ["run_exact", "exact_eps_grid", "FrontGap", "front_gap", "start_designs"]
+
+
+def exact_eps_grid(acc_J: float, acc_min: float, n: int) -> np.ndarray:
+    """The ``n`` bounds (m/s^2) from below ``acc_J`` down to ``1.02 acc_min``."""
+    if n < 1:
+        raise ValueError(f"the exact front needs at least 3 points, got {n + 2}")
+    lo = acc_min * NADIR_EPS_FACTOR
+    hi = max(acc_J, lo)
+    return np.linspace(hi, lo, n + 1)[1:]
+
+
+def start_designs(lower: np.ndarray, upper: np.ndarray, k: int, seed: int) -> np.ndarray:
+    """``k`` starting designs: the box centre, then uniform draws (seeded); (k, 4)."""
+    lo, hi = np.asarray(lower, float), np.asarray(upper, float)
+    rng = np.random.default_rng(seed)
+    rows = [0.5 * (lo + hi)] + [lo + rng.random(4) * (hi - lo) for _ in range(k - 1)]
+    return np.array(rows)
+
+
+def _task(key: str, g: int, i: int, x: np.ndarray, prev: EvalRecord | None, store: Any, **kw):
+    warm_key = prev.key if prev is not None and prev.success else None
+    warm = store.warm_data(warm_key) if warm_key else None
+    return EvalTask(key, g, i, np.asarray(x, float), warm_key, warm, **kw)
+
+
+def _best(recs: list[EvalRecord], objective: int) -> EvalRecord | None:
+    ok = [r for r in recs if r.success]
+    return min(ok, key=lambda r: (r.objectives[objective], r.key)) if ok else None
+
+
+def run_exact(session: Any) -> None:
+    """Run (or read back) the exact front in ``session`` (see the module docstring)."""
+    s, store = session.settings, session.store
+    box = s.box
+    starts = start_designs(box.lower_array, box.upper_array, s.exact_starts, s.seed)
+    ends = []
+    for i, d in enumerate(starts):
+        ends.append(_task(f"end-J-{i:02d}", 0, i, np.append(d, 1.0), None, store, w=1.0))
+        ends.append(_task(f"end-acc-{i:02d}", 0, 100 + i, np.append(d, 0.0), None, store, w=0.0))
+    recs = session.evaluate(ends)
+    end_J = _best(recs[0::2], 0)
+    end_acc = _best(recs[1::2], 1)
+    if end_J is None or end_acc is None:
+        return  # recorded as failed; nothing to continue between
+    eps = exact_eps_grid(end_J.acc_max, end_acc.acc_max, s.exact_points - 2)
+    half = (eps.size + 1) // 2
+    chain_J = list(range(half))  # from the J end down
+    chain_acc = list(range(eps.size - 1, half - 1, -1))  # from the acc end up
+    guess = np.append(starts[0], 1.0)
+    prev = {"J": end_J, "acc": end_acc}
+    for step in range(max(len(chain_J), len(chain_acc))):
+        batch, sides = [], []
+        for side, chain in (("J", chain_J), ("acc", chain_acc)):
+            if step < len(chain):
+                k = chain[step]
+                x = guess.copy()
+                x[4] = eps[k]
+                key = f"eps-{k:04d}"
+                batch.append(_task(key, 1 + step, k, x, prev[side], store, w=1.0, eps=eps[k]))
+                sides.append(side)
+        for side, rec in zip(sides, session.evaluate(batch), strict=True):
+            if rec.success:
+                prev[side] = rec
+
+
+@dataclass(frozen=True)
+class FrontGap:
+    """How far a front lies from the exact front.
+
+    Attributes
+    ----------
+    igd
+        Inverted generational distance to the exact front's non-dominated points, both
+        objectives scaled linearly to [0, 1] over the exact front's extent (its ends), -.
+    dominating
+        Keys of the evaluations that dominate some point of the exact front (each marks a
+        local optimum of the continuation).
+    """
+
+    igd: float
+    dominating: tuple[str, ...]
+
+
+def front_gap(records: list[EvalRecord], exact: list[EvalRecord]) -> FrontGap:
+    """IGD of ``records`` to the exact front of ``exact``, and the designs dominating it."""
+    from pymoo.indicators.igd import IGD
+
+    ok = [r for r in records if r.success]
+    F = np.array([r.objectives for r in ok]).reshape(-1, 2)
+    E = np.array([r.objectives for r in exact if r.success]).reshape(-1, 2)
+    if E.shape[0] == 0:
+        return FrontGap(float("inf"), ())
+    E = E[pareto_mask(E)]
+    dominating = tuple(
+        r.key
+        for r, f in zip(ok, F, strict=True)
+        if np.any(np.all(f <= E, axis=1) & np.any(f < E, axis=1))
+    )
+    lo, span = E.min(axis=0), np.maximum(np.ptp(E, axis=0), 1e-12)
+    value = float(IGD((E - lo) / span)((F - lo) / span)) if F.size else float("inf")
+    return FrontGap(value, dominating)

@@ -1,0 +1,158 @@
+"""Normalized weights (anchors), the exact front (design variables in the NLP, eps
+continuation) and the gap of a front to it, on the small analytic scenario."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from conftest import TINY
+from hypothesis import given
+from hypothesis import strategies as st
+
+from moo.anchors import ANCHOR_KEYS, Anchors
+from moo.exact import exact_eps_grid, front_gap, start_designs
+from moo.metrics import pareto_mask
+from moo.store import EvalRecord, RunStore
+from moo.studies.runs import run_study
+from ocp.landing.weights import nlp_refs
+from ocp.scenario import load_scenario
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    """TINY on a 1 s mesh through a milder microburst (8 m/s): on its 2.5 s mesh the plans
+    re-flown on the ruler differ from their collocated J by up to 4x, and at 15 m/s its
+    front is L-shaped (J 5 -> 900 within 0.1 m/s^2), too coarse and too bent to test
+    trades."""
+    path = tmp_path_factory.mktemp("scen") / "tiny.toml"
+    text = TINY.replace("intervals = 12", "intervals = 30").replace("15 m/s", "8 m/s")
+    path.write_text(text)
+    return load_scenario(path)
+
+
+@given(
+    w=st.floats(0.0, 1.0),
+    J_range=st.floats(1e-3, 1e6),
+    acc_range=st.floats(1e-3, 10.0),
+)
+def test_nlp_refs_keep_the_trade_and_the_end_scales(w, J_range, acc_range):
+    J_ref, acc_ref = nlp_refs(w, J_range, acc_range, 1e4, 1.0)
+    # the NLP trades J / J_ref against acc / acc_ref exactly as J / J_range vs acc / acc_range
+    assert J_ref / acc_ref == pytest.approx(J_range / acc_range, rel=1e-9)
+    if w == 1.0:
+        assert J_ref == pytest.approx(1e4)
+    if w == 0.0:
+        assert acc_ref == pytest.approx(1.0)
+
+
+def test_nlp_refs_refuse_nonpositive_ranges():
+    with pytest.raises(ValueError, match="positive"):
+        nlp_refs(0.5, 0.0, 1.0, 1e4, 1.0)
+
+
+def test_anchor_ranges_and_eps_bounds():
+    a = Anchors(J_utopia=8.8, acc_nadir=1.96, acc_utopia=0.1, J_nadir=36.0)
+    assert a.J_range == pytest.approx(27.2) and a.acc_range == pytest.approx(1.86)
+    lo, hi = a.eps_bounds
+    assert lo == pytest.approx(0.102) and hi == pytest.approx(1.96)
+
+
+def test_eps_grid_and_start_designs():
+    g = exact_eps_grid(2.0, 0.1, 4)
+    assert g[0] < 2.0 and g[-1] == pytest.approx(0.102) and np.all(np.diff(g) < 0)
+    lo, hi = np.zeros(4), np.ones(4)
+    a, b = start_designs(lo, hi, 3, seed=1), start_designs(lo, hi, 3, seed=1)
+    assert np.array_equal(a, b) and np.allclose(a[0], 0.5)
+    assert not np.array_equal(a, start_designs(lo, hi, 3, seed=2))
+    with pytest.raises(ValueError, match="at least 3 points"):
+        exact_eps_grid(2.0, 0.1, 0)
+
+
+def _rec(key, J, acc):
+    return EvalRecord(key, 0, 0, np.zeros(5), J, acc, "ok", True, 0, 0.0, 0.0, None, {}, None)
+
+
+def test_front_gap_finds_dominating_designs_and_zero_on_itself():
+    exact = [_rec(f"e{i}", J, a) for i, (J, a) in enumerate([(1, 3), (2, 2), (3, 1)])]
+    assert front_gap(exact, exact).igd == pytest.approx(0.0)
+    other = [_rec("n0", 1.5, 3.5), _rec("n1", 1.9, 1.9)]  # n1 dominates (2, 2)
+    gap = front_gap(other, exact)
+    assert gap.dominating == ("n1",)
+    assert gap.igd > 0.0
+
+
+@pytest.fixture(scope="module")
+def weighted(tiny, tmp_path_factory):
+    out = tmp_path_factory.mktemp("runs") / "weighted"
+    s = run_study(tiny, "weighted-sweep", out, workers=1, plots=False, points=9)
+    with RunStore.open(out) as st_:
+        recs = {r.key: r for r in st_.records()}
+    return s, recs
+
+
+def test_weighted_sweep_is_normalized_by_the_anchors(weighted):
+    s, recs = weighted
+    assert set(ANCHOR_KEYS) <= set(recs)
+    a = s["anchors"]
+    assert a["J_utopia"] < a["J_nadir"] and a["acc_utopia"] < a["acc_nadir"]
+    pts = [recs[f"w-{i:04d}"] for i in range(9)]
+    assert all(r.success for r in pts)
+    J = np.array([r.J for r in pts])  # w from 1 down to 1e-3
+    acc = np.array([r.acc_max for r in pts])
+    # The weight trades: J grows and acc_max falls as w goes down (1 % ruler noise).  The
+    # ends are left out: measured, the w = 1 solve is a local optimum (w = 0.875 has lower
+    # J and acc_max) and at w = 1e-3 the acceleration (0.02 m/s^2) is set between the
+    # collocation points.  With J_ref = 1e4 every w < 0.99 gave the acc end.
+    inner_J, inner_acc = J[1:-1], acc[1:-1]
+    assert np.all(np.diff(inner_J) > -0.01 * inner_J[:-1])
+    assert np.all(np.diff(inner_acc) < 0.01 * inner_acc[:-1])
+    F = np.column_stack([J, acc])
+    distinct = np.unique(np.round(F[pareto_mask(F)], 3), axis=0)
+    assert len(distinct) >= 6
+    assert acc[-2] < 0.1 * acc[1]  # the weight spans the front, not only w > 0.99
+
+
+@pytest.fixture(scope="module")
+def exact(tiny, tmp_path_factory):
+    out = tmp_path_factory.mktemp("runs") / "exact"
+    s = run_study(tiny, "exact", out, workers=1, plots=False, points=6)
+    with RunStore.open(out) as st_:
+        recs = st_.records()
+    return out, s, recs
+
+
+def test_exact_front_is_solved_in_the_box_and_non_dominated(exact, tiny):
+    out, s, recs = exact
+    assert s["method"] == "exact" and s["evaluations_total"] == 6 and s["failed"] == 0
+    # the two ends are at most weakly optimal (J is free at the acc end, the J end ties
+    # with the first eps point); the eps points trade
+    assert s["n_pareto"] >= 4
+    eps_pts = sorted((r for r in recs if r.key.startswith("eps-")), key=lambda r: r.key)
+    assert all(r.success for r in eps_pts)
+    assert np.all(np.diff([r.J for r in eps_pts]) > 0)
+    assert np.all(np.diff([r.acc_max for r in eps_pts]) < 0)
+    settings = json.loads((out / "settings.json").read_text())
+    lo, hi = np.array(settings["box_lower"]), np.array(settings["box_upper"])
+    for r in recs:
+        d = np.asarray(r.x[:4])
+        assert np.all(d >= lo - 1e-9) and np.all(d <= hi + 1e-9), r.key
+        eps = (r.extra or {}).get("eps")
+        acc_min = min(q.acc_max for q in recs if q.success)
+        if eps is not None and eps > 5 * acc_min:
+            # the bound holds on the ruler (near the least acceleration, 0.008 m/s^2 here,
+            # the acceleration between the collocation points is of the bound's size)
+            assert r.acc_max <= eps * 1.02 + 1e-9, r.key
+    assert s["front_acc_max_at_start"] <= 1
+
+
+def test_exact_ends_beat_the_fixed_design_ends(exact, weighted):
+    """The exact front optimizes the design too: its least J and least acc_max are at
+    most those of the trimmed approach's anchors (single-objective optima over a subset
+    of its decision variables; 2 % for the ruler)."""
+    _, _, recs = exact
+    E = np.array([r.objectives for r in recs if r.success])
+    _, wrecs = weighted
+    assert E[:, 0].min() <= wrecs["anchor-J"].J * 1.02
+    assert E[:, 1].min() <= wrecs["anchor-acc"].acc_max * 1.02
