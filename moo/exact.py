@@ -7,7 +7,10 @@ epsilon-constraint continuation from the J-only end to the acc-only end.
    then seeded uniform draws), keeping the best: ``end-J`` minimizes J over the design and
    the controls (``w = 1``), ``end-acc`` minimizes acc_max (``w = 0``);
 2. ``N - 2`` epsilon points, ``eps`` spaced evenly from the J-end's acc_max down to
-   ``1.02 acc_min`` (the ruler's tolerance): minimize J subject to ``acc(t) <= eps``.
+   ``acc_min + 2 %`` of the range: minimize J subject to ``acc(t) <= eps``.  The last
+   2 % are left to the acc end: at 1.02 acc_min (0.0015 m/s^2 on the default scenario)
+   one point took 1014 iterations and 94 s, and the bound still held only to 90 % on the
+   ruler (the acceleration between the collocation points is of the bound's size).
    The list is cut in two continuation chains, one from each end towards the middle,
    warm-started along the chain; the chains' steps run in pairs, one per worker.
 
@@ -33,11 +36,15 @@ from moo.store import EvalRecord
 __all__ = ["run_exact", "exact_eps_grid", "FrontGap", "front_gap", "start_designs"]
 
 
+END_MARGIN = 0.02  # the eps grid stops this fraction of the acc range above acc_min
+
+
 def exact_eps_grid(acc_J: float, acc_min: float, n: int) -> np.ndarray:
-    """The ``n`` bounds (m/s^2) from below ``acc_J`` down to ``1.02 acc_min``."""
+    """The ``n`` bounds (m/s^2) from below ``acc_J`` down to ``acc_min + 2 %`` of the
+    range (and at least ``1.02 acc_min``)."""
     if n < 1:
         raise ValueError(f"the exact front needs at least 3 points, got {n + 2}")
-    lo = acc_min * NADIR_EPS_FACTOR
+    lo = max(acc_min + END_MARGIN * (acc_J - acc_min), acc_min * NADIR_EPS_FACTOR)
     hi = max(acc_J, lo)
     return np.linspace(hi, lo, n + 1)[1:]
 

@@ -171,7 +171,8 @@ def plot_run(
     fronts = {method: F}
     if exact is not None:
         fronts["exact"] = np.array([r.objectives for r in exact.records() if r.success])
-    paths = [plot_fronts(fronts, folder / "front.png", method, {method: F})]
+    title = f"{method} and the exact front" if exact is not None else method
+    paths = [plot_fronts(fronts, folder / "front.png", title, {method: F})]
     lo, hi = np.array(s["box_lower"], float), np.array(s["box_upper"], float)
     if len(names) == 5:
         if names[4] == "w":

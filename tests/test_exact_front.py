@@ -61,7 +61,8 @@ def test_anchor_ranges_and_eps_bounds():
 
 def test_eps_grid_and_start_designs():
     g = exact_eps_grid(2.0, 0.1, 4)
-    assert g[0] < 2.0 and g[-1] == pytest.approx(0.102) and np.all(np.diff(g) < 0)
+    assert g[0] < 2.0 and g[-1] == pytest.approx(0.1 + 0.02 * 1.9) and np.all(np.diff(g) < 0)
+    assert exact_eps_grid(0.1001, 0.1, 2)[-1] == pytest.approx(0.102)  # at least 1.02 acc_min
     lo, hi = np.zeros(4), np.ones(4)
     a, b = start_designs(lo, hi, 3, seed=1), start_designs(lo, hi, 3, seed=1)
     assert np.array_equal(a, b) and np.allclose(a[0], 0.5)
