@@ -55,6 +55,7 @@ def main() -> None:
 
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--first-seed", type=int, default=0)
     ap.add_argument("--pop", type=int, default=12)
     ap.add_argument("--generations", type=int, default=4)
     ap.add_argument("--workers", type=int, default=2)
@@ -64,7 +65,7 @@ def main() -> None:
     out = Path(a.out)
     curves: dict[str, list[list[float]]] = {"w": [], "eps": []}
     walls: dict[str, list[float]] = {"w": [], "eps": []}
-    for seed in range(a.seeds):
+    for seed in range(a.first_seed, a.first_seed + a.seeds):
         for fifth in ("w", "eps"):
             doc = dict(base.raw)
             doc["moo"] = {**doc.get("moo", {}), "fifth": fifth, "exact_front": False}
