@@ -113,7 +113,7 @@ def test_dask_lost_worker_and_task_error_are_recorded(tmp_path, dask_client):
     assert not res["g0-i1"].success and res["g0-i1"].status.startswith("worker lost")
     assert res["g0-i2"].status == "error: MemoryError: no memory left for this design"
     assert res["g0-i0"].success and res["g0-i3"].success
-    dask_client.wait_for_workers(2, timeout=60)  # the nanny replaced the lost worker
+    dask_client.wait_for_workers(2, timeout=300)  # the nanny replaced the lost worker
 
 
 @pytest.mark.slow

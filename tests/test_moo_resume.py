@@ -48,7 +48,9 @@ def _start(args: list[str]) -> subprocess.Popen:
 
 def _stop_after(proc: subprocess.Popen, db: Path, n: int, sig: int) -> int:
     t0 = time.monotonic()
-    while _count(db) < n and proc.poll() is None and time.monotonic() - t0 < 120:
+    # 600 s: the first three evaluations are the anchors, the acc-only one a few hundred
+    # IPOPT iterations (2 min on a loaded 2-core machine)
+    while _count(db) < n and proc.poll() is None and time.monotonic() - t0 < 600:
         time.sleep(0.02)
     if proc.poll() is None:
         os.killpg(proc.pid, sig)
