@@ -29,8 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from moo.problems import EvalTask
-from moo.store import EvalRecord
+from moo.problems import chained_task
 from ocp.landing.weights import nlp_refs
 
 __all__ = ["Anchors", "ANCHOR_KEYS", "run_anchors", "nlp_refs", "NADIR_EPS_FACTOR"]
@@ -81,12 +80,6 @@ class Anchors:
         }
 
 
-def _task(key: str, i: int, x: np.ndarray, prev: EvalRecord | None, store: Any, **kw) -> EvalTask:
-    warm_key = prev.key if prev is not None and prev.success else None
-    warm = store.warm_data(warm_key) if warm_key else None
-    return EvalTask(key, -1, i, x, warm_key, warm, **kw)
-
-
 def run_anchors(session: Any, design: np.ndarray) -> Anchors | None:
     """Solve (or read back) the three anchors at ``design`` (the trimmed approach,
     ``(alpha0, mach0, theta0, delta_e0)``) in ``session``; ``None`` if one failed (the run
@@ -94,12 +87,12 @@ def run_anchors(session: Any, design: np.ndarray) -> Anchors | None:
     store = session.store
     x1 = np.append(np.asarray(design, float), 1.0)
     x0 = np.append(np.asarray(design, float), 0.0)
-    (aJ,) = session.evaluate([_task(ANCHOR_KEYS[0], 0, x1, None, store, w=1.0)])
-    (aA,) = session.evaluate([_task(ANCHOR_KEYS[1], 1, x0, aJ, store, w=0.0)])
+    (aJ,) = session.evaluate([chained_task(ANCHOR_KEYS[0], -1, 0, x1, None, store, w=1.0)])
+    (aA,) = session.evaluate([chained_task(ANCHOR_KEYS[1], -1, 1, x0, aJ, store, w=0.0)])
     if not (aJ.success and aA.success):
         return None
     eps = aA.acc_max * NADIR_EPS_FACTOR
-    (aN,) = session.evaluate([_task(ANCHOR_KEYS[2], 2, x1, aA, store, w=1.0, eps=eps)])
+    (aN,) = session.evaluate([chained_task(ANCHOR_KEYS[2], -1, 2, x1, aA, store, w=1.0, eps=eps)])
     if not aN.success:
         return None
     return Anchors(aJ.J, aJ.acc_max, aA.acc_max, aN.J)

@@ -30,7 +30,7 @@ import numpy as np
 
 from moo.anchors import NADIR_EPS_FACTOR
 from moo.metrics import pareto_mask
-from moo.problems import EvalTask
+from moo.problems import chained_task
 from moo.store import EvalRecord
 
 __all__ = ["run_exact", "exact_eps_grid", "FrontGap", "front_gap", "start_designs"]
@@ -57,12 +57,6 @@ def start_designs(lower: np.ndarray, upper: np.ndarray, k: int, seed: int) -> np
     return np.array(rows)
 
 
-def _task(key: str, g: int, i: int, x: np.ndarray, prev: EvalRecord | None, store: Any, **kw):
-    warm_key = prev.key if prev is not None and prev.success else None
-    warm = store.warm_data(warm_key) if warm_key else None
-    return EvalTask(key, g, i, np.asarray(x, float), warm_key, warm, **kw)
-
-
 def _best(recs: list[EvalRecord], objective: int) -> EvalRecord | None:
     ok = [r for r in recs if r.success]
     return min(ok, key=lambda r: (r.objectives[objective], r.key)) if ok else None
@@ -75,8 +69,10 @@ def run_exact(session: Any) -> None:
     starts = start_designs(box.lower_array, box.upper_array, s.exact_starts, s.seed)
     ends = []
     for i, d in enumerate(starts):
-        ends.append(_task(f"end-J-{i:02d}", 0, i, np.append(d, 1.0), None, store, w=1.0))
-        ends.append(_task(f"end-acc-{i:02d}", 0, 100 + i, np.append(d, 0.0), None, store, w=0.0))
+        ends.append(chained_task(f"end-J-{i:02d}", 0, i, np.append(d, 1.0), None, store, w=1.0))
+        ends.append(
+            chained_task(f"end-acc-{i:02d}", 0, 100 + i, np.append(d, 0.0), None, store, w=0.0)
+        )
     recs = session.evaluate(ends)
     end_J = _best(recs[0::2], 0)
     end_acc = _best(recs[1::2], 1)
@@ -96,7 +92,9 @@ def run_exact(session: Any) -> None:
                 x = guess.copy()
                 x[4] = eps[k]
                 key = f"eps-{k:04d}"
-                batch.append(_task(key, 1 + step, k, x, prev[side], store, w=1.0, eps=eps[k]))
+                batch.append(
+                    chained_task(key, 1 + step, k, x, prev[side], store, w=1.0, eps=eps[k])
+                )
                 sides.append(side)
         for side, rec in zip(sides, session.evaluate(batch), strict=True):
             if rec.success:

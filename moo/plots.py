@@ -156,10 +156,10 @@ def plot_run(
     store,
     names: Sequence[str],
     norm: Normalization = DEFAULT_NORMALIZATION,  # noqa: ANN001
-    exact=None,  # noqa: ANN001
+    exact: Sequence | None = None,
 ) -> list[Path]:
-    """The figures of one run folder: front (with the exact front of ``exact``, a run
-    store, beside it), parallel coordinates, hypervolume history, and (with enough
+    """The figures of one run folder: front (with the exact front's evaluations
+    ``exact`` beside it), parallel coordinates, hypervolume history, and (with enough
     samples) the Sobol indices."""
     s = store.settings
     recs = store.records()
@@ -170,7 +170,7 @@ def plot_run(
     X = np.array([r.x for r in ok]).reshape(-1, len(names))
     fronts = {method: F}
     if exact is not None:
-        fronts["exact"] = np.array([r.objectives for r in exact.records() if r.success])
+        fronts["exact"] = np.array([r.objectives for r in exact if r.success])
     title = f"{method} and the exact front" if exact is not None else method
     paths = [plot_fronts(fronts, folder / "front.png", title, {method: F})]
     lo, hi = np.array(s["box_lower"], float), np.array(s["box_upper"], float)

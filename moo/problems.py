@@ -59,6 +59,7 @@ __all__ = [
     "encode_warm",
     "decode_warm",
     "failed_result",
+    "chained_task",
     "constraint_violation",
     "FAILED_F",
 ]
@@ -193,6 +194,23 @@ class EvalResult:
     warm_key: str | None = None
     extra: dict[str, Any] = field(default_factory=dict)
     warm: bytes | None = None
+
+
+def chained_task(
+    key: str,
+    generation: int,
+    index: int,
+    x: np.ndarray,
+    prev: Any,
+    store: Any,
+    **overrides: Any,
+) -> EvalTask:
+    """The next task of a chain of warm starts: warm-started from the record ``prev`` when
+    it succeeded (its stored solution read from ``store``, a :class:`moo.store.RunStore`),
+    cold otherwise; ``overrides`` are the task's ``w``, ``eps``, ... ."""
+    warm_key = prev.key if prev is not None and prev.success else None
+    warm = store.warm_data(warm_key) if warm_key else None
+    return EvalTask(key, generation, index, np.asarray(x, float), warm_key, warm, **overrides)
 
 
 def failed_result(task: EvalTask, status: str, time_s: float = 0.0, **extra: Any) -> EvalResult:

@@ -30,8 +30,7 @@ from typing import Literal
 
 import numpy as np
 
-from moo.problems import EvalTask, get_evaluator
-from moo.store import EvalRecord
+from moo.problems import chained_task, get_evaluator
 
 __all__ = ["run_sweep", "eps_grid", "weight_grid", "W_LAST"]
 
@@ -55,21 +54,6 @@ def weight_grid(n: int) -> np.ndarray:
     return np.linspace(1.0, W_LAST, n)
 
 
-def _task(
-    key: str,
-    g: int,
-    i: int,
-    x: np.ndarray,
-    prev: EvalRecord | None,
-    store,  # noqa: ANN001
-    w: float,
-    eps: float | None,
-) -> EvalTask:
-    warm_key = prev.key if prev is not None and prev.success else None
-    warm = store.warm_data(warm_key) if warm_key else None
-    return EvalTask(key, g, i, x, warm_key, warm, w=w, eps=eps)
-
-
 def run_sweep(session, kind: Literal["epsilon", "weighted"]) -> None:  # noqa: ANN001
     """Run the sweep of ``kind`` in ``session`` (finished points are read back)."""
     s = session.settings
@@ -81,19 +65,19 @@ def run_sweep(session, kind: Literal["epsilon", "weighted"]) -> None:  # noqa: A
         prev = None
         for i, w in enumerate(weight_grid(n)):
             x = np.array([tr.alpha, tr.mach, tr.theta, tr.delta_e, w])
-            (prev,) = session.evaluate([_task(f"w-{i:04d}", i, 0, x, prev, store, w, None)])
+            (prev,) = session.evaluate([chained_task(f"w-{i:04d}", i, 0, x, prev, store, w=w)])
         return
     if n < 3:
         raise ValueError(f"the epsilon sweep needs at least 3 points, got {n}")
     x1 = np.array([tr.alpha, tr.mach, tr.theta, tr.delta_e, 1.0])
     x0 = np.array([tr.alpha, tr.mach, tr.theta, tr.delta_e, 0.0])
-    (aJ,) = session.evaluate([_task("anchor-J", 0, 0, x1, None, store, 1.0, None)])
-    (aA,) = session.evaluate([_task("anchor-acc", 0, 1, x0, aJ, store, 0.0, None)])
+    (aJ,) = session.evaluate([chained_task("anchor-J", 0, 0, x1, None, store, w=1.0)])
+    (aA,) = session.evaluate([chained_task("anchor-acc", 0, 1, x0, aJ, store, w=0.0)])
     if not (aJ.success and aA.success):
         return  # both recorded as failed; nothing to sweep between
     prev = aJ
     for k, eps in enumerate(eps_grid(aJ.acc_max, aA.acc_max, n - 2)):
         (rec,) = session.evaluate(
-            [_task(f"eps-{k:04d}", 1 + k, 0, x1, prev, store, 1.0, float(eps))]
+            [chained_task(f"eps-{k:04d}", 1 + k, 0, x1, prev, store, w=1.0, eps=float(eps))]
         )
         prev = rec if rec.success else prev

@@ -157,3 +157,19 @@ def test_exact_ends_beat_the_fixed_design_ends(exact, weighted):
     _, wrecs = weighted
     assert E[:, 0].min() <= wrecs["anchor-J"].J * 1.02
     assert E[:, 1].min() <= wrecs["anchor-acc"].acc_max * 1.02
+
+
+def test_pareto_measures_itself_against_the_exact_front(tiny, tmp_path):
+    """``ocp-nsga2`` with ``exact_front``: RUN/exact is a finished exact run, the summary
+    gives the gap to it, and the front figure is drawn."""
+    out = tmp_path / "nsga2"
+    s = run_study(
+        tiny, "ocp-nsga2", out, workers=1, pop=4, generations=1, points=4, exact_front=True
+    )
+    assert s["exact_run_dir"] == str(out / "exact")
+    with RunStore.open(out / "exact") as ex:
+        assert ex.finished and len(ex.records()) == 4
+    assert s["igd_to_exact"] is not None and s["igd_to_exact"] >= 0.0
+    assert isinstance(s["dominating_exact"], list)
+    assert (out / "front.png").stat().st_size > 0
+    assert json.loads((out / "summary.json").read_text()) == s

@@ -143,9 +143,9 @@ class Session:
                 t if t.J_ref is not None else replace(t, J_ref=a.J_range, acc_ref=a.acc_range)
                 for t in tasks
             ]
+        # exact: the stored design is the optimum, not the task's guess
+        exact = self.spec.kind == "exact"
         for t in tasks:
-            # exact: the stored design is the optimum, not the task's guess
-            exact = self.spec.kind == "exact"
             rec = self.store.get(t.key) if exact else self.store.check_design(t.key, t.x)
             if rec is None:
                 todo.append(t)
@@ -291,30 +291,30 @@ def _execute(
         if settings.method in OCP_METHODS:
             # Optimal trajectories of the Pareto designs, for `landing-opt validate RUN`.
             write_pareto_solutions(store, session.spec)
-        if plots:
-            plot_run(store, session.spec.names, settings.normalization)
     finally:
         session.close()
         executor.close()
-    summary = replace(run_summary(store), evaluations_new=session.new)
+    exact = None
     if settings.method == "ocp-nsga2" and settings.exact_front:
-        summary = _with_exact(summary, store, settings, workers, scheduler, progress, plots)
-    summary = summary.to_json()
+        exact = _exact_front(store, settings, workers, scheduler, progress, plots)
+    if plots:
+        plot_run(store, session.spec.names, settings.normalization, exact=exact)
+    # run_summary measures the run against RUN/exact when it is there
+    summary = replace(run_summary(store), evaluations_new=session.new).to_json()
     (store.folder / "summary.json").write_text(json.dumps(summary, indent=2))
     return summary
 
 
-def _with_exact(
-    summary: RunSummary,
+def _exact_front(
     store: RunStore,
     settings: RunSettings,
     workers: int | None,
     scheduler: str | None,
     progress: bool,
     plots: bool,
-) -> RunSummary:
-    """Compute (or finish) the exact front in ``RUN/exact`` and measure this run against
-    it; the front plot of the run shows both."""
+) -> list[EvalRecord]:
+    """Compute (or finish) the exact front of the run's problem in ``RUN/exact``; its
+    evaluations (drawn beside the run's front)."""
     folder = store.folder / "exact"
     exact_settings = replace(settings, method="exact")
     if (folder / "settings.json").exists():
@@ -323,17 +323,9 @@ def _with_exact(
         ex_store = RunStore.create(folder, exact_settings.to_dict(), "")
     try:
         _execute(ex_store, exact_settings, workers, scheduler, progress, plots)
-        gap = front_gap(store.records(), ex_store.records())
-        if plots:
-            plot_run(store, problem_spec(settings).names, settings.normalization, exact=ex_store)
+        return ex_store.records()
     finally:
         ex_store.close()
-    return replace(
-        summary,
-        exact_run_dir=str(folder),
-        igd_to_exact=gap.igd,
-        dominating_exact=list(gap.dominating),
-    )
 
 
 def run_study(

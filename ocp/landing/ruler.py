@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from ocp.landing.design import DESIGN_NAMES
 from ocp.landing.problem import DESIGN_PARAMS, EPS_OFF, PARAM_NAMES, LandingOCP
 from ocp.landing.solution import LandingSolution, make_solution
 from ocp.model.dynamics import OUTPUT_NAMES
@@ -30,7 +31,7 @@ from ocp.model.objectives import running_cost, terminal_cost
 from ocp.model.trajectory import Trajectory
 from ocp.solver.nlp import NLPResult
 
-__all__ = ["FineGrid", "Measurement", "RulerSolution", "solve_on_ruler", "RULER_DT_S"]
+__all__ = ["FineGrid", "Measurement", "RulerSolution", "solve_on_ruler", "design_of", "RULER_DT_S"]
 
 RULER_DT_S = 0.05  # s: the largest step of the ruler's grid
 _I = {n: i for i, n in enumerate(PARAM_NAMES)}
@@ -187,6 +188,8 @@ class RulerSolution:
         ``bound_excess`` of the first solve (before any back-off).
     iterations
         IPOPT iterations of all solves.
+    design
+        ``(alpha0 rad, mach0 -, theta0 rad, delta_e0 rad)`` of the last solve.
     """
 
     solution: LandingSolution
@@ -194,20 +197,17 @@ class RulerSolution:
     rounds: int
     first_excess: float
     iterations: int
-
-    @property
-    def design(self) -> tuple[float, float, float, float]:
-        """The design of the solve: the static variables (free design) or parameters."""
-        ocp_v = self.solution.result
-        names = ("alpha0", "mach0", "theta0", "delta_e0")
-        return tuple(float(d) for d in _design_of(ocp_v, names))  # type: ignore[return-value]
+    design: tuple[float, float, float, float]
 
 
-def _design_of(res: NLPResult, names: tuple[str, ...]) -> np.ndarray:
-    n_v = res.v.size
-    if n_v >= 5:  # free design: a_max, [tf], the four design variables last
-        return np.asarray(res.v[-4:], dtype=float)
-    return np.asarray([res.params[_I[n]] for n in DESIGN_PARAMS], dtype=float)
+def design_of(ocp: LandingOCP, res: NLPResult) -> tuple[float, float, float, float]:
+    """The design of a solve: its static design variables (free design) or parameters."""
+    if ocp.options.free_design:
+        names = ocp.problem.static_names
+        d = [res.v[names.index(n)] for n in DESIGN_NAMES]
+    else:
+        d = [res.params[_I[n]] for n in DESIGN_PARAMS]
+    return tuple(float(v) for v in d)  # type: ignore[return-value]
 
 
 def bound_is_active(params: np.ndarray) -> bool:
@@ -250,4 +250,4 @@ def solve_on_ruler(
         if m2.bound_excess >= m.bound_excess:
             break
         sol, m = sol2, m2
-    return RulerSolution(sol, m, rounds, first, its)
+    return RulerSolution(sol, m, rounds, first, its, design_of(ocp, sol.result))
