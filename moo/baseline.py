@@ -4,7 +4,7 @@ Othman and Kanazaki explore ``(alpha0, Ma0, theta0, delta_e0)`` with Kriging mod
 both objectives and a genetic algorithm maximizing their expected improvements:
 
 1. round 0: a Latin hypercube of ``kriging_initial`` designs (seeded), each evaluated by
-   the fixed-control time-series simulation (:class:`moo.problems.FixedControlEvaluator`);
+   the fixed-control time-series simulation (:class:`moo.batch_eval.FixedControlEvaluator`);
 2. every round ``r >= 1``: fit :class:`surrogate.Kriging` models of ``log10 J`` (J spans
    decades; ``[moo] kriging_log_J = false`` models J itself) and of ``acc_max`` on all
    successful samples (in key order, so the fit is reproducible); run NSGA-II (pop
@@ -34,6 +34,7 @@ from pymoo.core.problem import Problem
 from pymoo.optimize import minimize
 from scipy.stats import norm
 
+from moo.batch_eval import as_simulated
 from moo.problems import EvalTask
 from moo.store import EvalRecord
 from surrogate import Kriging, expected_improvement, latin_hypercube
@@ -163,7 +164,7 @@ def run_kriging(session) -> None:  # noqa: ANN001
     X0 = latin_hypercube(n0, np.column_stack([lo, hi]), seed=s.seed)
     session.evaluate([EvalTask(f"g0000-i{i:04d}", 0, i, x) for i, x in enumerate(X0)])
     for r in range(1, rounds + 1):
-        recs = session.store.records()
+        recs = [as_simulated(q) for q in session.store.records()]
         n_left = (s.evaluations - len(recs)) if s.evaluations else n_add
         if n_left <= 0:
             break

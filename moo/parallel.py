@@ -1,8 +1,8 @@
 """Where evaluations run: in this process, a local process pool, or a Dask cluster.
 
-Every executor runs :func:`moo.problems.run_task` and yields results *as they complete*
+Every executor runs :func:`moo.evaluators.run_task` and yields results *as they complete*
 (the study stores each one at once).  Workers build the evaluator (the NLP, about 1-3 s)
-on their first task and keep it for the rest of the run (``moo.problems.get_evaluator``
+on their first task and keep it for the rest of the run (``moo.evaluators.get_evaluator``
 caches it per process), never per individual.
 
 - ``workers == 1`` and no scheduler: :class:`SerialExecutor`, in this process.
@@ -30,12 +30,13 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from concurrent.futures.process import BrokenProcessPool
 from typing import Protocol
 
-from moo.problems import EvalResult, EvalTask, ProblemSpec, failed_result, run_task
+from moo.evaluators import run_task
+from moo.tasks import EvalResult, EvalTask, ProblemSpec, failed_result
 
 __all__ = ["Executor", "SerialExecutor", "PoolExecutor", "DaskExecutor", "make_executor"]
 
 
-#: What the executors run for a task (default :func:`moo.problems.run_task`).
+#: What the executors run for a task (default :func:`moo.evaluators.run_task`).
 TaskFunction = Callable[[ProblemSpec, EvalTask], EvalResult]
 
 

@@ -10,6 +10,7 @@ import numpy as np
 
 from moo.metrics import DEFAULT_NORMALIZATION, Normalization, hypervolume_history, pareto_mask
 from moo.sensitivity import design_sensitivity
+from ocp.landing.design import DESIGN_NAMES
 from ocp.plots.trajectories import new_figure, save_figure
 
 __all__ = ["plot_fronts", "plot_parallel", "plot_hv_history", "plot_sensitivity", "plot_run"]
@@ -167,7 +168,11 @@ def plot_run(
     folder = store.folder
     method = s["method"]
     F = np.array([r.objectives for r in ok]).reshape(-1, 2)
-    X = np.array([r.x for r in ok]).reshape(-1, len(names))
+    if method == "ga-control":  # knots aside: the flown design (gate or initial state)
+        names = DESIGN_NAMES
+        X = np.array([r.extra["design"] for r in ok]).reshape(-1, 4)
+    else:
+        X = np.array([r.x for r in ok]).reshape(-1, len(names))
     fronts = {method: F}
     if exact is not None:
         fronts["exact"] = np.array([r.objectives for r in exact if r.success])
@@ -188,7 +193,8 @@ def plot_run(
             {method: (counts, hv)}, folder / "hypervolume.png", "model evaluations", method
         )
     )
-    if method not in ("exact", "eps-sweep", "weighted-sweep") and len(ok) >= 2 * len(names) + 2:
+    no_sobol = ("exact", "eps-sweep", "weighted-sweep", "ga-control")
+    if method not in no_sobol and len(ok) >= 2 * len(names) + 2:
         try:
             sJ, sa = design_sensitivity(ok, names, lo, hi, n=2048, seed=0)
         except (ValueError, np.linalg.LinAlgError):

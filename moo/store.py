@@ -29,7 +29,7 @@ import json
 import sqlite3
 import time
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -331,8 +331,9 @@ class RunStore:
         self.set_meta("wall_s", repr(self.wall_s()))
 
     # ------------------------------------------------------------------ evaluations
-    def put(self, rec: EvalRecord) -> EvalRecord:
-        """Insert a finished evaluation (commits at once); returns it with ``wall_at`` set."""
+    def put(self, rec: EvalRecord, commit: bool = True) -> EvalRecord:
+        """Insert a finished evaluation (committed at once unless ``commit`` is false: then
+        by the next :meth:`commit`); returns it with ``wall_at`` set."""
         wall_at = self.wall_s()
         self._con.execute(
             "INSERT INTO evaluations VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
@@ -354,10 +355,38 @@ class RunStore:
                 rec.warm,
             ),
         )
-        self._con.commit()
-        from dataclasses import replace
-
+        if commit:
+            self._con.commit()
         return replace(rec, wall_at=wall_at)
+
+    def commit(self) -> None:
+        """Commit the evaluations put with ``commit=False``."""
+        self._con.commit()
+
+    def update(
+        self,
+        key: str,
+        J: float,
+        acc_max: float,
+        success: bool,
+        status: str,
+        extra: Mapping[str, Any],
+    ) -> None:
+        """Replace the objectives, feasibility, status and facts of the finished evaluation
+        ``key`` (a re-measurement; its design, times and warm start stay)."""
+        self._con.execute(
+            "UPDATE evaluations SET J = ?, acc_max = ?, success = ?, status = ?, extra = ? "
+            "WHERE key = ?",
+            (
+                _num(J),
+                _num(acc_max),
+                int(bool(success)),
+                status,
+                json.dumps(dict(extra), default=str),
+                key,
+            ),
+        )
+        self._con.commit()
 
     def get(self, key: str, with_warm: bool = False) -> EvalRecord | None:
         """The evaluation ``key``, or ``None`` if it has not finished."""

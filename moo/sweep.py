@@ -30,7 +30,8 @@ from typing import Literal
 
 import numpy as np
 
-from moo.problems import chained_task, get_evaluator
+from moo.evaluators import get_evaluator
+from moo.tasks import chained_task
 
 __all__ = ["run_sweep", "eps_grid", "weight_grid", "W_LAST"]
 

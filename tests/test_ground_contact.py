@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from moo.problems import EvalTask, FixedControlEvaluator, ProblemSpec, constraint_violation
+from moo.batch_eval import FixedControlEvaluator
+from moo.problems import EvalTask, ProblemSpec, constraint_violation
 from ocp.landing.design import DEFAULT_DESIGN_BOX
 from ocp.landing.fixed_control import PaperDesign, fixed_control_run
 from ocp.landing.recipe import flight_setup

@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 from conftest import TINY
 
+from moo.evaluators import run_task
 from moo.metrics import dominates_front, pareto_mask
-from moo.problems import EvalTask, ProblemSpec, run_task
+from moo.problems import EvalTask, ProblemSpec
 from moo.store import RunStore
 from moo.studies.runs import RunSettings, RunSummary, make_settings, run_study, run_summary
 from ocp.config import ConfigError

@@ -17,14 +17,16 @@ from pathlib import Path
 
 import numpy as np
 
+from moo.evaluators import evaluator_class, get_evaluator
 from moo.metrics import pareto_mask
-from moo.problems import EvalTask, ProblemSpec, decode_warm, evaluator_class
+from moo.problems import EvalTask, ProblemSpec, decode_warm
 from moo.store import RunStore
 from ocp.landing.solution import make_solution
 
-__all__ = ["write_pareto_solutions", "knee_index"]
+__all__ = ["write_pareto_solutions", "write_ga_solutions", "knee_index"]
 
 OCP_METHODS = ("ocp-nsga2", "eps-sweep", "weighted-sweep", "exact")
+GA_METHODS = ("ga-control", "ga-baseline", "ga-kriging")
 
 
 def knee_index(F: np.ndarray) -> int:
@@ -76,4 +78,22 @@ def write_pareto_solutions(store: RunStore, spec: ProblemSpec) -> list[Path]:
         objs.append((m.J, m.acc_max))
     if paths:
         shutil.copyfile(paths[knee_index(np.array(objs))], store.folder / "solution.csv")
+    return paths
+
+
+def write_ga_solutions(store: RunStore, spec: ProblemSpec) -> list[Path]:
+    """Fly the Pareto designs of a GA run on the ruler and write their trajectories (the
+    flights their stored J and acc_max were measured on), the knee as ``solution.csv``."""
+    recs = [r for r in store.records() if r.success]
+    if not recs:
+        return []
+    F = np.array([r.objectives for r in recs]).reshape(-1, 2)
+    front = [r for r, m in zip(recs, pareto_mask(F), strict=True) if m]
+    ev = get_evaluator(spec)
+    out_dir = store.folder / "pareto"
+    out_dir.mkdir(exist_ok=True)
+    trajs = ev.trajectories(np.array([r.x for r in front]), [r.key for r in front])
+    paths = [t.to_csv(out_dir / f"{r.key}.csv") for r, t in zip(front, trajs, strict=True)]
+    k = knee_index(np.array([r.objectives for r in front]))
+    shutil.copyfile(paths[k], store.folder / "solution.csv")
     return paths

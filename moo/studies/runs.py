@@ -36,13 +36,20 @@ import numpy as np
 
 from moo.anchors import ANCHOR_KEYS, Anchors, run_anchors
 from moo.baseline import run_kriging
+from moo.batch_eval import as_simulated, remeasure
+from moo.evaluators import get_evaluator
 from moo.exact import front_gap, run_exact
 from moo.metrics import hypervolume, hypervolume_2d, pareto_mask
 from moo.parallel import Executor, SerialExecutor, make_executor
 from moo.plots import plot_run
 from moo.problems import FAILED_F, EvalTask, constraint_violation, pymoo_problem
 from moo.store import EvalRecord, RunStore, StoreError
-from moo.studies.pareto_solutions import OCP_METHODS, write_pareto_solutions
+from moo.studies.pareto_solutions import (
+    GA_METHODS,
+    OCP_METHODS,
+    write_ga_solutions,
+    write_pareto_solutions,
+)
 from moo.studies.settings import (
     METHODS,
     RunSettings,
@@ -56,6 +63,7 @@ from moo.studies.settings import (
     with_method,
 )
 from moo.sweep import run_sweep
+from moo.tasks import BATCH_KINDS
 from ocp.config import ConfigError
 from ocp.landing.recipe import flight_setup
 
@@ -151,7 +159,13 @@ class Session:
                 todo.append(t)
             else:
                 out[t.key] = rec
-        for res in (executor or self.executor).run(self.spec, todo):
+        if self.spec.kind in BATCH_KINDS:
+            # Simulations: the whole batch in one call, in this process (threads).
+            results = iter(get_evaluator(self.spec).evaluate_batch(todo)) if todo else iter(())
+        else:
+            results = (executor or self.executor).run(self.spec, todo)
+        batch = self.spec.kind in BATCH_KINDS  # one commit per batch of simulations
+        for res in results:
             rec = self.store.put(
                 EvalRecord(
                     res.key,
@@ -168,7 +182,8 @@ class Session:
                     res.warm_key,
                     res.extra,
                     res.warm,
-                )
+                ),
+                commit=not batch,
             )
             out[rec.key] = rec
             self.new += 1
@@ -176,7 +191,12 @@ class Session:
                 self._F.append(rec.objectives)
             if self._bar is not None:
                 self._bar.update(1)
-                self._postfix()
+                if self.spec.kind not in BATCH_KINDS:
+                    self._postfix()
+        if batch:
+            self.store.commit()
+        if self._bar is not None and batch:
+            self._postfix()  # once per batch: the hypervolume of thousands is not free
         return [out[t.key] for t in tasks]
 
     def close(self) -> None:
@@ -193,7 +213,10 @@ def _warm_index(records: list[EvalRecord], before: int, lower, upper):  # noqa: 
 
 
 def run_ga(session: Session) -> None:
-    """NSGA-II by ask-and-tell over the session's problem (ocp-nsga2, ga-baseline)."""
+    """NSGA-II by ask-and-tell over the session's problem (ocp-nsga2, ga-baseline,
+    ga-control).  With ``max_wall_s`` the loop stops after the first generation that ends
+    beyond it (the budget of equal-wall-time comparisons; the generations done then depend
+    on the machine)."""
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.core.evaluator import Evaluator
     from pymoo.core.termination import NoTermination
@@ -217,11 +240,13 @@ def run_ga(session: Session) -> None:
                 warm_key = keys[int(np.argmin(d))]
                 warm = session.store.warm_data(warm_key)
             tasks.append(EvalTask(key, g, i, np.asarray(x, float), warm_key, warm))
-        recs = session.evaluate(tasks)
+        recs = [as_simulated(r) for r in session.evaluate(tasks)]
         F = np.array([r.objectives if r.success else FAILED_F for r in recs], dtype=float)
         G = np.array([[constraint_violation(r.success, r.extra)] for r in recs])
         Evaluator().eval(StaticProblem(problem, F=F, G=G), pop)
         algo.tell(infills=pop)
+        if s.max_wall_s and session.store.wall_s() > s.max_wall_s:
+            break
 
 
 def trim_design(session: Session) -> np.ndarray:
@@ -237,10 +262,12 @@ def _run_method(session: Session) -> None:
         run_ga(session)
     elif m == "exact":
         run_exact(session)
-    elif m == "ga-baseline":
+    elif m in ("ga-baseline", "ga-control"):
         run_ga(session)
+        remeasure(session.store, get_evaluator(session.spec))
     elif m == "ga-kriging":
         run_kriging(session)
+        remeasure(session.store, get_evaluator(session.spec))
     else:
         if m == "weighted-sweep":
             session.use_anchors(run_anchors(session, trim_design(session)))
@@ -291,6 +318,8 @@ def _execute(
         if settings.method in OCP_METHODS:
             # Optimal trajectories of the Pareto designs, for `landing-opt validate RUN`.
             write_pareto_solutions(store, session.spec)
+        elif settings.method in GA_METHODS:
+            write_ga_solutions(store, session.spec)
     finally:
         session.close()
         executor.close()

@@ -30,10 +30,29 @@ __all__ = [
     "with_method",
 ]
 
-METHODS = ("ocp-nsga2", "eps-sweep", "weighted-sweep", "ga-baseline", "ga-kriging", "exact")
+METHODS = (
+    "ocp-nsga2",
+    "eps-sweep",
+    "weighted-sweep",
+    "ga-baseline",
+    "ga-kriging",
+    "exact",
+    "ga-control",
+)
 #: Settings added after the first runs were written: an older settings.json without them
 #: takes their defaults.
-_ADDED_LATER = ("fifth", "exact_points", "exact_starts", "exact_front")
+_ADDED_LATER = (
+    "fifth",
+    "exact_points",
+    "exact_starts",
+    "exact_front",
+    "ga_pop",
+    "ga_generations",
+    "ga_knots",
+    "ga_encoding",
+    "ga_dt_s",
+    "max_wall_s",
+)
 
 
 @dataclass(frozen=True)
@@ -81,6 +100,20 @@ class RunSettings:
     exact_points: int = tunable(50, "-", 3, 10000, doc="points of the exact front")
     exact_starts: int = tunable(1, "-", 1, 100, doc="starts of each end of the exact front")
     exact_front: bool = tunable(True, doc="pareto: also compute the exact front in RUN/exact")
+    ga_pop: int = tunable(100, "-", 4, 100000, doc="ga-control: population size")
+    ga_generations: int = tunable(100, "-", 1, 100000, doc="ga-control: generations")
+    ga_knots: int = tunable(
+        8, "-", 1, 200, doc="ga-control: knots per control (elevator, throttle)"
+    )
+    ga_encoding: str = tunable(
+        "values",
+        choices=("values", "increments"),
+        doc="ga-control: knots as positions in the control range or as rate-limited changes",
+    )
+    ga_dt_s: float = tunable(0.5, "s", 0.01, 2.0, doc="step of the GA methods' batched simulation")
+    max_wall_s: float = tunable(
+        0.0, "s", 0.0, 1e7, doc="GA methods: stop after the generation that passes it; 0 = off"
+    )
     scenario_source: str = ""
     scenario_doc: Mapping[str, Any] | None = None
 
@@ -183,6 +216,10 @@ def _parse_settings(raw: Mapping[str, Any], where: Path) -> RunSettings:
         settings = RunSettings.from_dict(raw)
         if settings.fifth not in ("w", "eps"):
             raise ValueError(f"fifth = {settings.fifth!r}: expected 'w' or 'eps'")
+        if settings.ga_encoding not in ("values", "increments"):
+            raise ValueError(
+                f"ga_encoding = {settings.ga_encoding!r}: expected 'values' or 'increments'"
+            )
         for name, n in (("w_bounds", 2), ("hv", 3), ("box_lower", 4), ("box_upper", 4)):
             v = getattr(settings, name)
             if len(v) != n or not all(
@@ -216,14 +253,15 @@ def make_settings(scenario, method: str, **overrides: Any) -> RunSettings:  # no
     for k in _OVERRIDDEN:
         if k in o:
             o[k] = schema[k].parse(o[k], f"--{k}")
-    pop = int(o.get("pop", m["pop"]))
+    ga = method == "ga-control"  # its own population and generations
+    pop = int(o.get("pop", m["ga_pop"] if ga else m["pop"]))
     if "points" in o:  # --points: the points of a sweep or of the exact front
         o["points"] = schema["exact_points"].parse(o["points"], "--points")
     return RunSettings(
         method=method,
         seed=int(o.get("seed", m["seed"])),
         pop=pop,
-        generations=int(o.get("generations", m["generations"])),
+        generations=int(o.get("generations", m["ga_generations"] if ga else m["generations"])),
         evaluations=int(o.get("evaluations", m["evaluations"])),
         wind_scale=float(o.get("wind_scale", 1.0)),
         w_bounds=(m["w_min"], m["w_max"]),
@@ -238,6 +276,12 @@ def make_settings(scenario, method: str, **overrides: Any) -> RunSettings:  # no
         exact_points=int(o.get("points", m["exact_points"])),
         exact_starts=int(o.get("exact_starts", m["exact_starts"])),
         exact_front=bool(o.get("exact_front", m["exact_front"])),
+        ga_pop=m["ga_pop"],
+        ga_generations=m["ga_generations"],
+        ga_knots=m["ga_knots"],
+        ga_encoding=str(o.get("ga_encoding", m["ga_encoding"])),
+        ga_dt_s=float(o.get("ga_dt_s", m["ga_dt_s"])),
+        max_wall_s=float(o.get("max_wall_s", m["max_wall_s"])),
         hv=(m["hv_J_min"], m["hv_J_max"], m["hv_acc_max"]),
         scenario_source=scenario.source,
         scenario_doc=dict(scenario.raw),
@@ -246,7 +290,9 @@ def make_settings(scenario, method: str, **overrides: Any) -> RunSettings:  # no
 
 def problem_spec(settings: RunSettings) -> ProblemSpec:
     """The evaluation problem of a run."""
-    if settings.method.startswith("ga-"):
+    if settings.method == "ga-control":
+        kind = "ga-control"
+    elif settings.method.startswith("ga-"):
         kind = "fixed-control"
     else:
         kind = "exact" if settings.method == "exact" else "ocp"
@@ -258,6 +304,9 @@ def problem_spec(settings: RunSettings) -> ProblemSpec:
         settings.w_bounds,
         settings.wind_scale,
         fifth="eps" if kind == "exact" else settings.fifth,  # type: ignore[arg-type]
+        ga_knots=settings.ga_knots,
+        ga_encoding=settings.ga_encoding,
+        ga_dt_s=settings.ga_dt_s,
     )
 
 
