@@ -50,8 +50,12 @@ sweep_points = 12
 """
 
 
+#: The four methods of the paper's study (the full comparison: ``landing-opt compare``).
+METHODS = ("ocp-nsga2", "eps-sweep", "ga-baseline", "ga-kriging")
+
+
 def main() -> None:
-    from moo.studies.report import run_comparison
+    from moo.studies.compare import run_comparison
     from moo.studies.runs import run_study
     from ocp.scenario import load_scenario
 
@@ -59,6 +63,7 @@ def main() -> None:
     ap.add_argument("--out", default="runs/bench_moo")
     ap.add_argument("--figures", default=None, help="copy figures as moo_*.png here")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--seeds", type=int, default=1, help="seeds of the stochastic methods")
     args = ap.parse_args()
     out = Path(args.out)
     shutil.rmtree(out, ignore_errors=True)
@@ -69,7 +74,9 @@ def main() -> None:
     results = {}
     for label, kw in (("wind", {}), ("still", {"wind_scale": 0.0})):
         t0 = time.perf_counter()
-        c = run_comparison(sc, out / label, workers=args.workers, **kw)
+        c = run_comparison(
+            sc, out / label, workers=args.workers, seeds=args.seeds, methods=METHODS, **kw
+        )
         results[label] = c
         print(
             f"\n{label}: ({time.perf_counter() - t0:.0f} s) reference point "
@@ -81,8 +88,8 @@ def main() -> None:
         )
         for m, d in c["methods"].items():
             print(
-                f"{m:<12}{d['hypervolume']:>8.4f}{d['igd']:>8.4f}{d['evaluations']:>7}"
-                f"{d['failed']:>7}{d['wall_s']:>8.1f}{d['n_pareto']:>9}"
+                f"{m:<12}{d['hypervolume']:>8.4f}{d['igd']:>8.4f}{d['evaluations']:>7.0f}"
+                f"{d['failed']:>7.0f}{d['wall_s']:>8.1f}{d['n_pareto']:>9.0f}"
             )
     speed = {}
     for w in (1, 2):
@@ -100,9 +107,10 @@ def main() -> None:
         for label in ("wind", "still"):
             for name in ("fronts", "hv_evaluations", "hv_wall_time"):
                 shutil.copy(out / label / f"{name}.png", fig / f"moo_{name}_{label}.png")
-        shutil.copy(out / "wind" / "ocp-nsga2" / "parallel.png", fig / "moo_parallel_wind.png")
+        seed0 = out / "wind" / "ocp-nsga2" / "seed-0"
+        shutil.copy(seed0 / "parallel.png", fig / "moo_parallel_wind.png")
         for m in ("ocp-nsga2", "ga-kriging"):
-            src = out / "wind" / m / "sensitivity.png"
+            src = out / "wind" / m / "seed-0" / "sensitivity.png"
             if src.exists():
                 shutil.copy(src, fig / f"moo_sensitivity_{m}.png")
 

@@ -70,11 +70,23 @@ def test_pareto_baseline_sweep_status_report(cli, tmp_path):
     assert "data:image/png;base64," in page and "<table>" in page
 
 
+COMPARE_METHOD_KEYS = {
+    "hypervolume",
+    "hypervolume_iqr",
+    "evaluations",
+    "wall_s",
+    "n_pareto",
+    "igd_to_exact",
+}
+
+
 def test_compare_still_air(cli, tmp_path):
     code, c, _ = cli(
         "compare",
         "SCEN",
         "--no-wind",
+        "--seeds",
+        "2",
         "--pop",
         "4",
         "--generations",
@@ -89,14 +101,80 @@ def test_compare_still_air(cli, tmp_path):
         "--no-progress",
     )
     assert code == 0
-    assert set(c) >= {"reference_point", "scenario", "methods"}
+    assert {"reference_point", "normalization", "scenario", "seeds", "methods"} <= set(c)
     assert c["reference_point"] == [1e8, 10.0] and c["scenario"] == "tiny"
-    assert set(c["methods"]) == {"ocp-nsga2", "eps-sweep", "ga-baseline", "ga-kriging"}
-    for m in c["methods"].values():
-        assert {"hypervolume", "evaluations", "wall_s", "n_pareto"} <= set(m)
-    assert c["methods"]["ocp-nsga2"]["hypervolume"] > c["methods"]["ga-baseline"]["hypervolume"]
-    assert (tmp_path / "c" / "fronts.png").exists()
-    assert (tmp_path / "c" / "comparison.csv").exists()
+    assert c["seeds"] == [0, 1]
+    assert set(c["methods"]) == {
+        "exact",
+        "ocp-nsga2",
+        "eps-sweep",
+        "ga-control",
+        "ga-baseline",
+        "ga-kriging",
+    }
+    for name, m in c["methods"].items():
+        assert COMPARE_METHOD_KEYS <= set(m), name
+        q1, q3 = m["hypervolume_iqr"]
+        assert q1 <= m["hypervolume"] <= q3
+        assert 0.0 <= m["hypervolume_raw"] <= 1.0
+    assert c["methods"]["exact"]["igd_to_exact"] == 0.0
+    assert c["methods"]["ocp-nsga2"]["seeds"] == [0, 1]
+    assert (tmp_path / "c" / "ocp-nsga2" / "seed-1" / "summary.json").exists()
+    # the equal-wall-time budget of ga-control is the OCP study's median wall time
+    assert c["equal_wall_s"] == pytest.approx(c["methods"]["ocp-nsga2"]["wall_s"])
+    assert c["methods"]["exact"]["hypervolume"] > c["methods"]["ga-baseline"]["hypervolume"]
+    for f in ("fronts.png", "hv_evaluations.png", "hv_wall_time.png", "comparison.csv"):
+        assert (tmp_path / "c" / f).exists()
+    code, rep, _ = cli("report", str(tmp_path / "c"), "--json")
+    page = (tmp_path / "c" / "report.html").read_text()
+    assert code == 0 and "trajectories.png" in page and "ga-control" in page
+    assert "box_lower" not in page and "alpha0 [deg]" in page  # degrees, not radian lists
+    # a second run resumes every sub-run: nothing is evaluated again
+    code, again, _ = cli(
+        "compare",
+        "SCEN",
+        "--no-wind",
+        "--seeds",
+        "2",
+        "--pop",
+        "4",
+        "--generations",
+        "1",
+        "--evaluations",
+        "4",
+        "--workers",
+        "1",
+        "--out",
+        str(tmp_path / "c"),
+        "--json",
+        "--no-progress",
+    )
+    assert code == 0 and again["methods"]["exact"] == c["methods"]["exact"]
+
+
+def test_compare_refuses_bad_seeds(cli, tmp_path):
+    code, _, err = cli("compare", "SCEN", "--seeds", "0", "--out", str(tmp_path / "c"))
+    assert code == 2 and "--seeds" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "c").exists()
+
+
+def test_benchmark_simulation_json(cli):
+    code, b, _ = cli(
+        "benchmark",
+        "simulation",
+        "SCEN",
+        "--simulations",
+        "8",
+        "--repeats",
+        "1",
+        "--reference",
+        "2",
+        "--json",
+    )
+    assert code == 0
+    assert {"simulations", "simulations_per_s", "max_dh_vs_cvodes_m", "dt_s", "method"} <= set(b)
+    assert b["simulations"] == 8 and b["dt_s"] == 0.5 and b["reference_flights"] == 2
+    assert 0.0 <= b["max_dh_vs_cvodes_m"] < 0.5 and b["simulations_per_s"] > 0
 
 
 def test_errors_exit_2_in_one_line(cli, tmp_path):

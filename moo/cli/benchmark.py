@@ -8,6 +8,8 @@ Bad options are reported on one stderr line with exit status 2.
 
 * ``robustness``: the landing OCP from random initial conditions of the design box,
   each from the default guess (:mod:`moo.studies.robustness`).
+* ``simulation``: throughput of the batched time-series simulation of the GA methods and
+  its altitude error to CVODES (:mod:`moo.studies.sim_benchmark`).
 * ``windshear``: the abort-landing maximin problem (``ocp.examples.abort_landing``),
   solved on N, 2N, 4N, ... intervals, each warm-started from the previous mesh, until
   ``h_min`` changes by less than ``--tol-ft``.
@@ -37,6 +39,7 @@ __all__ = [
     "cmd_robustness",
     "WINDSHEAR_JSON_KEYS",
     "ROBUSTNESS_JSON_KEYS",
+    "cmd_simulation",
 ]
 
 WINDSHEAR_JSON_KEYS = ("h_min_ft", "status", "iterations", "solve_s", "N", "transcription")
@@ -179,10 +182,61 @@ def _add_robustness(sub: Any, common: Common) -> None:
     sp.set_defaults(func=cmd_robustness)
 
 
+def cmd_simulation(args: argparse.Namespace) -> int:
+    """Throughput and accuracy of the batched simulation (JSON last with ``--json``)."""
+    from moo.studies.sim_benchmark import benchmark_simulation  # lazy (see moo.cli)
+
+    scenario = load_scenario(args.scenario)
+    try:
+        b = benchmark_simulation(
+            scenario, args.simulations, args.dt, args.repeats, args.reference, args.seed
+        )
+    except ValueError as exc:
+        return _error(str(exc))
+    d = b.to_json()
+    if human(args):
+        print(
+            f"{b.simulations} simulations of {b.duration_s:g} s ({b.steps} steps of "
+            f"{b.dt_s:g} s): {b.median_s:.3f} s, {b.simulations_per_s:.0f} simulations/s on "
+            f"{b.threads} threads ({b.cores} cores); max |dh| against CVODES "
+            f"{b.max_dh_vs_cvodes_m:.3f} m over {b.reference_flights} flights"
+        )
+    if args.json:
+        print_json(d)
+    return 0
+
+
+def _add_simulation(sub: Any, common: Common) -> None:
+    sp = sub.add_parser(
+        "simulation",
+        help="throughput of the batched time-series simulation, and its error to CVODES",
+    )
+    common(sp)
+    sp.add_argument(
+        "--simulations",
+        type=int_at_least(1),
+        default=400,
+        help="flights per batch (default 400)",
+    )
+    sp.add_argument("--dt", type=float, default=0.5, help="step, s (default 0.5)")
+    sp.add_argument(
+        "--repeats", type=int_at_least(1), default=3, help="timed batches (median; default 3)"
+    )
+    sp.add_argument(
+        "--reference",
+        type=int_at_least(0),
+        default=6,
+        help="flights also flown by CVODES (default 6)",
+    )
+    sp.add_argument("--seed", type=int_at_least(0), default=0, help="seed of the designs")
+    sp.set_defaults(func=cmd_simulation)
+
+
 # name -> function(subparsers of ``benchmark``, common) adding that benchmark's parser.
 BENCHMARKS: dict[str, Callable[[Any, Common], None]] = {
     "windshear": _add_windshear,
     "robustness": _add_robustness,
+    "simulation": _add_simulation,
 }
 
 

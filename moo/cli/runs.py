@@ -1,8 +1,8 @@
 """``landing-opt`` subcommands of the multiobjective layer: ``pareto``, ``baseline``,
 ``sweep``, ``compare``, ``report RUN`` and ``status RUN``.
 
-Thin: parses, calls :mod:`moo.studies.runs` (and :mod:`moo.studies.report` for
-``compare`` and ``report``), prints.  Registered in :mod:`moo.cli.app` (see
+Thin: parses, calls :mod:`moo.studies.runs` (:mod:`moo.studies.compare` for ``compare``,
+:mod:`moo.studies.report` for ``report``), prints.  Registered in :mod:`moo.cli.app` (see
 :func:`register`).  With ``--json`` the last line of stdout is one JSON object; progress
 bars go to stderr.
 """
@@ -83,7 +83,7 @@ def _human(s: dict[str, Any]) -> str:
 #: The methods whose runs each subcommand continues with ``--resume``.
 _RESUMES = {
     "pareto": ("ocp-nsga2", "exact"),
-    "baseline": ("ga-baseline", "ga-kriging"),
+    "baseline": ("ga-baseline", "ga-kriging", "ga-control"),
     "sweep": ("eps-sweep", "weighted-sweep"),
 }
 #: The subcommand that continues a run of each method.
@@ -150,9 +150,10 @@ def cmd_pareto(args: argparse.Namespace) -> int:
 
 
 def cmd_baseline(args: argparse.Namespace) -> int:
-    """``baseline``: the paper's GA (plain, or on a Kriging model)."""
+    """``baseline``: the paper's GA (plain, or on a Kriging model), or the GA with the
+    OCP's freedom (``--method control``)."""
     method = "kriging" if args.kriging else args.method
-    return _run(args, "ga-kriging" if method == "kriging" else "ga-baseline")
+    return _run(args, {"kriging": "ga-kriging", "control": "ga-control"}.get(method, "ga-baseline"))
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
@@ -161,9 +162,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    """``compare``: every method on one scenario, one table."""
+    """``compare``: every method on one scenario, several seeds, one table."""
     from moo.store import StoreError  # lazy (see moo.cli)
-    from moo.studies.report import run_comparison
+    from moo.studies.compare import run_comparison
     from ocp.config import ConfigError
 
     scenario = load_scenario(args.scenario)
@@ -175,6 +176,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
                 args.workers,
                 args.scheduler,
                 not args.no_progress,
+                seeds=args.seeds,
                 **_overrides(args),
             )
         )
@@ -182,13 +184,24 @@ def cmd_compare(args: argparse.Namespace) -> int:
         raise
     except (StoreError, ValueError) as exc:
         return fail("landing-opt", exc)
-    lines = [f"{'method':<13}{'hypervolume':>12}{'igd':>9}{'evals':>7}{'wall_s':>9}{'n_pareto':>9}"]
+    head = f"{'method':<12}{'HV median':>10}{'HV IQR':>17}{'HV raw':>8}{'HV@wall':>8}"
+    lines = [head + f"{'IGD exact':>10}{'evals':>8}{'wall_s':>8}{'n_pareto':>9}"]
     for m, d in c["methods"].items():
+        q1, q3 = d["hypervolume_iqr"]
+        at = d["hypervolume_at_equal_wall"]
+        gap = d["igd_to_exact"]
         lines.append(
-            f"{m:<13}{d['hypervolume']:>12.4f}{d['igd']:>9.4f}{d['evaluations']:>7}"
-            f"{d['wall_s']:>9.1f}{d['n_pareto']:>9}"
+            f"{m:<12}{d['hypervolume']:>10.4f}{f'[{q1:.4f}, {q3:.4f}]':>17}"
+            f"{d['hypervolume_raw']:>8.4f}{'-' if at is None else f'{at:.4f}':>8}"
+            f"{'-' if gap is None else f'{gap:.4f}':>10}{d['evaluations']:>8.0f}"
+            f"{d['wall_s']:>8.1f}{d['n_pareto']:>9.0f}"
         )
-    lines.append(f"reference point (J, acc_max) = {tuple(c['reference_point'])}; folder {args.out}")
+    eq = c["equal_wall_s"]
+    lines.append(
+        f"seeds {c['seeds']}; reference point (J, acc_max) = {tuple(c['reference_point'])} "
+        f"(raw: {tuple(round(v, 4) for v in c['reference_point_raw'])}); equal wall time "
+        f"{'-' if eq is None else f'{eq:.1f} s'}; folder {args.out}"
+    )
     _print(args, c, "\n".join(lines))
     return 0
 
@@ -255,7 +268,13 @@ def register(sub: Any, common: Common) -> None:
     sp = sub.add_parser("baseline", help="the paper's GA on fixed-control simulations")
     common(sp)
     _budget(sp, "runs/baseline")
-    sp.add_argument("--method", choices=("plain", "kriging"), default="plain")
+    sp.add_argument(
+        "--method",
+        choices=("plain", "kriging", "control"),
+        default="plain",
+        help="plain: the paper's fixed-control GA; kriging: its Kriging-EI variant; "
+        "control: NSGA-II over design and elevator/throttle knots (ga-control)",
+    )
     sp.add_argument("--kriging", action="store_true", help="same as --method kriging")
     sp.add_argument("--resume", metavar="RUN", default=None, help="continue the run in RUN")
     sp.set_defaults(func=cmd_baseline)
@@ -268,9 +287,14 @@ def register(sub: Any, common: Common) -> None:
     sp.add_argument("--resume", metavar="RUN", default=None, help="continue the run in RUN")
     sp.set_defaults(func=cmd_sweep)
 
-    sp = sub.add_parser("compare", help="all methods on one scenario: table, overlaid fronts")
+    sp = sub.add_parser(
+        "compare", help="all methods on one scenario, several seeds: table, overlaid fronts"
+    )
     common(sp)
     _budget(sp, "runs/compare")
+    sp.add_argument(
+        "--seeds", type=int, default=5, help="seeds of every stochastic method (default 5)"
+    )
     sp.set_defaults(func=cmd_compare)
 
     sp = sub.add_parser("report", help="self-contained HTML report of a run folder")

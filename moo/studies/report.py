@@ -1,167 +1,45 @@
-"""The comparison of all methods on one scenario, and self-contained HTML reports.
+"""Self-contained HTML reports of a run folder or of a comparison folder.
 
-``run_comparison`` runs (or resumes) the four methods of the study in sub-folders of one
-comparison folder, measures them with one normalization and reference point, computes the
-IGD of each against the best combined front (the non-dominated set of all their feasible
-evaluations), and writes ``comparison.json``, ``comparison.csv`` and the overlaid fronts
-and hypervolume histories.  ``write_report`` turns a run or comparison folder into one
-HTML page with the figures embedded as base64 PNG.
+``write_report`` turns a folder into one HTML page with the figures embedded as base64
+PNG: for a comparison (``comparison.json``, :mod:`moo.studies.compare`) the table of every
+method (median and interquartile range of the hypervolume over the seeds, the raw and
+equal-wall-time hypervolumes, the IGD to the exact front), the fronts over the exact front,
+the hypervolume curves, the trajectories of each method's knee design, and per method its
+seeds and the front of its median seed; for a run its summary, settings and front.  Angles
+are shown in degrees with their units (the CSV files stay in SI units and radians).
 """
 
 from __future__ import annotations
 
 import base64
-import csv
 import html
 import json
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from moo.metrics import Normalization, hypervolume, igd, pareto_mask
-from moo.plots import history, plot_fronts, plot_hv_history
-from moo.store import FOREIGN_FILES, RunStore, StoreError
-from moo.studies.runs import (
-    check_executor,
-    load_settings,
-    make_settings,
-    resume_study,
-    run_study,
-    run_summary,
-)
+from moo.metrics import pareto_mask
+from moo.report_plots import plot_front_trajectories
+from moo.store import EvalRecord, RunStore, StoreError
+from moo.studies.runs import load_settings, run_summary
+from ocp.landing.design import DESIGN_NAMES
+from ocp.model.trajectory import Trajectory
+from ocp.scenario import scenario_from_dict
 
-__all__ = ["COMPARED", "run_comparison", "comparison_metrics", "write_report"]
+__all__ = ["write_report"]
 
-COMPARED = ("ocp-nsga2", "eps-sweep", "ga-baseline", "ga-kriging")
-
-
-def _feasible(store: RunStore) -> np.ndarray:
-    return np.array([r.objectives for r in store.records() if r.success]).reshape(-1, 2)
-
-
-def comparison_metrics(folder: str | Path, methods=COMPARED) -> dict[str, Any]:  # noqa: ANN001
-    """Metrics of the method sub-folders of a comparison folder (same reference point)."""
-
-    folder = Path(folder)
-    settings = {m: load_settings(folder / m) for m in methods if (folder / m).exists()}
-    stores = {m: RunStore.open(folder / m) for m in settings}
-    try:
-        norm: Normalization = next(iter(settings.values())).normalization
-        F = {m: _feasible(s) for m, s in stores.items()}
-        allF = np.vstack([f for f in F.values() if f.size] or [np.zeros((0, 2))])
-        best = allF[pareto_mask(allF)] if allF.size else allF
-        out: dict[str, Any] = {}
-        curves_n, curves_t = {}, {}
-        for m, s in stores.items():
-            done, failed = s.count()
-            f = F[m]
-            out[m] = {
-                "hypervolume": hypervolume(f, norm) if f.size else 0.0,
-                "igd": igd(f, best, norm),
-                "evaluations": done,
-                "failed": failed,
-                "wall_s": float(s.get_meta("wall_s", "0")),
-                "n_pareto": int(pareto_mask(f).sum()) if f.size else 0,
-            }
-            counts, wall, hv = history(s.records(), norm)
-            curves_n[m], curves_t[m] = (counts, hv), (wall, hv)
-        s0 = next(iter(settings.values()))
-        wind = "still air" if s0.wind_scale == 0 else f"wind x{s0.wind_scale:g}"
-        title = f"{(s0.scenario_doc or {}).get('scenario', {}).get('name', '')} ({wind})"
-        plot_fronts(F, folder / "fronts.png", title, F)
-        plot_hv_history(
-            curves_n, folder / "hv_evaluations.png", "model evaluations", title, logx=True
-        )
-        plot_hv_history(curves_t, folder / "hv_wall_time.png", "wall time (s)", title, logx=True)
-        return {
-            "reference_point": list(norm.reference_point),
-            "methods": out,
-            "wind_scale": s0.wind_scale,
-            "title": title,
-        }
-    finally:
-        for s in stores.values():
-            s._con.close()
-
-
-def run_comparison(
-    scenario,
-    out: str | Path,
-    workers: int | None = None,  # noqa: ANN001
-    scheduler: str | None = None,
-    progress: bool = False,
-    methods=COMPARED,
-    **overrides: Any,
-) -> dict[str, Any]:  # noqa: ANN001
-    """Run (or resume) every method of ``methods`` into ``out/<method>`` and compare.
-
-    Everything is checked before the first evaluation: ``out`` (a new folder or a
-    comparison folder), each ``out/<method>`` (new, or a run of that method),
-    ``workers``, ``scheduler`` and the settings.
-    """
-
-    out = Path(out)
-    _check_comparison_folder(out, methods)
-    check_executor(workers, scheduler)
-    for m in methods:
-        make_settings(scenario, m, **overrides)
-    scenario.check_inputs()
-    for m in methods:  # the first new run makes ``out`` (after connecting its executor)
-        d = out / m
-        if (d / "evaluations.sqlite").exists():
-            resume_study(d, workers, scheduler, progress)
-        else:
-            run_study(scenario, m, d, workers, scheduler, progress, **overrides)
-    out.mkdir(parents=True, exist_ok=True)
-    result = comparison_metrics(out, methods)
-    result = {
-        "reference_point": result["reference_point"],
-        "scenario": scenario.name,
-        "wind_scale": result["wind_scale"],
-        "methods": result["methods"],
-    }
-    (out / "comparison.json").write_text(json.dumps(result, indent=2))
-    with (out / "comparison.csv").open("w", newline="") as fh:
-        w = csv.writer(fh)
-        cols = ["hypervolume", "igd", "evaluations", "failed", "wall_s", "n_pareto"]
-        w.writerow(["method", *cols])
-        for m, d in result["methods"].items():
-            w.writerow([m, *(d[c] for c in cols)])
-    return result
-
-
-def _check_comparison_folder(out: Path, methods: Sequence[str]) -> None:
-    """Raise :class:`StoreError` unless ``out`` can hold (or holds) a comparison."""
-    if out.exists() and not out.is_dir():
-        raise StoreError(f"{out}: is a file, not a folder; choose another --out")
-    if not (out / "comparison.json").exists():
-        foreign = [n for n in FOREIGN_FILES if (out / n).exists()]
-        if (out / "evaluations.sqlite").exists() or foreign:
-            files = ", ".join(foreign) or "evaluations.sqlite"
-            raise StoreError(
-                f"{out}: holds another run ({files}), not a comparison; choose another --out"
-            )
-    for m in methods:
-        d = out / m
-        if (d / "evaluations.sqlite").exists():
-            method = load_settings(d).method
-            RunStore.check(d, tables=True)
-            if method != m:
-                raise StoreError(f"{d}: holds a run of {method!r}, not of {m!r}")
-        else:
-            RunStore.check_new(d)
+_METHOD_COLS = ("hypervolume", "evaluations", "wall_s", "n_pareto")
 
 
 def _read_comparison(path: Path) -> dict[str, Any]:
     """``comparison.json``, checked (one-line :class:`StoreError` when corrupted)."""
-    cols = ("hypervolume", "igd", "evaluations", "failed", "wall_s", "n_pareto")
+    cols = _METHOD_COLS
     try:
         c = json.loads(path.read_text())
         ok = (
             isinstance(c, dict)
-            and {"scenario", "wind_scale", "reference_point", "methods"} <= set(c)
+            and {"scenario", "reference_point", "methods"} <= set(c)
             and isinstance(c["methods"], dict)
             and all(isinstance(d, dict) and set(cols) <= set(d) for d in c["methods"].values())
             and isinstance(c["scenario"], str)
@@ -191,32 +69,220 @@ def _table(rows: list[list[Any]], head: list[str]) -> str:
     return f"<table><tr>{h}</tr>{b}</table>"
 
 
-# Display units of the Pareto table (the CSV stays in SI units and radians).
-_DISPLAY = {
-    "alpha0": ("alpha0 [deg]", np.degrees),
-    "theta0": ("theta0 [deg]", np.degrees),
-    "delta_e0": ("delta_e0 [deg]", np.degrees),
-    "mach0": ("Ma0 [-]", float),
-    "w": ("w [-]", float),
-    "J": ("J", float),
-    "acc_max": ("acc_max [m/s^2]", float),
+_DEG = ("alpha0", "theta0", "delta_e0")
+_LABEL = {
+    "alpha0": "alpha0 [deg]",
+    "mach0": "Ma0 [-]",
+    "theta0": "theta0 [deg]",
+    "delta_e0": "delta_e0 [deg]",
 }
 
 
-def _pareto_for_people(head: list[str], rows: list[list[str]]):
-    """Pareto rows with angles in degrees and units in the headers (display only)."""
-    out_head = [_DISPLAY.get(h, (h, None))[0] for h in head]
-    out_rows = []
-    for r in rows:
-        row: list[Any] = []
-        for h, v in zip(head, r, strict=False):
-            conv = _DISPLAY.get(h, (h, None))[1]
+def _design(r: EvalRecord, method: str) -> list[float]:
+    """``(alpha0, mach0, theta0, delta_e0)`` of an evaluation (rad): the flown gate or
+    initial state of ``ga-control``, else the first four variables."""
+    if method == "ga-control":
+        return [float(v) for v in (r.extra or {}).get("design", [np.nan] * 4)]
+    return [float(v) for v in np.asarray(r.x, float)[:4]]
+
+
+def _front_table(store: RunStore, method: str, limit: int = 60) -> str:
+    """The non-dominated designs in degrees, sorted by J (every ``k``-th beyond ``limit``)."""
+    ok = [r for r in store.records() if r.success]
+    if not ok:
+        return "<p>No feasible design.</p>"
+    F = np.array([r.objectives for r in ok])
+    front = sorted((r for r, m in zip(ok, pareto_mask(F), strict=True) if m), key=lambda r: r.J)
+    step = max(1, int(np.ceil(len(front) / limit)))
+    fifth = {"w": "w [-]", "eps": "eps [m/s^2]"}
+    head = ["key", *(_LABEL[n] for n in DESIGN_NAMES)]
+    extra_col = None
+    for k in ("w", "eps"):
+        if any((r.extra or {}).get(k) is not None for r in front) and method != "ga-control":
+            extra_col = k
+    if extra_col:
+        head.append(fifth[extra_col])
+    head += ["J [m^2 s + deg^2 s]", "acc_max [m/s^2]", "t(acc_max) [s]"]
+    rows = []
+    for r in front[::step]:
+        d = _design(r, method)
+        row: list[Any] = [r.key]
+        row += [
+            float(np.degrees(v)) if n in _DEG else v for n, v in zip(DESIGN_NAMES, d, strict=True)
+        ]
+        if extra_col:
+            v = (r.extra or {}).get(extra_col)
+            row.append("-" if v is None else float(v))
+        t_acc = (r.extra or {}).get("t_acc_max_s")
+        row += [float(r.J), float(r.acc_max), "-" if t_acc is None else float(t_acc)]
+        rows.append(row)
+    note = f"<p>{len(front)} non-dominated designs" + (
+        f", every {step}th shown.</p>" if step > 1 else ".</p>"
+    )
+    return note + _table(rows, head)
+
+
+def _settings_table(st: dict[str, Any]) -> str:
+    """The run's settings for people: the design box in degrees, one row per variable."""
+    rows: list[list[Any]] = []
+    for k in ("method", "seed", "pop", "generations", "evaluations", "wind_scale"):
+        if k in st:
+            rows.append([k, st[k]])
+    if st.get("method") == "ga-control":
+        for k in ("ga_knots", "ga_encoding", "ga_dt_s", "max_wall_s"):
+            if k in st:
+                rows.append([k, st[k]])
+    elif st.get("method") == "ocp-nsga2":
+        rows.append(["w bounds [-]", f"{st['w_bounds'][0]:g} .. {st['w_bounds'][1]:g}"])
+    for n, lo, hi in zip(DESIGN_NAMES, st["box_lower"], st["box_upper"], strict=True):
+        conv = np.degrees if n in _DEG else float
+        rows.append([f"box {_LABEL[n]}", f"{conv(lo):.4g} .. {conv(hi):.4g}"])
+    hv = st.get("hv", [None, None, None])
+    rows.append(["hypervolume J range (log) [-]", f"{hv[0]:g} .. {hv[1]:g}"])
+    rows.append(["hypervolume acc_max reference [m/s^2]", f"{hv[2]:g}"])
+    return _table(rows, ["setting", "value"])
+
+
+def _knee(folder: Path) -> Trajectory | None:
+    p = folder / "solution.csv"
+    if not p.exists():
+        return None
+    try:
+        return Trajectory.from_csv(p)
+    except (OSError, ValueError):
+        return None
+
+
+def _run_section(sub: Path, title: str) -> tuple[str, Trajectory | None]:
+    """The HTML of one run folder, and its knee trajectory."""
+    store = RunStore.open(sub)
+    try:
+        summ = run_summary(store)
+        st = store.settings
+        front = _front_table(store, summ.method)
+    finally:
+        store._con.close()  # read-only: do not add this session's time
+    parts = [f"<h2>{html.escape(title)}</h2>"]
+    rows = [[k, v] for k, v in summ.to_json().items() if k not in ("anchors", "dominating_exact")]
+    parts.append(_table(rows, ["key", "value"]))
+    parts.append(_settings_table(st))
+    parts.append(front)
+    parts += [
+        _img(sub / n)
+        for n in ("front.png", "parallel.png", "hypervolume.png", "sensitivity.png")
+        if (sub / n).exists()
+    ]
+    return "".join(parts), _knee(sub)
+
+
+def _method_runs(folder: Path, method: str) -> list[Path]:
+    d = folder / method
+    if (d / "settings.json").exists():
+        return [d]
+    return sorted((p for p in d.glob("seed-*") if (p / "settings.json").exists()), key=_seed_of)
+
+
+def _seed_of(p: Path) -> int:
+    try:
+        return int(p.name.split("-", 1)[1])
+    except (IndexError, ValueError):
+        return 0
+
+
+def _dash(v: Any) -> Any:
+    return "-" if v is None else v
+
+
+def _comparison(folder: Path) -> tuple[list[str], dict[str, Trajectory]]:
+    c = _read_comparison(folder / "comparison.json")
+    parts = [
+        f"<p>Scenario: {html.escape(c['scenario'])}; wind scale {c.get('wind_scale', 1.0)}; "
+        f"seeds {html.escape(str(c.get('seeds', [])))}.</p>"
+    ]
+    norm = c.get("normalization") or {}
+    if norm:
+        parts.append(
+            "<p>Hypervolume: J normalized as "
+            f"{html.escape(str(norm.get('J')))} (J_min {norm.get('J_min'):g}, J_max "
+            f"{norm.get('J_max'):g}), acc_max as {html.escape(str(norm.get('acc_max')))} "
+            f"(acc_hi {norm.get('acc_hi_mps2'):g} m/s&sup2;), reference point (1, 1); the raw "
+            f"hypervolume has its reference at {html.escape(str(norm.get('raw_reference')))}"
+            f" = (J {c['reference_point_raw'][0]:.4g}, acc_max "
+            f"{c['reference_point_raw'][1]:.4g} m/s&sup2;), as a fraction of its box. "
+            f"Equal wall time: {c.get('equal_wall_s') or 0:.1f} s (the median of the ocp-nsga2 "
+            "seeds).</p>"
+        )
+    head = [
+        "method",
+        "HV median",
+        "HV q25",
+        "HV q75",
+        "HV raw",
+        "HV at equal wall",
+        "IGD to exact",
+        "evaluations",
+        "wall [s]",
+        "non-dominated",
+    ]
+    rows = []
+    for m, d in c["methods"].items():
+        q = d.get("hypervolume_iqr") or ["-", "-"]
+        rows.append(
+            [
+                m,
+                d["hypervolume"],
+                q[0],
+                q[1],
+                d.get("hypervolume_raw", "-"),
+                "-"
+                if d.get("hypervolume_at_equal_wall") is None
+                else d["hypervolume_at_equal_wall"],
+                _dash(d.get("igd_to_exact")),
+                d["evaluations"],
+                d["wall_s"],
+                d["n_pareto"],
+            ]
+        )
+    parts.append(_table(rows, head))
+    parts += [
+        _img(folder / n)
+        for n in ("fronts.png", "hv_evaluations.png", "hv_wall_time.png")
+        if (folder / n).exists()
+    ]
+    knees: dict[str, Trajectory] = {}
+    sections = []
+    for m in c["methods"]:
+        runs = _method_runs(folder, m)
+        if not runs:
+            continue
+        hv = []
+        for r in runs:
+            st = RunStore.open(r)
             try:
-                row.append(float(conv(float(v))) if conv else v)
-            except ValueError:
-                row.append(v)
-        out_rows.append(row)
-    return out_head, out_rows
+                summ = run_summary(st)
+            finally:
+                st._con.close()
+            hv.append((summ.hypervolume, r, summ))
+        hv.sort(key=lambda t: t[0])
+        median_run = hv[len(hv) // 2][1]
+        if len(runs) > 1:
+            seed_rows = [
+                [r.name, s.hypervolume, s.evaluations_total, s.failed, s.wall_s, s.n_pareto]
+                for _, r, s in sorted(hv, key=lambda t: _seed_of(t[1]))
+            ]
+            sections.append(f"<h2>{html.escape(m)}: seeds</h2>")
+            sections.append(
+                _table(
+                    seed_rows,
+                    ["run", "hypervolume", "evaluations", "failed", "wall [s]", "non-dominated"],
+                )
+            )
+        title = f"{m}" + (f" (median seed: {median_run.name})" if len(runs) > 1 else "")
+        html_part, knee = _run_section(median_run, title)
+        sections.append(html_part)
+        if knee is not None:
+            knees[m] = knee
+    return parts + ["__TRAJECTORIES__"] + sections, knees
 
 
 def write_report(folder: str | Path, path: str | Path | None = None) -> Path:
@@ -232,68 +298,30 @@ def write_report(folder: str | Path, path: str | Path | None = None) -> Path:
         raise StoreError(f"{path}: exists and is not an HTML file; not overwritten")
     is_comparison = (folder / "comparison.json").exists()
     if not is_comparison:
-        load_settings(folder)  # a run folder, or one line saying why not
+        settings = load_settings(folder)  # a run folder, or one line saying why not
     parts = [f"<h1>landing-opt: {html.escape(str(folder))}</h1>"]
     if is_comparison:
-        c = _read_comparison(folder / "comparison.json")
-        parts.append(
-            f"<p>Scenario: {html.escape(c['scenario'])}; wind scale "
-            f"{c['wind_scale']}; reference point (J, acc_max) = "
-            f"{c['reference_point']}</p>"
-        )
-        cols = ["hypervolume", "igd", "evaluations", "failed", "wall_s", "n_pareto"]
-        parts.append(
-            _table([[m, *(d[k] for k in cols)] for m, d in c["methods"].items()], ["method", *cols])
-        )
-        figs = [folder / n for n in ("fronts.png", "hv_evaluations.png", "hv_wall_time.png")]
-        subs = [folder / m for m in c["methods"]]
+        body, knees = _comparison(folder)
+        a0_doc = None
     else:
-        figs, subs = [], [folder]
-    parts += [_img(f) for f in figs if f.exists()]
-    for sub in subs:
-        try:
-            load_settings(sub)
-            store = RunStore.open(sub)
-        except StoreError:
-            if sub == folder:
-                raise
-            continue
-        try:
-            summ = run_summary(store)
-            st = store.settings
-        finally:
-            store._con.close()
-        parts.append(f"<h2>{html.escape(summ.method)}</h2>")
-        parts.append(_table([[k, v] for k, v in summ.to_json().items()], ["key", "value"]))
-        keep = (
-            "seed",
-            "pop",
-            "generations",
-            "evaluations",
-            "wind_scale",
-            "w_bounds",
-            "box_lower",
-            "box_upper",
-            "hv",
+        html_part, knee = _run_section(folder, settings.method)
+        body, knees = (
+            ["__TRAJECTORIES__", html_part],
+            ({} if knee is None else {settings.method: knee}),
         )
-        parts.append(_table([[k, st[k]] for k in keep], ["setting", "value"]))
-        pareto = sub / "pareto.csv"
-        if pareto.exists():
-            try:
-                with pareto.open(newline="") as fh:
-                    rows = list(csv.reader(fh))
-            except (OSError, UnicodeDecodeError, csv.Error) as exc:
-                raise StoreError(f"{pareto}: unreadable ({exc})") from None
-            if rows:
-                head, body = _pareto_for_people(rows[0], rows[1:])
-                parts.append(_table(body, head))
-        parts += [
-            _img(sub / n)
-            for n in ("front.png", "parallel.png", "hypervolume.png", "sensitivity.png")
-            if (sub / n).exists()
-        ]
+        a0_doc = settings
+    traj_html = ""
+    if knees:
+        first = next(iter(knees.values()))
+        a0 = float(np.arctan2(-(first["h"][-1] - first["h"][0]), first["x"][-1] - first["x"][0]))
+        a0 = _reference_angle(folder, a0_doc, a0)
+        fig = plot_front_trajectories(
+            knees, folder / "trajectories.png", a0, "knee design of each front (on the ruler)"
+        )
+        traj_html = "<h2>Trajectories of the knee designs</h2>" + _img(fig)
+    parts += [traj_html if b == "__TRAJECTORIES__" else b for b in body]
     style = (
-        "body{font-family:sans-serif;max-width:1000px;margin:auto}"
+        "body{font-family:sans-serif;max-width:1100px;margin:auto}"
         "table{border-collapse:collapse;margin:1em 0;font-size:12px}"
         "td,th{border:1px solid #ccc;padding:2px 6px}img{max-width:100%}"
     )
@@ -306,3 +334,15 @@ def write_report(folder: str | Path, path: str | Path | None = None) -> Path:
     except OSError as exc:
         raise StoreError(f"{path}: cannot write the report ({exc.strerror or exc})") from None
     return path
+
+
+def _reference_angle(folder: Path, settings: Any, fallback: float) -> float:
+    """J's reference angle (rad) of the scenario the folder's runs used."""
+    try:
+        if settings is None:
+            first = next(p for m in ("exact", "ocp-nsga2") for p in _method_runs(folder, m))
+            settings = load_settings(first)
+        sc = scenario_from_dict(settings.scenario_doc or {}, source=settings.scenario_source)
+        return float(sc.objective.angle(fallback))
+    except (StopIteration, StoreError, ValueError, OSError):
+        return fallback

@@ -1,0 +1,301 @@
+"""The comparison of every method on one scenario: same problem, same ruler, several seeds.
+
+``run_comparison`` runs (or resumes) the six methods in sub-folders of one comparison
+folder::
+
+    exact/                the exact front (deterministic)
+    eps-sweep/            the epsilon-constraint sweep at the trim (deterministic)
+    ocp-nsga2/seed-S/     NSGA-II with the OCP in the loop (no exact front of its own)
+    ga-control/seed-S/    NSGA-II over design and control knots, simulated; its budget is
+                          the median wall time of the ocp-nsga2 seeds (equal wall time)
+    ga-baseline/seed-S/   the paper's GA over fixed-control simulations
+    ga-kriging/seed-S/    the paper's Kriging-EI exploration
+
+with ``S`` = the scenario's seed + 0..K-1.  Every evaluation is measured on the ruler (the
+OCP plans re-flown by RK4 on <= 0.05 s, the GA methods' fronts re-flown on 0.05 s), and
+every front is measured the same way:
+
+* ``hypervolume``: median over the seeds of the normalized hypervolume
+  (:mod:`moo.metrics`: ``log10 J`` between ``hv_J_min`` and ``hv_J_max``, ``acc_max /
+  hv_acc_max``, reference point (1, 1)), with the interquartile range ``hypervolume_iqr``;
+* ``hypervolume_raw``: the same on the raw objectives ``(J, acc_max)``, reference point
+  1.1 x the nadir of all fronts together, as a fraction of the box from (0, 0) to it;
+* ``hypervolume_at_equal_wall``: the normalized hypervolume of what each seed had found at
+  ``equal_wall_s`` (the median wall time of the ocp-nsga2 seeds);
+* ``igd_to_exact``: the IGD of the method's evaluations to the exact front
+  (:func:`moo.exact.front_gap`), and ``igd`` to the best combined front (all methods);
+* ``evaluations``, ``wall_s``, ``n_pareto``: medians over the seeds.
+
+``comparison.json``, ``comparison.csv``, the overlaid fronts and the hypervolume curves
+(median and interquartile band over the seeds, against evaluations and wall time) are
+written to the comparison folder.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from moo.compare_plots import plot_comparison_fronts, plot_hv_bands
+from moo.exact import front_gap
+from moo.metrics import Normalization, hypervolume, hypervolume_2d, igd, pareto_mask
+from moo.plots import history
+from moo.store import FOREIGN_FILES, EvalRecord, RunStore, StoreError
+from moo.studies.runs import check_executor, load_settings, make_settings, resume_study, run_study
+
+__all__ = [
+    "COMPARED",
+    "STOCHASTIC",
+    "run_comparison",
+    "comparison_metrics",
+    "comparison_runs",
+    "METHOD_KEYS",
+]
+
+COMPARED = ("exact", "ocp-nsga2", "eps-sweep", "ga-control", "ga-baseline", "ga-kriging")
+STOCHASTIC = ("ocp-nsga2", "ga-control", "ga-baseline", "ga-kriging")
+#: The keys of every method in comparison.json.
+METHOD_KEYS = (
+    "hypervolume",
+    "hypervolume_iqr",
+    "hypervolume_raw",
+    "hypervolume_at_equal_wall",
+    "evaluations",
+    "wall_s",
+    "n_pareto",
+    "igd_to_exact",
+    "igd",
+    "failed",
+    "seeds",
+)
+NADIR_FACTOR = 1.1
+#: Generations of ga-control in a comparison: its wall-time budget ends it first.
+GA_CONTROL_MAX_GENERATIONS = 10000
+
+
+def comparison_runs(folder: Path, method: str, seeds: Sequence[int]) -> list[Path]:
+    """The run folders of ``method`` in the comparison ``folder``."""
+    if method in STOCHASTIC:
+        return [folder / method / f"seed-{s}" for s in seeds]
+    return [folder / method]
+
+
+def _records(path: Path) -> tuple[list[EvalRecord], float]:
+    store = RunStore.open(path)
+    try:
+        return store.records(), float(store.get_meta("wall_s", "0") or 0.0)
+    finally:
+        store._con.close()  # read-only: do not add this session's time
+
+
+def _feasible(recs: list[EvalRecord]) -> np.ndarray:
+    return np.array([r.objectives for r in recs if r.success]).reshape(-1, 2)
+
+
+def _front(F: np.ndarray) -> np.ndarray:
+    return F[pareto_mask(F)] if F.size else F
+
+
+def _raw_hv(F: np.ndarray, ref: tuple[float, float]) -> float:
+    """Hypervolume of raw ``(J, acc_max)`` against ``ref``, as a fraction of ``ref``'s box."""
+    if not F.size:
+        return 0.0
+    return hypervolume_2d(F / np.asarray(ref), (1.0, 1.0))
+
+
+def _hv_at(recs: list[EvalRecord], wall: float, norm: Normalization) -> float:
+    F = _feasible([r for r in recs if r.wall_at <= wall])
+    return hypervolume(F, norm) if F.size else 0.0
+
+
+def _finite(v: float) -> float | None:
+    """``v``, or ``None`` when it is not finite (no feasible design: no distance)."""
+    return float(v) if np.isfinite(v) else None
+
+
+def _median_or_none(v: list[float | None]) -> float | None:
+    """Median over the seeds; ``None`` if any seed has no value (JSON has no infinity)."""
+    if not v or any(x is None for x in v):
+        return None
+    return float(np.median(v))
+
+
+def _quartiles(v: list[float]) -> tuple[float, list[float]]:
+    a = np.asarray(v, float)
+    return float(np.median(a)), [float(np.quantile(a, 0.25)), float(np.quantile(a, 0.75))]
+
+
+def comparison_metrics(
+    folder: str | Path, seeds: Sequence[int], methods: Sequence[str] = COMPARED
+) -> dict[str, Any]:
+    """Metrics of the method runs of a comparison folder (one ruler, one reference)."""
+    folder = Path(folder)
+    runs = {
+        m: [p for p in comparison_runs(folder, m, seeds) if (p / "settings.json").exists()]
+        for m in methods
+    }
+    runs = {m: p for m, p in runs.items() if p}
+    if not runs:
+        raise StoreError(f"{folder}: no method runs to compare")
+    first = next(iter(runs.values()))[0]
+    s0 = load_settings(first)
+    norm = s0.normalization
+    data = {m: [_records(p) for p in paths] for m, paths in runs.items()}
+    fronts = {m: [_front(_feasible(r)) for r, _ in d] for m, d in data.items()}
+    every = [f for fs in fronts.values() for f in fs if f.size]
+    allF = np.vstack(every) if every else np.zeros((0, 2))
+    best = _front(allF)
+    nadir = allF.max(axis=0) if allF.size else np.ones(2)
+    ref_raw = (float(NADIR_FACTOR * nadir[0]), float(NADIR_FACTOR * nadir[1]))
+    exact = data.get("exact", [([], 0.0)])[0][0]
+    walls_ocp = [w for _, w in data.get("ocp-nsga2", [])]
+    equal_wall = float(np.median(walls_ocp)) if walls_ocp else None
+    out: dict[str, Any] = {}
+    for m, d in data.items():
+        hv = [hypervolume(_feasible(r), norm) if _feasible(r).size else 0.0 for r, _ in d]
+        med, iqr = _quartiles(hv)
+        gaps = [_finite(front_gap(r, exact).igd) for r, _ in d] if exact else []
+        out[m] = {
+            "hypervolume": med,
+            "hypervolume_iqr": iqr,
+            "hypervolume_raw": float(np.median([_raw_hv(f, ref_raw) for f in fronts[m]])),
+            "hypervolume_at_equal_wall": (
+                float(np.median([_hv_at(r, equal_wall, norm) for r, _ in d]))
+                if equal_wall is not None
+                else None
+            ),
+            "evaluations": float(np.median([len(r) for r, _ in d])),
+            "wall_s": float(np.median([w for _, w in d])),
+            "n_pareto": float(np.median([len(f) for f in fronts[m]])),
+            "igd_to_exact": _median_or_none(gaps),
+            "igd": _median_or_none([_finite(igd(_feasible(r), best, norm)) for r, _ in d]),
+            "failed": float(np.median([sum(not q.success for q in r) for r, _ in d])),
+            "seeds": [load_settings(p).seed for p in runs[m]] if m in STOCHASTIC else [],
+        }
+    wind = "still air" if s0.wind_scale == 0 else f"wind x{s0.wind_scale:g}"
+    title = f"{(s0.scenario_doc or {}).get('scenario', {}).get('name', '')} ({wind})"
+    _figures(folder, data, norm, title)
+    return {
+        "reference_point": list(norm.reference_point),
+        "reference_point_raw": list(ref_raw),
+        "normalization": {
+            "J": "log10(J / J_min) / log10(J_max / J_min), clipped at 0",
+            "acc_max": "acc_max / acc_hi",
+            "J_min": norm.J_min,
+            "J_max": norm.J_max,
+            "acc_hi_mps2": norm.acc_hi,
+            "reference_point": [1.0, 1.0],
+            "raw_reference": f"{NADIR_FACTOR} x the nadir of all fronts",
+        },
+        "equal_wall_s": equal_wall,
+        "wind_scale": s0.wind_scale,
+        "title": title,
+        "methods": out,
+    }
+
+
+def _figures(
+    folder: Path, data: dict[str, list[tuple[list[EvalRecord], float]]], norm, title: str
+) -> None:  # noqa: ANN001
+    """Overlaid fronts (the median-hypervolume seed of each method) and the hypervolume
+    curves (median and interquartile band over the seeds)."""
+    shown, points, curves_n, curves_t = {}, {}, {}, {}
+    for m, d in data.items():
+        hv = [hypervolume(_feasible(r), norm) if _feasible(r).size else 0.0 for r, _ in d]
+        k = int(np.argsort(hv)[len(hv) // 2])
+        shown[m] = _front(_feasible(d[k][0]))
+        points[m] = _feasible(d[k][0])
+        curves_n[m] = [(h[0], h[2]) for h in (history(r, norm) for r, _ in d)]
+        curves_t[m] = [(h[1], h[2]) for h in (history(r, norm) for r, _ in d)]
+    plot_comparison_fronts(shown, folder / "fronts.png", title, points)
+    plot_hv_bands(curves_n, folder / "hv_evaluations.png", "model evaluations", title)
+    plot_hv_bands(curves_t, folder / "hv_wall_time.png", "wall time (s)", title)
+
+
+def _check_comparison_folder(out: Path, methods: Sequence[str], seeds: Sequence[int]) -> None:
+    """Raise :class:`StoreError` unless ``out`` can hold (or holds) a comparison."""
+    if out.exists() and not out.is_dir():
+        raise StoreError(f"{out}: is a file, not a folder; choose another --out")
+    if not (out / "comparison.json").exists():
+        foreign = [n for n in FOREIGN_FILES if (out / n).exists()]
+        if (out / "evaluations.sqlite").exists() or foreign:
+            files = ", ".join(foreign) or "evaluations.sqlite"
+            raise StoreError(
+                f"{out}: holds another run ({files}), not a comparison; choose another --out"
+            )
+    for m in methods:
+        for d in comparison_runs(out, m, seeds):
+            if (d / "evaluations.sqlite").exists():
+                method = load_settings(d).method
+                RunStore.check(d, tables=True)
+                if method != m:
+                    raise StoreError(f"{d}: holds a run of {method!r}, not of {m!r}")
+            else:
+                RunStore.check_new(d)
+
+
+def run_comparison(
+    scenario,  # noqa: ANN001
+    out: str | Path,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: bool = False,
+    seeds: int = 5,
+    methods: Sequence[str] = COMPARED,
+    **overrides: Any,
+) -> dict[str, Any]:
+    """Run (or resume) ``methods`` into ``out`` (``seeds`` seeds of the stochastic ones) and
+    compare them.  Everything is checked before the first evaluation: ``seeds``, ``out``
+    and its sub-folders, ``workers``, ``scheduler`` and the settings."""
+    if isinstance(seeds, bool) or not isinstance(seeds, int) or not 1 <= seeds <= 1000:
+        raise ValueError(f"--seeds: value {seeds!r} out of range; allowed an integer in [1, 1000]")
+    out = Path(out)
+    base = make_settings(scenario, "ocp-nsga2", **overrides).seed
+    seed_list = [base + k for k in range(seeds)]
+    _check_comparison_folder(out, methods, seed_list)
+    check_executor(workers, scheduler)
+    for m in methods:
+        make_settings(scenario, m, **overrides)
+    scenario.check_inputs()
+    overrides = {**overrides, "exact_front": False}
+    walls: list[float] = []
+    for m in methods:
+        for s, d in zip(seed_list, comparison_runs(out, m, seed_list), strict=False):
+            o = dict(overrides, seed=s) if m in STOCHASTIC else dict(overrides)
+            if m == "ga-control" and walls and not o.get("max_wall_s"):
+                # The OCP study's wall time; generations until then, unless the budget
+                # was given in evaluations or generations.
+                o["max_wall_s"] = float(np.median(walls))
+                if o.get("evaluations") is None and o.get("generations") is None:
+                    o["generations"] = GA_CONTROL_MAX_GENERATIONS
+            if (d / "evaluations.sqlite").exists():
+                summ = resume_study(d, workers, scheduler, progress)
+            else:
+                summ = run_study(scenario, m, d, workers, scheduler, progress, **o)
+            if m == "ocp-nsga2":
+                walls.append(float(summ["wall_s"]))
+    out.mkdir(parents=True, exist_ok=True)
+    metrics = comparison_metrics(out, seed_list, methods)
+    result = {
+        "reference_point": metrics["reference_point"],
+        "normalization": metrics["normalization"],
+        "scenario": scenario.name,
+        "seeds": seed_list,
+        "wind_scale": metrics["wind_scale"],
+        "reference_point_raw": metrics["reference_point_raw"],
+        "equal_wall_s": metrics["equal_wall_s"],
+        "methods": metrics["methods"],
+    }
+    (out / "comparison.json").write_text(json.dumps(result, indent=2))
+    with (out / "comparison.csv").open("w", newline="") as fh:
+        w = csv.writer(fh)
+        cols = [c for c in METHOD_KEYS if c not in ("hypervolume_iqr", "seeds")]
+        w.writerow(["method", *cols, "hypervolume_q25", "hypervolume_q75"])
+        for m, d in result["methods"].items():
+            w.writerow([m, *(d[c] for c in cols), *d["hypervolume_iqr"]])
+    return result
