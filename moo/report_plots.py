@@ -31,9 +31,7 @@ def plot_front_trajectories(
     if trajs:
         first = next(iter(trajs.values()))
         x = np.linspace(float(first["x"][0]), float(first["x"][-1]), 2)
-        ax[0].plot(
-            x, first["h"][0] - (x - x[0]) * np.tan(a0), "k:", lw=0.8, label="reference line"
-        )
+        ax[0].plot(x, first["h"][0] - (x - x[0]) * np.tan(a0), "k:", lw=0.8, label="reference line")
     labels = [
         ("x (m)", "h (m)"),
         ("t (s)", "alpha (deg)"),

@@ -97,12 +97,24 @@ def test_wall_budget_binds_and_resume_adds_nothing(scenario, tmp_path):
 
 def test_knots_and_encoding_are_knobs(scenario, tmp_path):
     doc = tomllib.loads(TINY)
-    doc["moo"] = {**doc["moo"], "ga_knots": 12, "ga_encoding": "increments"}
+    doc["moo"] = {
+        **doc["moo"],
+        "ga_knots": 12,
+        "ga_encoding": "increments",
+        "ga_pop": 6,
+        "ga_generations": 2,
+        "ga_dt_s": "0.25 s",
+    }
     sc = scenario_from_dict(doc)
-    s = run_study(sc, "ga-control", tmp_path / "k", plots=False, pop=8, generations=1)
+    s = run_study(sc, "ga-control", tmp_path / "k", plots=False)
     st = load_settings(tmp_path / "k")
     assert st.ga_knots == 12 and st.ga_encoding == "increments"
     spec = problem_spec(st)
     assert len(spec.names) == 1 + 24 and spec.names[:2] == ("mach0", "de_k1")
     assert spec.lower[1] == -1.0  # increments are signed fractions
-    assert s["evaluations_total"] == 8
+    assert s["evaluations_total"] == 12  # ga_pop x ga_generations (not pop x generations)
+    store = RunStore.open(tmp_path / "k")
+    try:
+        assert {r.extra["dt_s"] for r in store.records() if not r.extra.get("ruler")} == {0.25}
+    finally:
+        store.close()

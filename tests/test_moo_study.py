@@ -241,6 +241,12 @@ SETTINGS_KEYS = [
     "exact_points",
     "exact_starts",
     "exact_front",
+    "ga_pop",
+    "ga_generations",
+    "ga_knots",
+    "ga_encoding",
+    "ga_dt_s",
+    "max_wall_s",
     "scenario_source",
     "scenario_doc",
 ]

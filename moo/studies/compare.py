@@ -46,7 +46,14 @@ from moo.exact import front_gap
 from moo.metrics import Normalization, hypervolume, hypervolume_2d, igd, pareto_mask
 from moo.plots import history
 from moo.store import FOREIGN_FILES, EvalRecord, RunStore, StoreError
-from moo.studies.runs import check_executor, load_settings, make_settings, resume_study, run_study
+from moo.studies.runs import (
+    check_executor,
+    load_settings,
+    make_settings,
+    resume_study,
+    run_study,
+    run_summary,
+)
 
 __all__ = [
     "COMPARED",
@@ -229,6 +236,13 @@ def _check_comparison_folder(out: Path, methods: Sequence[str], seeds: Sequence[
                 f"{out}: holds another run ({files}), not a comparison; choose another --out"
             )
     for m in methods:
+        top = out / m
+        if m in STOCHASTIC and (top / "evaluations.sqlite").exists():
+            what = load_settings(top).method
+            raise StoreError(
+                f"{top}: holds one run of {what!r}, not the seed folders of a comparison "
+                "(an older comparison layout?); choose another --out"
+            )
         for d in comparison_runs(out, m, seeds):
             if (d / "evaluations.sqlite").exists():
                 method = load_settings(d).method
@@ -237,6 +251,16 @@ def _check_comparison_folder(out: Path, methods: Sequence[str], seeds: Sequence[
                     raise StoreError(f"{d}: holds a run of {method!r}, not of {m!r}")
             else:
                 RunStore.check_new(d)
+
+
+def _finished_summary(folder: Path) -> dict[str, Any] | None:
+    """The summary of a finished sub-run (read, not resumed: a resume would add its
+    session's time to the run's wall time), ``None`` if it has not finished."""
+    store = RunStore.open(folder)
+    try:
+        return run_summary(store).to_json() if store.finished else None
+    finally:
+        store._con.close()  # read-only: do not add this session's time
 
 
 def run_comparison(
@@ -274,7 +298,7 @@ def run_comparison(
                 if o.get("evaluations") is None and o.get("generations") is None:
                     o["generations"] = GA_CONTROL_MAX_GENERATIONS
             if (d / "evaluations.sqlite").exists():
-                summ = resume_study(d, workers, scheduler, progress)
+                summ = _finished_summary(d) or resume_study(d, workers, scheduler, progress)
             else:
                 summ = run_study(scenario, m, d, workers, scheduler, progress, **o)
             if m == "ocp-nsga2":

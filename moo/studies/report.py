@@ -12,6 +12,7 @@ are shown in degrees with their units (the CSV files stay in SI units and radian
 from __future__ import annotations
 
 import base64
+import csv
 import html
 import json
 from pathlib import Path
@@ -153,8 +154,20 @@ def _knee(folder: Path) -> Trajectory | None:
         return None
 
 
+def _check_pareto_csv(sub: Path) -> None:
+    """A run's ``pareto.csv`` must be readable (a corrupted one: one line naming it)."""
+    pareto = sub / "pareto.csv"
+    if pareto.exists():
+        try:
+            with pareto.open(newline="") as fh:
+                list(csv.reader(fh))
+        except (OSError, UnicodeDecodeError, csv.Error) as exc:
+            raise StoreError(f"{pareto}: unreadable ({exc})") from None
+
+
 def _run_section(sub: Path, title: str) -> tuple[str, Trajectory | None]:
     """The HTML of one run folder, and its knee trajectory."""
+    _check_pareto_csv(sub)
     store = RunStore.open(sub)
     try:
         summ = run_summary(store)
