@@ -83,11 +83,38 @@ def pareto_mask(F: np.ndarray) -> np.ndarray:
     if F.ndim != 2:
         raise ValueError(f"F must have shape (n, m), got {F.shape}")
     ok = np.all(np.isfinite(F), axis=1)
+    if F.shape[1] == 2:
+        return _pareto_mask_2d(F, ok)
     mask = ok.copy()
     for i in np.flatnonzero(ok):
         others = F[ok]
         dom = np.all(others <= F[i], axis=1) & np.any(others < F[i], axis=1)
         mask[i] = not np.any(dom)
+    return mask
+
+
+def _pareto_mask_2d(F: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """:func:`pareto_mask` for two objectives by one sweep in ``f1`` order, O(n log n):
+    a point is non-dominated iff its ``f2`` is the least among the points of its ``f1`` and
+    below every ``f2`` of smaller ``f1`` (so exact duplicates are all kept)."""
+    idx = np.flatnonzero(ok)
+    mask = np.zeros(F.shape[0], bool)
+    if idx.size == 0:
+        return mask
+    order = idx[np.lexsort((F[idx, 1], F[idx, 0]))]
+    best = np.inf  # least f2 among the points of smaller f1
+    k = 0
+    while k < order.size:
+        a = F[order[k], 0]
+        j = k
+        while j < order.size and F[order[j], 0] == a:
+            j += 1
+        group = order[k:j]  # equal f1, sorted by f2
+        low = F[group[0], 1]
+        if low < best:
+            mask[group[F[group, 1] == low]] = True
+            best = low
+        k = j
     return mask
 
 
@@ -157,7 +184,20 @@ def hypervolume_history(
     counts = list(range(every, F.shape[0] + 1, every))
     if F.shape[0] and (not counts or counts[-1] != F.shape[0]):
         counts.append(F.shape[0])
-    hv = [hypervolume_2d(Z[:k], (1.0, 1.0)) for k in counts]
+    # Incremental: the hypervolume changes only when a point enters the running
+    # non-dominated set, so each point costs a dominance check against that set (not a
+    # hypervolume of everything so far: 36 000 GA evaluations took hours that way).
+    front = np.zeros((0, 2))
+    value = 0.0
+    at = {}
+    wanted = set(counts)
+    for k, z in enumerate(Z, start=1):
+        if np.all(np.isfinite(z)) and not np.any(np.all(front <= z, axis=1)):
+            front = np.vstack([front[~np.all(z <= front, axis=1)], z])
+            value = hypervolume_2d(front, (1.0, 1.0))
+        if k in wanted:
+            at[k] = value
+    hv = [at[k] for k in counts]
     return np.asarray(counts, dtype=int), np.asarray(hv, dtype=float)
 
 

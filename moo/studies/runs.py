@@ -113,7 +113,8 @@ class Session:
 
             done, _ = store.count()
             self._bar = tqdm(
-                total=total,
+                # a wall-time budget ends the run before any count: no total, no ETA
+                total=None if settings.max_wall_s else total,
                 initial=done,
                 file=sys.stderr,
                 unit="eval",
