@@ -209,7 +209,10 @@ class RunStore:
         self._con.executescript(_SCHEMA)
         self._con.commit()
         self._session_start = time.perf_counter()
-        self._wall_before = float(self.get_meta("wall_s", "0"))
+        # The wall time of earlier sessions: saved when a session closes; a killed one
+        # saved nothing, but its evaluations carry the run wall time they finished at.
+        (last,) = self._con.execute("SELECT MAX(wall_at) FROM evaluations").fetchone()
+        self._wall_before = max(float(self.get_meta("wall_s", "0")), float(last or 0.0))
 
     # ------------------------------------------------------------------ lifecycle
     @classmethod

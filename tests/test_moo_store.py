@@ -90,3 +90,17 @@ def test_wall_time_accumulates_over_sessions(tmp_path):
     st = RunStore.open(tmp_path / "r")
     assert st.wall_s() >= w1
     st.close()
+
+
+def test_wall_time_of_a_killed_session_is_not_lost(tmp_path):
+    """A session killed before closing saved no wall time; its evaluations' wall_at does
+    (a wall-time budget would otherwise start again from zero on resume)."""
+    st = RunStore.create(tmp_path / "r", {})
+    st._wall_before = 100.0  # as if 100 s had passed in this session
+    rec = st.put(_rec("g0000-i0000", [0.1, 0.2], 1.0, 1.0))
+    assert rec.wall_at >= 100.0
+    st._con.close()  # killed: close() never ran, no wall_s saved
+    assert RunStore.open(tmp_path / "r").get_meta("wall_s") is None
+    again = RunStore.open(tmp_path / "r")
+    assert again.wall_s() >= rec.wall_at
+    again.close()
