@@ -81,7 +81,7 @@ COMPARE_METHOD_KEYS = {
 
 
 def test_compare_still_air(cli, tmp_path):
-    code, c, _ = cli(
+    argv = (
         "compare",
         "SCEN",
         "--no-wind",
@@ -100,6 +100,7 @@ def test_compare_still_air(cli, tmp_path):
         "--json",
         "--no-progress",
     )
+    code, c, _ = cli(*argv)
     assert code == 0
     assert {"reference_point", "normalization", "scenario", "seeds", "methods"} <= set(c)
     assert c["reference_point"] == [1e8, 10.0] and c["scenario"] == "tiny"
@@ -130,25 +131,7 @@ def test_compare_still_air(cli, tmp_path):
     assert code == 0 and "trajectories.png" in page and "ga-control" in page
     assert "box_lower" not in page and "alpha0 [deg]" in page  # degrees, not radian lists
     # a second run resumes every sub-run: nothing is evaluated again
-    code, again, _ = cli(
-        "compare",
-        "SCEN",
-        "--no-wind",
-        "--seeds",
-        "2",
-        "--pop",
-        "4",
-        "--generations",
-        "1",
-        "--evaluations",
-        "4",
-        "--workers",
-        "1",
-        "--out",
-        str(tmp_path / "c"),
-        "--json",
-        "--no-progress",
-    )
+    code, again, _ = cli(*argv)
     assert code == 0 and again["methods"]["exact"] == c["methods"]["exact"]
 
 

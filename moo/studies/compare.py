@@ -115,9 +115,14 @@ def _raw_hv(F: np.ndarray, ref: tuple[float, float]) -> float:
     return hypervolume_2d(F / np.asarray(ref), (1.0, 1.0))
 
 
-def _hv_at(recs: list[EvalRecord], wall: float, norm: Normalization) -> float:
-    F = _feasible([r for r in recs if r.wall_at <= wall])
+def _hv(recs: list[EvalRecord], norm: Normalization) -> float:
+    """Normalized hypervolume of the feasible evaluations ``recs`` (0 without any)."""
+    F = _feasible(recs)
     return hypervolume(F, norm) if F.size else 0.0
+
+
+def _hv_at(recs: list[EvalRecord], wall: float, norm: Normalization) -> float:
+    return _hv([r for r in recs if r.wall_at <= wall], norm)
 
 
 def _finite(v: float) -> float | None:
@@ -163,9 +168,9 @@ def comparison_metrics(
     walls_ocp = [w for _, w in data.get("ocp-nsga2", [])]
     equal_wall = float(np.median(walls_ocp)) if walls_ocp else None
     out: dict[str, Any] = {}
+    hvs = {m: [_hv(r, norm) for r, _ in d] for m, d in data.items()}
     for m, d in data.items():
-        hv = [hypervolume(_feasible(r), norm) if _feasible(r).size else 0.0 for r, _ in d]
-        med, iqr = _quartiles(hv)
+        med, iqr = _quartiles(hvs[m])
         gaps = [_finite(front_gap(r, exact).igd) for r, _ in d] if exact else []
         out[m] = {
             "hypervolume": med,
@@ -186,7 +191,7 @@ def comparison_metrics(
         }
     wind = "still air" if s0.wind_scale == 0 else f"wind x{s0.wind_scale:g}"
     title = f"{(s0.scenario_doc or {}).get('scenario', {}).get('name', '')} ({wind})"
-    _figures(folder, data, norm, title)
+    _figures(folder, data, hvs, norm, title)
     return {
         "reference_point": list(norm.reference_point),
         "reference_point_raw": list(ref_raw),
@@ -207,18 +212,23 @@ def comparison_metrics(
 
 
 def _figures(
-    folder: Path, data: dict[str, list[tuple[list[EvalRecord], float]]], norm, title: str
-) -> None:  # noqa: ANN001
-    """Overlaid fronts (the median-hypervolume seed of each method) and the hypervolume
-    curves (median and interquartile band over the seeds)."""
+    folder: Path,
+    data: dict[str, list[tuple[list[EvalRecord], float]]],
+    hvs: dict[str, list[float]],
+    norm: Normalization,
+    title: str,
+) -> None:
+    """Overlaid fronts (the median-hypervolume seed of each method, ``hvs`` its seeds'
+    hypervolumes) and the hypervolume curves (median and interquartile band over the
+    seeds)."""
     shown, points, curves_n, curves_t = {}, {}, {}, {}
     for m, d in data.items():
-        hv = [hypervolume(_feasible(r), norm) if _feasible(r).size else 0.0 for r, _ in d]
-        k = int(np.argsort(hv)[len(hv) // 2])
-        shown[m] = _front(_feasible(d[k][0]))
+        k = int(np.argsort(hvs[m])[len(hvs[m]) // 2])
         points[m] = _feasible(d[k][0])
-        curves_n[m] = [(h[0], h[2]) for h in (history(r, norm) for r, _ in d)]
-        curves_t[m] = [(h[1], h[2]) for h in (history(r, norm) for r, _ in d)]
+        shown[m] = _front(points[m])
+        hist = [history(r, norm) for r, _ in d]  # (evaluations, wall_s, hv) per seed
+        curves_n[m] = [(h[0], h[2]) for h in hist]
+        curves_t[m] = [(h[1], h[2]) for h in hist]
     plot_comparison_fronts(shown, folder / "fronts.png", title, points)
     plot_hv_bands(curves_n, folder / "hv_evaluations.png", "model evaluations", title)
     plot_hv_bands(curves_t, folder / "hv_wall_time.png", "wall time (s)", title)
