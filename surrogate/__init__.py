@@ -1,10 +1,12 @@
-"""Generic surrogate modelling: sampling, ordinary Kriging, LOO, infill, CasADi export.
+"""Generic surrogate modelling: sampling, ordinary and gradient-enhanced Kriging, LOO,
+infill, input warping, CasADi export.
 
 Knows nothing about aircraft; must not import ``ocp`` or ``moo``.
 """
 
 from .adaptive import AdaptiveResult, AdaptiveSampler, RoundRecord
 from .export import NotSmoothError, SmoothnessReport, check_smoothness, to_casadi
+from .gek import GradientKriging
 from .infill import (
     expected_improvement,
     expected_improvement_criterion,
@@ -18,12 +20,15 @@ from .persistence import load_function, load_model, save_model
 from .plots import plot_loo
 from .sampling import latin_hypercube, scale_from_unit, scale_to_unit
 from .validation import LOOReport, LOOResult, loo_errors, loo_report
+from .warping import HingeWarp
 
 __all__ = [
     "AdaptiveResult",
     "AdaptiveSampler",
     "FitReport",
     "GaussianKernel",
+    "GradientKriging",
+    "HingeWarp",
     "Kernel",
     "Kriging",
     "LOOReport",

@@ -201,7 +201,7 @@ class AdaptiveSampler:
 
     def _select(self, model: Kriging, box: NDArray, crit: Criterion, k: int, rng) -> NDArray:  # noqa: ANN001
         d = box.shape[0]
-        existing = model.X_unit_.copy()
+        existing = model.X_raw_unit_.copy()
         temp = model
         chosen: list[NDArray] = []
 

@@ -71,7 +71,8 @@ class SmoothnessReport:
 
 def _mean_expressions(model: Kriging, x: ca.SX, with_std: bool) -> tuple[ca.SX, ca.SX | None]:
     n = model.X_unit_.shape[0]
-    u = (x - ca.DM(model.input_lower_)) / ca.DM(model.input_width_)  # (d, 1)
+    z = x if model.warp is None else model.warp.apply_casadi(x)
+    u = (z - ca.DM(model.input_lower_)) / ca.DM(model.input_width_)  # (d_z, 1)
     diff = ca.repmat(u.T, n, 1) - ca.DM(model.X_unit_)  # (n, d)
     diff2 = diff * diff
     means, stds = [], []
@@ -167,13 +168,13 @@ def check_smoothness_fn(
     u = np.vstack(
         [
             rng.uniform(0.0, 1.0, size=(n_points - n_near, d)),
-            model.X_unit_[rng.integers(0, n, n_near)] + 1e-3 * rng.standard_normal((n_near, d)),
+            model.X_raw_unit_[rng.integers(0, n, n_near)] + 1e-3 * rng.standard_normal((n_near, d)),
         ]
     )
     v = rng.standard_normal((n_points, d))
     v /= np.linalg.norm(v, axis=1, keepdims=True)
-    width = model.input_width_
-    x0 = model.input_lower_ + u * width
+    width = model.raw_width_
+    x0 = model.raw_lower_ + u * width
     dx = step * v * width
     fm = f.map(3 * n_points)
     xs = np.vstack([x0 + dx, x0 - dx, x0]).T

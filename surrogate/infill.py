@@ -94,7 +94,7 @@ def loo_weighted_variance(model: Kriging, X: ArrayLike) -> NDArray:
     res = loo_errors(model).residuals
     rmse = np.sqrt(np.mean(res**2, axis=0))
     rmse = np.where(rmse > 0.0, rmse, 1.0)
-    u = (np.atleast_2d(x) - model.input_lower_) / model.input_width_
+    u = model._unit(np.atleast_2d(x))
     _, nearest = cKDTree(model.X_unit_).query(u)
     weight = 1.0 + (res[nearest] / rmse) ** 2
     return np.max((_as_2d(std) / _range(model)) ** 2 * weight, axis=1)

@@ -23,6 +23,7 @@ from .kernels import VAR_SMOOTH_EPS, GaussianKernel, Kernel, Matern52Kernel, mak
 from .likelihood import LikelihoodData, concentrated_nll, raise_nugget, safe_nugget
 from .prediction import KrigingPredictor
 from .sampling import as_bounds
+from .warping import HingeWarp
 
 if TYPE_CHECKING:  # pragma: no cover
     import casadi as ca
@@ -77,6 +78,10 @@ class Kriging(KrigingPredictor):
         Two samples closer than this (Euclidean, normalized inputs) are duplicates.
     max_iter : int
         Maximum L-BFGS-B iterations per start.
+    warp : HingeWarp or None
+        Input warping: smoothed hinge features at known breakpoints of the inputs
+        (:mod:`surrogate.warping`). The model is fitted on the warped inputs (one length
+        scale per feature); every method still takes raw inputs.
     seed : int or None
         Seed of the random multi-starts.
     """
@@ -95,6 +100,7 @@ class Kriging(KrigingPredictor):
         duplicate_tol: float = 1e-8,
         max_iter: int = 200,
         seed: int | None = 0,
+        warp: HingeWarp | None = None,
     ) -> None:
         self.kernel = kernel
         self.nugget = nugget
@@ -108,6 +114,7 @@ class Kriging(KrigingPredictor):
         self.duplicate_tol = duplicate_tol
         self.max_iter = max_iter
         self.seed = seed
+        self.warp = warp
 
     # ------------------------------------------------------------------ validation
     def _check_params(self) -> Kernel | None:
@@ -134,6 +141,8 @@ class Kriging(KrigingPredictor):
             raise ValueError("optimize_nugget='auto' needs optimizer='L-BFGS-B'")
         if self.optimizer is None and kernel is not None and kernel.length_scale is None:
             raise ValueError("optimizer=None needs kernel.length_scale to be given")
+        if self.warp is not None and not isinstance(self.warp, HingeWarp):
+            raise ValueError(f"warp={self.warp!r} must be a HingeWarp or None")
         lo, hi = self.nugget_bounds
         if not (0.0 < lo < hi):
             raise ValueError(f"nugget_bounds={self.nugget_bounds!r} must satisfy 0 < lo < hi")
@@ -201,6 +210,8 @@ class Kriging(KrigingPredictor):
         kernel = self._check_params()
         x, yy = self._validate(X, y)
         d = x.shape[1]
+        if self.warp is not None:
+            self.warp.check_inputs(d)
         if self.bounds is not None:
             box = as_bounds(self.bounds, "bounds")
             if box.shape[0] != d:
@@ -234,8 +245,9 @@ class Kriging(KrigingPredictor):
             sols = [self._select_auto(k, rng, kernels, modes) for k in range(y2.shape[1])]
         else:
             ls0 = None if kernel.length_scale is None else np.asarray(kernel.length_scale)
-            if ls0 is not None and ls0.size not in (1, d):
-                raise ValueError(f"kernel.length_scale has {ls0.size} values; expected 1 or {d}")
+            dz = self.X_unit_.shape[1]
+            if ls0 is not None and ls0.size not in (1, dz):
+                raise ValueError(f"kernel.length_scale has {ls0.size} values; expected 1 or {dz}")
             sols = []
             for k in range(y2.shape[1]):
                 info = self._optimize(kernel, k, ls0, rng, self.optimize_nugget, self.n_starts)
@@ -278,8 +290,17 @@ class Kriging(KrigingPredictor):
         chosen["n_eval"] = n_eval
         return chosen
 
+    def _warped(self, x: NDArray) -> NDArray:
+        return x if self.warp is None else self.warp.apply(x)
+
     def _set_data(self, x, y2, y_ndim, lower, width, y_mean, y_scale) -> None:  # noqa: ANN001
-        u = (x - lower) / width
+        """Store the data; ``lower``, ``width``: the raw input box (warped here)."""
+        self.raw_lower_ = np.asarray(lower, float)
+        self.raw_width_ = np.asarray(width, float)
+        z_lo = self._warped(self.raw_lower_[None, :])[0]
+        z_hi = self._warped((self.raw_lower_ + self.raw_width_)[None, :])[0]
+        lower, width = z_lo, z_hi - z_lo
+        u = (self._warped(x) - lower) / width
         self._check_duplicates(u)
         self.X_train_ = x
         self.y_train_ = y2
@@ -315,7 +336,7 @@ class Kriging(KrigingPredictor):
         starts: list[NDArray] | None = None,
     ) -> dict:
         """Maximize the likelihood of output ``k``; ``starts``: log length scales to use."""
-        d, n = self.n_features_in_, self.X_unit_.shape[0]
+        n, d = self.X_unit_.shape
         yk = (self.y_train_[:, k] - self.y_mean_[k]) / self.y_scale_[k]
         lo, hi = self._length_scale_bounds(kernel)
         lam_safe = safe_nugget(n, self.max_condition)
@@ -403,7 +424,7 @@ class Kriging(KrigingPredictor):
         )
         out = dict(info)
         out.update(
-            kernel=kernel.with_length_scale(np.ones(self.n_features_in_)),
+            kernel=kernel.with_length_scale(np.ones(self.X_unit_.shape[1])),
             length_scale=ls,
             nugget=float(lam),
             cond0=float(cond0),
@@ -422,7 +443,7 @@ class Kriging(KrigingPredictor):
         return out
 
     def _finalize(self, sols: list[dict], fit_time: float) -> None:
-        m, n, d = self.n_outputs_, self.X_unit_.shape[0], self.n_features_in_
+        m, (n, d) = self.n_outputs_, self.X_unit_.shape
         self.__dict__.pop("_loo_cache", None)
         self.kernels_ = tuple(s["kernel"] for s in sols)
         self.length_scale_ = np.empty((m, d))
@@ -518,9 +539,7 @@ class Kriging(KrigingPredictor):
                 f"with_data expects X (n, {self.n_features_in_}) and y with "
                 f"{self.n_outputs_} output(s); got {x.shape}, {yy.shape}"
             )
-        new._set_data(
-            x, y2, yy.ndim, self.input_lower_, self.input_width_, self.y_mean_, self.y_scale_
-        )
+        new._set_data(x, y2, yy.ndim, self.raw_lower_, self.raw_width_, self.y_mean_, self.y_scale_)
         sols = []
         for k in range(self.n_outputs_):
             rep = self.fit_report_.outputs[k]
@@ -542,7 +561,7 @@ class Kriging(KrigingPredictor):
         """Constructor arguments (scikit-learn convention)."""
         keys = (
             "kernel nugget optimize_nugget nugget_bounds max_condition n_starts optimizer "
-            "bounds normalize_y duplicate_tol max_iter seed"
+            "bounds normalize_y duplicate_tol max_iter seed warp"
         ).split()
         return {k: getattr(self, k) for k in keys}
 

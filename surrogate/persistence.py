@@ -13,14 +13,17 @@ import numpy as np
 from .export import to_casadi
 from .kernels import make_kernel
 from .kriging import FitReport, Kriging, OutputFitReport
+from .warping import HingeWarp
 
 __all__ = ["save_model", "load_model", "load_function"]
 
 _ARRAYS = (
     "X_train_ y_train_ input_lower_ input_width_ X_unit_ y_mean_ y_scale_ y_range_ "
     "length_scale_ nugget_ condition_number_ mu_ sigma2_ gamma_ chol_ rinv_one_ "
-    "one_rinv_one_"
+    "one_rinv_one_ raw_lower_ raw_width_"
 ).split()
+#: Arrays of files written before input warping existed (their raw box is the input box).
+_OPTIONAL = {"raw_lower_": "input_lower_", "raw_width_": "input_width_"}
 
 
 def save_model(
@@ -52,7 +55,10 @@ def save_model(
         "kernels": names,
         "y_ndim": model.y_ndim_,
         "sample_spacing": model.sample_spacing_,
-        "params": {k: v for k, v in model.get_params().items() if k not in ("kernel", "bounds")},
+        "params": {
+            k: v for k, v in model.get_params().items() if k not in ("kernel", "bounds", "warp")
+        },
+        "warp": None if model.warp is None else model.warp.to_dict(),
         "fit_report": asdict(model.fit_report_),
     }
     arrays = {k: getattr(model, k) for k in _ARRAYS}
@@ -67,14 +73,17 @@ def load_model(path: str | Path) -> Kriging:
     p = Path(path).with_suffix(".npz")
     with np.load(p, allow_pickle=False) as data:
         meta = json.loads(str(data["meta"]))
-        model = Kriging(kernel=meta["kernel"], **meta["params"])
+        warp = meta.get("warp")
+        warp = None if warp is None else HingeWarp.from_dict(warp)
+        model = Kriging(kernel=meta["kernel"], warp=warp, **meta["params"])
         for k in _ARRAYS:
-            setattr(model, k, np.array(data[k]))
+            key = k if k in data.files else _OPTIONAL.get(k, k)
+            setattr(model, k, np.array(data[key]))
     model.y_ndim_ = int(meta["y_ndim"])
-    model.n_features_in_ = model.X_unit_.shape[1]
+    model.n_features_in_ = model.X_train_.shape[1]
     model.n_outputs_ = model.y_train_.shape[1]
     names = meta.get("kernels", [meta["kernel"]] * model.n_outputs_)  # older files: one name
-    ones = np.ones(model.n_features_in_)
+    ones = np.ones(model.X_unit_.shape[1])
     model.kernels_ = tuple(make_kernel(nm).with_length_scale(ones) for nm in names)
     model.sample_spacing_ = float(meta["sample_spacing"])
     rep = meta["fit_report"]

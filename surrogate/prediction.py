@@ -32,7 +32,14 @@ class KrigingPredictor:
             x = x[None, :]
         if x.ndim != 2 or x.shape[1] != self.n_features_in_:
             raise ValueError(f"X must have shape (n, {self.n_features_in_}); got {x.shape}")
+        if self.warp is not None:
+            x = self.warp.apply(x)
         return (x - self.input_lower_) / self.input_width_
+
+    @property
+    def X_raw_unit_(self) -> NDArray:
+        """Training inputs in the unit box of the raw inputs (before any warping)."""
+        return (self.X_train_ - self.raw_lower_) / self.raw_width_
 
     def _kernel(self, k: int) -> Kernel:
         """Kernel of output ``k``."""
@@ -103,7 +110,7 @@ class KrigingPredictor:
         ndarray of shape (N, d) for 1-D training y, else (N, m, d)
         """
         u = self._unit(X)
-        grad = np.empty((u.shape[0], self.n_outputs_, self.n_features_in_))
+        grad = np.empty((u.shape[0], self.n_outputs_, u.shape[1]))
         for i0, ub in self._blocks(u):
             for k in range(self.n_outputs_):
                 # d r_i / d u = 2 f'(s_i) (u - X_i) / ell^2, contracted with gamma:
@@ -111,4 +118,7 @@ class KrigingPredictor:
                 g = ub * w.sum(axis=1)[:, None] - w @ self.X_unit_
                 grad[i0 : i0 + len(ub), k] = 2.0 * g / self.length_scale_[k] ** 2
         grad *= self.y_scale_[None, :, None] / self.input_width_[None, None, :]
+        if self.warp is not None:  # chain rule through the warped inputs
+            x = np.atleast_2d(np.asarray(X, dtype=float))
+            grad = np.einsum("nmz,nzd->nmd", grad, self.warp.jacobian(x))
         return self._shape(grad)
