@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from ocp.aero.base import AeroBox
-from ocp.aero.build import build_database, get_database, make_source
+from ocp.aero.build import build_database, get_database, make_source, source_warp
 from ocp.aero.cache import CACHE_ENV, cache_dir, cache_key, source_fingerprint
 from ocp.aero.database import AeroDatabase, DatabaseSettings
 from ocp.aero.jsbsim_source import JSBSimAeroSource
@@ -20,11 +20,12 @@ from ocp.aero.plots import plot_coefficient_curves, plot_database_loo, plot_erro
 from ocp.aero.sources import CallableSource
 from ocp.aero.validation import error_map, validate_database
 from ocp.landing.config import with_aero_box
+from ocp.landing.envelope import default_envelope
 from ocp.landing.problem import LandingOptions
 
 REPO = Path(__file__).resolve().parents[1]
 DATCOM = Path(__file__).resolve().parents[2] / "shared" / "data" / "datcom" / "B-737.out"
-SMALL = {"n_initial": 15, "n_max": 25}
+SMALL = {"n_initial": 15, "n_max": 25, "target_loo_pct": 0.01}  # the budget binds
 
 
 class CountingSource:
@@ -147,19 +148,81 @@ def test_fixed_coordinate_is_dropped():
 
 # ------------------------------------------------------------------------------ accuracy
 def test_grid_error_of_default_jsbsim_database(db60, src):
-    """Measured (JSBSim 1.3.3, 60 samples, seed 0): grid RMSE CL 0.17 %, CD 0.98 %,
-    Cm 0.12 %; over seeds 0-5 up to CL 0.49 %, CD 2.1 %, Cm 0.12 % (CD has kinks: |delta_e|,
-    CD0 at alpha = 0, CL^2 at CLmax), hence the margins."""
-    assert db60.n_samples == 60
+    """Issue 13's targets on the default database (hinge warp at the 737's breakpoints):
+    grid RMSE CD <= 0.3 % and max <= 1.5 %, CL and Cm RMSE <= 0.1 %, cond(R) < 1e10.
+    Measured (JSBSim 1.3.3, seed 0, stops on the LOO target at 35 samples): CL 0.050 %,
+    CD 0.093 % (max 0.53 %), Cm 0.018 %."""
+    assert db60.n_samples <= 60 and db60.settings.warp == "auto"
+    assert db60.model.warp is not None and db60.model.warp.n_hinges == 4
     rep = validate_database(db60, src, n_grid=50)
     out = rep["outputs"]
-    assert out["CL"]["grid_rmse_pct"] < 0.6
-    assert out["CD"]["grid_rmse_pct"] < 3.0
-    assert out["Cm"]["grid_rmse_pct"] < 0.25
-    assert out["CL"]["grid_max_err_pct"] < 4.0  # worst at the CLmax break (13 deg)
+    assert out["CD"]["grid_rmse_pct"] <= 0.3
+    assert out["CD"]["grid_max_err_pct"] <= 1.5
+    assert out["CL"]["grid_rmse_pct"] <= 0.1
+    assert out["Cm"]["grid_rmse_pct"] <= 0.1
     for c in ("CL", "CD", "Cm"):
-        assert 0.0 < out[c]["loo_rmse_pct"] < 5.0
-        assert 1.0 < out[c]["cond"] < 1e11
+        assert 0.0 < out[c]["loo_rmse_pct"] < 1.0
+        assert 1.0 < out[c]["cond"] < 1e10
+
+
+def test_without_warp_the_kinks_cost_accuracy(src, tmp_path):
+    """The knob: the same budget without the hinge features misses the CD target by 3x
+    (measured CD grid RMSE 0.90 %, max 4.5 %; 0.093 % / 0.53 % with the warp)."""
+    db = get_database(src, warp="none", directory=tmp_path)
+    assert db.model.warp is None and db.n_samples == 60
+    out = validate_database(db, src, n_grid=50)["outputs"]
+    assert out["CD"]["grid_rmse_pct"] > 0.6 and out["CD"]["grid_max_err_pct"] > 3.0
+
+
+def test_jsbsim_breakpoints_and_warp(src):
+    """The 737's corners: CLalpha at alpha 0 and 0.23 rad, CD0 at -0.26, 0 and 0.26 rad,
+    |delta_e| at 0, CDmach at Mach 0.79 and 1.1; inside the default box (alpha -8..16
+    deg, Mach 0.15..0.30) the alpha corners but -0.26 and delta_e = 0."""
+    bps = src.breakpoints()
+    assert set(bps) == {0, 1, 2}
+    np.testing.assert_allclose(bps[1], (0.79, 1.1))
+    np.testing.assert_allclose(bps[0], (-0.26, 0.0, 0.23, 0.26))
+    assert bps[2] == (0.0,)
+    warp = source_warp(src, src.box)
+    assert warp.columns == (0, 0, 0, 2)
+    np.testing.assert_allclose(warp.breakpoints, (0.0, 0.23, 0.26, 0.0))
+    # a fixed Mach is dropped from the fitted inputs: delta_e becomes column 1
+    box = AeroBox(alpha=(-0.1, 0.1), mach=(0.2, 0.2), delta_e=(-0.3, 0.3))
+    warp = source_warp(src, box)
+    assert warp.columns == (0, 1) and warp.breakpoints == (0.0, 0.0)
+    # a source without breakpoints() gets no warp
+    smooth = CallableSource("smooth", _smooth_fn, SMOOTH_BOX, {})
+    assert source_warp(smooth, SMOOTH_BOX) is None
+
+
+def test_envelope_errors_are_taken_along_the_points(small_db, src):
+    """trajectory_* figures are the errors at the given points (clipped to the box, the
+    clipped ones counted), in percent of the grid's exact range."""
+    pts = np.array([[0.02, 0.2, -0.05], [0.05, 0.21, 0.0], [0.9, 0.2, 0.0]])  # last: alpha out
+    rep = validate_database(small_db, src, n_grid=10, envelope=pts)
+    assert rep["envelope_points"] == 3 and rep["envelope_outside_box"] == 1
+    clipped = np.clip(pts, small_db.box.lower, small_db.box.upper)
+    exact = src.evaluate(clipped)
+    err = small_db.predict(clipped) - np.column_stack([exact[c] for c in ("CL", "CD", "Cm")])
+    grid = error_map(small_db, src, n_grid=10)
+    for i, c in enumerate(("CL", "CD", "Cm")):
+        expect = 100.0 * np.sqrt(np.mean(err[:, i] ** 2)) / grid.exact_range[i]
+        assert rep["outputs"][c]["trajectory_rmse_pct"] == pytest.approx(expect, rel=1e-9)
+    with pytest.raises(ValueError, match="envelope must have shape"):
+        validate_database(small_db, src, n_grid=10, envelope=np.zeros((4, 2)))
+
+
+@pytest.mark.slow
+def test_default_envelope_error_of_the_default_database(db60, src):
+    """Along the default optimum (1201 points every 0.05 s) the default database is within
+    0.1 % of range (measured CL 0.023 %, CD 0.037 %, Cm 0.004 %; without the warp CD is
+    0.73 % off there, the 3.4 m of the JSBSim replay)."""
+    env = default_envelope()
+    assert env.shape[1] == 3 and env.shape[0] > 1000
+    assert np.all(src.box.contains(env))
+    out = validate_database(db60, src, n_grid=20, envelope=env)["outputs"]
+    for c in ("CL", "CD", "Cm"):
+        assert out[c]["trajectory_rmse_pct"] < 0.1, (c, out[c])
 
 
 def test_error_map_shapes(small_db, src):

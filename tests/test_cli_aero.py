@@ -6,10 +6,13 @@ import argparse
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import moo.cli.app
 from moo.cli.aero import register
+from ocp.model.dynamics import OUTPUT_NAMES
+from ocp.model.trajectory import Trajectory
 
 DATCOM = Path(__file__).resolve().parents[2] / "shared" / "data" / "datcom" / "B-737.out"
 SMALL = ["--n-initial", "12", "--n-max", "17"]
@@ -20,21 +23,49 @@ SMALL = ["--n-initial", "12", "--n-max", "17"]
 # database does not pass (predicting with length scales 1.5 x the fitted ones gives grid
 # max errors of 17, 16 and 45 %, all under the former 50 % bound).
 MEASURED_PCT = {
-    "jsbsim": {"CL": (1.73, 0.84, 4.30), "CD": (4.49, 2.46, 8.93), "Cm": (1.21, 0.49, 1.72)},
+    # with the hinge warp at the 737's table breakpoints (warp "auto", the default)
+    "jsbsim": {
+        "CL": (0.330, 0.158, 0.670),
+        "CD": (0.602, 0.532, 2.67),
+        "Cm": (0.831, 0.063, 0.227),
+    },
     "datcom": {"CL": (1.45, 0.34, 1.53), "CD": (5.55, 1.84, 10.04), "Cm": (0.71, 0.56, 1.92)},
 }
 MARGIN = 1.5
+KEYS = {
+    "loo_rmse_pct",
+    "grid_rmse_pct",
+    "grid_max_err_pct",
+    "cond",
+    "trajectory_rmse_pct",
+    "trajectory_max_err_pct",
+}
+
+
+@pytest.fixture
+def envelope_csv(tmp_path) -> str:
+    """A short synthetic flight (alpha 2..8 deg, Mach 0.20..0.22, elevator -0.1..0 rad),
+    so that validate does not solve the default OCP for its envelope."""
+    t = np.linspace(0.0, 10.0, 21)
+    outputs = np.zeros((t.size, len(OUTPUT_NAMES)))
+    outputs[:, OUTPUT_NAMES.index("alpha")] = np.radians(np.linspace(2.0, 8.0, t.size))
+    outputs[:, OUTPUT_NAMES.index("mach")] = np.linspace(0.20, 0.22, t.size)
+    controls = np.column_stack([np.linspace(-0.1, 0.0, t.size), np.full(t.size, 0.5)])
+    traj = Trajectory(t, np.zeros((t.size, 7)), controls, outputs)
+    return str(traj.to_csv(tmp_path / "flight.csv"))
 
 
 def _check_accuracy(outputs: dict, measured: dict) -> None:
     assert set(outputs) == set(measured) == {"CL", "CD", "Cm"}
     for c, o in outputs.items():
-        assert set(o) == {"loo_rmse_pct", "grid_rmse_pct", "grid_max_err_pct", "cond"}, c
+        assert set(o) == KEYS, c
         loo, rmse, mx = measured[c]
         assert 0.0 < o["loo_rmse_pct"] <= MARGIN * loo, (c, o)
         assert 0.0 < o["grid_rmse_pct"] <= MARGIN * rmse, (c, o)
         assert o["grid_rmse_pct"] <= o["grid_max_err_pct"] <= MARGIN * mx, (c, o)
         assert o["cond"] >= 1.0, c
+        assert 0.0 < o["trajectory_rmse_pct"] <= o["trajectory_max_err_pct"], (c, o)
+        assert o["trajectory_max_err_pct"] <= MARGIN * mx, (c, o)  # inside the grid's box
 
 
 @pytest.fixture(autouse=True)
@@ -75,11 +106,14 @@ def test_register_on_a_plain_parser():
         p.parse_args(["aero", "build", "--source", "xfoil"])
 
 
-def test_validate_json_keys(capsys):
-    rc, out, _ = _run(capsys, "aero", "validate", "--json", "--n-grid", "20", *SMALL)
+def test_validate_json_keys(capsys, envelope_csv):
+    rc, out, _ = _run(
+        capsys, "aero", "validate", "--json", "--n-grid", "20", "--envelope", envelope_csv, *SMALL
+    )
     assert rc == 0
     obj = json.loads(out.strip().splitlines()[-1])
-    assert set(obj) == {"source", "n_samples", "outputs"}
+    assert set(obj) == {"source", "n_samples", "outputs", "envelope_points"}
+    assert obj["envelope_points"] == 201  # 10 s every 0.05 s
     assert obj["n_samples"] == 17 and obj["source"].startswith("JSBSim 737")
     _check_accuracy(obj["outputs"], MEASURED_PCT["jsbsim"])
 
@@ -121,7 +155,7 @@ def test_plot_writes_files(capsys, tmp_path):
 
 
 @pytest.mark.skipif(not DATCOM.is_file(), reason="shared DATCOM data absent")
-def test_validate_datcom(capsys):
+def test_validate_datcom(capsys, envelope_csv):
     rc, out, _ = _run(
         capsys,
         "aero",
@@ -130,6 +164,8 @@ def test_validate_datcom(capsys):
         "datcom",
         "--file",
         str(DATCOM),
+        "--envelope",
+        envelope_csv,
         "--json",
         "-v",
         "--n-grid",

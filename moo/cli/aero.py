@@ -29,7 +29,14 @@ from moo.cli.common import (
 __all__ = ["register", "validation_json"]
 
 _COEFFS = ("CL", "CD", "Cm")
-_VALIDATE_KEYS = ("loo_rmse_pct", "grid_rmse_pct", "grid_max_err_pct", "cond")
+_VALIDATE_KEYS = (
+    "loo_rmse_pct",
+    "grid_rmse_pct",
+    "grid_max_err_pct",
+    "cond",
+    "trajectory_rmse_pct",
+    "trajectory_max_err_pct",
+)
 
 
 def _add_source_options(sp: argparse.ArgumentParser) -> None:
@@ -74,6 +81,12 @@ def _add_source_options(sp: argparse.ArgumentParser) -> None:
     )
     b.add_argument("--seed", type=int, default=0, help="seed (0)")
     b.add_argument("--kernel", choices=("auto", "gaussian", "matern52"), default="auto")
+    b.add_argument(
+        "--warp",
+        choices=("auto", "none"),
+        default="auto",
+        help="hinge features at the source's table breakpoints (auto) or raw inputs (none)",
+    )
     b.add_argument("--rebuild", action="store_true", help="build even if cached")
     b.add_argument("--no-cache", action="store_true", help="neither read nor write the cache")
     b.add_argument(
@@ -116,7 +129,9 @@ def _database(args: argparse.Namespace, source: Any, box: Any) -> Any:
 
     _check_folders(args)
     # the build settings' own checks, before the (long) build
-    DatabaseSettings(args.n_initial, args.n_max, args.k, args.target, args.seed, args.kernel)
+    DatabaseSettings(
+        args.n_initial, args.n_max, args.k, args.target, args.seed, args.kernel, args.warp
+    )
 
     rounds = 1 + math.ceil(max(args.n_max - args.n_initial, 0) / max(args.k, 1))
     with tqdm(
@@ -135,6 +150,7 @@ def _database(args: argparse.Namespace, source: Any, box: Any) -> Any:
             args.target,
             args.seed,
             args.kernel,
+            args.warp,
             box=box,
             cache=not args.no_cache,
             rebuild=args.rebuild,
@@ -190,38 +206,50 @@ def cmd_build(args: argparse.Namespace) -> int:
 
 def validation_json(report: dict) -> dict:
     """The ``aero validate --json`` object from :func:`ocp.aero.validation.validate_database`."""
+    outputs = report["outputs"]
     return {
         "source": report["source"],
         "n_samples": report["n_samples"],
-        "outputs": {c: {k: report["outputs"][c][k] for k in _VALIDATE_KEYS} for c in _COEFFS},
+        "outputs": {
+            c: {k: outputs[c][k] for k in _VALIDATE_KEYS if k in outputs[c]} for c in _COEFFS
+        },
+        "envelope_points": report.get("envelope_points"),
     }
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
-    """Compare the database with its exact source on a dense alpha x delta_e grid."""
-    from ocp.aero.validation import validate_database  # lazy (see moo.cli)
+    """Compare the database with its exact source on a dense alpha x delta_e grid and
+    along the default optimum's flown envelope (or ``--envelope CSV``)."""
+    from ocp.aero.validation import validate_database
+    from ocp.landing.envelope import default_envelope, envelope_from_csv  # lazy (see moo.cli)
 
+    if args.envelope is not None and not Path(args.envelope).is_file():
+        raise ValueError(f"--envelope {args.envelope}: file not found")
     source, box = _source(args)
     lo, hi = (box or source.box).mach
     for m in args.machs or ():
         if not lo - 1e-12 <= m <= hi + 1e-12:
             raise ValueError(f"--machs {m:g}: outside the database's Mach range [{lo:g}, {hi:g}]")
     db = _database(args, source, box)
-    rep = validate_database(db, source, n_grid=args.n_grid, machs=args.machs)
+    envelope = default_envelope() if args.envelope is None else envelope_from_csv(args.envelope)
+    rep = validate_database(db, source, n_grid=args.n_grid, machs=args.machs, envelope=envelope)
     if human(args):
         print(
             f"{rep['source']}: {rep['n_samples']} samples; {args.n_grid}x{args.n_grid} grid "
             f"at Mach {', '.join(f'{m:.3g}' for m in rep['machs'])} (% of range)"
         )
+        print(f"trajectory: {rep['envelope_points']} points of the flown envelope")
         print(
             f"{'':4s}{'LOO RMSE':>10s}{'LOO max':>10s}{'grid RMSE':>11s}{'grid max':>10s}"
-            f"{'cond(R)':>10s}"
+            f"{'traj RMSE':>11s}{'traj max':>10s}{'cond(R)':>10s}"
         )
         for c in _COEFFS:
             o = rep["outputs"][c]
             print(
                 f"{c:4s}{o['loo_rmse_pct']:10.3f}{o['loo_max_pct']:10.3f}"
-                f"{o['grid_rmse_pct']:11.3f}{o['grid_max_err_pct']:10.3f}{o['cond']:10.2e}"
+                f"{o['grid_rmse_pct']:11.3f}{o['grid_max_err_pct']:10.3f}"
+                f"{o['trajectory_rmse_pct']:11.3f}{o['trajectory_max_err_pct']:10.3f}"
+                f"{o['cond']:10.2e}"
             )
     if args.json:
         print_json(validation_json(rep))
@@ -271,6 +299,13 @@ def register(subparsers: Any, common: Common) -> None:
         nargs="+",
         default=None,
         help="Mach numbers of the grids (default: middle of the box)",
+    )
+    sp.add_argument(
+        "--envelope",
+        default=None,
+        metavar="CSV",
+        help="trajectory CSV (e.g. RUN/solution.csv) whose flown (alpha, mach, delta_e) the "
+        "trajectory errors are taken along (default: the default scenario's optimum)",
     )
     sp.set_defaults(func=_run(cmd_validate))
     sp = asub.add_parser("plot", help="LOO, error-map and coefficient-curve figures")

@@ -65,6 +65,11 @@ class AeroBox:
         return np.all((X >= self.lower - tol) & (X <= self.upper + tol), axis=1)
 
 
+#: Rounding width of the hinge features at a source's breakpoints, per coordinate
+#: (alpha rad, Mach, delta_e rad): the smoothing width of the symbolic JSBSim model.
+KINK_WIDTHS = (0.002, 0.002, 0.002)
+
+
 @runtime_checkable
 class AeroSource(Protocol):
     """An exact aerodynamic source (see the module docstring)."""
@@ -83,3 +88,12 @@ class AeroSource(Protocol):
     def dynamic_derivatives(self) -> dict[str, float]:
         """Constant dynamic derivatives ``{"CLq", "Cmq", "CLadot", "Cmadot"}``."""
         ...
+
+
+def source_breakpoints(source: object) -> dict[int, tuple[float, ...]]:
+    """``{coordinate: breakpoints}`` where ``source`` declares corners (optional method
+    ``breakpoints()``; coordinates 0 alpha, 1 Mach, 2 delta_e, raw units); ``{}`` if not."""
+    fn = getattr(source, "breakpoints", None)
+    if fn is None:
+        return {}
+    return {int(j): tuple(float(b) for b in bs) for j, bs in fn().items() if len(bs)}

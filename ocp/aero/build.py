@@ -21,12 +21,12 @@ from typing import Any, Literal
 
 import numpy as np
 
-from ocp.aero.base import COEFFICIENTS, AeroBox
+from ocp.aero.base import COEFFICIENTS, KINK_WIDTHS, AeroBox, source_breakpoints
 from ocp.aero.cache import box_list, cache_key, database_path, source_dynamics, source_fingerprint
 from ocp.aero.database import AeroDatabase, DatabaseSettings
 from ocp.aero.jsbsim_source import DEFAULT_BOX, JSBSimAeroSource
 from ocp.aero.sources import DatcomSource, TableSource
-from surrogate import AdaptiveSampler, RoundRecord
+from surrogate import AdaptiveSampler, HingeWarp, RoundRecord
 from surrogate import to_casadi as _to_casadi
 
 __all__ = [
@@ -36,6 +36,7 @@ __all__ = [
     "build_database",
     "get_database",
     "make_source",
+    "source_warp",
 ]
 
 #: Source values are rounded to this many decimals (1e-10 absolute) before fitting.
@@ -67,6 +68,25 @@ def _check_box(box: AeroBox, outer: AeroBox, name: str) -> None:
         )
 
 
+def source_warp(source: Any, box: AeroBox) -> HingeWarp | None:
+    """Hinge features at the source's breakpoints strictly inside ``box``, in the
+    columns of the free coordinates (what the Kriging models are fitted on); None if none."""
+    free = np.flatnonzero(box.free)
+    lower, upper = box.lower, box.upper
+    inside: dict[int, list[float]] = {}
+    for j, bps in source_breakpoints(source).items():
+        if j in free:
+            col = int(np.flatnonzero(free == j)[0])
+            tol = 1e-9 * (upper[j] - lower[j])
+            keep = [b for b in bps if lower[j] + tol < b < upper[j] - tol]
+            if keep:
+                inside[col] = keep
+    if not inside:
+        return None
+    widths = {int(np.flatnonzero(free == j)[0]): KINK_WIDTHS[j] for j in free}
+    return HingeWarp.from_breakpoints(inside, widths)
+
+
 def build_database(
     source: Any,
     n_initial: int = 30,
@@ -78,6 +98,7 @@ def build_database(
     progress: _Progress | None = None,
     box: AeroBox | None = None,
     fingerprint: str | None = None,
+    warp: Literal["auto", "none"] = "auto",
 ) -> AeroDatabase:
     """Sample an exact source adaptively and fit the Kriging database.
 
@@ -85,7 +106,7 @@ def build_database(
     ----------
     source : AeroSource
         Exact source (``evaluate``, ``box``, ``name``, ``dynamic_derivatives``).
-    n_initial, n_max, k_per_round, target_loo_pct, seed, kernel
+    n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp
         See :class:`DatabaseSettings`.
     progress : callable or None
         Called with each :class:`surrogate.RoundRecord` (e.g. to advance a tqdm bar).
@@ -105,7 +126,7 @@ def build_database(
     surrogate.NotSmoothError
         The fitted model cannot be exported smoothly (ill-conditioned).
     """
-    settings = DatabaseSettings(n_initial, n_max, k_per_round, target_loo_pct, seed, kernel)
+    settings = DatabaseSettings(n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp)
     return _build(source, settings, box=box, fingerprint=fingerprint, progress=progress)
 
 
@@ -154,6 +175,7 @@ def _build(
         criterion="accuracy",
         kernel=settings.kernel,
         seed=settings.seed,
+        model_options={"warp": source_warp(source, box) if settings.warp == "auto" else None},
     )
     res = sampler.run(progress=progress)
     _to_casadi(res.model, check_smoothness=True)  # refuse a non-smooth model now
@@ -187,6 +209,7 @@ def get_database(
     target_loo_pct: float = 0.5,
     seed: int = 0,
     kernel: Literal["gaussian", "matern52", "auto"] = "auto",
+    warp: Literal["auto", "none"] = "auto",
     *,
     box: AeroBox | None = None,
     cache: bool = True,
@@ -199,7 +222,7 @@ def get_database(
 
     Parameters
     ----------
-    source, n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, box, progress
+    source, n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp, box, progress
         See :func:`build_database`.
     cache : bool
         Use the cache (read and write). False: always build, never write.
@@ -217,7 +240,7 @@ def get_database(
         With ``key`` set. A cached file that cannot be read, or whose key differs, is
         rebuilt (with a warning).
     """
-    settings = DatabaseSettings(n_initial, n_max, k_per_round, target_loo_pct, seed, kernel)
+    settings = DatabaseSettings(n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp)
     fp = fingerprint if fingerprint is not None else source_fingerprint(source)
     key = cache_key(source, settings, box, fp)
     path = database_path(key, directory)

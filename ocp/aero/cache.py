@@ -37,7 +37,7 @@ __all__ = [
 ]
 
 #: Version of the database file format and build recipe (part of the cache key).
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 #: Environment variable overriding the cache root (the database goes to ``<root>/aero``).
 CACHE_ENV = "LANDING_OPT_CACHE"
 

@@ -70,6 +70,12 @@ class DatabaseSettings:
         seeds 0-3, 50 x 50 grid) it gives grid RMSE CL 0.09-0.12 %, CD 0.85-0.96 %,
         Cm 0.08-0.12 %, against CL 0.24-0.44 %, CD 0.97-3.0 %, Cm 0.12-0.15 % with
         "gaussian" (most outputs end with Matern-5/2).
+    warp : {"auto", "none"}
+        Input warping at the source's known corners (``surrogate.HingeWarp``).
+        ``"auto"`` (default): when the source declares them (``source.breakpoints()``,
+        e.g. the table breakpoints of a JSBSim aircraft), one smoothed hinge feature per
+        breakpoint strictly inside the sampled box; ``"none"``: the raw inputs only. See
+        ``docs/aero_database.md`` ("Accuracy").
     """
 
     n_initial: int = 30
@@ -78,6 +84,7 @@ class DatabaseSettings:
     target_loo_pct: float = 0.5
     seed: int = 0
     kernel: Literal["gaussian", "matern52", "auto"] = "auto"
+    warp: Literal["auto", "none"] = "auto"
 
     def __post_init__(self) -> None:
         for name, lo in (("n_initial", 2), ("k_per_round", 1), ("seed", 0)):
@@ -94,6 +101,10 @@ class DatabaseSettings:
             raise ValueError(
                 f"kernel={self.kernel!r}: allowed 'gaussian', 'matern52' or "
                 "'auto' (per output by LOO, see surrogate.Kriging)"
+            )
+        if self.warp not in ("auto", "none"):
+            raise ValueError(
+                f"warp={self.warp!r}: allowed 'auto' (hinges at the source's breakpoints) or 'none'"
             )
 
 

@@ -160,6 +160,12 @@ class JSBSimAeroSource:
             out[i] = self._point(float(a), float(m), float(de))
         return {"CL": out[:, 0], "CD": out[:, 1], "Cm": out[:, 2]}
 
+    def breakpoints(self) -> dict[int, tuple[float, ...]]:
+        """Corners of the static coefficients, ``{0: alpha, 1: Mach, 2: delta_e}`` (rad, -):
+        the model file's table breakpoints and ``|delta_e|`` (``JSBSimAero.kinks``)."""
+        kinks = read_aero(self._fdm, self.aircraft, self.root).kinks()
+        return {j: kinks[v] for j, v in enumerate(("alpha", "mach", "delta_e")) if v in kinks}
+
     def dynamic_derivatives(self) -> dict[str, float]:
         """``CLq``, ``Cmq``, ``CLadot``, ``Cmadot`` of the model file (per unit rate hat)."""
         return read_aero(self._fdm, self.aircraft, self.root).dynamic_derivatives()

@@ -105,6 +105,17 @@ def _interp1(x: np.ndarray, y: np.ndarray) -> Callable[[np.ndarray], np.ndarray]
     return PchipInterpolator(x, y, extrapolate=True)
 
 
+def _derivative(f: Callable[[np.ndarray], np.ndarray]) -> Callable[[np.ndarray], np.ndarray]:
+    """d f / d x of an :func:`_interp1` interpolant (exact: the PCHIP's own derivative)."""
+    if isinstance(f, PchipInterpolator):
+        return f.derivative()
+    return lambda q: np.zeros(np.shape(q))
+
+
+#: Step (rad) of the central difference of D(CDI) in alpha (the other terms are exact).
+CDI_ALPHA_STEP = 1e-6
+
+
 def _finite_run(x: np.ndarray, *ys: np.ndarray) -> np.ndarray:
     """Index of the longest contiguous run of rows where all ``ys`` are finite."""
     ok = np.all([np.isfinite(y) for y in ys], axis=0) & np.isfinite(x)
@@ -288,6 +299,29 @@ class DatcomSource:
             "CL": np.asarray(self._cl(a) + self._dcl(d), dtype=float),
             "CD": np.asarray(self._cd(a) + self._dcd0(d) + self._cdi(a, d), dtype=float),
             "Cm": np.asarray(self._cm(a) + self._dcm(d), dtype=float),
+        }
+
+    def gradient(self, X: np.ndarray) -> dict[str, np.ndarray]:
+        """d(CL, CD, Cm) / d(alpha, mach, delta_e) at rows of ``X`` (n, 3); each (n, 3).
+
+        Exact derivatives of the PCHIP interpolants (``PchipInterpolator.derivative``);
+        the alpha derivative of the 2-D ``D(CDI)`` term (PCHIP in alpha, then in delta
+        through the interpolated column) by a central difference of ``CDI_ALPHA_STEP``
+        (truncation ~1e-12 of its range), its delta derivative from the PCHIP pieces.
+        The Mach column is 0 (one DATCOM case)."""
+        X = check_points(X, self.box, self.name)
+        a, d = X[:, 0], X[:, 2]
+        h = CDI_ALPHA_STEP
+        cdi_a = (self._cdi(a + h, d) - self._cdi(a - h, d)) / (2.0 * h)
+        hd = 1e-6 * max(self.box.delta_e[1] - self.box.delta_e[0], 1e-3)
+        cdi_d = (self._cdi(a, d + hd) - self._cdi(a, d - hd)) / (2.0 * hd)
+        zero = np.zeros_like(a)
+        return {
+            "CL": np.column_stack([_derivative(self._cl)(a), zero, _derivative(self._dcl)(d)]),
+            "CD": np.column_stack(
+                [_derivative(self._cd)(a) + cdi_a, zero, _derivative(self._dcd0)(d) + cdi_d]
+            ),
+            "Cm": np.column_stack([_derivative(self._cm)(a), zero, _derivative(self._dcm)(d)]),
         }
 
     def dynamic_derivatives(self) -> dict[str, float]:

@@ -17,7 +17,7 @@ import numpy as np
 from ocp.aero.base import COEFFICIENTS
 from ocp.aero.database import AeroDatabase
 
-__all__ = ["ErrorMap", "error_map", "validate_database"]
+__all__ = ["ErrorMap", "error_map", "envelope_errors", "validate_database"]
 
 
 @dataclass(frozen=True)
@@ -79,8 +79,26 @@ def error_map(
     return ErrorMap(a, d, m, exact, mean.reshape(exact.shape), std.reshape(exact.shape))
 
 
+def envelope_errors(db: AeroDatabase, source: Any, envelope: np.ndarray) -> tuple[np.ndarray, int]:
+    """Kriging minus exact at the rows of ``envelope`` (n, 3), clipped to the database's
+    box; and how many rows lay outside it in a free coordinate (alpha, Mach, delta_e)."""
+    pts = np.atleast_2d(np.asarray(envelope, dtype=float))
+    if pts.ndim != 2 or pts.shape[1] != 3 or pts.shape[0] == 0:
+        raise ValueError(f"envelope must have shape (n >= 1, 3); got {pts.shape}")
+    box = db.box
+    clipped = np.clip(pts, box.lower, box.upper)
+    moved = np.any(np.abs(clipped - pts)[:, box.free] > 1e-12, axis=1)
+    exact = source.evaluate(clipped)
+    exact_y = np.column_stack([np.asarray(exact[c], float) for c in COEFFICIENTS])
+    return db.predict(clipped) - exact_y, int(moved.sum())
+
+
 def validate_database(
-    db: AeroDatabase, source: Any, n_grid: int = 50, machs: Sequence[float] | None = None
+    db: AeroDatabase,
+    source: Any,
+    n_grid: int = 50,
+    machs: Sequence[float] | None = None,
+    envelope: np.ndarray | None = None,
 ) -> dict:
     """Accuracy of a database against its exact source.
 
@@ -93,6 +111,11 @@ def validate_database(
         Grid points per axis over alpha x delta_e.
     machs : sequence of float or None
         Mach numbers of the grids (default: the middle of the box's Mach range).
+    envelope : ndarray of shape (n, 3) or None
+        Points ``(alpha rad, mach, delta_e rad)`` along a flown trajectory
+        (:mod:`ocp.landing.envelope`); adds ``trajectory_rmse_pct`` and
+        ``trajectory_max_err_pct`` per coefficient (percent of the same exact grid range
+        as the grid errors) and ``envelope_points``, ``envelope_outside_box``.
 
     Returns
     -------
@@ -120,10 +143,20 @@ def validate_database(
         }
         for i, c in enumerate(COEFFICIENTS)
     }
-    return {
+    out = {
         "source": db.source_name,
         "n_samples": db.n_samples,
         "n_grid": int(n_grid),
         "machs": [e.mach for e in maps],
         "outputs": outputs,
     }
+    if envelope is not None:
+        e_err, outside = envelope_errors(db, source, envelope)
+        t_rmse = 100.0 * np.sqrt(np.mean(e_err**2, axis=0)) / rng
+        t_max = 100.0 * np.max(np.abs(e_err), axis=0) / rng
+        for i, c in enumerate(COEFFICIENTS):
+            outputs[c]["trajectory_rmse_pct"] = float(t_rmse[i])
+            outputs[c]["trajectory_max_err_pct"] = float(t_max[i])
+        out["envelope_points"] = int(e_err.shape[0])
+        out["envelope_outside_box"] = outside
+    return out

@@ -130,6 +130,25 @@ class JSBSimAero:
         Cm = Cm_rp + (self.rp_dz_m * CX - self.rp_dx_m * CZ) / self.chord_m  # r x F
         return CL, CD, Cm
 
+    def kinks(self) -> dict[str, tuple[float, ...]]:
+        """Where the static coefficients have corners: ``{"alpha"|"mach"|"delta_e": xs}``.
+
+        The interior breakpoints of every 1-D table in these variables at which the slope
+        changes (JSBSim interpolates linearly), and 0 for an ``|x|`` factor. ``CL^2`` in
+        the drag inherits the lift tables' corners (already listed).
+        """
+        out: dict[str, set[float]] = {}
+        for _ax, _name, _gain, factors in self.terms:
+            for f in factors:
+                if f[0] == "abs" and f[1] in ("alpha", "mach", "delta_e"):
+                    out.setdefault(f[1], set()).add(0.0)
+                elif f[0] == "table" and f[1] in ("alpha", "mach", "delta_e"):
+                    xs, ys = np.asarray(f[2], float), np.asarray(f[3], float)
+                    slopes = np.diff(ys) / np.diff(xs)
+                    bend = np.abs(np.diff(slopes)) > 1e-12 * (1.0 + np.abs(slopes[1:]))
+                    out.setdefault(f[1], set()).update(float(x) for x in xs[1:-1][bend])
+        return {k: tuple(sorted(v)) for k, v in out.items()}
+
     def dynamic_derivatives(self) -> dict[str, float]:
         """``CLq``, ``Cmq``, ``CLadot``, ``Cmadot`` (per unit ``q_hat``/``alpha_dot_hat``)."""
         out = {}
