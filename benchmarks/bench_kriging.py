@@ -81,6 +81,9 @@ class DataSet:
         ``fn(X) -> (N, 3)`` CL, CD, Cm at rows ``X`` (N, d) of free inputs.
     grid_axes : list of ndarray
         Breakpoints of the source's own table (for the B-spline comparison), or None.
+    grad_fn : callable or None
+        ``grad_fn(X) -> (N, 3, d)``: exact d(CL, CD, Cm)/d(free inputs) (raw units), for
+        the gradient-enhanced method; None where the source has no derivatives.
     """
 
     name: str
@@ -89,6 +92,7 @@ class DataSet:
     upper: NDArray
     fn: Callable[[NDArray], NDArray]
     grid_axes: list[NDArray] | None = None
+    grad_fn: Callable[[NDArray], NDArray] | None = None
 
     @property
     def d(self) -> int:
@@ -117,13 +121,18 @@ def _datcom() -> DataSet | None:
         r = src.evaluate(full)
         return np.column_stack([r[k] for k in OUTPUTS])
 
+    def grad_fn(X: NDArray) -> NDArray:
+        full = np.column_stack([X[:, 0], np.full(len(X), mach), X[:, 1]])
+        g = src.gradient(full)
+        return np.stack([g[k][:, [0, 2]] for k in OUTPUTS], axis=1)
+
     a = np.radians(src.case.alpha_deg)
     dl = np.radians(src.flap.delta_deg)
     axes = [
         a[(a >= lo[0] - 1e-12) & (a <= hi[0] + 1e-12)],
         dl[(dl >= lo[1] - 1e-12) & (dl <= hi[1] + 1e-12)],
     ]
-    return DataSet("datcom", ("alpha", "delta_e"), lo, hi, fn, axes)
+    return DataSet("datcom", ("alpha", "delta_e"), lo, hi, fn, axes, grad_fn)
 
 
 def _jsbsim(mach_free: bool) -> DataSet:
@@ -150,7 +159,7 @@ def _jsbsim(mach_free: bool) -> DataSet:
     return DataSet("jsbsim", ("alpha", "delta_e"), lo, hi, fn2)
 
 
-def load_datasets(quick: bool, mach_3d: bool) -> list[DataSet]:
+def load_datasets(quick: bool, mach_3d: bool, datcom_only: bool = False) -> list[DataSet]:
     """The data sets to run (DATCOM is skipped, with a note, when its file is absent)."""
     out = []
     dat = _datcom()
@@ -158,7 +167,7 @@ def load_datasets(quick: bool, mach_3d: bool) -> list[DataSet]:
         print(f"note: {DATCOM_FILE} not found; DATCOM data set skipped")
     else:
         out.append(dat)
-    if not quick:
+    if not (quick or datcom_only):
         out.append(_jsbsim(False))
         if mach_3d:
             out.append(_jsbsim(True))
@@ -293,6 +302,23 @@ def fit_smt(U: NDArray, y: NDArray, setting: dict) -> Fitted:
     return Fitted(predict, float(np.linalg.cond(r)), info, sm)
 
 
+def fit_gek(U: NDArray, y: NDArray, setting: dict, dy: NDArray | None = None) -> Fitted:
+    """surrogate.GradientKriging on unit inputs, values and gradients ``dy`` (n, d), d y/d u."""
+    from surrogate import GradientKriging
+
+    if dy is None:
+        raise ValueError("fit_gek needs the gradients dy")
+    m = GradientKriging(bounds=[[0.0, 1.0]] * U.shape[1], **setting).fit(U, y, dy)
+    ls_txt = ",".join(f"{v:.3g}" for v in m.length_scale_[0])
+    info = (
+        f"{m.kernels_[0].name} ls=[{ls_txt}] nugget={m.nugget_[0]:.1e} "
+        f"(block LOO {m.loo_rmse_pct()[0]:.3g} %)"
+    )
+    return Fitted(m.predict, float(m.condition_number_[0]), info, m)
+
+
+fit_gek.needs_gradient = True  # type: ignore[attr-defined]
+
 #: (method label, fitting function, setting)
 METHODS: list[tuple[str, Callable[..., Fitted], dict]] = [
     *[(name, fit_ours, st) for name, st in OURS_SETTINGS.items()],
@@ -313,6 +339,8 @@ METHODS: list[tuple[str, Callable[..., Fitted], dict]] = [
             "noise0": 1e-6,
         },
     ),
+    ("ours-gek", fit_gek, {"kernel": "auto"}),
+    ("ours-gek-m52", fit_gek, {"kernel": "matern52"}),
 ]
 
 
@@ -372,10 +400,17 @@ def run_fits(
         for n in sizes:
             U = samples(ds, n, rep)
             Y = ds.fn(ds.lower + U * width)
+            # exact gradients in unit inputs (chain rule: d y / d u = d y / d x * width)
+            dU = None if ds.grad_fn is None else ds.grad_fn(ds.lower + U * width) * width
             for label, fit, st in METHODS:
+                gek = getattr(fit, "needs_gradient", False)
+                if gek and dU is None:
+                    continue
                 for k, out in enumerate(OUTPUTS):
+                    kw = {"dy": dU[:, k, :]} if gek else {}
                     fit_s, fitted = _median_time(
-                        lambda f=fit, y=Y[:, k], st=st, U=U: f(U, y, st), repeats if rep == 0 else 1
+                        lambda f=fit, y=Y[:, k], st=st, U=U, kw=kw: f(U, y, st, **kw),
+                        repeats if rep == 0 else 1,
                     )
                     pred_s = _median_time(lambda f=fitted: f.predict(Up), 3)[0]
                     err = np.abs(fitted.predict(Ug) - Yg[:, k]) / yrange[k] * 100.0
@@ -672,6 +707,36 @@ def verdicts(rows: list[Row]) -> list[str]:
     return out
 
 
+#: The gradient-enhanced target: at least this much below the best library's median.
+GEK_MARGIN = 0.20
+LIBRARIES = ("sklearn", "smt")
+
+
+def gek_verdicts(rows: list[Row], label: str = "ours-gek") -> list[str]:
+    """Median grid RMSE of ``label`` over the replicates against (1 - GEK_MARGIN) x the
+    lowest median of any scikit-learn or SMT setting, same data and samples (DATCOM)."""
+    out = []
+    for ds, n, o in _keys(rows):
+        mine = [r.rmse_pct for r in _select(rows, ds, n, o, label)]
+        if not mine:
+            continue
+        lib = {
+            m: float(np.median([r.rmse_pct for r in _select(rows, ds, n, o, m)]))
+            for m in _method_names(rows)
+            if m.startswith(LIBRARIES) and _select(rows, ds, n, o, m)
+        }
+        best_m = min(lib, key=lib.get)
+        target = (1.0 - GEK_MARGIN) * lib[best_m]
+        med = float(np.median(mine))
+        out.append(
+            f"GEK {label} {ds} n={n} {o:2s}: median {med:.3f} % [{min(mine):.3f}, "
+            f"{max(mine):.3f}] vs best library median {lib[best_m]:.3f} % ({best_m}); "
+            f"target <= {target:.3f} % -> {'MET' if med <= target else 'NOT MET'} "
+            f"({100.0 * (1.0 - med / lib[best_m]):+.0f} % below)"
+        )
+    return out
+
+
 def format_casadi(rows: list[dict], extra: dict) -> str:
     """Plain-text table of the CasADi evaluation costs."""
     head = (
@@ -700,6 +765,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--quick", action="store_true", help="DATCOM only, n = 15, 30 (smoke test)")
     p.add_argument("--mach-3d", action="store_true", help="also the JSBSim 3-D case (Mach free)")
     p.add_argument("--no-jit", action="store_true", help="skip the JIT-compiled CasADi runs")
+    p.add_argument("--datcom-only", action="store_true", help="the DATCOM data set only")
     p.add_argument(
         "--replicates",
         type=int,
@@ -721,7 +787,7 @@ def main(argv: list[str] | None = None) -> int:
     cwd = Path.cwd()
     with threadpool_limits(limits=1), tempfile.TemporaryDirectory() as tmp:
         os.chdir(tmp)  # CasADi JIT writes its temporary sources to the working directory
-        datasets = load_datasets(a.quick, a.mach_3d)
+        datasets = load_datasets(a.quick, a.mach_3d, a.datcom_only)
         for ds in datasets:
             print(f"fits on {ds.name} ({', '.join(ds.input_names)}):", flush=True)
             reps = a.replicates if a.replicates is not None else (1 if a.quick else 5)
@@ -740,7 +806,7 @@ def main(argv: list[str] | None = None) -> int:
     print()
     print(format_spread(rows))
     print("\nTargets:")
-    for line in verdicts(rows):
+    for line in verdicts(rows) + gek_verdicts(rows):
         print("  " + line)
     if cas:
         print("\nCasADi evaluation of 10,000 points (f.map(10000)); Hessian = d2(lam^T y)/dx2:")
@@ -759,7 +825,7 @@ def main(argv: list[str] | None = None) -> int:
                     "fits": [asdict(r) for r in rows],
                     "casadi": cas,
                     "bspline": extra,
-                    "verdicts": verdicts(rows),
+                    "verdicts": verdicts(rows) + gek_verdicts(rows),
                 },
                 indent=1,
             )

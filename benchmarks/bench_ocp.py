@@ -5,6 +5,10 @@ for an epsilon step.  Default scenario: JSBSim 737 through the KW/X1/XL microbur
 
     python benchmarks/bench_ocp.py [--runs 3] [--sizes 25 50 100 200] [--quick]
 
+``--quick``: Hermite-Simpson at the default mesh (N = 100) only, unless ``--sizes`` is given.
+The last lines compare the Kriging and analytic aerodynamics per IPOPT iteration (same
+method, graph and run), the ratio of issue 13's cost target (<= 1.5x).
+
 The JIT rows reuse the on-disk object cache (``ocp.jit_cache``): their build time is the
 cached build; the first build of a new model compiles for 10-30 s more.
 """
@@ -70,8 +74,10 @@ def bench(dyn, sc, trim, opts, tr, graph, runs):
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--runs", type=int, default=3)
-    ap.add_argument("--sizes", type=int, nargs="+", default=[25, 50, 100, 200])
-    ap.add_argument("--quick", action="store_true", help="N = 50 only, Hermite-Simpson")
+    ap.add_argument("--sizes", type=int, nargs="+", default=None, help="(25 50 100 200)")
+    ap.add_argument(
+        "--quick", action="store_true", help="Hermite-Simpson only, N = 100 unless --sizes"
+    )
     args = ap.parse_args()
     sc = load_scenario()
     trims = {}
@@ -91,7 +97,7 @@ def main() -> None:
         f"{'iters':>6}{'warm_w_s':>9}{'it':>5}{'warm_e_s':>9}{'it':>5}  status"
     )
     print(head)
-    sizes = [50] if args.quick else args.sizes
+    sizes = args.sizes or ([100] if args.quick else [25, 50, 100, 200])
     rows = []
     for N in sizes:
         for name in ("hs",) if args.quick else ("hs", "radau"):
