@@ -375,6 +375,28 @@ def test_synthetic_source_equals_tables_at_grid_points(synthetic):
     assert src.dynamic_derivatives()["CLadot"] == pytest.approx(t["CLAD"][1])  # alpha 0
 
 
+def _check_gradient_by_central_differences(src: DatcomSource, X: np.ndarray) -> None:
+    g = src.gradient(X)
+    h = 1e-6
+    for j in (0, 2):  # alpha, delta_e (Mach is fixed in one DATCOM case: column 0)
+        e = np.zeros(3)
+        e[j] = h
+        up, dn = src.evaluate(X + e), src.evaluate(X - e)
+        for k in ("CL", "CD", "Cm"):
+            fd = (up[k] - dn[k]) / (2 * h)
+            np.testing.assert_allclose(g[k][:, j], fd, atol=1e-6, err_msg=f"{k} d/dx{j}")
+    for k in ("CL", "CD", "Cm"):
+        assert g[k].shape == (len(X), 3) and np.all(g[k][:, 1] == 0.0)
+
+
+def test_synthetic_source_gradient_matches_finite_differences(synthetic):
+    src = DatcomSource.from_file(synthetic)
+    rng = np.random.default_rng(4)
+    lo, hi = np.array(src.box.lower), np.array(src.box.upper)
+    X = lo + rng.uniform(0.05, 0.95, size=(40, 3)) * (hi - lo)
+    _check_gradient_by_central_differences(src, X)
+
+
 # ------------------------------------------------------------------ reader: values
 
 
@@ -580,6 +602,13 @@ def test_source_equals_tables_at_grid_points(src, out):
     x = np.radians([[10.0, 0.0, 20.0]])
     x[0, 1] = 0.2
     assert src.evaluate(x)["CL"][0] == pytest.approx(0.892, abs=1e-12)
+
+
+def test_source_gradient_matches_finite_differences(src):
+    rng = np.random.default_rng(5)
+    lo, hi = np.array(src.box.lower), np.array(src.box.upper)
+    X = lo + rng.uniform(0.05, 0.95, size=(60, 3)) * (hi - lo)
+    _check_gradient_by_central_differences(src, X)
 
 
 def test_source_between_neighbours(src, out):
