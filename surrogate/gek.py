@@ -11,13 +11,15 @@ derivatives as one Gaussian process: with the profile ``k = f(s)`` of a stationa
                                       - 2 a_l delta_lm f'(s)
 
 (``f''`` exists for the Gaussian and the Matern-5/2 kernel: both are at least twice
-differentiable). The constant trend acts on the values only. The covariance matrix of the
-``n (d + 1)`` observations is scaled to unit diagonal before the nugget is chosen, so that
-cond(R) < ``max_condition`` holds for the scaled matrix (the derivative rows have variance
-``-2 a_l f'(0)``, not 1). Hyperparameters: the concentrated likelihood maximized over the
-log length scales by L-BFGS-B (numerical gradient: d parameters). The leave-one-out
-residual of sample ``i`` removes its value *and* its gradient (the block ``B_i``):
-``e_Bi = Q_BiBi^-1 (Q y)_Bi`` with ``Q = R^-1 - R^-1 F F^T R^-1 / (F^T R^-1 F)``.
+differentiable). The trend (a constant, or universal Kriging's linear trend) acts on
+the values; a linear trend's slopes are the mean of the derivative observations. The
+covariance matrix of the ``n (d + 1)`` observations is scaled to unit diagonal before
+the nugget is chosen, so that cond(R) < ``max_condition`` holds for the scaled matrix
+(the derivative rows have variance ``-2 a_l f'(0)``, not 1). Hyperparameters: the
+concentrated likelihood maximized over the log length scales by L-BFGS-B (numerical
+gradient: d parameters). The leave-one-out residual of sample ``i`` removes its value
+*and* its gradient (the block ``B_i``): ``e_Bi = Q_BiBi^-1 (Q y)_Bi`` with
+``Q = R^-1 - R^-1 F (F^T R^-1 F)^-1 F^T R^-1`` (``F``: the trend basis).
 The exported CasADi mean is ``sum_i f(s_i) w_i + sum_im -2 a_m (u_m - U_im) f'(s_i) v_im``:
 one kernel evaluation per sample, like ordinary Kriging.
 """
@@ -67,10 +69,16 @@ class GradientKriging:
         Input box of the normalization (default the training min/max).
     seed : int
         Seed of the extra starts.
+    trend : {"constant", "linear", "auto"}
+        Regression trend of the values: ordinary Kriging (a constant) or universal
+        Kriging with ``beta_0 + sum_l beta_l u_l`` (the trend's gradient ``beta_l`` is
+        the mean of the derivative observations); ``"auto"``: per output, the one with
+        the lower block-LOO RMSE (with ``kernel="auto"``: over all four pairs).
 
     Attributes (after :meth:`fit`)
     ------------------------------
-    length_scale_ (m, d), nugget_ (m,), condition_number_ (m,), kernels_, mu_, sigma2_,
+    length_scale_ (m, d), nugget_ (m,), condition_number_ (m,), kernels_, beta_ (trend
+    coefficients per output, in standardized units), sigma2_,
     X_train_, y_train_, dy_train_ (n, m, d), y_range_, n_features_in_, n_outputs_.
     """
 
@@ -82,6 +90,7 @@ class GradientKriging:
         n_starts: int = 2,
         bounds: ArrayLike | None = None,
         seed: int = 0,
+        trend: Literal["constant", "linear", "auto"] = "constant",
     ) -> None:
         self.kernel = kernel
         self.nugget = nugget
@@ -89,6 +98,7 @@ class GradientKriging:
         self.n_starts = n_starts
         self.bounds = bounds
         self.seed = seed
+        self.trend = trend
 
     # ------------------------------------------------------------------ covariance
     def _cov(self, kernel: Kernel, ls: NDArray, u: NDArray, v: NDArray, grad_v: bool) -> NDArray:
@@ -117,10 +127,22 @@ class GradientKriging:
         return np.vstack([top, np.hstack([low_left, low_right])])
 
     # ------------------------------------------------------------------ fitting
+    def _check_params(self) -> None:
+        if self.kernel not in ("gaussian", "matern52", "auto"):
+            raise ValueError(f"kernel={self.kernel!r}: allowed 'gaussian', 'matern52' or 'auto'")
+        if self.trend not in ("constant", "linear", "auto"):
+            raise ValueError(f"trend={self.trend!r}: allowed 'constant', 'linear' or 'auto'")
+        if not (self.nugget >= 0.0 and self.max_condition > 1.0 and self.n_starts >= 1):
+            raise ValueError(
+                f"nugget={self.nugget!r} (>= 0), max_condition={self.max_condition!r} (> 1), "
+                f"n_starts={self.n_starts!r} (>= 1)"
+            )
+
     def fit(self, X: ArrayLike, y: ArrayLike, dy: ArrayLike) -> GradientKriging:
         """Fit on values ``y`` (n,) or (n, m) and gradients ``dy`` (n, d) or (n, m, d)
         (raw units: d output / d raw input)."""
         t0 = time.perf_counter()
+        self._check_params()
         x = np.asarray(X, float)
         yy = np.asarray(y, float)
         g = np.asarray(dy, float)
@@ -161,7 +183,8 @@ class GradientKriging:
         rng = np.random.default_rng(self.seed)
         sols = []
         for k in range(m):
-            cands = [self._fit_one(kern, k, rng) for kern in kernels]
+            trends = ("constant", "linear") if self.trend == "auto" else (self.trend,)
+            cands = [self._fit_one(kern, k, rng, t) for kern in kernels for t in trends]
             sols.append(min(cands, key=lambda c: c["loo_rmse"]))
         self._store(sols)
         self.fit_time_ = time.perf_counter() - t0
@@ -187,28 +210,42 @@ class GradientKriging:
         L = np.linalg.cholesky(Rs)
         return scale, (L, True), lam, np.nan
 
-    def _gls(self, scale: NDArray, chol, yk: NDArray):  # noqa: ANN001
-        n = self.X_unit_.shape[0]
-        F = np.zeros(yk.size)
-        F[:n] = 1.0
-        rinv_f = cho_solve(chol, F / scale, check_finite=False) / scale
-        f_rinv_f = float(F @ rinv_f)
-        mu = float(rinv_f @ yk) / f_rinv_f
-        resid = yk - mu * F
+    @staticmethod
+    def _trend_values(u: NDArray, trend: str) -> NDArray:
+        """Trend basis at points ``u`` (N, d): (N, p) with p = 1 or 1 + d."""
+        one = np.ones((u.shape[0], 1))
+        return one if trend == "constant" else np.hstack([one, u])
+
+    def _trend_matrix(self, trend: str) -> NDArray:
+        """Trend basis of all observations (values, then gradients), (n (d + 1), p)."""
+        n, d = self.X_unit_.shape
+        top = self._trend_values(self.X_unit_, trend)
+        if trend == "constant":
+            return np.vstack([top, np.zeros((n * d, 1))])
+        grad = np.zeros((n, d, 1 + d))
+        grad[:, np.arange(d), 1 + np.arange(d)] = 1.0  # d(u_l)/du_l = 1
+        return np.vstack([top, grad.reshape(n * d, 1 + d)])
+
+    def _gls(self, scale: NDArray, chol, yk: NDArray, trend: str):  # noqa: ANN001
+        F = self._trend_matrix(trend)
+        rinv_f = cho_solve(chol, F / scale[:, None], check_finite=False) / scale[:, None]
+        f_rinv_f = F.T @ rinv_f  # (p, p)
+        beta = np.linalg.solve(f_rinv_f, rinv_f.T @ yk)
+        resid = yk - F @ beta
         gamma = cho_solve(chol, resid / scale, check_finite=False) / scale
         sigma2 = max(float(resid @ gamma) / yk.size, 1e-300)
-        return F, rinv_f, f_rinv_f, mu, gamma, sigma2
+        return F, rinv_f, f_rinv_f, beta, gamma, sigma2
 
-    def _nll(self, log_ls: NDArray, kernel: Kernel, yk: NDArray, lam: float) -> float:
+    def _nll(self, log_ls: NDArray, kernel: Kernel, yk: NDArray, lam: float, trend: str) -> float:
         try:
             scale, chol, _, _ = self._factor(kernel, np.exp(log_ls), lam)
         except np.linalg.LinAlgError:
             return 1e30
-        *_, sigma2 = self._gls(scale, chol, yk)
+        *_, sigma2 = self._gls(scale, chol, yk, trend)
         logdet = 2.0 * np.sum(np.log(np.diag(chol[0]))) + 2.0 * np.sum(np.log(scale))
         return 0.5 * yk.size * np.log(sigma2) + 0.5 * logdet
 
-    def _fit_one(self, kernel: Kernel, k: int, rng) -> dict:  # noqa: ANN001
+    def _fit_one(self, kernel: Kernel, k: int, rng, trend: str) -> dict:  # noqa: ANN001
         n, d = self.X_unit_.shape
         yk = self._data(k)
         lo, hi = max(0.25 * self.sample_spacing_, 1e-3), 10.0
@@ -220,7 +257,7 @@ class GradientKriging:
             res = minimize(
                 self._nll,
                 p0,
-                args=(kernel, yk, lam),
+                args=(kernel, yk, lam, trend),
                 method="L-BFGS-B",
                 bounds=[(np.log(lo), np.log(hi))] * d,
                 options={"maxiter": 100},
@@ -229,11 +266,11 @@ class GradientKriging:
                 best = res
         ls = np.exp(best.x)
         scale, chol, lam_final, cond = self._factor(kernel, ls, None)
-        F, rinv_f, f_rinv_f, mu, gamma, sigma2 = self._gls(scale, chol, yk)
+        F, rinv_f, f_rinv_f, beta, gamma, sigma2 = self._gls(scale, chol, yk, trend)
         # block leave-one-out of the values (sample i's value and gradient removed)
         S = np.diag(1.0 / scale)
         rinv = S @ cho_solve(chol, np.eye(yk.size), check_finite=False) @ S
-        Q = rinv - np.outer(rinv_f, rinv_f) / f_rinv_f
+        Q = rinv - rinv_f @ np.linalg.solve(f_rinv_f, rinv_f.T)
         qy = Q @ yk
         loo = np.empty(n)
         for i in range(n):
@@ -246,7 +283,8 @@ class GradientKriging:
             "cond": cond,
             "scale": scale,
             "chol": np.tril(chol[0]),
-            "mu": mu,
+            "trend": trend,
+            "beta": beta,
             "gamma": gamma,
             "sigma2": sigma2,
             "rinv_f": rinv_f,
@@ -261,7 +299,8 @@ class GradientKriging:
         self.length_scale_ = np.array([s["length_scale"] for s in sols])
         self.nugget_ = np.array([s["nugget"] for s in sols])
         self.condition_number_ = np.array([s["cond"] for s in sols])
-        self.mu_ = np.array([s["mu"] for s in sols])
+        self.beta_ = [s["beta"] for s in sols]
+        self.trends_ = tuple(s["trend"] for s in sols)
         self.sigma2_ = np.array([s["sigma2"] for s in sols])
         self.loo_residuals_ = np.column_stack([s["loo"] for s in sols])
 
@@ -281,11 +320,13 @@ class GradientKriging:
         std = np.empty_like(mean)
         for k, s in enumerate(self._sols):
             c = self._cov(s["kernel"], s["length_scale"], u, self.X_unit_, grad_v=False)
-            mean[:, k] = s["mu"] + c @ s["gamma"]
+            fu = self._trend_values(u, s["trend"])
+            mean[:, k] = fu @ s["beta"] + c @ s["gamma"]
             if return_std:
                 v = solve_triangular(s["chol"], (c / s["scale"]).T, lower=True)
-                t = 1.0 - c @ s["rinv_f"]
-                var = 1.0 - np.sum(v * v, axis=0) + t * t / s["f_rinv_f"]
+                t = fu - c @ s["rinv_f"]  # (N, p)
+                trend_var = np.sum(t * np.linalg.solve(s["f_rinv_f"], t.T).T, axis=1)
+                var = 1.0 - np.sum(v * v, axis=0) + trend_var
                 std[:, k] = self.y_scale_[k] * np.sqrt(s["sigma2"] * np.maximum(var, 0.0))
         mean = self.y_mean_ + self.y_scale_ * mean
         if self.y_ndim_ == 1:
@@ -314,6 +355,8 @@ class GradientKriging:
             w = s["gamma"][:n]
             v = s["gamma"][n:].reshape(n, d)  # per sample and input
             grad_term = ca.sum2(diff * ca.DM(-2.0 * a[None, :] * v))  # (n, 1)
-            mean = s["mu"] + ca.dot(ca.DM(w), f0) + ca.dot(f1, grad_term)
+            beta = s["beta"]
+            trend = beta[0] + (ca.dot(ca.DM(beta[1:]), u) if beta.size > 1 else 0.0)
+            mean = trend + ca.dot(ca.DM(w), f0) + ca.dot(f1, grad_term)
             outs.append(self.y_mean_[k] + self.y_scale_[k] * mean)
         return ca.Function(name, [x], [ca.vertcat(*outs)], ["x"], ["mean"])

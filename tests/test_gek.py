@@ -78,9 +78,10 @@ def test_interpolates_values_and_gradients(data, kernel) -> None:
         np.testing.assert_allclose(g, dy[i], atol=2e-3 * np.abs(dy).max())
 
 
-def test_export_matches_predict_and_std_vanishes_at_samples(data) -> None:
+@pytest.mark.parametrize("trend", ["constant", "linear"])
+def test_export_matches_predict_and_std_vanishes_at_samples(data, trend) -> None:
     X, y, dy = data
-    m = GradientKriging(bounds=BOX).fit(X, y, dy)
+    m = GradientKriging(bounds=BOX, trend=trend).fit(X, y, dy)
     Xt = latin_hypercube(50, BOX, seed=9)
     f = m.to_casadi()
     got = np.asarray(f(Xt.T)).ravel()
@@ -92,25 +93,45 @@ def test_export_matches_predict_and_std_vanishes_at_samples(data) -> None:
     assert std.max() < 3.0 * floor < std_far.max()
 
 
-def test_block_loo_equals_refitting_without_the_sample(data) -> None:
+@pytest.mark.parametrize("trend", ["constant", "linear"])
+def test_block_loo_equals_refitting_without_the_sample(data, trend) -> None:
     X, y, dy = data
-    m = GradientKriging(kernel="gaussian", bounds=BOX).fit(X, y, dy)
+    m = GradientKriging(kernel="gaussian", trend=trend, bounds=BOX).fit(X, y, dy)
     s = m._sols[0]
     n, d = X.shape
     yk = m._data(0)
     R = m._cov(s["kernel"], s["length_scale"], m.X_unit_, m.X_unit_, grad_v=True)
     Rs = R / np.outer(s["scale"], s["scale"]) + s["nugget"] * np.eye(R.shape[0])
     K = Rs * np.outer(s["scale"], s["scale"])  # the covariance the model inverts
-    F = np.r_[np.ones(n), np.zeros(n * d)]
+    F = np.zeros((n * (d + 1), 1 if trend == "constant" else 1 + d))
+    F[:n, 0] = 1.0
+    if trend == "linear":
+        F[:n, 1:] = m.X_unit_
+        for i in range(n):
+            F[n + i * d + np.arange(d), 1 + np.arange(d)] = 1.0
     for i in (0, 5, 11):
         block = np.r_[i, n + i * d + np.arange(d)]
         keep = np.setdiff1d(np.arange(yk.size), block)
         Kk, Fk, yk_ = K[np.ix_(keep, keep)], F[keep], yk[keep]
         ki = np.linalg.solve(Kk, Fk)
-        mu = ki @ yk_ / (Fk @ ki)
-        pred = mu + K[i, keep] @ np.linalg.solve(Kk, yk_ - mu * Fk)
+        beta = np.linalg.solve(Fk.T @ ki, ki.T @ yk_)
+        pred = F[i] @ beta + K[i, keep] @ np.linalg.solve(Kk, yk_ - Fk @ beta)
         expected = (yk[i] - pred) * m.y_scale_[0]
         assert m.loo_residuals_[i, 0] == pytest.approx(expected, rel=1e-6, abs=1e-10)
+
+
+def test_linear_trend_reproduces_a_plane_from_three_samples() -> None:
+    X = np.array([[0.0, 0.5], [1.5, 2.5], [-0.5, 1.0]])
+    plane = lambda X: 2.0 + 3.0 * X[:, 0] - 1.5 * X[:, 1]  # noqa: E731
+    dy = np.tile([3.0, -1.5], (3, 1))
+    m = GradientKriging(kernel="matern52", trend="linear", bounds=BOX).fit(X, plane(X), dy)
+    Xt = latin_hypercube(30, BOX, seed=1)
+    np.testing.assert_allclose(m.predict(Xt), plane(Xt), atol=1e-8)
+    np.testing.assert_allclose(np.asarray(m.to_casadi()(Xt.T)).ravel(), plane(Xt), atol=1e-8)
+    c = GradientKriging(kernel="matern52", trend="constant", bounds=BOX).fit(X, plane(X), dy)
+    assert np.abs(c.predict(Xt) - plane(Xt)).max() > 1e-3  # the constant trend cannot
+    a = GradientKriging(kernel="matern52", trend="auto", bounds=BOX).fit(X, plane(X), dy)
+    assert a.trends_ == ("linear",)
 
 
 def test_gradients_make_a_small_sample_accurate(data) -> None:
@@ -144,6 +165,10 @@ def test_bad_input_is_refused(data) -> None:
     bad[0, 0] = np.nan
     with pytest.raises(ValueError, match="dy contains NaN"):
         GradientKriging().fit(X, y, bad)
+    with pytest.raises(ValueError, match="trend='quadratic'"):
+        GradientKriging(trend="quadratic").fit(X, y, dy)
+    with pytest.raises(ValueError, match="kernel='rbf'"):
+        GradientKriging(kernel="rbf").fit(X, y, dy)
     with pytest.raises(RuntimeError, match="not fitted"):
         GradientKriging().predict(X)
     with pytest.raises(ValueError, match="X must have shape"):
