@@ -19,7 +19,12 @@ methods) is drawn; each output (CL, CD, Cm) is fitted separately by every method
   raised until cond(R) < 1e10);
 * ``sklearn-white`` / ``sklearn-fixed``: ``GaussianProcessRegressor`` with
   ``C * RBF(anisotropic) + WhiteKernel`` / ``C * RBF`` and ``alpha=1e-10``;
-* ``smt-*``: SMT ``KRG`` (constant trend, squared exponential) with two settings.
+* ``smt-*``: SMT ``KRG`` (constant trend, squared exponential) with two settings;
+* ``ours-gek*`` (DATCOM: the source's exact derivatives, ``DatcomSource.gradient``):
+  ``surrogate.GradientKriging`` with the constant trend, the linear trend (universal
+  Kriging), or the trend chosen per output by block-LOO; their verdicts compare the
+  median over the Latin hypercubes with 0.8 x the best library setting's median, same
+  run and samples, and with the library medians quoted in issue 13.
 
 Measured: fit time per output (median of 3, one BLAS thread), prediction time of 10,000
 points, RMSE and max error on a 50 x 50 grid (20^3 in 3-D) in percent of the output range
@@ -340,7 +345,8 @@ METHODS: list[tuple[str, Callable[..., Fitted], dict]] = [
         },
     ),
     ("ours-gek", fit_gek, {"kernel": "auto"}),
-    ("ours-gek-m52", fit_gek, {"kernel": "matern52"}),
+    ("ours-gek-lin", fit_gek, {"kernel": "auto", "trend": "linear"}),
+    ("ours-gek-auto", fit_gek, {"kernel": "auto", "trend": "auto"}),
 ]
 
 
@@ -709,6 +715,13 @@ def verdicts(rows: list[Row]) -> list[str]:
 
 #: The gradient-enhanced target: at least this much below the best library's median.
 GEK_MARGIN = 0.20
+#: Best SMT / scikit-learn median grid RMSE (%) over 5 Latin hypercubes on DATCOM, as
+#: quoted in issue 13 (an earlier run; this run's own library medians are the fair ruler).
+ISSUE13_LIBRARY_MEDIAN = {
+    15: {"CL": 0.278, "CD": 1.289, "Cm": 0.334},
+    30: {"CL": 0.123, "CD": 0.673, "Cm": 0.258},
+    60: {"CL": 0.087, "CD": 0.354, "Cm": 0.116},
+}
 LIBRARIES = ("sklearn", "smt")
 
 
@@ -734,7 +747,20 @@ def gek_verdicts(rows: list[Row], label: str = "ours-gek") -> list[str]:
             f"target <= {target:.3f} % -> {'MET' if med <= target else 'NOT MET'} "
             f"({100.0 * (1.0 - med / lib[best_m]):+.0f} % below)"
         )
+        quoted = ISSUE13_LIBRARY_MEDIAN.get(n, {}).get(o) if ds == "datcom" else None
+        if quoted is not None:
+            ok = med <= (1.0 - GEK_MARGIN) * quoted
+            out.append(
+                f"    vs issue 13's quoted library median {quoted:.3f} %: "
+                f"{100.0 * (1.0 - med / quoted):+.0f} % below -> {'MET' if ok else 'NOT MET'}"
+            )
     return out
+
+
+def all_gek_verdicts(rows: list[Row]) -> list[str]:
+    """:func:`gek_verdicts` of every gradient-enhanced method that ran."""
+    labels = [m for m, fit, _ in METHODS if getattr(fit, "needs_gradient", False)]
+    return [line for m in labels for line in gek_verdicts(rows, m)]
 
 
 def format_casadi(rows: list[dict], extra: dict) -> str:
@@ -806,7 +832,7 @@ def main(argv: list[str] | None = None) -> int:
     print()
     print(format_spread(rows))
     print("\nTargets:")
-    for line in verdicts(rows) + gek_verdicts(rows):
+    for line in verdicts(rows) + all_gek_verdicts(rows):
         print("  " + line)
     if cas:
         print("\nCasADi evaluation of 10,000 points (f.map(10000)); Hessian = d2(lam^T y)/dx2:")
@@ -825,7 +851,7 @@ def main(argv: list[str] | None = None) -> int:
                     "fits": [asdict(r) for r in rows],
                     "casadi": cas,
                     "bspline": extra,
-                    "verdicts": verdicts(rows) + gek_verdicts(rows),
+                    "verdicts": verdicts(rows) + all_gek_verdicts(rows),
                 },
                 indent=1,
             )
