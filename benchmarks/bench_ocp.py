@@ -7,7 +7,10 @@ for an epsilon step.  Default scenario: JSBSim 737 through the KW/X1/XL microbur
 
 ``--quick``: Hermite-Simpson at the default mesh (N = 100) only, unless ``--sizes`` is given.
 The last lines compare the Kriging and analytic aerodynamics per IPOPT iteration (same
-method, graph and run), the ratio of issue 13's cost target (<= 1.5x).
+method, graph and run), the ratio of issue 13's cost target (<= 1.5x), and per call of the
+Lagrangian Hessian and of the constraint Jacobian (IPOPT's own timers, median over the
+cold solves): the per-iteration ratio also carries the linear algebra and a different
+mix of iterations when the two models converge in different numbers of iterations.
 
 The JIT rows reuse the on-disk object cache (``ocp.jit_cache``): their build time is the
 cached build; the first build of a new model compiles for 10-30 s more.
@@ -48,10 +51,13 @@ def bench(dyn, sc, trim, opts, tr, graph, runs):
     build = time.perf_counter() - t0
     p = ocp.params(trim.state, trim.delta_e, trim.throttle, w=1.0)
     first = ocp.solve(p)  # triggers lazy derivative compilation (JIT) once
-    times, res = [], first
+    times, res, hess_ms, jac_ms = [], first, [], []
     for _ in range(runs):
         res = ocp.solve(p)
         times.append(res.solve_s)
+        st = ocp.nlp._solver_cold.stats()  # per-function timers of the last cold solve
+        hess_ms.append(1e3 * st["t_wall_nlp_hess_l"] / max(st["n_call_nlp_hess_l"], 1))
+        jac_ms.append(1e3 * st["t_wall_nlp_jac_g"] / max(st["n_call_nlp_jac_g"], 1))
     pw = ocp.params(trim.state, trim.delta_e, trim.throttle, w=0.9)
     warm_w = [ocp.solve(pw, warm=res) for _ in range(runs)]
     pe = ocp.params(trim.state, trim.delta_e, trim.throttle, w=1.0, eps=0.9 * res.v[0])
@@ -64,6 +70,8 @@ def bench(dyn, sc, trim, opts, tr, graph, runs):
         "solve_s": statistics.median(times),
         "iters": res.iterations,
         "status": res.status,
+        "hess_ms": statistics.median(hess_ms),
+        "jac_ms": statistics.median(jac_ms),
         "warm_w_s": statistics.median(r.solve_s for r in warm_w),
         "warm_w_it": warm_w[0].iterations,
         "warm_eps_s": statistics.median(r.solve_s for r in warm_e),
@@ -123,7 +131,12 @@ def main() -> None:
             continue
         a = by[(method, graph, "analytic")]
         ratio = (r["solve_s"] / r["iters"]) / (a["solve_s"] / a["iters"])
-        print(f"  {method:<24}{graph:<8} {ratio:5.2f}x")
+        print(
+            f"  {method:<24}{graph:<8} {ratio:5.2f}x   (Lagrangian Hessian per call "
+            f"{r['hess_ms']:.2f} / {a['hess_ms']:.2f} ms = {r['hess_ms'] / a['hess_ms']:.2f}x; "
+            f"constraint Jacobian {r['jac_ms']:.2f} / {a['jac_ms']:.2f} ms = "
+            f"{r['jac_ms'] / a['jac_ms']:.2f}x)"
+        )
 
 
 if __name__ == "__main__":

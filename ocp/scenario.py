@@ -100,6 +100,9 @@ class AeroSpec:
         Initial Latin-hypercube samples and sample budget of the adaptive infill.
     seed
         Seed of the sampling.
+    warp
+        ``"auto"``: warp the inputs at the source's table breakpoints (where the source
+        declares them, e.g. a JSBSim aircraft); ``"none"``: raw inputs.
     cache
         Reuse the user cache of built databases.
     """
@@ -117,6 +120,12 @@ class AeroSpec:
     n_initial: int = tunable(30, "-", 4, 2000, doc="initial Latin-hypercube samples")
     n_max: int = tunable(60, "-", 4, 5000, doc="sample budget of the adaptive infill")
     seed: int = tunable(0, "-", 0, 2**31 - 1, doc="seed of the sampling")
+    warp: str = tunable(
+        "auto",
+        choices=("auto", "none"),
+        doc="'auto': inputs warped at the source's table breakpoints "
+        "(docs/aero_database.md, Accuracy); 'none': raw inputs",
+    )
     cache: bool = tunable(True, doc="reuse the user cache of built databases")
 
 
@@ -238,6 +247,7 @@ class Scenario:
             n_initial=a.n_initial,
             n_max=a.n_max,
             seed=a.seed,
+            warp=a.warp,
             box=box,
             cache=a.cache,
             progress=progress,

@@ -390,8 +390,9 @@ def test_database_box_travels_with_the_aircraft(small_db, ac):
 
 
 def test_trim_close_to_the_symbolic_jsbsim_model(db60, ac):
-    """Measured (60 samples, seed 0): d_alpha 0.013 deg, d_elevator 3.7e-4 rad, d_throttle
-    4.9e-3; over seeds 0-5 at most 0.021 deg, 7.4e-4 rad, 5.9e-3."""
+    """Measured (default database, 35 samples, seed 0): d_alpha -0.007 deg, d_elevator
+    2.1e-4 rad, d_throttle 7e-6; over seeds 0-5 at most 0.0073 deg, 2.1e-4 rad, 1.3e-4
+    (without warping, 60 samples: up to 6.6e-4 rad and 5.7e-3 of throttle)."""
     from ocp.model.dynamics import LongitudinalDynamics
     from ocp.model.trim import trim_glide
 
@@ -401,7 +402,7 @@ def test_trim_close_to_the_symbolic_jsbsim_model(db60, ac):
     assert np.all(np.isfinite(tr.state)) and tr.residual_norm < 1e-8
     assert abs(math.degrees(tr.alpha - ref.alpha)) < 0.05
     assert abs(tr.delta_e - ref.delta_e) < 0.002
-    assert abs(tr.throttle - ref.throttle) < 0.01  # CD is the least accurate output
+    assert abs(tr.throttle - ref.throttle) < 1e-3  # the throttle follows the CD error
 
 
 # ------------------------------------------------------------------------------ plots
@@ -440,3 +441,19 @@ def test_datcom_database():
         make_source("datcom", DATCOM, alpha_range_deg=(-30.0, 10.0))
     with pytest.raises(ValueError, match="delta_e range"):
         make_source("datcom", DATCOM, delta_range_deg=(-50.0, 10.0))
+
+
+@pytest.mark.parametrize("warp", ["auto", "none"])
+def test_scenario_aero_warp_reaches_the_database(tmp_path, monkeypatch, warp):
+    from ocp.config import ConfigError
+    from ocp.scenario import load_scenario
+
+    monkeypatch.setenv(CACHE_ENV, str(tmp_path / "cache"))
+    toml = tmp_path / "s.toml"
+    toml.write_text(f'[aero]\nn_initial = 12\nn_max = 12\nwarp = "{warp}"\ncache = false\n')
+    db = load_scenario(toml).database()
+    assert db.settings.warp == warp
+    assert (db.model.warp is None) == (warp == "none")
+    toml.write_text('[aero]\nwarp = "spline"\n')
+    with pytest.raises(ConfigError, match="aero.warp"):
+        load_scenario(toml)
