@@ -1,0 +1,202 @@
+"""Guidance building blocks: the wind estimator (air data vs inertial) and flight outcomes."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from ocp.guidance.estimator import WindEstimator, measured_wind
+from ocp.guidance.outcome import StabilizedCriteria, assess_flight, threshold_x_m
+from ocp.model.dynamics import CONTROL_NAMES, OUTPUT_NAMES, STATE_NAMES
+from ocp.model.trajectory import Trajectory
+from ocp.validate.replay import Measurement
+
+V_REF = 140.0 * 1852.0 / 3600.0
+
+
+def _meas(t: float, wx: float, wh: float, V: float = 70.0, gamma_a: float = -0.05) -> Measurement:
+    """A measurement of an aircraft flying at air path angle ``gamma_a`` in wind (wx, wh)."""
+    alpha = 0.07
+    return Measurement(
+        t=t,
+        x=0.0,
+        h=300.0,
+        vx=V * math.cos(gamma_a) + wx,
+        vh=V * math.sin(gamma_a) + wh,
+        theta=gamma_a + alpha,
+        q=0.0,
+        V=V,
+        alpha=alpha,
+        power=0.5,
+    )
+
+
+def test_measured_wind_is_ground_minus_air_velocity() -> None:
+    for wx, wh in ((0.0, 0.0), (-12.0, 3.0), (15.0, -8.5)):
+        got = measured_wind(_meas(0.0, wx, wh, gamma_a=-0.12))
+        assert got == pytest.approx((wx, wh), abs=1e-12)
+
+
+def test_estimator_settles_on_a_constant_wind_and_follows_a_ramp() -> None:
+    est = WindEstimator(tau_s=0.5, tau_rate_s=1.0)
+    dt = 1.0 / 120.0
+    for k in range(int(5.0 / dt)):  # constant wind after a start at 0 m/s
+        e = est.update(_meas(k * dt, -10.0, 2.0))
+    assert (e.Wx, e.Wh) == pytest.approx((-10.0, 2.0), abs=1e-12)
+    assert abs(e.dWx_dt) < 1e-6
+    est.reset()
+    rate = 1.5  # m/s^2: a strong shear (the default microburst's peak is about 1.1)
+    for k in range(int(10.0 / dt)):
+        t = k * dt
+        e = est.update(_meas(t, rate * t, -0.2 * rate * t))
+    # the discrete first-order filter lags a ramp by dt q / (1 - q), q = exp(-dt/tau)
+    # (= tau - dt/2 to first order)
+    q = math.exp(-dt / 0.5)
+    assert e.Wx == pytest.approx(rate * (e.t - dt * q / (1.0 - q)), abs=1e-6)
+    assert e.dWx_dt == pytest.approx(rate, rel=1e-3)
+    assert e.dWh_dt == pytest.approx(-0.2 * rate, rel=1e-3)
+    assert e.at(2.0, "hold") == (e.Wx, e.Wh)
+    wx2, _ = e.at(2.0, "extrapolate")
+    assert wx2 == pytest.approx(e.Wx + 2.0 * e.dWx_dt, rel=1e-12)
+    assert e.at(50.0, "extrapolate", extrapolate_max_s=5.0)[0] == pytest.approx(
+        e.Wx + 5.0 * e.dWx_dt
+    )
+
+
+def test_estimator_refuses_bad_settings_and_time_going_back() -> None:
+    with pytest.raises(ValueError, match="tau_s"):
+        WindEstimator(tau_s=0.0)
+    est = WindEstimator()
+    est.update(_meas(1.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match="not after"):
+        est.update(_meas(1.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match="mode"):
+        est.estimate.at(1.0, "guess")
+
+
+def test_estimator_recovers_the_wind_jsbsim_flies_through() -> None:
+    """Trimmed 737 flown in JSBSim through the default microburst with trim controls held:
+    the raw air-data wind equals the wind set in JSBSim; the filtered one lags by ~tau."""
+    pytest.importorskip("jsbsim")
+    from ocp.jsbsim.b737 import load_jsbsim_737
+    from ocp.model.dynamics import LongitudinalDynamics
+    from ocp.model.simulate import ControlHistory, Simulator
+    from ocp.model.trim import trim_glide
+    from ocp.scenario import load_scenario
+    from ocp.validate import replay
+
+    sc = load_scenario()
+    dyn = LongitudinalDynamics(load_jsbsim_737())
+    tr = trim_glide(dyn, V_REF, -np.radians(3.0), 300.0)
+    t = np.linspace(0.0, 40.0, 401)
+    plan = Simulator(dyn).run(tr.state, t, ControlHistory.constant(tr.control), wind_scale=0.0)
+    est = WindEstimator(tau_s=0.5)
+    raw, filt = [], []
+
+    def law(tk: float, m: Measurement, u_ff: np.ndarray) -> tuple[float, float]:
+        raw.append((m.t, *measured_wind(m)))
+        e = est.update(m)
+        filt.append((e.t, e.Wx, e.Wh))
+        return float(u_ff[0]), float(u_ff[1])
+
+    jsb = replay(plan, sc.wind(), law=law, duration=40.0).trajectory
+    raw_a, filt_a = np.array(raw), np.array(filt)
+    true_wx = np.interp(raw_a[:, 0], jsb.t, jsb["Wx"])
+    true_wh = np.interp(raw_a[:, 0], jsb.t, jsb["Wh"])
+    assert np.ptp(true_wx) > 15.0  # it really flew through the headwind-to-tailwind shear
+    assert np.max(np.abs(raw_a[:, 1] - true_wx)) < 0.05
+    assert np.max(np.abs(raw_a[:, 2] - true_wh)) < 0.05
+    # the filtered estimate is the true wind through the same filter (JSBSim rate 120 Hz)
+    ref, a = [true_wx[0]], 1.0 - np.exp(-np.diff(raw_a[:, 0]) / 0.5)
+    for k in range(1, true_wx.size):
+        ref.append(ref[-1] + a[k - 1] * (true_wx[k] - ref[-1]))
+    assert np.max(np.abs(filt_a[:, 1] - np.array(ref))) < 0.05
+    rate_max = np.max(np.abs(np.gradient(true_wx, raw_a[:, 0])))
+    assert np.max(np.abs(filt_a[:, 1] - true_wx)) < 0.5 * rate_max + 0.05  # lag <= tau
+
+
+def _traj(x: np.ndarray, h: np.ndarray, V: np.ndarray, alpha: np.ndarray, dt: float = 0.1):
+    n = x.size
+    t = dt * np.arange(n)
+    states = np.zeros((n, len(STATE_NAMES)))
+    states[:, 0], states[:, 1] = x, h
+    states[:, 3] = np.gradient(h, t)
+    outputs = np.zeros((n, len(OUTPUT_NAMES)))
+    outputs[:, OUTPUT_NAMES.index("V")] = V
+    outputs[:, OUTPUT_NAMES.index("alpha")] = alpha
+    return Trajectory(t, states, np.zeros((n, len(CONTROL_NAMES))), outputs)
+
+
+X_THR = threshold_x_m(0.0, 300.0, math.radians(3.0))
+
+
+def test_threshold_is_where_the_glide_path_crosses_15_m() -> None:
+    assert X_THR == pytest.approx(285.0 / math.tan(math.radians(3.0)))
+    assert X_THR == pytest.approx(5438.1, abs=0.1)
+    with pytest.raises(ValueError, match="glide_slope"):
+        threshold_x_m(0.0, 300.0, 0.0)
+
+
+def test_on_path_arrival_is_stabilized() -> None:
+    x = np.linspace(0.0, 6000.0, 861)
+    h = 300.0 - x * math.tan(math.radians(3.0))
+    V = np.full(x.size, V_REF)
+    out = assess_flight(_traj(x, h, V, np.full(x.size, 0.07)), X_THR, V_REF, 0.24)
+    assert not out.crashed and out.crash_reason == ""
+    assert out.reached_threshold and out.stabilized
+    assert out.threshold["h_m"] == pytest.approx(15.0, abs=0.1)
+    assert out.h_margin_m == pytest.approx(15.0, abs=0.5)
+
+
+def test_ground_contact_short_of_the_threshold_is_a_crash() -> None:
+    x = np.linspace(0.0, 6000.0, 861)
+    h = 300.0 - x * math.tan(math.radians(4.0))  # too steep: hits at x = 4290 m
+    V = np.full(x.size, V_REF)
+    out = assess_flight(_traj(x, h, V, np.full(x.size, 0.07)), X_THR, V_REF, 0.24)
+    assert out.crashed and "ground contact short of the threshold" in out.crash_reason
+    assert not out.reached_threshold and not out.stabilized
+    assert out.h_margin_m <= 0.0
+    assert math.isfinite(out.crash_t_s)
+
+
+def test_stall_counts_only_when_held_longer_than_the_limit() -> None:
+    x = np.linspace(0.0, 6000.0, 861)
+    h = 300.0 - x * math.tan(math.radians(3.0))
+    V = np.full(x.size, V_REF)
+    for held_s, crash in ((0.8, False), (1.3, True)):
+        alpha = np.full(x.size, 0.07)
+        alpha[100 : 100 + int(round(held_s / 0.1)) + 1] = 0.30
+        out = assess_flight(_traj(x, h, V, alpha), X_THR, V_REF, 0.24)
+        assert out.crashed is crash
+        assert ("stall" in out.crash_reason) is crash
+
+
+def test_fast_high_or_unfinished_arrivals_are_not_stabilized() -> None:
+    x = np.linspace(0.0, 6000.0, 861)
+    h = 300.0 - x * math.tan(math.radians(3.0))
+    fast = assess_flight(
+        _traj(x, h, np.full(x.size, V_REF + 20 * 0.5144), np.full(x.size, 0.07)),
+        X_THR,
+        V_REF,
+        0.24,
+    )
+    assert fast.reached_threshold and not fast.stabilized and not fast.crashed
+    high = assess_flight(
+        _traj(x, h + 20.0, np.full(x.size, V_REF), np.zeros(x.size)), X_THR, V_REF, 0.24
+    )
+    assert not high.stabilized
+    loose = StabilizedCriteria(height_tol_m=25.0)
+    assert assess_flight(
+        _traj(x, h + 20.0, np.full(x.size, V_REF), np.zeros(x.size)),
+        X_THR,
+        V_REF,
+        0.24,
+        criteria=loose,
+    ).stabilized
+    short = assess_flight(
+        _traj(x[:400], h[:400], np.full(400, V_REF), np.zeros(400)), X_THR, V_REF, 0.24
+    )
+    assert not short.reached_threshold and not short.stabilized and not short.crashed
+    assert math.isnan(short.threshold["h_m"])
