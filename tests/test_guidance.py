@@ -200,3 +200,63 @@ def test_fast_high_or_unfinished_arrivals_are_not_stabilized() -> None:
     )
     assert not short.reached_threshold and not short.stabilized and not short.crashed
     assert math.isnan(short.threshold["h_m"])
+
+
+# ------------------------------------------------------------------ classic laws in JSBSim
+@pytest.fixture(scope="module")
+def start():
+    pytest.importorskip("jsbsim")
+    from ocp.guidance.flight import approach_start
+    from ocp.jsbsim.b737 import load_jsbsim_737
+    from ocp.model.dynamics import LongitudinalDynamics
+    from ocp.scenario import load_scenario
+
+    sc = load_scenario()
+    return approach_start(sc.approach, LongitudinalDynamics(load_jsbsim_737())), sc
+
+
+def test_stall_angle_is_the_737s_clmax(start) -> None:
+    st, _ = start
+    assert math.degrees(st.alpha_stall_rad) == pytest.approx(13.18, abs=0.02)  # 0.23 rad
+    assert st.x_threshold_m == pytest.approx(X_THR)
+
+
+def test_every_guided_law_lands_stabilized_in_still_air(start) -> None:
+    from ocp.guidance.flight import fly_law
+    from ocp.guidance.laws import CLASSIC_LAWS
+
+    st, sc = start
+    for name in CLASSIC_LAWS:
+        f = fly_law(name, st, sc.wind(), wind_scale=0.0)
+        o = f.outcome
+        assert not o.crashed, name
+        assert f.law.triggered_at_s is None, name  # no windshear, no reaction
+        if name == "no-reaction":  # trim of the 3-DoF model held in JSBSim: drifts high
+            assert o.reached_threshold and abs(o.threshold["h_m"] - 15.0) < 20.0
+            continue
+        assert o.stabilized, name
+        assert o.threshold["h_m"] == pytest.approx(15.0, abs=1.0), name
+        assert o.threshold["V_mps"] == pytest.approx(V_REF, abs=0.5), name
+
+
+@pytest.mark.slow
+def test_the_default_microburst_separates_the_laws(start) -> None:
+    """Measured on the default microburst (KW 15 m/s): trim held stalls; constant pitch
+    stalls in the tailwind; altitude guidance and ground speed land; max alpha climbs away."""
+    from ocp.guidance.flight import fly_law
+    from ocp.guidance.laws import CLASSIC_LAWS
+
+    st, sc = start
+    out = {name: fly_law(name, st, sc.wind()) for name in CLASSIC_LAWS}
+    assert out["no-reaction"].outcome.crashed
+    assert "stall" in out["constant-pitch"].outcome.crash_reason
+    for name in ("altitude-guidance", "constant-pitch", "max-alpha", "ground-speed"):
+        assert 25.0 < out[name].law.triggered_at_s < 35.0, name  # F-factor > 0.1
+    for name in ("altitude-guidance", "ground-speed"):
+        assert not out[name].outcome.crashed and out[name].outcome.reached_threshold, name
+    ma = out["max-alpha"]
+    assert not ma.outcome.crashed and ma.law.escape_ended_at_s is not None
+    assert ma.outcome.threshold["h_m"] > 300.0  # the escape traded the landing for height
+    assert not ma.outcome.stabilized
+    alpha_max = np.max(ma.trajectory["alpha"][ma.trajectory.t < ma.law.escape_ended_at_s])
+    assert alpha_max < st.alpha_stall_rad  # held at the stick shaker, below CLmax

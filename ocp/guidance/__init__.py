@@ -1,4 +1,5 @@
-"""Feedback guidance through unknown microbursts (issue 14): the wind estimate a law can
-make from its own measurements (:mod:`.estimator`) and how a flown approach ended
-(:mod:`.outcome`).
+"""Feedback guidance through unknown microbursts (issue 14, being built; docs/guidance.md):
+the wind estimate a law can make from its own measurements (:mod:`.estimator`), how a
+flown approach ended (:mod:`.outcome`), the classic laws (:mod:`.laws`) and one law flown
+in JSBSim from the trimmed approach (:mod:`.flight`).
 """

@@ -36,6 +36,7 @@ __all__ = [
     "FlightOutcome",
     "StabilizedCriteria",
     "assess_flight",
+    "stall_alpha_rad",
     "threshold_x_m",
 ]
 
@@ -53,6 +54,20 @@ def threshold_x_m(
     if not h0 > tch_m:
         raise ValueError(f"h0 = {h0!r} m: must be above the threshold height {tch_m} m")
     return x0 + (h0 - tch_m) / math.tan(glide_slope_rad)
+
+
+def stall_alpha_rad(aero: object, mach: float = 0.2, alpha_hi_rad: float = 0.35) -> float:
+    """Angle of attack of maximum lift (rad) of an aircraft's aerodynamics
+    ``aero(alpha, mach, delta_e, q_hat, alpha_dot_hat, h_agl) -> (CL, CD, Cm)`` at
+    ``delta_e = 0``, no rates, out of ground effect, on a 0.01 deg grid in [0, alpha_hi]."""
+    alpha = np.radians(np.arange(0.0, math.degrees(alpha_hi_rad), 0.01))
+    zero = np.zeros_like(alpha)
+    CL = np.asarray(aero(alpha, np.full_like(alpha, mach), zero, zero, zero, None)[0], float)
+    CL = CL.reshape(alpha.shape)
+    i = int(np.argmax(CL))
+    if i == alpha.size - 1:
+        raise ValueError(f"lift still rises at alpha = {math.degrees(alpha_hi_rad):.1f} deg")
+    return float(alpha[i])
 
 
 @dataclass(frozen=True)
