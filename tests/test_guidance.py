@@ -260,3 +260,79 @@ def test_the_default_microburst_separates_the_laws(start) -> None:
     assert not ma.outcome.stabilized
     alpha_max = np.max(ma.trajectory["alpha"][ma.trajectory.t < ma.law.escape_ended_at_s])
     assert alpha_max < st.alpha_stall_rad  # held at the stick shaker, below CLmax
+
+
+# ------------------------------------------------------------------ Monte Carlo draws
+def test_draws_are_seeded_and_extending_keeps_the_earlier_ones() -> None:
+    from ocp.guidance.draws import draw_microbursts
+
+    a = draw_microbursts(12, 3, 0.0, X_THR)
+    assert [d.to_dict() for d in a] == [d.to_dict() for d in draw_microbursts(12, 3, 0.0, X_THR)]
+    assert [d.to_dict() for d in a[:5]] == [d.to_dict() for d in draw_microbursts(5, 3, 0.0, X_THR)]
+    assert a[0].to_dict() != draw_microbursts(1, 4, 0.0, X_THR)[0].to_dict()
+    for bad in ({"n": 0}, {"seed": -1}):
+        kw = {"n": 3, "seed": 0} | bad
+        with pytest.raises(ValueError, match="must be an integer"):
+            draw_microbursts(kw["n"], kw["seed"], 0.0, X_THR)
+    with pytest.raises(ValueError, match="after the start"):
+        draw_microbursts(3, 0, 100.0, 50.0)
+
+
+def test_draw_statistics_follow_the_prior() -> None:
+    from ocp.guidance.draws import OB_PEAK_RADIUS, draw_microbursts
+
+    draws = draw_microbursts(2000, 0, 0.0, X_THR)
+    dV = np.array([d.dV_mps for d in draws])
+    assert np.median(dV) == pytest.approx(22.0, rel=0.05)  # JAWS median
+    assert dV.min() >= 8.0 and dV.max() <= 60.0
+    assert 0.04 < np.mean(dV > 40.0) < 0.10  # the tail no law is expected to survive
+    kw = [d for d in draws if d.family == "microburst"]
+    ob = [d for d in draws if d.family == "oseguera_bowles"]
+    assert 0.45 < len(kw) / len(draws) < 0.55
+    D = np.array([d.params["XL"] / 3.0 for d in kw])
+    assert (
+        np.median(D) == pytest.approx(3100.0, rel=0.06) and 1000.0 <= D.min() <= D.max() <= 4000.0
+    )
+    for d in kw:
+        core = d.params["X1"] + 0.5 * d.params["XL"]
+        assert 0.25 * X_THR <= core <= 0.95 * X_THR
+        assert d.params["KW"] == pytest.approx(0.5 * d.dV_mps)
+    widths = np.array([2.0 * d.params["R"] for d in ob])
+    assert np.median(widths) == pytest.approx(1000.0, rel=0.06)
+    z_peaks = np.array([d.wind().z_peak for d in ob])
+    assert np.median(z_peaks) == pytest.approx(75.0, rel=0.06)
+    # the drawn Oseguera-Bowles burst really has the drawn outflow at its peak
+    d = ob[0]
+    w = d.wind()
+    x = d.params["x_core"] + OB_PEAK_RADIUS * d.params["R"]
+    assert float(w.wind(x, w.z_peak)[0]) == pytest.approx(d.params["u_max"], rel=1e-3)
+    assert all(np.isfinite(x.wind().wind(1000.0, 50.0)[0]) for x in draws)  # all valid models
+
+
+# ------------------------------------------------------------------ Monte Carlo statistics
+def test_bootstrap_and_wilson_intervals_cover_the_rate() -> None:
+    from ocp.guidance.statistics import bootstrap_ci, wilson_ci
+
+    flags = [True] * 30 + [False] * 70
+    lo, hi = bootstrap_ci(flags, seed=1)
+    assert lo < 0.3 < hi and 0.18 < lo < 0.24 and 0.36 < hi < 0.42  # ~ +-1.96 sqrt(pq/n)
+    wl, wh = wilson_ci(30, 100)
+    assert wl == pytest.approx(0.2189, abs=1e-3) and wh == pytest.approx(0.3958, abs=1e-3)
+    assert bootstrap_ci([False] * 20) == (0.0, 0.0)  # degenerate: the Wilson one is not
+    assert wilson_ci(0, 20)[1] == pytest.approx(0.1611, abs=1e-3)
+    with pytest.raises(ValueError, match="at least one"):
+        bootstrap_ci([])
+
+
+def test_summary_of_outcomes() -> None:
+    from ocp.guidance.outcome import FlightOutcome
+    from ocp.guidance.statistics import summarize
+
+    def o(crash: bool, stab: bool, hm: float) -> FlightOutcome:
+        return FlightOutcome(crash, "x" if crash else "", 1.0, not crash, stab, {}, hm)
+
+    outs = [o(True, False, -1.0)] * 2 + [o(False, True, 15.0)] * 6 + [o(False, False, 5.0)] * 2
+    s = summarize(outs)
+    assert s["draws"] == 10 and s["p_crash"] == 0.2 and s["p_stabilized"] == 0.6
+    assert s["p_crash_ci"][0] <= 0.2 <= s["p_crash_ci"][1]
+    assert s["h_margin_p5_m"] == pytest.approx(-1.0)

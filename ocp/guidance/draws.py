@@ -1,0 +1,167 @@
+"""Seeded microburst draws for the guidance Monte Carlo, tied to measured statistics.
+
+Every draw is one microburst on the approach, from one of two families (equal odds):
+the project's KW/X1/XL microburst (``KWMicroburst``) and the Oseguera-Bowles downburst
+(``OsegueraBowles``).  The distributions (lognormal, truncated; ``MicroburstPrior``):
+
+* **Strength**: the outflow velocity difference ``dV`` (headwind peak to tailwind peak,
+  m/s), median 22 m/s (the JAWS Doppler-radar microbursts, Wilson et al., J. Climate
+  Appl. Meteor. 23, 1984), log-spread 0.4, truncated to [8, 60] m/s: 6.8 % of the
+  draws have ``dV`` above 40 m/s (KW above 20 m/s), where on the default approach every
+  classic law but one already crashes (``docs/guidance.md``).  KW family: ``KW = dV / 2``;
+  Oseguera-Bowles: ``u_max = dV / 2``.
+* **Size**, KW family: the distance ``D`` between the two outflow peaks, median 3.1 km
+  (JAWS), log-spread 0.3, truncated to [1, 4] km (a microburst's outflow is at most 4 km
+  across, Fujita); the peaks of ``KWMicroburst`` are ``XL / 3`` apart, so ``XL = 3 D``.
+  Oseguera-Bowles: the downdraft radius ``R`` from a downdraft width ``2 R`` of median
+  1 km (JAWS), log-spread 0.3, truncated to [0.5, 2] km; its outflow peaks are then
+  ``2.24 R`` apart.  (One ``R`` cannot give both JAWS scales: the two families bracket
+  them, a broad and a narrow burst.)
+* **Height of the peak outflow** (Oseguera-Bowles): median 75 m (JAWS), log-spread 0.3,
+  truncated to [30, 200] m, by scaling ``zstar`` and ``eps`` together (ratio 20/3).
+* **Position**: the core uniform between 25 % and 95 % of the way from the approach start
+  to the threshold (``X1 = core - XL / 2``; ``x_core = core``).
+
+Draw ``i`` of seed ``s`` uses its own generator ``default_rng([s, i])``: asking for more
+draws adds draws and never changes the earlier ones (a resumed Monte Carlo sees the same).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from ocp.model.wind_field import WindField
+from ocp.model.wind_models import KWMicroburst, OsegueraBowles
+
+__all__ = ["FAMILIES", "MicroburstDraw", "MicroburstPrior", "draw_microbursts"]
+
+#: The microburst families of the draws.
+FAMILIES = ("microburst", "oseguera_bowles")
+#: Outflow peaks of the Oseguera-Bowles model sit at r = 1.1209 R on each side.
+OB_PEAK_RADIUS = 1.1209
+
+
+@dataclass(frozen=True)
+class MicroburstPrior:
+    """Distributions of the draws (see the module docstring); lengths in m, speeds in m/s.
+
+    Each quantity is ``median * exp(spread * N(0, 1))`` clipped to ``[lo, hi]``.
+    """
+
+    dV_median: float = 22.0
+    dV_spread: float = 0.4
+    dV_range: tuple[float, float] = (8.0, 60.0)
+    peak_distance_median: float = 3100.0
+    peak_distance_spread: float = 0.3
+    peak_distance_range: tuple[float, float] = (1000.0, 4000.0)
+    downdraft_width_median: float = 1000.0
+    downdraft_width_spread: float = 0.3
+    downdraft_width_range: tuple[float, float] = (500.0, 2000.0)
+    z_peak_median: float = 75.0
+    z_peak_spread: float = 0.3
+    z_peak_range: tuple[float, float] = (30.0, 200.0)
+    core_fraction: tuple[float, float] = (0.25, 0.95)
+
+    def __post_init__(self) -> None:
+        for name in ("dV", "peak_distance", "downdraft_width", "z_peak"):
+            med, spread = getattr(self, f"{name}_median"), getattr(self, f"{name}_spread")
+            lo, hi = getattr(self, f"{name}_range")
+            if not (0.0 < lo <= med <= hi and spread >= 0.0):
+                raise ValueError(
+                    f"MicroburstPrior.{name}: need 0 < lo <= median <= hi and spread >= 0; "
+                    f"got median {med!r}, spread {spread!r}, range ({lo!r}, {hi!r})"
+                )
+        a, b = self.core_fraction
+        if not (0.0 <= a < b <= 1.0):
+            raise ValueError(
+                f"MicroburstPrior.core_fraction = {self.core_fraction!r}: need 0 <= a < b <= 1"
+            )
+
+
+@dataclass(frozen=True)
+class MicroburstDraw:
+    """One drawn microburst.
+
+    Attributes
+    ----------
+    index
+        Draw number (0-based) within its seed.
+    family
+        ``"microburst"`` or ``"oseguera_bowles"``.
+    dV_mps
+        Outflow velocity difference, m/s.
+    params
+        The wind model's parameters (the ``[wind]`` table's keys, SI units).
+    """
+
+    index: int
+    family: str
+    dV_mps: float
+    params: dict[str, float]
+
+    def wind(self) -> WindField:
+        """The wind field of the draw."""
+        cls = KWMicroburst if self.family == "microburst" else OsegueraBowles
+        return cls(**self.params)
+
+    def to_dict(self) -> dict:
+        """JSON-ready record."""
+        return asdict(self)
+
+
+def _lognormal(rng: np.random.Generator, median: float, spread: float, rng_: tuple) -> float:
+    return float(np.clip(median * math.exp(spread * rng.standard_normal()), *rng_))
+
+
+def draw_microbursts(
+    n: int,
+    seed: int,
+    x_start_m: float,
+    x_threshold_m: float,
+    prior: MicroburstPrior | None = None,
+) -> list[MicroburstDraw]:
+    """``n`` seeded draws for an approach from ``x_start_m`` to ``x_threshold_m``."""
+    if not (isinstance(n, int) and n >= 1):
+        raise ValueError(f"draws = {n!r}: must be an integer >= 1")
+    if not (isinstance(seed, int) and seed >= 0):
+        raise ValueError(f"seed = {seed!r}: must be an integer >= 0")
+    if not x_threshold_m > x_start_m:
+        raise ValueError(f"threshold {x_threshold_m!r} m must lie after the start {x_start_m!r} m")
+    p = prior or MicroburstPrior()
+    out = []
+    for i in range(n):
+        rng = np.random.default_rng([seed, i])
+        family = FAMILIES[int(rng.integers(0, 2))]
+        dV = _lognormal(rng, p.dV_median, p.dV_spread, p.dV_range)
+        a, b = p.core_fraction
+        core = x_start_m + float(rng.uniform(a, b)) * (x_threshold_m - x_start_m)
+        if family == "microburst":
+            D = _lognormal(
+                rng, p.peak_distance_median, p.peak_distance_spread, p.peak_distance_range
+            )
+            XL = 3.0 * D
+            params = {"KW": 0.5 * dV, "X1": core - 0.5 * XL, "XL": XL}
+        else:
+            width = _lognormal(
+                rng, p.downdraft_width_median, p.downdraft_width_spread, p.downdraft_width_range
+            )
+            z_peak = _lognormal(rng, p.z_peak_median, p.z_peak_spread, p.z_peak_range)
+            zs = z_peak / _OB_ZPEAK_PER_ZSTAR
+            params = {
+                "u_max": 0.5 * dV,
+                "R": 0.5 * width,
+                "zstar": zs,
+                "eps": zs * _OB_EPS_RATIO,
+                "x_core": core,
+            }
+        out.append(MicroburstDraw(i, family, dV, params))
+    return out
+
+
+#: eps / zstar of the default Oseguera-Bowles shape (30 m / 200 m).
+_OB_EPS_RATIO = 0.15
+#: z_peak / zstar at that ratio: ln(1/r) r / (1 - r).
+_OB_ZPEAK_PER_ZSTAR = math.log(1.0 / _OB_EPS_RATIO) * _OB_EPS_RATIO / (1.0 - _OB_EPS_RATIO)
