@@ -336,3 +336,35 @@ def test_summary_of_outcomes() -> None:
     assert s["draws"] == 10 and s["p_crash"] == 0.2 and s["p_stabilized"] == 0.6
     assert s["p_crash_ci"][0] <= 0.2 <= s["p_crash_ci"][1]
     assert s["h_margin_p5_m"] == pytest.approx(-1.0)
+
+
+def test_summary_medians_count_crashes_as_worst() -> None:
+    from ocp.guidance.outcome import FlightOutcome
+    from ocp.guidance.statistics import summarize
+
+    ok = FlightOutcome(False, "", math.nan, True, True, {}, 15.0)
+    bad = FlightOutcome(True, "ground", 5.0, False, False, {}, 0.0)
+    s = summarize([ok, ok, bad], J=[1.0, 3.0, 0.5], acc_max=[1.0, 2.0, 0.1])
+    assert s["J_median"] == 3.0 and s["acc_max_median"] == 2.0  # the crash's 0.5 is inf
+    assert summarize([bad, bad, ok], J=[1.0, 1.0, 1.0])["J_median"] == math.inf
+    with pytest.raises(ValueError, match="3 outcomes"):
+        summarize([ok, ok, bad], J=[1.0])
+
+
+@pytest.mark.slow
+def test_open_loop_optimal_flies_the_plan_then_the_glide_path(start) -> None:
+    """The default optimum tracked through its own microburst reproduces its J in JSBSim
+    (docs/validation.md: closed loop 8.90 against 8.93) and lands stabilized after the
+    hand-over to the glide path at the plan's 60 s."""
+    from ocp.guidance.flight import fly_plan, horizon_objectives
+    from ocp.landing.recipe import build_landing_ocp
+
+    st, sc = start
+    sol = build_landing_ocp(sc).solve()
+    f = fly_plan(sol.trajectory, st, sc.wind())
+    assert not f.outcome.crashed and f.outcome.stabilized
+    ob = horizon_objectives(
+        f.trajectory, sc.objective, sc.approach.duration, st.reference.delta_e0_rad
+    )
+    assert ob.J == pytest.approx(sol.J, rel=0.05)
+    assert ob.acc_max == pytest.approx(sol.acc_max, rel=0.05)

@@ -17,12 +17,22 @@ import numpy as np
 from ocp.guidance.laws import ApproachReference, GuidanceLaw, LawGains, make_law
 from ocp.guidance.outcome import FlightOutcome, assess_flight, stall_alpha_rad, threshold_x_m
 from ocp.model.dynamics import LongitudinalDynamics
+from ocp.model.objectives import Objectives, ObjectiveSpec, objectives
 from ocp.model.simulate import ControlHistory, Simulator
 from ocp.model.trajectory import Trajectory
 from ocp.model.trim import trim_glide
-from ocp.validate.replay import ReplayOptions, replay
+from ocp.validate.closed_loop import TrackingController
+from ocp.validate.replay import Measurement, ReplayOptions, replay
 
-__all__ = ["ApproachStart", "Flight", "approach_start", "fly_law"]
+__all__ = [
+    "ApproachStart",
+    "Flight",
+    "PlanThenGlidePath",
+    "approach_start",
+    "fly_law",
+    "fly_plan",
+    "horizon_objectives",
+]
 
 
 @dataclass(frozen=True)
@@ -74,7 +84,65 @@ class Flight:
 
     trajectory: Trajectory
     outcome: FlightOutcome
-    law: GuidanceLaw
+    law: GuidanceLaw | PlanThenGlidePath
+
+
+def horizon_objectives(
+    traj: Trajectory, spec: ObjectiveSpec, horizon_s: float, delta_e0: float
+) -> Objectives:
+    """J and acc_max of a flight over its first ``horizon_s`` seconds (the optimizer's
+    horizon and ruler: ``ocp.model.objectives.objectives`` with the trim elevator as the
+    reference ``delta_e0``)."""
+    keep = np.asarray(traj.t) <= traj.t[0] + horizon_s + 1e-9
+    sub = Trajectory(
+        traj.t[keep], traj.states[keep], traj.controls[keep], traj.outputs[keep], traj.label
+    )
+    return objectives(sub, spec, delta_e0=delta_e0)
+
+
+class PlanThenGlidePath:
+    """``open-loop-optimal``: the tracking loop around a plan (the nominal optimum), then,
+    past the plan's horizon, altitude guidance down the glide path to the threshold.
+
+    The plan assumes the nominal microburst; flown through another wind the tracking loop
+    holds the plan's altitude and speed (``docs/validation.md``)."""
+
+    def __init__(self, plan: Trajectory, ref: ApproachReference, gains: LawGains | None = None):
+        self.tracking = TrackingController(plan)
+        self.after = make_law("altitude-guidance", ref, gains)
+        self.t_end = float(plan.t[-1] - plan.t[0])
+        self.triggered_at_s = None
+
+    def __call__(self, t: float, m: Measurement, u_ff: np.ndarray) -> tuple[float, float]:
+        if t <= self.t_end:
+            self.after.estimator.update(m)  # keep the estimate warm for the hand-over
+            return self.tracking(t, m, u_ff)
+        return self.after(t, m, u_ff)  # (it updates the estimate itself)
+
+
+def _duration(start: ApproachStart, margin_s: float) -> float:
+    ref = start.reference
+    return (start.x_threshold_m - ref.x0) / (ref.V_ref_mps * math.cos(ref.glide_slope_rad)) + (
+        margin_s
+    )
+
+
+def fly_plan(
+    plan: Trajectory,
+    start: ApproachStart,
+    wind: Any,
+    wind_scale: float = 1.0,
+    margin_s: float = 15.0,
+) -> Flight:
+    """Fly ``open-loop-optimal``: ``plan`` tracked (its elevator and N2 history as the
+    feed-forward), then the glide path, through ``wind`` in JSBSim."""
+    law = PlanThenGlidePath(plan, start.reference)
+    opts = ReplayOptions(wind_scale=wind_scale)
+    traj = replay(plan, wind, options=opts, law=law, duration=_duration(start, margin_s))
+    traj = traj.trajectory
+    ref = start.reference
+    outcome = assess_flight(traj, start.x_threshold_m, ref.V_ref_mps, start.alpha_stall_rad)
+    return Flight(traj, outcome, law)
 
 
 def fly_law(
@@ -88,9 +156,8 @@ def fly_law(
     """Fly the classic law ``name`` (``CLASSIC_LAWS``) through ``wind`` in JSBSim."""
     law = make_law(name, start.reference, gains)
     ref = start.reference
-    to_threshold = (start.x_threshold_m - ref.x0) / (ref.V_ref_mps * math.cos(ref.glide_slope_rad))
     opts = ReplayOptions(wind_scale=wind_scale)
-    traj = replay(start.plan, wind, options=opts, law=law, duration=to_threshold + margin_s)
+    traj = replay(start.plan, wind, options=opts, law=law, duration=_duration(start, margin_s))
     traj = traj.trajectory
     outcome = assess_flight(traj, start.x_threshold_m, ref.V_ref_mps, start.alpha_stall_rad)
     return Flight(traj, outcome, law)

@@ -48,14 +48,31 @@ def wilson_ci(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
     return max(0.0, mid - half), min(1.0, mid + half)
 
 
-def summarize(outcomes: Sequence[FlightOutcome], level: float = 0.95, seed: int = 0) -> dict:
+def summarize(
+    outcomes: Sequence[FlightOutcome],
+    J: Sequence[float] | None = None,
+    acc_max: Sequence[float] | None = None,
+    level: float = 0.95,
+    seed: int = 0,
+) -> dict:
     """``{"draws", "p_crash", "p_crash_ci", "p_crash_wilson", "p_stabilized",
-    "h_margin_p5_m"}`` of one method's flights."""
+    "h_margin_p5_m"}`` of one method's flights, and ``"J_median"``, ``"acc_max_median"``
+    when ``J`` and ``acc_max`` (one per flight, over the optimizer's horizon) are given: a
+    crashed flight counts as infinitely bad (its J and acc_max as ``inf``), so a median
+    above the crash rate's share is ``inf``."""
     if not outcomes:
         raise ValueError("summarize needs at least one outcome")
     crashed = [o.crashed for o in outcomes]
     n, k = len(crashed), int(sum(crashed))
-    return {
+    extra = {}
+    for name, vals in (("J_median", J), ("acc_max_median", acc_max)):
+        if vals is None:
+            continue
+        if len(vals) != n:
+            raise ValueError(f"{name}: {len(vals)} values for {n} outcomes")
+        v = np.where(crashed, np.inf, np.asarray(vals, float))
+        extra[name] = float(np.median(v))
+    return extra | {
         "draws": n,
         "p_crash": k / n,
         "p_crash_ci": list(bootstrap_ci(crashed, level, seed=seed)),
