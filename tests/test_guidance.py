@@ -368,3 +368,26 @@ def test_open_loop_optimal_flies_the_plan_then_the_glide_path(start) -> None:
     )
     assert ob.J == pytest.approx(sol.J, rel=0.05)
     assert ob.acc_max == pytest.approx(sol.acc_max, rel=0.05)
+
+
+def test_guided_flights_figure(start, tmp_path) -> None:
+    from ocp.guidance.flight import fly_law
+    from ocp.plots.guidance import plot_guided_flights
+
+    st, sc = start
+    ap = sc.approach
+    fl = {n: fly_law(n, st, sc.wind(), wind_scale=0.5) for n in ("no-reaction", "ground-speed")}
+    assert fl["no-reaction"].outcome.crashed  # a crash marker is drawn
+    fig = plot_guided_flights(
+        fl,
+        tmp_path / "g.png",
+        (ap.x0, ap.h0, ap.glide_slope),
+        st.x_threshold_m,
+        ap.airspeed,
+        st.alpha_stall_rad,
+    )
+    assert len(fig.axes) == 4 and (tmp_path / "g.png").stat().st_size > 20_000
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert "no-reaction (crash)" in labels and "ground-speed (stabilized)" in labels
+    with pytest.raises(ValueError, match="at least one flight"):
+        plot_guided_flights({}, tmp_path / "e.png", (0.0, 300.0, 0.05), X_THR, V_REF, 0.23)
