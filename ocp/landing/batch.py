@@ -96,6 +96,10 @@ class BatchSimulator:
             raise ValueError(f"simulation step dt = {dt!r} s outside (0, 5]")
         if not duration > 0.0:
             raise ValueError(f"duration = {duration!r} s must be positive")
+        if dyn.n_p != 1:
+            raise ValueError(
+                f"the batched simulation takes wind_scale only; wind_params {dyn.wind_params}"
+            )
         self.dyn = dyn
         self.n_steps = max(1, int(np.ceil(duration / dt - 1e-9)))
         self.dt = float(duration) / self.n_steps
@@ -219,6 +223,8 @@ class EntryTrim:
         gamma: float,
         guess: tuple[float, float, float],
     ) -> None:
+        if dyn.n_p != 1:
+            raise ValueError(f"the entry trim takes wind_scale only; wind_params {dyn.wind_params}")
         self.dyn, self.x0, self.h0, self.gamma = dyn, float(x0), float(h0), float(gamma)
         self.guess = np.asarray(guess, dtype=float)
         z = ca.SX.sym("z", 3)  # theta, delta_e, throttle

@@ -219,6 +219,11 @@ class LandingOCP:
         """The problem, the integrands reported separately (J's running cost) and the
         terminal part of J."""
         dyn, opt, spec = self.dyn, self.options, self.objective
+        if dyn.n_p != 1:
+            raise ValueError(
+                f"LandingOCP takes dynamics parametrized by wind_scale only; got wind_params "
+                f"{dyn.wind_params} (wind parameters are not in its parameter vector yet)"
+            )
         lim = dyn.aircraft.limits
         if opt.free_design and spec.reference_angle is None:
             raise ValueError(

@@ -21,6 +21,11 @@ State ``x`` (7)::
 Control ``u`` (2): ``delta_e`` elevator position (rad), ``throttle`` command (-).
 Parameter ``p`` (1): ``wind_scale`` multiplying the whole wind field (1 = as configured,
 0 = still air), so one built function serves runs with and without the microburst.
+With ``wind_params`` (names of the wind model's parameters, e.g. ``("KW", "X1", "XL")``)
+``p`` is ``[wind_scale, *wind_params]``: the wind model is evaluated with those
+parameters symbolic (``WindField.with_symbols``), so that an NLP can take them as
+parameters or decision variables (a receding horizon's estimated wind, a survivability
+boundary in KW). ``param_vector`` fills the numeric values, defaulting to the model's.
 
 With ground-velocity states the wind enters only through the air-relative velocity
 ``va = v - W``; no wind-gradient terms appear and the Earth-frame accelerations
@@ -123,11 +128,14 @@ class LongitudinalDynamics:
         ``None`` means still air.
     g0
         Gravity, m/s^2.
+    wind_params
+        Parameters of ``wind`` that become entries of ``p`` after ``wind_scale``
+        (default none: ``p = [wind_scale]``).
 
     Attributes
     ----------
     f
-        ``casadi.Function('f', [x(7), u(2), p(1)], [xdot(7)])``.
+        ``casadi.Function('f', [x(7), u(2), p(n_p)], [xdot(7)])``.
     outputs
         ``casadi.Function('y', [x, u, p], [y(len(OUTPUT_NAMES))])``.
     """
@@ -135,16 +143,41 @@ class LongitudinalDynamics:
     aircraft: Aircraft
     wind: object | None = None
     g0: float = atmosphere.G0
+    wind_params: tuple[str, ...] = ()
     f: ca.Function = field(init=False, repr=False, compare=False)
     outputs: ca.Function = field(init=False, repr=False, compare=False)
     fy: ca.Function = field(init=False, repr=False, compare=False)
 
     n_x = len(STATE_NAMES)
     n_u = len(CONTROL_NAMES)
-    n_p = len(PARAM_NAMES)
     n_y = len(OUTPUT_NAMES)
 
+    @property
+    def n_p(self) -> int:
+        """Length of the parameter vector ``p``."""
+        return len(PARAM_NAMES) + len(self.wind_params)
+
+    @property
+    def param_names(self) -> tuple[str, ...]:
+        """Names of the entries of ``p``: ``wind_scale``, then ``wind_params``."""
+        return PARAM_NAMES + tuple(self.wind_params)
+
+    def param_vector(self, wind_scale: float = 1.0, **wind_values: float) -> np.ndarray:
+        """Numeric ``p``: ``wind_scale`` and the wind parameters (default: the model's)."""
+        bad = sorted(set(wind_values) - set(self.wind_params))
+        if bad:
+            raise ValueError(
+                f"param_vector: {', '.join(bad)} not among wind_params {self.wind_params}"
+            )
+        rest = [float(wind_values.get(k, getattr(self.wind, k))) for k in self.wind_params]
+        return np.array([float(wind_scale), *rest])
+
     def __post_init__(self) -> None:
+        object.__setattr__(self, "wind_params", tuple(self.wind_params))
+        if self.wind_params and self.wind is None:
+            raise ValueError(f"wind_params {self.wind_params} need a wind model")
+        if len(set(self.wind_params)) != len(self.wind_params):
+            raise ValueError(f"wind_params {self.wind_params}: names repeat")
         xdot, y, (x, u, p) = self._build()
         object.__setattr__(
             self, "f", ca.Function("f", [x, u, p], [xdot], ["x", "u", "p"], ["xdot"])
@@ -171,7 +204,7 @@ class LongitudinalDynamics:
         if self.wind is None:
             Wx, Wh = ca.SX(0.0), ca.SX(0.0)
         else:
-            Wx0, Wh0 = self.wind.wind(px, h)
+            Wx0, Wh0 = self._wind_of(p, px, h)
             Wx, Wh = wind_scale * Wx0, wind_scale * Wh0
 
         # Air-relative velocity, Earth frame, and its body-axis components.
@@ -256,6 +289,42 @@ class LongitudinalDynamics:
         )
         return xdot, y, (x, u, p)
 
+    def _wind_of(self, p: ca.SX, px: ca.SX, h: ca.SX) -> tuple:
+        """The wind at ``(px, h)``, its ``wind_params`` taken from ``p[1:]``."""
+        if not self.wind_params:
+            return self.wind.wind(px, h)
+        values = {k: p[1 + i] for i, k in enumerate(self.wind_params)}
+        wind = self.wind.with_symbols(values)
+        name = type(self.wind).__name__
+        try:
+            Wx, Wh = wind.wind(px, h)
+        except (TypeError, RuntimeError, NotImplementedError) as exc:
+            raise ValueError(
+                f"{name}: parameters {self.wind_params} cannot all be symbolic "
+                f"(the model needs one as a number: {str(exc).splitlines()[0]})"
+            ) from None
+        self._check_symbolic_wind(p, px, h, Wx, Wh)
+        return Wx, Wh
+
+    def _check_symbolic_wind(self, p, px, h, Wx, Wh) -> None:  # noqa: ANN001
+        """The symbolic-parameter wind at the model's own values must equal the model:
+        ``math`` functions of a CasADi symbol return nan silently instead of failing."""
+        fn = ca.Function("w", [px, h, p], [ca.SX(Wx) + 0 * px, ca.SX(Wh) + 0 * h])
+        lo, hi = self.wind.region() or (0.0, 5000.0)
+        xs = np.linspace(lo, hi, 7)
+        pv = self.param_vector(1.0)
+        for x in xs:
+            for hh in (10.0, 75.0, 300.0):
+                got = np.array([float(v) for v in fn(x, hh, pv)])
+                want = np.array(self.wind.wind(float(x), hh), dtype=float)
+                if not (np.all(np.isfinite(got)) and np.allclose(got, want, rtol=1e-9, atol=1e-9)):
+                    raise ValueError(
+                        f"{type(self.wind).__name__}: parameters {self.wind_params} cannot all "
+                        f"be symbolic (the model uses one as a number: at x = {x:g} m, "
+                        f"h = {hh:g} m the symbolic wind is {got.tolist()}, the model's "
+                        f"{want.tolist()})"
+                    )
+
     # ------------------------------------------------------------------------------------
     def evaluate(
         self, x: np.ndarray, u: np.ndarray, wind_scale: float = 1.0
@@ -283,7 +352,7 @@ class LongitudinalDynamics:
         single = x.ndim == 1
         X = np.atleast_2d(x)
         U = np.broadcast_to(np.atleast_2d(u), (X.shape[0], self.n_u))
-        P = np.full((1, X.shape[0]), float(wind_scale))
+        P = np.tile(self.param_vector(wind_scale)[:, None], (1, X.shape[0]))
         fmap = self.fy.map(X.shape[0])
         xdot, y = fmap(X.T, U.T, P)
         xdot = np.asarray(xdot).T

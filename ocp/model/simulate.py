@@ -111,7 +111,7 @@ class Simulator:
         self, x: np.ndarray, u0: np.ndarray, u1: np.ndarray, dt: float, wind_scale: float
     ) -> np.ndarray:
         """Integrate one interval of length ``dt`` (s) with controls linear from u0 to u1."""
-        par = np.concatenate([u0, u1, [dt], [wind_scale]])
+        par = np.concatenate([u0, u1, [dt], self.dyn.param_vector(wind_scale)])
         return np.asarray(self._integrator(x0=x, p=par)["xf"]).ravel()
 
     def run(

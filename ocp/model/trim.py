@@ -117,7 +117,7 @@ def trim_glide(
     z = ca.SX.sym("z", 3)
     xs = _state(z, V, gamma, h, x0)
     us = ca.vertcat(z[1], z[2])
-    xdot = dyn.f(xs, us, 0.0)
+    xdot = dyn.f(xs, us, dyn.param_vector(0.0))
     res = ca.vertcat(xdot[2] / dyn.g0, xdot[3] / dyn.g0, xdot[5])
     g = ca.Function("trim_res", [z], [res])
     solver = ca.rootfinder(

@@ -9,6 +9,7 @@ and the ``[wind]`` table in :mod:`ocp.model.wind`.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import math
 from abc import ABC, abstractmethod
@@ -158,6 +159,31 @@ class WindField(ABC):
         ``None`` when the field has no such interval (still air).  Used to shade plots.
         """
         return None
+
+    def with_symbols(self, values: dict[str, Any]) -> WindField:
+        """A copy whose parameters ``values`` (field name -> CasADi symbol or expression)
+        replace the numeric ones, for a wind model inside an NLP (its parameters as NLP
+        parameters or decision variables). The range checks are not run on symbols; a
+        model that needs a parameter as a number (``math`` functions, a branch) raises
+        ``ValueError`` when evaluated with it symbolic (see ``LongitudinalDynamics``).
+
+        Raises
+        ------
+        ValueError
+            A name that is not a parameter of the model.
+        """
+        names = {f.name for f in dataclasses.fields(self)}  # type: ignore[arg-type]
+        bad = sorted(set(values) - names)
+        if bad:
+            raise ValueError(
+                f"{type(self).__name__}: no parameter {', '.join(bad)}; "
+                f"parameters: {', '.join(sorted(names))}"
+            )
+        out = copy.copy(self)
+        out.__dict__.pop("_jacobian_function", None)  # a cached numeric Function
+        for k, v in values.items():
+            object.__setattr__(out, k, v)
+        return out
 
     def parameters(self) -> dict[str, float]:
         """Model parameters (SI units) by field name."""

@@ -1,0 +1,81 @@
+"""Wind-model parameters as entries of the dynamics' parameter vector (NLP parameters)."""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from ocp.jsbsim.b737 import load_jsbsim_737
+from ocp.model.dynamics import LongitudinalDynamics
+from ocp.model.simulate import ControlHistory, Simulator
+from ocp.model.wind_models import KWMicroburst, OsegueraBowles
+
+
+@pytest.fixture(scope="module")
+def ac():
+    return load_jsbsim_737()
+
+
+X = np.array([2200.0, 180.0, 66.0, -3.5, 0.03, 0.0, 0.5])
+U = np.array([-0.12, 0.5])
+
+
+def test_symbolic_parameters_reproduce_the_baked_model(ac) -> None:
+    wind = KWMicroburst(KW=15.0, X1=1000.0, XL=3000.0)
+    baked = LongitudinalDynamics(ac, wind)
+    para = LongitudinalDynamics(ac, KWMicroburst(), wind_params=("KW", "X1", "XL"))
+    assert para.n_p == 4 and para.param_names == ("wind_scale", "KW", "X1", "XL")
+    p = para.param_vector(1.0, KW=15.0, X1=1000.0, XL=3000.0)
+    np.testing.assert_allclose(
+        np.asarray(para.f(X, U, p)).ravel(), np.asarray(baked.f(X, U, 1.0)).ravel(), rtol=1e-12
+    )
+    # the model's own values are the defaults
+    np.testing.assert_array_equal(para.param_vector(0.5), [0.5, 15.0, 1500.0, 4000.0])
+    xdot, out = para.evaluate(X, U, wind_scale=1.0)
+    assert np.all(np.isfinite(xdot)) and out["V"] > 0.0
+    with pytest.raises(ValueError, match="not among wind_params"):
+        para.param_vector(1.0, h_top=500.0)
+
+
+def test_derivative_with_respect_to_the_strength_matches_finite_differences(ac) -> None:
+    para = LongitudinalDynamics(ac, KWMicroburst(X1=1000.0, XL=3000.0), wind_params=("KW",))
+    p = ca.SX.sym("p", 2)
+    jac = ca.Function("j", [p], [ca.jacobian(para.f(X, U, p), p)])
+    d = np.asarray(jac([1.0, 15.0]))[:, 1]
+    h = 1e-4
+    fd = (
+        np.asarray(para.f(X, U, [1.0, 15.0 + h])) - np.asarray(para.f(X, U, [1.0, 15.0 - h]))
+    ).ravel() / (2 * h)
+    np.testing.assert_allclose(d, fd, rtol=1e-6, atol=1e-9)
+    assert abs(d[2]) > 1e-3  # the strength really moves the along-track acceleration
+
+
+def test_simulation_and_still_air_with_parametric_dynamics(ac) -> None:
+    wind = KWMicroburst(KW=15.0, X1=1000.0, XL=3000.0)
+    baked = LongitudinalDynamics(ac, wind)
+    para = LongitudinalDynamics(ac, wind, wind_params=("KW",))
+    t = np.linspace(0.0, 5.0, 51)
+    a = Simulator(baked).run(X, t, ControlHistory.constant(U))
+    b = Simulator(para).run(X, t, ControlHistory.constant(U))
+    np.testing.assert_allclose(b.states, a.states, rtol=1e-9, atol=1e-9)
+
+
+def test_parameters_that_cannot_be_symbolic_and_bad_names_are_refused(ac) -> None:
+    with pytest.raises(ValueError, match="no parameter KV"):
+        LongitudinalDynamics(ac, KWMicroburst(), wind_params=("KV",))
+    with pytest.raises(ValueError, match="cannot all be symbolic"):
+        LongitudinalDynamics(ac, OsegueraBowles(), wind_params=("zstar",))  # math.log of it
+    with pytest.raises(ValueError, match="need a wind model"):
+        LongitudinalDynamics(ac, None, wind_params=("KW",))
+    ob = LongitudinalDynamics(ac, OsegueraBowles(), wind_params=("u_max", "x_core"))
+    assert ob.n_p == 3
+
+
+def test_the_landing_ocp_refuses_parametric_dynamics_for_now(ac) -> None:
+    from ocp.landing.problem import LandingOCP
+    from ocp.model.objectives import ObjectiveSpec
+
+    para = LongitudinalDynamics(ac, KWMicroburst(), wind_params=("KW",))
+    with pytest.raises(ValueError, match="wind_scale only"):
+        LandingOCP(para, ObjectiveSpec())
