@@ -27,7 +27,7 @@ ALLOWED: dict[str, set[str]] = {
     "ocp.aero": {"ocp.config", "ocp.aero.base", "ocp.model", "ocp.jsbsim", "surrogate"},
     "ocp.scenario": {"ocp.config", "ocp.model", "ocp.aero", "ocp.jsbsim"},
     "ocp.landing": {"ocp.config", "ocp.model", "ocp.solver", "ocp.scenario", "ocp.aero.base"},
-    "ocp.guidance": {"ocp.config", "ocp.model", "ocp.jsbsim", "ocp.validate"},
+    "ocp.guidance": {"ocp.config", "ocp.model", "ocp.solver", "ocp.jsbsim", "ocp.validate"},
     "ocp.plots": {"ocp.model"},
     "ocp.validate": {"ocp.config", "ocp.model", "ocp.jsbsim", "ocp.landing", "ocp.scenario"},
     "ocp.examples": {"ocp.model", "ocp.solver"},

@@ -391,3 +391,37 @@ def test_guided_flights_figure(start, tmp_path) -> None:
     assert "no-reaction (crash)" in labels and "ground-speed (stabilized)" in labels
     with pytest.raises(ValueError, match="at least one flight"):
         plot_guided_flights({}, tmp_path / "e.png", (0.0, 300.0, 0.05), X_THR, V_REF, 0.23)
+
+
+# ------------------------------------------------------------------ NMPC
+def test_controller_wind_holds_or_extrapolates_along_track() -> None:
+    from ocp.guidance.nmpc import ControllerWind, NMPCSettings
+
+    hold = ControllerWind(Wx0=-5.0, Wh0=1.0, x_ref=1000.0)
+    assert hold.wind(3000.0, 50.0) == pytest.approx((-5.0, 1.0))
+    ext = ControllerWind(Wx0=-5.0, Wh0=1.0, dWx_dx=0.01, x_ref=1000.0, reach=350.0)
+    assert ext.wind(1010.0, 50.0)[0] == pytest.approx(-5.0 + 0.1, rel=1e-3)  # linear near x_ref
+    assert ext.wind(1e5, 50.0)[0] == pytest.approx(-5.0 + 3.5)  # saturates after the reach
+    with pytest.raises(ValueError, match="wind_mode"):
+        NMPCSettings(wind_mode="forecast")
+    with pytest.raises(ValueError, match="intervals"):
+        NMPCSettings(intervals=1)
+
+
+@pytest.mark.slow
+def test_nmpc_lands_through_the_default_microburst(start) -> None:
+    """Measured (docs/guidance.md): no crash, stabilized at the threshold, lowest height
+    21.6 m (altitude guidance: 0.7 m); one solve per 0.1 s sample, few fallbacks."""
+    from ocp.guidance.flight import flight_duration_s
+    from ocp.guidance.nmpc import NMPC, NMPCSettings, fly_nmpc
+
+    st, sc = start
+    nmpc = NMPC(sc.aircraft(), st.reference, NMPCSettings())
+    f = fly_nmpc(nmpc, st, sc.wind())
+    o, law = f.outcome, f.law
+    assert not o.crashed and o.reached_threshold and o.stabilized
+    assert o.h_margin_m > 10.0
+    assert len(law.solve_ms) == pytest.approx(flight_duration_s(st) / 0.1, abs=2)
+    assert law.fallbacks < 0.05 * len(law.solve_ms)
+    assert sum(law.statuses.values()) == law.fallbacks
+    assert np.median(law.iterations) <= 5  # warm starts: a few iterations per sample

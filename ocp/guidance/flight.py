@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from ocp.guidance.laws import ApproachReference, GuidanceLaw, LawGains, make_law
+from ocp.guidance.laws import ApproachReference, LawGains, make_law
 from ocp.guidance.outcome import FlightOutcome, assess_flight, stall_alpha_rad, threshold_x_m
 from ocp.model.dynamics import LongitudinalDynamics
 from ocp.model.objectives import Objectives, ObjectiveSpec, objectives
@@ -29,6 +29,7 @@ __all__ = [
     "Flight",
     "PlanThenGlidePath",
     "approach_start",
+    "flight_duration_s",
     "fly_law",
     "fly_plan",
     "horizon_objectives",
@@ -80,11 +81,11 @@ def approach_start(approach: Any, dyn: LongitudinalDynamics) -> ApproachStart:
 @dataclass(frozen=True)
 class Flight:
     """One guided flight: the JSBSim trajectory, its outcome and the law after the flight
-    (``law.triggered_at_s`` and its wind estimate)."""
+    (a classic law's ``triggered_at_s`` and wind estimate, the NMPC's solve statistics)."""
 
     trajectory: Trajectory
     outcome: FlightOutcome
-    law: GuidanceLaw | PlanThenGlidePath
+    law: object
 
 
 def horizon_objectives(
@@ -120,7 +121,9 @@ class PlanThenGlidePath:
         return self.after(t, m, u_ff)  # (it updates the estimate itself)
 
 
-def _duration(start: ApproachStart, margin_s: float) -> float:
+def flight_duration_s(start: ApproachStart, margin_s: float = 15.0) -> float:
+    """Seconds from the start to ``margin_s`` past the threshold at the approach ground
+    speed."""
     ref = start.reference
     return (start.x_threshold_m - ref.x0) / (ref.V_ref_mps * math.cos(ref.glide_slope_rad)) + (
         margin_s
@@ -138,7 +141,7 @@ def fly_plan(
     feed-forward), then the glide path, through ``wind`` in JSBSim."""
     law = PlanThenGlidePath(plan, start.reference)
     opts = ReplayOptions(wind_scale=wind_scale)
-    traj = replay(plan, wind, options=opts, law=law, duration=_duration(start, margin_s))
+    traj = replay(plan, wind, options=opts, law=law, duration=flight_duration_s(start, margin_s))
     traj = traj.trajectory
     ref = start.reference
     outcome = assess_flight(traj, start.x_threshold_m, ref.V_ref_mps, start.alpha_stall_rad)
@@ -157,7 +160,9 @@ def fly_law(
     law = make_law(name, start.reference, gains)
     ref = start.reference
     opts = ReplayOptions(wind_scale=wind_scale)
-    traj = replay(start.plan, wind, options=opts, law=law, duration=_duration(start, margin_s))
+    traj = replay(
+        start.plan, wind, options=opts, law=law, duration=flight_duration_s(start, margin_s)
+    )
     traj = traj.trajectory
     outcome = assess_flight(traj, start.x_threshold_m, ref.V_ref_mps, start.alpha_stall_rad)
     return Flight(traj, outcome, law)

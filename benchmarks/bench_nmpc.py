@@ -1,0 +1,76 @@
+"""NMPC solve times per sample, flown in JSBSim through the default scenario's wind.
+
+Run::
+
+    python benchmarks/bench_nmpc.py [--winds 0 1] [--mode hold|extrapolate]
+
+For each wind scale, one JSBSim flight from the trimmed approach to 15 s past the
+threshold with the NMPC law (``ocp.guidance.nmpc``, default settings: 20 s horizon, 20
+Hermite-Simpson intervals, a solve every 0.1 s, at most 25 IPOPT iterations); prints the
+solve time median, 95th percentile and maximum over the flight's solves (about 900),
+the median iterations, the samples that kept the previous plan, the solves over the
+100 ms budget, and the outcome.  Anchor of the same run: one cold solve of the same NLP
+from the trimmed state (median of 5).  Issue 14's targets: median <= 20 ms, p95 <= 100 ms.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ocp.guidance.flight import approach_start
+from ocp.guidance.nmpc import NMPC, NMPCSettings, fly_nmpc
+from ocp.model.dynamics import LongitudinalDynamics
+from ocp.scenario import load_scenario
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _machine import cpu_model  # noqa: E402
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    ap.add_argument("--winds", type=float, nargs="+", default=[0.0, 1.0])
+    ap.add_argument("--mode", choices=("hold", "extrapolate"), default="hold")
+    args = ap.parse_args()
+    sc = load_scenario()
+    ac = sc.aircraft()
+    start = approach_start(sc.approach, LongitudinalDynamics(ac))
+    nmpc = NMPC(ac, start.reference, NMPCSettings(wind_mode=args.mode))
+    print(f"machine: {cpu_model()}; NLP build {nmpc.build_s:.1f} s (JIT cached after the first)")
+    ref = start.reference
+    p0 = np.concatenate([start.plan.states[0], [ref.delta_e0_rad, ref.throttle0], [0.0] * 4])
+    p0 = np.append(p0, start.plan.states[0][0])
+    cold = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        nmpc.solve(p0, None)
+        cold.append(1e3 * (time.perf_counter() - t0))
+    print(f"anchor: cold solve from the trim, median of 5: {statistics.median(cold):.1f} ms")
+    print(
+        f"{'wind':>5} {'mode':12}{'solves':>7}{'median_ms':>10}{'p95_ms':>8}{'max_ms':>8}"
+        f"{'iters':>6}{'fallbacks':>10}{'late':>6}  outcome"
+    )
+    for ws in args.winds:
+        f = fly_nmpc(nmpc, start, sc.wind(), wind_scale=ws)
+        law, o = f.law, f.outcome
+        ms = np.asarray(law.solve_ms)
+        what = (
+            "crash: " + o.crash_reason
+            if o.crashed
+            else ("stabilized" if o.stabilized else "arrived, not stabilized")
+        )
+        print(
+            f"{ws:5.2f} {args.mode:12}{ms.size:7d}{np.median(ms):10.1f}"
+            f"{np.percentile(ms, 95):8.1f}{ms.max():8.0f}{np.median(law.iterations):6.0f}"
+            f"{law.fallbacks:10d}{law.late:6d}  {what}",
+            flush=True,
+        )
+
+
+if __name__ == "__main__":
+    main()

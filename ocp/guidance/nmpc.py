@@ -1,0 +1,278 @@
+"""NMPC guidance: a receding-horizon landing OCP re-solved from the measured state.
+
+At every sample (``sample_s``, 0.1 s) the controller solves, from the state JSBSim
+measures and the controls it applied last, an OCP over ``horizon_s`` (20 s) of the
+project's 3-DoF model (the controller's own aerodynamics, e.g. the Kriging database:
+the mismatch with JSBSim's 6-DoF 737 is part of the test), in the wind it *estimates*
+(:class:`~ocp.guidance.estimator.WindEstimator`; no knowledge of the microburst's
+position, size or strength).  The estimate enters as NLP parameters of a
+:class:`ControllerWind`: held (``wind_mode = "hold"``) or extrapolated linearly along
+track from its rate (``"extrapolate"``: ``dW/dx = (dW/dt) / vx``, saturating softly
+after ``reach``).  Cost (per second, scaled)::
+
+    ((h - h_cmd(x)) / 5 m)^2 + 0.5 ((vh - vh_path) / 1 m/s)^2 + ((V - V_ref) / 2 m/s)^2
+      + 10 (rate_delta_e / 0.05 rad/s)^2 + 0.1 (rate_throttle / 0.5 1/s)^2
+      + 1e3 (softplus_0.01(alpha - alpha_max) / 0.01 rad)^2
+
+``h_cmd`` is the glide path, never below the threshold height (a smooth maximum of
+width 1 m); alpha above the aircraft's approach limit is penalized (a hard bound would
+make the NLP infeasible from a measured state already beyond it); the airspeed in
+[30, 150] m/s, the elevator and throttle within their ranges and rate limits.  Solved by
+IPOPT (Hermite-Simpson, ``intervals`` = 20, at most ``max_iter`` = 25 iterations; a
+capped result with constraint violation below 1e-2 counts as a plan), warm-started
+(primal and dual) from the latest iterate, converged or not (warm-starting from the
+last converged solution, made from an older measured state, let the solver spiral into
+repeated failures); the plan's elevator and throttle go to JSBSim until the next
+sample.  A solve that fails leaves the previous plan in force (counted in
+``fallbacks``).  The real-time budget is the iteration cap, which keeps flights
+reproducible; solves over ``budget_ms`` of wall time are counted (``late``), and
+``benchmarks/bench_nmpc.py`` measures the times.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+import casadi as ca
+import numpy as np
+
+from ocp.config import tunable
+from ocp.guidance.estimator import ESTIMATOR_MODES, WindEstimator
+from ocp.guidance.flight import ApproachStart, Flight, flight_duration_s
+from ocp.guidance.laws import ApproachReference
+from ocp.guidance.outcome import THRESHOLD_CROSSING_HEIGHT_M, assess_flight
+from ocp.model import symbolic as sym
+from ocp.model.aircraft import Aircraft
+from ocp.model.dynamics import OUTPUT_NAMES, LongitudinalDynamics
+from ocp.model.wind_field import WindField
+from ocp.solver.collocation import HermiteSimpson
+from ocp.solver.nlp import CollocationNLP, Guess, NLPResult
+from ocp.solver.options import SolverOptions
+from ocp.solver.problem import Bounds, OptimalControlProblem
+from ocp.validate.replay import Measurement, ReplayOptions, replay
+
+__all__ = ["ControllerWind", "NMPC", "NMPCLaw", "NMPCSettings", "fly_nmpc"]
+
+#: The controller wind's parameters, in the order of the NLP parameter vector.
+#: A capped (not converged) solve counts as a plan below this constraint violation.
+USABLE_VIOLATION = 1e-2
+#: The controller wind's parameters, in the order of the NLP parameter vector.
+WIND_PARAMS = ("Wx0", "Wh0", "dWx_dx", "dWh_dx", "x_ref")
+
+
+@dataclass(frozen=True)
+class ControllerWind(WindField):
+    """The wind the controller assumes: the estimate at ``x_ref``, linear along track with
+    a soft reach, ``W(x) = W0 + dW/dx * reach * tanh((x - x_ref) / reach)``."""
+
+    Wx0: float = tunable(0.0, "m/s", -100.0, 100.0, doc="estimated tailwind at x_ref")
+    Wh0: float = tunable(0.0, "m/s", -100.0, 100.0, doc="estimated updraft at x_ref")
+    dWx_dx: float = tunable(0.0, "1/s", -1.0, 1.0, doc="along-track gradient of Wx")
+    dWh_dx: float = tunable(0.0, "1/s", -1.0, 1.0, doc="along-track gradient of Wh")
+    x_ref: float = tunable(0.0, "m", -1e6, 1e6, doc="where the estimate was made")
+    reach: float = tunable(350.0, "m", 1.0, 1e5, doc="extrapolation reach (5 s at 70 m/s)")
+
+    name: ClassVar[str] = "controller"
+
+    def __post_init__(self) -> None:
+        self._check_ranges()
+
+    def _wind(self, x: Any, h: Any) -> tuple[Any, Any]:
+        d = self.reach * sym.tanh((x - self.x_ref) / self.reach)
+        return self.Wx0 + self.dWx_dx * d + 0.0 * h, self.Wh0 + self.dWh_dx * d + 0.0 * h
+
+
+@dataclass(frozen=True)
+class NMPCSettings:
+    """Settings of the NMPC controller (see the module docstring).
+
+    Attributes
+    ----------
+    horizon_s, intervals
+        Prediction horizon (s) and its Hermite-Simpson intervals.
+    sample_s
+        Re-solve period, s.
+    wind_mode
+        ``"hold"`` or ``"extrapolate"`` (ESTIMATOR_MODES).
+    budget_ms
+        Wall-time budget of a solve: slower solves are counted (``late``), not dropped,
+        so that a flight does not depend on the machine's load.
+    max_iter
+        IPOPT iterations per solve: the deterministic budget; a solve that does not
+        converge within it (and is not nearly feasible) keeps the previous plan.
+    jit
+        Compile the per-point model (as the landing OCP does).
+    """
+
+    horizon_s: float = 20.0
+    intervals: int = 20
+    sample_s: float = 0.1
+    wind_mode: str = "hold"
+    budget_ms: float = 100.0
+    max_iter: int = 25
+    jit: bool = True
+
+    def __post_init__(self) -> None:
+        if self.wind_mode not in ESTIMATOR_MODES:
+            raise ValueError(f"wind_mode = {self.wind_mode!r}: allowed {ESTIMATOR_MODES}")
+        for name, lo in (("horizon_s", 1.0), ("sample_s", 0.01), ("budget_ms", 1.0)):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v >= lo):
+                raise ValueError(f"NMPCSettings.{name} = {v!r}: must be >= {lo}")
+        if not (isinstance(self.intervals, int) and 2 <= self.intervals <= 500):
+            raise ValueError(f"NMPCSettings.intervals = {self.intervals!r}: allowed 2..500")
+
+
+class NMPC:
+    """The receding-horizon NLP, built once for an aircraft and an approach.
+
+    ``solve(measurement-state x (7), applied controls u (2), wind parameters (5), guess)``;
+    parameters ``p = [x (7), u (2), Wx0, Wh0, dWx_dx, dWh_dx, x_ref]``.
+    """
+
+    def __init__(self, aircraft: Aircraft, ref: ApproachReference, settings: NMPCSettings):
+        self.settings, self.ref = settings, ref
+        t0 = time.perf_counter()
+        dyn = LongitudinalDynamics(aircraft, ControllerWind(), wind_params=WIND_PARAMS)
+        self.nlp = CollocationNLP(
+            self._problem(dyn, aircraft, ref, settings),
+            HermiteSimpson(settings.intervals),
+            SolverOptions(symbolic="MX", jit=settings.jit, max_iter=settings.max_iter, tol=1e-6),
+        )
+        self.build_s = time.perf_counter() - t0
+
+    @staticmethod
+    def _problem(
+        dyn: LongitudinalDynamics, ac: Aircraft, ref: ApproachReference, s: NMPCSettings
+    ) -> OptimalControlProblem:
+        lim = ac.limits
+        xa, r = ca.SX.sym("xa", 9), ca.SX.sym("rates", 2)
+        p = ca.SX.sym("p", 9 + len(WIND_PARAMS))
+        v = ca.SX.sym("v", 0)
+        x, u = xa[:7], xa[7:9]
+        pd = ca.vertcat(1.0, p[9:])
+        f = ca.Function("f", [xa, r, p], [ca.vertcat(dyn.f(x, u, pd), r)])
+        y = dyn.outputs(x, u, pd)
+        alpha, V = y[OUTPUT_NAMES.index("alpha")], y[OUTPUT_NAMES.index("V")]
+        tg = math.tan(ref.glide_slope_rad)
+        h_gp = ref.h0 - (x[0] - ref.x0) * tg
+        tch = THRESHOLD_CROSSING_HEIGHT_M
+        h_cmd = tch + ca.log1p(ca.exp(h_gp - tch))  # smooth max(h_gp, 15 m), width 1 m
+        # alpha above the approach limit is penalized, not forbidden: a measured state
+        # already beyond it must not make the NLP infeasible
+        excess = 0.01 * ca.log1p(ca.exp((alpha - lim.alpha_max_rad) / 0.01))
+        cost = (
+            ((x[1] - h_cmd) / 5.0) ** 2
+            + 0.5 * (x[3] + x[2] * tg) ** 2
+            + ((V - ref.V_ref_mps) / 2.0) ** 2
+            + 10.0 * (r[0] / 0.05) ** 2
+            + 0.1 * (r[1] / 0.5) ** 2
+            + 1e3 * (excess / 0.01) ** 2
+        )
+        x0, xf, u0, uf = (ca.SX.sym(n, k) for n, k in (("x0", 9), ("xf", 9), ("u0", 2), ("uf", 2)))
+        inf = np.inf
+        rate = np.array([lim.delta_e_rate_max_rad_s, lim.throttle_rate_max_per_s])
+        x_lo = [-inf, -50.0, 20.0, -60.0, -0.6, -1.0, 0.0, lim.delta_e_min_rad, lim.throttle_min]
+        x_hi = [inf, 3000.0, 200.0, 60.0, 0.7, 1.0, 1.0, lim.delta_e_max_rad, lim.throttle_max]
+        return OptimalControlProblem(
+            dynamics=f,
+            x_bounds=Bounds.of(x_lo, x_hi, 9, "x"),
+            u_bounds=Bounds.of(-rate, rate, 2, "rates"),
+            x_scale=np.array([1500.0, 100.0, 70.0, 5.0, 0.1, 0.05, 0.5, 0.1, 0.5]),
+            u_scale=rate,
+            tf=s.horizon_s,
+            path=ca.Function("path", [xa, r, v, p], [ca.vertcat(V)]),
+            path_bounds=Bounds.of([30.0], [150.0], 1, "p"),
+            lagrange=ca.Function("L", [xa, r, v, p], [cost]),
+            boundary=ca.Function("b", [x0, xf, u0, uf, v, p], [x0 - p[:9]]),
+            boundary_bounds=Bounds.of(0.0, 0.0, 9, "start"),
+            objective_scale=100.0,
+            param_names=(*(f"x0_{i}" for i in range(7)), "delta_e0", "throttle0", *WIND_PARAMS),
+            path_names=("airspeed",),
+        )
+
+    def solve(self, params: np.ndarray, guess: NLPResult | None) -> NLPResult:
+        """One solve: cold (constant guess at the start) or warm from ``guess``."""
+        if guess is None:
+            g = Guess(np.array([0.0]), params[:9][None, :], np.zeros((1, 2)), np.zeros(0))
+            return self.nlp.solve(params, g)
+        return self.nlp.solve(params, guess, warm_start=True)
+
+
+@dataclass
+class NMPCLaw:
+    """The NMPC as a JSBSim control law; after a flight: ``solve_ms`` (every solve),
+    ``iterations``, ``fallbacks`` (samples that kept the previous plan: the solve failed
+    or hit ``max_iter`` far from feasible), ``statuses`` of those, and ``late`` (solves
+    over ``budget_ms`` of wall time)."""
+
+    nmpc: NMPC
+    estimator: WindEstimator = field(default_factory=WindEstimator)
+    solve_ms: list[float] = field(default_factory=list)
+    iterations: list[int] = field(default_factory=list)
+    fallbacks: int = 0
+    late: int = 0
+    statuses: dict[str, int] = field(default_factory=dict)
+    triggered_at_s: float | None = None
+
+    def __post_init__(self) -> None:
+        ref = self.nmpc.ref
+        self._u = np.array([ref.delta_e0_rad, ref.throttle0])
+        self._plan: NLPResult | None = None
+        self._warm: NLPResult | None = None
+        self._t_plan = 0.0
+        self._next_t = 0.0
+
+    def _params(self, m: Measurement) -> np.ndarray:
+        e = self.estimator.estimate
+        s = self.nmpc.settings
+        vx = max(m.vx, 10.0)
+        grad = (e.dWx_dt / vx, e.dWh_dt / vx) if s.wind_mode == "extrapolate" else (0.0, 0.0)
+        grad = tuple(float(np.clip(g, -1.0, 1.0)) for g in grad)
+        x = [m.x, m.h, m.vx, m.vh, m.theta, m.q, m.power]
+        return np.array([*x, *self._u, e.Wx, e.Wh, *grad, m.x])
+
+    def __call__(self, t: float, m: Measurement, u_ff: np.ndarray) -> tuple[float, float]:
+        self.estimator.update(m)
+        if t >= self._next_t - 1e-9:
+            self._next_t = t + self.nmpc.settings.sample_s
+            t0 = time.perf_counter()
+            res = self.nmpc.solve(self._params(m), self._warm)
+            ms = 1e3 * (time.perf_counter() - t0)
+            self.solve_ms.append(ms)
+            self.iterations.append(res.iterations)
+            usable = res.success or (
+                res.status == "Maximum_Iterations_Exceeded" and res.max_violation < USABLE_VIOLATION
+            )
+            self.late += ms > self.nmpc.settings.budget_ms
+            if np.all(np.isfinite(res.z)):
+                self._warm = res  # the latest iterate, converged or not
+            if usable:
+                self._plan, self._t_plan = res, t
+            else:
+                self.fallbacks += 1
+                self.statuses[res.status] = self.statuses.get(res.status, 0) + 1
+        if self._plan is None:
+            return float(self._u[0]), float(self._u[1])
+        s = t - self._t_plan
+        tn, xn = self._plan.t_nodes, self._plan.x_nodes
+        self._u = np.array([np.interp(s, tn, xn[:, 7]), np.interp(s, tn, xn[:, 8])])
+        return float(self._u[0]), float(self._u[1])
+
+
+def fly_nmpc(
+    nmpc: NMPC, start: ApproachStart, wind: Any, wind_scale: float = 1.0, margin_s: float = 15.0
+) -> Flight:
+    """Fly the NMPC law through ``wind`` in JSBSim from the trimmed approach."""
+    law = NMPCLaw(nmpc)
+    opts = ReplayOptions(wind_scale=wind_scale)
+    traj = replay(
+        start.plan, wind, options=opts, law=law, duration=flight_duration_s(start, margin_s)
+    )
+    traj = traj.trajectory
+    ref = start.reference
+    outcome = assess_flight(traj, start.x_threshold_m, ref.V_ref_mps, start.alpha_stall_rad)
+    return Flight(traj, outcome, law)
