@@ -279,7 +279,8 @@ def test_draws_are_seeded_and_extending_keeps_the_earlier_ones() -> None:
 
 
 def test_draw_statistics_follow_the_prior() -> None:
-    from ocp.guidance.draws import OB_PEAK_RADIUS, draw_microbursts
+    from ocp.guidance.draws import draw_microbursts
+    from ocp.model.wind_models import RADIAL_PEAK_S
 
     draws = draw_microbursts(2000, 0, 0.0, X_THR)
     dV = np.array([d.dV_mps for d in draws])
@@ -304,7 +305,7 @@ def test_draw_statistics_follow_the_prior() -> None:
     # the drawn Oseguera-Bowles burst really has the drawn outflow at its peak
     d = ob[0]
     w = d.wind()
-    x = d.params["x_core"] + OB_PEAK_RADIUS * d.params["R"]
+    x = d.params["x_core"] + RADIAL_PEAK_S * d.params["R"]
     assert float(w.wind(x, w.z_peak)[0]) == pytest.approx(d.params["u_max"], rel=1e-3)
     assert all(np.isfinite(x.wind().wind(1000.0, 50.0)[0]) for x in draws)  # all valid models
 

@@ -40,8 +40,6 @@ __all__ = ["FAMILIES", "MicroburstDraw", "MicroburstPrior", "draw_microbursts"]
 
 #: The microburst families of the draws.
 FAMILIES = ("microburst", "oseguera_bowles")
-#: Outflow peaks of the Oseguera-Bowles model sit at r = 1.1209 R on each side.
-OB_PEAK_RADIUS = 1.1209
 
 
 @dataclass(frozen=True)
@@ -161,7 +159,8 @@ def draw_microbursts(
     return out
 
 
-#: eps / zstar of the default Oseguera-Bowles shape (30 m / 200 m).
-_OB_EPS_RATIO = 0.15
-#: z_peak / zstar at that ratio: ln(1/r) r / (1 - r).
-_OB_ZPEAK_PER_ZSTAR = math.log(1.0 / _OB_EPS_RATIO) * _OB_EPS_RATIO / (1.0 - _OB_EPS_RATIO)
+#: The Oseguera-Bowles shape of the draws: the model's default (zstar 200 m, eps 30 m),
+#: scaled so that its peak-outflow height is the drawn one (z_peak is linear in the scale).
+_OB_SHAPE = OsegueraBowles()
+_OB_EPS_RATIO = _OB_SHAPE.eps / _OB_SHAPE.zstar
+_OB_ZPEAK_PER_ZSTAR = _OB_SHAPE.z_peak / _OB_SHAPE.zstar

@@ -44,6 +44,9 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from ocp.guidance.estimator import WindEstimator
+from ocp.guidance.outcome import KT
+from ocp.model.atmosphere import G0
+from ocp.validate.closed_loop import TrackingGains
 from ocp.validate.replay import Measurement
 
 __all__ = [
@@ -53,9 +56,6 @@ __all__ = [
     "GuidanceLaw",
     "make_law",
 ]
-
-G0 = 9.80665
-KT = 0.514444
 
 
 @dataclass(frozen=True)
@@ -98,14 +98,14 @@ class LawGains:
     aid's (``f_trigger``).
     """
 
-    k_theta: float = 3.0
-    k_q: float = 1.5
-    k_h: float = 0.02
-    k_hdot: float = 0.04
-    k_hi: float = 0.002
+    k_theta: float = TrackingGains.k_theta
+    k_q: float = TrackingGains.k_q
+    k_h: float = TrackingGains.k_h
+    k_hdot: float = TrackingGains.k_hdot
+    k_hi: float = TrackingGains.k_hi
     theta_dev_max: float = 0.15
-    k_V: float = 0.3
-    k_Vi: float = 0.06
+    k_V: float = TrackingGains.k_V
+    k_Vi: float = TrackingGains.k_Vi
     alpha_shaker_rad: float = 0.20
     delta_e_limit_rad: float = 0.3
     theta_escape_rad: float = math.radians(15.0)

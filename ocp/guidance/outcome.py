@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ocp.config import UNIT_TO_SI
 from ocp.model.trajectory import Trajectory
 
 __all__ = [
@@ -40,9 +41,11 @@ __all__ = [
     "threshold_x_m",
 ]
 
+#: Metres per second per knot (the config units' factor).
+KT = UNIT_TO_SI["kt"][1]
+
 #: Threshold crossing height of the nominal glide path, m (50 ft).
 THRESHOLD_CROSSING_HEIGHT_M = 15.0
-KT = 0.514444
 
 
 def threshold_x_m(
