@@ -23,6 +23,7 @@ at ``t = 0`` is taken two steps (1/60 s) later, past the integrator's start-up j
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import xml.etree.ElementTree as ET
 from collections.abc import Callable
@@ -564,7 +565,10 @@ def replay(
         x += 0.5 * (vx_prev + vx_new) * opts.dt
         vx_prev = vx_new
         meas = read(t, x, k % opts.output_every == 0 or k == n_steps)
-        if not (math.isfinite(meas.h) and meas.h > -50.0):
+        # stop when the flight has left the physical: far below ground, or a diverged
+        # state (after a crash JSBSim's ground reactions can throw the aircraft about
+        # and produce NaN, which no law can act on)
+        if not (meas.h > -50.0 and all(map(math.isfinite, dataclasses.astuple(meas)))):
             break
     sim_time = fdm.get_sim_time()
     w1 = fdm["inertia/weight-lbs"] * LB
