@@ -36,8 +36,14 @@ from moo.tasks import EvalResult, EvalTask, ProblemSpec, failed_result
 __all__ = ["Executor", "SerialExecutor", "PoolExecutor", "DaskExecutor", "make_executor"]
 
 
-#: What the executors run for a task (default :func:`moo.evaluators.run_task`).
+#: What the executors run for a task (default :func:`moo.evaluators.run_task`).  Any
+#: picklable ``fn(spec, task)`` serves (e.g. a guided flight of
+#: :mod:`moo.studies.guidance`) when ``task`` has a ``key`` and ``fail`` makes its
+#: failed result.
 TaskFunction = Callable[[ProblemSpec, EvalTask], EvalResult]
+#: How an executor records a task it could not run: ``fail(task, reason, **extra)``
+#: (default :func:`moo.tasks.failed_result`).
+FailFunction = Callable[..., EvalResult]
 
 
 class Executor(Protocol):
@@ -46,7 +52,11 @@ class Executor(Protocol):
     n_workers: int
 
     def run(
-        self, spec: ProblemSpec, tasks: Iterable[EvalTask], fn: TaskFunction = ...
+        self,
+        spec: ProblemSpec,
+        tasks: Iterable[EvalTask],
+        fn: TaskFunction = ...,
+        fail: FailFunction = ...,
     ) -> Iterator[EvalResult]: ...
 
     def close(self) -> None: ...
@@ -63,7 +73,11 @@ class SerialExecutor:
     n_workers = 1
 
     def run(
-        self, spec: ProblemSpec, tasks: Iterable[EvalTask], fn: TaskFunction = run_task
+        self,
+        spec: ProblemSpec,
+        tasks: Iterable[EvalTask],
+        fn: TaskFunction = run_task,
+        fail: FailFunction = failed_result,
     ) -> Iterator[EvalResult]:
         interrupted = []
 
@@ -167,7 +181,11 @@ class PoolExecutor:
             self._pool = None
 
     def run(
-        self, spec: ProblemSpec, tasks: Iterable[EvalTask], fn: TaskFunction = run_task
+        self,
+        spec: ProblemSpec,
+        tasks: Iterable[EvalTask],
+        fn: TaskFunction = run_task,
+        fail: FailFunction = failed_result,
     ) -> Iterator[EvalResult]:
         fresh = deque(tasks)
         suspects: deque[EvalTask] = deque()
@@ -192,7 +210,7 @@ class PoolExecutor:
                         broken = True
                         continue
                     except Exception as exc:  # noqa: BLE001 - e.g. an unpicklable result
-                        res = failed_result(inflight[f], f"error: {type(exc).__name__}: {exc}")
+                        res = fail(inflight[f], f"error: {type(exc).__name__}: {exc}")
                     inflight.pop(f)
                     yield res
                 if broken:
@@ -205,7 +223,7 @@ class PoolExecutor:
                     for t in inflight.values():
                         attempts[t.key] += 1
                         if alone and attempts[t.key] >= self.max_attempts:
-                            yield failed_result(
+                            yield fail(
                                 t, f"{reason}; {attempts[t.key]} attempts", crashes=attempts[t.key]
                             )
                         else:
@@ -250,7 +268,11 @@ class DaskExecutor:
         self.n_workers = max(1, len(info.get("workers", {})))
 
     def run(
-        self, spec: ProblemSpec, tasks: Iterable[EvalTask], fn: TaskFunction = run_task
+        self,
+        spec: ProblemSpec,
+        tasks: Iterable[EvalTask],
+        fn: TaskFunction = run_task,
+        fail: FailFunction = failed_result,
     ) -> Iterator[EvalResult]:
         from distributed import as_completed
         from distributed.scheduler import KilledWorker
@@ -267,16 +289,16 @@ class DaskExecutor:
                 except KilledWorker:
                     suspects.append(futs[f])
                 except Exception as exc:  # noqa: BLE001 - recorded, not fatal
-                    yield failed_result(futs[f], f"error: {type(exc).__name__}: {exc}")
+                    yield fail(futs[f], f"error: {type(exc).__name__}: {exc}")
             for t in suspects:  # alone, one after another
                 f = self.client.submit(fn, spec, t, pure=False)
                 futs[f] = t
                 try:
                     yield f.result()
                 except KilledWorker as exc:
-                    yield failed_result(t, f"worker lost twice: {exc}")
+                    yield fail(t, f"worker lost twice: {exc}")
                 except Exception as exc:  # noqa: BLE001 - recorded, not fatal
-                    yield failed_result(t, f"error: {type(exc).__name__}: {exc}")
+                    yield fail(t, f"error: {type(exc).__name__}: {exc}")
         finally:
             self.client.cancel([f for f in futs if not f.done()])
 
