@@ -11,7 +11,6 @@ are shown in degrees with their units (the CSV files stay in SI units and radian
 
 from __future__ import annotations
 
-import base64
 import csv
 import html
 import json
@@ -23,6 +22,7 @@ import numpy as np
 from moo.metrics import pareto_mask
 from moo.report_plots import plot_front_trajectories
 from moo.store import EvalRecord, RunStore, StoreError
+from moo.studies.html_page import html_figure, html_page, html_table
 from moo.studies.runs import load_settings, run_summary
 from ocp.landing.design import DESIGN_NAMES
 from ocp.model.trajectory import Trajectory
@@ -51,23 +51,6 @@ def _read_comparison(path: Path) -> dict[str, Any]:
     if not ok:
         raise StoreError(f"{path}: corrupted comparison (missing keys)")
     return c
-
-
-def _img(path: Path) -> str:
-    data = base64.b64encode(path.read_bytes()).decode()
-    return (
-        f'<figure><img alt="{html.escape(path.stem)}" src="data:image/png;base64,{data}">'
-        f"<figcaption>{html.escape(path.name)}</figcaption></figure>"
-    )
-
-
-def _table(rows: list[list[Any]], head: list[str]) -> str:
-    def cell(v: Any) -> str:
-        return f"{v:.6g}" if isinstance(v, float) else html.escape(str(v))
-
-    h = "".join(f"<th>{html.escape(c)}</th>" for c in head)
-    b = "".join("<tr>" + "".join(f"<td>{cell(v)}</td>" for v in r) + "</tr>" for r in rows)
-    return f"<table><tr>{h}</tr>{b}</table>"
 
 
 _DEG = ("alpha0", "theta0", "delta_e0")
@@ -120,7 +103,7 @@ def _front_table(store: RunStore, method: str, limit: int = 60) -> str:
     note = f"<p>{len(front)} non-dominated designs" + (
         f", every {step}th shown.</p>" if step > 1 else ".</p>"
     )
-    return note + _table(rows, head)
+    return note + html_table(rows, head)
 
 
 def _settings_table(st: dict[str, Any]) -> str:
@@ -141,7 +124,7 @@ def _settings_table(st: dict[str, Any]) -> str:
     hv = st.get("hv", [None, None, None])
     rows.append(["hypervolume J range (log) [-]", f"{hv[0]:g} .. {hv[1]:g}"])
     rows.append(["hypervolume acc_max reference [m/s^2]", f"{hv[2]:g}"])
-    return _table(rows, ["setting", "value"])
+    return html_table(rows, ["setting", "value"])
 
 
 def _knee(folder: Path) -> Trajectory | None:
@@ -177,11 +160,11 @@ def _run_section(sub: Path, title: str) -> tuple[str, Trajectory | None]:
         store._con.close()  # read-only: do not add this session's time
     parts = [f"<h2>{html.escape(title)}</h2>"]
     rows = [[k, v] for k, v in summ.to_json().items() if k not in ("anchors", "dominating_exact")]
-    parts.append(_table(rows, ["key", "value"]))
+    parts.append(html_table(rows, ["key", "value"]))
     parts.append(_settings_table(st))
     parts.append(front)
     parts += [
-        _img(sub / n)
+        html_figure(sub / n)
         for n in ("front.png", "parallel.png", "hypervolume.png", "sensitivity.png")
         if (sub / n).exists()
     ]
@@ -256,9 +239,9 @@ def _comparison(folder: Path) -> tuple[list[str], dict[str, Trajectory]]:
                 d["n_pareto"],
             ]
         )
-    parts.append(_table(rows, head))
+    parts.append(html_table(rows, head))
     parts += [
-        _img(folder / n)
+        html_figure(folder / n)
         for n in ("fronts.png", "hv_evaluations.png", "hv_wall_time.png")
         if (folder / n).exists()
     ]
@@ -285,7 +268,7 @@ def _comparison(folder: Path) -> tuple[list[str], dict[str, Trajectory]]:
             ]
             sections.append(f"<h2>{html.escape(m)}: seeds</h2>")
             sections.append(
-                _table(
+                html_table(
                     seed_rows,
                     ["run", "hypervolume", "evaluations", "failed", "wall [s]", "non-dominated"],
                 )
@@ -331,17 +314,9 @@ def write_report(folder: str | Path, path: str | Path | None = None) -> Path:
         fig = plot_front_trajectories(
             knees, folder / "trajectories.png", a0, "knee design of each front (on the ruler)"
         )
-        traj_html = "<h2>Trajectories of the knee designs</h2>" + _img(fig)
+        traj_html = "<h2>Trajectories of the knee designs</h2>" + html_figure(fig)
     parts += [traj_html if b == "__TRAJECTORIES__" else b for b in body]
-    style = (
-        "body{font-family:sans-serif;max-width:1100px;margin:auto}"
-        "table{border-collapse:collapse;margin:1em 0;font-size:12px}"
-        "td,th{border:1px solid #ccc;padding:2px 6px}img{max-width:100%}"
-    )
-    page = (
-        f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>landing-opt report"
-        f"</title><style>{style}</style></head><body>{''.join(parts)}</body></html>"
-    )
+    page = html_page("landing-opt report", parts)
     try:
         path.write_text(page)
     except OSError as exc:
