@@ -282,11 +282,27 @@ def test_draw_statistics_follow_the_prior() -> None:
     from ocp.guidance.draws import draw_microbursts
     from ocp.model.wind_models import RADIAL_PEAK_S
 
-    draws = draw_microbursts(2000, 0, 0.0, X_THR)
+    from ocp.guidance.draws import MicroburstPrior
+
+    every = draw_microbursts(2000, 0, 0.0, X_THR)
+    severe = [d for d in every if d.severe]
+    assert 0.06 < len(severe) / len(every) < 0.10  # severe_fraction 0.08
+    for d in severe:
+        assert 40.0 <= d.dV_mps <= 60.0
+        if d.family == "microburst":
+            assert 1000.0 <= d.params["XL"] / 3.0 <= 1500.0
+        else:
+            assert 250.0 <= d.params["R"] <= 350.0
+    # the other draws are exactly those of the JAWS-tied distributions alone
+    jaws = draw_microbursts(2000, 0, 0.0, X_THR, MicroburstPrior(severe_fraction=0.0))
+    draws = [d for d in every if not d.severe]
+    assert [d.to_dict() for d in draws] == [
+        d.to_dict() for d in jaws if d.index not in {s.index for s in severe}
+    ]
     dV = np.array([d.dV_mps for d in draws])
     assert np.median(dV) == pytest.approx(22.0, rel=0.05)  # JAWS median
     assert dV.min() >= 8.0 and dV.max() <= 60.0
-    assert 0.04 < np.mean(dV > 40.0) < 0.10  # the tail no law is expected to survive
+    assert 0.04 < np.mean(dV > 40.0) < 0.10
     kw = [d for d in draws if d.family == "microburst"]
     ob = [d for d in draws if d.family == "oseguera_bowles"]
     assert 0.45 < len(kw) / len(draws) < 0.55

@@ -21,6 +21,14 @@ the project's KW/X1/XL microburst (``KWMicroburst``) and the Oseguera-Bowles dow
   truncated to [30, 200] m, by scaling ``zstar`` and ``eps`` together (ratio 20/3).
 * **Position**: the core uniform between 25 % and 95 % of the way from the approach start
   to the threshold (``X1 = core - XL / 2``; ``x_core = core``).
+* **A severe tail** (``severe_fraction`` = 8 % of the draws): ``dV`` uniform in
+  [40, 60] m/s with a narrow burst, peaks 1-1.5 km apart (KW) or a downdraft 500-700 m
+  wide (Oseguera-Bowles).  The JAWS-tied distributions above are broad in size and rarely
+  give a strong *and* narrow burst (about 0.1 % of draws), which is what no law survives
+  on this approach (a KW burst of dV 50 m/s with peaks 1 km apart crashes every classic
+  law, ``docs/guidance.md``); issue 14 asks for such draws.  The tail is decided by a
+  second generator ``default_rng([seed, index, 1])``, so every other draw is exactly
+  that of the JAWS-tied distributions alone (``severe_fraction = 0``).
 
 Draw ``i`` of seed ``s`` uses its own generator ``default_rng([s, i])``: asking for more
 draws adds draws and never changes the earlier ones (a resumed Monte Carlo sees the same).
@@ -36,7 +44,13 @@ import numpy as np
 from ocp.model.wind_field import WindField
 from ocp.model.wind_models import KWMicroburst, OsegueraBowles
 
-__all__ = ["FAMILIES", "MicroburstDraw", "MicroburstPrior", "draw_microbursts"]
+__all__ = [
+    "FAMILIES",
+    "MicroburstDraw",
+    "MicroburstPrior",
+    "draw_microbursts",
+    "microburst_draw",
+]
 
 #: The microburst families of the draws.
 FAMILIES = ("microburst", "oseguera_bowles")
@@ -62,6 +76,10 @@ class MicroburstPrior:
     z_peak_spread: float = 0.3
     z_peak_range: tuple[float, float] = (30.0, 200.0)
     core_fraction: tuple[float, float] = (0.25, 0.95)
+    severe_fraction: float = 0.08
+    severe_dV_range: tuple[float, float] = (40.0, 60.0)
+    severe_peak_distance_range: tuple[float, float] = (1000.0, 1500.0)
+    severe_downdraft_width_range: tuple[float, float] = (500.0, 700.0)
 
     def __post_init__(self) -> None:
         for name in ("dV", "peak_distance", "downdraft_width", "z_peak"):
@@ -72,6 +90,18 @@ class MicroburstPrior:
                     f"MicroburstPrior.{name}: need 0 < lo <= median <= hi and spread >= 0; "
                     f"got median {med!r}, spread {spread!r}, range ({lo!r}, {hi!r})"
                 )
+        if not 0.0 <= self.severe_fraction <= 1.0:
+            raise ValueError(
+                f"MicroburstPrior.severe_fraction = {self.severe_fraction!r}: must be in [0, 1]"
+            )
+        for name in (
+            "severe_dV_range",
+            "severe_peak_distance_range",
+            "severe_downdraft_width_range",
+        ):
+            lo, hi = getattr(self, name)
+            if not 0.0 < lo <= hi:
+                raise ValueError(f"MicroburstPrior.{name} = {(lo, hi)!r}: need 0 < lo <= hi")
         a, b = self.core_fraction
         if not (0.0 <= a < b <= 1.0):
             raise ValueError(
@@ -93,12 +123,15 @@ class MicroburstDraw:
         Outflow velocity difference, m/s.
     params
         The wind model's parameters (the ``[wind]`` table's keys, SI units).
+    severe
+        Drawn from the severe tail (``MicroburstPrior.severe_fraction``).
     """
 
     index: int
     family: str
     dV_mps: float
     params: dict[str, float]
+    severe: bool = False
 
     def wind(self) -> WindField:
         """The wind field of the draw."""
@@ -121,42 +154,61 @@ def draw_microbursts(
     x_threshold_m: float,
     prior: MicroburstPrior | None = None,
 ) -> list[MicroburstDraw]:
-    """``n`` seeded draws for an approach from ``x_start_m`` to ``x_threshold_m``."""
+    """``n`` seeded draws for an approach from ``x_start_m`` to ``x_threshold_m``
+    (draws ``0 .. n-1`` of :func:`microburst_draw`)."""
     if not (isinstance(n, int) and n >= 1):
         raise ValueError(f"draws = {n!r}: must be an integer >= 1")
+    return [microburst_draw(i, seed, x_start_m, x_threshold_m, prior) for i in range(n)]
+
+
+def microburst_draw(
+    index: int,
+    seed: int,
+    x_start_m: float,
+    x_threshold_m: float,
+    prior: MicroburstPrior | None = None,
+) -> MicroburstDraw:
+    """Draw ``index`` of ``seed``, from its own generator ``default_rng([seed, index])``."""
+    if not (isinstance(index, int) and index >= 0):
+        raise ValueError(f"draw index = {index!r}: must be an integer >= 0")
     if not (isinstance(seed, int) and seed >= 0):
         raise ValueError(f"seed = {seed!r}: must be an integer >= 0")
     if not x_threshold_m > x_start_m:
         raise ValueError(f"threshold {x_threshold_m!r} m must lie after the start {x_start_m!r} m")
     p = prior or MicroburstPrior()
-    out = []
-    for i in range(n):
-        rng = np.random.default_rng([seed, i])
-        family = FAMILIES[int(rng.integers(0, 2))]
-        dV = _lognormal(rng, p.dV_median, p.dV_spread, p.dV_range)
-        a, b = p.core_fraction
-        core = x_start_m + float(rng.uniform(a, b)) * (x_threshold_m - x_start_m)
-        if family == "microburst":
-            D = _lognormal(
-                rng, p.peak_distance_median, p.peak_distance_spread, p.peak_distance_range
-            )
-            XL = 3.0 * D
-            params = {"KW": 0.5 * dV, "X1": core - 0.5 * XL, "XL": XL}
-        else:
-            width = _lognormal(
-                rng, p.downdraft_width_median, p.downdraft_width_spread, p.downdraft_width_range
-            )
-            z_peak = _lognormal(rng, p.z_peak_median, p.z_peak_spread, p.z_peak_range)
-            zs = z_peak / _OB_ZPEAK_PER_ZSTAR
-            params = {
-                "u_max": 0.5 * dV,
-                "R": 0.5 * width,
-                "zstar": zs,
-                "eps": zs * _OB_EPS_RATIO,
-                "x_core": core,
-            }
-        out.append(MicroburstDraw(i, family, dV, params))
-    return out
+    rng = np.random.default_rng([seed, index])
+    family = FAMILIES[int(rng.integers(0, 2))]
+    dV = _lognormal(rng, p.dV_median, p.dV_spread, p.dV_range)
+    a, b = p.core_fraction
+    core = x_start_m + float(rng.uniform(a, b)) * (x_threshold_m - x_start_m)
+    # the severe tail: its own generator, so that the other draws stay those of the
+    # JAWS-tied distributions alone
+    tail = np.random.default_rng([seed, index, 1])
+    severe = bool(tail.uniform() < p.severe_fraction)
+    if severe:
+        dV = float(tail.uniform(*p.severe_dV_range))
+    if family == "microburst":
+        D = _lognormal(rng, p.peak_distance_median, p.peak_distance_spread, p.peak_distance_range)
+        if severe:
+            D = float(tail.uniform(*p.severe_peak_distance_range))
+        XL = 3.0 * D
+        params = {"KW": 0.5 * dV, "X1": core - 0.5 * XL, "XL": XL}
+    else:
+        width = _lognormal(
+            rng, p.downdraft_width_median, p.downdraft_width_spread, p.downdraft_width_range
+        )
+        if severe:
+            width = float(tail.uniform(*p.severe_downdraft_width_range))
+        z_peak = _lognormal(rng, p.z_peak_median, p.z_peak_spread, p.z_peak_range)
+        zs = z_peak / _OB_ZPEAK_PER_ZSTAR
+        params = {
+            "u_max": 0.5 * dV,
+            "R": 0.5 * width,
+            "zstar": zs,
+            "eps": zs * _OB_EPS_RATIO,
+            "x_core": core,
+        }
+    return MicroburstDraw(index, family, dV, params, severe)
 
 
 #: The Oseguera-Bowles shape of the draws: the model's default (zstar 200 m, eps 30 m),
