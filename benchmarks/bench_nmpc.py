@@ -3,6 +3,7 @@
 Run::
 
     python benchmarks/bench_nmpc.py [--winds 0 1] [--mode hold|extrapolate]
+        [--solvers ipopt rti]
 
 For each wind scale, one JSBSim flight from the trimmed approach to 15 s past the
 threshold with the NMPC law (``ocp.guidance.nmpc``, default settings: 20 s horizon, 20
@@ -24,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from ocp.guidance.flight import approach_start
-from ocp.guidance.nmpc import NMPC, NMPCSettings, fly_nmpc
+from ocp.guidance.nmpc import NMPC, NMPC_SOLVERS, NMPCSettings, fly_nmpc
 from ocp.model.dynamics import LongitudinalDynamics
 from ocp.scenario import load_scenario
 
@@ -36,15 +37,26 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     ap.add_argument("--winds", type=float, nargs="+", default=[0.0, 1.0])
     ap.add_argument("--mode", choices=("hold", "extrapolate"), default="hold")
+    ap.add_argument(
+        "--solvers",
+        nargs="+",
+        choices=NMPC_SOLVERS,
+        default=["ipopt"],
+        help="ipopt: capped warm IPOPT solves; rti: one SQP step (OSQP) per sample",
+    )
     args = ap.parse_args()
     sc = load_scenario()
     ac = sc.aircraft()
     start = approach_start(sc.approach, LongitudinalDynamics(ac))
-    nmpc = NMPC(ac, start.reference, NMPCSettings(wind_mode=args.mode))
+    nmpcs = {
+        s: NMPC(ac, start.reference, NMPCSettings(wind_mode=args.mode, solver=s))
+        for s in args.solvers
+    }
+    nmpc = next(iter(nmpcs.values()))
     print(f"machine: {cpu_model()}; NLP build {nmpc.build_s:.1f} s (JIT cached after the first)")
     ref = start.reference
     p0 = np.concatenate([start.plan.states[0], [ref.delta_e0_rad, ref.throttle0], [0.0] * 4])
-    p0 = np.append(p0, start.plan.states[0][0])
+    p0 = np.append(p0, start.plan.states[0][0])  # x_ref
     cold = []
     for _ in range(5):
         t0 = time.perf_counter()
@@ -52,10 +64,10 @@ def main() -> None:
         cold.append(1e3 * (time.perf_counter() - t0))
     print(f"anchor: cold solve from the trim, median of 5: {statistics.median(cold):.1f} ms")
     print(
-        f"{'wind':>5} {'mode':12}{'solves':>7}{'median_ms':>10}{'p95_ms':>8}{'max_ms':>8}"
-        f"{'iters':>6}{'fallbacks':>10}{'late':>6}  outcome"
+        f"{'wind':>5} {'solver':7}{'mode':12}{'solves':>7}{'median_ms':>10}{'p95_ms':>8}"
+        f"{'max_ms':>8}{'iters':>6}{'fallbacks':>10}{'late':>6}  outcome"
     )
-    for ws in args.winds:
+    for ws, (solver, nmpc) in ((w, item) for w in args.winds for item in nmpcs.items()):
         f = fly_nmpc(nmpc, start, sc.wind(), wind_scale=ws)
         law, o = f.law, f.outcome
         ms = np.asarray(law.solve_ms)
@@ -65,7 +77,7 @@ def main() -> None:
             else ("stabilized" if o.stabilized else "arrived, not stabilized")
         )
         print(
-            f"{ws:5.2f} {args.mode:12}{ms.size:7d}{np.median(ms):10.1f}"
+            f"{ws:5.2f} {solver:7}{args.mode:12}{ms.size:7d}{np.median(ms):10.1f}"
             f"{np.percentile(ms, 95):8.1f}{ms.max():8.0f}{np.median(law.iterations):6.0f}"
             f"{law.fallbacks:10d}{law.late:6d}  {what}",
             flush=True,

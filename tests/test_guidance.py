@@ -279,10 +279,8 @@ def test_draws_are_seeded_and_extending_keeps_the_earlier_ones() -> None:
 
 
 def test_draw_statistics_follow_the_prior() -> None:
-    from ocp.guidance.draws import draw_microbursts
+    from ocp.guidance.draws import MicroburstPrior, draw_microbursts
     from ocp.model.wind_models import RADIAL_PEAK_S
-
-    from ocp.guidance.draws import MicroburstPrior
 
     every = draw_microbursts(2000, 0, 0.0, X_THR)
     severe = [d for d in every if d.severe]
@@ -427,8 +425,9 @@ def test_controller_wind_holds_or_extrapolates_along_track() -> None:
 
 @pytest.mark.slow
 def test_nmpc_lands_through_the_default_microburst(start) -> None:
-    """Measured (docs/guidance.md): no crash, stabilized at the threshold, lowest height
-    21.6 m (altitude guidance: 0.7 m); one solve per 0.1 s sample, few fallbacks."""
+    """Measured (docs/guidance.md): no crash, stabilized at the threshold 1.8 m above
+    the glide path's 15 m, lowest height 16.7 m (altitude guidance: 0.7 m); one solve
+    per 0.1 s sample, few fallbacks."""
     from ocp.guidance.flight import flight_duration_s
     from ocp.guidance.nmpc import NMPC, NMPCSettings, fly_nmpc
 
@@ -437,8 +436,55 @@ def test_nmpc_lands_through_the_default_microburst(start) -> None:
     f = fly_nmpc(nmpc, st, sc.wind())
     o, law = f.outcome, f.law
     assert not o.crashed and o.reached_threshold and o.stabilized
-    assert o.h_margin_m > 10.0
+    assert o.h_margin_m > 10.0 and abs(o.threshold["h_m"] - 15.0) < 4.0
     assert len(law.solve_ms) == pytest.approx(flight_duration_s(st) / 0.1, abs=2)
     assert law.fallbacks < 0.05 * len(law.solve_ms)
     assert sum(law.statuses.values()) == law.fallbacks
     assert np.median(law.iterations) <= 5  # warm starts: a few iterations per sample
+
+
+def _nmpc_params(st, Wx0: float = 0.0) -> np.ndarray:
+    ref = st.reference
+    x0 = st.plan.states[0]
+    return np.concatenate([x0, [ref.delta_e0_rad, ref.throttle0], [Wx0, 0.0, 0.0, 0.0, x0[0]]])
+
+
+def test_nmpc_speed_reference_adds_the_estimated_headwind(start) -> None:
+    """``ground_speed_reference``: the plan's airspeed rises by the estimated headwind
+    (V_ref - Wx0); without it the plan holds V_ref; a tailwind lowers it by 5 kt at most."""
+    from ocp.guidance.nmpc import NMPC, NMPCSettings
+
+    st, sc = start
+    ac, ref = sc.aircraft(), st.reference
+    V_end = {}
+    for flag in (True, False):
+        nmpc = NMPC(ac, ref, NMPCSettings(ground_speed_reference=flag))
+        for Wx0 in (-8.0, 8.0):
+            res = nmpc.solve(_nmpc_params(st, Wx0), None)
+            assert res.success, res.status
+            xe = res.x_nodes[-1]  # vx, vh ground speed at the horizon's end, in the held wind
+            V_end[flag, Wx0] = math.hypot(xe[2] - Wx0, xe[3])
+    assert V_end[True, -8.0] == pytest.approx(V_REF + 8.0, abs=1.0)
+    assert V_end[False, -8.0] == pytest.approx(V_REF, abs=1.0)
+    assert V_end[True, 8.0] == pytest.approx(V_REF - 5.0 * 1852.0 / 3600.0, abs=1.0)
+    with pytest.raises(ValueError, match="solver"):
+        NMPCSettings(solver="acados")
+
+
+def test_one_sqp_step_moves_the_plan_to_the_new_measured_state(start) -> None:
+    """The real-time iteration (one SQP step, OSQP): from the converged plan of one state,
+    one step for a state 5 m higher is a usable plan from the new state (the old plan
+    starts 5 m off)."""
+    from ocp.guidance.nmpc import NMPC, USABLE_VIOLATION, NMPCSettings
+
+    st, sc = start
+    nmpc = NMPC(sc.aircraft(), st.reference, NMPCSettings(solver="rti"))
+    p0 = _nmpc_params(st)
+    base = nmpc.solve(p0, None)
+    p1 = p0.copy()
+    p1[1] += 5.0
+    stale = nmpc.nlp.result_of(base.z, p1, base.lam_x, base.lam_g, "stale")
+    assert stale.max_violation > 1.0
+    step = nmpc.solve(p1, base)  # solver "rti": one SQP step
+    assert step.iterations == 1 and step.max_violation < USABLE_VIOLATION
+    assert step.x_nodes[0, 1] == pytest.approx(p1[1], abs=0.05)

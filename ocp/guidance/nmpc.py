@@ -10,14 +10,20 @@ position, size or strength).  The estimate enters as NLP parameters of a
 track from its rate (``"extrapolate"``: ``dW/dx = (dW/dt) / vx``, saturating softly
 after ``reach``).  Cost (per second, scaled)::
 
-    ((h - h_cmd(x)) / 5 m)^2 + 0.5 ((vh - vh_path) / 1 m/s)^2 + ((V - V_ref) / 2 m/s)^2
+    ((h - h_cmd(x)) / 5 m)^2 + 0.5 ((vh - vh_path) / 1 m/s)^2 + ((V - V_cmd) / 2 m/s)^2
       + 10 (rate_delta_e / 0.05 rad/s)^2 + 0.1 (rate_throttle / 0.5 1/s)^2
       + 1e3 (softplus_0.01(alpha - alpha_max) / 0.01 rad)^2
 
-``h_cmd`` is the glide path, never below the threshold height (a smooth maximum of
-width 1 m); alpha above the aircraft's approach limit is penalized (a hard bound would
-make the NLP infeasible from a measured state already beyond it); the airspeed in
-[30, 150] m/s, the elevator and throttle within their ranges and rate limits.  Solved by
+``h_cmd`` is the glide path (a smooth maximum of width 1 m with ``path_floor_m`` = 0:
+with the classic laws' 15 m floor the 20 s preview flared before the threshold and
+crossed it 6.6 m high in still air).  ``V_cmd = V_ref + max(-Wx0, -5 kt)``: the approach
+speed plus the estimated headwind, the energy reserve the ground-speed law keeps
+(Zhao and Bryson), never below V_ref - 5 kt in a tailwind (``ground_speed_reference``;
+with ``V_cmd = V_ref`` the controller bled the headwind's airspeed and stalled in the
+tailwind of the 1.5x default microburst).  Alpha above the aircraft's approach limit is
+penalized (a hard bound would make the NLP infeasible from a measured state already
+beyond it); the airspeed in [30, 150] m/s, the elevator and throttle within their
+ranges and rate limits.  Solved by
 IPOPT (Hermite-Simpson, ``intervals`` = 20, at most ``max_iter`` = 25 iterations; a
 capped result with constraint violation below 1e-2 counts as a plan), warm-started
 (primal and dual) from the latest iterate, converged or not (warm-starting from the
@@ -43,7 +49,7 @@ from ocp.config import tunable
 from ocp.guidance.estimator import ESTIMATOR_MODES, WindEstimator
 from ocp.guidance.flight import ApproachStart, Flight, flight_duration_s
 from ocp.guidance.laws import ApproachReference
-from ocp.guidance.outcome import THRESHOLD_CROSSING_HEIGHT_M, assess_flight
+from ocp.guidance.outcome import assess_flight
 from ocp.model import symbolic as sym
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import OUTPUT_NAMES, LongitudinalDynamics
@@ -54,13 +60,21 @@ from ocp.solver.options import SolverOptions
 from ocp.solver.problem import Bounds, OptimalControlProblem
 from ocp.validate.replay import Measurement, ReplayOptions, replay
 
-__all__ = ["ControllerWind", "NMPC", "NMPCLaw", "NMPCSettings", "fly_nmpc"]
+__all__ = ["ControllerWind", "NMPC", "NMPCLaw", "NMPCSettings", "NMPC_SOLVERS", "fly_nmpc"]
 
-#: The controller wind's parameters, in the order of the NLP parameter vector.
 #: A capped (not converged) solve counts as a plan below this constraint violation.
 USABLE_VIOLATION = 1e-2
+#: How each sample's NLP is solved (``NMPCSettings.solver``).
+NMPC_SOLVERS = ("ipopt", "rti")
 #: The controller wind's parameters, in the order of the NLP parameter vector.
 WIND_PARAMS = ("Wx0", "Wh0", "dWx_dx", "dWh_dx", "x_ref")
+
+
+def _softplus(z: Any) -> Any:
+    """``log(1 + exp(z))`` without overflow: ``max(z, 0) + log1p(exp(-|z|))`` (the plain
+    form gives an infinite value and a NaN derivative for z above 709, which a full SQP
+    step can reach)."""
+    return ca.fmax(z, 0.0) + ca.log1p(ca.exp(-ca.fabs(z)))
 
 
 @dataclass(frozen=True)
@@ -105,6 +119,19 @@ class NMPCSettings:
         converge within it (and is not nearly feasible) keeps the previous plan.
     jit
         Compile the per-point model (as the landing OCP does).
+    solver
+        ``"ipopt"``: a full solve per sample, capped at ``max_iter`` IPOPT iterations;
+        ``"rti"``: a real-time iteration, one SQP step (CasADi ``sqpmethod``, QP by
+        OSQP) per sample from the latest iterate (the first sample is solved by IPOPT
+        from the trim).
+    ground_speed_reference
+        Airspeed reference ``V_ref - Wx0`` (the approach speed plus the estimated
+        headwind, as the ground-speed law holds), never below ``V_ref -
+        tailwind_speed_margin_mps`` (5 kt); ``False``: ``V_ref``.
+    path_floor_m
+        The commanded height follows the glide path down to this height, m (a smooth
+        maximum of width 1 m).  At 15 m (the classic laws' floor) the 20 s preview made
+        the controller flare before the threshold and cross it 6.6 m high in still air.
     """
 
     horizon_s: float = 20.0
@@ -114,10 +141,16 @@ class NMPCSettings:
     budget_ms: float = 100.0
     max_iter: int = 25
     jit: bool = True
+    solver: str = "ipopt"
+    path_floor_m: float = 0.0
+    ground_speed_reference: bool = True
+    tailwind_speed_margin_mps: float = 5.0 * 1852.0 / 3600.0
 
     def __post_init__(self) -> None:
         if self.wind_mode not in ESTIMATOR_MODES:
             raise ValueError(f"wind_mode = {self.wind_mode!r}: allowed {ESTIMATOR_MODES}")
+        if self.solver not in NMPC_SOLVERS:
+            raise ValueError(f"NMPCSettings.solver = {self.solver!r}: allowed {NMPC_SOLVERS}")
         for name, lo in (("horizon_s", 1.0), ("sample_s", 0.01), ("budget_ms", 1.0)):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= lo):
@@ -159,15 +192,22 @@ class NMPC:
         alpha, V = y[OUTPUT_NAMES.index("alpha")], y[OUTPUT_NAMES.index("V")]
         tg = math.tan(ref.glide_slope_rad)
         h_gp = ref.h0 - (x[0] - ref.x0) * tg
-        tch = THRESHOLD_CROSSING_HEIGHT_M
-        h_cmd = tch + ca.log1p(ca.exp(h_gp - tch))  # smooth max(h_gp, 15 m), width 1 m
+        # airspeed reference: with ``ground_speed_reference`` the approach speed plus the
+        # estimated headwind (the ground-speed law's energy reserve), never below
+        # V_ref - 5 kt in a tailwind; else the approach speed
+        Wx0 = p[9 + WIND_PARAMS.index("Wx0")]
+        V_cmd = ref.V_ref_mps
+        if s.ground_speed_reference:
+            V_cmd = ref.V_ref_mps + ca.fmax(-Wx0, -s.tailwind_speed_margin_mps)
+        floor = s.path_floor_m
+        h_cmd = floor + _softplus(h_gp - floor)  # smooth max(h_gp, floor), width 1 m
         # alpha above the approach limit is penalized, not forbidden: a measured state
         # already beyond it must not make the NLP infeasible
-        excess = 0.01 * ca.log1p(ca.exp((alpha - lim.alpha_max_rad) / 0.01))
+        excess = 0.01 * _softplus((alpha - lim.alpha_max_rad) / 0.01)
         cost = (
             ((x[1] - h_cmd) / 5.0) ** 2
             + 0.5 * (x[3] + x[2] * tg) ** 2
-            + ((V - ref.V_ref_mps) / 2.0) ** 2
+            + ((V - V_cmd) / 2.0) ** 2
             + 10.0 * (r[0] / 0.05) ** 2
             + 0.1 * (r[1] / 0.5) ** 2
             + 1e3 * (excess / 0.01) ** 2
@@ -190,15 +230,23 @@ class NMPC:
             boundary=ca.Function("b", [x0, xf, u0, uf, v, p], [x0 - p[:9]]),
             boundary_bounds=Bounds.of(0.0, 0.0, 9, "start"),
             objective_scale=100.0,
-            param_names=(*(f"x0_{i}" for i in range(7)), "delta_e0", "throttle0", *WIND_PARAMS),
+            param_names=(
+                *(f"x0_{i}" for i in range(7)),
+                "delta_e0",
+                "throttle0",
+                *WIND_PARAMS,
+            ),
             path_names=("airspeed",),
         )
 
     def solve(self, params: np.ndarray, guess: NLPResult | None) -> NLPResult:
-        """One solve: cold (constant guess at the start) or warm from ``guess``."""
+        """One sample's solve: cold by IPOPT (constant guess at the start) without
+        ``guess``; else warm from it, by IPOPT or one SQP step (``settings.solver``)."""
         if guess is None:
             g = Guess(np.array([0.0]), params[:9][None, :], np.zeros((1, 2)), np.zeros(0))
             return self.nlp.solve(params, g)
+        if self.settings.solver == "rti":
+            return self.nlp.solve_sqp(params, guess, 1, qpsol="osqp")
         return self.nlp.solve(params, guess, warm_start=True)
 
 
