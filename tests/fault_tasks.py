@@ -56,3 +56,13 @@ def faulty(spec: ProblemSpec, task: EvalTask) -> EvalResult:
         None,
         {"pid": os.getpid()},
     )
+
+
+def faulty_flight(spec, task):  # noqa: ANN001, ANN201 - GuidanceSpec, FlightTask
+    """A guided flight (:func:`moo.guidance_flights.fly_task`) whose method ``"exit"``
+    kills its worker instead."""
+    from moo.guidance_flights import fly_task
+
+    if task.method == "exit":
+        os._exit(3)
+    return fly_task(spec, task)

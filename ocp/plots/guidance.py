@@ -18,7 +18,7 @@ import numpy as np
 
 from ocp.plots.trajectories import new_figure, save_figure
 
-__all__ = ["plot_guided_flights"]
+__all__ = ["plot_crash_probability", "plot_guided_flights"]
 
 
 def plot_guided_flights(
@@ -78,5 +78,50 @@ def plot_guided_flights(
         ax.grid(alpha=0.3)
     if title:
         ax_h.set_title(title)
+    save_figure(fig, path)
+    return fig
+
+
+def plot_crash_probability(
+    methods: Mapping[str, Mapping[str, Any]], path: str | Path, title: str = ""
+):
+    """Bar chart of each method's probability of crash with its 95 % bootstrap interval
+    (error bars) and Wilson interval (thin caps), and of a stabilized arrival, from
+    ``{method: summary}`` (:func:`moo.studies.guidance.summarize_records`'s
+    ``"methods"``).  Methods without flights are left out.  Returns the Figure."""
+    names = [m for m, s in methods.items() if s.get("flights")]
+    if not names:
+        raise ValueError("plot_crash_probability needs at least one method with flights")
+    fig = new_figure(10.0, 4.8)
+    ax = fig.subplots()
+    y = np.arange(len(names))
+    p = np.array([methods[m]["p_crash"] for m in names])
+    ci = np.array([methods[m]["p_crash_ci"] for m in names])
+    wil = np.array([methods[m].get("p_crash_wilson", methods[m]["p_crash_ci"]) for m in names])
+    stab = np.array([methods[m]["p_stabilized"] for m in names])
+    ax.barh(y - 0.2, p, 0.4, color="C3", label="P(crash), 95 % bootstrap interval")
+    ax.errorbar(p, y - 0.2, xerr=[p - ci[:, 0], ci[:, 1] - p], fmt="none", ecolor="k", capsize=4)
+    ax.errorbar(
+        p,
+        y - 0.2,
+        xerr=[p - wil[:, 0], wil[:, 1] - p],
+        fmt="none",
+        ecolor="0.5",
+        capsize=2,
+        lw=0.8,
+        label="Wilson interval",
+    )
+    ax.barh(y + 0.2, stab, 0.4, color="C2", alpha=0.7, label="P(stabilized arrival)")
+    for yi, pi, n in zip(y, p, names, strict=True):
+        ax.text(min(pi, 1.0) + 0.01, yi - 0.2, f"{pi:.2f}", va="center", fontsize=8)
+        ax.text(1.005, yi, f"n={methods[n]['flights']}", va="center", fontsize=7, color="0.4")
+    ax.set_yticks(y, names)
+    ax.invert_yaxis()
+    ax.set_xlim(0.0, 1.08)
+    ax.set_xlabel("probability over the draws")
+    ax.grid(axis="x", alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    if title:
+        ax.set_title(title)
     save_figure(fig, path)
     return fig

@@ -1,0 +1,377 @@
+"""The units of work of the guidance Monte Carlo (:mod:`moo.studies.guidance`): the
+methods, what a worker needs (:class:`GuidanceSpec`), one flight to fly
+(:class:`FlightTask`) and how it ended (:class:`FlightRecord`), the worker's task
+function :func:`fly_task`, and the per-method statistics of the records.
+
+Workers rebuild the draw from ``(seed, index)`` (:func:`ocp.guidance.draws.microburst_draw`,
+its own generator), build the aircraft, the trimmed start and (for ``nmpc``) the NLP
+once per process, and return a :class:`FlightRecord`; a flight that raises is recorded
+as failed with the reason (:func:`failed_flight`, also what the executors record for a
+lost worker).  Results never depend on which worker flew what.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import time
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import asdict, dataclass, field, fields
+from typing import Any
+
+import numpy as np
+
+from ocp.config import ConfigError
+from ocp.guidance.draws import MicroburstDraw, MicroburstPrior, microburst_draw
+from ocp.guidance.flight import (
+    ApproachStart,
+    Flight,
+    approach_start,
+    fly_law,
+    fly_plan,
+    horizon_objectives,
+)
+from ocp.guidance.laws import CLASSIC_LAWS
+from ocp.guidance.nmpc import NMPC, NMPCSettings, fly_nmpc
+from ocp.guidance.statistics import summarize
+from ocp.model.dynamics import LongitudinalDynamics
+from ocp.model.trajectory import Trajectory
+from ocp.scenario import Scenario, scenario_from_dict
+
+__all__ = [
+    "METHODS",
+    "PLAN_METHODS",
+    "FLIGHTS_FILE",
+    "FlightRecord",
+    "FlightTask",
+    "GuidanceSpec",
+    "PlanArrays",
+    "failed_flight",
+    "flight_key",
+    "fly_task",
+    "parse_methods",
+    "summarize_records",
+]
+
+#: The methods of the comparison (issue 14), in the order of the reports.
+METHODS = (
+    "nmpc",
+    "open-loop-optimal",
+    "robust-plan",
+    "constant-pitch",
+    "max-alpha",
+    "altitude-guidance",
+    "ground-speed",
+    "no-reaction",
+)
+#: The methods that fly a plan made before the flights.
+PLAN_METHODS = ("open-loop-optimal", "robust-plan")
+#: The flight records of a run folder, one JSON line each.
+FLIGHTS_FILE = "flights.jsonl"
+
+
+def parse_methods(text: str | Sequence[str] | None) -> tuple[str, ...]:
+    """``"nmpc,ground-speed"`` (or a sequence) as method names in :data:`METHODS` order;
+    ``None`` or ``"all"``: all eight.  Unknown or no names: ``ConfigError`` naming them."""
+    if text is None or text == "all":
+        return METHODS
+    names = [n.strip() for n in (text.split(",") if isinstance(text, str) else text)]
+    names = [n for n in names if n]
+    if not names:
+        raise ConfigError(f"--methods {text!r}: no method given; allowed {', '.join(METHODS)}")
+    unknown = [n for n in names if n not in METHODS]
+    if unknown:
+        raise ConfigError(
+            f"--methods: unknown method {', '.join(map(repr, unknown))}; allowed "
+            f"{', '.join(METHODS)}"
+        )
+    return tuple(m for m in METHODS if m in names)
+
+
+# ---------------------------------------------------------------------------- the tasks
+@dataclass(frozen=True)
+class PlanArrays:
+    """A plan's trajectory as plain arrays (picklable, storable in ``plans.npz``)."""
+
+    t: np.ndarray
+    states: np.ndarray
+    controls: np.ndarray
+    outputs: np.ndarray
+    label: str
+
+    @classmethod
+    def of(cls, traj: Trajectory) -> PlanArrays:
+        return cls(np.asarray(traj.t), traj.states, traj.controls, traj.outputs, str(traj.label))
+
+    def trajectory(self) -> Trajectory:
+        return Trajectory(self.t, self.states, self.controls, self.outputs, self.label)
+
+    def digest(self) -> str:
+        h = hashlib.sha1()
+        for a in (self.t, self.states, self.controls):
+            h.update(np.ascontiguousarray(a, float).tobytes())
+        return h.hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class GuidanceSpec:
+    """What a worker needs to fly any task of a run (picklable; ``key`` names it)."""
+
+    scenario_doc: Mapping[str, Any]
+    scenario_source: str
+    seed: int
+    prior: MicroburstPrior = field(default_factory=MicroburstPrior)
+    nmpc: NMPCSettings = field(default_factory=NMPCSettings)
+    plans: Mapping[str, PlanArrays] = field(default_factory=dict)
+    margin_s: float = 15.0
+
+    @property
+    def key(self) -> str:
+        blob = json.dumps(
+            [
+                self.scenario_doc,
+                self.scenario_source,
+                self.seed,
+                asdict(self.prior),
+                asdict(self.nmpc),
+                {k: v.digest() for k, v in sorted(self.plans.items())},
+                self.margin_s,
+            ],
+            sort_keys=True,
+            default=str,
+        )
+        return hashlib.sha1(blob.encode()).hexdigest()[:16]
+
+    def scenario(self) -> Scenario:
+        return scenario_from_dict(self.scenario_doc, source=self.scenario_source)
+
+
+@dataclass(frozen=True)
+class FlightTask:
+    """One flight: draw ``draw`` (0-based) flown by ``method``."""
+
+    draw: int
+    method: str
+
+    @property
+    def key(self) -> str:
+        return flight_key(self.draw, self.method)
+
+
+def flight_key(draw: int, method: str) -> str:
+    return f"{draw:05d}/{method}"
+
+
+@dataclass(frozen=True)
+class FlightRecord:
+    """How one flight ended (one line of ``flights.jsonl``).
+
+    ``status`` is ``"ok"`` for a flight flown to its end (crashed or not), else the
+    reason it could not be flown (an error, a lost worker).  ``J`` and ``acc_max``
+    (m/s^2) are over the optimizer's horizon (:func:`horizon_objectives`); heights in m,
+    speeds in m/s; a crashed flight's J and acc_max are those up to the crash (the
+    statistics count a crash as infinitely bad).  ``nmpc``: the NMPC law's ``solve_ms``
+    (every solve), ``fallbacks``, ``late``, ``iterations_median``; ``triggered_at_s``: a
+    classic law's windshear detection time."""
+
+    key: str
+    draw: int
+    method: str
+    status: str
+    crashed: bool = False
+    crash_reason: str = ""
+    stabilized: bool = False
+    reached_threshold: bool = False
+    h_margin_m: float = math.nan
+    threshold_h_m: float = math.nan
+    threshold_V_mps: float = math.nan
+    J: float = math.nan
+    acc_max: float = math.nan
+    time_s: float = 0.0
+    triggered_at_s: float | None = None
+    nmpc: dict[str, Any] | None = None
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    def to_json(self) -> dict[str, Any]:
+        return {f.name: _finite_or_none(getattr(self, f.name)) for f in fields(self)}
+
+    @classmethod
+    def from_json(cls, d: Mapping[str, Any]) -> FlightRecord:
+        names = {f.name for f in fields(cls)}
+        kw = {k: v for k, v in d.items() if k in names}
+        for k in ("h_margin_m", "threshold_h_m", "threshold_V_mps", "J", "acc_max"):
+            kw[k] = math.nan if kw.get(k) is None else float(kw[k])
+        return cls(**kw)
+
+
+def _finite_or_none(v: Any) -> Any:
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    return v
+
+
+def failed_flight(task: FlightTask, status: str, time_s: float = 0.0, **extra: Any) -> FlightRecord:
+    """A flight that could not be flown, with its reason (first line, 200 characters)."""
+    reason = (status.splitlines() or [""])[0][:200]
+    return FlightRecord(task.key, task.draw, task.method, reason or "failed", time_s=time_s)
+
+
+# ---------------------------------------------------------------------------- the worker
+class FlightContext:
+    """Per process and spec: the scenario's aircraft, the trimmed start, the plans and
+    (built on first use) the NMPC."""
+
+    def __init__(self, spec: GuidanceSpec) -> None:
+        self.spec = spec
+        self.scenario = spec.scenario()
+        self.aircraft = self.scenario.aircraft()
+        self.start: ApproachStart = approach_start(
+            self.scenario.approach, LongitudinalDynamics(self.aircraft)
+        )
+        self.plans = {k: v.trajectory() for k, v in spec.plans.items()}
+        self._nmpc: NMPC | None = None
+
+    def nmpc(self) -> NMPC:
+        if self._nmpc is None:
+            self._nmpc = NMPC(self.aircraft, self.start.reference, self.spec.nmpc)
+        return self._nmpc
+
+    def draw(self, index: int) -> MicroburstDraw:
+        ap = self.scenario.approach
+        return microburst_draw(
+            index, self.spec.seed, ap.x0, self.start.x_threshold_m, self.spec.prior
+        )
+
+    def fly(self, method: str, wind: Any) -> Flight:
+        st, margin = self.start, self.spec.margin_s
+        if method in CLASSIC_LAWS:
+            return fly_law(method, st, wind, margin_s=margin)
+        if method in PLAN_METHODS:
+            if method not in self.plans:
+                raise ValueError(f"no plan for {method!r} in this run")
+            return fly_plan(self.plans[method], st, wind, margin_s=margin)
+        if method == "nmpc":
+            return fly_nmpc(self.nmpc(), st, wind, margin_s=margin)
+        raise ValueError(f"unknown method {method!r}; allowed {', '.join(METHODS)}")
+
+
+_CONTEXTS: dict[str, FlightContext] = {}
+
+
+def flight_context(spec: GuidanceSpec) -> FlightContext:
+    ctx = _CONTEXTS.get(spec.key)
+    if ctx is None:
+        _CONTEXTS.clear()  # one run at a time per process
+        ctx = _CONTEXTS[spec.key] = FlightContext(spec)
+    return ctx
+
+
+def record_of(task: FlightTask, flight: Flight, ctx: FlightContext, time_s: float) -> FlightRecord:
+    """The record of a flown flight."""
+    o, sc = flight.outcome, ctx.scenario
+    horizon = sc.approach.duration
+    if o.crashed:  # what JSBSim does after a crash is no flight: up to the crash only
+        horizon = min(horizon, o.crash_t_s - float(flight.trajectory.t[0]))
+    ob = horizon_objectives(
+        flight.trajectory, sc.objective, horizon, ctx.start.reference.delta_e0_rad
+    )
+    law = flight.law
+    nmpc = None
+    if hasattr(law, "solve_ms"):
+        nmpc = {
+            "solve_ms": [round(float(v), 3) for v in law.solve_ms],
+            "fallbacks": int(law.fallbacks),
+            "late": int(law.late),
+            "iterations_median": float(np.median(law.iterations)) if law.iterations else 0.0,
+        }
+    trig = getattr(law, "triggered_at_s", None)
+    return FlightRecord(
+        task.key,
+        task.draw,
+        task.method,
+        "ok",
+        bool(o.crashed),
+        o.crash_reason,
+        bool(o.stabilized),
+        bool(o.reached_threshold),
+        float(o.h_margin_m),
+        float(o.threshold["h_m"]),
+        float(o.threshold["V_mps"]),
+        float(ob.J),
+        float(ob.acc_max),
+        time_s,
+        None if trig is None else float(trig),
+        nmpc,
+    )
+
+
+def fly_task(spec: GuidanceSpec, task: FlightTask) -> FlightRecord:
+    """Fly one task (the executors' task function); errors become failed records."""
+    t0 = time.perf_counter()
+    try:
+        ctx = flight_context(spec)
+        wind = ctx.draw(task.draw).wind()
+        flight = ctx.fly(task.method, wind)
+        return record_of(task, flight, ctx, time.perf_counter() - t0)
+    except Exception as exc:  # noqa: BLE001 - a flight that cannot be flown is a result
+        return failed_flight(task, f"error: {type(exc).__name__}: {exc}", time.perf_counter() - t0)
+
+
+# ---------------------------------------------------------------------------- statistics
+def summarize_records(
+    records: Iterable[FlightRecord], methods: Sequence[str], draws: int
+) -> dict[str, Any]:
+    """Per method, over the draws ``0 .. draws-1`` flown: ``p_crash`` (bootstrap and
+    Wilson intervals), ``p_stabilized``, ``J_median``, ``acc_max_median`` (a crash
+    counts as infinitely bad: ``null`` when at least half crashed), ``h_margin_p5_m``,
+    ``flights``, ``failed``; NMPC solve times over all its solves; the draws that crashed
+    every method flown on them (``lethal_draws``)."""
+    by_method: dict[str, list[FlightRecord]] = {m: [] for m in methods}
+    failed: dict[str, int] = {m: 0 for m in methods}
+    for r in records:
+        if r.method in by_method and r.draw < draws:
+            if r.ok:
+                by_method[r.method].append(r)
+            else:
+                failed[r.method] += 1
+    out: dict[str, Any] = {}
+    for m in methods:
+        rs = sorted(by_method[m], key=lambda r: r.draw)
+        if not rs:
+            out[m] = {"flights": 0, "failed": failed[m]}
+            continue
+        s = summarize(rs, J=[r.J for r in rs], acc_max=[r.acc_max for r in rs])
+        s = {k: _finite_or_none(v) for k, v in s.items()}
+        s["flights"] = s.pop("draws")
+        s["failed"] = failed[m]
+        out[m] = s
+    solves = [v for r in by_method.get("nmpc", []) for v in (r.nmpc or {}).get("solve_ms", [])]
+    ms = np.asarray(solves, float)
+    nmpc_ms = (
+        {
+            "median": float(np.median(ms)),
+            "p95": float(np.percentile(ms, 95)),
+            "max": float(ms.max()),
+            "solves": int(ms.size),
+        }
+        if ms.size
+        else {"median": None, "p95": None, "max": None, "solves": 0}
+    )
+    fallbacks = sum(int((r.nmpc or {}).get("fallbacks", 0)) for r in by_method.get("nmpc", []))
+    late = sum(int((r.nmpc or {}).get("late", 0)) for r in by_method.get("nmpc", []))
+    crashed: dict[int, list[bool]] = {}
+    for m in methods:
+        for r in by_method[m]:
+            crashed.setdefault(r.draw, []).append(r.crashed)
+    lethal = sorted(d for d, c in crashed.items() if len(c) == len(methods) and all(c))
+    return {
+        "methods": out,
+        "nmpc_solve_ms": nmpc_ms,
+        "nmpc_fallbacks": fallbacks,
+        "nmpc_late": late,
+        "lethal_draws": lethal,
+    }
