@@ -23,7 +23,6 @@ at ``t = 0`` is taken two steps (1/60 s) later, past the integrator's start-up j
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import xml.etree.ElementTree as ET
 from collections.abc import Callable
@@ -568,7 +567,10 @@ def replay(
         # stop when the flight has left the physical: far below ground, or a diverged
         # state (after a crash JSBSim's ground reactions can throw the aircraft about
         # and produce NaN, which no law can act on)
-        if not (meas.h > -50.0 and all(map(math.isfinite, dataclasses.astuple(meas)))):
+        finite = math.isfinite(
+            meas.x + meas.h + meas.vx + meas.vh + meas.theta + meas.q + meas.V + meas.alpha
+        )  # a sum is NaN or infinite when any term is (0.6 us; dataclasses.astuple: 18 us)
+        if not (meas.h > -50.0 and finite):
             break
     sim_time = fdm.get_sim_time()
     w1 = fdm["inertia/weight-lbs"] * LB
