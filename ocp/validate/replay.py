@@ -564,12 +564,11 @@ def replay(
         x += 0.5 * (vx_prev + vx_new) * opts.dt
         vx_prev = vx_new
         meas = read(t, x, k % opts.output_every == 0 or k == n_steps)
-        # stop when the flight has left the physical: far below ground, or a diverged
-        # state (after a crash JSBSim's ground reactions can throw the aircraft about
-        # and produce NaN, which no law can act on)
+        # stop far below ground or once the state diverged (after a crash JSBSim's ground
+        # reactions can give NaN); a sum is not finite when any term is not (0.6 us)
         finite = math.isfinite(
             meas.x + meas.h + meas.vx + meas.vh + meas.theta + meas.q + meas.V + meas.alpha
-        )  # a sum is NaN or infinite when any term is (0.6 us; dataclasses.astuple: 18 us)
+        )
         if not (meas.h > -50.0 and finite):
             break
     sim_time = fdm.get_sim_time()
