@@ -72,10 +72,41 @@ def test_parameters_that_cannot_be_symbolic_and_bad_names_are_refused(ac) -> Non
     assert ob.n_p == 3
 
 
-def test_the_landing_ocp_refuses_parametric_dynamics_for_now(ac) -> None:
-    from ocp.landing.problem import LandingOCP
+def test_the_landing_ocp_with_wind_parameters_solves_each_wind_of_the_family(ac) -> None:
+    """One NLP with KW, X1, XL as parameters gives, for each parameter value, the optimum
+    of the NLP built for that wind (same entry, mesh and options) and re-simulates in
+    it as that NLP's optimum does; the default values are the model's."""
+    from ocp.landing.problem import PARAM_NAMES, LandingOCP, LandingOptions
+    from ocp.landing.solution import make_solution, resimulate
     from ocp.model.objectives import ObjectiveSpec
+    from ocp.model.trim import trim_glide
+    from ocp.solver.collocation import HermiteSimpson
+    from ocp.solver.nlp import SolverOptions
 
-    para = LongitudinalDynamics(ac, KWMicroburst(), wind_params=("KW",))
-    with pytest.raises(ValueError, match="wind_scale only"):
-        LandingOCP(para, ObjectiveSpec())
+    opts = LandingOptions(duration=40.0)
+    sx = SolverOptions(symbolic="SX")
+    base = KWMicroburst(KW=15.0, X1=1000.0, XL=3000.0)
+    para_dyn = LongitudinalDynamics(ac, base, wind_params=("KW", "X1", "XL"))
+    para = LandingOCP(para_dyn, ObjectiveSpec(), opts, HermiteSimpson(20), sx)
+    assert para.param_names == (*PARAM_NAMES, "KW", "X1", "XL")
+    tr = trim_glide(LongitudinalDynamics(ac), 72.0, -0.0524, 300.0)
+    x0 = np.array(tr.state, float)
+    for values in ({}, {"KW": 10.0, "X1": 500.0}, {"KW": 20.0, "XL": 2500.0}):
+        wind = KWMicroburst(**{"KW": 15.0, "X1": 1000.0, "XL": 3000.0, **values})
+        baked = LandingOCP(
+            LongitudinalDynamics(ac, wind), ObjectiveSpec(), opts, HermiteSimpson(20), sx
+        )
+        pb = baked.params(x0, tr.control[0], tr.control[1])
+        pp = para.params(x0, tr.control[0], tr.control[1], wind_values=values)
+        np.testing.assert_array_equal(pp[: len(PARAM_NAMES)], pb)
+        np.testing.assert_array_equal(para.dynamics_params(pp)[1:], [wind.KW, wind.X1, wind.XL])
+        rb, rp = baked.solve(pb), para.solve(pp)
+        assert rb.success and rp.success, (rb.status, rp.status)
+        assert rp.objective == pytest.approx(rb.objective, rel=1e-4)  # IPOPT tol 1e-7
+        np.testing.assert_allclose(rp.x_nodes, rb.x_nodes, rtol=1e-3, atol=1e-3)
+        # re-simulated in its own wind: the same discretization error as the baked NLP's
+        check = resimulate(para, make_solution(para, rp))
+        ref = resimulate(baked, make_solution(baked, rb))
+        assert check.max_dh_m == pytest.approx(ref.max_dh_m, abs=0.02), values
+    with pytest.raises(ValueError, match="not among wind_params"):
+        para.params(x0, tr.control[0], tr.control[1], wind_values={"h_top": 100.0})

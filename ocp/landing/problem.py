@@ -55,6 +55,7 @@ distance to a point (free final time).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -219,11 +220,9 @@ class LandingOCP:
         """The problem, the integrands reported separately (J's running cost) and the
         terminal part of J."""
         dyn, opt, spec = self.dyn, self.options, self.objective
-        if dyn.n_p != 1:
-            raise ValueError(
-                f"LandingOCP takes dynamics parametrized by wind_scale only; got wind_params "
-                f"{dyn.wind_params} (wind parameters are not in its parameter vector yet)"
-            )
+        clash = sorted(set(dyn.wind_params) & set(PARAM_NAMES))
+        if clash:
+            raise ValueError(f"wind parameters {clash} clash with the landing OCP's {PARAM_NAMES}")
         lim = dyn.aircraft.limits
         if opt.free_design and spec.reference_angle is None:
             raise ValueError(
@@ -232,13 +231,15 @@ class LandingOCP:
             )
         xa = ca.SX.sym("xa", 9)
         r = ca.SX.sym("rates", 2)
-        p = ca.SX.sym("p", len(PARAM_NAMES))
-        P = {n: p[i] for i, n in enumerate(PARAM_NAMES)}
+        names = self.param_names
+        p = ca.SX.sym("p", len(names))
+        P = {n: p[i] for i, n in enumerate(names)}
+        pd = ca.vertcat(P["wind_scale"], *(P[n] for n in dyn.wind_params))  # the dynamics' p
         x, u = xa[:7], xa[7:9]
-        f_aug = ca.vertcat(dyn.f(x, u, P["wind_scale"]), r)
+        f_aug = ca.vertcat(dyn.f(x, u, pd), r)
         dynamics = ca.Function("f_aug", [xa, r, p], [f_aug], ["x", "u", "p"], ["xdot"])
 
-        y = dyn.outputs(x, u, P["wind_scale"])
+        y = dyn.outputs(x, u, pd)
         idx = {n: i for i, n in enumerate(OUTPUT_NAMES)}
         alpha, V, mach = y[idx["alpha"]], y[idx["V"]], y[idx["mach"]]
         acc2 = y[idx["acc_x"]] ** 2 + y[idx["acc_z"]] ** 2
@@ -290,7 +291,7 @@ class LandingOCP:
             [w * phi / P["J_ref"] + (1 - w) * a_max / P["acc_ref"] + 1e-6 * a_max],
         )
         u0s, ufs = ca.SX.sym("u0", 2), ca.SX.sym("uf", 2)
-        init, b_names = self._initial_constraints(x0s, D, P)
+        init, b_names = self._initial_constraints(x0s, D, P, pd)
         b_lo, b_hi = [0.0] * len(init), [0.0] * len(init)
         # a_max <= eps (the epsilon-constraint), as a boundary-type constraint on v.
         init.append(a_max - P["eps"])
@@ -348,7 +349,7 @@ class LandingOCP:
             state_names=AUG_STATE_NAMES,
             control_names=RATE_NAMES,
             static_names=tuple(n_v_names),
-            param_names=PARAM_NAMES,
+            param_names=names,
             path_names=("alpha", "airspeed", "mach", "acc <= a_max", "acc <= eps"),
             boundary_names=tuple(b_names),
             interior_names=("gate alpha", "gate theta", "gate delta_e"),
@@ -356,10 +357,11 @@ class LandingOCP:
         return problem, integrals, terminal_J
 
     def _initial_constraints(
-        self, x0s: ca.SX, D: list[ca.SX], P: dict[str, ca.SX]
+        self, x0s: ca.SX, D: list[ca.SX], P: dict[str, ca.SX], pd: ca.SX
     ) -> tuple[list[ca.SX], list[str]]:
         """Equality constraints (= 0) on the augmented initial state ``x0s`` (9) of the
-        entry mode, given the design ``D`` (4 expressions) and the parameters ``P``."""
+        entry mode, given the design ``D`` (4 expressions), the parameters ``P`` and the
+        dynamics' parameter vector ``pd``."""
         opt, dyn = self.options, self.dyn
         if opt.entry == "paper" and not opt.free_design:
             init = [x0s[i] - P[f"{n}0"] for i, n in enumerate(STATE_NAMES)]
@@ -370,11 +372,7 @@ class LandingOCP:
         # ocp.model.dynamics.state_from_paper_variables).
         V0 = D[1] * atmosphere.speed_of_sound(P["h0"])
         gamma0 = D[2] - D[0] if opt.entry == "paper" else P["entry_gamma"]
-        if dyn.wind is None:
-            Wx, Wh = 0.0, 0.0
-        else:
-            Wx, Wh = dyn.wind.wind(P["x0"], P["h0"])
-            Wx, Wh = Wx * P["wind_scale"], Wh * P["wind_scale"]
+        Wx, Wh = dyn.wind_fn(P["x0"], P["h0"], pd)  # scaled, with its parameters
         init = [
             x0s[0] - P["x0"],
             x0s[1] - P["h0"],
@@ -388,7 +386,7 @@ class LandingOCP:
             names += ["initial theta", "initial power", "initial delta_e", "initial throttle"]
             return init, names
         # Trimmed entry: steady at t = 0 (no acceleration, pitch or spool rate).
-        xdot0 = dyn.f(x0s[:7], x0s[7:9], P["wind_scale"])
+        xdot0 = dyn.f(x0s[:7], x0s[7:9], pd)
         init += [xdot0[2] / dyn.g0, xdot0[3] / dyn.g0, xdot0[5], xdot0[6]]
         names += ["trimmed entry acc_x", "trimmed entry acc_z", "trimmed entry q_dot"]
         names += ["trimmed entry spool"]
@@ -408,6 +406,7 @@ class LandingOCP:
         design: tuple[float, float, float, float] | None = None,
         acc_scale: float = 1.0,
         entry_gamma: float | None = None,
+        wind_values: Mapping[str, float] | None = None,
     ) -> np.ndarray:
         """The NLP parameter vector for one solve (see the module docstring).
 
@@ -415,6 +414,8 @@ class LandingOCP:
         from ``x0`` and ``delta_e0`` (alpha, Mach and theta of the state).  ``acc_scale`` in
         (0, 1] backs the acceleration bounds off.  ``entry_gamma`` (rad) is the path angle
         of a trimmed entry; ``None``: the air-relative path angle of ``x0``.
+        ``wind_values``: values of the dynamics' ``wind_params`` (appended after
+        :data:`PARAM_NAMES`; default the wind model's own).
         """
         if not 0.0 <= w <= 1.0:
             raise ValueError(f"weight w = {w!r} outside [0, 1]")
@@ -428,7 +429,8 @@ class LandingOCP:
         V0 = float(np.hypot(x0[2], x0[3]))  # ground speed; alpha from attitude below
         if V0 <= 0:
             raise ValueError("initial velocity must be non-zero")
-        _, out = self.dyn.evaluate(x0, np.array([delta_e0, throttle0]), wind_scale)
+        pdyn = self.dyn.param_vector(wind_scale, **dict(wind_values or {}))
+        _, out = self.dyn.evaluate(x0, np.array([delta_e0, throttle0]), params=pdyn)
         if design is None:
             design = (float(out["alpha"]), float(out["mach"]), float(x0[4]), float(delta_e0))
         a0 = self.objective.angle(design[0])
@@ -447,8 +449,23 @@ class LandingOCP:
                 ],
                 np.asarray(design, dtype=float),
                 [acc_scale, float(out["gamma"]) if entry_gamma is None else entry_gamma],
+                pdyn[1:],
             ]
         )
+
+    @property
+    def param_names(self) -> tuple[str, ...]:
+        """Names of the NLP parameters: :data:`PARAM_NAMES`, then the dynamics'
+        ``wind_params`` (e.g. ``KW``, ``X1``, ``XL``: one NLP for a family of winds)."""
+        return PARAM_NAMES + tuple(self.dyn.wind_params)
+
+    def dynamics_params(self, params: np.ndarray) -> np.ndarray:
+        """The dynamics' parameter vector ``[wind_scale, *wind_params]`` inside the NLP
+        parameters ``params`` (for re-simulating and evaluating a solution)."""
+        p = np.asarray(params, dtype=float).ravel()
+        if p.size != len(self.param_names):
+            raise ValueError(f"params has {p.size} entries, expected {len(self.param_names)}")
+        return np.concatenate([[p[PARAM_NAMES.index("wind_scale")]], p[len(PARAM_NAMES) :]])
 
     def default_guess(self, params: np.ndarray) -> Guess:
         """Straight flight along the initial velocity at the initial attitude and controls.

@@ -13,6 +13,7 @@ bounds" is answered in one place.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -133,6 +134,7 @@ class LandingSetup:
         acc_scale: float = 1.0,
         J_ref: float | None = None,
         acc_ref: float | None = None,
+        wind_values: Mapping[str, float] | None = None,
     ) -> np.ndarray:
         """NLP parameters for one solve.
 
@@ -153,6 +155,9 @@ class LandingSetup:
         J_ref, acc_ref
             Normalizations of J (-) and acc_max (m/s^2) in the weighted objective;
             ``None``: the scenario's ``[ocp]`` values.
+        wind_values
+            Values of the OCP's wind parameters (``build_landing_ocp(wind_params=...)``;
+            default the scenario's).
         """
         trim = self.flight.trim
         if weight is None and eps is None:
@@ -182,6 +187,7 @@ class LandingSetup:
             design=tuple(float(d) for d in design),  # type: ignore[arg-type]
             acc_scale=acc_scale,
             entry_gamma=-self.flight.scenario.approach.glide_slope,
+            wind_values=wind_values,
         )
 
     def solve(self, params: np.ndarray | None = None) -> LandingSolution:
@@ -198,6 +204,7 @@ def build_landing_ocp(
     flight: FlightSetup | None = None,
     config: OCPConfig | None = None,
     transcription: Transcription | None = None,
+    wind_params: tuple[str, ...] = (),
 ) -> LandingSetup:
     """The scenario's landing OCP, built once.
 
@@ -211,10 +218,17 @@ def build_landing_ocp(
         Overrides the scenario's ``[ocp]``/``[solver]`` tables.
     transcription
         Overrides the configured transcription and mesh.
+    wind_params
+        Parameters of the scenario's wind model that become NLP parameters (one NLP for
+        the family of winds, e.g. ``("KW", "X1", "XL")``; values per solve through
+        :meth:`LandingSetup.params` ``wind_values``).  The trim stays the scenario's.
     """
     flight = flight_setup(scenario) if flight is None else flight
     cfg = ocp_config(scenario) if config is None else config
     tr = transcription or make_transcription(cfg.transcription, cfg.intervals, cfg.degree)
     options = with_aero_box(cfg.options, flight.aircraft)
-    ocp = LandingOCP(flight.dyn, scenario.objective, options, tr, cfg.solver)
+    dyn = flight.dyn
+    if wind_params:
+        dyn = LongitudinalDynamics(flight.aircraft, flight.wind, wind_params=tuple(wind_params))
+    ocp = LandingOCP(dyn, scenario.objective, options, tr, cfg.solver)
     return LandingSetup(flight, cfg, ocp)

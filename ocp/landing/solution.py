@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ocp.landing.problem import PARAM_NAMES, LandingOCP
+from ocp.landing.problem import LandingOCP
 from ocp.model.dynamics import OUTPUT_NAMES
 from ocp.model.simulate import ControlHistory, Simulator
 from ocp.model.trajectory import Trajectory
@@ -81,8 +81,7 @@ def make_solution(ocp: LandingOCP, result: NLPResult) -> LandingSolution:
     X = result.x_points
     t = result.t_points
     states, controls = X[:, :7], X[:, 7:9]
-    ws = float(result.params[PARAM_NAMES.index("wind_scale")])
-    _, out = ocp.dyn.evaluate(states, controls, ws)
+    _, out = ocp.dyn.evaluate(states, controls, params=ocp.dynamics_params(result.params))
     Y = np.column_stack([out[k] for k in OUTPUT_NAMES])
     traj = Trajectory(t=t, states=states, controls=controls, outputs=Y, label="optimal")
     J = result.integrals.get("J_integral", np.nan) + float(
@@ -136,9 +135,9 @@ def resimulate(ocp: LandingOCP, sol: LandingSolution, sim: Simulator | None = No
     """Fly the optimal control history with CVODES and compare at the constraint points."""
     res = sol.result
     sim = sim or Simulator(ocp.dyn)
-    ws = float(res.params[PARAM_NAMES.index("wind_scale")])
+    pdyn = ocp.dynamics_params(res.params)
     t = sol.trajectory.t
-    traj = sim.run(res.x_nodes[0, :7], t, control_history(res), wind_scale=ws, label="re-simulated")
+    traj = sim.run(res.x_nodes[0, :7], t, control_history(res), label="re-simulated", params=pdyn)
     n = len(traj)
     dh = np.abs(traj["h"] - sol.trajectory["h"][:n])
     dV = np.abs(traj["V"] - sol.trajectory["V"][:n])
@@ -177,9 +176,9 @@ def acceleration_check(
     between the collocation points with the OCP's acc_max."""
     res = sol.result
     sim = sim or Simulator(ocp.dyn)
-    ws = float(res.params[PARAM_NAMES.index("wind_scale")])
+    pdyn = ocp.dynamics_params(res.params)
     t = np.arange(0.0, float(sol.trajectory.t[-1]) + 0.5 * dt, dt)
-    traj = sim.run(res.x_nodes[0, :7], t, control_history(res), wind_scale=ws)
+    traj = sim.run(res.x_nodes[0, :7], t, control_history(res), params=pdyn)
     k = int(np.argmax(traj["acc"]))
     fine = float(traj["acc"][k])
     return AccelerationCheck(sol.acc_max, fine, float(traj.t[k]), fine / sol.acc_max - 1.0, dt)

@@ -138,6 +138,8 @@ class LongitudinalDynamics:
         ``casadi.Function('f', [x(7), u(2), p(n_p)], [xdot(7)])``.
     outputs
         ``casadi.Function('y', [x, u, p], [y(len(OUTPUT_NAMES))])``.
+    wind_fn
+        ``casadi.Function('wind', [x, h, p], [Wx, Wh])``: the (scaled) wind, m/s.
     """
 
     aircraft: Aircraft
@@ -147,6 +149,7 @@ class LongitudinalDynamics:
     f: ca.Function = field(init=False, repr=False, compare=False)
     outputs: ca.Function = field(init=False, repr=False, compare=False)
     fy: ca.Function = field(init=False, repr=False, compare=False)
+    wind_fn: ca.Function = field(init=False, repr=False, compare=False)
 
     n_x = len(STATE_NAMES)
     n_u = len(CONTROL_NAMES)
@@ -172,6 +175,16 @@ class LongitudinalDynamics:
         rest = [float(wind_values.get(k, getattr(self.wind, k))) for k in self.wind_params]
         return np.array([float(wind_scale), *rest])
 
+    def checked_params(self, wind_scale: float, params: np.ndarray | None) -> np.ndarray:
+        """``params`` checked for length ``n_p``, or :meth:`param_vector` of
+        ``wind_scale`` when ``None``."""
+        if params is None:
+            return self.param_vector(wind_scale)
+        p = np.asarray(params, dtype=float).ravel()
+        if p.size != self.n_p:
+            raise ValueError(f"params has {p.size} entries, expected {self.n_p} {self.param_names}")
+        return p
+
     def __post_init__(self) -> None:
         object.__setattr__(self, "wind_params", tuple(self.wind_params))
         if self.wind_params and self.wind is None:
@@ -179,6 +192,12 @@ class LongitudinalDynamics:
         if len(set(self.wind_params)) != len(self.wind_params):
             raise ValueError(f"wind_params {self.wind_params}: names repeat")
         xdot, y, (x, u, p) = self._build()
+        Wx, Wh = (y[OUTPUT_NAMES.index(n)] for n in ("Wx", "Wh"))
+        object.__setattr__(
+            self,
+            "wind_fn",
+            ca.Function("wind", [x[0], x[1], p], [Wx, Wh], ["x", "h", "p"], ["Wx", "Wh"]),
+        )
         object.__setattr__(
             self, "f", ca.Function("f", [x, u, p], [xdot], ["x", "u", "p"], ["xdot"])
         )
@@ -327,7 +346,11 @@ class LongitudinalDynamics:
 
     # ------------------------------------------------------------------------------------
     def evaluate(
-        self, x: np.ndarray, u: np.ndarray, wind_scale: float = 1.0
+        self,
+        x: np.ndarray,
+        u: np.ndarray,
+        wind_scale: float = 1.0,
+        params: np.ndarray | None = None,
     ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         """Numeric state derivative and named outputs at one point or many.
 
@@ -339,6 +362,9 @@ class LongitudinalDynamics:
             Control(s), shape (2,) or (n, 2).
         wind_scale
             Wind multiplier.
+        params
+            The whole parameter vector ``p`` (``n_p``; e.g. other wind-parameter values
+            than the model's); overrides ``wind_scale``.
 
         Returns
         -------
@@ -352,7 +378,7 @@ class LongitudinalDynamics:
         single = x.ndim == 1
         X = np.atleast_2d(x)
         U = np.broadcast_to(np.atleast_2d(u), (X.shape[0], self.n_u))
-        P = np.tile(self.param_vector(wind_scale)[:, None], (1, X.shape[0]))
+        P = np.tile(self.checked_params(wind_scale, params)[:, None], (1, X.shape[0]))
         fmap = self.fy.map(X.shape[0])
         xdot, y = fmap(X.T, U.T, P)
         xdot = np.asarray(xdot).T

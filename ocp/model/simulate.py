@@ -108,10 +108,17 @@ class Simulator:
         )
 
     def step(
-        self, x: np.ndarray, u0: np.ndarray, u1: np.ndarray, dt: float, wind_scale: float
+        self,
+        x: np.ndarray,
+        u0: np.ndarray,
+        u1: np.ndarray,
+        dt: float,
+        wind_scale: float,
+        params: np.ndarray | None = None,
     ) -> np.ndarray:
-        """Integrate one interval of length ``dt`` (s) with controls linear from u0 to u1."""
-        par = np.concatenate([u0, u1, [dt], self.dyn.param_vector(wind_scale)])
+        """Integrate one interval of length ``dt`` (s) with controls linear from u0 to u1
+        (``params``: the dynamics' whole ``p``, overriding ``wind_scale``)."""
+        par = np.concatenate([u0, u1, [dt], self.dyn.checked_params(wind_scale, params)])
         return np.asarray(self._integrator(x0=x, p=par)["xf"]).ravel()
 
     def run(
@@ -123,6 +130,7 @@ class Simulator:
         label: str = "",
         stop_altitude: float | None = None,
         stop_at_ground: bool = False,
+        params: np.ndarray | None = None,
     ) -> Trajectory:
         """Simulate from ``x0`` over the output grid ``t``.
 
@@ -148,6 +156,9 @@ class Simulator:
             point, interpolated linearly inside the output interval where ``h`` changes
             sign (its time is then not on ``t``).  Below the ground the model means
             nothing (the microburst's downdraft turns into an updraft there).
+        params
+            The dynamics' whole parameter vector ``p`` (wind-parameter values other than
+            the model's); overrides ``wind_scale``.
         """
         t = np.asarray(t, dtype=float).ravel()
         if t.size < 2 or np.any(np.diff(t) <= 0):
@@ -168,11 +179,11 @@ class Simulator:
                 for a, b in zip(knots[:-1], knots[1:], strict=True):
                     ua = controls(a)
                     ub = controls(b) if controls.kind == "linear" else ua
-                    x = self.step(x, ua, ub, b - a, wind_scale)
+                    x = self.step(x, ua, ub, b - a, wind_scale, params)
             else:
                 uk = np.asarray(controls(ta, x), dtype=float).ravel()
                 us.append(uk)
-                x = self.step(x, uk, uk, tb - ta, wind_scale)
+                x = self.step(x, uk, uk, tb - ta, wind_scale, params)
             if not np.all(np.isfinite(x)):
                 raise FloatingPointError(f"simulation diverged at t = {tb:.3f} s (state {x})")
             if stop_at_ground and x[1] <= 0.0 < xs[-1][1]:
@@ -193,7 +204,7 @@ class Simulator:
             us.append(np.asarray(controls(times[-1], xs[-1]), dtype=float).ravel())
         X = np.array(xs)
         U = np.array(us)
-        _, out = self.dyn.evaluate(X, U, wind_scale)
+        _, out = self.dyn.evaluate(X, U, wind_scale, params)
 
         Y = np.column_stack([out[k] for k in OUTPUT_NAMES])
         return Trajectory(t=times, states=X, controls=U, outputs=Y, label=label)
