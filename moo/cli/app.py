@@ -12,7 +12,7 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from moo.cli import aero, benchmark, guidance, runs, simulate, solve, validate, wind
+from moo.cli import aero, atlas, benchmark, guidance, runs, simulate, solve, validate, wind
 from moo.cli.common import Register, add_common, fail
 
 __all__ = ["main", "build_parser"]
@@ -27,6 +27,7 @@ _EXTENSIONS: list[Register] = [
     benchmark.register,
     validate.register,
     guidance.register,
+    atlas.register,
     runs.register,
 ]
 

@@ -1,0 +1,237 @@
+"""The units of work of the survivability atlas (:mod:`moo.studies.atlas`): what a worker
+needs (:class:`AtlasSpec`), one continuation line of the grid (:class:`AtlasTask`), each
+point's result (:class:`AtlasPoint`) and the worker function :func:`solve_line`.
+
+A task is a whole line of the grid along its first parameter (e.g. KW from weak to
+strong at one (X1, XL)): the worker solves its points in order, each warm-started from
+the last one solved (a failed warm solve is retried once from the default guess), so a
+task's results never depend on which worker ran it or on what ran before.  Workers build
+the landing OCP with the gridded wind parameters as NLP parameters once per process
+(:func:`ocp.landing.recipe.build_landing_ocp` ``wind_params``) and keep it; tasks stream
+through the executors of :mod:`moo.parallel` (no barrier between lines).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields
+from typing import Any
+
+import numpy as np
+
+from ocp.config import ConfigError
+from ocp.landing.recipe import LandingSetup, build_landing_ocp
+from ocp.landing.solution import make_solution
+from ocp.scenario import Scenario, scenario_from_dict
+
+__all__ = [
+    "AtlasLine",
+    "AtlasPoint",
+    "AtlasSpec",
+    "AtlasTask",
+    "failed_line",
+    "parse_objective",
+    "solve_line",
+]
+
+
+def parse_objective(text: str) -> tuple[float, float | None]:
+    """``"J"`` -> (w 1, no bound), ``"acc_max"`` -> (w 0, no bound), ``"eps=VALUE"`` ->
+    (w 1, acceleration bound VALUE m/s^2); anything else: ``ConfigError``."""
+    t = str(text).strip()
+    if t == "J":
+        return 1.0, None
+    if t == "acc_max":
+        return 0.0, None
+    name, eq, val = t.partition("=")
+    if name.strip() == "eps" and eq:
+        try:
+            eps = float(val)
+        except ValueError:
+            eps = math.nan
+        if math.isfinite(eps) and eps > 0.0:
+            return 1.0, eps
+        raise ConfigError(f"--objective {text!r}: eps must be a positive number of m/s^2")
+    raise ConfigError(f"--objective {text!r}: allowed J, acc_max or eps=VALUE (m/s^2)")
+
+
+@dataclass(frozen=True)
+class AtlasSpec:
+    """Everything a worker needs (picklable); ``key`` names it."""
+
+    scenario_doc: Mapping[str, Any]
+    scenario_source: str
+    grid: Mapping[str, tuple[float, ...]]
+    objective: str = "J"
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(self.grid)
+
+    @property
+    def key(self) -> str:
+        blob = json.dumps(
+            [
+                self.scenario_doc,
+                self.scenario_source,
+                {k: list(v) for k, v in self.grid.items()},
+                list(self.grid),
+                self.objective,
+            ],
+            sort_keys=True,
+            default=str,
+        )
+        return hashlib.sha1(blob.encode()).hexdigest()[:16]
+
+    def scenario(self) -> Scenario:
+        return scenario_from_dict(self.scenario_doc, source=self.scenario_source)
+
+    def values(self, index: tuple[int, ...]) -> dict[str, float]:
+        return {n: float(self.grid[n][i]) for n, i in zip(self.names, index, strict=True)}
+
+
+@dataclass(frozen=True)
+class AtlasTask:
+    """One continuation line: grid indices in solving order."""
+
+    line: int
+    indices: tuple[tuple[int, ...], ...]
+
+    @property
+    def key(self) -> str:
+        return f"line{self.line:05d}"
+
+
+@dataclass(frozen=True)
+class AtlasPoint:
+    """One grid point's optimum (SI units: J -, acc_max m/s^2, heights m, speeds m/s).
+
+    ``feasible``: the solver found an approach meeting every constraint;
+    ``h_min_m`` the lowest height, ``V_margin_mps`` the least airspeed above the OCP's
+    lower bound, ``alpha_margin_deg`` the least angle of attack below its limit."""
+
+    index: tuple[int, ...]
+    values: dict[str, float]
+    feasible: bool
+    status: str
+    iterations: int = 0
+    solve_s: float = 0.0
+    warm: bool = False
+    J: float = math.nan
+    acc_max: float = math.nan
+    h_min_m: float = math.nan
+    V_margin_mps: float = math.nan
+    alpha_margin_deg: float = math.nan
+
+    def to_json(self) -> dict[str, Any]:
+        out = {}
+        for f in fields(self):
+            v = getattr(self, f.name)
+            out[f.name] = None if isinstance(v, float) and not math.isfinite(v) else v
+        out["index"] = list(self.index)
+        return out
+
+    @classmethod
+    def from_json(cls, d: Mapping[str, Any]) -> AtlasPoint:
+        kw = dict(d)
+        kw["index"] = tuple(kw["index"])
+        for k in ("J", "acc_max", "h_min_m", "V_margin_mps", "alpha_margin_deg"):
+            kw[k] = math.nan if kw.get(k) is None else float(kw[k])
+        return cls(**kw)
+
+
+@dataclass(frozen=True)
+class AtlasLine:
+    """A task's result: its points, or the reason it could not run (``status``)."""
+
+    key: str
+    line: int
+    status: str
+    points: tuple[AtlasPoint, ...] = ()
+    time_s: float = 0.0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "key": self.key,
+            "line": self.line,
+            "status": self.status,
+            "time_s": self.time_s,
+            "points": [p.to_json() for p in self.points],
+        }
+
+    @classmethod
+    def from_json(cls, d: Mapping[str, Any]) -> AtlasLine:
+        pts = tuple(AtlasPoint.from_json(p) for p in d.get("points", ()))
+        return cls(d["key"], int(d["line"]), d["status"], pts, float(d.get("time_s", 0.0)))
+
+
+def failed_line(task: AtlasTask, status: str, time_s: float = 0.0, **extra: Any) -> AtlasLine:
+    """A line that could not be solved (an error, a lost worker), with its reason."""
+    reason = (status.splitlines() or [""])[0][:200] or "failed"
+    return AtlasLine(task.key, task.line, reason, (), time_s, dict(extra))
+
+
+_SETUPS: dict[str, LandingSetup] = {}
+
+
+def atlas_setup(spec: AtlasSpec) -> LandingSetup:
+    """The landing OCP with the gridded wind parameters, built once per process."""
+    setup = _SETUPS.get(spec.key)
+    if setup is None:
+        _SETUPS.clear()
+        setup = _SETUPS[spec.key] = build_landing_ocp(spec.scenario(), wind_params=spec.names)
+    return setup
+
+
+def _point(setup: LandingSetup, index, values, res, warm: bool) -> AtlasPoint:  # noqa: ANN001
+    if not res.success:
+        return AtlasPoint(index, values, False, res.status, res.iterations, res.solve_s, warm)
+    sol = make_solution(setup.ocp, res)
+    tr, opt = sol.trajectory, setup.ocp.options
+    lim = setup.ocp.dyn.aircraft.limits
+    alpha_hi = min(lim.alpha_max_rad, opt.alpha_box[1])
+    return AtlasPoint(
+        index,
+        values,
+        True,
+        res.status,
+        res.iterations,
+        res.solve_s,
+        warm,
+        float(sol.J),
+        float(sol.acc_max),
+        float(np.min(tr["h"])),
+        float(np.min(tr["V"]) - opt.V_min),
+        float(np.degrees(alpha_hi - np.max(tr["alpha"]))),
+    )
+
+
+def solve_line(spec: AtlasSpec, task: AtlasTask) -> AtlasLine:
+    """Solve a line's points in order with warm continuation (the task function)."""
+    t0 = time.perf_counter()
+    try:
+        setup = atlas_setup(spec)
+        w, eps = parse_objective(spec.objective)
+        points, prev = [], None
+        for index in task.indices:
+            values = spec.values(index)
+            p = setup.params(weight=w, eps=eps, wind_values=values)
+            res = setup.ocp.solve(p, prev) if prev is not None else setup.ocp.solve(p)
+            warm = prev is not None
+            if warm and not res.success:  # continuation lost: once more from the guess
+                res, warm = setup.ocp.solve(p), False
+            points.append(_point(setup, index, values, res, warm))
+            if res.success:
+                prev = res
+        return AtlasLine(task.key, task.line, "ok", tuple(points), time.perf_counter() - t0)
+    except Exception as exc:  # noqa: BLE001 - a line that cannot be solved is a result
+        return failed_line(task, f"error: {type(exc).__name__}: {exc}", time.perf_counter() - t0)

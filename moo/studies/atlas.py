@@ -1,0 +1,265 @@
+"""``landing-opt atlas``: the landing OCP over a grid of microburst parameters, on the
+project's executors, resumable; the survivability boundary from the grid.
+
+A run folder holds ``atlas.json`` (scenario, grid, objective), ``lines.jsonl`` (one
+line of JSON per solved continuation line, appended and flushed as each ends; a torn
+last line is cut on resume and that line solved again), ``summary.json`` (the
+``--json`` object) and ``atlas.png`` (contour maps, :mod:`ocp.plots.atlas`).  Each point
+records whether a feasible approach exists (the solver's status), its optimal J and
+acc_max for the chosen objective, and its altitude, airspeed and angle-of-attack
+margins.  The boundary: for each combination of the other parameters, the largest value
+of the first (continuation) parameter with a feasible approach on the grid
+(``{"X1_m", "XL_m", "KW_max_mps"}`` for a KW/X1/XL grid); ``null`` when none is.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ocp.plots.atlas import plot_atlas
+
+from moo.atlas_tasks import (
+    AtlasLine,
+    AtlasPoint,
+    AtlasSpec,
+    AtlasTask,
+    failed_line,
+    parse_objective,
+    solve_line,
+)
+from moo.parallel import make_executor
+from ocp.config import ConfigError
+from ocp.landing.wind_grid import WindGrid, parse_grid
+from ocp.scenario import Scenario, scenario_from_dict
+
+__all__ = ["AtlasResult", "boundary", "run_atlas"]
+
+RUN_FILE = "atlas.json"
+LINES_FILE = "lines.jsonl"
+_SUFFIX = {"m": "m", "m/s": "mps", "-": ""}
+
+
+def _label(name: str, unit: str, extra: str = "") -> str:
+    suffix = _SUFFIX.get(unit, unit.replace("/", "p"))
+    return "_".join(s for s in (name, extra, suffix) if s)
+
+
+def boundary(grid: WindGrid, points: Iterable[AtlasPoint]) -> list[dict[str, float | None]]:
+    """Per combination of the other parameters, the largest first-parameter value with a
+    feasible approach (``None``: none on the grid)."""
+    best: dict[tuple[int, ...], float | None] = {}
+    for line in grid.lines():
+        best[line[0][1:]] = None
+    for p in points:
+        if p.feasible:
+            rest, v = p.index[1:], p.values[grid.names[0]]
+            if best.get(rest) is None or v > best[rest]:
+                best[rest] = v
+    out = []
+    first = _label(grid.names[0], grid.units[0], "max")
+    for rest, v in best.items():
+        row: dict[str, float | None] = {
+            _label(n, u): float(a[i])
+            for n, u, a, i in zip(grid.names[1:], grid.units[1:], grid.axes[1:], rest, strict=True)
+        }
+        row[first] = v
+        out.append(row)
+    return out
+
+
+@dataclass(frozen=True)
+class AtlasResult:
+    """A finished atlas; ``to_json()`` is the ``--json`` object."""
+
+    run_dir: Path
+    grid: WindGrid
+    points: tuple[AtlasPoint, ...]
+    solves_new: int
+    solve_wall_s: float
+    wall_s: float
+    workers: int
+    failed_lines: int
+    files: tuple[str, ...]
+
+    def to_json(self) -> dict[str, Any]:
+        n = len(self.points)
+        feasible = sum(p.feasible for p in self.points)
+        return {
+            "run_dir": str(self.run_dir),
+            "solves": n,
+            "failed": n - feasible,
+            "wall_s": self.wall_s,
+            "solves_per_s": self.solves_new / self.solve_wall_s if self.solve_wall_s > 0 else None,
+            "workers": self.workers,
+            "survivable_fraction": feasible / n if n else None,
+            "boundary": boundary(self.grid, self.points),
+            "grid": self.grid.to_json(),
+            "points": self.grid.size,
+            "failed_lines": self.failed_lines,
+            "solves_new": self.solves_new,
+            "files": list(self.files),
+        }
+
+
+def read_lines(path: Path) -> dict[str, AtlasLine]:
+    """The solved lines of ``lines.jsonl`` by key; a torn last line is left out."""
+    out: dict[str, AtlasLine] = {}
+    if not path.exists():
+        return out
+    rows = path.read_text().splitlines()
+    for i, row in enumerate(rows, 1):
+        if not row.strip():
+            continue
+        try:
+            line = AtlasLine.from_json(json.loads(row))
+        except (ValueError, TypeError, KeyError) as exc:
+            if i == len(rows):
+                break
+            raise ValueError(f"{path}:{i}: not an atlas line ({exc})") from None
+        out[line.key] = line
+    return out
+
+
+def _end_on_newline(path: Path) -> None:
+    if not path.exists():
+        return
+    data = path.read_bytes()
+    if data and not data.endswith(b"\n"):
+        start = data.rfind(b"\n") + 1
+        try:
+            AtlasLine.from_json(json.loads(data[start:]))
+            with path.open("ab") as fh:
+                fh.write(b"\n")
+        except (ValueError, TypeError, KeyError):
+            with path.open("r+b") as fh:
+                fh.truncate(start)
+
+
+def _grid_of(spec: AtlasSpec, scenario: Scenario) -> WindGrid:
+    text = ",".join(f"{n}={v[0]}:{v[-1]}:{len(v)}" for n, v in spec.grid.items())
+    return parse_grid(text, scenario.wind())
+
+
+def run_atlas(
+    scenario: Scenario | None,
+    out: str | Path,
+    *,
+    grid: str | None = None,
+    objective: str = "J",
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    progress: bool = False,
+) -> AtlasResult:
+    """Solve the landing OCP over ``grid`` (new run) or the rest of the run in ``out``
+    (``resume``).  Bad input raises ``ConfigError`` / ``ValueError`` with one line, before
+    any solve."""
+    t_start = time.perf_counter()
+    out = Path(out)
+    if resume:
+        meta_path = out / RUN_FILE
+        if not meta_path.exists():
+            raise ValueError(f"--resume {out}: no {RUN_FILE} there (not an atlas run)")
+        if grid is not None:
+            raise ConfigError(f"--resume {out}: the run's grid is fixed; do not give --grid")
+        meta = json.loads(meta_path.read_text())
+        scenario = scenario_from_dict(meta["scenario"], source=meta["scenario_source"])
+        spec = AtlasSpec(
+            meta["scenario"],
+            meta["scenario_source"],
+            {k: tuple(v) for k, v in meta["grid"].items()},
+            meta["objective"],
+        )
+        wgrid = _grid_of(spec, scenario)
+    else:
+        if scenario is None or grid is None:
+            raise ValueError("run_atlas: a new run needs a scenario and a grid")
+        parse_objective(objective)
+        wgrid = parse_grid(grid, scenario.wind())
+        if out.exists() and (not out.is_dir() or any(out.iterdir())):
+            raise ValueError(
+                f"--out {out}: not an empty folder; continue an atlas with --resume {out} "
+                "or choose another folder"
+            )
+        spec = AtlasSpec(
+            dict(scenario.raw),
+            str(scenario.source),
+            {n: tuple(float(v) for v in a) for n, a in zip(wgrid.names, wgrid.axes, strict=True)},
+            objective,
+        )
+        out.mkdir(parents=True, exist_ok=True)
+        meta = {
+            "kind": "atlas",
+            "scenario": spec.scenario_doc,
+            "scenario_source": spec.scenario_source,
+            "grid": {k: list(v) for k, v in spec.grid.items()},
+            "objective": objective,
+        }
+        (out / RUN_FILE).write_text(json.dumps(meta, indent=2, default=str) + "\n")
+    path = out / LINES_FILE
+    done = read_lines(path)
+    _end_on_newline(path)
+    tasks = [
+        AtlasTask(i, tuple(line))
+        for i, line in enumerate(wgrid.lines())
+        if f"line{i:05d}" not in done
+    ]
+    executor = make_executor(workers, scheduler)
+    bar = None
+    if progress and tasks:
+        from tqdm import tqdm
+
+        bar = tqdm(
+            total=wgrid.size,
+            initial=wgrid.size - sum(len(t.indices) for t in tasks),
+            file=sys.stderr,
+            unit="solve",
+            desc="atlas",
+            dynamic_ncols=True,
+        )
+    new, t_solve = 0, time.perf_counter()
+    try:
+        with path.open("a") as fh:
+            for res in executor.run(spec, tasks, solve_line, failed_line):  # type: ignore[arg-type]
+                fh.write(json.dumps(res.to_json()) + "\n")
+                fh.flush()
+                os.fsync(fh.fileno())
+                done[res.key] = res
+                new += len(res.points)
+                if bar is not None:
+                    bar.update(len(res.points) or len(wgrid.lines()[res.line]))
+                    bar.set_postfix(
+                        infeasible=sum(not p.feasible for r in done.values() for p in r.points)
+                    )
+    finally:
+        if bar is not None:
+            bar.close()
+        executor.close()
+    solve_wall = time.perf_counter() - t_solve
+    points = tuple(p for r in sorted(done.values(), key=lambda r: r.line) for p in r.points)
+    failed_lines = sum(not r.ok for r in done.values())
+    fig = out / "atlas.png"
+    files = [str(path), str(out / "summary.json")]
+    if any(p.feasible for p in points):
+        plot_atlas(wgrid, points, fig, title=f"objective {spec.objective}")
+        files.append(str(fig))
+    result = AtlasResult(
+        out,
+        wgrid,
+        points,
+        new,
+        solve_wall if tasks else 0.0,
+        time.perf_counter() - t_start,
+        executor.n_workers,
+        failed_lines,
+        tuple(files),
+    )
+    (out / "summary.json").write_text(json.dumps(result.to_json(), indent=2) + "\n")
+    return result

@@ -1,0 +1,146 @@
+"""The survivability atlas: the grid syntax and its errors, the boundary, a small atlas
+of the tiny scenario (physics: a stronger burst never helps; a strong one leaves no
+feasible approach), resume after a kill, the same points on a process pool, and the
+command line's bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import TINY
+
+from moo.atlas_tasks import AtlasPoint, parse_objective
+from moo.studies.atlas import boundary
+from ocp.config import ConfigError
+from ocp.landing.wind_grid import parse_grid
+from ocp.model.wind_models import KWMicroburst, OsegueraBowles
+
+GRID = "KW=5:45:3,X1=300:900:2"
+
+
+def test_grid_syntax_and_its_errors_name_the_part() -> None:
+    g = parse_grid("KW=5:25:9,X1=0:3000:7,XL=1000:6000:6", KWMicroburst())
+    assert g.names == ("KW", "X1", "XL") and g.shape == (9, 7, 6) and g.size == 378
+    assert g.units == ("m/s", "m", "m")
+    np.testing.assert_allclose(g.axes[0], np.linspace(5.0, 25.0, 9))
+    lines = g.lines()
+    assert len(lines) == 42 and all(len(ln) == 9 for ln in lines)
+    assert [i[0] for i in lines[0]] == list(range(9))  # along KW, the continuation axis
+    assert parse_grid("u_max=10:10:1", OsegueraBowles()).axes[0].tolist() == [10.0]
+    for text, msg in [
+        ("KW=5:25", "write name=start:stop:count"),
+        ("KV=1:2:3", "'KV' is not a parameter of the 'microburst' wind model; allowed KW"),
+        ("KW=5:25:0", "count 0 must be at least 1"),
+        ("KW=-1:5:3", "KW = -1 outside the model's range [0, 100] m/s"),
+        ("XL=0:100:2", "XL = 0 outside the model's range"),
+        ("KW=a:2:2", "must be numbers"),
+        ("", "empty"),
+        ("KW=1:2:2,KW=1:2:2", "given twice"),
+    ]:
+        with pytest.raises(ConfigError, match=msg.replace("[", r"\[").replace("]", r"\]")):
+            parse_grid(text, KWMicroburst())
+
+
+def test_objectives() -> None:
+    assert parse_objective("J") == (1.0, None)
+    assert parse_objective("acc_max") == (0.0, None)
+    assert parse_objective("eps=2.5") == (1.0, 2.5)
+    for bad in ("eps=-1", "eps=x", "energy"):
+        with pytest.raises(ConfigError, match="--objective"):
+            parse_objective(bad)
+
+
+def test_boundary_is_the_largest_feasible_value_per_line() -> None:
+    g = parse_grid("KW=5:25:3,X1=0:1000:2", KWMicroburst())
+    feas = {(0, 0): True, (1, 0): True, (2, 0): False, (0, 1): False, (1, 1): False, (2, 1): False}
+    pts = [AtlasPoint(i, g.values(i), f, "s") for i, f in feas.items()]
+    assert boundary(g, pts) == [
+        {"X1_m": 0.0, "KW_max_mps": 15.0},
+        {"X1_m": 1000.0, "KW_max_mps": None},
+    ]
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    from ocp.scenario import load_scenario
+
+    path = tmp_path_factory.mktemp("atlas") / "tiny.toml"
+    path.write_text(TINY)
+    return load_scenario(str(path))
+
+
+@pytest.fixture(scope="module")
+def atlas(tiny, tmp_path_factory):
+    from moo.studies.atlas import run_atlas
+
+    out = tmp_path_factory.mktemp("atlas") / "run"
+    return run_atlas(tiny, out, grid=GRID, workers=1)
+
+
+def test_a_small_atlas_finds_the_boundary(atlas) -> None:
+    j = atlas.to_json()
+    for key in ("run_dir", "solves", "failed", "wall_s", "solves_per_s", "workers"):
+        assert key in j
+    assert j["solves"] == 6 and j["workers"] == 1 and j["solves_per_s"] > 0
+    pts = {p.index: p for p in atlas.points}
+    for x1 in (0, 1):
+        weak, mid, strong = (pts[(k, x1)] for k in range(3))
+        assert weak.feasible and mid.feasible and not strong.feasible
+        assert strong.status == "Infeasible_Problem_Detected"
+        assert weak.J < mid.J and weak.h_min_m > mid.h_min_m  # a stronger burst never helps
+        assert min(weak.V_margin_mps, mid.V_margin_mps) >= -1e-6  # the airspeed bound holds
+        assert mid.warm  # continued from the weaker point
+    assert j["boundary"] == [
+        {"X1_m": 300.0, "KW_max_mps": 25.0},
+        {"X1_m": 900.0, "KW_max_mps": 25.0},
+    ]
+    assert j["survivable_fraction"] == pytest.approx(4 / 6)
+    assert (atlas.run_dir / "atlas.png").stat().st_size > 20_000
+
+
+def _same(a, b) -> None:
+    assert [p.index for p in a] == [p.index for p in b]
+    for p, q in zip(a, b, strict=True):
+        assert p.feasible == q.feasible and p.status == q.status
+        if p.feasible:
+            assert p.J == pytest.approx(q.J, rel=1e-9) and p.acc_max == pytest.approx(q.acc_max)
+
+
+def test_a_killed_atlas_resumes_to_the_same_points(atlas, tmp_path) -> None:
+    from moo.studies.atlas import run_atlas
+
+    src = atlas.run_dir
+    rows = (src / "lines.jsonl").read_text().splitlines()
+    for name in ("atlas.json",):
+        (tmp_path / name).write_text((src / name).read_text())
+    (tmp_path / "lines.jsonl").write_text(rows[0] + "\n" + rows[1][:50])  # torn mid-line
+    res = run_atlas(None, tmp_path, resume=True, workers=1)
+    assert res.solves_new == 3
+    _same(res.points, atlas.points)
+    with pytest.raises(ConfigError, match="grid is fixed"):
+        run_atlas(None, tmp_path, grid=GRID, resume=True)
+
+
+@pytest.mark.slow
+def test_a_process_pool_gives_the_same_points(atlas, tiny, tmp_path) -> None:
+    from moo.studies.atlas import run_atlas
+
+    res = run_atlas(tiny, tmp_path / "pool", grid=GRID, workers=2)
+    assert res.workers == 2
+    _same(res.points, atlas.points)
+
+
+def test_bad_atlas_input_is_one_line_and_status_2(tmp_path) -> None:
+    import subprocess
+    import sys
+
+    code = "import sys; from moo.cli.app import main; sys.exit(main(sys.argv[1:]))"
+    for grid, msg in [("KW=5:25", "write name=start:stop:count"), ("KW=1:200:3", "outside")]:
+        p = subprocess.run(
+            [sys.executable, "-c", code, "atlas", "--grid", grid, "--out", str(tmp_path / "r")],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert p.returncode == 2 and msg in p.stderr and len(p.stderr.strip().splitlines()) == 1
+        assert not (tmp_path / "r").exists()
