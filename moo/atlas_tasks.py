@@ -8,7 +8,10 @@ the last one solved (a failed warm solve is retried once from the default guess)
 task's results never depend on which worker ran it or on what ran before.  Workers build
 the landing OCP with the gridded wind parameters as NLP parameters once per process
 (:func:`ocp.landing.recipe.build_landing_ocp` ``wind_params``) and keep it; tasks stream
-through the executors of :mod:`moo.parallel` (no barrier between lines).
+through the executors of :mod:`moo.parallel` (no barrier between lines).  With
+``AtlasSpec.boundary`` a line ends with the boundary NLP (:mod:`ocp.landing.boundary`):
+the largest feasible value of the first parameter at the line's other values, started
+from the line's last (strongest) feasible grid point.
 """
 
 from __future__ import annotations
@@ -23,7 +26,8 @@ from typing import Any
 
 import numpy as np
 
-from ocp.config import ConfigError
+from ocp.config import ConfigError, schema_of
+from ocp.landing.boundary import BoundaryNLP
 from ocp.landing.recipe import LandingSetup, build_landing_ocp
 from ocp.landing.solution import make_solution
 from ocp.scenario import Scenario, scenario_from_dict
@@ -67,6 +71,7 @@ class AtlasSpec:
     scenario_source: str
     grid: Mapping[str, tuple[float, ...]]
     objective: str = "J"
+    boundary: bool = True
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -81,6 +86,7 @@ class AtlasSpec:
                 {k: list(v) for k, v in self.grid.items()},
                 list(self.grid),
                 self.objective,
+                self.boundary,
             ],
             sort_keys=True,
             default=str,
@@ -154,6 +160,7 @@ class AtlasLine:
     points: tuple[AtlasPoint, ...] = ()
     time_s: float = 0.0
     extra: dict[str, Any] = field(default_factory=dict)
+    boundary: dict[str, Any] | None = None
 
     @property
     def ok(self) -> bool:
@@ -166,12 +173,20 @@ class AtlasLine:
             "status": self.status,
             "time_s": self.time_s,
             "points": [p.to_json() for p in self.points],
+            "boundary": self.boundary,
         }
 
     @classmethod
     def from_json(cls, d: Mapping[str, Any]) -> AtlasLine:
         pts = tuple(AtlasPoint.from_json(p) for p in d.get("points", ()))
-        return cls(d["key"], int(d["line"]), d["status"], pts, float(d.get("time_s", 0.0)))
+        return cls(
+            d["key"],
+            int(d["line"]),
+            d["status"],
+            pts,
+            float(d.get("time_s", 0.0)),
+            boundary=d.get("boundary"),
+        )
 
 
 def failed_line(task: AtlasTask, status: str, time_s: float = 0.0, **extra: Any) -> AtlasLine:
@@ -181,6 +196,7 @@ def failed_line(task: AtlasTask, status: str, time_s: float = 0.0, **extra: Any)
 
 
 _SETUPS: dict[str, LandingSetup] = {}
+_BOUNDARIES: dict[str, BoundaryNLP] = {}
 
 
 def atlas_setup(spec: AtlasSpec) -> LandingSetup:
@@ -190,6 +206,45 @@ def atlas_setup(spec: AtlasSpec) -> LandingSetup:
         _SETUPS.clear()
         setup = _SETUPS[spec.key] = build_landing_ocp(spec.scenario(), wind_params=spec.names)
     return setup
+
+
+def atlas_boundary(spec: AtlasSpec, setup: LandingSetup) -> BoundaryNLP:
+    """The boundary NLP of the first gridded parameter, built once per process; bounds
+    the wind model's range of the key, scale the largest grid value (at least 1)."""
+    nlp = _BOUNDARIES.get(spec.key)
+    if nlp is None:
+        _BOUNDARIES.clear()
+        name = spec.names[0]
+        key = schema_of(type(setup.flight.wind))[name]
+        lo, hi = key.si_bounds()
+        axis = np.asarray(spec.grid[name], float)
+        lo = float(axis.min() - 10.0 * max(1.0, np.ptp(axis))) if lo is None else lo
+        hi = float(axis.max() + 10.0 * max(1.0, np.ptp(axis))) if hi is None else hi
+        scale = max(1.0, float(np.max(np.abs(axis))))
+        nlp = _BOUNDARIES[spec.key] = BoundaryNLP(setup.ocp, name, (lo, hi), scale)
+    return nlp
+
+
+def _line_boundary(spec: AtlasSpec, setup: LandingSetup, strongest: Any) -> dict[str, Any]:
+    """The boundary NLP from the line's strongest feasible point, started from its
+    continued solution and from its solution from the default guess (the landing OCP
+    has local optima; each start ends at a local maximum): the larger maximum."""
+    nlp = atlas_boundary(spec, setup)
+    starts = [strongest]
+    cold = setup.ocp.solve(strongest.params)
+    if cold.success:
+        starts.append(cold)
+    results = [nlp.solve(s) for s in starts]
+    ok = [b for b in results if b.success]
+    best = max(ok, key=lambda b: b.value) if ok else results[0]
+    return {
+        "value": best.value if best.success else None,
+        "status": best.status,
+        "iterations": sum(b.iterations for b in results),
+        "solve_s": sum(b.solve_s for b in results),
+        "start": float(strongest.params[setup.ocp.param_names.index(spec.names[0])]),
+        "maxima": [b.value if b.success else None for b in results],
+    }
 
 
 def _point(setup: LandingSetup, index, values, res, warm: bool) -> AtlasPoint:  # noqa: ANN001
@@ -232,6 +287,11 @@ def solve_line(spec: AtlasSpec, task: AtlasTask) -> AtlasLine:
             points.append(_point(setup, index, values, res, warm))
             if res.success:
                 prev = res
-        return AtlasLine(task.key, task.line, "ok", tuple(points), time.perf_counter() - t0)
+        bnd = None
+        if spec.boundary and prev is not None:
+            bnd = _line_boundary(spec, setup, prev)
+        return AtlasLine(
+            task.key, task.line, "ok", tuple(points), time.perf_counter() - t0, boundary=bnd
+        )
     except Exception as exc:  # noqa: BLE001 - a line that cannot be solved is a result
         return failed_line(task, f"error: {type(exc).__name__}: {exc}", time.perf_counter() - t0)

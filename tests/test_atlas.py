@@ -90,12 +90,25 @@ def test_a_small_atlas_finds_the_boundary(atlas) -> None:
         assert weak.J < mid.J and weak.h_min_m > mid.h_min_m  # a stronger burst never helps
         assert min(weak.V_margin_mps, mid.V_margin_mps) >= -1e-6  # the airspeed bound holds
         assert mid.warm  # continued from the weaker point
-    assert j["boundary"] == [
-        {"X1_m": 300.0, "KW_max_mps": 25.0},
-        {"X1_m": 900.0, "KW_max_mps": 25.0},
-    ]
+    # the boundary NLP: between the strongest feasible and the weakest infeasible grid KW
+    assert [b["X1_m"] for b in j["boundary"]] == [300.0, 900.0]
+    for b in j["boundary"]:
+        assert b["KW_max_grid_mps"] == 25.0 and b["status"] == "Solve_Succeeded"
+        assert 25.0 <= b["KW_max_mps"] < 45.0
     assert j["survivable_fraction"] == pytest.approx(4 / 6)
     assert (atlas.run_dir / "atlas.png").stat().st_size > 20_000
+
+
+def test_the_boundary_nlp_maximum_is_a_feasible_approach(atlas, tiny) -> None:
+    """Re-solved as an ordinary landing OCP just below the boundary NLP's KW, the
+    approach exists (the maximum satisfies the landing's constraints)."""
+    from ocp.landing.recipe import build_landing_ocp
+
+    setup = build_landing_ocp(tiny, wind_params=("KW", "X1"))
+    for b in atlas.to_json()["boundary"]:
+        kw = b["KW_max_mps"] * (1.0 - 1e-3)
+        res = setup.ocp.solve(setup.params(weight=1.0, wind_values={"KW": kw, "X1": b["X1_m"]}))
+        assert res.success, (b, res.status)
 
 
 def _same(a, b) -> None:

@@ -42,6 +42,7 @@ def cmd_atlas(args: argparse.Namespace) -> int:
             scheduler=args.scheduler,
             resume=bool(args.resume),
             progress=not args.no_progress,
+            with_boundary=not args.no_boundary,
         )
     except ValueError as exc:
         if type(exc).__name__ == "ConfigError":
@@ -99,5 +100,10 @@ def register(subparsers: Any, common: Common) -> None:
     )
     sp.add_argument("--out", default="runs/atlas", help="run folder (default runs/atlas)")
     sp.add_argument("--resume", metavar="RUN", default=None, help="continue the atlas in RUN")
+    sp.add_argument(
+        "--no-boundary",
+        action="store_true",
+        help="skip the boundary NLP (the boundary is then the grid's)",
+    )
     sp.add_argument("--no-progress", action="store_true", help="no progress bar")
     sp.set_defaults(func=cmd_atlas)

@@ -8,8 +8,11 @@ last line is cut on resume and that line solved again), ``summary.json`` (the
 records whether a feasible approach exists (the solver's status), its optimal J and
 acc_max for the chosen objective, and its altitude, airspeed and angle-of-attack
 margins.  The boundary: for each combination of the other parameters, the largest value
-of the first (continuation) parameter with a feasible approach on the grid
-(``{"X1_m", "XL_m", "KW_max_mps"}`` for a KW/X1/XL grid); ``null`` when none is.
+of the first (continuation) parameter with a feasible approach, computed directly by the
+boundary NLP (:mod:`ocp.landing.boundary`, from the line's strongest feasible grid
+point) and given beside the grid's value (``{"X1_m", "XL_m", "KW_max_mps",
+"KW_max_grid_mps", "status"}`` for a KW/X1/XL grid); without the NLP
+(``with_boundary=False``) the grid's value; ``null`` where there is none.
 """
 
 from __future__ import annotations
@@ -18,12 +21,10 @@ import json
 import os
 import sys
 import time
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
-
-from ocp.plots.atlas import plot_atlas
 
 from moo.atlas_tasks import (
     AtlasLine,
@@ -37,6 +38,7 @@ from moo.atlas_tasks import (
 from moo.parallel import make_executor
 from ocp.config import ConfigError
 from ocp.landing.wind_grid import WindGrid, parse_grid
+from ocp.plots.atlas import plot_atlas
 from ocp.scenario import Scenario, scenario_from_dict
 
 __all__ = ["AtlasResult", "boundary", "run_atlas"]
@@ -51,9 +53,16 @@ def _label(name: str, unit: str, extra: str = "") -> str:
     return "_".join(s for s in (name, extra, suffix) if s)
 
 
-def boundary(grid: WindGrid, points: Iterable[AtlasPoint]) -> list[dict[str, float | None]]:
+def boundary(
+    grid: WindGrid,
+    points: Iterable[AtlasPoint],
+    nlp: Mapping[tuple[int, ...], Mapping[str, Any] | None] | None = None,
+) -> list[dict[str, Any]]:
     """Per combination of the other parameters, the largest first-parameter value with a
-    feasible approach (``None``: none on the grid)."""
+    feasible approach: from the boundary NLP where ``nlp`` (by the other parameters'
+    indices) has it (``None`` where it failed, with its ``status``; the grid's value
+    beside it as ``<name>_max_grid_<unit>``), else from the grid (``None``: no feasible
+    grid point)."""
     best: dict[tuple[int, ...], float | None] = {}
     for line in grid.lines():
         best[line[0][1:]] = None
@@ -69,7 +78,13 @@ def boundary(grid: WindGrid, points: Iterable[AtlasPoint]) -> list[dict[str, flo
             _label(n, u): float(a[i])
             for n, u, a, i in zip(grid.names[1:], grid.units[1:], grid.axes[1:], rest, strict=True)
         }
-        row[first] = v
+        if nlp is None:
+            row[first] = v
+        else:
+            b = nlp.get(rest)
+            row[first] = None if b is None else b.get("value")
+            row[_label(grid.names[0], grid.units[0], "max_grid")] = v
+            row["status"] = "no feasible grid point" if b is None else b.get("status")
         out.append(row)
     return out
 
@@ -81,6 +96,7 @@ class AtlasResult:
     run_dir: Path
     grid: WindGrid
     points: tuple[AtlasPoint, ...]
+    nlp_boundary: dict[tuple[int, ...], dict[str, Any] | None] | None
     solves_new: int
     solve_wall_s: float
     wall_s: float
@@ -99,7 +115,7 @@ class AtlasResult:
             "solves_per_s": self.solves_new / self.solve_wall_s if self.solve_wall_s > 0 else None,
             "workers": self.workers,
             "survivable_fraction": feasible / n if n else None,
-            "boundary": boundary(self.grid, self.points),
+            "boundary": boundary(self.grid, self.points, self.nlp_boundary),
             "grid": self.grid.to_json(),
             "points": self.grid.size,
             "failed_lines": self.failed_lines,
@@ -157,6 +173,7 @@ def run_atlas(
     scheduler: str | None = None,
     resume: bool = False,
     progress: bool = False,
+    with_boundary: bool = True,
 ) -> AtlasResult:
     """Solve the landing OCP over ``grid`` (new run) or the rest of the run in ``out``
     (``resume``).  Bad input raises ``ConfigError`` / ``ValueError`` with one line, before
@@ -176,6 +193,7 @@ def run_atlas(
             meta["scenario_source"],
             {k: tuple(v) for k, v in meta["grid"].items()},
             meta["objective"],
+            bool(meta.get("boundary", True)),
         )
         wgrid = _grid_of(spec, scenario)
     else:
@@ -193,6 +211,7 @@ def run_atlas(
             str(scenario.source),
             {n: tuple(float(v) for v in a) for n, a in zip(wgrid.names, wgrid.axes, strict=True)},
             objective,
+            with_boundary,
         )
         out.mkdir(parents=True, exist_ok=True)
         meta = {
@@ -201,6 +220,7 @@ def run_atlas(
             "scenario_source": spec.scenario_source,
             "grid": {k: list(v) for k, v in spec.grid.items()},
             "objective": objective,
+            "boundary": with_boundary,
         }
         (out / RUN_FILE).write_text(json.dumps(meta, indent=2, default=str) + "\n")
     path = out / LINES_FILE
@@ -244,16 +264,19 @@ def run_atlas(
         executor.close()
     solve_wall = time.perf_counter() - t_solve
     points = tuple(p for r in sorted(done.values(), key=lambda r: r.line) for p in r.points)
+    lines = wgrid.lines()
+    nlp = {lines[r.line][0][1:]: r.boundary for r in done.values()} if spec.boundary else None
     failed_lines = sum(not r.ok for r in done.values())
     fig = out / "atlas.png"
     files = [str(path), str(out / "summary.json")]
     if any(p.feasible for p in points):
-        plot_atlas(wgrid, points, fig, title=f"objective {spec.objective}")
+        plot_atlas(wgrid, points, fig, title=f"objective {spec.objective}", boundary=nlp)
         files.append(str(fig))
     result = AtlasResult(
         out,
         wgrid,
         points,
+        nlp,
         new,
         solve_wall if tasks else 0.0,
         time.perf_counter() - t_start,

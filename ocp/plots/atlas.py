@@ -1,12 +1,13 @@
 """Contour maps of the survivability atlas: each metric over the first two gridded
 parameters (the first, the continuation parameter such as KW, upwards), the others at
-their middle grid value; grid points without a feasible approach hatched and crossed,
-the boundary (the largest feasible first-parameter value) drawn as a curve.  Matplotlib
+their middle grid value; grid points without a feasible approach crossed, the boundary
+(the largest feasible first-parameter value) drawn as curves: from the grid (dashed) and
+from the boundary NLP (solid red).  Matplotlib
 object API (no pyplot state), as the other figures."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -35,9 +36,17 @@ def _slice(grid: Any, points: Sequence[Any]) -> tuple[dict[tuple[int, int], Any]
     return plane, mid
 
 
-def plot_atlas(grid: Any, points: Sequence[Any], path: str | Path, title: str = ""):
+def plot_atlas(
+    grid: Any,
+    points: Sequence[Any],
+    path: str | Path,
+    title: str = "",
+    boundary: Mapping[tuple[int, ...], Mapping[str, Any] | None] | None = None,
+):
     """Write the atlas figure of ``points`` (``moo.atlas_tasks.AtlasPoint``) on ``grid``
-    (``ocp.landing.wind_grid.WindGrid``) to ``path`` (.png or .svg); returns the Figure."""
+    (``ocp.landing.wind_grid.WindGrid``) to ``path`` (.png or .svg), with the boundary
+    NLP's values ``boundary`` (by the other parameters' indices) where given; returns
+    the Figure."""
     if not points:
         raise ValueError("plot_atlas needs at least one point")
     plane, mid = _slice(grid, points)
@@ -73,6 +82,11 @@ def plot_atlas(grid: Any, points: Sequence[Any], path: str | Path, title: str = 
         if x_ax.size > 1:
             top = [y_ax[feas[:, j]].max() if feas[:, j].any() else np.nan for j in range(x_ax.size)]
             ax.plot(x_ax, top, "w--", lw=2, label="boundary (grid)")
+            if boundary is not None:
+                rest = (*mid,)
+                nlp = [((boundary.get((j, *rest)) or {}).get("value")) for j in range(x_ax.size)]
+                nlp = [np.nan if v is None else v for v in nlp]
+                ax.plot(x_ax, nlp, "r-", lw=2, label="boundary (NLP)")
             ax.set_xlabel(f"{grid.names[1]} ({grid.units[1]})")
             ax.set_ylabel(f"{grid.names[0]} ({grid.units[0]})")
         ax.set_title(label, fontsize=9)
