@@ -10,7 +10,7 @@ position, size or strength).  The estimate enters as NLP parameters of a
 track from its rate (``"extrapolate"``: ``dW/dx = (dW/dt) / vx``, saturating softly
 after ``reach``).  Cost (per second, scaled)::
 
-    ((h - h_cmd(x)) / 5 m)^2 + 0.5 ((vh - vh_path) / 1 m/s)^2 + ((V - V_cmd) / 2 m/s)^2
+    ((h - h_cmd(x)) / 1 m)^2 + 0.5 ((vh - vh_path) / 1 m/s)^2 + ((V - V_cmd) / 2 m/s)^2
       + 10 (rate_delta_e / 0.05 rad/s)^2 + 0.1 (rate_throttle / 0.5 1/s)^2
       + 1e3 (softplus_0.01(alpha - alpha_max) / 0.01 rad)^2
 
@@ -128,6 +128,12 @@ class NMPCSettings:
         Airspeed reference ``V_ref - Wx0`` (the approach speed plus the estimated
         headwind, as the ground-speed law holds), never below ``V_ref -
         tailwind_speed_margin_mps`` (5 kt); ``False``: ``V_ref``.
+    height_scale_m
+        Height error that costs as much as 2 m/s of airspeed error, m.  Measured on two
+        Monte Carlo draws (0 and 1 of seed 0) and 1.5x the default microburst (J of
+        the JSBSim flight): 5 m gave J 1365 / 231 on the draws, 2 m 555 / 123 / 16477,
+        1 m 325 / 79 / 9414 (all stabilized): J is mostly the squared distance to the
+        glide path, so the controller must hold the path tightly.
     path_floor_m
         The commanded height follows the glide path down to this height, m (a smooth
         maximum of width 1 m).  At 15 m (the classic laws' floor) the 20 s preview made
@@ -143,6 +149,7 @@ class NMPCSettings:
     jit: bool = True
     solver: str = "ipopt"
     path_floor_m: float = 0.0
+    height_scale_m: float = 1.0
     ground_speed_reference: bool = True
     tailwind_speed_margin_mps: float = 5.0 * 1852.0 / 3600.0
 
@@ -205,7 +212,7 @@ class NMPC:
         # already beyond it must not make the NLP infeasible
         excess = 0.01 * _softplus((alpha - lim.alpha_max_rad) / 0.01)
         cost = (
-            ((x[1] - h_cmd) / 5.0) ** 2
+            ((x[1] - h_cmd) / s.height_scale_m) ** 2
             + 0.5 * (x[3] + x[2] * tg) ** 2
             + ((V - V_cmd) / 2.0) ** 2
             + 10.0 * (r[0] / 0.05) ** 2
