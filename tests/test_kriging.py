@@ -78,7 +78,9 @@ def test_interpolation_within_nugget(model3, data3):
     pred = model3.predict(X)
     # exact identity of the nugget model: y_i - yhat(x_i) = nugget * gamma_i (standardized)
     expected = model3.nugget_ * model3.gamma_.T * model3.y_scale_
-    np.testing.assert_allclose(y - pred, expected, rtol=1e-3, atol=1e-12 * np.ptp(y))
+    # atol: roundoff of the prediction (cond(R) up to 1e10 times machine epsilon bounds it
+    # by ~1e-6 of the range; measured 2e-11 on a residual of 1.7e-8 with NumPy 2.x's BLAS)
+    np.testing.assert_allclose(y - pred, expected, rtol=1e-3, atol=1e-10 * np.ptp(y))
     # with cond(R) < 1e10 the nugget (here 1e-8) costs ~1e-4 of the range at the samples,
     # less than the leave-one-out error
     assert np.all(np.abs(y - pred) <= 5e-4 * np.ptp(y, axis=0))
