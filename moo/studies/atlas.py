@@ -18,7 +18,6 @@ point) and given beside the grid's value (``{"X1_m", "XL_m", "KW_max_mps",
 from __future__ import annotations
 
 import json
-import os
 import sys
 import time
 from collections.abc import Iterable, Mapping
@@ -35,6 +34,7 @@ from moo.atlas_tasks import (
     parse_objective,
     solve_line,
 )
+from moo.jsonl_log import append_jsonl, end_on_newline, read_jsonl
 from moo.parallel import make_executor
 from ocp.config import ConfigError
 from ocp.landing.wind_grid import WindGrid, parse_grid
@@ -125,37 +125,9 @@ class AtlasResult:
 
 
 def read_lines(path: Path) -> dict[str, AtlasLine]:
-    """The solved lines of ``lines.jsonl`` by key; a torn last line is left out."""
-    out: dict[str, AtlasLine] = {}
-    if not path.exists():
-        return out
-    rows = path.read_text().splitlines()
-    for i, row in enumerate(rows, 1):
-        if not row.strip():
-            continue
-        try:
-            line = AtlasLine.from_json(json.loads(row))
-        except (ValueError, TypeError, KeyError) as exc:
-            if i == len(rows):
-                break
-            raise ValueError(f"{path}:{i}: not an atlas line ({exc})") from None
-        out[line.key] = line
-    return out
-
-
-def _end_on_newline(path: Path) -> None:
-    if not path.exists():
-        return
-    data = path.read_bytes()
-    if data and not data.endswith(b"\n"):
-        start = data.rfind(b"\n") + 1
-        try:
-            AtlasLine.from_json(json.loads(data[start:]))
-            with path.open("ab") as fh:
-                fh.write(b"\n")
-        except (ValueError, TypeError, KeyError):
-            with path.open("r+b") as fh:
-                fh.truncate(start)
+    """The solved lines of ``lines.jsonl`` by key (a torn last line is left out,
+    :func:`moo.jsonl_log.read_jsonl`)."""
+    return {r.key: r for r in read_jsonl(path, AtlasLine.from_json, "an atlas line")}
 
 
 def _grid_of(spec: AtlasSpec, scenario: Scenario) -> WindGrid:
@@ -225,7 +197,7 @@ def run_atlas(
         (out / RUN_FILE).write_text(json.dumps(meta, indent=2, default=str) + "\n")
     path = out / LINES_FILE
     done = read_lines(path)
-    _end_on_newline(path)
+    end_on_newline(path, AtlasLine.from_json)
     tasks = [
         AtlasTask(i, tuple(line))
         for i, line in enumerate(wgrid.lines())
@@ -248,9 +220,7 @@ def run_atlas(
     try:
         with path.open("a") as fh:
             for res in executor.run(spec, tasks, solve_line, failed_line):  # type: ignore[arg-type]
-                fh.write(json.dumps(res.to_json()) + "\n")
-                fh.flush()
-                os.fsync(fh.fileno())
+                append_jsonl(fh, res.to_json())
                 done[res.key] = res
                 new += len(res.points)
                 if bar is not None:

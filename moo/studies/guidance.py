@@ -48,6 +48,7 @@ from moo.guidance_flights import (
     parse_methods,
     summarize_records,
 )
+from moo.jsonl_log import append_jsonl, end_on_newline, read_jsonl
 from moo.parallel import make_executor
 from moo.studies.guidance_report import write_report
 from ocp.config import ConfigError
@@ -99,43 +100,9 @@ class MonteCarloResult:
 
 
 def read_flights(path: Path) -> dict[str, FlightRecord]:
-    """The records of ``flights.jsonl`` by key (the last of a key wins); a torn last line
-    (a run killed while writing it) is ignored, any other bad line is an error naming
-    it."""
-    out: dict[str, FlightRecord] = {}
-    if not path.exists():
-        return out
-    lines = path.read_text().splitlines()
-    for i, line in enumerate(lines, 1):
-        if not line.strip():
-            continue
-        try:
-            rec = FlightRecord.from_json(json.loads(line))
-        except (ValueError, TypeError) as exc:
-            if i == len(lines):  # torn by a kill: that flight is flown again
-                break
-            raise ValueError(f"{path}:{i}: not a flight record ({exc})") from None
-        out[rec.key] = rec
-    return out
-
-
-def _drop_torn_tail(path: Path) -> None:
-    """End the file on a newline so that the next record starts on a line of its own: a
-    torn last line (a run killed while writing it) is cut, and that flight is flown
-    again; a whole record missing only its newline is kept."""
-    if not path.exists():
-        return
-    data = path.read_bytes()
-    if not data or data.endswith(b"\n"):
-        return
-    start = data.rfind(b"\n") + 1
-    try:  # killed between the record and its newline: keep the record
-        FlightRecord.from_json(json.loads(data[start:]))
-        with path.open("ab") as fh:
-            fh.write(b"\n")
-    except (ValueError, TypeError):
-        with path.open("r+b") as fh:
-            fh.truncate(start)
+    """The records of ``flights.jsonl`` by key (the last of a key wins; a torn last line
+    is ignored, :func:`moo.jsonl_log.read_jsonl`)."""
+    return {r.key: r for r in read_jsonl(path, FlightRecord.from_json, "a flight record")}
 
 
 def make_plans(scenario: Scenario, methods: Sequence[str]) -> dict[str, PlanArrays]:
@@ -290,7 +257,7 @@ def run_montecarlo(
 
     flights_path = out / FLIGHTS_FILE
     records = read_flights(flights_path)
-    _drop_torn_tail(flights_path)
+    end_on_newline(flights_path, FlightRecord.from_json)
     todo = [
         FlightTask(d, m)
         for d in range(n_draws)
@@ -314,9 +281,7 @@ def run_montecarlo(
     try:
         with flights_path.open("a") as fh:
             for rec in _stream(executor, spec, todo):
-                fh.write(json.dumps(rec.to_json()) + "\n")
-                fh.flush()
-                os.fsync(fh.fileno())
+                append_jsonl(fh, rec.to_json())
                 records[rec.key] = rec
                 new += 1
                 if bar is not None:
