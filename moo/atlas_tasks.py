@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from moo.tasks import failure_reason
 from ocp.config import ConfigError, schema_of
 from ocp.landing.boundary import BoundaryNLP
 from ocp.landing.recipe import LandingSetup, build_landing_ocp
@@ -191,7 +192,7 @@ class AtlasLine:
 
 def failed_line(task: AtlasTask, status: str, time_s: float = 0.0, **extra: Any) -> AtlasLine:
     """A line that could not be solved (an error, a lost worker), with its reason."""
-    reason = (status.splitlines() or [""])[0][:200] or "failed"
+    reason = failure_reason(status) or "failed"
     return AtlasLine(task.key, task.line, reason, (), time_s, dict(extra))
 
 

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from moo.tasks import failure_reason
 from ocp.config import ConfigError
 from ocp.guidance.draws import MicroburstDraw, MicroburstPrior, microburst_draw
 from ocp.guidance.flight import (
@@ -216,7 +217,7 @@ def _finite_or_none(v: Any) -> Any:
 
 def failed_flight(task: FlightTask, status: str, time_s: float = 0.0, **extra: Any) -> FlightRecord:
     """A flight that could not be flown, with its reason (first line, 200 characters)."""
-    reason = (status.splitlines() or [""])[0][:200]
+    reason = failure_reason(status)
     return FlightRecord(task.key, task.draw, task.method, reason or "failed", time_s=time_s)
 
 

@@ -25,6 +25,7 @@ __all__ = [
     "EvalTask",
     "EvalResult",
     "failed_result",
+    "failure_reason",
     "chained_task",
     "constraint_violation",
     "FAILED_F",
@@ -225,10 +226,16 @@ def chained_task(
     return EvalTask(key, generation, index, np.asarray(x, float), warm_key, warm, **overrides)
 
 
+def failure_reason(status: str) -> str:
+    """The stored reason of a failed task: the first line of ``status``, at most 200
+    characters."""
+    return (status.splitlines() or [""])[0][:200]
+
+
 def failed_result(task: EvalTask, status: str, time_s: float = 0.0, **extra: Any) -> EvalResult:
     """A failed evaluation of ``task`` with its reason ``status`` (at most 200 characters,
     first line); the study stores it and the optimizer sees an infeasible design."""
-    reason = (status.splitlines() or [""])[0][:200]
+    reason = failure_reason(status)
     return EvalResult(
         task.key,
         task.generation,
