@@ -15,7 +15,15 @@ import argparse
 import sys
 from typing import Any
 
-from moo.cli.common import Common, fail, human, int_at_least, json_dict, load_scenario, print_json
+from moo.cli.common import (
+    Common,
+    add_executor_options,
+    fail,
+    human,
+    json_dict,
+    load_scenario,
+    print_json,
+)
 
 __all__ = ["register", "cmd_atlas"]
 
@@ -25,6 +33,7 @@ DEFAULT_GRID = "KW=5:25:9,X1=0:3000:7,XL=1000:6000:6"
 def cmd_atlas(args: argparse.Namespace) -> int:
     """Run or resume the atlas; print its summary."""
     from moo.studies.atlas import run_atlas  # lazy (see moo.cli)
+    from ocp.config import ConfigError
 
     if args.resume and args.scenario:
         return fail(
@@ -44,9 +53,9 @@ def cmd_atlas(args: argparse.Namespace) -> int:
             progress=not args.no_progress,
             with_boundary=not args.no_boundary,
         )
+    except ConfigError:
+        raise  # main() reports it with its key and range
     except ValueError as exc:
-        if type(exc).__name__ == "ConfigError":
-            raise
         return fail("landing-opt atlas", exc)
     except KeyboardInterrupt:
         print(
@@ -86,18 +95,7 @@ def register(subparsers: Any, common: Common) -> None:
         default="J",
         help="J (default), acc_max, or eps=VALUE (J with acc <= VALUE m/s^2)",
     )
-    sp.add_argument(
-        "--workers",
-        type=int_at_least(1),
-        default=None,
-        help="local worker processes (default: number of cores; 1 = in this process)",
-    )
-    sp.add_argument(
-        "--scheduler",
-        default=None,
-        metavar="ADDRESS",
-        help="Dask scheduler address (tcp://host:8786) instead of local workers",
-    )
+    add_executor_options(sp)
     sp.add_argument("--out", default="runs/atlas", help="run folder (default runs/atlas)")
     sp.add_argument("--resume", metavar="RUN", default=None, help="continue the atlas in RUN")
     sp.add_argument(

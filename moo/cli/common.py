@@ -22,6 +22,7 @@ __all__ = [
     "Register",
     "SupportsJson",
     "add_common",
+    "add_executor_options",
     "add_json_options",
     "human",
     "json_dict",
@@ -158,6 +159,25 @@ def finite_float(
 
     parse.__name__ = f"number in {allowed}"
     return parse
+
+
+def add_executor_options(
+    sp: argparse.ArgumentParser, workers_type: Callable[[str], int] | None = None
+) -> None:
+    """``--workers`` (local processes) and ``--scheduler`` (a Dask address), the options of
+    every command that runs on :func:`moo.parallel.make_executor`."""
+    sp.add_argument(
+        "--workers",
+        type=workers_type or int_at_least(1),
+        default=None,
+        help="local worker processes (default: number of cores; 1 = in this process)",
+    )
+    sp.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="Dask scheduler address (tcp://host:8786) instead of local workers",
+    )
 
 
 def image_path(text: str) -> str:

@@ -20,6 +20,7 @@ from typing import Any
 
 from moo.cli.common import (
     Common,
+    add_executor_options,
     fail,
     human,
     int_at_least,
@@ -38,6 +39,7 @@ def _fmt(v: Any, spec: str) -> str:
 def cmd_montecarlo(args: argparse.Namespace) -> int:
     """Run or resume the Monte Carlo; print one line per method (or the JSON)."""
     from moo.studies.guidance import run_montecarlo  # lazy (see moo.cli)
+    from ocp.config import ConfigError
 
     if args.resume and args.scenario:
         return fail(
@@ -57,9 +59,9 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
             resume=bool(args.resume),
             progress=not args.no_progress,
         )
+    except ConfigError:
+        raise  # main() reports it with its key and range
     except ValueError as exc:
-        if type(exc).__name__ == "ConfigError":
-            raise
         return fail("landing-opt guidance montecarlo", exc)
     except KeyboardInterrupt:
         print(
@@ -97,15 +99,16 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
 def cmd_fly(args: argparse.Namespace) -> int:
     """Fly one method (and the others) through one wind; print the outcomes."""
     from moo.studies.guidance_fly import fly_methods  # lazy (see moo.cli)
+    from ocp.config import ConfigError
 
     scenario = load_scenario(args.scenario)
     try:
         res = fly_methods(
             scenario, args.method, args.out, others=args.others, draw=args.draw, seed=args.seed
         )
+    except ConfigError:
+        raise  # main() reports it with its key and range
     except ValueError as exc:
-        if type(exc).__name__ == "ConfigError":
-            raise
         return fail("landing-opt guidance fly", exc)
     s = json_dict(res)
     if human(args):
@@ -145,18 +148,7 @@ def register(subparsers: Any, common: Common) -> None:
         help="comma-separated methods (default all: nmpc, open-loop-optimal, robust-plan, "
         "constant-pitch, max-alpha, altitude-guidance, ground-speed, no-reaction)",
     )
-    sp.add_argument(
-        "--workers",
-        type=int_at_least(1),
-        default=None,
-        help="local worker processes (default: number of cores; 1 = in this process)",
-    )
-    sp.add_argument(
-        "--scheduler",
-        default=None,
-        metavar="ADDRESS",
-        help="Dask scheduler address (tcp://host:8786) instead of local workers",
-    )
+    add_executor_options(sp)
     sp.add_argument(
         "--out",
         default="runs/guidance-montecarlo",

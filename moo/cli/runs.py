@@ -17,6 +17,7 @@ from typing import Any
 from moo.cli.common import (
     Common,
     SupportsJson,
+    add_executor_options,
     add_json_options,
     fail,
     human,
@@ -42,18 +43,7 @@ def _budget(sp: argparse.ArgumentParser, out_default: str) -> None:
     sp.add_argument("--pop", type=int, default=None, help="population size")
     sp.add_argument("--seed", type=int, default=None, help="random seed")
     sp.add_argument("--out", default=out_default, help=f"run folder (default {out_default})")
-    sp.add_argument(
-        "--workers",
-        type=int,
-        default=None,
-        help="local worker processes (default: number of cores; 1 = in this process)",
-    )
-    sp.add_argument(
-        "--scheduler",
-        default=None,
-        metavar="ADDRESS",
-        help="Dask scheduler address (tcp://host:8786) instead of local workers",
-    )
+    add_executor_options(sp, workers_type=int)
     sp.add_argument("--no-wind", action="store_true", help="still air (wind scale 0)")
     sp.add_argument("--no-progress", action="store_true", help="no progress bar")
 
