@@ -1,6 +1,7 @@
 """Landing-OCP benchmark: build time, solve time (median of runs) and IPOPT iterations for
 N = 25, 50, 100, 200, Hermite-Simpson vs Radau, Kriging vs analytic (symbolic JSBSim)
-aerodynamics, MX+JIT vs SX vs plain MX graphs, and warm re-solves for a changed weight and
+aerodynamics, MX+JIT vs SX vs plain MX graphs (MX+JIT0: the model compiled, its
+derivatives not), and warm re-solves for a changed weight and
 for an epsilon step.  Default scenario: JSBSim 737 through the KW/X1/XL microburst, 60 s.
 
     python benchmarks/bench_ocp.py [--runs 3] [--sizes 25 50 100 200] [--quick]
@@ -40,6 +41,8 @@ from _machine import cpu_model  # noqa: E402
 
 GRAPHS = {
     "MX+JIT": SolverOptions(symbolic="MX", jit=True),
+    # the model compiled, its derivatives in CasADi's SX virtual machine (before stop 21)
+    "MX+JIT0": SolverOptions(symbolic="MX", jit=True, jit_derivatives=0),
     "SX": SolverOptions(symbolic="SX"),
     "MX": SolverOptions(symbolic="MX", jit=False),
 }
@@ -110,7 +113,7 @@ def main() -> None:
     for N in sizes:
         for name in ("hs",) if args.quick else ("hs", "radau"):
             tr = HermiteSimpson(N) if name == "hs" else Radau(max(N // 2, 2), degree=3)
-            graphs = ["MX+JIT"] + (["SX", "MX"] if N == 50 else [])
+            graphs = ["MX+JIT", "MX+JIT0"] + (["SX", "MX"] if N == 50 else [])
             for graph in graphs:
                 for aero in ("kriging", "analytic"):
                     dyn, opts = models[aero]

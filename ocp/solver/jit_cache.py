@@ -77,8 +77,13 @@ def _wrapper() -> Path:
     return path
 
 
-def jit_options(flags: tuple[str, ...] = ("-O1",)) -> dict[str, Any]:
+def jit_options(flags: tuple[str, ...] = ("-O1",), derivatives: int = 0) -> dict[str, Any]:
     """CasADi Function options: JIT with the caching compiler wrapper.
+
+    ``derivatives``: how many levels of derivative Functions (forward, reverse,
+    Jacobian; a Hessian is a derivative of a derivative, level 2) are compiled too
+    (CasADi's ``der_options``).  CasADi does not pass ``jit`` on to the derivative
+    Functions it generates: without this they run in its SX virtual machine.
 
     Raises
     ------
@@ -88,7 +93,7 @@ def jit_options(flags: tuple[str, ...] = ("-O1",)) -> dict[str, Any]:
     if not compiler_available():
         raise RuntimeError("JIT compilation requested but gcc is not on the PATH")
     cmd = f"{shlex.quote(sys.executable)} {shlex.quote(str(_wrapper()))}"
-    return {
+    opts: dict[str, Any] = {
         "jit": True,
         "compiler": "shell",
         "jit_cleanup": True,
@@ -102,3 +107,6 @@ def jit_options(flags: tuple[str, ...] = ("-O1",)) -> dict[str, Any]:
             "directory": _scratch_dir(),
         },
     }
+    if derivatives > 0:
+        opts["der_options"] = jit_options(flags, derivatives - 1)
+    return opts

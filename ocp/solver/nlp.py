@@ -266,22 +266,13 @@ class CollocationNLP:
         F = out["xdot"]
         FN, FI = F[:, : N + 1], F[:, N + 1 :]
 
-        defects, labels = [], []
-        for k in range(N):
-            h = tf * mesh[k]
-            d = tr.defects(
-                X[:, k],
-                X[:, k + 1],
-                XI[:, k * ni : (k + 1) * ni] if ni else XI,
-                FN[:, k],
-                FN[:, k + 1],
-                FI[:, k * ni : (k + 1) * ni] if ni else FI,
-                h,
-            )
-            n_blocks = d.size1() // nx
-            defects.append(d / ca.DM(np.tile(xs, n_blocks)))
-            for _ in range(n_blocks):
-                labels.extend(("defect", j, k) for j in range(nx))
+        # interval lengths, s (symbolic for a free final time)
+        h_row = tf * ca.DM(mesh[None, :]) if pr.free_final_time else ca.DM(tf * mesh[None, :])
+        D = tr.all_defects(X, XI, FN, FI, h_row)  # (blocks * n_x, N), column k interval k
+        n_blocks = D.size1() // nx
+        D = D / ca.repmat(ca.DM(np.tile(xs, n_blocks)), 1, N)
+        defects = [ca.vec(D)]  # interval-major: interval k's blocks, then k + 1's
+        labels = [("defect", j, k) for k in range(N) for _ in range(n_blocks) for j in range(nx)]
         self._c_frac = np.concatenate([t_frac_nodes, frac_inner])
 
         g_parts = [ca.vertcat(*defects)]

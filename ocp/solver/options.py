@@ -40,6 +40,14 @@ class SolverOptions:
     jit
         Compile the per-point model to C, cached on disk (``ocp.jit_cache``); ``None``
         compiles when ``symbolic == "MX"`` and gcc is available.
+    jit_derivatives
+        Levels of the per-point model's derivative Functions compiled with it (1: the
+        first derivatives IPOPT's constraint Jacobian and gradient call; 2: also the
+        second derivatives of its Lagrangian Hessian).  CasADi does not compile the
+        derivatives of a compiled Function on its own: at 0 they run in its SX virtual
+        machine, which measured 3.6x slower than the compiled code for the NMPC's model
+        Jacobian (53 against 15 us a point) and made the constraint Jacobian most of an
+        IPOPT iteration.
     warm_mu_init, warm_mu_strategy
         IPOPT barrier start of warm solves.  The default (1e-6, adaptive) suits small
         parameter steps such as an epsilon sweep (7-30 iterations instead of 50); for
@@ -69,6 +77,7 @@ class SolverOptions:
         choices={"auto": None, "on": True, "off": False},
         doc="compile the per-point model to C (MX; cached on disk)",
     )
+    jit_derivatives: int = 2
     warm_mu_init: float = 1e-6
     warm_mu_strategy: str = "adaptive"
     ipopt_options: dict[str, Any] = field(default_factory=dict)
@@ -81,7 +90,7 @@ class SolverOptions:
         use = self.jit
         if use is None:
             use = self.symbolic == "MX" and compiler_available()
-        return jit_options() if use else {}
+        return jit_options(derivatives=self.jit_derivatives) if use else {}
 
     def to_casadi(self, warm: bool) -> dict[str, Any]:
         """The option dict for ``casadi.nlpsol``."""

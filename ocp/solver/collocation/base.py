@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 
+import casadi as ca
 import numpy as np
 
 __all__ = ["Transcription", "mesh_from_fractions"]
@@ -75,6 +76,40 @@ class Transcription(ABC):
         h
             Interval length, s (may be symbolic for a free final time).
         """
+
+    #: ``defects`` is written with element-wise operations only, so that one call on the
+    #: columns of all intervals side by side (``h`` a matrix of interval lengths) gives
+    #: every interval's defects at once (:meth:`all_defects`).
+    elementwise_defects: bool = False
+
+    def all_defects(self, X, XI, FN, FI, h_row):
+        """Defects of every interval, column k that of interval k, (rows of ``defects``, N).
+
+        ``X``, ``FN``: node states and derivatives (n_x, N + 1); ``XI``, ``FI``: interior
+        ones, interval-major (n_x, N * n_interior); ``h_row``: interval lengths (1, N), s.
+        With ``elementwise_defects`` one vectorized call (a few large operations in an MX
+        graph instead of a few small ones per interval: its constraint Jacobian measured
+        N times fewer graph instructions); else one ``defects`` call per interval.
+        The values are the same either way.
+        """
+        N, ni = self.n_intervals, self.n_interior_states
+        nx = X.shape[0]
+        if self.elementwise_defects:
+            H = ca.repmat(h_row, nx, 1)
+            return self.defects(X[:, :N], X[:, 1:], XI, FN[:, :N], FN[:, 1:], FI, H)
+        cols = [
+            self.defects(
+                X[:, k],
+                X[:, k + 1],
+                XI[:, k * ni : (k + 1) * ni],
+                FN[:, k],
+                FN[:, k + 1],
+                FI[:, k * ni : (k + 1) * ni],
+                h_row[0, k],
+            )
+            for k in range(N)
+        ]
+        return ca.horzcat(*cols)
 
     def point_fractions(self) -> np.ndarray:
         """Start node and interior points as fractions of an interval, (1 + n_interior,)."""

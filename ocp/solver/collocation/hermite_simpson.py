@@ -35,9 +35,10 @@ class HermiteSimpson(Transcription):
     name = "hermite-simpson"
     tau = np.array([0.5])
     quadrature = np.array([1.0, 4.0, 1.0]) / 6.0
+    elementwise_defects = True
 
     def defects(self, xk, xk1, x_inner, fk, fk1, f_inner, h):
-        xm, fm = x_inner[:, 0], f_inner[:, 0]
+        xm, fm = x_inner, f_inner  # the one interior point (a column per interval)
         hermite = xm - 0.5 * (xk + xk1) - (h / 8.0) * (fk - fk1)
         simpson = xk1 - xk - (h / 6.0) * (fk + 4.0 * fm + fk1)
         return ca.vertcat(hermite, simpson)

@@ -19,6 +19,7 @@ class Trapezoidal(Transcription):
     name = "trapezoidal"
     tau = np.zeros(0)
     quadrature = np.array([0.5, 0.5])
+    elementwise_defects = True
 
     def defects(self, xk, xk1, x_inner, fk, fk1, f_inner, h):
         return xk1 - xk - 0.5 * h * (fk + fk1)
