@@ -15,3 +15,28 @@ def cpu_model() -> str:
     except OSError:
         pass
     return platform.processor() or "unknown"
+
+
+def machine_anchor_ms(repeats: int = 5) -> float:
+    """A fixed workload that no project code changes: one CasADi SX function (a chain of
+    2000 elementary operations) evaluated at 2000 points through its virtual machine,
+    median of ``repeats``, ms.  Benchmarks print it so that figures from different days
+    on this shared machine can be compared as ratios."""
+    import statistics
+    import time
+
+    import casadi as ca
+    import numpy as np
+
+    x = ca.SX.sym("x", 4)
+    y = x
+    for k in range(500):
+        y = ca.sin(y * (1.0 + 1e-3 * k)) + ca.exp(-(y**2)) * 0.5
+    f = ca.Function("anchor", [x], [ca.sum1(y)]).map(2000)
+    pts = np.linspace(0.0, 1.0, 8000).reshape(4, 2000)
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        f(pts)
+        times.append(1e3 * (time.perf_counter() - t0))
+    return statistics.median(times)

@@ -3,7 +3,7 @@
 Run::
 
     python benchmarks/bench_atlas.py [--grid "KW=5:25:9,X1=0:3000:4,XL=1000:6000:2"]
-        [--runs 3] [--workers 1 2] [--boundary]
+        [--runs 3] [--workers 1 2] [--boundary] [--pareto]
 
 For each worker count, ``--runs`` fresh atlases of the default scenario (737, Kriging
 aerodynamics, Hermite-Simpson N = 100) over the grid, without the boundary NLP unless
@@ -13,6 +13,11 @@ against the first worker count and the time 1000 solves would take at that rate.
 Anchor of the same run: one cold solve of the default landing OCP (median of 3).
 Issue 15's targets: 2 workers at least 1.7x the throughput of 1; 1000 solves in at most
 5 min on 2 cores.
+
+``--pareto``: also the default Pareto study (``landing-opt pareto``'s defaults: OCP-NSGA-II
+on the default scenario) on the same executors, once per worker count: its wall time and
+speed-up (the generational barrier stays: NSGA-II needs a whole generation before the
+next; within a generation the tasks are streamed to the persistent workers).
 """
 
 from __future__ import annotations
@@ -38,6 +43,7 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--boundary", action="store_true", help="include the boundary NLP")
+    ap.add_argument("--pareto", action="store_true", help="also the default Pareto study")
     args = ap.parse_args()
     sc = load_scenario()
     setup = build_landing_ocp(sc)
@@ -73,6 +79,21 @@ def main() -> None:
             f"{rate / base:10.2f}{1000.0 / rate / 60.0:11.1f} min",
             flush=True,
         )
+    if args.pareto:
+        from moo.studies.runs import run_study
+
+        print(f"\n{'pareto':>7}{'evals':>8}{'wall_s':>9}{'evals/s':>10}{'speed-up':>10}  hv")
+        base = None
+        for w in args.workers:
+            with tempfile.TemporaryDirectory() as tmp:
+                s = run_study(sc, "ocp-nsga2", Path(tmp) / "run", workers=w, plots=False)
+            rate = s["evaluations_new"] / s["wall_s"]
+            base = base or rate
+            print(
+                f"{w:7d}{s['evaluations_new']:8d}{s['wall_s']:9.1f}{rate:10.2f}"
+                f"{rate / base:10.2f}  {s['hypervolume']:.4f}",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

@@ -3,11 +3,13 @@
 Run::
 
     python benchmarks/bench_nmpc.py [--winds 0 1] [--mode hold|extrapolate]
-        [--solvers ipopt rti]
+        [--solvers ipopt rti] [--intervals 10 20]
+        [--transcriptions trapezoidal hermite-simpson]
 
 For each wind scale, one JSBSim flight from the trimmed approach to 15 s past the
 threshold with the NMPC law (``ocp.guidance.nmpc``, default settings: 20 s horizon, 20
-Hermite-Simpson intervals, a solve every 0.1 s, at most 25 IPOPT iterations); prints the
+trapezoidal intervals, a solve every 0.1 s, at most 25 IPOPT iterations) per solver,
+interval count and collocation asked for; prints the
 solve time median, 95th percentile and maximum over the flight's solves (about 900),
 the median iterations, the samples that kept the previous plan, the solves over the
 100 ms budget, and the outcome.  Anchor of the same run: one cold solve of the same NLP
@@ -25,12 +27,12 @@ from pathlib import Path
 import numpy as np
 
 from ocp.guidance.flight import approach_start
-from ocp.guidance.nmpc import NMPC, NMPC_SOLVERS, NMPCSettings, fly_nmpc
+from ocp.guidance.nmpc import NMPC, NMPC_SOLVERS, NMPC_TRANSCRIPTIONS, NMPCSettings, fly_nmpc
 from ocp.model.dynamics import LongitudinalDynamics
 from ocp.scenario import load_scenario
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _machine import cpu_model  # noqa: E402
+from _machine import cpu_model, machine_anchor_ms  # noqa: E402
 
 
 def main() -> None:
@@ -44,13 +46,33 @@ def main() -> None:
         default=["ipopt"],
         help="ipopt: capped warm IPOPT solves; rti: one SQP step (OSQP) per sample",
     )
+    ap.add_argument(
+        "--intervals",
+        type=int,
+        nargs="+",
+        default=[NMPCSettings().intervals],
+        help="collocation intervals of the 20 s horizon (default: the NMPC's)",
+    )
+    ap.add_argument(
+        "--transcriptions",
+        nargs="+",
+        choices=tuple(NMPC_TRANSCRIPTIONS),
+        default=[NMPCSettings().transcription],
+        help="collocation of the horizon (default: the NMPC's)",
+    )
     args = ap.parse_args()
     sc = load_scenario()
     ac = sc.aircraft()
     start = approach_start(sc.approach, LongitudinalDynamics(ac))
     nmpcs = {
-        s: NMPC(ac, start.reference, NMPCSettings(wind_mode=args.mode, solver=s))
+        (s, n, t): NMPC(
+            ac,
+            start.reference,
+            NMPCSettings(wind_mode=args.mode, solver=s, intervals=n, transcription=t),
+        )
         for s in args.solvers
+        for n in args.intervals
+        for t in args.transcriptions
     }
     nmpc = next(iter(nmpcs.values()))
     print(f"machine: {cpu_model()}; NLP build {nmpc.build_s:.1f} s (JIT cached after the first)")
@@ -62,12 +84,17 @@ def main() -> None:
         t0 = time.perf_counter()
         nmpc.solve(p0, None)
         cold.append(1e3 * (time.perf_counter() - t0))
-    print(f"anchor: cold solve from the trim, median of 5: {statistics.median(cold):.1f} ms")
     print(
-        f"{'wind':>5} {'solver':7}{'mode':12}{'solves':>7}{'median_ms':>10}{'p95_ms':>8}"
+        f"anchors: cold solve of the first NLP from the trim, median of 5: "
+        f"{statistics.median(cold):.1f} ms; machine (fixed CasADi workload, "
+        f"benchmarks/_machine.py): {machine_anchor_ms():.1f} ms"
+    )
+    print(
+        f"{'wind':>5} {'solver':7}{'collocation':16}{'N':>4} {'mode':12}{'solves':>7}"
+        f"{'median_ms':>10}{'p95_ms':>8}"
         f"{'max_ms':>8}{'iters':>6}{'fallbacks':>10}{'late':>6}  outcome"
     )
-    for ws, (solver, nmpc) in ((w, item) for w in args.winds for item in nmpcs.items()):
+    for ws, ((solver, n, tr), nmpc) in ((w, item) for w in args.winds for item in nmpcs.items()):
         f = fly_nmpc(nmpc, start, sc.wind(), wind_scale=ws)
         law, o = f.law, f.outcome
         ms = np.asarray(law.solve_ms)
@@ -77,7 +104,7 @@ def main() -> None:
             else ("stabilized" if o.stabilized else "arrived, not stabilized")
         )
         print(
-            f"{ws:5.2f} {solver:7}{args.mode:12}{ms.size:7d}{np.median(ms):10.1f}"
+            f"{ws:5.2f} {solver:7}{tr:16}{n:4d} {args.mode:12}{ms.size:7d}{np.median(ms):10.1f}"
             f"{np.percentile(ms, 95):8.1f}{ms.max():8.0f}{np.median(law.iterations):6.0f}"
             f"{law.fallbacks:10d}{law.late:6d}  {what}",
             flush=True,

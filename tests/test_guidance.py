@@ -451,24 +451,57 @@ def _nmpc_params(st, Wx0: float = 0.0) -> np.ndarray:
 
 def test_nmpc_speed_reference_adds_the_estimated_headwind(start) -> None:
     """``ground_speed_reference``: the plan's airspeed rises by the estimated headwind
-    (V_ref - Wx0); without it the plan holds V_ref; a tailwind lowers it by 5 kt at most."""
-    from ocp.guidance.nmpc import NMPC, NMPCSettings
+    (V_ref - Wx0), up to ``headwind_speed_cap_mps`` when capped (default: no cap), and
+    falls in a tailwind by ``tailwind_speed_margin_mps`` at most (default 0); without it
+    the plan holds V_ref."""
+    from ocp.guidance.nmpc import KT, NMPC, NMPCSettings
 
     st, sc = start
     ac, ref = sc.aircraft(), st.reference
+    # cold solves from a constant guess: more than the real-time 25 iterations
+    variants = {
+        "default": NMPCSettings(max_iter=200),
+        "wide": NMPCSettings(max_iter=200, tailwind_speed_margin_mps=5.0 * KT),
+        "capped": NMPCSettings(max_iter=200, headwind_speed_cap_mps=10.0 * KT),
+        "off": NMPCSettings(max_iter=200, ground_speed_reference=False),
+    }
     V_end = {}
-    for flag in (True, False):
-        nmpc = NMPC(ac, ref, NMPCSettings(ground_speed_reference=flag))
+    for name, settings in variants.items():
+        nmpc = NMPC(ac, ref, settings)
         for Wx0 in (-8.0, 8.0):
             res = nmpc.solve(_nmpc_params(st, Wx0), None)
             assert res.success, res.status
             xe = res.x_nodes[-1]  # vx, vh ground speed at the horizon's end, in the held wind
-            V_end[flag, Wx0] = math.hypot(xe[2] - Wx0, xe[3])
-    assert V_end[True, -8.0] == pytest.approx(V_REF + 8.0, abs=1.0)
-    assert V_end[False, -8.0] == pytest.approx(V_REF, abs=1.0)
-    assert V_end[True, 8.0] == pytest.approx(V_REF - 5.0 * 1852.0 / 3600.0, abs=1.0)
+            V_end[name, Wx0] = math.hypot(xe[2] - Wx0, xe[3])
+    assert V_end["default", -8.0] == pytest.approx(V_REF + 8.0, abs=1.0)
+    assert V_end["default", 8.0] == pytest.approx(V_REF, abs=1.0)
+    assert V_end["capped", -8.0] == pytest.approx(V_REF + 10.0 * KT, abs=1.0)
+    assert V_end["capped", 8.0] == pytest.approx(V_REF, abs=1.0)
+    assert V_end["wide", -8.0] == pytest.approx(V_REF + 8.0, abs=1.0)
+    assert V_end["wide", 8.0] == pytest.approx(V_REF - 5.0 * KT, abs=1.0)
+    assert V_end["off", -8.0] == pytest.approx(V_REF, abs=1.0)
+    assert V_end["off", 8.0] == pytest.approx(V_REF, abs=1.0)
     with pytest.raises(ValueError, match="solver"):
         NMPCSettings(solver="acados")
+    with pytest.raises(ValueError, match="headwind_speed_cap_mps"):
+        NMPCSettings(headwind_speed_cap_mps=-1.0)
+    with pytest.raises(ValueError, match="transcription"):
+        NMPCSettings(transcription="radau")
+
+
+def test_nmpc_settings_of_older_runs_keep_their_meaning() -> None:
+    """A run folder written before ``transcription`` and ``headwind_speed_cap_mps``
+    existed resumes with the controller it flew (Hermite-Simpson, no cap)."""
+    from dataclasses import asdict
+
+    from ocp.guidance.nmpc import NMPCSettings
+
+    old = asdict(NMPCSettings())
+    for key in ("transcription", "headwind_speed_cap_mps"):
+        del old[key]
+    s = NMPCSettings.from_stored(old)
+    assert s.transcription == "hermite-simpson" and s.headwind_speed_cap_mps is None
+    assert NMPCSettings.from_stored(asdict(NMPCSettings())) == NMPCSettings()
 
 
 def test_one_sqp_step_moves_the_plan_to_the_new_measured_state(start) -> None:

@@ -214,7 +214,7 @@ def run_montecarlo(
             meta["scenario_source"],
             int(meta["seed"]),
             MicroburstPrior(**_tuples(meta["prior"])),
-            NMPCSettings(**meta["nmpc"]),
+            NMPCSettings.from_stored(meta["nmpc"]),
             _load_plans(out / "plans.npz"),
             float(meta.get("margin_s", 15.0)),
         )

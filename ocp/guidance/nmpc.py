@@ -16,21 +16,27 @@ after ``reach``).  Cost (per second, scaled)::
 
 ``h_cmd`` is the glide path (a smooth maximum of width 1 m with ``path_floor_m`` = 0:
 with the classic laws' 15 m floor the 20 s preview flared before the threshold and
-crossed it 6.6 m high in still air).  ``V_cmd = V_ref + max(-Wx0, -5 kt)``: the approach
-speed plus the estimated headwind, the energy reserve the ground-speed law keeps
-(Zhao and Bryson), never below V_ref - 5 kt in a tailwind (``ground_speed_reference``;
-with ``V_cmd = V_ref`` the controller bled the headwind's airspeed and stalled in the
-tailwind of the 1.5x default microburst).  Alpha above the aircraft's approach limit is
-penalized (a hard bound would make the NLP infeasible from a measured state already
-beyond it); the airspeed in [30, 150] m/s, the elevator and throttle within their
-ranges and rate limits.  Solved by
-IPOPT (Hermite-Simpson, ``intervals`` = 20, at most ``max_iter`` = 25 iterations; a
-capped result with constraint violation below 1e-2 counts as a plan), warm-started
-(primal and dual) from the latest iterate, converged or not (warm-starting from the
-last converged solution, made from an older measured state, let the solver spiral into
-repeated failures); the plan's elevator and throttle go to JSBSim until the next
-sample.  A solve that fails leaves the previous plan in force (counted in
-``fallbacks``).  The real-time budget is the iteration cap, which keeps flights
+crossed it 6.6 m high in still air). ``V_cmd = V_ref + max(-Wx0, 0)``: the approach
+speed plus the estimated headwind, the energy reserve the ground-speed law keeps (Zhao
+and Bryson; ``ground_speed_reference``: with ``V_cmd = V_ref`` the controller bled the
+headwind's airspeed and stalled in the tailwind of the 1.5x default microburst), never
+below V_ref in a tailwind (``tailwind_speed_margin_mps`` = 0: a 5 kt allowance put 18 of
+19 unstabilized Monte Carlo arrivals just under the stabilized window's V_ref - 5 kt).
+The headwind additive is not capped by default: airline practice caps it (about 15 kt),
+but a 10 kt cap (``headwind_speed_cap_mps``) stalled the controller in the 1.5x default
+microburst, with Hermite-Simpson and trapezoidal collocation alike. Alpha above the
+aircraft's approach limit is penalized (a hard bound would make the NLP infeasible from
+a measured state already beyond it); the airspeed in [30, 150] m/s, the elevator and
+throttle within their ranges and rate limits. Solved by IPOPT (trapezoidal collocation,
+``intervals`` = 20 of 1 s, at most ``max_iter`` = 25 iterations: Hermite-Simpson on the
+same mesh evaluates the model at twice the points and took twice the time per solve; on
+10 intervals of 2 s it was as fast but hit the iteration cap 50 times in the 1.5x
+microburst and stalled; a capped result with constraint violation below 1e-2 counts as a
+plan), warm-started (primal and dual) from the latest iterate, converged or not
+(warm-starting from the last converged solution, made from an older measured state, let
+the solver spiral into repeated failures); the plan's elevator and throttle go to JSBSim
+until the next sample. A solve that fails leaves the previous plan in force (counted in
+``fallbacks``). The real-time budget is the iteration cap, which keeps flights
 reproducible; solves over ``budget_ms`` of wall time are counted (``late``), and
 ``benchmarks/bench_nmpc.py`` measures the times.
 """
@@ -54,7 +60,7 @@ from ocp.model import symbolic as sym
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import OUTPUT_NAMES, LongitudinalDynamics
 from ocp.model.wind_field import WindField
-from ocp.solver.collocation import HermiteSimpson
+from ocp.solver.collocation import HermiteSimpson, Trapezoidal
 from ocp.solver.nlp import CollocationNLP, Guess, NLPResult
 from ocp.solver.options import SolverOptions
 from ocp.solver.problem import Bounds, OptimalControlProblem
@@ -68,6 +74,9 @@ USABLE_VIOLATION = 1e-2
 NMPC_SOLVERS = ("ipopt", "rti")
 #: The controller wind's parameters, in the order of the NLP parameter vector.
 WIND_PARAMS = ("Wx0", "Wh0", "dWx_dx", "dWh_dx", "x_ref")
+#: Collocation of the NMPC's horizon (``NMPCSettings.transcription``).
+NMPC_TRANSCRIPTIONS = {"trapezoidal": Trapezoidal, "hermite-simpson": HermiteSimpson}
+KT = 1852.0 / 3600.0
 
 
 def _softplus(z: Any) -> Any:
@@ -105,8 +114,9 @@ class NMPCSettings:
 
     Attributes
     ----------
-    horizon_s, intervals
-        Prediction horizon (s) and its Hermite-Simpson intervals.
+    horizon_s, intervals, transcription
+        Prediction horizon (s), its collocation intervals, and the collocation
+        (``"trapezoidal"`` or ``"hermite-simpson"``, NMPC_TRANSCRIPTIONS).
     sample_s
         Re-solve period, s.
     wind_mode
@@ -127,7 +137,8 @@ class NMPCSettings:
     ground_speed_reference
         Airspeed reference ``V_ref - Wx0`` (the approach speed plus the estimated
         headwind, as the ground-speed law holds), never below ``V_ref -
-        tailwind_speed_margin_mps`` (5 kt); ``False``: ``V_ref``.
+        tailwind_speed_margin_mps`` (0) and, with a cap, never above ``V_ref +
+        headwind_speed_cap_mps`` (``None``: no cap); ``False``: ``V_ref``.
     height_scale_m
         Height error that costs as much as 2 m/s of airspeed error, m.  Measured on two
         Monte Carlo draws (0 and 1 of seed 0) and 1.5x the default microburst (J of
@@ -142,6 +153,7 @@ class NMPCSettings:
 
     horizon_s: float = 20.0
     intervals: int = 20
+    transcription: str = "trapezoidal"
     sample_s: float = 0.1
     wind_mode: str = "hold"
     budget_ms: float = 100.0
@@ -151,7 +163,20 @@ class NMPCSettings:
     path_floor_m: float = 0.0
     height_scale_m: float = 1.0
     ground_speed_reference: bool = True
-    tailwind_speed_margin_mps: float = 5.0 * 1852.0 / 3600.0
+    tailwind_speed_margin_mps: float = 0.0
+    headwind_speed_cap_mps: float | None = None
+
+    #: What runs stored before a setting existed meant (their ``montecarlo.json``).
+    LEGACY: ClassVar[dict[str, Any]] = {
+        "transcription": "hermite-simpson",
+        "headwind_speed_cap_mps": None,
+    }
+
+    @classmethod
+    def from_stored(cls, stored: dict[str, Any]) -> NMPCSettings:
+        """The settings a run folder stored (``asdict``), older runs' missing keys as
+        they were then (:attr:`LEGACY`)."""
+        return cls(**(cls.LEGACY | stored))
 
     def __post_init__(self) -> None:
         if self.wind_mode not in ESTIMATOR_MODES:
@@ -164,6 +189,17 @@ class NMPCSettings:
                 raise ValueError(f"NMPCSettings.{name} = {v!r}: must be >= {lo}")
         if not (isinstance(self.intervals, int) and 2 <= self.intervals <= 500):
             raise ValueError(f"NMPCSettings.intervals = {self.intervals!r}: allowed 2..500")
+        if self.transcription not in NMPC_TRANSCRIPTIONS:
+            raise ValueError(
+                f"NMPCSettings.transcription = {self.transcription!r}: allowed "
+                f"{tuple(NMPC_TRANSCRIPTIONS)}"
+            )
+        for name in ("tailwind_speed_margin_mps", "headwind_speed_cap_mps"):
+            v = getattr(self, name)
+            if v is None and name == "headwind_speed_cap_mps":
+                continue
+            if not (isinstance(v, int | float) and math.isfinite(v) and v >= 0.0):
+                raise ValueError(f"NMPCSettings.{name} = {v!r}: must be >= 0")
 
 
 class NMPC:
@@ -179,7 +215,7 @@ class NMPC:
         dyn = LongitudinalDynamics(aircraft, ControllerWind(), wind_params=WIND_PARAMS)
         self.nlp = CollocationNLP(
             self._problem(dyn, aircraft, ref, settings),
-            HermiteSimpson(settings.intervals),
+            NMPC_TRANSCRIPTIONS[settings.transcription](settings.intervals),
             SolverOptions(symbolic="MX", jit=settings.jit, max_iter=settings.max_iter, tol=1e-6),
         )
         self.build_s = time.perf_counter() - t0
@@ -200,12 +236,15 @@ class NMPC:
         tg = math.tan(ref.glide_slope_rad)
         h_gp = ref.h0 - (x[0] - ref.x0) * tg
         # airspeed reference: with ``ground_speed_reference`` the approach speed plus the
-        # estimated headwind (the ground-speed law's energy reserve), never below
-        # V_ref - 5 kt in a tailwind; else the approach speed
+        # estimated headwind (the ground-speed law's energy reserve), within
+        # [-tailwind margin, +headwind cap]; else the approach speed
         Wx0 = p[9 + WIND_PARAMS.index("Wx0")]
         V_cmd = ref.V_ref_mps
         if s.ground_speed_reference:
-            V_cmd = ref.V_ref_mps + ca.fmax(-Wx0, -s.tailwind_speed_margin_mps)
+            additive = ca.fmax(-Wx0, -s.tailwind_speed_margin_mps)
+            if s.headwind_speed_cap_mps is not None:
+                additive = ca.fmin(additive, s.headwind_speed_cap_mps)
+            V_cmd = ref.V_ref_mps + additive
         floor = s.path_floor_m
         h_cmd = floor + _softplus(h_gp - floor)  # smooth max(h_gp, floor), width 1 m
         # alpha above the approach limit is penalized, not forbidden: a measured state
