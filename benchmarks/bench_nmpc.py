@@ -4,7 +4,7 @@ Run::
 
     python benchmarks/bench_nmpc.py [--winds 0 1] [--mode hold|extrapolate]
         [--solvers ipopt rti] [--intervals 10 20]
-        [--transcriptions trapezoidal hermite-simpson]
+        [--transcriptions trapezoidal hermite-simpson] [--repeats 3]
 
 For each wind scale, one JSBSim flight from the trimmed approach to 15 s past the
 threshold with the NMPC law (``ocp.guidance.nmpc``, default settings: 20 s horizon, 20
@@ -60,6 +60,13 @@ def main() -> None:
         default=[NMPCSettings().transcription],
         help="collocation of the horizon (default: the NMPC's)",
     )
+    ap.add_argument(
+        "--repeats",
+        type=int,
+        default=1,
+        help="fly each configuration this many times: median of the flights' medians and "
+        "95th percentiles, maximum of their maxima (late/fallbacks of the last flight)",
+    )
     args = ap.parse_args()
     sc = load_scenario()
     ac = sc.aircraft()
@@ -95,18 +102,23 @@ def main() -> None:
         f"{'max_ms':>8}{'iters':>6}{'fallbacks':>10}{'late':>6}  outcome"
     )
     for ws, ((solver, n, tr), nmpc) in ((w, item) for w in args.winds for item in nmpcs.items()):
-        f = fly_nmpc(nmpc, start, sc.wind(), wind_scale=ws)
-        law, o = f.law, f.outcome
-        ms = np.asarray(law.solve_ms)
+        medians, p95s, peak = [], [], 0.0
+        for _ in range(args.repeats):  # the same flight (iteration-capped), timed again
+            f = fly_nmpc(nmpc, start, sc.wind(), wind_scale=ws)
+            law, o = f.law, f.outcome
+            ms = np.asarray(law.solve_ms)
+            medians.append(float(np.median(ms)))
+            p95s.append(float(np.percentile(ms, 95)))
+            peak = max(peak, float(ms.max()))
         what = (
             "crash: " + o.crash_reason
             if o.crashed
             else ("stabilized" if o.stabilized else "arrived, not stabilized")
         )
         print(
-            f"{ws:5.2f} {solver:7}{tr:16}{n:4d} {args.mode:12}{ms.size:7d}{np.median(ms):10.1f}"
-            f"{np.percentile(ms, 95):8.1f}{ms.max():8.0f}{np.median(law.iterations):6.0f}"
-            f"{law.fallbacks:10d}{law.late:6d}  {what}",
+            f"{ws:5.2f} {solver:7}{tr:16}{n:4d} {args.mode:12}{ms.size:7d}"
+            f"{statistics.median(medians):10.1f}{statistics.median(p95s):8.1f}{peak:8.0f}"
+            f"{np.median(law.iterations):6.0f}{law.fallbacks:10d}{law.late:6d}  {what}",
             flush=True,
         )
 

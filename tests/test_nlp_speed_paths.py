@@ -77,3 +77,32 @@ def test_jit_derivatives_compile_that_many_levels(tmp_path, monkeypatch, levels,
     np.testing.assert_allclose(jac, [np.cos(0.3) * 1.7**3, 3 * np.sin(0.3) * 1.7**2], rtol=1e-12)
     np.testing.assert_allclose(hess[0, 1], 3 * np.cos(0.3) * 1.7**2, rtol=1e-12)
     assert len(list(jit_cache_dir().glob("[0-9a-f]" * 64 + ".o"))) == compiled
+
+
+@pytest.mark.parametrize("tr", [HermiteSimpson(5), Radau(4, degree=3)], ids=["hs", "radau"])
+def test_interior_controls_interpolate_each_interval(tr):
+    """The NLP's interior-point controls (built for all intervals at once) are
+    ``U_k + t (U_k+1 - U_k)`` of their own interval, in interval-major order."""
+    from ocp.solver.nlp import CollocationNLP, SolverOptions
+    from ocp.solver.problem import Bounds, OptimalControlProblem
+
+    x, u, p, v = ca.SX.sym("x", 2), ca.SX.sym("u", 2), ca.SX.sym("p", 0), ca.SX.sym("v", 0)
+    prob = OptimalControlProblem(
+        dynamics=ca.Function("f", [x, u, p], [ca.vertcat(x[1], u[0] - u[1] * x[0])]),
+        x_bounds=Bounds.of(-10.0, 10.0, 2, "x"),
+        u_bounds=Bounds.of(-1.0, 1.0, 2, "u"),
+        x_scale=np.ones(2),
+        u_scale=np.array([1.0, 2.0]),
+        tf=3.0,
+        lagrange=ca.Function("L", [x, u, v, p], [u[0] ** 2 + u[1] ** 2]),
+    )
+    nlp = CollocationNLP(prob, tr, SolverOptions(symbolic="MX", jit=False))
+    z = np.random.default_rng(3).normal(size=nlp.n_z)
+    _, UP, _ = nlp._points_fn(z, np.zeros(0))
+    UP = np.asarray(UP)
+    N = tr.n_intervals
+    U = UP[:, : N + 1]
+    expected = np.column_stack(
+        [U[:, k] + t * (U[:, k + 1] - U[:, k]) for k in range(N) for t in np.asarray(tr.tau)]
+    )
+    np.testing.assert_array_equal(UP[:, N + 1 :], expected)

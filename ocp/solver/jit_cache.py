@@ -1,12 +1,13 @@
 """JIT compilation of the per-point model with an on-disk cache of compiled objects.
 
-CasADi's ``jit`` option compiles a Function (and, lazily, every derivative Function the
-NLP asks for) to C with its "shell" compiler.  It recompiles in every process, which for
-the landing model costs tens of seconds.  Here the compiler command is a small wrapper
-(written next to the cache) that hashes the generated C source together with the
-compiler flags: a hit copies the cached object file, a miss runs ``gcc`` and stores the
-object.  The generated code of a Function depends only on its expression, so the cache
-key is, in effect, a hash of the model.
+CasADi's ``jit`` option compiles a Function to C with its "shell" compiler; the
+derivative Functions the NLP asks for (lazily) are compiled only when they inherit the
+options through ``der_options`` (``jit_options(derivatives=...)``). It recompiles in
+every process, which for the landing model costs tens of seconds. Here the compiler
+command is a small wrapper (written next to the cache) that hashes the generated C
+source together with the compiler flags: a hit copies the cached object file, a miss
+runs ``gcc`` and stores the object. The generated code of a Function depends only on its
+expression, so the cache key is, in effect, a hash of the model.
 
 Cache folder: ``$LANDING_OPT_CACHE/jit`` or ``~/.cache/landing-opt/jit``.
 """

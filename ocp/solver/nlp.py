@@ -252,7 +252,11 @@ class CollocationNLP:
 
         # All points: the N+1 nodes, then the N*ni interior points (interval-major).
         if ni:
-            UI = ca.horzcat(*[U[:, k] + t * (U[:, k + 1] - U[:, k]) for k in range(N) for t in tau])
+            # interior controls interpolate linearly (interval-major columns: the rows of
+            # the stacked per-fraction blocks, reshaped); one operation per fraction, not
+            # per interval (the same values as U_k + t (U_k+1 - U_k) column by column)
+            U0, dU = U[:, :N], U[:, 1:] - U[:, :N]
+            UI = ca.reshape(ca.vertcat(*[U0 + t * dU for t in tau]), nu, N * ni)
             XP, UP = ca.horzcat(X, XI), ca.horzcat(U, UI)
             frac_inner = (t_frac_nodes[:-1, None] + mesh[:, None] * tau[None, :]).ravel()
         else:
