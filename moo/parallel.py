@@ -120,6 +120,26 @@ def _exit_codes(processes: Iterable[mp.process.BaseProcess]) -> list[int]:
     return sorted({p.exitcode for p in processes if p.exitcode not in (None, 0)})
 
 
+def _dead_workers_codes(
+    processes: Iterable[mp.process.BaseProcess], timeout_s: float = 10.0
+) -> list[int]:
+    """The exit codes of a broken pool's workers, waiting up to ``timeout_s`` for them.
+
+    The pool's own manager thread reaps the same processes: when it wins the race for a
+    process's status, this thread's poll sees no child and reads ``None`` until that
+    thread has stored the code, so an empty answer is read again (seen under load: a
+    segfaulted worker reported without its signal)."""
+    procs = list(processes)
+    deadline = time.monotonic() + timeout_s
+    for proc in procs:
+        proc.join(timeout=max(0.0, deadline - time.monotonic()))
+    codes = _exit_codes(procs)
+    while not codes and time.monotonic() < deadline:
+        time.sleep(0.05)
+        codes = _exit_codes(procs)
+    return codes
+
+
 def _describe_exit(codes: list[int]) -> str:
     if not codes:
         return "worker process died"
@@ -216,9 +236,7 @@ class PoolExecutor:
                 if broken:
                     self.crashes += 1
                     self._discard_pool()
-                    for proc in self._workers:
-                        proc.join(timeout=5.0)
-                    reason = _describe_exit(_exit_codes(self._workers))
+                    reason = _describe_exit(_dead_workers_codes(self._workers))
                     alone = len(inflight) == 1
                     for t in inflight.values():
                         attempts[t.key] += 1
