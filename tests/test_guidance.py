@@ -454,7 +454,8 @@ def test_nmpc_speed_reference_adds_the_estimated_headwind(start) -> None:
     (V_ref - Wx0), up to ``headwind_speed_cap_mps`` when capped (default: no cap), and
     falls in a tailwind by ``tailwind_speed_margin_mps`` at most (default 0); without it
     the plan holds V_ref."""
-    from ocp.guidance.nmpc import KT, NMPC, NMPCSettings
+    from ocp.guidance.nmpc import NMPC, NMPCSettings
+    from ocp.guidance.outcome import KT
 
     st, sc = start
     ac, ref = sc.aircraft(), st.reference

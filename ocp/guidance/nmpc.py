@@ -76,7 +76,6 @@ NMPC_SOLVERS = ("ipopt", "rti")
 WIND_PARAMS = ("Wx0", "Wh0", "dWx_dx", "dWh_dx", "x_ref")
 #: Collocation of the NMPC's horizon (``NMPCSettings.transcription``).
 NMPC_TRANSCRIPTIONS = {"trapezoidal": Trapezoidal, "hermite-simpson": HermiteSimpson}
-KT = 1852.0 / 3600.0
 
 
 def _softplus(z: Any) -> Any:
@@ -166,11 +165,10 @@ class NMPCSettings:
     tailwind_speed_margin_mps: float = 0.0
     headwind_speed_cap_mps: float | None = None
 
-    #: What runs stored before a setting existed meant (their ``montecarlo.json``).
-    LEGACY: ClassVar[dict[str, Any]] = {
-        "transcription": "hermite-simpson",
-        "headwind_speed_cap_mps": None,
-    }
+    #: What runs stored before a setting existed meant, where it is not the default
+    #: (their ``montecarlo.json``; ``headwind_speed_cap_mps`` is absent there and its
+    #: default, no cap, is what they flew).
+    LEGACY: ClassVar[dict[str, Any]] = {"transcription": "hermite-simpson"}
 
     @classmethod
     def from_stored(cls, stored: dict[str, Any]) -> NMPCSettings:
@@ -194,10 +192,10 @@ class NMPCSettings:
                 f"NMPCSettings.transcription = {self.transcription!r}: allowed "
                 f"{tuple(NMPC_TRANSCRIPTIONS)}"
             )
-        for name in ("tailwind_speed_margin_mps", "headwind_speed_cap_mps"):
-            v = getattr(self, name)
-            if v is None and name == "headwind_speed_cap_mps":
-                continue
+        speeds = {"tailwind_speed_margin_mps": self.tailwind_speed_margin_mps}
+        if self.headwind_speed_cap_mps is not None:
+            speeds["headwind_speed_cap_mps"] = self.headwind_speed_cap_mps
+        for name, v in speeds.items():
             if not (isinstance(v, int | float) and math.isfinite(v) and v >= 0.0):
                 raise ValueError(f"NMPCSettings.{name} = {v!r}: must be >= 0")
 
