@@ -3,13 +3,16 @@
 Run::
 
     python benchmarks/bench_atlas.py [--grid "KW=5:25:9,X1=0:3000:4,XL=1000:6000:2"]
-        [--runs 3] [--workers 1 2] [--boundary] [--pareto]
+        [--runs 3] [--workers 1 2] [--boundary] [--pareto] [--scenario FILE]
+        [--save-points FILE]
 
 For each worker count, ``--runs`` fresh atlases of the default scenario (737, Kriging
-aerodynamics, Hermite-Simpson N = 100) over the grid, without the boundary NLP unless
+aerodynamics, Hermite-Simpson N = 100; or ``--scenario``, e.g. a coarser ``[ocp]
+intervals`` for a survey) over the grid, without the boundary NLP unless
 ``--boundary``; prints the median wall time, solves per second (this session's solves
 over the solving wall time, worker start-up and NLP build included), the speed-up
 against the first worker count and the time 1000 solves would take at that rate.
+``--save-points``: the last atlas's points as JSON (to compare meshes point by point).
 Anchor of the same run: one cold solve of the default landing OCP (median of 3).
 Issue 15's targets: 2 workers at least 1.7x the throughput of 1; 1000 solves in at most
 5 min on 2 cores.
@@ -23,6 +26,7 @@ next; within a generation the tasks are streamed to the persistent workers).
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
 import sys
 import tempfile
@@ -44,15 +48,17 @@ def main() -> None:
     ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--boundary", action="store_true", help="include the boundary NLP")
     ap.add_argument("--pareto", action="store_true", help="also the default Pareto study")
+    ap.add_argument("--scenario", default=None, help="scenario TOML (default: built-in)")
+    ap.add_argument("--save-points", default=None, help="write the last atlas's points")
     args = ap.parse_args()
-    sc = load_scenario()
+    sc = load_scenario(args.scenario)
     setup = build_landing_ocp(sc)
     cold = []
     for _ in range(3):
         t0 = time.perf_counter()
         setup.solve()
         cold.append(time.perf_counter() - t0)
-    print(f"machine: {cpu_model()}; grid {args.grid}")
+    print(f"machine: {cpu_model()}; grid {args.grid}; scenario {args.scenario or 'default'}")
     print(
         "anchor: cold solve of the default landing OCP, median of 3: "
         f"{statistics.median(cold):.2f} s"
@@ -70,6 +76,9 @@ def main() -> None:
                     sc, Path(tmp) / "run", grid=args.grid, workers=w, with_boundary=args.boundary
                 )
             j = res.to_json()
+            if args.save_points:
+                pts = [p.to_json() for p in res.points]
+                Path(args.save_points).write_text(json.dumps(pts, indent=1))
             walls.append(j["wall_s"])
             rates.append(j["solves_per_s"])
         rate = statistics.median(rates)

@@ -1,6 +1,8 @@
 """Landing-OCP benchmark: build time, solve time (median of runs) and IPOPT iterations for
 N = 25, 50, 100, 200, Hermite-Simpson vs Radau, Kriging vs analytic (symbolic JSBSim)
-aerodynamics, MX+JIT vs SX vs plain MX graphs (MX+JIT0: the model compiled, its
+aerodynamics, MX+JIT vs SX vs plain MX graphs (MX+JIT: IPOPT's Jacobian and Hessian
+assembled from the compiled point derivatives, ``ocp.solver.structured``; MX+JITad:
+CasADi's AD of the whole graph instead; MX+JIT0: that with the model compiled, its
 derivatives not), and warm re-solves for a changed weight and
 for an epsilon step.  Default scenario: JSBSim 737 through the KW/X1/XL microburst, 60 s.
 
@@ -40,9 +42,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _machine import cpu_model  # noqa: E402
 
 GRAPHS = {
+    # IPOPT's Jacobian and Hessian assembled from the compiled point derivatives (stop 22)
     "MX+JIT": SolverOptions(symbolic="MX", jit=True),
+    # CasADi's AD of the whole graph, the point derivatives compiled (stops 21-22)
+    "MX+JITad": SolverOptions(symbolic="MX", jit=True, structured_derivatives=False),
     # the model compiled, its derivatives in CasADi's SX virtual machine (before stop 21)
-    "MX+JIT0": SolverOptions(symbolic="MX", jit=True, jit_derivatives=0),
+    "MX+JIT0": SolverOptions(
+        symbolic="MX", jit=True, jit_derivatives=0, structured_derivatives=False
+    ),
     "SX": SolverOptions(symbolic="SX"),
     "MX": SolverOptions(symbolic="MX", jit=False),
 }
@@ -104,7 +111,7 @@ def main() -> None:
         f"median of {args.runs} solves; warm: w 1 -> 0.9 and eps = 0.9 a_max"
     )
     head = (
-        f"{'aero':<9}{'method':<24}{'graph':<8}{'n_w':>6}{'build_s':>8}{'solve_s':>8}"
+        f"{'aero':<9}{'method':<24}{'graph':<10}{'n_w':>6}{'build_s':>8}{'solve_s':>8}"
         f"{'iters':>6}{'warm_w_s':>9}{'it':>5}{'warm_e_s':>9}{'it':>5}  status"
     )
     print(head)
@@ -113,14 +120,14 @@ def main() -> None:
     for N in sizes:
         for name in ("hs",) if args.quick else ("hs", "radau"):
             tr = HermiteSimpson(N) if name == "hs" else Radau(max(N // 2, 2), degree=3)
-            graphs = ["MX+JIT", "MX+JIT0"] + (["SX", "MX"] if N == 50 else [])
+            graphs = ["MX+JIT", "MX+JITad", "MX+JIT0"] + (["SX", "MX"] if N == 50 else [])
             for graph in graphs:
                 for aero in ("kriging", "analytic"):
                     dyn, opts = models[aero]
                     r = bench(dyn, sc, trims[aero], opts, tr, graph, args.runs)
                     rows.append((aero, r))
                     print(
-                        f"{aero:<9}{r['method']:<24}{r['graph']:<8}{r['n_w']:>6}"
+                        f"{aero:<9}{r['method']:<24}{r['graph']:<10}{r['n_w']:>6}"
                         f"{r['build_s']:>8.2f}{r['solve_s']:>8.2f}{r['iters']:>6}"
                         f"{r['warm_w_s']:>9.2f}{r['warm_w_it']:>5}{r['warm_eps_s']:>9.2f}"
                         f"{r['warm_eps_it']:>5}  {r['status']}",
@@ -135,7 +142,7 @@ def main() -> None:
         a = by[(method, graph, "analytic")]
         ratio = (r["solve_s"] / r["iters"]) / (a["solve_s"] / a["iters"])
         print(
-            f"  {method:<24}{graph:<8} {ratio:5.2f}x   (Lagrangian Hessian per call "
+            f"  {method:<24}{graph:<10} {ratio:5.2f}x   (Lagrangian Hessian per call "
             f"{r['hess_ms']:.2f} / {a['hess_ms']:.2f} ms = {r['hess_ms'] / a['hess_ms']:.2f}x; "
             f"constraint Jacobian {r['jac_ms']:.2f} / {a['jac_ms']:.2f} ms = "
             f"{r['jac_ms'] / a['jac_ms']:.2f}x)"

@@ -27,6 +27,7 @@ import numpy as np
 from ocp.solver.collocation import Transcription
 from ocp.solver.options import SolverOptions
 from ocp.solver.problem import OptimalControlProblem
+from ocp.solver.structured import PointModel, build_structured_derivatives
 
 __all__ = ["SolverOptions", "Guess", "NLPResult", "Violation", "CollocationNLP"]
 
@@ -170,10 +171,18 @@ class CollocationNLP:
         self.transcription = transcription
         self.options = options or SolverOptions()
         self._build()
-        self._solver_cold = ca.nlpsol("cold", "ipopt", self._nlp, self.options.to_casadi(False))
+        self._solver_cold = ca.nlpsol("cold", "ipopt", self._nlp, self._ipopt_options(False))
         self._solver_warm: dict[tuple[float, str], ca.Function] = {}
         self._solver_sqp: dict[tuple[str, int], ca.Function] = {}
         self.build_s = time.perf_counter() - t0
+
+    def _ipopt_options(self, warm: bool, options: SolverOptions | None = None) -> dict[str, Any]:
+        """nlpsol options for IPOPT: the solver options and, when built, the assembled
+        constraint Jacobian and Lagrangian Hessian (``ocp.solver.structured``)."""
+        opts = (options or self.options).to_casadi(warm)
+        if self._structured is not None:
+            opts.update(self._structured.nlpsol_options())
+        return opts
 
     @property
     def point_function(self) -> ca.Function:
@@ -218,6 +227,7 @@ class CollocationNLP:
             names.append("L")
         sizes = [int(o.size1()) for o in outs]
         flat = ca.cse(ca.vertcat(*outs)) if hasattr(ca, "cse") else ca.vertcat(*outs)
+        self._point_model = PointModel(x, u, v, p, flat)
         parts = ca.vertsplit(flat, np.cumsum([0, *sizes]).tolist())
         opts = self.options.jit_function_options()
         return ca.Function("point", [x, u, v, p], parts, ["x", "u", "v", "p"], names, opts)
@@ -265,8 +275,55 @@ class CollocationNLP:
         M = N + 1 + N * ni
         point = self._point_function()
         self._point = point
+        self._c_frac = np.concatenate([t_frac_nodes, frac_inner])
         res = point.map(M)(XP, UP, ca.repmat(V, 1, M), ca.repmat(P, 1, M))
         out = dict(zip(point.name_out(), res, strict=True))
+        J, g, integrals, lbg, ubg, labels = self._assemble(X, U, XI, V, P, tf, out)
+        z = ca.vertcat(ca.vec(Xz), ca.vec(Uz), ca.vec(XIz), Vz)
+        self._structured = None
+        if self.options.structured_derivatives and self.options.symbolic == "MX":
+            offsets = np.cumsum([0, *(point.size1_out(i) for i in range(point.n_out()))])
+
+            def outer(Fs: ca.MX) -> tuple[ca.MX, ca.MX]:  # the NLP from given point outputs
+                rows = dict(zip(point.name_out(), ca.vertsplit(Fs, offsets.tolist()), strict=True))
+                Jo, go, *_ = self._assemble(X, U, XI, V, P, tf, rows)
+                return Jo / pr.objective_scale, go
+
+            W = ca.vertcat(XP, UP, ca.repmat(V, 1, M))
+            opts = self.options.jit_function_options(0)
+            self._structured = build_structured_derivatives(self._point_model, z, P, W, outer, opts)
+        self._nlp = {"x": z, "p": P, "f": J / pr.objective_scale, "g": g}
+        self._lbg = np.concatenate(lbg)
+        self._ubg = np.concatenate(ubg)
+        self._labels = labels
+        self._points_fn = ca.Function("points", [z, P], [XP, UP, tf])
+        self._g_fn = ca.Function("g", [z, P], [g])
+        self._integrals_fn = ca.Function(
+            "integrals", [z, P], [ca.vertcat(*integrals) if integrals else ca.DM.zeros(0, 1)]
+        )
+        self.n_z = int(z.size1())
+        self.n_g = int(g.size1())
+        self._sizes = (nx * (N + 1), nu * (N + 1), nx * N * ni, nv)
+
+        # Variable bounds (scaled).
+        xlb, xub = pr.x_bounds.lower / xs, pr.x_bounds.upper / xs
+        ulb, uub = pr.u_bounds.lower / us, pr.u_bounds.upper / us
+        parts_lb = [np.tile(xlb, N + 1), np.tile(ulb, N + 1), np.tile(xlb, N * ni)]
+        parts_ub = [np.tile(xub, N + 1), np.tile(uub, N + 1), np.tile(xub, N * ni)]
+        if nv:
+            parts_lb.append(pr.v_bounds.lower / vs)
+            parts_ub.append(pr.v_bounds.upper / vs)
+        self._lbz = np.concatenate(parts_lb)
+        self._ubz = np.concatenate(parts_ub)
+
+    def _assemble(self, X, U, XI, V, P, tf, out):  # noqa: ANN001, ANN202 - MX pieces
+        """Objective, constraints (with bounds and labels) and integrals of the NLP from
+        the point outputs ``out`` (name -> n_out x M matrix)."""
+        pr, tr = self.problem, self.transcription
+        N, nx, ni = tr.n_intervals, pr.n_x, tr.n_interior_states
+        xs = np.asarray(pr.x_scale, dtype=float)
+        mesh = tr.mesh
+        M = N + 1 + N * ni
         F = out["xdot"]
         FN, FI = F[:, : N + 1], F[:, N + 1 :]
 
@@ -277,7 +334,6 @@ class CollocationNLP:
         D = D / ca.repmat(ca.DM(np.tile(xs, n_blocks)), 1, N)
         defects = [ca.vec(D)]  # interval-major: interval k's blocks, then k + 1's
         labels = [("defect", j, k) for k in range(N) for _ in range(n_blocks) for j in range(nx)]
-        self._c_frac = np.concatenate([t_frac_nodes, frac_inner])
 
         g_parts = [ca.vertcat(*defects)]
         lbg = [np.zeros(g_parts[0].size1())]
@@ -323,31 +379,7 @@ class CollocationNLP:
         if pr.mayer is not None:
             J = J + pr.mayer(X[:, 0], X[:, N], V, P)
 
-        z = ca.vertcat(ca.vec(Xz), ca.vec(Uz), ca.vec(XIz), Vz)
-        g = ca.vertcat(*g_parts)
-        self._nlp = {"x": z, "p": P, "f": J / pr.objective_scale, "g": g}
-        self._lbg = np.concatenate(lbg)
-        self._ubg = np.concatenate(ubg)
-        self._labels = labels
-        self._points_fn = ca.Function("points", [z, P], [XP, UP, tf])
-        self._g_fn = ca.Function("g", [z, P], [g])
-        self._integrals_fn = ca.Function(
-            "integrals", [z, P], [ca.vertcat(*integrals) if integrals else ca.DM.zeros(0, 1)]
-        )
-        self.n_z = int(z.size1())
-        self.n_g = int(g.size1())
-        self._sizes = (nx * (N + 1), nu * (N + 1), nx * N * ni, nv)
-
-        # Variable bounds (scaled).
-        xlb, xub = pr.x_bounds.lower / xs, pr.x_bounds.upper / xs
-        ulb, uub = pr.u_bounds.lower / us, pr.u_bounds.upper / us
-        parts_lb = [np.tile(xlb, N + 1), np.tile(ulb, N + 1), np.tile(xlb, N * ni)]
-        parts_ub = [np.tile(xub, N + 1), np.tile(uub, N + 1), np.tile(xub, N * ni)]
-        if nv:
-            parts_lb.append(pr.v_bounds.lower / vs)
-            parts_ub.append(pr.v_bounds.upper / vs)
-        self._lbz = np.concatenate(parts_lb)
-        self._ubz = np.concatenate(parts_ub)
+        return J, ca.vertcat(*g_parts), integrals, lbg, ubg, labels
 
     # ------------------------------------------------------------------------------------
     def _unpack(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -418,7 +450,7 @@ class CollocationNLP:
                 if key not in self._solver_warm:
                     opts = replace(self.options, warm_mu_init=key[0], warm_mu_strategy=key[1])
                     self._solver_warm[key] = ca.nlpsol(
-                        "warm", "ipopt", self._nlp, opts.to_casadi(True)
+                        "warm", "ipopt", self._nlp, self._ipopt_options(True, opts)
                     )
                 solver = self._solver_warm[key]
             else:

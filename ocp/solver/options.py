@@ -48,6 +48,12 @@ class SolverOptions:
         machine, which measured 3.6x slower than the compiled code for the NMPC's model
         Jacobian (53 against 15 us a point) and made the constraint Jacobian most of an
         IPOPT iteration.
+    structured_derivatives
+        MX graph: IPOPT's constraint Jacobian and Lagrangian Hessian are assembled from
+        the per-point model's own Jacobian and Hessian, compiled and mapped over the
+        points, by the chain rule (``ocp.solver.structured``) instead of CasADi's
+        colouring of the whole graph; the same values to rounding, 3-4x cheaper a
+        Jacobian call on the landing OCP.  The objective gradient stays CasADi's.
     warm_mu_init, warm_mu_strategy
         IPOPT barrier start of warm solves.  The default (1e-6, adaptive) suits small
         parameter steps such as an epsilon sweep (7-30 iterations instead of 50); for
@@ -78,19 +84,26 @@ class SolverOptions:
         doc="compile the per-point model to C (MX; cached on disk)",
     )
     jit_derivatives: int = 2
+    structured_derivatives: bool = tunable(
+        "on",
+        choices={"on": True, "off": False},
+        doc="assemble IPOPT's Jacobian and Hessian from the point model's derivatives (MX)",
+    )
     warm_mu_init: float = 1e-6
     warm_mu_strategy: str = "adaptive"
     ipopt_options: dict[str, Any] = field(default_factory=dict)
 
-    def jit_function_options(self) -> dict[str, Any]:
-        """Function options of the per-point model: JIT-compiled (cached) when ``jit``.
+    def jit_function_options(self, derivatives: int | None = None) -> dict[str, Any]:
+        """Function options of the per-point model: JIT-compiled (cached) when ``jit``,
+        with ``derivatives`` levels of derivative Functions (default ``jit_derivatives``).
 
         ``jit=None`` (default) compiles when the graph is MX and gcc is available.
         """
         use = self.jit
         if use is None:
             use = self.symbolic == "MX" and compiler_available()
-        return jit_options(derivatives=self.jit_derivatives) if use else {}
+        levels = self.jit_derivatives if derivatives is None else derivatives
+        return jit_options(derivatives=levels) if use else {}
 
     def to_casadi(self, warm: bool) -> dict[str, Any]:
         """The option dict for ``casadi.nlpsol``."""
