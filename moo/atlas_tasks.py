@@ -4,7 +4,8 @@ point's result (:class:`AtlasPoint`) and the worker function :func:`solve_line`.
 
 A task is a whole line of the grid along its first parameter (e.g. KW from weak to
 strong at one (X1, XL)): the worker solves its points in order, each warm-started from
-the last one solved (a failed warm solve is retried once from the default guess), so a
+the last one solved (a warm solve that fails, or has not converged in ``WARM_MAX_ITER``
+iterations, is retried once from the default guess), so a
 task's results never depend on which worker ran it or on what ran before.  Workers build
 the landing OCP with the gridded wind parameters as NLP parameters once per process
 (:func:`ocp.landing.recipe.build_landing_ocp` ``wind_params``) and keep it; tasks stream
@@ -21,7 +22,7 @@ import json
 import math
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 import numpy as np
@@ -196,6 +197,12 @@ def failed_line(task: AtlasTask, status: str, time_s: float = 0.0, **extra: Any)
     return AtlasLine(task.key, task.line, reason, (), time_s, dict(extra))
 
 
+# A warm step that has not converged in this many IPOPT iterations is abandoned for a
+# solve from the default guess: on the default scenario the converged warm steps took
+# 4-137 iterations, while one that lost the continuation ran to IPOPT's 1000 (58 s; the
+# solve from the guess then took 168).
+WARM_MAX_ITER = 200
+
 _SETUPS: dict[str, LandingSetup] = {}
 _BOUNDARIES: dict[str, BoundaryNLP] = {}
 
@@ -281,11 +288,16 @@ def solve_line(spec: AtlasSpec, task: AtlasTask) -> AtlasLine:
         for index in task.indices:
             values = spec.values(index)
             p = setup.params(weight=w, eps=eps, wind_values=values)
-            res = setup.ocp.solve(p, prev) if prev is not None else setup.ocp.solve(p)
             warm = prev is not None
+            res = setup.ocp.solve(p, prev, warm_max_iter=WARM_MAX_ITER) if warm else None
+            res = res or setup.ocp.solve(p)
+            spent = (0, 0.0)
             if warm and not res.success:  # continuation lost: once more from the guess
+                spent = (res.iterations, res.solve_s)
                 res, warm = setup.ocp.solve(p), False
-            points.append(_point(setup, index, values, res, warm))
+            point = _point(setup, index, values, res, warm)  # its cost: both attempts
+            it, s = point.iterations + spent[0], point.solve_s + spent[1]
+            points.append(replace(point, iterations=it, solve_s=s))
             if res.success:
                 prev = res
         bnd = None

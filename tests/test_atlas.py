@@ -157,3 +157,28 @@ def test_bad_atlas_input_is_one_line_and_status_2(tmp_path) -> None:
         )
         assert p.returncode == 2 and msg in p.stderr and len(p.stderr.strip().splitlines()) == 1
         assert not (tmp_path / "r").exists()
+
+
+def test_a_warm_start_over_its_iteration_cap_is_retried_from_the_guess(tiny, monkeypatch):
+    """With the warm cap at one iteration every continuation step is abandoned and solved
+    again from the default guess: the points are the cold solves' own, and their cost
+    counts both attempts."""
+    import moo.atlas_tasks as at
+    from ocp.landing.wind_grid import parse_grid
+
+    g = parse_grid("KW=5:15:2,X1=300:300:1", tiny.wind())
+    grid = {n: tuple(float(v) for v in a) for n, a in zip(g.names, g.axes, strict=True)}
+    spec = at.AtlasSpec(dict(tiny.raw), str(tiny.source), grid, "J", False)
+    task = at.AtlasTask(0, tuple(g.lines()[0]))
+    monkeypatch.setattr(at, "WARM_MAX_ITER", 1)
+    line = at.solve_line(spec, task)
+    assert line.ok, line.status
+    first, second = line.points
+    assert not first.warm and not second.warm  # the step was not kept warm
+    setup = at.atlas_setup(spec)
+    cold = setup.ocp.solve(setup.params(weight=1.0, wind_values=spec.values(second.index)))
+    assert second.feasible and cold.success
+    assert second.iterations == cold.iterations + 1  # the abandoned warm iteration counted
+    assert second.J == pytest.approx(at._point(setup, second.index, {}, cold, False).J, rel=1e-9)
+    monkeypatch.setattr(at, "WARM_MAX_ITER", 1000)
+    assert at.solve_line(spec, task).points[1].warm  # an ordinary cap keeps the step warm

@@ -501,9 +501,15 @@ class LandingOCP:
         return Guess(t=t, x=xs, u=us, v=np.array(v))
 
     def solve(
-        self, params: np.ndarray, warm: NLPResult | None = None, warm_start: bool = True
+        self,
+        params: np.ndarray,
+        warm: NLPResult | None = None,
+        warm_start: bool = True,
+        warm_max_iter: int | None = None,
     ) -> NLPResult:
-        """Solve for ``params`` from the default guess or warm from a previous result.
+        """Solve for ``params`` from the default guess or warm from a previous result
+        (``warm_max_iter``: the iteration limit of a primal-dual warm start, default the
+        solver options').
 
         A warm start whose weight ``w`` differs from the previous solve's is a new
         problem for the interior-point method (the acceleration epigraph changes from
@@ -517,4 +523,4 @@ class LandingOCP:
         i_w = PARAM_NAMES.index("w")
         if abs(params[i_w] - warm.params[i_w]) > 1e-12:
             warm_start = False
-        return self.nlp.solve(params, warm, warm_start=warm_start)
+        return self.nlp.solve(params, warm, warm_start=warm_start, max_iter=warm_max_iter)

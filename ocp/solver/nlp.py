@@ -25,6 +25,7 @@ import casadi as ca
 import numpy as np
 
 from ocp.solver.collocation import Transcription
+from ocp.solver.nlp_assembly import assemble_nlp
 from ocp.solver.options import SolverOptions
 from ocp.solver.problem import OptimalControlProblem
 from ocp.solver.structured import PointModel, build_structured_derivatives
@@ -172,7 +173,7 @@ class CollocationNLP:
         self.options = options or SolverOptions()
         self._build()
         self._solver_cold = ca.nlpsol("cold", "ipopt", self._nlp, self._ipopt_options(False))
-        self._solver_warm: dict[tuple[float, str], ca.Function] = {}
+        self._solver_warm: dict[tuple[float, str, int], ca.Function] = {}
         self._solver_sqp: dict[tuple[str, int], ca.Function] = {}
         self.build_s = time.perf_counter() - t0
 
@@ -278,7 +279,8 @@ class CollocationNLP:
         self._c_frac = np.concatenate([t_frac_nodes, frac_inner])
         res = point.map(M)(XP, UP, ca.repmat(V, 1, M), ca.repmat(P, 1, M))
         out = dict(zip(point.name_out(), res, strict=True))
-        J, g, integrals, lbg, ubg, labels = self._assemble(X, U, XI, V, P, tf, out)
+        variables = (X, U, XI, V, P, tf)
+        J, g, integrals, lbg, ubg, labels = assemble_nlp(pr, tr, self.interior_node, variables, out)
         z = ca.vertcat(ca.vec(Xz), ca.vec(Uz), ca.vec(XIz), Vz)
         self._structured = None
         if self.options.structured_derivatives and self.options.symbolic == "MX":
@@ -286,7 +288,7 @@ class CollocationNLP:
 
             def outer(Fs: ca.MX) -> tuple[ca.MX, ca.MX]:  # the NLP from given point outputs
                 rows = dict(zip(point.name_out(), ca.vertsplit(Fs, offsets.tolist()), strict=True))
-                Jo, go, *_ = self._assemble(X, U, XI, V, P, tf, rows)
+                Jo, go, *_ = assemble_nlp(pr, tr, self.interior_node, variables, rows)
                 return Jo / pr.objective_scale, go
 
             W = ca.vertcat(XP, UP, ca.repmat(V, 1, M))
@@ -315,71 +317,6 @@ class CollocationNLP:
             parts_ub.append(pr.v_bounds.upper / vs)
         self._lbz = np.concatenate(parts_lb)
         self._ubz = np.concatenate(parts_ub)
-
-    def _assemble(self, X, U, XI, V, P, tf, out):  # noqa: ANN001, ANN202 - MX pieces
-        """Objective, constraints (with bounds and labels) and integrals of the NLP from
-        the point outputs ``out`` (name -> n_out x M matrix)."""
-        pr, tr = self.problem, self.transcription
-        N, nx, ni = tr.n_intervals, pr.n_x, tr.n_interior_states
-        xs = np.asarray(pr.x_scale, dtype=float)
-        mesh = tr.mesh
-        M = N + 1 + N * ni
-        F = out["xdot"]
-        FN, FI = F[:, : N + 1], F[:, N + 1 :]
-
-        # interval lengths, s (symbolic for a free final time)
-        h_row = tf * ca.DM(mesh[None, :]) if pr.free_final_time else ca.DM(tf * mesh[None, :])
-        D = tr.all_defects(X, XI, FN, FI, h_row)  # (blocks * n_x, N), column k interval k
-        n_blocks = D.size1() // nx
-        D = D / ca.repmat(ca.DM(np.tile(xs, n_blocks)), 1, N)
-        defects = [ca.vec(D)]  # interval-major: interval k's blocks, then k + 1's
-        labels = [("defect", j, k) for k in range(N) for _ in range(n_blocks) for j in range(nx)]
-
-        g_parts = [ca.vertcat(*defects)]
-        lbg = [np.zeros(g_parts[0].size1())]
-        ubg = [np.zeros(g_parts[0].size1())]
-        if pr.path is not None:
-            C = out["c"]
-            nc = C.shape[0]
-            g_parts.append(ca.vec(C))
-            lbg.append(np.tile(pr.path_bounds.lower, M))
-            ubg.append(np.tile(pr.path_bounds.upper, M))
-            labels.extend(("path", j, m) for m in range(M) for j in range(nc))
-        if pr.boundary is not None:
-            B = pr.boundary(X[:, 0], X[:, N], U[:, 0], U[:, N], V, P)
-            g_parts.append(B)
-            lbg.append(pr.boundary_bounds.lower)
-            ubg.append(pr.boundary_bounds.upper)
-            labels.extend(("boundary", j, -1) for j in range(B.size1()))
-        if pr.interior is not None:
-            k_gate = self.interior_node
-            C_gate = pr.interior(X[:, k_gate], V, P)
-            g_parts.append(C_gate)
-            lbg.append(pr.interior_bounds.lower)
-            ubg.append(pr.interior_bounds.upper)
-            labels.extend(("interior", j, k_gate) for j in range(C_gate.size1()))
-
-        # Quadrature weights of every point (fractions of tf): node k collects the
-        # start weight of interval k and the end weight of interval k-1.
-        q = np.asarray(tr.quadrature, dtype=float)
-        w_nodes = np.zeros(N + 1)
-        w_nodes[:-1] += q[0] * mesh
-        w_nodes[1:] += q[-1] * mesh
-        w_inner = (mesh[:, None] * q[None, 1:-1]).ravel() if ni else np.zeros(0)
-        weights = ca.DM(np.concatenate([w_nodes, w_inner]))
-        J = 0.0
-        integrals = []
-        if "L" in out:
-            Q = tf * ca.mtimes(out["L"], weights)
-            if pr.lagrange is not None:
-                J = J + Q[0]
-                integrals = [Q[i] for i in range(1, Q.size1())]
-            else:
-                integrals = [Q[i] for i in range(Q.size1())]
-        if pr.mayer is not None:
-            J = J + pr.mayer(X[:, 0], X[:, N], V, P)
-
-        return J, ca.vertcat(*g_parts), integrals, lbg, ubg, labels
 
     # ------------------------------------------------------------------------------------
     def _unpack(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -419,6 +356,7 @@ class CollocationNLP:
         guess: Guess | NLPResult,
         warm_start: bool = True,
         warm_barrier: tuple[float, str] | None = None,
+        max_iter: int | None = None,
     ) -> NLPResult:
         """Solve for the parameter vector ``params``.
 
@@ -434,6 +372,9 @@ class CollocationNLP:
         warm_barrier
             ``(mu_init, mu_strategy)`` of this warm solve; default the options'
             ``(warm_mu_init, warm_mu_strategy)``.  One IPOPT instance is kept per setting.
+        max_iter
+            IPOPT's iteration limit of this warm solve (default the options'): a
+            continuation gives up on a warm start that has not converged by then.
         """
         p = np.asarray(params, dtype=float).ravel()
         if p.size != self.problem.n_p:
@@ -446,9 +387,12 @@ class CollocationNLP:
             args["x0"] = guess.z
             if warm_start:
                 args["lam_x0"], args["lam_g0"] = guess.lam_x, guess.lam_g
-                key = warm_barrier or (self.options.warm_mu_init, self.options.warm_mu_strategy)
+                mu = warm_barrier or (self.options.warm_mu_init, self.options.warm_mu_strategy)
+                key = (*mu, int(max_iter or self.options.max_iter))
                 if key not in self._solver_warm:
-                    opts = replace(self.options, warm_mu_init=key[0], warm_mu_strategy=key[1])
+                    opts = replace(
+                        self.options, warm_mu_init=key[0], warm_mu_strategy=key[1], max_iter=key[2]
+                    )
                     self._solver_warm[key] = ca.nlpsol(
                         "warm", "ipopt", self._nlp, self._ipopt_options(True, opts)
                     )
