@@ -38,7 +38,7 @@ from ocp.landing.recipe import build_landing_ocp
 from ocp.scenario import load_scenario
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _machine import cpu_model  # noqa: E402
+from _machine import cpu_model, machine_anchor_ms  # noqa: E402
 
 
 def main() -> None:
@@ -61,7 +61,8 @@ def main() -> None:
     print(f"machine: {cpu_model()}; grid {args.grid}; scenario {args.scenario or 'default'}")
     print(
         "anchor: cold solve of the default landing OCP, median of 3: "
-        f"{statistics.median(cold):.2f} s"
+        f"{statistics.median(cold):.2f} s; machine anchor (a fixed CasADi workload, "
+        f"benchmarks/_machine.py): {machine_anchor_ms():.1f} ms"
     )
     print(
         f"{'workers':>7}{'points':>8}{'wall_s':>9}{'solves/s':>10}{'speed-up':>10}"
