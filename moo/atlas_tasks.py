@@ -12,7 +12,10 @@ the landing OCP with the gridded wind parameters as NLP parameters once per proc
 through the executors of :mod:`moo.parallel` (no barrier between lines).  With
 ``AtlasSpec.boundary`` a line ends with the boundary NLP (:mod:`ocp.landing.boundary`):
 the largest feasible value of the first parameter at the line's other values, started
-from the line's last (strongest) feasible grid point.
+from the line's last (strongest) feasible grid point.  With ``AtlasSpec.stop_at_infeasible``
+a line stops at its first point without an approach (after both attempts); the stronger
+points are recorded unsolved with the status ``SKIPPED`` (an inference: feasibility is
+taken as monotone along the first parameter, which holds for a burst's strength).
 """
 
 from __future__ import annotations
@@ -74,6 +77,7 @@ class AtlasSpec:
     grid: Mapping[str, tuple[float, ...]]
     objective: str = "J"
     boundary: bool = True
+    stop_at_infeasible: bool = False
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -89,6 +93,7 @@ class AtlasSpec:
                 list(self.grid),
                 self.objective,
                 self.boundary,
+                *([True] if self.stop_at_infeasible else []),  # older runs keep their key
             ],
             sort_keys=True,
             default=str,
@@ -203,6 +208,9 @@ def failed_line(task: AtlasTask, status: str, time_s: float = 0.0, **extra: Any)
 # solve from the guess then took 168).
 WARM_MAX_ITER = 200
 
+# Status of a point left unsolved by ``AtlasSpec.stop_at_infeasible``.
+SKIPPED = "Skipped_Beyond_Infeasible"
+
 _SETUPS: dict[str, LandingSetup] = {}
 _BOUNDARIES: dict[str, BoundaryNLP] = {}
 
@@ -284,9 +292,12 @@ def solve_line(spec: AtlasSpec, task: AtlasTask) -> AtlasLine:
     try:
         setup = atlas_setup(spec)
         w, eps = parse_objective(spec.objective)
-        points, prev = [], None
+        points, prev, stop = [], None, None
         for index in task.indices:
             values = spec.values(index)
+            if stop is not None:  # beyond the line's first point without an approach
+                points.append(AtlasPoint(index, values, False, stop))
+                continue
             p = setup.params(weight=w, eps=eps, wind_values=values)
             warm = prev is not None
             res = setup.ocp.solve(p, prev, warm_max_iter=WARM_MAX_ITER) if warm else None
@@ -298,6 +309,9 @@ def solve_line(spec: AtlasSpec, task: AtlasTask) -> AtlasLine:
             point = _point(setup, index, values, res, warm)  # its cost: both attempts
             it, s = point.iterations + spent[0], point.solve_s + spent[1]
             points.append(replace(point, iterations=it, solve_s=s))
+            if spec.stop_at_infeasible and not res.success:
+                name = spec.names[0]
+                stop = f"{SKIPPED} ({name} = {values[name]:g}: {res.status})"
             if res.success:
                 prev = res
         bnd = None

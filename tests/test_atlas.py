@@ -182,3 +182,31 @@ def test_a_warm_start_over_its_iteration_cap_is_retried_from_the_guess(tiny, mon
     assert second.J == pytest.approx(at._point(setup, second.index, {}, cold, False).J, rel=1e-9)
     monkeypatch.setattr(at, "WARM_MAX_ITER", 1000)
     assert at.solve_line(spec, task).points[1].warm  # an ordinary cap keeps the step warm
+
+
+def test_stop_at_infeasible_skips_the_stronger_points_and_says_so(atlas, tiny, tmp_path):
+    """A line ends at its first point without an approach; the stronger points are
+    recorded unsolved, counted apart, and the full atlas agrees that they are infeasible."""
+    from moo.atlas_tasks import SKIPPED
+    from moo.studies.atlas import run_atlas
+
+    res = run_atlas(
+        tiny,
+        tmp_path / "stop",
+        grid="KW=5:45:5,X1=300:300:1",
+        workers=1,
+        with_boundary=False,
+        stop_at_infeasible=True,
+    )
+    kw = {p.values["KW"]: p for p in res.points}
+    assert [kw[k].feasible for k in (5.0, 15.0, 25.0)] == [True, True, True]
+    assert not kw[35.0].feasible and kw[35.0].iterations > 0  # solved: no approach
+    assert kw[45.0].status.startswith(SKIPPED) and "KW = 35" in kw[45.0].status
+    assert kw[45.0].iterations == 0 and not kw[45.0].feasible
+    j = res.to_json()
+    assert (j["solves"], j["failed"], j["skipped"], j["points"]) == (4, 1, 1, 5)
+    assert res.solves_new == 4
+    full = {(p.values["KW"], p.values["X1"]): p for p in atlas.points}
+    assert not full[(45.0, 300.0)].feasible  # solved in the full atlas: infeasible too
+    with pytest.raises(ValueError, match="do not give --stop-at-infeasible"):
+        run_atlas(None, atlas.run_dir, resume=True, stop_at_infeasible=True)

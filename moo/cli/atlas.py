@@ -52,6 +52,7 @@ def cmd_atlas(args: argparse.Namespace) -> int:
             resume=bool(args.resume),
             progress=not args.no_progress,
             with_boundary=not args.no_boundary,
+            stop_at_infeasible=args.stop_at_infeasible,
         )
     except ConfigError:
         raise  # main() reports it with its key and range
@@ -68,7 +69,8 @@ def cmd_atlas(args: argparse.Namespace) -> int:
     if human(args):
         rate = s["solves_per_s"]
         print(
-            f"atlas: {s['solves']} points, {s['failed']} without a feasible approach "
+            f"atlas: {s['solves']} solves, {s['failed']} without a feasible approach, "
+            f"{s['skipped']} skipped beyond an infeasible one "
             f"(survivable fraction {s['survivable_fraction']:.3f}), {s['wall_s']:.1f} s, "
             + (f"{rate:.2f} solves/s on {s['workers']} workers; " if rate else "")
             + f"run folder {s['run_dir']}"
@@ -102,6 +104,12 @@ def register(subparsers: Any, common: Common) -> None:
         "--no-boundary",
         action="store_true",
         help="skip the boundary NLP (the boundary is then the grid's)",
+    )
+    sp.add_argument(
+        "--stop-at-infeasible",
+        action="store_true",
+        help="end a line at its first point without a feasible approach (the stronger "
+        "ones are recorded skipped; the boundary NLP still gives the limit)",
     )
     sp.add_argument("--no-progress", action="store_true", help="no progress bar")
     sp.set_defaults(func=cmd_atlas)

@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from moo.atlas_tasks import (
+    SKIPPED,
     AtlasLine,
     AtlasPoint,
     AtlasSpec,
@@ -107,10 +108,12 @@ class AtlasResult:
     def to_json(self) -> dict[str, Any]:
         n = len(self.points)
         feasible = sum(p.feasible for p in self.points)
+        skipped = sum(p.status.startswith(SKIPPED) for p in self.points)
         return {
             "run_dir": str(self.run_dir),
-            "solves": n,
-            "failed": n - feasible,
+            "solves": n - skipped,
+            "failed": n - skipped - feasible,
+            "skipped": skipped,
             "wall_s": self.wall_s,
             "solves_per_s": self.solves_new / self.solve_wall_s if self.solve_wall_s > 0 else None,
             "workers": self.workers,
@@ -146,6 +149,7 @@ def run_atlas(
     resume: bool = False,
     progress: bool = False,
     with_boundary: bool = True,
+    stop_at_infeasible: bool = False,
 ) -> AtlasResult:
     """Solve the landing OCP over ``grid`` (new run) or the rest of the run in ``out``
     (``resume``).  Bad input raises ``ConfigError`` / ``ValueError`` with one line, before
@@ -159,6 +163,11 @@ def run_atlas(
         if grid is not None:
             raise ConfigError(f"--resume {out}: the run's grid is fixed; do not give --grid")
         meta = json.loads(meta_path.read_text())
+        if stop_at_infeasible and not meta.get("stop_at_infeasible", False):
+            raise ValueError(
+                f"--resume {out}: the run solves every point of a line; do not give "
+                "--stop-at-infeasible"
+            )
         scenario = scenario_from_dict(meta["scenario"], source=meta["scenario_source"])
         spec = AtlasSpec(
             meta["scenario"],
@@ -166,6 +175,7 @@ def run_atlas(
             {k: tuple(v) for k, v in meta["grid"].items()},
             meta["objective"],
             bool(meta.get("boundary", True)),
+            bool(meta.get("stop_at_infeasible", False)),
         )
         wgrid = _grid_of(spec, scenario)
     else:
@@ -184,6 +194,7 @@ def run_atlas(
             {n: tuple(float(v) for v in a) for n, a in zip(wgrid.names, wgrid.axes, strict=True)},
             objective,
             with_boundary,
+            stop_at_infeasible,
         )
         out.mkdir(parents=True, exist_ok=True)
         meta = {
@@ -193,6 +204,7 @@ def run_atlas(
             "grid": {k: list(v) for k, v in spec.grid.items()},
             "objective": objective,
             "boundary": with_boundary,
+            "stop_at_infeasible": stop_at_infeasible,
         }
         (out / RUN_FILE).write_text(json.dumps(meta, indent=2, default=str) + "\n")
     path = out / LINES_FILE
@@ -222,7 +234,7 @@ def run_atlas(
             for res in executor.run(spec, tasks, solve_line, failed_line):  # type: ignore[arg-type]
                 append_jsonl(fh, res.to_json())
                 done[res.key] = res
-                new += len(res.points)
+                new += sum(not p.status.startswith(SKIPPED) for p in res.points)
                 if bar is not None:
                     bar.update(len(res.points) or len(wgrid.lines()[res.line]))
                     bar.set_postfix(

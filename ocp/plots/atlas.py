@@ -90,7 +90,8 @@ def plot_atlas(
             ax.set_xlabel(f"{grid.names[1]} ({grid.units[1]})")
             ax.set_ylabel(f"{grid.names[0]} ({grid.units[0]})")
         ax.set_title(label, fontsize=9)
-    axes[0].legend(fontsize=7, loc="upper right")
+    if axes[0].get_legend_handles_labels()[0]:  # none on a grid of one line
+        axes[0].legend(fontsize=7, loc="upper right")
     fixed = ", ".join(
         f"{n} = {a[k]:g} {u}"
         for n, a, u, k in zip(grid.names[2:], grid.axes[2:], grid.units[2:], mid, strict=True)
