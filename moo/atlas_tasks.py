@@ -140,6 +140,11 @@ class AtlasPoint:
     V_margin_mps: float = math.nan
     alpha_margin_deg: float = math.nan
 
+    @property
+    def skipped(self) -> bool:
+        """Left unsolved by ``AtlasSpec.stop_at_infeasible``."""
+        return self.status.startswith(SKIPPED)
+
     def to_json(self) -> dict[str, Any]:
         out = {}
         for f in fields(self):
@@ -300,8 +305,10 @@ def solve_line(spec: AtlasSpec, task: AtlasTask) -> AtlasLine:
                 continue
             p = setup.params(weight=w, eps=eps, wind_values=values)
             warm = prev is not None
-            res = setup.ocp.solve(p, prev, warm_max_iter=WARM_MAX_ITER) if warm else None
-            res = res or setup.ocp.solve(p)
+            if warm:
+                res = setup.ocp.solve(p, prev, warm_max_iter=WARM_MAX_ITER)
+            else:
+                res = setup.ocp.solve(p)
             spent = (0, 0.0)
             if warm and not res.success:  # continuation lost: once more from the guess
                 spent = (res.iterations, res.solve_s)

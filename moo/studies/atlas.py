@@ -26,7 +26,6 @@ from pathlib import Path
 from typing import Any
 
 from moo.atlas_tasks import (
-    SKIPPED,
     AtlasLine,
     AtlasPoint,
     AtlasSpec,
@@ -108,7 +107,7 @@ class AtlasResult:
     def to_json(self) -> dict[str, Any]:
         n = len(self.points)
         feasible = sum(p.feasible for p in self.points)
-        skipped = sum(p.status.startswith(SKIPPED) for p in self.points)
+        skipped = sum(p.skipped for p in self.points)
         return {
             "run_dir": str(self.run_dir),
             "solves": n - skipped,
@@ -234,7 +233,7 @@ def run_atlas(
             for res in executor.run(spec, tasks, solve_line, failed_line):  # type: ignore[arg-type]
                 append_jsonl(fh, res.to_json())
                 done[res.key] = res
-                new += sum(not p.status.startswith(SKIPPED) for p in res.points)
+                new += sum(not p.skipped for p in res.points)
                 if bar is not None:
                     bar.update(len(res.points) or len(wgrid.lines()[res.line]))
                     bar.set_postfix(
