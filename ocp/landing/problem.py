@@ -204,16 +204,46 @@ class LandingOCP:
     solver: SolverOptions = field(default_factory=SolverOptions)
     problem: OptimalControlProblem = field(init=False, repr=False)
     nlp: CollocationNLP = field(init=False, repr=False)
+    _epigraph_rows: np.ndarray = field(init=False, repr=False, compare=False)
+    _eps_rows: np.ndarray = field(init=False, repr=False, compare=False)
     terminal_J: ca.Function = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.transcription is None:
             object.__setattr__(self, "transcription", HermiteSimpson(50))
         problem, integrals, terminal_J = self._problem()
-        nlp = CollocationNLP(problem, self.transcription, self.solver, integrals=integrals)
+        nlp = CollocationNLP(
+            problem,
+            self.transcription,
+            self.solver,
+            integrals=integrals,
+            lifted_rows=self._unused_acceleration_rows,
+        )
         object.__setattr__(self, "problem", problem)
         object.__setattr__(self, "nlp", nlp)
         object.__setattr__(self, "terminal_J", terminal_J)
+        epigraph = nlp.rows("path", "acc <= a_max")
+        eps_rows = np.concatenate(
+            [nlp.rows("path", "acc <= eps"), nlp.rows("boundary", "a_max <= eps")]
+        )
+        object.__setattr__(self, "_epigraph_rows", epigraph)
+        object.__setattr__(self, "_eps_rows", eps_rows)
+
+    def _unused_acceleration_rows(self, params: np.ndarray) -> np.ndarray:
+        """The acceleration rows that cannot bind in a solve with ``params`` (lifted for it,
+        :class:`~ocp.solver.nlp.CollocationNLP` ``lifted_rows``): the epigraph
+        ``acc <= a_max`` when ``w = 1`` (the objective ignores ``a_max`` but for its 1e-6
+        tie-breaker, so ``a_max`` only floats above the acceleration), and the epsilon rows
+        when ``eps`` is off.  Lifting them leaves the solve's feasible set and optimum as
+        they were (``a_max`` then rests at its lower bound) and removes a direction that
+        was flat but for the barrier: on the atlas's continuation lines 22 % fewer IPOPT
+        iterations, cold solves about 20 instead of 40 (docs/design_decisions.md)."""
+        rows = []
+        if params[PARAM_NAMES.index("w")] >= 1.0:
+            rows.append(self._epigraph_rows)
+        if params[PARAM_NAMES.index("eps")] >= EPS_OFF:
+            rows.append(self._eps_rows)
+        return np.concatenate(rows) if rows else np.zeros(0, int)
 
     # ------------------------------------------------------------------------------------
     def _problem(self) -> tuple[OptimalControlProblem, dict[str, ca.Function], ca.Function]:

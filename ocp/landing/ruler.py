@@ -54,7 +54,7 @@ class Measurement:
         points exceeds the OCP's (fraction).
     bound_excess
         ``acc_max / bound - 1`` for the OCP's acceleration bound (``eps`` when finite,
-        else the epigraph ``a_max``).
+        else the epigraph ``a_max``; -1 for a J-only solve, which has no bound).
     dt_s
         Largest step of the grid, s.
     trajectory
@@ -158,7 +158,10 @@ class FineGrid:
         acc = traj["acc"]
         k = int(np.argmax(acc))
         eps = float(p[_I["eps"]])
-        bound = eps if eps < EPS_OFF else float(sol.a_max)
+        if not bound_is_active(p):  # J only: no acceleration bound to exceed
+            bound = np.inf
+        else:
+            bound = eps if eps < EPS_OFF else float(sol.a_max)
         return Measurement(
             J=J,
             acc_max=float(acc[k]),

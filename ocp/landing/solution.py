@@ -37,7 +37,8 @@ class LandingSolution:
     acc_max
         Largest acceleration magnitude over the constraint points, m/s^2.
     a_max
-        The epigraph variable at the solution, m/s^2 (equals ``acc_max`` when it binds).
+        The epigraph variable at the solution, m/s^2 (equals ``acc_max`` when it binds;
+        in a J-only solve, ``w = 1``, its rows are lifted and it rests at 0).
     trajectory
         States, controls and outputs at all constraint points (nodes and interior points).
     max_violation

@@ -18,6 +18,7 @@ column-major.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -29,6 +30,7 @@ from ocp.solver.nlp_assembly import assemble_nlp
 from ocp.solver.options import SolverOptions
 from ocp.solver.problem import OptimalControlProblem
 from ocp.solver.structured import PointModel, build_structured_derivatives
+from ocp.solver.threads import limit_solver_blas_threads
 
 __all__ = ["SolverOptions", "Guess", "NLPResult", "Violation", "CollocationNLP"]
 
@@ -150,6 +152,13 @@ class CollocationNLP:
         A transcription object (``HermiteSimpson(50)``, ``Radau(30, degree=3)``, ...).
     options
         Solver options.
+    integrals
+        Integrands reported with each result (``NLPResult.integrals``).
+    lifted_rows
+        ``params -> indices of g`` whose bounds are lifted to (-inf, inf) for a solve with
+        those parameters: constraints that cannot matter to that solve (the landing OCP's
+        acceleration epigraph when its objective ignores it).  Violations are measured
+        against the bounds of the solve (:meth:`g_bounds`).
 
     Attributes
     ----------
@@ -165,14 +174,17 @@ class CollocationNLP:
         transcription: Transcription,
         options: SolverOptions | None = None,
         integrals: dict[str, ca.Function] | None = None,
+        lifted_rows: Callable[[np.ndarray], np.ndarray] | None = None,
     ) -> None:
         t0 = time.perf_counter()
         self._integrand_fns = dict(integrals or {})
+        self._lifted_rows = lifted_rows
         self.problem = problem
         self.transcription = transcription
         self.options = options or SolverOptions()
         self._build()
         self._solver_cold = ca.nlpsol("cold", "ipopt", self._nlp, self._ipopt_options(False))
+        limit_solver_blas_threads()  # loaded with the first IPOPT solver
         self._solver_warm: dict[tuple[float, str, int], ca.Function] = {}
         self._solver_sqp: dict[tuple[str, int], ca.Function] = {}
         self.build_s = time.perf_counter() - t0
@@ -184,6 +196,29 @@ class CollocationNLP:
         if self._structured is not None:
             opts.update(self._structured.nlpsol_options())
         return opts
+
+    def rows(self, kind: str, name: str) -> np.ndarray:
+        """Indices of g of the constraint ``name`` of ``kind`` (``"path"``, ``"boundary"``,
+        ``"interior"``), at every point where it is imposed."""
+        names = {
+            "path": self.problem.path_names,
+            "boundary": self.problem.boundary_names,
+            "interior": self.problem.interior_names,
+        }[kind]
+        j = tuple(names).index(name)
+        return np.array([i for i, lab in enumerate(self._labels) if lab[:2] == (kind, j)], int)
+
+    def g_bounds(self, params: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The constraint bounds ``(lbg, ubg)`` of a solve with ``params`` (the built
+        bounds, with the rows ``lifted_rows(params)`` unbounded)."""
+        if self._lifted_rows is None:
+            return self._lbg, self._ubg
+        rows = self._lifted_rows(np.asarray(params, dtype=float).ravel())
+        if len(rows) == 0:
+            return self._lbg, self._ubg
+        lbg, ubg = self._lbg.copy(), self._ubg.copy()
+        lbg[rows], ubg[rows] = -np.inf, np.inf
+        return lbg, ubg
 
     @property
     def point_function(self) -> ca.Function:
@@ -380,7 +415,7 @@ class CollocationNLP:
         if p.size != self.problem.n_p:
             raise ValueError(f"params has {p.size} entries, expected {self.problem.n_p}")
         args: dict[str, Any] = {"p": p, "lbx": self._lbz, "ubx": self._ubz}
-        args["lbg"], args["ubg"] = self._lbg, self._ubg
+        args["lbg"], args["ubg"] = self.g_bounds(p)
         if isinstance(guess, NLPResult):
             if guess.z.size != self.n_z:
                 raise ValueError("previous result comes from an NLP of another size")
@@ -458,7 +493,8 @@ class CollocationNLP:
                 },
             )
         args: dict[str, Any] = {"p": p, "lbx": self._lbz, "ubx": self._ubz}
-        args.update(lbg=self._lbg, ubg=self._ubg, x0=guess.z)
+        lbg, ubg = self.g_bounds(p)
+        args.update(lbg=lbg, ubg=ubg, x0=guess.z)
         args.update(lam_x0=guess.lam_x, lam_g0=guess.lam_g)
         t0 = time.perf_counter()
         try:
@@ -493,7 +529,8 @@ class CollocationNLP:
         CX, CU, tf = self._points_fn(z, p)
         tf = float(tf)
         g = np.asarray(self._g_fn(z, p)).ravel()
-        viol = np.maximum(self._lbg - g, 0.0) + np.maximum(g - self._ubg, 0.0)
+        lbg, ubg = self.g_bounds(p)
+        viol = np.maximum(lbg - g, 0.0) + np.maximum(g - ubg, 0.0)
         viol = np.where(np.isfinite(viol), viol, np.inf)
         t_nodes = tf * np.concatenate([[0.0], np.cumsum(self.transcription.mesh)])
         t_points = tf * self._c_frac
