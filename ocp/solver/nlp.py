@@ -316,6 +316,12 @@ class CollocationNLP:
         out = dict(zip(point.name_out(), res, strict=True))
         variables = (X, U, XI, V, P, tf)
         J, g, integrals, lbg, ubg, labels = assemble_nlp(pr, tr, self.interior_node, variables, out)
+        if pr.lagrange is not None:
+            # The same objective from the running cost alone: IPOPT evaluates f (and its
+            # gradient) at every trial point, and through the mapped point model each
+            # evaluation would compute the dynamics and path constraints too.
+            cost = pr.lagrange.map(M)(XP, UP, ca.repmat(V, 1, M), ca.repmat(P, 1, M))
+            J = assemble_nlp(pr, tr, self.interior_node, variables, {**out, "L": cost})[0]
         z = ca.vertcat(ca.vec(Xz), ca.vec(Uz), ca.vec(XIz), Vz)
         self._structured = None
         if self.options.structured_derivatives and self.options.symbolic == "MX":
