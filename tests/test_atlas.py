@@ -210,3 +210,40 @@ def test_stop_at_infeasible_skips_the_stronger_points_and_says_so(atlas, tiny, t
     assert not full[(45.0, 300.0)].feasible  # solved in the full atlas: infeasible too
     with pytest.raises(ValueError, match="do not give --stop-at-infeasible"):
         run_atlas(None, atlas.run_dir, resume=True, stop_at_infeasible=True)
+
+
+def test_the_figure_slices_where_asked_and_a_bad_slice_is_one_line(tmp_path) -> None:
+    import subprocess
+    import sys
+
+    from ocp.plots.atlas import plot_atlas
+
+    g = parse_grid("KW=5:25:3,X1=0:3000:2,XL=1000:3000:3", KWMicroburst())
+    assert g.slice_index(None) == (1,)
+    assert g.slice_index("XL=1000") == (0,) and g.slice_index(" XL = 3000 ") == (2,)
+    for bad, msg in [
+        ("XL=1500", "not on the grid"),
+        ("KW=5", "after the first two"),
+        ("XL", "write NAME=VALUE"),
+    ]:
+        with pytest.raises(ConfigError, match=msg):
+            g.slice_index(bad)
+    # the plane shown: only the chosen XL's points, named in the title
+    pts = [
+        AtlasPoint(ix, g.values(ix), feasible=ix[0] < 2, status="Solve_Succeeded", J=1.0 + ix[2])
+        for ix in g.index_points()
+    ]
+    fig = plot_atlas(g, pts, tmp_path / "a.png", fixed=g.slice_index("XL=1000"))
+    assert "XL = 1000" in fig._suptitle.get_text()
+    # on the command line: one line, status 2, no run folder
+    code = "import sys; from moo.cli.app import main; sys.exit(main(sys.argv[1:]))"
+    p = subprocess.run(
+        [sys.executable, "-c", code, "atlas", "--grid", "KW=5:25:3,X1=0:3000:2,XL=1000:3000:3"]
+        + ["--slice", "XL=1500", "--out", str(tmp_path / "r")],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert p.returncode == 2 and "not on the grid" in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "r").exists()

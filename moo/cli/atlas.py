@@ -53,6 +53,7 @@ def cmd_atlas(args: argparse.Namespace) -> int:
             progress=not args.no_progress,
             with_boundary=not args.no_boundary,
             stop_at_infeasible=args.stop_at_infeasible,
+            slice_at=args.slice,
         )
     except ConfigError:
         raise  # main() reports it with its key and range
@@ -110,6 +111,14 @@ def register(subparsers: Any, common: Common) -> None:
         action="store_true",
         help="end a line at its first point without a feasible approach (the stronger "
         "ones are recorded skipped; the boundary NLP still gives the limit)",
+    )
+    sp.add_argument(
+        "--slice",
+        metavar="NAME=VALUE",
+        default=None,
+        help="the figure's plane: grid values of the parameters after the first two, "
+        "e.g. XL=1000 (default their middle values; with --resume of a finished run only "
+        "the figure is re-drawn)",
     )
     sp.add_argument("--no-progress", action="store_true", help="no progress bar")
     sp.set_defaults(func=cmd_atlas)

@@ -149,10 +149,13 @@ def run_atlas(
     progress: bool = False,
     with_boundary: bool = True,
     stop_at_infeasible: bool = False,
+    slice_at: str | None = None,
 ) -> AtlasResult:
     """Solve the landing OCP over ``grid`` (new run) or the rest of the run in ``out``
-    (``resume``).  Bad input raises ``ConfigError`` / ``ValueError`` with one line, before
-    any solve."""
+    (``resume``; a finished run then only re-draws its figure).  ``slice_at``: the
+    figure's plane, ``"NAME=VALUE,..."`` for the parameters after the first two (default
+    their middle grid values).  Bad input raises ``ConfigError`` / ``ValueError`` with one
+    line, before any solve."""
     t_start = time.perf_counter()
     out = Path(out)
     if resume:
@@ -177,11 +180,13 @@ def run_atlas(
             bool(meta.get("stop_at_infeasible", False)),
         )
         wgrid = _grid_of(spec, scenario)
+        fixed = wgrid.slice_index(slice_at)
     else:
         if scenario is None or grid is None:
             raise ValueError("run_atlas: a new run needs a scenario and a grid")
         parse_objective(objective)
         wgrid = parse_grid(grid, scenario.wind())
+        fixed = wgrid.slice_index(slice_at)  # a bad slice fails before any solve or file
         if out.exists() and (not out.is_dir() or any(out.iterdir())):
             raise ValueError(
                 f"--out {out}: not an empty folder; continue an atlas with --resume {out} "
@@ -251,7 +256,8 @@ def run_atlas(
     fig = out / "atlas.png"
     files = [str(path), str(out / "summary.json")]
     if any(p.feasible for p in points):
-        plot_atlas(wgrid, points, fig, title=f"objective {spec.objective}", boundary=nlp)
+        title = f"objective {spec.objective}"
+        plot_atlas(wgrid, points, fig, title=title, boundary=nlp, fixed=fixed)
         files.append(str(fig))
     result = AtlasResult(
         out,

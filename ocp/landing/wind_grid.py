@@ -57,6 +57,39 @@ class WindGrid:
     def to_json(self) -> dict[str, list[float]]:
         return {n: [float(v) for v in a] for n, a in zip(self.names, self.axes, strict=True)}
 
+    def slice_index(self, text: str | None) -> tuple[int, ...]:
+        """Indices on axes 3, 4, ... of the plane the atlas figure shows: ``None`` or
+        ``""`` their middle values, else ``"NAME=VALUE,..."`` (SI units) with each VALUE
+        one of that axis's grid values (the others stay at their middle)."""
+        index = [n // 2 for n in self.shape[2:]]
+        if not text:
+            return tuple(index)
+        fixed = self.names[2:]
+        for part in (p.strip() for p in str(text).split(",")):
+            name, eq, val = part.partition("=")
+            name = name.strip()
+            if not eq or name not in fixed:
+                allowed = ", ".join(fixed) or "none (a grid of one or two parameters)"
+                raise ConfigError(
+                    f"--slice part {part!r}: write NAME=VALUE with NAME a gridded parameter "
+                    f"after the first two ({allowed})"
+                )
+            k = fixed.index(name)
+            axis = self.axes[2 + k]
+            try:
+                v = float(val)
+            except ValueError:
+                v = math.nan
+            hit = np.flatnonzero(np.isclose(axis, v, rtol=1e-9, atol=1e-9))
+            if not hit.size:
+                on_grid = ", ".join(f"{a:g}" for a in axis)
+                raise ConfigError(
+                    f"--slice part {part!r}: {name} = {val.strip()} is not on the grid "
+                    f"(its values: {on_grid} {self.units[2 + k]})"
+                )
+            index[k] = int(hit[0])
+        return tuple(index)
+
 
 def parse_grid(text: str, wind: WindField) -> WindGrid:
     """The grid of ``text`` over the parameters of ``wind`` (see the module docstring)."""

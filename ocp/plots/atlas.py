@@ -1,8 +1,9 @@
 """Contour maps of the survivability atlas: each metric over the first two gridded
 parameters (the first, the continuation parameter such as KW, upwards), the others at
-their middle grid value; grid points without a feasible approach crossed, the boundary
-(the largest feasible first-parameter value) drawn as curves: from the grid (dashed) and
-from the boundary NLP (solid red).  Matplotlib
+their middle grid value or the values chosen (``WindGrid.slice_index``); grid points
+without a feasible approach crossed, the boundary (the largest feasible first-parameter
+value) drawn as curves: from the grid (dashed) and from the boundary NLP (solid red).
+Matplotlib
 object API (no pyplot state), as the other figures."""
 
 from __future__ import annotations
@@ -26,14 +27,13 @@ METRICS = (
 )
 
 
-def _slice(grid: Any, points: Sequence[Any]) -> tuple[dict[tuple[int, int], Any], tuple[int, ...]]:
-    """The points on the (axis 0, axis 1) plane through the middle of the other axes."""
-    mid = tuple(n // 2 for n in grid.shape[2:])
+def _slice(grid: Any, points: Sequence[Any], mid: tuple[int, ...]) -> dict[tuple[int, int], Any]:
+    """The points on the (axis 0, axis 1) plane through the other axes' indices ``mid``."""
     plane = {}
     for p in points:
         if tuple(p.index[2:]) == mid:
             plane[(p.index[0], p.index[1] if len(p.index) > 1 else 0)] = p
-    return plane, mid
+    return plane
 
 
 def plot_atlas(
@@ -42,14 +42,17 @@ def plot_atlas(
     path: str | Path,
     title: str = "",
     boundary: Mapping[tuple[int, ...], Mapping[str, Any] | None] | None = None,
+    fixed: tuple[int, ...] | None = None,
 ):
     """Write the atlas figure of ``points`` (``moo.atlas_tasks.AtlasPoint``) on ``grid``
     (``ocp.landing.wind_grid.WindGrid``) to ``path`` (.png or .svg), with the boundary
-    NLP's values ``boundary`` (by the other parameters' indices) where given; returns
-    the Figure."""
+    NLP's values ``boundary`` (by the other parameters' indices) where given, on the
+    plane through the indices ``fixed`` of axes 3, 4, ... (default their middle);
+    returns the Figure."""
     if not points:
         raise ValueError("plot_atlas needs at least one point")
-    plane, mid = _slice(grid, points)
+    mid = grid.slice_index(None) if fixed is None else tuple(fixed)
+    plane = _slice(grid, points, mid)
     y_ax = grid.axes[0]
     x_ax = grid.axes[1] if len(grid.axes) > 1 else np.array([0.0])
     fig = new_figure(11.0, 8.5)
