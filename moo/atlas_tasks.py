@@ -33,6 +33,7 @@ import numpy as np
 from moo.tasks import failure_reason
 from ocp.config import ConfigError, schema_of
 from ocp.landing.boundary import BoundaryNLP
+from ocp.landing.problem import WARM_MAX_ITER as LANDING_WARM_MAX_ITER
 from ocp.landing.recipe import LandingSetup, build_landing_ocp
 from ocp.landing.solution import make_solution
 from ocp.scenario import Scenario, scenario_from_dict
@@ -210,8 +211,8 @@ def failed_line(task: AtlasTask, status: str, time_s: float = 0.0, **extra: Any)
 # A warm step that has not converged in this many IPOPT iterations is abandoned for a
 # solve from the default guess: on the default scenario the converged warm steps took
 # 4-137 iterations, while one that lost the continuation ran to IPOPT's 1000 (58 s; the
-# solve from the guess then took 168).
-WARM_MAX_ITER = 200
+# solve from the guess then took 168).  The same cap as the Pareto evaluations'.
+WARM_MAX_ITER = LANDING_WARM_MAX_ITER
 
 # Status of a point left unsolved by ``AtlasSpec.stop_at_infeasible``.
 SKIPPED = "Skipped_Beyond_Infeasible"

@@ -182,6 +182,7 @@ class OCPEvaluator(EvaluatorBase):
                 "bound_excess_first": rs.first_excess,
                 "bound_excess": m.bound_excess,
                 "backoff_rounds": rs.rounds,
+                "warm_retried": rs.warm_retried,
                 "design": list(rs.design),
                 "params": [float(v) for v in rs.solution.result.params],
             },

@@ -148,3 +148,20 @@ def test_entry_key_is_checked(tiny):
     doc["ocp"] = {**doc.get("ocp", {}), "entry": "paper", "entry_s": "3 s"}
     cfg = ocp_config(scenario_from_dict(doc))
     assert cfg.options.entry == "paper" and cfg.options.entry_s == 3.0
+
+
+def test_a_warm_start_over_its_cap_is_redone_from_the_guess(trimmed):
+    """A neighbour's start that has not converged within ``warm_max_iter`` is abandoned for
+    the solve from the default guess (primal-only starts included: another weight); its
+    iterations count, and the result is the guess's."""
+    ocp, ruler = trimmed.ocp, FineGrid(trimmed.ocp)
+    neighbour = ocp.solve(trimmed.params(weight=1.0))
+    assert neighbour.success
+    p = trimmed.params(weight=0.5)  # another weight: a primal-only start
+    cold = solve_on_ruler(ocp, p, ruler)
+    capped = solve_on_ruler(ocp, p, ruler, warm=neighbour, warm_max_iter=1)
+    assert capped.warm_retried and capped.solution.success
+    assert capped.iterations == cold.iterations + 1
+    assert capped.measurement.J == pytest.approx(cold.measurement.J, rel=1e-9)
+    kept = solve_on_ruler(ocp, p, ruler, warm=neighbour, warm_max_iter=None)
+    assert not kept.warm_retried and kept.solution.success

@@ -94,6 +94,11 @@ PARAM_NAMES = (
 )
 DESIGN_PARAMS = ("design_alpha0", "design_mach0", "design_theta0", "design_delta_e0")
 EPS_OFF = 1e3  # m/s^2: an epsilon this large never binds
+# IPOPT iterations after which a warm start is abandoned for a solve from the default
+# guess (the atlas's continuation, the Pareto evaluations' neighbour starts): converged
+# warm steps took 3-137 iterations on the atlas grid, the ones that lost their way ran to
+# IPOPT's 1000 (50-70 s) where the solve from the guess takes 90-220.
+WARM_MAX_ITER = 200
 
 
 @dataclass(frozen=True)
@@ -538,7 +543,7 @@ class LandingOCP:
         warm_max_iter: int | None = None,
     ) -> NLPResult:
         """Solve for ``params`` from the default guess or warm from a previous result
-        (``warm_max_iter``: the iteration limit of a primal-dual warm start, default the
+        (``warm_max_iter``: the iteration limit of a start from ``warm``, default the
         solver options').
 
         A warm start whose weight ``w`` differs from the previous solve's is a new

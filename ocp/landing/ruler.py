@@ -24,7 +24,7 @@ import casadi as ca
 import numpy as np
 
 from ocp.landing.design import DESIGN_NAMES
-from ocp.landing.problem import DESIGN_PARAMS, EPS_OFF, PARAM_NAMES, LandingOCP
+from ocp.landing.problem import DESIGN_PARAMS, EPS_OFF, PARAM_NAMES, WARM_MAX_ITER, LandingOCP
 from ocp.landing.solution import LandingSolution, make_solution
 from ocp.model.dynamics import OUTPUT_NAMES
 from ocp.model.objectives import running_cost, terminal_cost
@@ -190,9 +190,12 @@ class RulerSolution:
     first_excess
         ``bound_excess`` of the first solve (before any back-off).
     iterations
-        IPOPT iterations of all solves.
+        IPOPT iterations of all solves (an abandoned warm start's included).
     design
         ``(alpha0 rad, mach0 -, theta0 rad, delta_e0 rad)`` of the last solve.
+    warm_retried
+        The warm start failed (or passed ``warm_max_iter``) and the solve was redone
+        from the default guess.
     """
 
     solution: LandingSolution
@@ -201,6 +204,7 @@ class RulerSolution:
     first_excess: float
     iterations: int
     design: tuple[float, float, float, float]
+    warm_retried: bool = False
 
 
 def design_of(ocp: LandingOCP, res: NLPResult) -> tuple[float, float, float, float]:
@@ -226,20 +230,26 @@ def solve_on_ruler(
     warm: NLPResult | None = None,
     tol: float = 0.02,
     max_rounds: int = 4,
+    warm_max_iter: int | None = WARM_MAX_ITER,
 ) -> RulerSolution:
     """Solve, measure on the ruler, and back the acceleration bound off while the fine-grid
     acceleration exceeds it by more than ``tol`` (only where a bound is active), at most
     ``max_rounds`` times and while each round lowers the excess.
 
-    A failed solve is returned as it is (measured from its last iterate); a failed or
-    useless back-off round keeps the previous solve (its ``bound_excess`` tells by how much
-    the bound is exceeded on the ruler: near the least acceleration, where the
-    acceleration between the collocation points is of the size of the bound)."""
+    A warm start that fails or has not converged in ``warm_max_iter`` iterations (``None``:
+    IPOPT's limit) is redone once from the default guess.  A failed solve is returned as
+    it is (measured from its last iterate); a failed or useless back-off round keeps the
+    previous solve (its ``bound_excess`` tells by how much the bound is exceeded on the
+    ruler: near the least acceleration, where the acceleration between the collocation
+    points is of the size of the bound)."""
     p = np.array(params, dtype=float)
-    res = ocp.solve(p, warm=warm)
+    res = ocp.solve(p, warm=warm, warm_max_iter=warm_max_iter)
+    lost, retried = 0, warm is not None and not res.success
+    if retried:  # the neighbour's start lost its way
+        lost, res = res.iterations, ocp.solve(p)
     sol = make_solution(ocp, res)
     m = ruler.measure(sol)
-    first, its, rounds = m.bound_excess, sol.iterations, 0
+    first, its, rounds = m.bound_excess, sol.iterations + lost, 0
     while sol.success and bound_is_active(p) and m.bound_excess > tol and rounds < max_rounds:
         p = p.copy()
         p[_I["acc_scale"]] = p[_I["acc_scale"]] / (1.0 + m.bound_excess)
@@ -253,4 +263,7 @@ def solve_on_ruler(
         if m2.bound_excess >= m.bound_excess:
             break
         sol, m = sol2, m2
-    return RulerSolution(sol, m, rounds, first, its, design_of(ocp, sol.result))
+    design = design_of(ocp, sol.result)
+    return RulerSolution(
+        sol, m, rounds, first, its, design, warm_retried=warm is not None and lost > 0
+    )

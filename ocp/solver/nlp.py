@@ -197,6 +197,16 @@ class CollocationNLP:
             opts.update(self._structured.nlpsol_options())
         return opts
 
+    def _primal_start_solver(self, max_iter: int | None) -> ca.Function:
+        """IPOPT with the cold settings and the iteration limit ``max_iter`` (kept)."""
+        if max_iter is None or int(max_iter) == int(self.options.max_iter):
+            return self._solver_cold
+        key = (0.0, "cold", int(max_iter))
+        if key not in self._solver_warm:
+            opts = self._ipopt_options(False, replace(self.options, max_iter=int(max_iter)))
+            self._solver_warm[key] = ca.nlpsol("cold_capped", "ipopt", self._nlp, opts)
+        return self._solver_warm[key]
+
     def rows(self, kind: str, name: str) -> np.ndarray:
         """Indices of g of the constraint ``name`` of ``kind`` (``"path"``, ``"boundary"``,
         ``"interior"``), at every point where it is imposed."""
@@ -414,8 +424,8 @@ class CollocationNLP:
             ``(mu_init, mu_strategy)`` of this warm solve; default the options'
             ``(warm_mu_init, warm_mu_strategy)``.  One IPOPT instance is kept per setting.
         max_iter
-            IPOPT's iteration limit of this warm solve (default the options'): a
-            continuation gives up on a warm start that has not converged by then.
+            IPOPT's iteration limit of a start from a previous result (default the
+            options'; a :class:`Guess` keeps theirs): a continuation gives up on it.
         """
         p = np.asarray(params, dtype=float).ravel()
         if p.size != self.problem.n_p:
@@ -439,7 +449,7 @@ class CollocationNLP:
                     )
                 solver = self._solver_warm[key]
             else:
-                solver = self._solver_cold
+                solver = self._primal_start_solver(max_iter)
         else:
             args["x0"] = self.pack_guess(guess)
             solver = self._solver_cold
