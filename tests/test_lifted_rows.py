@@ -107,3 +107,18 @@ def test_ruler_has_no_bound_to_exceed_in_a_j_only_solve(small):
 def test_solver_blas_on_one_thread(small):
     # the module's NLP has created IPOPT solvers, so CasADi's OpenBLAS is loaded
     assert limit_solver_blas_threads() == 1
+
+
+def test_a_j_only_start_meets_the_epigraph_of_a_weighted_solve(small):
+    ocp, params = small
+    j_only = ocp.solve(params(w=1.0))
+    assert j_only.success and j_only.v[0] < 0.05
+    assert ocp.epigraph_start(j_only, params(w=1.0)) is j_only  # nothing to meet
+    p = params(w=0.5)
+    start = ocp.epigraph_start(j_only, p)
+    acc_max = make_solution(ocp, j_only).acc_max
+    assert start.v[0] == pytest.approx(acc_max, rel=1e-6)
+    g = np.asarray(ocp.nlp._g_fn(start.z, p)).ravel()
+    assert np.max(g[ocp.nlp.rows("path", "acc <= a_max")]) <= 1e-9  # met at the start
+    assert np.array_equal(np.delete(start.z, -1), np.delete(j_only.z, -1))  # only a_max moved
+    assert ocp.solve(p, warm=j_only).success

@@ -113,6 +113,7 @@ class BoundaryNLP:
 
     def solve(self, start: NLPResult) -> BoundaryResult:
         """Maximize from a feasible landing solution ``start`` of the same OCP."""
+        start = self.ocp.epigraph_start(start, self.params(start.params))
         k0 = float(start.params[self.k_index])
         n = start.x_points.shape[0]
         guess = Guess(

@@ -56,7 +56,7 @@ distance to a point (free final time).
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Literal
 
 import casadi as ca
@@ -233,6 +233,36 @@ class LandingOCP:
         )
         object.__setattr__(self, "_epigraph_rows", epigraph)
         object.__setattr__(self, "_eps_rows", eps_rows)
+
+    def epigraph_start(self, result: NLPResult, params: np.ndarray) -> NLPResult:
+        """``result`` as a start for a solve with ``params``: when ``result`` is J-only
+        (``w = 1``: its epigraph rows lifted, ``a_max`` near 0) and ``params`` weight
+        acc_max (``w < 1``), with ``a_max`` raised to the largest acceleration of its points
+        (over the new ``acc_scale``, within ``a_max``'s bounds), so that the start meets the
+        epigraph; else ``result`` itself."""
+        i_w, i_k = PARAM_NAMES.index("w"), PARAM_NAMES.index("acc_scale")
+        if result.params[i_w] < 1.0 or params[i_w] >= 1.0:
+            return result
+        pr = self.problem
+        M = result.x_points.shape[0]
+        v = np.asarray(result.v, dtype=float)
+        c = np.asarray(
+            pr.path.map(M)(
+                result.x_points.T,
+                result.u_points.T,
+                np.tile(v[:, None], M),
+                np.tile(np.asarray(result.params, float)[:, None], M),
+            )
+        )
+        j = pr.path_names.index("acc <= a_max")
+        acc2 = c[j] + (result.params[i_k] * v[0]) ** 2
+        lo, hi = pr.v_bounds.lower[0], pr.v_bounds.upper[0]
+        a_max = float(np.clip(np.sqrt(max(float(np.max(acc2)), 0.0)) / params[i_k], lo, hi))
+        v_new = v.copy()
+        v_new[0] = max(v[0], a_max)
+        z = result.z.copy()
+        z[z.size - v.size] = v_new[0] / pr.v_scale[0]
+        return replace(result, z=z, v=v_new)
 
     def _unused_acceleration_rows(self, params: np.ndarray) -> np.ndarray:
         """The acceleration rows that cannot bind in a solve with ``params`` (lifted for it,
@@ -555,6 +585,7 @@ class LandingOCP:
         """
         if warm is None:
             return self.nlp.solve(params, self.default_guess(params))
+        warm = self.epigraph_start(warm, params)
         i_w = PARAM_NAMES.index("w")
         if abs(params[i_w] - warm.params[i_w]) > 1e-12:
             warm_start = False
