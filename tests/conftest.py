@@ -71,3 +71,21 @@ def example_dyn(example_aircraft):
     from ocp.model.dynamics import LongitudinalDynamics
 
     return LongitudinalDynamics(example_aircraft)
+
+
+def small_landing_ocp():
+    """The default scenario's landing OCP on a small mesh (40 s, Hermite-Simpson 25, SX:
+    no compiler needed) with its dynamics and trim: ``(scenario, dyn, trim, ocp)``."""
+    from ocp.landing.problem import LandingOCP, LandingOptions
+    from ocp.landing.recipe import trim_scenario
+    from ocp.model.dynamics import LongitudinalDynamics
+    from ocp.scenario import load_scenario
+    from ocp.solver.collocation import HermiteSimpson
+    from ocp.solver.nlp import SolverOptions
+
+    sc = load_scenario()
+    dyn = LongitudinalDynamics(sc.aircraft(), wind=sc.wind())
+    trim = trim_scenario(sc, dyn)
+    options = SolverOptions(symbolic="SX")
+    ocp = LandingOCP(dyn, sc.objective, LandingOptions(duration=40.0), HermiteSimpson(25), options)
+    return sc, dyn, trim, ocp

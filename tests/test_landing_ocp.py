@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import small_landing_ocp
 
 from ocp.landing.fixed_control import PaperDesign, fixed_control_run
 from ocp.landing.problem import LandingOCP, LandingOptions
-from ocp.landing.recipe import trim_scenario
 from ocp.landing.solution import make_solution, resimulate
 from ocp.model.dynamics import LongitudinalDynamics
 from ocp.model.simulate import Simulator
-from ocp.scenario import load_scenario
 from ocp.solver.collocation import HermiteSimpson, Radau, Trapezoidal
 from ocp.solver.nlp import SolverOptions
 
@@ -22,10 +21,7 @@ SX = SolverOptions(symbolic="SX")
 
 @pytest.fixture(scope="module")
 def setup():
-    sc = load_scenario()
-    dyn = LongitudinalDynamics(sc.aircraft(), wind=sc.wind())
-    trim = trim_scenario(sc, dyn)
-    ocp = LandingOCP(dyn, sc.objective, LandingOptions(duration=40.0), HermiteSimpson(25), SX)
+    sc, dyn, trim, ocp = small_landing_ocp()
     params = ocp.params(trim.state, trim.delta_e, trim.throttle, wind_scale=1.0, w=1.0)
     sol = make_solution(ocp, ocp.solve(params))
     return sc, dyn, trim, ocp, params, sol

@@ -9,14 +9,10 @@ import os
 
 import numpy as np
 import pytest
+from conftest import small_landing_ocp
 
-from ocp.landing.problem import LandingOCP, LandingOptions
-from ocp.landing.recipe import trim_scenario
 from ocp.landing.ruler import FineGrid
 from ocp.landing.solution import make_solution
-from ocp.model.dynamics import LongitudinalDynamics
-from ocp.scenario import load_scenario
-from ocp.solver.collocation import HermiteSimpson
 from ocp.solver.nlp import CollocationNLP, SolverOptions
 from ocp.solver.threads import limit_solver_blas_threads
 
@@ -25,10 +21,7 @@ SX = SolverOptions(symbolic="SX")
 
 @pytest.fixture(scope="module")
 def small():
-    sc = load_scenario()
-    dyn = LongitudinalDynamics(sc.aircraft(), wind=sc.wind())
-    trim = trim_scenario(sc, dyn)
-    ocp = LandingOCP(dyn, sc.objective, LandingOptions(duration=40.0), HermiteSimpson(25), SX)
+    _, _, trim, ocp = small_landing_ocp()
 
     def params(**kw):
         return ocp.params(trim.state, trim.delta_e, trim.throttle, wind_scale=1.0, **kw)

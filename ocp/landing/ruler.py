@@ -264,6 +264,4 @@ def solve_on_ruler(
             break
         sol, m = sol2, m2
     design = design_of(ocp, sol.result)
-    return RulerSolution(
-        sol, m, rounds, first, its, design, warm_retried=warm is not None and lost > 0
-    )
+    return RulerSolution(sol, m, rounds, first, its, design, warm_retried=retried)

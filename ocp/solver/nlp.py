@@ -186,6 +186,7 @@ class CollocationNLP:
         self._solver_cold = ca.nlpsol("cold", "ipopt", self._nlp, self._ipopt_options(False))
         limit_solver_blas_threads()  # loaded with the first IPOPT solver
         self._solver_warm: dict[tuple[float, str, int], ca.Function] = {}
+        self._solver_capped: dict[int, ca.Function] = {}  # cold settings, another max_iter
         self._solver_sqp: dict[tuple[str, int], ca.Function] = {}
         self.build_s = time.perf_counter() - t0
 
@@ -201,11 +202,11 @@ class CollocationNLP:
         """IPOPT with the cold settings and the iteration limit ``max_iter`` (kept)."""
         if max_iter is None or int(max_iter) == int(self.options.max_iter):
             return self._solver_cold
-        key = (0.0, "cold", int(max_iter))
-        if key not in self._solver_warm:
-            opts = self._ipopt_options(False, replace(self.options, max_iter=int(max_iter)))
-            self._solver_warm[key] = ca.nlpsol("cold_capped", "ipopt", self._nlp, opts)
-        return self._solver_warm[key]
+        n = int(max_iter)
+        if n not in self._solver_capped:
+            opts = self._ipopt_options(False, replace(self.options, max_iter=n))
+            self._solver_capped[n] = ca.nlpsol("cold_capped", "ipopt", self._nlp, opts)
+        return self._solver_capped[n]
 
     def rows(self, kind: str, name: str) -> np.ndarray:
         """Indices of g of the constraint ``name`` of ``kind`` (``"path"``, ``"boundary"``,
