@@ -19,8 +19,10 @@ from moo.store import RunStore
 
 # The landing-opt command line, in a child process that the test can kill.
 LAUNCH = "import sys, moo.cli; sys.exit(moo.cli.main(sys.argv[1:]))"
-BUDGET = ["--pop", "6", "--generations", "4", "--seed", "5", "--workers", "1", "--no-progress"]
-TOTAL = 3 + 24  # the anchors, then 6 x 4 designs
+# 10 generations: with the faster solves of stop 23 a run of 4 could finish between two
+# polls of the store, before the interrupt it is meant to receive.
+BUDGET = ["--pop", "6", "--generations", "10", "--seed", "5", "--workers", "1", "--no-progress"]
+TOTAL = 3 + 60  # the anchors, then 6 x 10 designs
 
 
 def _count(db: Path) -> int:
