@@ -185,6 +185,8 @@ class FlightRecord:
     stabilized: bool = False
     reached_threshold: bool = False
     h_margin_m: float = math.nan
+    h_contact_min_m: float = math.nan
+    h_cg_min_m: float = math.nan
     threshold_h_m: float = math.nan
     threshold_V_mps: float = math.nan
     J: float = math.nan
@@ -204,9 +206,20 @@ class FlightRecord:
     def from_json(cls, d: Mapping[str, Any]) -> FlightRecord:
         names = {f.name for f in fields(cls)}
         kw = {k: v for k, v in d.items() if k in names}
-        for k in ("h_margin_m", "threshold_h_m", "threshold_V_mps", "J", "acc_max"):
+        for k in _FLOAT_FIELDS:
             kw[k] = math.nan if kw.get(k) is None else float(kw[k])
         return cls(**kw)
+
+
+_FLOAT_FIELDS = (
+    "h_margin_m",
+    "h_contact_min_m",
+    "h_cg_min_m",
+    "threshold_h_m",
+    "threshold_V_mps",
+    "J",
+    "acc_max",
+)
 
 
 def _finite_or_none(v: Any) -> Any:
@@ -295,18 +308,20 @@ def record_of(task: FlightTask, flight: Flight, ctx: FlightContext, time_s: floa
         task.draw,
         task.method,
         "ok",
-        bool(o.crashed),
-        o.crash_reason,
-        bool(o.stabilized),
-        bool(o.reached_threshold),
-        float(o.h_margin_m),
-        float(o.threshold["h_m"]),
-        float(o.threshold["V_mps"]),
-        float(ob.J),
-        float(ob.acc_max),
-        time_s,
-        None if trig is None else float(trig),
-        nmpc,
+        crashed=bool(o.crashed),
+        crash_reason=o.crash_reason,
+        stabilized=bool(o.stabilized),
+        reached_threshold=bool(o.reached_threshold),
+        h_margin_m=float(o.h_margin_m),
+        h_contact_min_m=float(o.h_contact_min_m),
+        h_cg_min_m=float(o.h_cg_min_m),
+        threshold_h_m=float(o.threshold["h_m"]),
+        threshold_V_mps=float(o.threshold["V_mps"]),
+        J=float(ob.J),
+        acc_max=float(ob.acc_max),
+        time_s=time_s,
+        triggered_at_s=None if trig is None else float(trig),
+        nmpc=nmpc,
     )
 
 

@@ -9,6 +9,7 @@ import pytest
 
 from ocp.guidance.estimator import WindEstimator, measured_wind
 from ocp.guidance.outcome import StabilizedCriteria, assess_flight, threshold_x_m
+from ocp.jsbsim.contacts import ContactPoints
 from ocp.model.dynamics import CONTROL_NAMES, OUTPUT_NAMES, STATE_NAMES
 from ocp.model.trajectory import Trajectory
 from ocp.validate.replay import Measurement
@@ -161,6 +162,61 @@ def test_ground_contact_short_of_the_threshold_is_a_crash() -> None:
     assert math.isfinite(out.crash_t_s)
 
 
+def _wheels(below_cg_m: float = 1.2, nose_ahead_m: float = 11.5) -> ContactPoints:
+    """Three wheels like a 737's: a nose gear ahead of the CG, two mains just aft of it."""
+    return ContactPoints(
+        ("nose", "left main", "right main"),
+        (nose_ahead_m, -0.9, -0.9),
+        (below_cg_m, below_cg_m, below_cg_m),
+    )
+
+
+def test_contact_heights_follow_the_pitch_attitude() -> None:
+    c = _wheels()
+    level = c.heights_m(np.array([10.0]), np.array([0.0]))[0]
+    assert level == pytest.approx([8.8, 8.8, 8.8])
+    nose_up = c.heights_m(np.array([10.0]), np.array([0.1]))[0]
+    assert nose_up[0] == pytest.approx(10.0 + 11.5 * math.sin(0.1) - 1.2 * math.cos(0.1))
+    assert nose_up[1] == pytest.approx(10.0 - 0.9 * math.sin(0.1) - 1.2 * math.cos(0.1))
+    assert c.lowest_m(np.array([10.0]), np.array([-0.1]))[0] == pytest.approx(
+        10.0 - 11.5 * math.sin(0.1) - 1.2 * math.cos(0.1)
+    )
+
+
+def test_wheels_on_the_ground_short_of_the_threshold_are_a_crash() -> None:
+    """A flight that settles with its CG 1.1 m above the runway 2 km short of the
+    threshold: its CG never reaches the ground, its wheels do."""
+    x = np.linspace(0.0, 6000.0, 861)
+    h = np.maximum(300.0 - x * math.tan(math.radians(4.5)), 1.1)
+    traj = _traj(x, h, np.full(x.size, V_REF), np.full(x.size, 0.07))
+    cg_only = assess_flight(traj, X_THR, V_REF, 0.24)
+    assert not cg_only.crashed and cg_only.h_cg_min_m == pytest.approx(1.1)
+    out = assess_flight(traj, X_THR, V_REF, 0.24, contacts=_wheels())
+    assert out.crashed and "ground contact (wheels) short of the threshold" in out.crash_reason
+    assert not out.reached_threshold and not out.stabilized
+    assert out.h_cg_min_m == pytest.approx(1.1)
+    assert out.h_contact_min_m == pytest.approx(1.1 - 1.2)
+    assert out.h_margin_m == out.h_contact_min_m
+    # the same descent with the wheels 1.0 m below the CG stays above the ground
+    assert not assess_flight(traj, X_THR, V_REF, 0.24, contacts=_wheels(1.0)).crashed
+
+
+def test_the_737_file_puts_its_wheels_below_and_around_the_cg() -> None:
+    pytest.importorskip("jsbsim")
+    from ocp.jsbsim.contacts import read_contact_points
+    from ocp.jsbsim.tables import model_xml
+
+    c = read_contact_points("737")
+    assert c.names == ("Nose Gear", "Left Main Gear", "Right Main Gear")
+    _, xml = model_xml("737", None)
+    gear_z = {e.get("name"): float(e.findtext("location/z")) for e in xml.iter("contact")}
+    mains = np.array(c.dz_m[1:])
+    # the file's CG sits 44 in above the wheels; the fuel moves the live CG a little
+    assert (-40.0 - gear_z["Left Main Gear"]) * 0.0254 == pytest.approx(1.1176)
+    assert np.all((mains > 1.0) & (mains < 1.4))
+    assert 10.0 < c.dx_m[0] < 13.0 and all(-2.0 < d < 0.0 for d in c.dx_m[1:])
+
+
 def test_stall_counts_only_when_held_longer_than_the_limit() -> None:
     x = np.linspace(0.0, 6000.0, 861)
     h = 300.0 - x * math.tan(math.radians(3.0))
@@ -239,10 +295,23 @@ def test_every_guided_law_lands_stabilized_in_still_air(start) -> None:
         assert o.threshold["V_mps"] == pytest.approx(V_REF, abs=0.5), name
 
 
+def test_a_jsbsim_flight_on_its_wheels_short_of_the_threshold_is_a_crash(start) -> None:
+    """Trim held through 0.4x the default microburst: the 737 sinks onto its gear 1.9 km
+    short of the threshold, JSBSim's gear holds the CG above 1 m, and it is a crash."""
+    from ocp.guidance.flight import fly_law
+
+    st, sc = start
+    o = fly_law("no-reaction", st, sc.wind(), wind_scale=0.4).outcome
+    assert o.crashed and "(wheels)" in o.crash_reason, o.crash_reason
+    assert o.h_cg_min_m > 1.0
+    assert o.h_contact_min_m <= 0.0 and o.h_margin_m == o.h_contact_min_m
+
+
 @pytest.mark.slow
 def test_the_default_microburst_separates_the_laws(start) -> None:
-    """Measured on the default microburst (KW 15 m/s): trim held stalls; constant pitch
-    stalls in the tailwind; altitude guidance and ground speed land; max alpha climbs away."""
+    """On the default microburst (KW 15 m/s): trim held stalls; constant pitch stalls in
+    the tailwind; altitude guidance sinks onto its wheels near the core with the CG above
+    the ground (a crash); ground speed lands; max alpha climbs away."""
     from ocp.guidance.flight import fly_law
     from ocp.guidance.laws import CLASSIC_LAWS
 
@@ -252,8 +321,10 @@ def test_the_default_microburst_separates_the_laws(start) -> None:
     assert "stall" in out["constant-pitch"].outcome.crash_reason
     for name in ("altitude-guidance", "constant-pitch", "max-alpha", "ground-speed"):
         assert 25.0 < out[name].law.triggered_at_s < 35.0, name  # F-factor > 0.1
-    for name in ("altitude-guidance", "ground-speed"):
-        assert not out[name].outcome.crashed and out[name].outcome.reached_threshold, name
+    gs = out["ground-speed"].outcome
+    assert not gs.crashed and gs.reached_threshold
+    ag = out["altitude-guidance"].outcome
+    assert ag.crashed and "(wheels)" in ag.crash_reason and ag.h_cg_min_m > 0.0
     ma = out["max-alpha"]
     assert not ma.outcome.crashed and ma.law.escape_ended_at_s is not None
     assert ma.outcome.threshold["h_m"] > 300.0  # the escape traded the landing for height
@@ -425,9 +496,9 @@ def test_controller_wind_holds_or_extrapolates_along_track() -> None:
 
 @pytest.mark.slow
 def test_nmpc_lands_through_the_default_microburst(start) -> None:
-    """Measured (docs/guidance.md): no crash, stabilized at the threshold 1.8 m above
-    the glide path's 15 m, lowest height 16.7 m (altitude guidance: 0.7 m); one solve
-    per 0.1 s sample, few fallbacks."""
+    """No crash (wheels included), stabilized at the threshold near the glide path's
+    15 m, more than 10 m of margin under the wheels; one solve per 0.1 s sample, few
+    fallbacks."""
     from ocp.guidance.flight import flight_duration_s
     from ocp.guidance.nmpc import NMPC, NMPCSettings, fly_nmpc
 

@@ -118,7 +118,10 @@ def cmd_fly(args: argparse.Namespace) -> int:
                 if f["crashed"]
                 else ("stabilized" if f["stabilized"] else "not stabilized")
             )
-            print(f"  {m:18s} {what}; lowest height {_fmt(f['h_margin_m'], '.1f')} m")
+            print(
+                f"  {m:18s} {what}; lowest wheel {_fmt(f['h_contact_min_m'], '.1f')} m, "
+                f"lowest CG {_fmt(f['h_cg_min_m'], '.1f')} m"
+            )
         print("files: " + ", ".join(s["files"]))
     if args.json:
         print_json(s)

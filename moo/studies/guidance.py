@@ -63,7 +63,9 @@ from ocp.scenario import Scenario, scenario_from_dict
 __all__ = ["MonteCarloResult", "read_flights", "run_montecarlo", "METHODS"]
 
 RUN_FILE = "montecarlo.json"
-FORMAT = 1
+#: Run-folder format: 2 scores ground contact by the aircraft's wheels (format 1 by its
+#: CG), so flights of a format-1 folder mean something else and are not resumed.
+FORMAT = 2
 
 
 # ---------------------------------------------------------------------------- the run
@@ -201,6 +203,12 @@ def run_montecarlo(
         if not meta_path.exists():
             raise ValueError(f"--resume {out}: no {RUN_FILE} there (not a guidance Monte Carlo)")
         meta = json.loads(meta_path.read_text())
+        if meta.get("format") != FORMAT:
+            raise ValueError(
+                f"--resume {out}: run folder format {meta.get('format')!r}, this landing-opt "
+                f"writes format {FORMAT} (crashes scored by the wheels, not the CG); start a "
+                "new run"
+            )
         if seed is not None and seed != meta["seed"]:
             raise ConfigError(f"--seed {seed}: the run in {out} has seed {meta['seed']}")
         if draws is not None and draws < meta["draws"]:

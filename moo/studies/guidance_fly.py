@@ -47,7 +47,17 @@ class FlyResult:
         chosen = self.flights[self.method]
         return {
             "method": self.method,
-            **{k: chosen[k] for k in ("crashed", "crash_reason", "stabilized", "h_margin_m")},
+            **{
+                k: chosen[k]
+                for k in (
+                    "crashed",
+                    "crash_reason",
+                    "stabilized",
+                    "h_margin_m",
+                    "h_contact_min_m",
+                    "h_cg_min_m",
+                )
+            },
             "J": chosen["J"],
             "acc_max": chosen["acc_max"],
             "wind": self.wind,

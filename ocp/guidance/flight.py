@@ -16,6 +16,7 @@ import numpy as np
 
 from ocp.guidance.laws import ApproachReference, LawGains, make_law
 from ocp.guidance.outcome import FlightOutcome, assess_flight, stall_alpha_rad, threshold_x_m
+from ocp.jsbsim.contacts import ContactPoints, read_contact_points
 from ocp.model.dynamics import LongitudinalDynamics
 from ocp.model.objectives import Objectives, ObjectiveSpec, objectives
 from ocp.model.simulate import ControlHistory, Simulator
@@ -50,16 +51,33 @@ class ApproachStart:
         Where the glide path crosses 15 m.
     alpha_stall_rad
         Angle of attack of maximum lift of the aircraft model.
+    contacts
+        The flown JSBSim aircraft's wheels relative to its CG (ground contact).
     """
 
     reference: ApproachReference
     plan: Trajectory
     x_threshold_m: float
     alpha_stall_rad: float
+    contacts: ContactPoints
+
+    def assess(self, traj: Trajectory) -> FlightOutcome:
+        """How a flight from this start ended (:func:`assess_flight` with its threshold,
+        approach speed, stall angle and wheels)."""
+        return assess_flight(
+            traj,
+            self.x_threshold_m,
+            self.reference.V_ref_mps,
+            self.alpha_stall_rad,
+            contacts=self.contacts,
+        )
 
 
-def approach_start(approach: Any, dyn: LongitudinalDynamics) -> ApproachStart:
-    """Trim ``dyn`` on the ``approach`` (``airspeed``, ``glide_slope``, ``h0``, ``x0``)."""
+def approach_start(
+    approach: Any, dyn: LongitudinalDynamics, jsbsim_aircraft: str = "737"
+) -> ApproachStart:
+    """Trim ``dyn`` on the ``approach`` (``airspeed``, ``glide_slope``, ``h0``, ``x0``);
+    the ground contact points are those of the JSBSim aircraft the flights fly."""
     tr = trim_glide(dyn, approach.airspeed, -approach.glide_slope, approach.h0)
     t = np.linspace(0.0, 10.0, 101)
     x0 = np.array(tr.state, float)
@@ -75,7 +93,8 @@ def approach_start(approach: Any, dyn: LongitudinalDynamics) -> ApproachStart:
         float(tr.control[1]),
     )
     x_thr = threshold_x_m(approach.x0, approach.h0, approach.glide_slope)
-    return ApproachStart(ref, plan, x_thr, stall_alpha_rad(dyn.aircraft.aero))
+    contacts = read_contact_points(jsbsim_aircraft)
+    return ApproachStart(ref, plan, x_thr, stall_alpha_rad(dyn.aircraft.aero), contacts)
 
 
 @dataclass(frozen=True)
@@ -143,8 +162,7 @@ def fly_plan(
     opts = ReplayOptions(wind_scale=wind_scale)
     traj = replay(plan, wind, options=opts, law=law, duration=flight_duration_s(start, margin_s))
     traj = traj.trajectory
-    ref = start.reference
-    outcome = assess_flight(traj, start.x_threshold_m, ref.V_ref_mps, start.alpha_stall_rad)
+    outcome = start.assess(traj)
     return Flight(traj, outcome, law)
 
 
@@ -158,11 +176,10 @@ def fly_law(
 ) -> Flight:
     """Fly the classic law ``name`` (``CLASSIC_LAWS``) through ``wind`` in JSBSim."""
     law = make_law(name, start.reference, gains)
-    ref = start.reference
     opts = ReplayOptions(wind_scale=wind_scale)
     traj = replay(
         start.plan, wind, options=opts, law=law, duration=flight_duration_s(start, margin_s)
     )
     traj = traj.trajectory
-    outcome = assess_flight(traj, start.x_threshold_m, ref.V_ref_mps, start.alpha_stall_rad)
+    outcome = start.assess(traj)
     return Flight(traj, outcome, law)

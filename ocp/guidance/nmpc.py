@@ -55,7 +55,6 @@ from ocp.config import tunable
 from ocp.guidance.estimator import ESTIMATOR_MODES, WindEstimator
 from ocp.guidance.flight import ApproachStart, Flight, flight_duration_s
 from ocp.guidance.laws import ApproachReference
-from ocp.guidance.outcome import assess_flight
 from ocp.model import symbolic as sym
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import OUTPUT_NAMES, LongitudinalDynamics
@@ -365,6 +364,5 @@ def fly_nmpc(
         start.plan, wind, options=opts, law=law, duration=flight_duration_s(start, margin_s)
     )
     traj = traj.trajectory
-    ref = start.reference
-    outcome = assess_flight(traj, start.x_threshold_m, ref.V_ref_mps, start.alpha_stall_rad)
+    outcome = start.assess(traj)
     return Flight(traj, outcome, law)

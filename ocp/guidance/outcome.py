@@ -9,17 +9,20 @@ track, ``h`` CG height above the runway, ``V`` true airspeed, ``alpha``, ground 
 
       x_thr = x0 + (h0 - 15 m) / tan(glide_slope)
 
-* **Crash**, whichever comes first: ground contact (``h <= h_contact_m``, 0: the CG at
-  runway level) short of ``x_thr``; or ``alpha`` above the stall angle continuously for
-  more than ``stall_time_s`` (1 s).
+* **Crash**, whichever comes first: ground contact short of ``x_thr``; or ``alpha``
+  above the stall angle continuously for more than ``stall_time_s`` (1 s).  Ground
+  contact is any of the aircraft's contact points (its wheels,
+  :class:`~ocp.jsbsim.contacts.ContactPoints`, placed by ``h`` and the pitch ``theta``)
+  at or below the runway; without contact points, the CG at or below it.  The 737's
+  wheels are 1.2 m below its CG: a CG height of 1 m short of the threshold is a crash.
 * **Stabilized arrival** at ``x_thr`` (interpolated), after FAA AC 120-71B's stabilized
   approach (on the path, on speed, sink rate at most 1000 ft/min), as
   :class:`StabilizedCriteria`: height within ``15 m +- height_tol_m`` (7.5 m), airspeed
   within ``[V_ref - 5 kt, V_ref + 15 kt]`` of the approach speed, sink rate at most
   5.08 m/s, and no crash before.  A flight that ends before the threshold has not
   arrived.
-* **Altitude margin**: the lowest ``h`` before the threshold (or before the flight
-  ends), m.
+* **Altitude margin**: the lowest contact point's height before the threshold (or the
+  crash, or the end of the flight), m; the CG's lowest height is kept beside it.
 """
 
 from __future__ import annotations
@@ -30,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ocp.config import UNIT_TO_SI
+from ocp.jsbsim.contacts import ContactPoints
 from ocp.model.trajectory import Trajectory
 
 __all__ = [
@@ -112,7 +116,14 @@ class FlightOutcome:
     threshold
         ``{"h_m", "V_mps", "sink_mps"}`` at ``x_thr`` (nan when not reached).
     h_margin_m
-        Lowest height before the threshold (or the crash, or the end), m.
+        Lowest height before the threshold (or the crash, or the end), m: the lowest
+        contact point's (``h_contact_min_m``) when the contact points are known, else
+        the CG's.
+    h_contact_min_m
+        Lowest height of any contact point over the same span, m (nan without contact
+        points).
+    h_cg_min_m
+        Lowest CG height over the same span, m.
     """
 
     crashed: bool
@@ -122,6 +133,8 @@ class FlightOutcome:
     stabilized: bool
     threshold: dict[str, float]
     h_margin_m: float
+    h_contact_min_m: float = math.nan
+    h_cg_min_m: float = math.nan
 
 
 def _stall_time(t: np.ndarray, alpha: np.ndarray, alpha_stall: float, hold_s: float) -> float:
@@ -147,11 +160,14 @@ def assess_flight(
     stall_time_s: float = 1.0,
     h_contact_m: float = 0.0,
     criteria: StabilizedCriteria | None = None,
+    contacts: ContactPoints | None = None,
 ) -> FlightOutcome:
     """Crash, stabilized arrival and altitude margin of a flown trajectory.
 
-    ``traj`` needs the series ``x``, ``h``, ``V``, ``alpha`` and ``vh`` (a JSBSim replay's
-    trajectory has them); samples in increasing time.
+    ``traj`` needs the series ``x``, ``h``, ``V``, ``alpha`` and ``vh``, and ``theta``
+    when ``contacts`` are given (a JSBSim replay's trajectory has them); samples in
+    increasing time.  Ground contact is the lowest of ``contacts`` (or, without them, the
+    CG) at or below ``h_contact_m`` (m, the runway: 0).
     """
     if not (math.isfinite(stall_time_s) and stall_time_s >= 0.0):
         raise ValueError(f"stall_time_s = {stall_time_s!r}: must be >= 0 s")
@@ -159,15 +175,18 @@ def assess_flight(
     t = np.asarray(traj.t, float)
     x, h = np.asarray(traj["x"], float), np.asarray(traj["h"], float)
     V, alpha, vh = (np.asarray(traj[k], float) for k in ("V", "alpha", "vh"))
+    low = h if contacts is None else contacts.lowest_m(h, np.asarray(traj["theta"], float))
     events: list[tuple[float, str]] = []
-    contact = np.flatnonzero(h <= h_contact_m)
+    contact = np.flatnonzero(low <= h_contact_m)
     if contact.size and x[contact[0]] < x_threshold_m:
         i = int(contact[0])
+        what = "" if contacts is None else " (wheels)"
         events.append(
             (
                 float(t[i]),
-                f"ground contact short of the threshold at x = {x[i]:.0f} m "
-                f"({x_threshold_m - x[i]:.0f} m short), t = {t[i]:.1f} s",
+                f"ground contact{what} short of the threshold at x = {x[i]:.0f} m "
+                f"({x_threshold_m - x[i]:.0f} m short), t = {t[i]:.1f} s, "
+                f"CG {h[i]:.2f} m above the runway",
             )
         )
     t_stall = _stall_time(t, alpha, alpha_stall_rad, stall_time_s)
@@ -185,7 +204,10 @@ def assess_flight(
     k = int(past[0]) if past.size else -1
     reached = k > 0 and (not crashed or t[k] < crash_t)
     end = k if reached else (int(np.searchsorted(t, crash_t)) if crashed else t.size - 1)
-    h_margin = float(np.min(h[: max(end, 0) + 1]))
+    span = slice(0, max(end, 0) + 1)
+    h_cg_min = float(np.min(h[span]))
+    h_contact_min = math.nan if contacts is None else float(np.min(low[span]))
+    h_margin = h_cg_min if contacts is None else h_contact_min
     nan = float("nan")
     at = {"h_m": nan, "V_mps": nan, "sink_mps": nan}
     stabilized = False
@@ -202,4 +224,6 @@ def assess_flight(
             <= V_ref_mps + c.speed_above_kt * KT
             and at["sink_mps"] <= c.sink_rate_max_mps
         )
-    return FlightOutcome(crashed, reason, crash_t, reached, stabilized, at, h_margin)
+    return FlightOutcome(
+        crashed, reason, crash_t, reached, stabilized, at, h_margin, h_contact_min, h_cg_min
+    )
