@@ -410,6 +410,46 @@ def test_bootstrap_and_wilson_intervals_cover_the_rate() -> None:
         bootstrap_ci([])
 
 
+def test_exact_interval_has_the_closed_form_at_the_ends() -> None:
+    from ocp.guidance.statistics import clopper_pearson_ci
+
+    assert clopper_pearson_ci(0, 20) == pytest.approx((0.0, 1.0 - 0.025 ** (1 / 20)))
+    lo, hi = clopper_pearson_ci(20, 20)
+    assert lo == pytest.approx(0.025 ** (1 / 20)) and hi == 1.0
+    lo, hi = clopper_pearson_ci(3, 100)
+    assert lo == pytest.approx(0.00623, abs=2e-5) and hi == pytest.approx(0.0852, abs=2e-4)
+    with pytest.raises(ValueError, match="0 <= k <= n"):
+        clopper_pearson_ci(5, 4)
+
+
+def test_paired_comparison_counts_discordant_draws_and_j_ratios() -> None:
+    from ocp.guidance.statistics import mcnemar_exact_p, paired_comparison
+
+    # exact McNemar: 8 draws only the other crashed, 1 only the reference: p = 2 * 10 / 2^9
+    assert mcnemar_exact_p(8, 1) == pytest.approx(2 * (1 + 9) / 512)
+    assert mcnemar_exact_p(0, 0) == 1.0 and mcnemar_exact_p(3, 3) == 1.0
+    n = 40
+    ref_c = np.zeros(n, bool)
+    oth_c = np.zeros(n, bool)
+    oth_c[:8] = True  # the other method crashes 8 draws the reference survives
+    ref_c[8] = True  # the reference crashes one the other survives
+    ref_c[9] = oth_c[9] = True  # both crash one
+    ref_J = np.linspace(100.0, 200.0, n)
+    oth_J = 1.5 * ref_J
+    out = paired_comparison(ref_c, oth_c, ref_J, oth_J)
+    assert (out["nmpc_better"], out["nmpc_worse"]) == (8, 1)
+    assert out["p_value"] == pytest.approx(0.0390625)
+    assert out["pairs"] == n - 10
+    assert out["J_ratio_median"] == pytest.approx(1.5)
+    lo, hi = out["J_ratio_ci"]
+    assert lo == pytest.approx(1.5) and hi == pytest.approx(1.5)  # every pair 1.5
+    swapped = paired_comparison(oth_c, ref_c, oth_J, ref_J)
+    assert (swapped["nmpc_better"], swapped["nmpc_worse"]) == (1, 8)
+    assert swapped["J_ratio_median"] == pytest.approx(1.0 / 1.5)
+    with pytest.raises(ValueError, match="one crash flag"):
+        paired_comparison(ref_c, oth_c[:-1], ref_J, oth_J)
+
+
 def test_summary_of_outcomes() -> None:
     from ocp.guidance.outcome import FlightOutcome
     from ocp.guidance.statistics import summarize
