@@ -496,6 +496,26 @@ def test_open_loop_optimal_flies_the_plan_then_the_glide_path(start) -> None:
     assert ob.acc_max == pytest.approx(sol.acc_max, rel=0.05)
 
 
+@pytest.mark.slow
+def test_the_tracked_plan_has_the_classic_laws_stick_shaker(start) -> None:
+    """The default optimum flown through 1.3x its microburst: the unprotected tracking loop
+    pulls the wing past the stall to hold the plan's height; with the stick shaker the
+    loop gives up height instead and alpha stays below the stall angle until it ends."""
+    from ocp.guidance.flight import fly_plan
+    from ocp.landing.recipe import build_landing_ocp
+
+    st, sc = start
+    plan = build_landing_ocp(sc).solve().trajectory
+    bare = fly_plan(plan, st, sc.wind(), wind_scale=1.3, protected=False).outcome
+    assert bare.crashed and "stall" in bare.crash_reason, bare.crash_reason
+    f = fly_plan(plan, st, sc.wind(), wind_scale=1.3)
+    t, alpha = np.asarray(f.trajectory.t), np.asarray(f.trajectory["alpha"])
+    end = f.outcome.crash_t_s if f.outcome.crashed else t[-1]
+    assert "stall" not in f.outcome.crash_reason
+    assert alpha[t <= end - 0.5].max() < st.alpha_stall_rad
+    assert f.outcome.h_cg_min_m < bare.h_cg_min_m  # height traded for angle of attack
+
+
 def test_guided_flights_figure(start, tmp_path) -> None:
     from ocp.guidance.flight import fly_law
     from ocp.plots.guidance import plot_guided_flights

@@ -125,10 +125,20 @@ class PlanThenGlidePath:
     past the plan's horizon, altitude guidance down the glide path to the threshold.
 
     The plan assumes the nominal microburst; flown through another wind the tracking loop
-    holds the plan's altitude and speed (``docs/validation.md``)."""
+    holds the plan's altitude and speed (``docs/validation.md``).  ``protected`` (the
+    default) gives the tracking loop the classic laws' stick shaker
+    (``LawGains.alpha_shaker_rad``), so that a plan flown through a stronger wind trades
+    height for angle of attack as they do; ``protected=False`` is the unprotected loop."""
 
-    def __init__(self, plan: Trajectory, ref: ApproachReference, gains: LawGains | None = None):
-        self.tracking = TrackingController(plan)
+    def __init__(
+        self,
+        plan: Trajectory,
+        ref: ApproachReference,
+        gains: LawGains | None = None,
+        protected: bool = True,
+    ):
+        shaker = (gains or LawGains()).alpha_shaker_rad if protected else None
+        self.tracking = TrackingController(plan, alpha_limit_rad=shaker)
         self.after = make_law("altitude-guidance", ref, gains)
         self.t_end = float(plan.t[-1] - plan.t[0])
         self.triggered_at_s = None
@@ -155,10 +165,12 @@ def fly_plan(
     wind: Any,
     wind_scale: float = 1.0,
     margin_s: float = 15.0,
+    protected: bool = True,
 ) -> Flight:
     """Fly ``open-loop-optimal``: ``plan`` tracked (its elevator and N2 history as the
-    feed-forward), then the glide path, through ``wind`` in JSBSim."""
-    law = PlanThenGlidePath(plan, start.reference)
+    feed-forward), then the glide path, through ``wind`` in JSBSim; ``protected``: the
+    tracking loop has the classic laws' stick shaker (:class:`PlanThenGlidePath`)."""
+    law = PlanThenGlidePath(plan, start.reference, protected=protected)
     opts = ReplayOptions(wind_scale=wind_scale)
     traj = replay(plan, wind, options=opts, law=law, duration=flight_duration_s(start, margin_s))
     traj = traj.trajectory

@@ -7,7 +7,10 @@ on the deviations from the plan (all references interpolated linearly in time)::
     delta_e   = delta_e_ff - k_theta (theta_cmd - theta) + k_q (q - q_ref)
     throttle  = throttle_ff + k_V (V_ref - V) + k_Vi int(V_ref - V) dt
 
-(``delta_e`` > 0 is trailing edge down, nose down, hence the signs.)  The controller samples
+(``delta_e`` > 0 is trailing edge down, nose down, hence the signs.)  With an
+``alpha_limit_rad`` (a stick shaker, as the classic guidance laws have) the pitch command
+is also held to ``theta - alpha + alpha_limit``: the loop gives up the plan's height
+before it pulls the wing past that angle of attack.  The controller samples
 at JSBSim's rate and sees the state of the previous step (one-step delay, as a digital
 controller).  Integrators are clamped (anti-windup) and reset by :meth:`reset`.
 
@@ -80,13 +83,24 @@ class TrackingController:
         The reference trajectory (the optimizer's solution).
     gains
         :class:`TrackingGains`.
+    alpha_limit_rad
+        Stick-shaker angle of attack, rad: the pitch command never asks for more (None:
+        no protection, the plan tracked whatever alpha it takes).
 
     Call it as ``law(t, measurement, u_ff) -> (delta_e, throttle)``
     (see :func:`ocp.validate.replay.replay`).
     """
 
-    def __init__(self, plan: Trajectory, gains: TrackingGains | None = None) -> None:
+    def __init__(
+        self,
+        plan: Trajectory,
+        gains: TrackingGains | None = None,
+        alpha_limit_rad: float | None = None,
+    ) -> None:
+        if alpha_limit_rad is not None and not (0.0 < alpha_limit_rad < 0.5):
+            raise ValueError(f"alpha_limit_rad = {alpha_limit_rad!r}: allowed (0, 0.5) rad")
         self.gains = gains or TrackingGains()
+        self.alpha_limit_rad = alpha_limit_rad
         t = np.asarray(plan.t, float) - float(plan.t[0])
         keep = np.concatenate([[True], np.diff(t) > 1e-12])
         self._t = t[keep]
@@ -115,6 +129,8 @@ class TrackingController:
         dtheta = g.k_h * e_h + g.k_hdot * (r["vh"] - m.vh) + g.k_hi * self._int_h
         dtheta = float(np.clip(dtheta, -g.theta_cmd_max, g.theta_cmd_max))
         theta_cmd = r["theta"] + dtheta
+        if self.alpha_limit_rad is not None:
+            theta_cmd = min(theta_cmd, m.theta - m.alpha + self.alpha_limit_rad)
         de = float(u_ff[0]) - g.k_theta * (theta_cmd - m.theta) + g.k_q * (m.q - r["q"])
         th = float(u_ff[1]) + g.k_V * e_V + g.k_Vi * self._int_V
         return de, th
