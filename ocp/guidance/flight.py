@@ -16,6 +16,7 @@ import numpy as np
 
 from ocp.guidance.laws import ApproachReference, LawGains, make_law
 from ocp.guidance.outcome import FlightOutcome, assess_flight, stall_alpha_rad, threshold_x_m
+from ocp.guidance.sensing import SensedLaw, SensorDraw
 from ocp.jsbsim.contacts import ContactPoints, read_contact_points
 from ocp.model.dynamics import LongitudinalDynamics
 from ocp.model.objectives import Objectives, ObjectiveSpec, objectives
@@ -23,7 +24,7 @@ from ocp.model.simulate import ControlHistory, Simulator
 from ocp.model.trajectory import Trajectory
 from ocp.model.trim import trim_glide
 from ocp.validate.closed_loop import TrackingController
-from ocp.validate.replay import Measurement, ReplayOptions, replay
+from ocp.validate.replay import ControlLaw, Measurement, ReplayOptions, replay
 
 __all__ = [
     "ApproachStart",
@@ -34,6 +35,7 @@ __all__ = [
     "fly_law",
     "fly_plan",
     "horizon_objectives",
+    "sensed_replay",
 ]
 
 
@@ -159,6 +161,30 @@ def flight_duration_s(start: ApproachStart, margin_s: float = 15.0) -> float:
     )
 
 
+def sensed_replay(
+    plan: Trajectory,
+    start: ApproachStart,
+    wind: Any,
+    law: ControlLaw,
+    wind_scale: float,
+    margin_s: float,
+    sensors: SensorDraw | None,
+) -> Flight:
+    """Fly ``law`` from ``plan``'s first state through ``wind`` in JSBSim until
+    ``margin_s`` past the threshold, the law seeing JSBSim's state through ``sensors``
+    (None: perfect sensors in smooth air) and JSBSim flying that draw's turbulence; the
+    outcome is judged on the true state."""
+    s = sensors or SensorDraw()
+    opts = ReplayOptions(
+        wind_scale=wind_scale, turbulence_w20_mps=s.turbulence_w20_mps, random_seed=s.jsbsim_seed
+    )
+    flown = law if s.ideal else SensedLaw(law, s)
+    traj = replay(
+        plan, wind, options=opts, law=flown, duration=flight_duration_s(start, margin_s)
+    ).trajectory
+    return Flight(traj, start.assess(traj), law)
+
+
 def fly_plan(
     plan: Trajectory,
     start: ApproachStart,
@@ -166,16 +192,14 @@ def fly_plan(
     wind_scale: float = 1.0,
     margin_s: float = 15.0,
     protected: bool = True,
+    sensors: SensorDraw | None = None,
 ) -> Flight:
     """Fly ``open-loop-optimal``: ``plan`` tracked (its elevator and N2 history as the
     feed-forward), then the glide path, through ``wind`` in JSBSim; ``protected``: the
-    tracking loop has the classic laws' stick shaker (:class:`PlanThenGlidePath`)."""
+    tracking loop has the classic laws' stick shaker (:class:`PlanThenGlidePath`);
+    ``sensors``: see :func:`sensed_replay`."""
     law = PlanThenGlidePath(plan, start.reference, protected=protected)
-    opts = ReplayOptions(wind_scale=wind_scale)
-    traj = replay(plan, wind, options=opts, law=law, duration=flight_duration_s(start, margin_s))
-    traj = traj.trajectory
-    outcome = start.assess(traj)
-    return Flight(traj, outcome, law)
+    return sensed_replay(plan, start, wind, law, wind_scale, margin_s, sensors)
 
 
 def fly_law(
@@ -185,13 +209,9 @@ def fly_law(
     wind_scale: float = 1.0,
     gains: LawGains | None = None,
     margin_s: float = 15.0,
+    sensors: SensorDraw | None = None,
 ) -> Flight:
-    """Fly the classic law ``name`` (``CLASSIC_LAWS``) through ``wind`` in JSBSim."""
+    """Fly the classic law ``name`` (``CLASSIC_LAWS``) through ``wind`` in JSBSim;
+    ``sensors``: see :func:`sensed_replay`."""
     law = make_law(name, start.reference, gains)
-    opts = ReplayOptions(wind_scale=wind_scale)
-    traj = replay(
-        start.plan, wind, options=opts, law=law, duration=flight_duration_s(start, margin_s)
-    )
-    traj = traj.trajectory
-    outcome = start.assess(traj)
-    return Flight(traj, outcome, law)
+    return sensed_replay(start.plan, start, wind, law, wind_scale, margin_s, sensors)

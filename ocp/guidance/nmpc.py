@@ -53,8 +53,9 @@ import numpy as np
 
 from ocp.config import tunable
 from ocp.guidance.estimator import ESTIMATOR_MODES, WindEstimator
-from ocp.guidance.flight import ApproachStart, Flight, flight_duration_s
+from ocp.guidance.flight import ApproachStart, Flight, sensed_replay
 from ocp.guidance.laws import ApproachReference
+from ocp.guidance.sensing import SensorDraw
 from ocp.model import symbolic as sym
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import OUTPUT_NAMES, LongitudinalDynamics
@@ -63,7 +64,7 @@ from ocp.solver.collocation import HermiteSimpson, Trapezoidal
 from ocp.solver.nlp import CollocationNLP, Guess, NLPResult
 from ocp.solver.options import SolverOptions
 from ocp.solver.problem import Bounds, OptimalControlProblem
-from ocp.validate.replay import Measurement, ReplayOptions, replay
+from ocp.validate.replay import Measurement
 
 __all__ = ["ControllerWind", "NMPC", "NMPCLaw", "NMPCSettings", "NMPC_SOLVERS", "fly_nmpc"]
 
@@ -298,9 +299,17 @@ class NMPCLaw:
     """The NMPC as a JSBSim control law; after a flight: ``solve_ms`` (every solve),
     ``iterations``, ``fallbacks`` (samples that kept the previous plan: the solve failed
     or hit ``max_iter`` far from feasible), ``statuses`` of those, and ``late`` (solves
-    over ``budget_ms`` of wall time)."""
+    over ``budget_ms`` of wall time).
+
+    ``latency`` False: a plan is flown from the sample whose state it was solved from (a
+    controller that computes in no time).  True: it takes effect ``max(solve time,
+    sample_s)`` after that sample (the computation's delay, at least the one sample of a
+    controller that applies its result at the next sampling instant); until then the
+    previous plan is flown and no new solve starts (the computer is busy).  Either way a
+    plan's time axis starts at its measurement."""
 
     nmpc: NMPC
+    latency: bool = False
     estimator: WindEstimator = field(default_factory=WindEstimator)
     solve_ms: list[float] = field(default_factory=list)
     iterations: list[int] = field(default_factory=list)
@@ -316,6 +325,7 @@ class NMPCLaw:
         self._warm: NLPResult | None = None
         self._t_plan = 0.0
         self._next_t = 0.0
+        self._pending: tuple[NLPResult, float, float] | None = None  # plan, t_meas, t_on
 
     def _params(self, m: Measurement) -> np.ndarray:
         e = self.estimator.estimate
@@ -328,7 +338,11 @@ class NMPCLaw:
 
     def __call__(self, t: float, m: Measurement, u_ff: np.ndarray) -> tuple[float, float]:
         self.estimator.update(m)
-        if t >= self._next_t - 1e-9:
+        if self._pending is not None and t >= self._pending[2] - 1e-9:
+            # before this sample's solve: a plan due now is flown, not replaced unflown
+            self._plan, self._t_plan, _ = self._pending
+            self._pending = None
+        if t >= self._next_t - 1e-9 and self._pending is None:  # (busy until it is due)
             self._next_t = t + self.nmpc.settings.sample_s
             t0 = time.perf_counter()
             res = self.nmpc.solve(self._params(m), self._warm)
@@ -342,7 +356,11 @@ class NMPCLaw:
             if np.all(np.isfinite(res.z)):
                 self._warm = res  # the latest iterate, converged or not
             if usable:
-                self._plan, self._t_plan = res, t
+                if self.latency:
+                    delay = max(1e-3 * ms, self.nmpc.settings.sample_s)
+                    self._pending = (res, t, t + delay)
+                else:
+                    self._plan, self._t_plan = res, t
             else:
                 self.fallbacks += 1
                 self.statuses[res.status] = self.statuses.get(res.status, 0) + 1
@@ -355,14 +373,16 @@ class NMPCLaw:
 
 
 def fly_nmpc(
-    nmpc: NMPC, start: ApproachStart, wind: Any, wind_scale: float = 1.0, margin_s: float = 15.0
+    nmpc: NMPC,
+    start: ApproachStart,
+    wind: Any,
+    wind_scale: float = 1.0,
+    margin_s: float = 15.0,
+    sensors: SensorDraw | None = None,
+    latency: bool = False,
 ) -> Flight:
-    """Fly the NMPC law through ``wind`` in JSBSim from the trimmed approach."""
-    law = NMPCLaw(nmpc)
-    opts = ReplayOptions(wind_scale=wind_scale)
-    traj = replay(
-        start.plan, wind, options=opts, law=law, duration=flight_duration_s(start, margin_s)
-    )
-    traj = traj.trajectory
-    outcome = start.assess(traj)
-    return Flight(traj, outcome, law)
+    """Fly the NMPC law through ``wind`` in JSBSim from the trimmed approach; ``sensors``:
+    see :func:`~ocp.guidance.flight.sensed_replay`; ``latency``: each plan takes effect
+    after its measured solve time, at the earliest one sample later (:class:`NMPCLaw`)."""
+    law = NMPCLaw(nmpc, latency=latency)
+    return sensed_replay(start.plan, start, wind, law, wind_scale, margin_s, sensors)

@@ -109,6 +109,13 @@ def check_jsbsim_aircraft(aircraft: Any) -> None:
     )
 
 
+#: JSBSim's ``atmosphere/turb-type`` of the MIL-F-8785C Dryden model.
+DRYDEN_MILSPEC = 3
+#: Its probability-of-exceedance index above 2000 ft (moderate); the approach flies below
+#: 1000 ft, where only the 20 ft wind speed sets the intensities.
+MILSPEC_SEVERITY = 3
+
+
 @dataclass(frozen=True)
 class ReplayOptions:
     """Settings of a JSBSim replay.
@@ -131,6 +138,14 @@ class ReplayOptions:
     engine_command
         ``"n2"``: command the plan's N2norm history (see the module docstring and
         :func:`n2_command`); ``"throttle"``: the plan's throttle.
+    turbulence_w20_mps
+        JSBSim's own turbulence (MIL-F-8785C Dryden, ``atmosphere/turb-type`` 3) with
+        this wind speed at 20 ft, m/s, on top of the wind field; 0: smooth air.  The
+        standard's light, moderate and severe levels are 15, 30 and 45 kt (7.7, 15.4 and
+        23.2 m/s); below 1000 ft the Dryden intensities depend on it alone.
+    random_seed
+        JSBSim's random seed (``atmosphere/randomseed``): the turbulence of one seed is
+        the same in every flight.
     """
 
     dt: float = 1.0 / 120.0
@@ -142,6 +157,8 @@ class ReplayOptions:
     aircraft: str = "737"
     root: str | None = None
     engine_command: str = "n2"
+    turbulence_w20_mps: float = 0.0
+    random_seed: int = 0
 
     def __post_init__(self) -> None:
         if self.engine_command not in ENGINE_COMMANDS:
@@ -158,6 +175,12 @@ class ReplayOptions:
             raise ValueError(f"ReplayOptions.lon_deg = {self.lon_deg}: allowed [-180, 180] deg")
         if not (math.isfinite(self.wind_scale) and 0.0 <= self.wind_scale <= 10.0):
             raise ValueError(f"ReplayOptions.wind_scale = {self.wind_scale}: allowed [0, 10]")
+        if not (math.isfinite(self.turbulence_w20_mps) and 0.0 <= self.turbulence_w20_mps <= 30.0):
+            raise ValueError(
+                f"ReplayOptions.turbulence_w20_mps = {self.turbulence_w20_mps}: allowed [0, 30]"
+            )
+        if not (isinstance(self.random_seed, int) and 0 <= self.random_seed < 2**31):
+            raise ValueError(f"ReplayOptions.random_seed = {self.random_seed}: allowed 0..2^31-1")
         if not (self.elevator_cmd_per_rad > 0.0):
             raise ValueError(
                 f"ReplayOptions.elevator_cmd_per_rad = {self.elevator_cmd_per_rad}: must be > 0"
@@ -360,6 +383,16 @@ def apparent_gravity(
     return float(np.mean((a - np.array(fd))[10:-10]))
 
 
+def set_turbulence(fdm: Any, w20_mps: float, seed: int) -> None:
+    """JSBSim's random seed, and its Dryden turbulence at ``w20_mps`` (m/s at 20 ft; 0:
+    none) on top of the wind the replay sets."""
+    fdm["atmosphere/randomseed"] = int(seed)
+    if w20_mps > 0.0:
+        fdm["atmosphere/turb-type"] = DRYDEN_MILSPEC
+        fdm["atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"] = w20_mps / FT
+        fdm["atmosphere/turbulence/milspec/severity"] = MILSPEC_SEVERITY
+
+
 def _initial_conditions(fdm, plan: Trajectory, opts: ReplayOptions, de0: float) -> None:
     s0 = plan.states[0]
     _, h0, vx0, vh0, th0, q0, p0 = (float(v) for v in s0)
@@ -449,6 +482,7 @@ def replay(
     cmd_lim = 1.0 / opts.elevator_cmd_per_rad
 
     fdm = make_fdm(opts.aircraft, opts.root, opts.dt)
+    set_turbulence(fdm, opts.turbulence_w20_mps, opts.random_seed)
     set_landing_configuration(fdm)
     freeze_fuel(fdm)
     start_engines(fdm)
