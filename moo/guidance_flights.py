@@ -29,9 +29,9 @@ from ocp.guidance.flight import (
     ApproachStart,
     Flight,
     approach_start,
+    flight_objectives,
     fly_law,
     fly_plan,
-    horizon_objectives,
 )
 from ocp.guidance.laws import CLASSIC_LAWS
 from ocp.guidance.nmpc import NMPC, NMPCSettings, fly_nmpc
@@ -170,8 +170,8 @@ class FlightRecord:
 
     ``status`` is ``"ok"`` for a flight flown to its end (crashed or not), else the
     reason it could not be flown (an error, a lost worker).  ``J`` and ``acc_max``
-    (m/s^2) are over the optimizer's horizon (:func:`horizon_objectives`); heights in m,
-    speeds in m/s; a crashed flight's J and acc_max are those up to the crash (the
+    (m/s^2) are over the whole approach to the threshold (:func:`flight_objectives`);
+    heights in m, speeds in m/s; a crashed flight's J and acc_max are those up to the crash (the
     statistics count a crash as infinitely bad).  ``nmpc``: the NMPC law's ``solve_ms``
     (every solve), ``fallbacks``, ``late``, ``iterations_median``; ``triggered_at_s``: a
     classic law's windshear detection time."""
@@ -287,12 +287,7 @@ def flight_context(spec: GuidanceSpec) -> FlightContext:
 def record_of(task: FlightTask, flight: Flight, ctx: FlightContext, time_s: float) -> FlightRecord:
     """The record of a flown flight."""
     o, sc = flight.outcome, ctx.scenario
-    horizon = sc.approach.duration
-    if o.crashed:  # what JSBSim does after a crash is no flight: up to the crash only
-        horizon = min(horizon, o.crash_t_s - float(flight.trajectory.t[0]))
-    ob = horizon_objectives(
-        flight.trajectory, sc.objective, horizon, ctx.start.reference.delta_e0_rad
-    )
+    ob = flight_objectives(flight.trajectory, ctx.start, o, sc.objective)
     law = flight.law
     nmpc = None
     if hasattr(law, "solve_ms"):

@@ -51,7 +51,7 @@ def write_report(out: Path, summary: Mapping[str, Any], records: Mapping[str, An
         f"<p>{summary['draws']} draws (seed {summary['seed']}), {len(methods)} methods, "
         f"{summary['workers']} workers, {summary['wall_s']:.0f} s for the "
         f"{summary['flights_new']} flights flown in the last session; "
-        f"{summary['failed']} flights failed. J and acc_max over the optimizer's horizon; a "
+        f"{summary['failed']} flights failed. J and acc_max over the flight to the threshold; a "
         "crash counts as infinitely bad in the medians.</p>",
         html_table(
             [[m, *(_fmt(s.get(c)) for c in _COLS)] for m, s in methods.items()],

@@ -33,6 +33,7 @@ __all__ = [
     "approach_start",
     "flight_duration_s",
     "fly_law",
+    "flight_objectives",
     "fly_plan",
     "horizon_objectives",
     "sensed_replay",
@@ -120,6 +121,22 @@ def horizon_objectives(
         traj.t[keep], traj.states[keep], traj.controls[keep], traj.outputs[keep], traj.label
     )
     return objectives(sub, spec, delta_e0=delta_e0)
+
+
+def flight_objectives(
+    traj: Trajectory, start: ApproachStart, outcome: FlightOutcome, spec: ObjectiveSpec
+) -> Objectives:
+    """J and acc_max of a guided flight over the whole approach: from its start to the
+    threshold (the first sample at or past ``x_thr``), or to the crash, or to the end of
+    a flight that never arrived; the trim elevator is the reference ``delta_e0``.  The
+    optimizer's horizon is not the flight's: a flight of 90 s is scored over 90 s."""
+    t = np.asarray(traj.t, float)
+    if outcome.crashed:
+        t_end = outcome.crash_t_s
+    else:
+        past = np.flatnonzero(np.asarray(traj["x"], float) >= start.x_threshold_m)
+        t_end = float(t[past[0]]) if past.size else float(t[-1])
+    return horizon_objectives(traj, spec, t_end - float(t[0]), start.reference.delta_e0_rad)
 
 
 class PlanThenGlidePath:
