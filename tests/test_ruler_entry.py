@@ -12,11 +12,9 @@ from conftest import TINY
 
 from ocp.config import ConfigError
 from ocp.landing.config import ocp_config
-from ocp.landing.problem import PARAM_NAMES
 from ocp.landing.recipe import build_landing_ocp
 from ocp.landing.ruler import FineGrid, solve_on_ruler
 from ocp.landing.solution import control_history, make_solution
-from ocp.model.objectives import running_cost, terminal_cost
 from ocp.model.simulate import Simulator
 from ocp.scenario import load_scenario, scenario_from_dict
 
@@ -63,21 +61,34 @@ def test_rk4_ruler_matches_cvodes(trimmed):
     assert np.max(np.abs(fine["acc"] - ref["acc"])) < 2e-3
 
 
-def test_ruler_J_is_the_papers_J_on_the_fine_grid(trimmed):
-    """J recomputed by hand (trapezoid of the integrand, terminal penalty) from the re-flown
-    trajectory, with the NLP's references, equals the measurement."""
+def test_ruler_J_is_the_papers_J_on_the_fine_grid(trimmed, tiny):
+    """J of the re-flown plan, written out from docs/equations.md in the test (not with
+    :mod:`ocp.model.objectives`), equals the measurement: the reference line through the
+    trajectory's first point descending at the glide slope, the trim elevator as the
+    elevator reference, the default weights 2 / 0.04 / 100 and the trapezoid rule on the
+    0.05 s grid.  Simpson's rule on the same samples agrees to 1e-4 (measured 2.5e-6): the
+    grid resolves the integrand.  acc_max is the largest acceleration magnitude of the
+    central differences of the re-flown velocities (measured 2e-4 m/s^2 apart)."""
+    from scipy.integrate import simpson
+
     sol = trimmed.solve(trimmed.params(weight=1.0))
     m = FineGrid(trimmed.ocp).measure(sol)
-    t, p = m.trajectory, sol.result.params
-    ix = {n: i for i, n in enumerate(PARAM_NAMES)}
-    spec = trimmed.ocp.objective
-    L = running_cost(
-        t["x"], t["h"], t["delta_e"], p[ix["x0"]], p[ix["h0"]], p[ix["a0"]], p[ix["delta_e0"]], spec
-    )
-    J = np.trapezoid(L, t.t) + terminal_cost(t["vx"][-1], t["vh"][-1], p[ix["a0"]], spec)
-    assert m.J == pytest.approx(float(J), rel=1e-12)
-    assert m.acc_max == pytest.approx(float(np.max(t["acc"])))
-    assert m.J == pytest.approx(sol.J, rel=0.2)  # the same plan, another quadrature
+    t = m.trajectory
+    assert np.allclose(np.diff(t.t), 0.05) and t.t[-1] == pytest.approx(30.0)
+    x, h, vx, vh = t["x"], t["h"], t["vx"], t["vh"]
+    a0 = tiny.approach.glide_slope  # reference_angle = "glide_slope", 3 deg
+    assert a0 == pytest.approx(np.radians(3.0))
+    de0 = trimmed.flight.trim.delta_e
+    dist = (h - h[0]) * np.cos(a0) + (x - x[0]) * np.sin(a0)
+    L = 2.0 * dist**2 + 0.04 * np.degrees(t["delta_e"] - de0) ** 2
+    phi = 100.0 * np.degrees(np.arctan2(vh[-1], vx[-1]) + a0) ** 2
+    J_trap = float(np.sum(0.5 * (L[1:] + L[:-1]) * np.diff(t.t))) + phi
+    assert m.J == pytest.approx(J_trap, rel=1e-10)
+    assert m.J == pytest.approx(float(simpson(L, x=t.t)) + phi, rel=1e-4)
+    assert 0.0 < phi < m.J  # both parts count
+    ax, ah = np.gradient(vx, t.t), np.gradient(vh, t.t)
+    acc_fd = np.hypot(ax, ah)[1:-1]
+    assert m.acc_max == pytest.approx(float(np.max(acc_fd)), abs=2e-3)
 
 
 def test_backoff_enforces_the_bound_between_collocation_points(trimmed):
