@@ -16,6 +16,8 @@ from ocp.landing.wind_grid import parse_grid
 from ocp.model.wind_models import KWMicroburst, OsegueraBowles
 
 GRID = "KW=5:45:3,X1=300:900:2"
+# The boundary NLP's KW (m/s) on GRID's lines X1 = 300 m and 900 m, as measured.
+BOUNDARY_KW = (28.86, 39.27)
 
 
 def test_grid_syntax_and_its_errors_name_the_part() -> None:
@@ -90,11 +92,15 @@ def test_a_small_atlas_finds_the_boundary(atlas) -> None:
         assert weak.J < mid.J and weak.h_min_m > mid.h_min_m  # a stronger burst never helps
         assert min(weak.V_margin_mps, mid.V_margin_mps) >= -1e-6  # the airspeed bound holds
         assert mid.warm  # continued from the weaker point
-    # the boundary NLP: between the strongest feasible and the weakest infeasible grid KW
+    # the boundary NLP: between the strongest feasible and the weakest infeasible grid KW,
+    # at its measured values within 1 %, the distance between the NLP's maximum and the
+    # edge of the ordinary OCP's feasibility at X1 = 300 m (which lands at 1.001 x the
+    # maximum and is infeasible at 1.01 x; test_the_boundary_nlp_maximum_is_the_edge)
     assert [b["X1_m"] for b in j["boundary"]] == [300.0, 900.0]
-    for b in j["boundary"]:
+    for b, expected in zip(j["boundary"], BOUNDARY_KW, strict=True):
         assert b["KW_max_grid_mps"] == 25.0 and b["status"] == "Solve_Succeeded"
         assert 25.0 <= b["KW_max_mps"] < 45.0
+        assert b["KW_max_mps"] == pytest.approx(expected, rel=0.01)
     assert j["survivable_fraction"] == pytest.approx(4 / 6)
     assert (atlas.run_dir / "atlas.png").stat().st_size > 20_000
 
@@ -109,6 +115,35 @@ def test_the_boundary_nlp_maximum_is_a_feasible_approach(atlas, tiny) -> None:
         kw = b["KW_max_mps"] * (1.0 - 1e-3)
         res = setup.ocp.solve(setup.params(weight=1.0, wind_values={"KW": kw, "X1": b["X1_m"]}))
         assert res.success, (b, res.status)
+
+
+@pytest.mark.parametrize(
+    "line",
+    [
+        0,
+        pytest.param(
+            1,
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="at X1 = 900 m the boundary NLP stops at a local maximum (39.3 m/s): "
+                "the ordinary landing OCP from its default guess lands at 1.03 x and "
+                "1.05 x that KW and up to 43 m/s",
+            ),
+        ),
+    ],
+)
+def test_the_boundary_nlp_maximum_is_the_edge(atlas, tiny, line) -> None:
+    """Just above the boundary NLP's KW no approach exists: the ordinary landing OCP fails
+    at 1.01 x the maximum and IPOPT proves it locally infeasible at 1.03 x."""
+    from ocp.landing.recipe import build_landing_ocp
+
+    setup = build_landing_ocp(tiny, wind_params=("KW", "X1"))
+    b = atlas.to_json()["boundary"][line]
+    for factor in (1.01, 1.03):
+        kw = b["KW_max_mps"] * factor
+        res = setup.ocp.solve(setup.params(weight=1.0, wind_values={"KW": kw, "X1": b["X1_m"]}))
+        assert not res.success, (factor, b)
+    assert res.status == "Infeasible_Problem_Detected", (b, res.status)
 
 
 def _same(a, b) -> None:
