@@ -1,6 +1,12 @@
 """Timing targets that the tests no longer assert (they flake on a loaded machine).
 
-Two measurements, each the median of ``--runs`` repetitions after a warm-up:
+Three measurements, each the median of ``--runs`` repetitions after a warm-up:
+
+* One default ``Kriging()`` fit of one output on 60 of the 3-D points of
+  ``tests/test_kriging.py`` (``latin_hypercube(70, BOX3, seed=4,
+  optimization="random-cd")``, its ``smooth3``), and the prediction with standard
+  deviations of a two-output fit on 10,000 Latin-hypercube points (seed 0).  Targets:
+  the fit below 0.5 s, the prediction below 2 s.
 
 * ``Kriging(kernel="auto", optimize_nugget="auto")`` against one default ``Kriging()`` fit
   on the same data: 60 Latin-hypercube points in [-1, 1] x [0, 2] (seed 3), two outputs
@@ -45,11 +51,24 @@ N_FIT = 60
 N_POINTS = 300
 AUTO_RATIO_MAX, AUTO_OFFSET_S = 8.0, 0.2  # t_auto < 8 t_one + 0.2 s
 PER_POINT_MAX_S = 1e-3
+# The 3-D case of tests/test_kriging.py: deliberately unscaled units.
+BOX3 = np.array([[-10.0, 20.0], [0.1, 0.5], [1e3, 3e3]])
+N_FIT3, N_PREDICT = 60, 10_000
+FIT3_MAX_S, PREDICT_MAX_S = 0.5, 2.0
 
 
 def mixed(X: np.ndarray) -> np.ndarray:
     """Output 0 analytic, output 1 with a kink (|x| ridge), shape (n, 2)."""
     return np.c_[np.sin(1.5 * X[:, 0]) + 0.3 * X[:, 1] ** 2, np.abs(X[:, 0] - 0.1) + 0.2 * X[:, 1]]
+
+
+def smooth3(X: np.ndarray) -> np.ndarray:
+    """The smooth two-output function of ``tests/test_kriging.py`` on BOX3, (n, 2)."""
+    u = (X - BOX3[:, 0]) / (BOX3[:, 1] - BOX3[:, 0])
+    return np.c_[
+        np.sin(3 * u[:, 0]) * np.cos(2 * u[:, 1]) + u[:, 2] ** 2,
+        np.exp(0.5 * u[:, 0] - u[:, 1]) + 0.1 * u[:, 2],
+    ]
 
 
 def source_points(n: int, seed: int) -> np.ndarray:
@@ -91,6 +110,19 @@ def main() -> None:
         f"OMP_NUM_THREADS={threads}"
     )
     print(f"medians of {args.runs} runs after one warm-up")
+
+    X3 = latin_hypercube(70, BOX3, seed=4, optimization="random-cd")[:N_FIT3]
+    y3 = smooth3(X3)
+    t_fit3 = median_time(lambda: Kriging().fit(X3, y3[:, 0]), args.runs)
+    m3 = Kriging().fit(X3, y3)
+    Xt = latin_hypercube(N_PREDICT, BOX3, seed=0)
+    t_pred = median_time(lambda: m3.predict(Xt, return_std=True), args.runs)
+    print(
+        f"Kriging, n = {N_FIT3} points, d = 3 inputs: one-output fit {t_fit3 * 1e3:.1f} ms "
+        f"(target < {FIT3_MAX_S * 1e3:.0f} ms: {_verdict(t_fit3 < FIT3_MAX_S)}); "
+        f"two-output prediction with std of {N_PREDICT} points {t_pred * 1e3:.1f} ms "
+        f"(target < {PREDICT_MAX_S * 1e3:.0f} ms: {_verdict(t_pred < PREDICT_MAX_S)})"
+    )
 
     X = latin_hypercube(N_FIT, BOX, seed=3)
     y = mixed(X)

@@ -1,7 +1,6 @@
 """Tests of surrogate.kriging, surrogate.likelihood and surrogate.validation."""
 
 import pickle
-import time
 
 import numpy as np
 import pytest
@@ -261,17 +260,28 @@ def test_pickle_round_trip(model3):
     np.testing.assert_array_equal(m2.predict(Xt), model3.predict(Xt))
 
 
-def test_fit_and_predict_speed(data3):
+def test_fit_on_60_points_and_predict_10000(data3):
+    """The 60-point fit and the 10,000-point prediction whose wall times
+    ``benchmarks/bench_surrogate_timing.py`` measures: the fit interpolates its data (a
+    nugget of the conditioning bound's size only), the batch prediction is that of a few
+    of its points alone (to rounding) and accurate to 0.5 % RMSE of the output range
+    (measured 0.08 % and 0.01 %), its standard deviation finite and positive."""
     X, y = data3
-    t0 = time.perf_counter()
-    Kriging().fit(X[:60], y[:60, 0])
-    fit_time = time.perf_counter() - t0
-    assert fit_time < 0.5  # measured about 0.03 s; scikit-learn about 0.06-0.09 s
+    m1 = Kriging().fit(X[:60], y[:60, 0])
+    mu1, sd1 = m1.predict(X[:60], return_std=True)
+    assert np.max(np.abs(mu1 - y[:60, 0])) < 1e-3 * np.ptp(y[:60, 0])  # measured 1.2e-4
+    assert np.max(sd1) < 1e-3
     m = Kriging().fit(X[:60], y[:60])
     Xt = latin_hypercube(10_000, BOX3, seed=0)
-    t0 = time.perf_counter()
-    m.predict(Xt, return_std=True)
-    assert time.perf_counter() - t0 < 2.0
+    mu, sd = m.predict(Xt, return_std=True)
+    assert mu.shape == sd.shape == (10_000, 2)
+    assert np.all(np.isfinite(sd)) and np.all(sd > 0.0)
+    mu_few, sd_few = m.predict(Xt[[0, 4321, 9999]], return_std=True)
+    np.testing.assert_allclose(mu_few, mu[[0, 4321, 9999]], rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(sd_few, sd[[0, 4321, 9999]], rtol=1e-6, atol=1e-12)
+    truth = smooth3(Xt)
+    rmse = np.sqrt(np.mean((mu - truth) ** 2, axis=0))
+    assert np.all(rmse < 5e-3 * np.ptp(truth, axis=0))
 
 
 def test_final_nugget_is_smallest_meeting_the_bound():
