@@ -34,7 +34,7 @@ def run(scenario, tmp_path_factory):
 
 def test_front_designs_hold_their_constraints_in_cvodes(run):
     out, summ = run
-    assert summ["n_pareto"] >= 2 and summ["failed"] < summ["evaluations_total"]
+    assert summ["n_pareto"] >= 2 and 0 < summ["failed"] < summ["evaluations_total"]
     settings = load_settings(out)
     spec = problem_spec(settings)
     ev = ControlGAEvaluator(spec)
@@ -70,14 +70,61 @@ def test_front_designs_hold_their_constraints_in_cvodes(run):
         assert rate[:, 1].max() <= lim.throttle_rate_max_per_s + 1e-9
 
 
+def _evaluations(folder) -> dict:
+    """The run's evaluations by key (the front's as re-measured on the ruler): design
+    bytes, repr of J and acc_max, status."""
+    with RunStore.open(folder) as st:
+        return {
+            r.key: (np.asarray(r.x, float).tobytes(), repr(r.J), repr(r.acc_max), r.status)
+            for r in st.records()
+        }
+
+
+def _designs(folder, generation: int) -> np.ndarray:
+    with RunStore.open(folder) as st:
+        recs = sorted((r for r in st.records() if r.generation == generation), key=lambda r: r.key)
+    return np.array([r.x for r in recs])
+
+
+def test_the_run_keeps_its_budget_and_its_box(run):
+    """pop x generations evaluations, 40 per generation, every design inside the problem's
+    bounds, the summary's counts those of the store (the front re-measured in place)."""
+    out, summ = run
+    spec = problem_spec(load_settings(out))
+    with RunStore.open(out) as st:
+        ga = st.records()
+    assert len({r.key for r in ga}) == len(ga)
+    assert summ["evaluations_total"] == len(ga) == 40 * 15
+    gens = [r.generation for r in ga]
+    assert sorted(set(gens)) == list(range(15)) and all(gens.count(g) == 40 for g in range(15))
+    X = np.array([r.x for r in ga])
+    assert X.shape == (600, len(spec.names))
+    assert np.all(X >= np.asarray(spec.lower)) and np.all(X <= np.asarray(spec.upper))
+    assert summ["failed"] == sum(not r.success for r in ga)
+    assert summ["n_pareto"] == sum(bool((r.extra or {}).get("ruler")) for r in ga)
+
+
 def test_seed_changes_and_reproduces(scenario, run, tmp_path):
+    """The default seed (0) repeats the run bit for bit: every design, objective and
+    status; seed 7 draws another initial population (no design in common) and ends with
+    another last generation, within the same budget and box."""
     out, summ = run
     same = run_study(scenario, "ga-control", tmp_path / "a", plots=False, pop=40, generations=15)
-    assert same["hypervolume"] == summ["hypervolume"]
+    assert _evaluations(tmp_path / "a") == _evaluations(out)
+    assert same["hypervolume"] == summ["hypervolume"] and same["failed"] == summ["failed"]
     other = run_study(
         scenario, "ga-control", tmp_path / "b", plots=False, pop=40, generations=15, seed=7
     )
-    assert other["hypervolume"] != summ["hypervolume"]
+    assert other["evaluations_total"] == 600
+    for g in (0, 14):
+        a, b = _designs(out, g), _designs(tmp_path / "b", g)
+        assert a.shape == b.shape == (40, a.shape[1])
+        common = (a[:, None, :] == b[None, :, :]).all(axis=2)
+        assert not common.any(), g
+    spec = problem_spec(load_settings(tmp_path / "b"))
+    with RunStore.open(tmp_path / "b") as st:
+        X = np.array([r.x for r in st.records()])
+    assert np.all(X >= np.asarray(spec.lower)) and np.all(X <= np.asarray(spec.upper))
 
 
 def test_wall_budget_binds_and_resume_adds_nothing(scenario, tmp_path):
