@@ -159,9 +159,29 @@ def test_exact_ends_beat_the_fixed_design_ends(exact, weighted):
     assert E[:, 1].min() <= wrecs["anchor-acc"].acc_max * 1.02
 
 
+def _non_dominated(E: np.ndarray) -> np.ndarray:
+    """The rows of ``E`` (minimized objectives) that no other row dominates."""
+    keep = [not np.any(np.all(E <= e, axis=1) & np.any(E < e, axis=1)) for e in E]
+    return E[keep]
+
+
+def _igd(F: np.ndarray, E: np.ndarray) -> float:
+    """IGD written out: the mean over the exact front's non-dominated points of the
+    distance to the nearest point of ``F``, both scaled by the front's min and range."""
+    E = _non_dominated(E)
+    lo, span = E.min(axis=0), np.ptp(E, axis=0)
+    e, f = (E - lo) / span, (F - lo) / span
+    return float(np.mean([np.min(np.hypot(*(f - x).T)) for x in e]))
+
+
 def test_pareto_measures_itself_against_the_exact_front(tiny, tmp_path):
     """``ocp-nsga2`` with ``exact_front``: RUN/exact is a finished exact run, the summary
-    gives the gap to it, and the front figure is drawn."""
+    gives the gap to it, and the front figure is drawn.  The gap is the IGD written out
+    from both stores; on known fronts :func:`front_gap` gives 0 (the exact front itself)
+    and the shift (the front moved by 1 % of its J range).  The run's IGD is positive
+    (one generation of 4 designs plus the fixed-design anchors does not reach a front
+    that optimizes the design too; measured 0.27) and at most that of its anchors alone
+    (more evaluations never move the nearest point away)."""
     out = tmp_path / "nsga2"
     s = run_study(
         tiny, "ocp-nsga2", out, workers=1, pop=4, generations=1, points=4, exact_front=True
@@ -169,7 +189,30 @@ def test_pareto_measures_itself_against_the_exact_front(tiny, tmp_path):
     assert s["exact_run_dir"] == str(out / "exact")
     with RunStore.open(out / "exact") as ex:
         assert ex.finished and len(ex.records()) == 4
-    assert s["igd_to_exact"] is not None and s["igd_to_exact"] >= 0.0
-    assert isinstance(s["dominating_exact"], list)
+        exact_recs = ex.records()
+    with RunStore.open(out) as st_:
+        recs = [r for r in st_.records() if r.success]
+    E = np.array([r.objectives for r in exact_recs if r.success])
+    F = np.array([r.objectives for r in recs])
+    assert len(recs) == s["evaluations_total"] == 3 + 4 and len(E) == 4
+    assert s["igd_to_exact"] == pytest.approx(_igd(F, E), rel=1e-9)
+    anchors = np.array([r.objectives for r in recs if r.key in ANCHOR_KEYS])
+    assert 0.0 < s["igd_to_exact"] <= _igd(anchors, E) * (1 + 1e-12)
+    P = _non_dominated(E)
+    dominating = [
+        r.key
+        for r, f in zip(recs, F, strict=True)
+        if np.any(np.all(f <= P, axis=1) & np.any(f < P, axis=1))
+    ]
+    assert s["dominating_exact"] == dominating
+    # known answers on the real exact front: 0 to itself, and a shift of 1 % of its J
+    # range where every point's nearest shifted point is its own (spacing above 2 %)
+    assert front_gap(exact_recs, exact_recs).igd == pytest.approx(0.0, abs=1e-12)
+    p = (P - P.min(axis=0)) / np.ptp(P, axis=0)
+    spacing = np.hypot(*(p[:, None, :] - p[None, :, :]).T)
+    assert len(P) >= 3 and np.min(spacing[~np.eye(len(P), dtype=bool)]) > 0.02
+    dJ = 0.01 * np.ptp(P[:, 0])
+    shifted = [_rec(f"s{i}", J + dJ, a) for i, (J, a) in enumerate(P)]
+    assert front_gap(shifted, exact_recs).igd == pytest.approx(0.01, rel=1e-9)
     assert (out / "front.png").stat().st_size > 0
     assert json.loads((out / "summary.json").read_text()) == s
