@@ -5,11 +5,11 @@ an uninterrupted run's."""
 from __future__ import annotations
 
 import os
+import select
 import signal
 import sqlite3
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -17,47 +17,62 @@ from conftest import TINY
 
 from moo.store import RunStore
 
-# The landing-opt command line, in a child process that the test can kill.
+# The landing-opt command line, in a child process that the test can kill; PAUSED stops
+# it at a known number of stored evaluations (tests/paused_cli.py).
 LAUNCH = "import sys, moo.cli; sys.exit(moo.cli.main(sys.argv[1:]))"
-# 10 generations: with the faster solves of stop 23 a run of 4 could finish between two
-# polls of the store, before the interrupt it is meant to receive.
-BUDGET = ["--pop", "6", "--generations", "10", "--seed", "5", "--workers", "1", "--no-progress"]
-TOTAL = 3 + 60  # the anchors, then 6 x 10 designs
+PAUSED = (
+    "import sys; sys.path.insert(1, 'tests'); import paused_cli; "
+    "sys.exit(paused_cli.main(sys.argv[1:]))"
+)
+BUDGET = ["--pop", "6", "--generations", "4", "--seed", "5", "--workers", "1", "--no-progress"]
+TOTAL = 3 + 24  # the anchors, then 6 x 4 designs
 
 
 def _count(db: Path) -> int:
-    if not db.exists():
-        return 0
+    con = sqlite3.connect(db, timeout=5)
     try:
-        con = sqlite3.connect(db, timeout=5)
-        n = con.execute("SELECT COUNT(*) FROM evaluations").fetchone()[0]
+        return con.execute("SELECT COUNT(*) FROM evaluations").fetchone()[0]
+    finally:
         con.close()
-        return n
-    except sqlite3.OperationalError:
-        return 0
 
 
-def _start(args: list[str]) -> subprocess.Popen:
-    return subprocess.Popen(
-        [sys.executable, "-c", LAUNCH, *args],
+def _start(args: list[str], pause_at: int | None = None) -> tuple[subprocess.Popen, int | None]:
+    """The command line in a child; with ``pause_at`` it stops once its store holds that
+    many evaluations and says so on the returned pipe."""
+    code, fds, r = LAUNCH, (), None
+    if pause_at is not None:
+        r, w = os.pipe()
+        code, fds, args = PAUSED, (w,), [str(w), str(pause_at), *args]
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code, *args],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,
+        pass_fds=fds,
         cwd=Path(__file__).resolve().parents[1],
     )
+    if pause_at is not None:
+        os.close(w)  # the child holds the only write end: EOF if it ends without pausing
+    return proc, r
 
 
-def _stop_after(proc: subprocess.Popen, db: Path, n: int, sig: int) -> int:
-    t0 = time.monotonic()
-    # 600 s: the first three evaluations are the anchors, the acc-only one a few hundred
-    # IPOPT iterations (2 min on a loaded 2-core machine)
-    while _count(db) < n and proc.poll() is None and time.monotonic() - t0 < 600:
-        time.sleep(0.02)
-    if proc.poll() is None:
-        os.killpg(proc.pid, sig)
+def _stop_at(proc: subprocess.Popen, pipe: int, db: Path, sig: int) -> int:
+    """Wait until the paused child reports its row count, then send ``sig``."""
+    # 600 s: only a guard against a hung child; the first three evaluations are the
+    # anchors, the acc-only one a few hundred IPOPT iterations (2 min on a loaded machine)
+    ready, _, _ = select.select([pipe], [], [], 600)
+    said = os.read(pipe, 64).decode() if ready else ""
+    os.close(pipe)
+    if not said:
+        proc.kill()
+        _, err = proc.communicate(timeout=60)
+        pytest.fail(f"the run ended or hung before its pause (rc {proc.returncode}): {err}")
+    os.killpg(proc.pid, sig)
     proc.wait(timeout=60)
-    return _count(db)
+    n = _count(db)
+    assert n == int(said)  # every stored evaluation was committed before the signal
+    return n
 
 
 def _snapshot(folder: Path) -> dict:
@@ -75,24 +90,27 @@ def test_kill_and_resume_loses_and_repeats_nothing(tmp_path):
     run = tmp_path / "run"
     db = run / "evaluations.sqlite"
 
-    # 1. Ctrl-C after a few evaluations: exit 130, a resume hint, the store kept.
-    p = _start(["pareto", str(scen), "--out", str(run), *BUDGET])
-    n1 = _stop_after(p, db, 3, signal.SIGINT)
-    assert p.returncode == 130, p.stderr.read()
-    assert "--resume" in p.stderr.read()
-    assert 3 <= n1 < TOTAL
+    # 1. Ctrl-C after the anchors: exit 130, a resume hint, the store kept.
+    p, pipe = _start(["pareto", str(scen), "--out", str(run), *BUDGET], pause_at=3)
+    n1 = _stop_at(p, pipe, db, signal.SIGINT)
+    err = p.stderr.read()
+    assert p.returncode == 130, err
+    assert "--resume" in err
+    assert n1 == 3
     first = _snapshot(run)
+    assert set(first) == {"anchor-J", "anchor-acc", "anchor-nadir"}
 
-    # 2. Resume, then kill -9 mid-run (no clean-up at all).
-    p = _start(["pareto", "--resume", str(run), *BUDGET])
-    n2 = _stop_after(p, db, n1 + 6, signal.SIGKILL)
+    # 2. Resume, then kill -9 after the first generation (no clean-up at all).
+    p, pipe = _start(["pareto", "--resume", str(run), *BUDGET], pause_at=n1 + 6)
+    n2 = _stop_at(p, pipe, db, signal.SIGKILL)
     assert p.returncode == -signal.SIGKILL
-    assert n1 < n2 < TOTAL
+    assert n2 == 9
     second = _snapshot(run)
     assert {k: second[k] for k in first} == first  # nothing lost or changed
+    assert set(second) - set(first) == {f"g0000-i{i:04d}" for i in range(6)}
 
     # 3. Resume to the end.
-    p = _start(["pareto", "--resume", str(run), *BUDGET, "--json"])
+    p, _ = _start(["pareto", "--resume", str(run), *BUDGET, "--json"])
     out, err = p.communicate(timeout=300)
     assert p.returncode == 0, err
     import json
@@ -104,7 +122,7 @@ def test_kill_and_resume_loses_and_repeats_nothing(tmp_path):
 
     # 4. Same as an uninterrupted run.
     ref = tmp_path / "ref"
-    p = _start(["pareto", str(scen), "--out", str(ref), *BUDGET])
+    p, _ = _start(["pareto", str(scen), "--out", str(ref), *BUDGET])
     p.communicate(timeout=300)
     assert p.returncode == 0
     assert final == _snapshot(ref)
