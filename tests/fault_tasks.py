@@ -4,8 +4,8 @@ The design's first entry selects the behaviour (a real crash of a real worker pr
 no mocks): 0 evaluates normally (objectives from the design), 1 exits the process
 (``os._exit``), 2 kills it with SIGKILL (what the out-of-memory killer sends), 3 is a
 segmentation fault, 4 raises an exception the evaluator does not catch, 5 crashes only on
-its first attempt (a marker file next to the run remembers the attempt), 6 sleeps 1 s and
-then evaluates.
+its first attempt (a marker file next to the run remembers the attempt), 6 leaves a marker
+file ``KEY.started`` there, sleeps 1 s and then evaluates.
 """
 
 from __future__ import annotations
@@ -40,6 +40,7 @@ def faulty(spec: ProblemSpec, task: EvalTask) -> EvalResult:
             marker.write_text("1")
             os._exit(4)
     if mode == SLOW:
+        (Path(spec.scenario_source) / f"{task.key}.started").write_text("1")
         time.sleep(1.0)
     x = np.asarray(task.x, float)
     return EvalResult(

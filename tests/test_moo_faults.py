@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 from fault_tasks import CRASH_ONCE, EXIT, OK, RAISE, SEGFAULT, SIGKILL, SLOW, faulty
@@ -118,12 +116,20 @@ def test_dask_lost_worker_and_task_error_are_recorded(tmp_path, dask_client):
 
 @pytest.mark.slow
 def test_dask_stopping_the_run_cancels_what_is_left(tmp_path, dask_client):
+    """Closing the iteration cancels the tasks not yet done.  The cancel travels on the
+    client's ordered stream to the scheduler, so a task submitted after it is scheduled
+    after it; with lower priority than the 40 slow tasks, it would run after all that are
+    left of them (19 s more) had they not been cancelled.  When it is done, nothing else
+    is processing, and of the 40 only those had started that ran before the cancel
+    arrived: the first, its worker's next one, the other worker's first and next (4,
+    measured 4; 6 leaves room for a slow delivery of the cancel)."""
     ex = DaskExecutor(client=dask_client)
     it = ex.run(_spec(tmp_path), _tasks([SLOW] * 40), fn=faulty)  # 20 s of work
     first = next(it)
     assert first.success
-    it.close()  # what Ctrl-C (KeyboardInterrupt in the caller) does to the generator
-    deadline = time.monotonic() + 10.0
-    while any(dask_client.processing().values()) and time.monotonic() < deadline:
-        time.sleep(0.05)
+    it.close()  # what Ctrl-C (KeyboardInterrupt) in the caller does to the generator
+    after = EvalTask("after", 0, 0, np.array([OK, 1.0, 2.0]))
+    assert dask_client.submit(faulty, _spec(tmp_path), after, pure=False).result().J == 1.0
     assert not any(dask_client.processing().values()), "tasks still running after the stop"
+    started = list(tmp_path.glob("g0-i*.started"))
+    assert 1 <= len(started) <= 6, sorted(p.name for p in started)
