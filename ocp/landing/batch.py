@@ -2,15 +2,19 @@
 
 The paper's method rests on "an efficient time-series flight simulation".  Here the
 augmented landing state of the OCP (the 7 flight states plus the elevator ``delta_e``, rad,
-and the throttle command, -) is integrated by fixed-step RK4 for ``N`` flights together:
-one compiled step (JIT when a C compiler is there, :mod:`ocp.solver.jit_cache`), its
-``mapaccum`` over the horizon and a threaded ``map`` over the population, so one call of
-CasADi flies everything, with the Kriging aerodynamics evaluated inside the compiled step.
+and the throttle command, -) is integrated by the project's fixed-step RK4
+(:class:`ocp.model.integrator.LandingRK4`, the engine spool on its own substeps) for ``N``
+flights together: one compiled step (JIT when a C compiler is there,
+:mod:`ocp.solver.jit_cache`), its ``mapaccum`` over the horizon and a threaded ``map``
+over the population, so one call of CasADi flies everything, with the Kriging
+aerodynamics evaluated inside the compiled step.
 
 The controls of a step are the *rates* of the elevator (rad/s) and of the throttle
-command (1/s), constant over the step: elevator and throttle are piecewise linear, exactly
-what a rate-limited actuator following knots does (:mod:`ocp.landing.knots`).  The
-fixed-control flights of the paper have zero rates.
+command (1/s).  By default they are constant over the step: elevator and throttle are
+piecewise linear, exactly what a rate-limited actuator following knots does
+(:mod:`ocp.landing.knots`); the fixed-control flights of the paper have zero rates.
+Given the rates at the grid times (linear in between), the flight is an OCP plan's
+quadratic control pieces, flown as the ruler flies them (:mod:`ocp.landing.ruler`).
 
 The step's own first stage gives the acceleration at its start, so the outputs along the
 flight (acceleration, angle of attack, airspeed, Mach) come with the integration at no
@@ -20,22 +24,20 @@ simulation``): docs/comparison.md.
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
 
 from ocp.model import atmosphere
-from ocp.model.dynamics import OUTPUT_NAMES, LongitudinalDynamics
+from ocp.model.dynamics import LongitudinalDynamics
+from ocp.model.integrator import AUG_STATE_NAMES, SPOOL_SUBSTEPS, LandingRK4
 from ocp.solver.jit_cache import compiler_available, jit_options
 
 __all__ = ["BatchSimulator", "BatchFlights", "EntryTrim", "BATCH_OUTPUTS", "SPOOL_SUBSTEPS"]
 
 #: Outputs recorded along every flight (at each grid time).
 BATCH_OUTPUTS = ("acc", "alpha", "V", "mach")
-#: RK4 substeps of the engine spool inside one step (even).
-SPOOL_SUBSTEPS = 8
 
 
 @dataclass(frozen=True)
@@ -63,12 +65,11 @@ class BatchFlights:
 
     def state(self, name: str) -> np.ndarray:
         """One augmented state along every flight, shape (N, n + 1)."""
-        names = ("x", "h", "vx", "vh", "theta", "q", "power", "delta_e", "throttle")
-        return self.states[:, :, names.index(name)]
+        return self.states[:, :, AUG_STATE_NAMES.index(name)]
 
 
 class BatchSimulator:
-    """Fixed-step RK4 of the augmented landing state for many flights at once.
+    """The landing flights of a population on one uniform grid (fixed-step RK4).
 
     Parameters
     ----------
@@ -79,7 +80,7 @@ class BatchSimulator:
     dt
         Largest step, s; the horizon is split into ``ceil(duration / dt)`` equal steps.
     threads
-        Threads of the population map (default: up to 2, the cores of this machine).
+        Threads of the population map (default: up to 2).
     jit
         Compile the step to C (default: when a compiler is available).
     """
@@ -104,72 +105,19 @@ class BatchSimulator:
         self.n_steps = max(1, int(np.ceil(duration / dt - 1e-9)))
         self.dt = float(duration) / self.n_steps
         self.t = np.linspace(0.0, float(duration), self.n_steps + 1)
-        self.threads = int(threads or min(2, os.cpu_count() or 1))
         use_jit = compiler_available() if jit is None else bool(jit)
+        opts = jit_options(("-O2",)) if use_jit else None
+        self.rk4 = LandingRK4(dyn, BATCH_OUTPUTS, opts, threads)
+        self.threads = self.rk4.threads
         self.compiled = use_jit
-        self._step, self._out = self._build(use_jit)
-        self._fly: dict[int, ca.Function] = {}
-        self._final: dict[int, ca.Function] = {}
 
-    def _build(self, use_jit: bool) -> tuple[ca.Function, ca.Function]:
-        dyn = self.dyn
-        x = ca.SX.sym("x", 9)
-        r = ca.SX.sym("r", 2)
-        ws = ca.SX.sym("ws")
-        h = ca.SX.sym("h")  # the step, s: an input, so one compiled step serves every dt
-
-        def f(z: ca.SX) -> ca.SX:
-            return ca.vertcat(dyn.f(z[:7], z[7:9], ws), r)
-
-        # The engine's spool is stiff (eigenvalue about -20 1/s at the approach: the
-        # smoothed rate limit), the rest of the aircraft is not (|lambda| < 1.1 1/s): the
-        # power level is integrated on its own by RK4 on ``SPOOL_SUBSTEPS`` substeps (its
-        # rate depends only on power, throttle command and altitude, no aerodynamics), and
-        # its values at the half and full step enter the stages of the step.
-        pw, thr, alt = ca.SX.sym("pw"), ca.SX.sym("thr"), ca.SX.sym("alt")
-        probe = ca.vertcat(0.0, alt, 70.0, 0.0, 0.0, 0.0, pw)
-        rate = ca.Function("spool", [pw, thr, alt], [dyn.f(probe, ca.vertcat(0.0, thr), ws)[6]])
-        m = SPOOL_SUBSTEPS
-        hs = h / m
-        p_s, vals = x[6], []
-        for i in range(m):
-            s0 = i * hs
-
-            def g(pv, sv):  # noqa: ANN001, ANN202
-                return rate(pv, x[8] + sv * r[1], x[1] + sv * x[3])
-
-            a1 = g(p_s, s0)
-            a2 = g(p_s + 0.5 * hs * a1, s0 + 0.5 * hs)
-            a3 = g(p_s + 0.5 * hs * a2, s0 + 0.5 * hs)
-            a4 = g(p_s + hs * a3, s0 + hs)
-            p_s = p_s + hs / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
-            vals.append(p_s)
-        p_half, p_end = vals[m // 2 - 1], vals[-1]
-
-        def with_power(z: ca.SX, pv: ca.SX) -> ca.SX:
-            return ca.vertcat(z[:6], pv, z[7:9])
-
-        k1 = f(x)
-        k2 = f(with_power(x + 0.5 * h * k1, p_half))
-        k3 = f(with_power(x + 0.5 * h * k2, p_half))
-        k4 = f(with_power(x + h * k3, p_end))
-        xn = with_power(x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4), p_end)
-        y = dyn.outputs(x[:7], x[7:9], ws)
-        sel = ca.vertcat(*(y[OUTPUT_NAMES.index(n)] for n in BATCH_OUTPUTS))
-        opts = jit_options(("-O2",)) if use_jit else {}
-        step = ca.Function("batch_rk4", [x, r, ws, h], ca.cse([xn, sel]), opts)
-        out = ca.Function("batch_out", [x, ws], [ca.cse(sel)])
-        return step, out
-
-    def _functions(self, n: int) -> tuple[ca.Function, ca.Function]:
-        if n not in self._fly:
-            run = self._step.mapaccum("fly", self.n_steps, [0], [0])
-            par = "thread" if self.threads > 1 and n > 1 else "serial"
-            self._fly[n] = run.map(n, par, self.threads) if par == "thread" else run.map(n)
-            self._final[n] = self._out.map(n)
-        return self._fly[n], self._final[n]
-
-    def fly(self, x0: np.ndarray, controls: np.ndarray, wind_scale: float = 1.0) -> BatchFlights:
+    def fly(
+        self,
+        x0: np.ndarray,
+        controls: np.ndarray,
+        wind_scale: float = 1.0,
+        rates: np.ndarray | None = None,
+    ) -> BatchFlights:
         """Fly ``N`` flights.
 
         Parameters
@@ -178,31 +126,48 @@ class BatchSimulator:
             Initial flight states (7 entries), shape (N, 7).
         controls
             Elevator (rad) and throttle command (-) at the grid times :attr:`t`, shape
-            (N, n_steps + 1, 2); linear in between (the rates of each step are constant).
+            (N, n_steps + 1, 2).
         wind_scale
             Wind multiplier (0 = still air).
+        rates
+            ``None``: the controls are linear between the grid times (the rates of each
+            step constant).  Else the elevator (rad/s) and throttle (1/s) rates at the
+            grid times, shape (N, n_steps + 1, 2), linear in between: the controls are
+            their integral, quadratic in each step, and must equal ``controls`` at the
+            grid times (within 1e-9).
         """
         x0 = np.atleast_2d(np.asarray(x0, dtype=float))
         N = x0.shape[0]
         if x0.shape[1] != 7:
             raise ValueError(f"x0 has shape {x0.shape}, expected (N, 7)")
         controls = np.asarray(controls, dtype=float)
-        if controls.shape != (N, self.n_steps + 1, 2):
-            raise ValueError(
-                f"controls have shape {controls.shape}, expected ({N}, {self.n_steps + 1}, 2)"
-            )
-        fly, final = self._functions(N)
-        rates = np.diff(controls, axis=1) / self.dt
-        R = rates.transpose(2, 0, 1).reshape(2, N * self.n_steps)
+        shape = (N, self.n_steps + 1, 2)
+        if controls.shape != shape:
+            raise ValueError(f"controls have shape {controls.shape}, expected {shape}")
+        if rates is None:
+            ra = rb = np.diff(controls, axis=1) / self.dt
+        else:
+            rates = np.asarray(rates, dtype=float)
+            if rates.shape != shape:
+                raise ValueError(f"rates have shape {rates.shape}, expected {shape}")
+            ra, rb = rates[:, :-1], rates[:, 1:]
+            gap = np.abs(controls[:, 0:1] + _integral(ra, rb, self.dt) - controls)
+            if gap.size and float(np.max(gap)) > 1e-9:
+                raise ValueError(
+                    f"controls differ from the integral of the rates by {np.max(gap):.3g}"
+                )
         xa0 = np.column_stack([x0, controls[:, 0, :]])
-        X, Y = fly(xa0.T, R, float(wind_scale), self.dt)
-        X = np.asarray(X).reshape(9, N, self.n_steps).transpose(1, 2, 0)
-        Y = np.asarray(Y).reshape(len(BATCH_OUTPUTS), N, self.n_steps).transpose(1, 2, 0)
-        yf = np.asarray(final(X[:, -1, :].T, float(wind_scale))).T  # (N, n_out)
-        states = np.concatenate([xa0[:, None, :], X], axis=1)
-        Yall = np.concatenate([Y, yf[:, None, :]], axis=1)
-        outputs = {n: Yall[:, :, i] for i, n in enumerate(BATCH_OUTPUTS)}
+        h = np.full(self.n_steps, self.dt)
+        states, Y = self.rk4.fly(xa0, ra, rb, h, np.array([float(wind_scale)]))
+        outputs = {n: Y[:, :, i] for i, n in enumerate(BATCH_OUTPUTS)}
         return BatchFlights(self.t, states, outputs)
+
+
+def _integral(ra: np.ndarray, rb: np.ndarray, dt: float) -> np.ndarray:
+    """The increments of the controls at the grid times for rates linear in every step
+    (trapezoid: exact), shape (N, n + 1, 2) with 0 at the start."""
+    inc = np.cumsum(0.5 * dt * (ra + rb), axis=1)
+    return np.concatenate([np.zeros_like(inc[:, :1]), inc], axis=1)
 
 
 class EntryTrim:

@@ -5,11 +5,12 @@ The OCP measures acc_max at its constraint points (0.6 s apart at the default me
 by the transcription's quadrature; simulations measure both on their own grid.  Here every
 optimal plan is re-flown from its initial state with its own control representation (the
 elevator and throttle *rates* linear inside each mesh interval, so the elevator and the
-throttle are exactly the plan's quadratic pieces) by fixed-step RK4 on a grid of at most
-``dt`` (default 0.05 s), aligned with the mesh nodes, and J and acc_max are evaluated on
-that grid (trapezoidal J, the same integrand, references and terminal penalty as the
-OCP).  RK4 at 0.05 s against CVODES at 1e-9: below 1 mm of altitude on the default plan
-(tests/test_ruler.py).
+throttle are exactly the plan's quadratic pieces) by the project's fixed-step RK4
+(:mod:`ocp.model.integrator`, the one the batched simulations of the GA methods fly) on a
+grid of at most ``dt`` (default 0.05 s), aligned with the mesh nodes, and J and acc_max
+are evaluated on that grid (trapezoidal J, the same integrand, references and terminal
+penalty as the OCP).  RK4 at 0.05 s against CVODES at 1e-9: below 5 mm of altitude on
+the small scenario's plan (tests/test_ruler_entry.py).
 
 Where the fine-grid acceleration exceeds the OCP's bound by more than ``tol`` (2 %), the
 bound is backed off (``acc_scale = 1 / (1 + excess)`` times the previous scale) and the
@@ -20,13 +21,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import casadi as ca
 import numpy as np
 
 from ocp.landing.design import DESIGN_NAMES
 from ocp.landing.problem import DESIGN_PARAMS, EPS_OFF, PARAM_NAMES, WARM_MAX_ITER, LandingOCP
 from ocp.landing.solution import LandingSolution, make_solution
 from ocp.model.dynamics import OUTPUT_NAMES
+from ocp.model.integrator import LandingRK4
 from ocp.model.objectives import running_cost, terminal_cost
 from ocp.model.trajectory import Trajectory
 from ocp.solver.nlp import NLPResult
@@ -73,7 +74,9 @@ class Measurement:
 
 
 class FineGrid:
-    """Fixed-step RK4 re-flight of landing-OCP plans (build once per OCP, reuse).
+    """The ruler: landing-OCP plans re-flown by the project's fixed-step RK4
+    (:class:`ocp.model.integrator.LandingRK4`) on a grid aligned with the mesh nodes
+    (build once per OCP, reuse).
 
     Parameters
     ----------
@@ -87,55 +90,28 @@ class FineGrid:
         if not 0.0 < dt <= 1.0:
             raise ValueError(f"ruler step dt = {dt!r} s outside (0, 1]")
         self.ocp, self.dt = ocp, float(dt)
-        # The NLP's per-point model (JIT-compiled like the NLP): augmented dynamics.
-        point = ocp.nlp.point_function
-        n_v = ocp.problem.n_v
+        # Compiled to C when the NLP's per-point model is.
+        opts = ocp.nlp.options.jit_function_options(derivatives=0)
+        self.rk4 = LandingRK4(ocp.dyn, OUTPUT_NAMES, opts or None)
 
-        def f(x, r, p):  # noqa: ANN001, ANN202
-            return point(x, r, ca.MX.zeros(n_v), p)[0]
-
-        x = ca.MX.sym("x", 9)
-        ra, rb = ca.MX.sym("ra", 2), ca.MX.sym("rb", 2)
-        h = ca.MX.sym("h")
-        p = ca.MX.sym("p", len(PARAM_NAMES))
-        k1 = f(x, ra, p)
-        rm = 0.5 * (ra + rb)
-        k2 = f(x + 0.5 * h * k1, rm, p)
-        k3 = f(x + 0.5 * h * k2, rm, p)
-        k4 = f(x + h * k3, rb, p)
-        xn = x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        self._step = ca.Function("rk4", [x, ra, rb, h, p], [xn])
-        self._runs: dict[int, ca.Function] = {}
-
-    def _run_fn(self, n: int) -> ca.Function:
-        if n not in self._runs:
-            self._runs[n] = self._step.mapaccum("fly", n, [0], [0])
-        return self._runs[n]
-
-    def grid(self, result: NLPResult) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Fine times (n+1,), rates at the step starts and ends ((n, 2) each)."""
+    def grid(self, result: NLPResult) -> tuple[np.ndarray, np.ndarray]:
+        """Fine times (n+1,) and the plan's rates at them ((n+1, 2): linear in time inside
+        every mesh interval, the OCP's control representation)."""
         tn, R = result.t_nodes, result.u_nodes
-        ts, ra, rb = [np.zeros(0)], [], []
+        ts = [np.zeros(0)]
         for k in range(tn.size - 1):
             h = tn[k + 1] - tn[k]
             m = max(1, int(np.ceil(h / self.dt - 1e-9)))
-            s = np.linspace(0.0, 1.0, m + 1)
-            r = R[k] + np.outer(s, R[k + 1] - R[k])
-            ts.append(tn[k] + h * s[:-1])
-            ra.append(r[:-1])
-            rb.append(r[1:])
+            ts.append(tn[k] + h * np.linspace(0.0, 1.0, m + 1)[:-1])
         t = np.append(np.concatenate(ts), tn[-1])
-        return t, np.vstack(ra), np.vstack(rb)
+        return t, np.column_stack([np.interp(t, tn, R[:, j]) for j in range(R.shape[1])])
 
     def fly(self, result: NLPResult) -> Trajectory:
         """The plan of ``result`` re-flown from its initial state on the fine grid."""
-        t, ra, rb = self.grid(result)
-        n = t.size - 1
-        X = self._run_fn(n)(result.x_nodes[0], ra.T, rb.T, np.diff(t)[None, :], result.params)
-        X = np.column_stack([result.x_nodes[0], np.asarray(X)]).T
-        ws = float(result.params[_I["wind_scale"]])
-        _, out = self.ocp.dyn.evaluate(X[:, :7], X[:, 7:9], ws)
-        Y = np.column_stack([out[k] for k in OUTPUT_NAMES])
+        t, r = self.grid(result)
+        p = self.ocp.dynamics_params(result.params)
+        X, Y = self.rk4.fly(result.x_nodes[:1], r[None, :-1], r[None, 1:], np.diff(t), p)
+        X, Y = X[0], Y[0]
         return Trajectory(t=t, states=X[:, :7], controls=X[:, 7:9], outputs=Y, label="ruler")
 
     def measure(self, sol: LandingSolution) -> Measurement:

@@ -50,11 +50,13 @@ excludes the wind's rate of change.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from ocp.model import atmosphere
+from ocp.model import symbolic as sym
 from ocp.model.aircraft import Aircraft
 
 __all__ = [
@@ -65,6 +67,7 @@ __all__ = [
     "OUTPUT_UNITS",
     "STATE_UNITS",
     "LongitudinalDynamics",
+    "spool_rate",
     "state_from_paper_variables",
 ]
 
@@ -271,14 +274,7 @@ class LongitudinalDynamics:
         M = qbar * ac.wing_area_m2 * ac.chord_m * Cm + T * ac.thrust.z_offset_m
         qdot = M / ac.iyy_kgm2
 
-        if hasattr(ac.thrust, "power_rate"):
-            # The engine model's own spool dynamics (JSBSim turbine: rate limited).
-            power_dot = ac.thrust.power_rate(power, throttle, h)
-        else:
-            tau_up, tau_down = ac.thrust.tau_up_s, ac.thrust.tau_down_s
-            s = 0.5 * (1.0 + ca.tanh((throttle - power) / _SPOOL_SWITCH_WIDTH))
-            tau = tau_down + (tau_up - tau_down) * s
-            power_dot = (throttle - power) / tau
+        power_dot = spool_rate(ac.thrust, power, throttle, h)
 
         xdot = ca.vertcat(vx, vh, acc_x, acc_z, q, qdot, power_dot)
 
@@ -386,6 +382,21 @@ class LongitudinalDynamics:
         if single:
             return xdot[0], {k: float(y[0, i]) for i, k in enumerate(OUTPUT_NAMES)}
         return xdot, {k: y[:, i] for i, k in enumerate(OUTPUT_NAMES)}
+
+
+def spool_rate(thrust: Any, power: Any, throttle: Any, h: Any) -> Any:
+    """The engine's spool rate ``d(power)/dt`` (1/s) at spooled power ``power`` (-),
+    throttle command ``throttle`` (-) and altitude ``h`` (m), on floats or CasADi symbols.
+
+    The thrust model's own ``power_rate(power, throttle, h)`` when it has one (the JSBSim
+    turbine: a rate-limited spool), else the first-order lag of ``tau_up_s`` /
+    ``tau_down_s`` (s) blended by a logistic step of width 0.01 in ``throttle - power``.
+    """
+    if hasattr(thrust, "power_rate"):
+        return thrust.power_rate(power, throttle, h)
+    s = 0.5 * (1.0 + sym.tanh((throttle - power) / _SPOOL_SWITCH_WIDTH))
+    tau = thrust.tau_down_s + (thrust.tau_up_s - thrust.tau_down_s) * s
+    return (throttle - power) / tau
 
 
 def state_from_paper_variables(
