@@ -56,6 +56,7 @@ from ocp.landing.config import ocp_config, with_aero_box
 from ocp.landing.problem import LandingOptions
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import OUTPUT_NAMES, STATE_NAMES, LongitudinalDynamics
+from ocp.model.integrator import rk4_function
 from ocp.model.objectives import ObjectiveSpec, running_cost, terminal_cost
 from ocp.model.simulate import ControlHistory
 from ocp.model.trajectory import Trajectory
@@ -381,7 +382,8 @@ class RobustPlanOCP:
         return Guess(np.array([0.0, tf]), xs, np.zeros((2, 2)), np.array([1.0]))
 
     def flown_guess(self, params: np.ndarray, dt: float = 0.1) -> Guess:
-        """The K copies flown together (RK4, step ``dt`` s) under one feedback law on
+        """The K copies flown together (RK4, step ``dt`` s, rates held over each step:
+        :func:`ocp.model.integrator.rk4_function`) under one feedback law on
         their *mean* state: the dynamics defects of the guess are those of the
         integrator only, and the copies are spread as much as one control history
         spreads them.
@@ -400,7 +402,7 @@ class RobustPlanOCP:
         lim = self.aircraft.limits
         x0, u0 = p[:_NS], p[_NS : _NS + 2]
         a0 = float(p[ROBUST_PARAM_NAMES.index("a0")])
-        f, V_of = self.problem.dynamics, self._airspeeds
+        step, V_of = rk4_function(self.problem.dynamics), self._airspeeds
         rate = np.array([lim.delta_e_rate_max_rad_s, lim.throttle_rate_max_per_s])
         lo = np.array([self.problem.x_bounds.lower[-2], lim.throttle_min])
         hi = np.array([self.problem.x_bounds.upper[-2], lim.throttle_max])
@@ -419,15 +421,10 @@ class RobustPlanOCP:
             cmd = np.array([u0[0] - 3.0 * (theta_cmd - m[4]) + 1.5 * m[5], u0[1] + 0.3 * (V0 - V)])
             r = np.clip((np.clip(cmd, lo, hi) - X[-2:]) / _LAG, -rate, rate)
 
-            def fx(z: np.ndarray, r: np.ndarray = r) -> np.ndarray:
-                return np.asarray(f(z, r, zero_p)).ravel()
-
-            k1 = fx(X)
+            Xn, k1 = step(X, r, r, dt, zero_p)
+            k1 = np.asarray(k1).ravel()
             acc = max(acc, float(np.max(np.hypot(k1[2 : _NS * K : _NS], k1[3 : _NS * K : _NS]))))
-            k2 = fx(X + 0.5 * dt * k1)
-            k3 = fx(X + 0.5 * dt * k2)
-            k4 = fx(X + dt * k3)
-            X = X + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+            X = np.asarray(Xn).ravel()
             ts.append((i + 1) * dt)
             xs.append(X.copy())
         # On the mesh nodes: the flown states; the rates the centred slopes of the flown

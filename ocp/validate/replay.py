@@ -44,6 +44,7 @@ from ocp.jsbsim.fdm import (
     start_engines,
 )
 from ocp.model.dynamics import CONTROL_NAMES, OUTPUT_NAMES, STATE_NAMES
+from ocp.model.integrator import spool_history
 from ocp.model.simulate import ControlHistory
 from ocp.model.trajectory import Trajectory
 
@@ -257,24 +258,16 @@ def plan_controls(plan: Trajectory, per_interval: int = 12) -> ControlHistory:
     return ControlHistory(np.concatenate(ts), np.vstack(us), kind="linear")
 
 
-def _lag_rate(thrust: Any, power: float, throttle: float, h: float) -> float:
-    if hasattr(thrust, "power_rate"):
-        return float(thrust.power_rate(power, throttle, h))
-    # First-order lag with the up/down blend of ocp.model.dynamics (width 0.01).
-    s = 0.5 * (1.0 + math.tanh((throttle - power) / 0.01))
-    tau = thrust.tau_down_s + (thrust.tau_up_s - thrust.tau_down_s) * s
-    return (throttle - power) / tau
-
-
 def n2_command(
     plan: Trajectory, thrust: Any, dt: float = 1.0 / 120.0, controls: ControlHistory | None = None
 ) -> ControlHistory:
     """The plan's controls with the throttle replaced by the plan's N2norm history.
 
-    The plan's engine state is integrated (classical RK4, step ``dt``) from ``power(0)``
-    with the plan's own spool model (``thrust.power_rate(power, throttle, h)``, or the
-    first-order lag of ``tau_up_s``/``tau_down_s``) driven by the plan's throttle along the
-    plan's altitude.  Commanded as throttle in JSBSim (N2 target = idleN2 + command *
+    The plan's engine state is integrated (classical RK4, step ``dt``,
+    :func:`ocp.model.integrator.spool_history`) from ``power(0)`` with the plan's own spool
+    model (:func:`ocp.model.dynamics.spool_rate`: ``thrust.power_rate(power, throttle, h)``,
+    or the first-order lag of ``tau_up_s``/``tau_down_s``) driven by the plan's throttle
+    along the plan's altitude.  Commanded as throttle in JSBSim (N2 target = idleN2 + command *
     range), it makes FGTurbine's rate-limited ``Seek`` reproduce that N2 history: the
     smoothed rate never exceeds the exact one.  Measured on the default microburst plan:
     JSBSim's N2norm within 7e-4 of the command, against 0.057 with the plan's throttle.
@@ -302,19 +295,7 @@ def n2_command(
     t = np.linspace(0.0, T, n + 1)
     h = np.interp(t, t_plan, np.asarray(plan["h"], float))
     U = np.asarray(u(t), float)
-    p = float(plan.states[0, 6])
-    ps = np.empty(n + 1)
-    ps[0] = p
-    for k in range(n):
-        step = t[k + 1] - t[k]
-        a, b = U[k, 1], U[k + 1, 1]
-        m, hm = 0.5 * (a + b), 0.5 * (h[k] + h[k + 1])
-        k1 = _lag_rate(thrust, p, a, h[k])
-        k2 = _lag_rate(thrust, p + 0.5 * step * k1, m, hm)
-        k3 = _lag_rate(thrust, p + 0.5 * step * k2, m, hm)
-        k4 = _lag_rate(thrust, p + step * k3, b, h[k + 1])
-        p += step * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0
-        ps[k + 1] = p
+    ps = spool_history(thrust, float(plan.states[0, 6]), t, U[:, 1], h)
     return ControlHistory(t, np.column_stack([U[:, 0], ps]), kind="linear")
 
 
