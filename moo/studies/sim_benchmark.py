@@ -22,8 +22,8 @@ import numpy as np
 
 from moo.batch_eval import ControlGAEvaluator
 from moo.tasks import ProblemSpec
-from ocp.landing.batch import SPOOL_SUBSTEPS
 from ocp.landing.design import design_box_from_config
+from ocp.model.integrator import SPOOL_SUBSTEPS
 from ocp.model.simulate import ControlHistory, Simulator
 from ocp.scenario import Scenario
 
