@@ -104,7 +104,9 @@ def test_ocp_plan_through_the_population_path_is_the_ruler(small):
     ruler = FineGrid(ocp)
     m = ruler.measure(sol)
     res = sol.result
-    t, r = ruler.grid(res)
+    t, ra, rb = ruler.grid(res)
+    np.testing.assert_array_equal(ra[1:], rb[:-1])  # the rates are continuous
+    r = np.vstack([ra, rb[-1:]])
     steps = np.cumsum(0.5 * (r[1:] + r[:-1]) * np.diff(t)[:, None], axis=0)
     controls = res.x_nodes[0, 7:9] + np.vstack([np.zeros(2), steps])
     sim = BatchSimulator(dyn, float(res.t_nodes[-1]), RULER_STEP)

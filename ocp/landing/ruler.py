@@ -94,9 +94,9 @@ class FineGrid:
         opts = ocp.nlp.options.jit_function_options(derivatives=0)
         self.rk4 = LandingRK4(ocp.dyn, OUTPUT_NAMES, opts or None)
 
-    def grid(self, result: NLPResult) -> tuple[np.ndarray, np.ndarray]:
-        """Fine times (n+1,) and the plan's rates at them ((n+1, 2): linear in time inside
-        every mesh interval, the OCP's control representation)."""
+    def grid(self, result: NLPResult) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Fine times (n+1,), the plan's rates at the step starts and ends ((n, 2) each:
+        linear in time inside every mesh interval, the OCP's control representation)."""
         tn, R = result.t_nodes, result.u_nodes
         ts = [np.zeros(0)]
         for k in range(tn.size - 1):
@@ -104,13 +104,14 @@ class FineGrid:
             m = max(1, int(np.ceil(h / self.dt - 1e-9)))
             ts.append(tn[k] + h * np.linspace(0.0, 1.0, m + 1)[:-1])
         t = np.append(np.concatenate(ts), tn[-1])
-        return t, np.column_stack([np.interp(t, tn, R[:, j]) for j in range(R.shape[1])])
+        r = np.column_stack([np.interp(t, tn, R[:, j]) for j in range(R.shape[1])])
+        return t, r[:-1], r[1:]
 
     def fly(self, result: NLPResult) -> Trajectory:
         """The plan of ``result`` re-flown from its initial state on the fine grid."""
-        t, r = self.grid(result)
+        t, ra, rb = self.grid(result)
         p = self.ocp.dynamics_params(result.params)
-        X, Y = self.rk4.fly(result.x_nodes[:1], r[None, :-1], r[None, 1:], np.diff(t), p)
+        X, Y = self.rk4.fly(result.x_nodes[:1], ra[None], rb[None], np.diff(t), p)
         X, Y = X[0], Y[0]
         return Trajectory(t=t, states=X[:, :7], controls=X[:, 7:9], outputs=Y, label="ruler")
 

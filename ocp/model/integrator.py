@@ -52,10 +52,10 @@ AUG_STATE_NAMES = ("x", "h", "vx", "vh", "theta", "q", "power", "delta_e", "thro
 #: RK4 substeps of the engine spool inside one step (even: the half step is a substep end).
 SPOOL_SUBSTEPS = 8
 
-Stage = Callable[[float, object], object]
+Stage = Callable[[float, Any], Any]
 
 
-def rk4(f: Stage, y: object, h: object) -> tuple[object, object]:
+def rk4(f: Stage, y: Any, h: Any) -> tuple[Any, Any]:
     """One classical RK4 step of ``dy/dt = f(c, y)``, ``c`` the stage's fraction of the
     step (0, 1/2, 1), on numbers or CasADi symbols.
 
