@@ -52,6 +52,7 @@ def _one(scenario, out: Path, workers: int, points: int, starts: int) -> dict:
 
 
 def main() -> None:
+    from ocp.landing.objective import Objective
     from ocp.landing.recipe import build_landing_ocp
     from ocp.scenario import load_scenario
 
@@ -65,7 +66,7 @@ def main() -> None:
     out = Path(a.out)
     setup = build_landing_ocp(scenario)  # warms the database and the compiled model
     t0 = time.perf_counter()
-    anchor = setup.ocp.solve(setup.params(weight=1.0))
+    anchor = setup.ocp.solve(setup.params(objective=Objective.j_only()))
     anchor_s = time.perf_counter() - t0
     _one(scenario, out / "warmup", 1, 3, 1)  # builds the free-design NLP's code once
     rows = []

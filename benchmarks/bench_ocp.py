@@ -31,6 +31,7 @@ from pathlib import Path
 import casadi as ca
 
 from ocp.landing.config import with_aero_box
+from ocp.landing.objective import Objective
 from ocp.landing.problem import LandingOCP, LandingOptions
 from ocp.landing.recipe import trim_scenario
 from ocp.model.dynamics import LongitudinalDynamics
@@ -59,7 +60,7 @@ def bench(dyn, sc, trim, opts, tr, graph, runs):
     t0 = time.perf_counter()
     ocp = LandingOCP(dyn, sc.objective, opts, tr, GRAPHS[graph])
     build = time.perf_counter() - t0
-    p = ocp.params(trim.state, trim.delta_e, trim.throttle, w=1.0)
+    p = ocp.params(trim.state, trim.delta_e, trim.throttle)
     first = ocp.solve(p)  # triggers lazy derivative compilation (JIT) once
     times, res, hess_ms, jac_ms = [], first, [], []
     for _ in range(runs):
@@ -68,9 +69,11 @@ def bench(dyn, sc, trim, opts, tr, graph, runs):
         st = ocp.nlp._solver_cold.stats()  # per-function timers of the last cold solve
         hess_ms.append(1e3 * st["t_wall_nlp_hess_l"] / max(st["n_call_nlp_hess_l"], 1))
         jac_ms.append(1e3 * st["t_wall_nlp_jac_g"] / max(st["n_call_nlp_jac_g"], 1))
-    pw = ocp.params(trim.state, trim.delta_e, trim.throttle, w=0.9)
+    pw = ocp.params(trim.state, trim.delta_e, trim.throttle, objective=Objective.weighted(0.9))
     warm_w = [ocp.solve(pw, warm=res) for _ in range(runs)]
-    pe = ocp.params(trim.state, trim.delta_e, trim.throttle, w=1.0, eps=0.9 * res.v[0])
+    pe = ocp.params(
+        trim.state, trim.delta_e, trim.throttle, objective=Objective.bound(0.9 * res.v[0])
+    )
     warm_e = [ocp.solve(pe, warm=res) for _ in range(runs)]
     return {
         "method": tr.describe(),

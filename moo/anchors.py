@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from moo.problems import chained_task
+from ocp.landing.objective import Objective
 from ocp.landing.weights import nlp_refs
 
 __all__ = ["Anchors", "ANCHOR_KEYS", "run_anchors", "nlp_refs", "NADIR_EPS_FACTOR"]
@@ -87,12 +88,18 @@ def run_anchors(session: Any, design: np.ndarray) -> Anchors | None:
     store = session.store
     x1 = np.append(np.asarray(design, float), 1.0)
     x0 = np.append(np.asarray(design, float), 0.0)
-    (aJ,) = session.evaluate([chained_task(ANCHOR_KEYS[0], -1, 0, x1, None, store, w=1.0)])
-    (aA,) = session.evaluate([chained_task(ANCHOR_KEYS[1], -1, 1, x0, aJ, store, w=0.0)])
+    (aJ,) = session.evaluate(
+        [chained_task(ANCHOR_KEYS[0], -1, 0, x1, None, store, objective=Objective.j_only())]
+    )
+    (aA,) = session.evaluate(
+        [chained_task(ANCHOR_KEYS[1], -1, 1, x0, aJ, store, objective=Objective.acc_only())]
+    )
     if not (aJ.success and aA.success):
         return None
     eps = aA.acc_max * NADIR_EPS_FACTOR
-    (aN,) = session.evaluate([chained_task(ANCHOR_KEYS[2], -1, 2, x1, aA, store, w=1.0, eps=eps)])
+    (aN,) = session.evaluate(
+        [chained_task(ANCHOR_KEYS[2], -1, 2, x1, aA, store, objective=Objective.bound(eps))]
+    )
     if not aN.success:
         return None
     return Anchors(aJ.J, aJ.acc_max, aA.acc_max, aN.J)

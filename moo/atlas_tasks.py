@@ -31,8 +31,9 @@ from typing import Any
 import numpy as np
 
 from moo.tasks import failure_reason
-from ocp.config import ConfigError, schema_of
+from ocp.config import schema_of
 from ocp.landing.boundary import BoundaryNLP
+from ocp.landing.objective import Objective
 from ocp.landing.problem import WARM_MAX_ITER as LANDING_WARM_MAX_ITER
 from ocp.landing.recipe import LandingSetup, build_landing_ocp
 from ocp.landing.solution import make_solution
@@ -49,24 +50,8 @@ __all__ = [
 ]
 
 
-def parse_objective(text: str) -> tuple[float, float | None]:
-    """``"J"`` -> (w 1, no bound), ``"acc_max"`` -> (w 0, no bound), ``"eps=VALUE"`` ->
-    (w 1, acceleration bound VALUE m/s^2); anything else: ``ConfigError``."""
-    t = str(text).strip()
-    if t == "J":
-        return 1.0, None
-    if t == "acc_max":
-        return 0.0, None
-    name, eq, val = t.partition("=")
-    if name.strip() == "eps" and eq:
-        try:
-            eps = float(val)
-        except ValueError:
-            eps = math.nan
-        if math.isfinite(eps) and eps > 0.0:
-            return 1.0, eps
-        raise ConfigError(f"--objective {text!r}: eps must be a positive number of m/s^2")
-    raise ConfigError(f"--objective {text!r}: allowed J, acc_max or eps=VALUE (m/s^2)")
+#: The atlas's ``--objective`` (``J``, ``acc_max`` or ``eps=VALUE``) as an objective.
+parse_objective = Objective.parse
 
 
 @dataclass(frozen=True)
@@ -264,7 +249,7 @@ def _line_boundary(spec: AtlasSpec, setup: LandingSetup, strongest: Any) -> dict
         "status": best.status,
         "iterations": sum(b.iterations for b in results),
         "solve_s": sum(b.solve_s for b in results),
-        "start": float(strongest.params[setup.ocp.param_names.index(spec.names[0])]),
+        "start": setup.ocp.unpack(strongest.params).wind[spec.names[0]],
         "maxima": [b.value if b.success else None for b in results],
     }
 
@@ -297,14 +282,14 @@ def solve_line(spec: AtlasSpec, task: AtlasTask) -> AtlasLine:
     t0 = time.perf_counter()
     try:
         setup = atlas_setup(spec)
-        w, eps = parse_objective(spec.objective)
+        objective = Objective.parse(spec.objective)
         points, prev, stop = [], None, None
         for index in task.indices:
             values = spec.values(index)
             if stop is not None:  # beyond the line's first point without an approach
                 points.append(AtlasPoint(index, values, False, stop))
                 continue
-            p = setup.params(weight=w, eps=eps, wind_values=values)
+            p = setup.params(objective=objective, wind_values=values)
             warm = prev is not None
             if warm:
                 res = setup.ocp.solve(p, prev, warm_max_iter=WARM_MAX_ITER)

@@ -32,6 +32,7 @@ from moo.anchors import NADIR_EPS_FACTOR
 from moo.metrics import pareto_mask
 from moo.problems import chained_task
 from moo.store import EvalRecord
+from ocp.landing.objective import Objective
 
 __all__ = ["run_exact", "exact_eps_grid", "FrontGap", "front_gap", "start_designs"]
 
@@ -69,9 +70,21 @@ def run_exact(session: Any) -> None:
     starts = start_designs(box.lower_array, box.upper_array, s.exact_starts, s.seed)
     ends = []
     for i, d in enumerate(starts):
-        ends.append(chained_task(f"end-J-{i:02d}", 0, i, np.append(d, 1.0), None, store, w=1.0))
         ends.append(
-            chained_task(f"end-acc-{i:02d}", 0, 100 + i, np.append(d, 0.0), None, store, w=0.0)
+            chained_task(
+                f"end-J-{i:02d}", 0, i, np.append(d, 1.0), None, store, objective=Objective.j_only()
+            )
+        )
+        ends.append(
+            chained_task(
+                f"end-acc-{i:02d}",
+                0,
+                100 + i,
+                np.append(d, 0.0),
+                None,
+                store,
+                objective=Objective.acc_only(),
+            )
         )
     recs = session.evaluate(ends)
     end_J = _best(recs[0::2], 0)
@@ -93,7 +106,9 @@ def run_exact(session: Any) -> None:
                 x[4] = eps[k]
                 key = f"eps-{k:04d}"
                 batch.append(
-                    chained_task(key, 1 + step, k, x, prev[side], store, w=1.0, eps=eps[k])
+                    chained_task(
+                        key, 1 + step, k, x, prev[side], store, objective=Objective.bound(eps[k])
+                    )
                 )
                 sides.append(side)
         for side, rec in zip(sides, session.evaluate(batch), strict=True):

@@ -40,7 +40,7 @@ from moo.tasks import (
     failed_result,
 )
 from ocp.landing.config import ocp_config
-from ocp.landing.problem import EPS_OFF, PARAM_NAMES
+from ocp.landing.objective import Objective
 from ocp.landing.recipe import build_landing_ocp
 from ocp.landing.ruler import FineGrid, solve_on_ruler
 from ocp.landing.weights import nlp_refs
@@ -113,36 +113,31 @@ class OCPEvaluator(EvaluatorBase):
     def params(
         self,
         x: np.ndarray,
-        w: float | None = None,
-        eps: float | None = None,
+        objective: Objective | None = None,
         J_ref: float | None = None,
         acc_ref: float | None = None,
     ) -> np.ndarray:
-        """NLP parameters for design ``x`` (4 or 5 entries; ``w``/``eps`` override
-        ``x[4]``)."""
-        if w is None and eps is None:
-            if self.spec.fifth == "eps" and len(x) > 4:
-                w, eps = 1.0, float(x[4])
-            else:
-                w = float(x[4])
-        weight = 1.0 if w is None else float(w)
+        """NLP parameters for design ``x`` (4 design variables, then the fifth;
+        ``objective`` overrides the fifth's, :meth:`ProblemSpec.objective_of`)."""
+        if objective is None:
+            objective = self.spec.objective_of(x)
         if J_ref is not None and acc_ref is not None:  # the anchors' ranges
             opts = self.cfg.options
-            J_ref, acc_ref = nlp_refs(weight, J_ref, acc_ref, opts.J_ref, opts.acc_ref)
+            J_ref, acc_ref = nlp_refs(objective.w, J_ref, acc_ref, opts.J_ref, opts.acc_ref)
         return self.setup.params(
             (x[0], x[1], x[2], x[3]),
-            weight=weight,
-            eps=eps,
+            objective=objective,
             wind_scale=self.spec.wind_scale,
             J_ref=J_ref,
             acc_ref=acc_ref,
         )
 
-    def solve(self, task: EvalTask, w: float | None = None, eps: float | None = None) -> EvalResult:
-        """Solve the OCP for ``task`` (optionally with a given ``w`` and ``eps``)."""
+    def solve(self, task: EvalTask) -> EvalResult:
+        """Solve the OCP for ``task`` (its objective, or its design's fifth variable's)."""
         t0 = time.perf_counter()
         try:
-            p = self.params(np.asarray(task.x, float), w, eps, task.J_ref, task.acc_ref)
+            x = np.asarray(task.x, float)
+            p = self.params(x, task.objective, task.J_ref, task.acc_ref)
             warm = decode_warm(task.warm, p) if task.warm is not None else None
             if warm is not None and warm.z.size != self.ocp.nlp.n_z:
                 warm = None
@@ -151,6 +146,7 @@ class OCPEvaluator(EvaluatorBase):
         except (ValueError, RuntimeError, ArithmeticError) as exc:
             return self._fail(task, f"error: {exc}".splitlines()[0][:200], t0)
         sol, m = rs.solution, rs.measurement
+        objective = self.ocp.unpack(p).objective
         ok = bool(sol.success and np.isfinite(m.J) and np.isfinite(m.acc_max))
         return EvalResult(
             task.key,
@@ -166,12 +162,8 @@ class OCPEvaluator(EvaluatorBase):
             task.warm_key if warm is not None else None,
             {
                 "pid": os.getpid(),
-                "w": float(p[PARAM_NAMES.index("w")]),
-                "eps": (
-                    None
-                    if p[PARAM_NAMES.index("eps")] >= EPS_OFF
-                    else float(p[PARAM_NAMES.index("eps")])
-                ),
+                "w": objective.w,
+                "eps": objective.eps,
                 "solve_s": sol.solve_s,
                 "max_violation": sol.max_violation,
                 "h_min": float(np.min(m.trajectory["h"])),
@@ -190,7 +182,7 @@ class OCPEvaluator(EvaluatorBase):
         )
 
     def evaluate(self, task: EvalTask) -> EvalResult:
-        return self.solve(task, w=task.w, eps=task.eps)
+        return self.solve(task)
 
 
 class ExactEvaluator(OCPEvaluator):
@@ -216,7 +208,7 @@ class ExactEvaluator(OCPEvaluator):
         self.build_s = self.ocp.nlp.build_s
 
     def evaluate(self, task: EvalTask) -> EvalResult:
-        res = self.solve(task, w=task.w, eps=task.eps)
+        res = self.solve(task)
         if not res.success:
             return res
         eps = res.extra.get("eps")

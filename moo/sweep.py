@@ -32,6 +32,7 @@ import numpy as np
 
 from moo.evaluators import get_evaluator
 from moo.tasks import chained_task
+from ocp.landing.objective import Objective
 
 __all__ = ["run_sweep", "eps_grid", "weight_grid", "W_LAST"]
 
@@ -66,19 +67,29 @@ def run_sweep(session, kind: Literal["epsilon", "weighted"]) -> None:  # noqa: A
         prev = None
         for i, w in enumerate(weight_grid(n)):
             x = np.array([tr.alpha, tr.mach, tr.theta, tr.delta_e, w])
-            (prev,) = session.evaluate([chained_task(f"w-{i:04d}", i, 0, x, prev, store, w=w)])
+            (prev,) = session.evaluate(
+                [chained_task(f"w-{i:04d}", i, 0, x, prev, store, objective=Objective.weighted(w))]
+            )
         return
     if n < 3:
         raise ValueError(f"the epsilon sweep needs at least 3 points, got {n}")
     x1 = np.array([tr.alpha, tr.mach, tr.theta, tr.delta_e, 1.0])
     x0 = np.array([tr.alpha, tr.mach, tr.theta, tr.delta_e, 0.0])
-    (aJ,) = session.evaluate([chained_task("anchor-J", 0, 0, x1, None, store, w=1.0)])
-    (aA,) = session.evaluate([chained_task("anchor-acc", 0, 1, x0, aJ, store, w=0.0)])
+    (aJ,) = session.evaluate(
+        [chained_task("anchor-J", 0, 0, x1, None, store, objective=Objective.j_only())]
+    )
+    (aA,) = session.evaluate(
+        [chained_task("anchor-acc", 0, 1, x0, aJ, store, objective=Objective.acc_only())]
+    )
     if not (aJ.success and aA.success):
         return  # both recorded as failed; nothing to sweep between
     prev = aJ
     for k, eps in enumerate(eps_grid(aJ.acc_max, aA.acc_max, n - 2)):
         (rec,) = session.evaluate(
-            [chained_task(f"eps-{k:04d}", 1 + k, 0, x1, prev, store, w=1.0, eps=float(eps))]
+            [
+                chained_task(
+                    f"eps-{k:04d}", 1 + k, 0, x1, prev, store, objective=Objective.bound(float(eps))
+                )
+            ]
         )
         prev = rec if rec.success else prev

@@ -17,6 +17,7 @@ import numpy as np
 
 from ocp.landing.design import DESIGN_NAMES, DesignBox
 from ocp.landing.knots import KnotControls
+from ocp.landing.objective import FIFTH_VARIABLES, Objective
 from ocp.landing.recipe import flight_setup
 from ocp.scenario import Scenario, scenario_from_dict
 
@@ -92,13 +93,18 @@ class ProblemSpec:
             raise ValueError(f"w bounds {self.w_bounds!r} must satisfy 0 <= lo <= hi <= 1")
         if not 0.0 <= self.wind_scale <= 10.0:
             raise ValueError(f"wind_scale = {self.wind_scale!r} outside [0, 10]")
-        if self.fifth not in ("w", "eps"):
+        if self.fifth not in FIFTH_VARIABLES:
             raise ValueError(f"fifth = {self.fifth!r} not allowed; allowed 'w', 'eps'")
 
     @property
     def fifth_bounds(self) -> tuple[float, float]:
         """Bounds of the fifth OCP design variable."""
         return self.w_bounds if self.fifth == "w" else self.eps_bounds
+
+    def objective_of(self, x: np.ndarray) -> Objective:
+        """The objective an OCP design ``x`` (5 entries) asks for: its fifth variable as
+        the weight w or the acceleration bound eps (m/s^2), as ``fifth`` says."""
+        return Objective.from_fifth(self.fifth, float(x[4]))
 
     @property
     def entry(self) -> str:
@@ -174,9 +180,10 @@ class ProblemSpec:
 class EvalTask:
     """One evaluation to run: its key, position, design and optional warm start.
 
-    ``w`` and ``eps`` override the design's fifth variable; ``J_ref`` and ``acc_ref`` are
-    the normalizations of the weighted objective (the anchors' ranges; ``None``: the
-    scenario's ``[ocp]`` values)."""
+    ``objective`` overrides the design's fifth variable (``None``: the design's,
+    :meth:`ProblemSpec.objective_of`); ``J_ref`` and ``acc_ref`` are the normalizations
+    of the weighted objective (the anchors' ranges; ``None``: the scenario's ``[ocp]``
+    values)."""
 
     key: str
     generation: int
@@ -184,8 +191,7 @@ class EvalTask:
     x: np.ndarray
     warm_key: str | None = None
     warm: bytes | None = None
-    w: float | None = None
-    eps: float | None = None
+    objective: Objective | None = None
     J_ref: float | None = None
     acc_ref: float | None = None
 
@@ -220,7 +226,7 @@ def chained_task(
 ) -> EvalTask:
     """The next task of a chain of warm starts: warm-started from the record ``prev`` when
     it succeeded (its stored solution read from ``store``, a :class:`moo.store.RunStore`),
-    cold otherwise; ``overrides`` are the task's ``w``, ``eps``, ... ."""
+    cold otherwise; ``overrides`` are the task's ``objective``, ... ."""
     warm_key = prev.key if prev is not None and prev.success else None
     warm = store.warm_data(warm_key) if warm_key else None
     return EvalTask(key, generation, index, np.asarray(x, float), warm_key, warm, **overrides)

@@ -12,6 +12,7 @@ from conftest import TINY
 from moo.atlas_tasks import AtlasPoint, parse_objective
 from moo.studies.atlas import boundary
 from ocp.config import ConfigError
+from ocp.landing.objective import Objective
 from ocp.landing.wind_grid import parse_grid
 from ocp.model.wind_models import KWMicroburst, OsegueraBowles
 
@@ -42,9 +43,9 @@ def test_grid_syntax_and_its_errors_name_the_part() -> None:
 
 
 def test_objectives() -> None:
-    assert parse_objective("J") == (1.0, None)
-    assert parse_objective("acc_max") == (0.0, None)
-    assert parse_objective("eps=2.5") == (1.0, 2.5)
+    assert parse_objective("J") == Objective.j_only()
+    assert parse_objective("acc_max") == Objective.acc_only()
+    assert parse_objective("eps=2.5") == Objective.bound(2.5)
     for bad in ("eps=-1", "eps=x", "energy"):
         with pytest.raises(ConfigError, match="--objective"):
             parse_objective(bad)
@@ -107,7 +108,9 @@ def test_the_boundary_nlp_maximum_is_a_feasible_approach(atlas, tiny) -> None:
     setup = build_landing_ocp(tiny, wind_params=("KW", "X1"))
     for b in atlas.to_json()["boundary"]:
         kw = b["KW_max_mps"] * (1.0 - 1e-3)
-        res = setup.ocp.solve(setup.params(weight=1.0, wind_values={"KW": kw, "X1": b["X1_m"]}))
+        res = setup.ocp.solve(
+            setup.params(objective=Objective.j_only(), wind_values={"KW": kw, "X1": b["X1_m"]})
+        )
         assert res.success, (b, res.status)
 
 
@@ -176,7 +179,9 @@ def test_a_warm_start_over_its_iteration_cap_is_retried_from_the_guess(tiny, mon
     first, second = line.points
     assert not first.warm and not second.warm  # the step was not kept warm
     setup = at.atlas_setup(spec)
-    cold = setup.ocp.solve(setup.params(weight=1.0, wind_values=spec.values(second.index)))
+    cold = setup.ocp.solve(
+        setup.params(objective=Objective.j_only(), wind_values=spec.values(second.index))
+    )
     assert second.feasible and cold.success
     assert second.iterations == cold.iterations + 1  # the abandoned warm iteration counted
     assert second.J == pytest.approx(at._point(setup, second.index, {}, cold, False).J, rel=1e-9)

@@ -21,6 +21,7 @@ from ocp.config import (
 )
 from ocp.landing.config import OCPConfig, ocp_config, ocp_schema
 from ocp.landing.design import DEFAULT_DESIGN_BOX, DesignBox, design_box_from_config
+from ocp.landing.objective import Objective
 from ocp.landing.problem import LandingOptions
 from ocp.model.aircraft import aircraft_from_toml
 from ocp.model.objectives import ObjectiveSpec
@@ -220,7 +221,7 @@ def test_ocp_config_values(tmp_path):
     text = "[ocp]\nmode = 'epsilon'\neps = 2.5\nhorizon = 'distance'\ndistance = '2 km'\n"
     text += "[solver]\njit = 'off'\nmax_iter = 7\n[solver.ipopt]\nmu_init = 0.1\n"
     cfg = ocp_config(load_scenario(_write(tmp_path, text)))
-    assert cfg.weight_and_eps() == (1.0, 2.5)
+    assert cfg.objective == Objective.bound(2.5)
     assert cfg.options.horizon == "distance" and cfg.options.distance == 2000.0
     assert cfg.options.duration == 60.0
     assert cfg.solver.jit is False and cfg.solver.max_iter == 7

@@ -514,10 +514,15 @@ def test_nmpc_lands_through_the_default_microburst(start) -> None:
     assert np.median(law.iterations) <= 5  # warm starts: a few iterations per sample
 
 
-def _nmpc_params(st, Wx0: float = 0.0) -> np.ndarray:
+def _nmpc_params(st, Wx0: float = 0.0, climb_m: float = 0.0) -> np.ndarray:
+    from ocp.guidance.nmpc import NMPCParams
+
     ref = st.reference
-    x0 = st.plan.states[0]
-    return np.concatenate([x0, [ref.delta_e0_rad, ref.throttle0], [Wx0, 0.0, 0.0, 0.0, x0[0]]])
+    x0 = np.array(st.plan.states[0], float)
+    x0[1] += climb_m
+    return NMPCParams(
+        x0=tuple(x0), delta_e0=ref.delta_e0_rad, throttle0=ref.throttle0, Wx0=Wx0, x_ref=x0[0]
+    ).pack()
 
 
 def test_nmpc_speed_reference_adds_the_estimated_headwind(start) -> None:
@@ -586,10 +591,9 @@ def test_one_sqp_step_moves_the_plan_to_the_new_measured_state(start) -> None:
     nmpc = NMPC(sc.aircraft(), st.reference, NMPCSettings(solver="rti"))
     p0 = _nmpc_params(st)
     base = nmpc.solve(p0, None)
-    p1 = p0.copy()
-    p1[1] += 5.0
+    p1 = _nmpc_params(st, climb_m=5.0)
     stale = nmpc.nlp.result_of(base.z, p1, base.lam_x, base.lam_g, "stale")
     assert stale.max_violation > 1.0
     step = nmpc.solve(p1, base)  # solver "rti": one SQP step
     assert step.iterations == 1 and step.max_violation < USABLE_VIOLATION
-    assert step.x_nodes[0, 1] == pytest.approx(p1[1], abs=0.05)
+    assert step.x_nodes[0, 1] == pytest.approx(st.plan.states[0][1] + 5.0, abs=0.05)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ocp.landing.problem import PARAM_NAMES
+from ocp.landing.objective import Objective
 from ocp.landing.recipe import build_landing_ocp
 from ocp.landing.solution import acceleration_check
 from ocp.model.objectives import ObjectiveSpec, objectives
@@ -32,18 +32,17 @@ def setups():
 def test_alpha0_reference_mode_measures_J_against_the_initial_alpha(setups):
     glide, alpha0 = setups
     assert alpha0.flight.scenario.objective.reference_angle is None
-    p_glide, p_alpha = glide.params(), alpha0.params()
-    a0 = PARAM_NAMES.index("a0")
+    p_glide, p_alpha = glide.ocp.unpack(glide.params()), alpha0.ocp.unpack(alpha0.params())
     trim = alpha0.flight.trim
-    assert p_alpha[a0] == pytest.approx(trim.alpha, abs=1e-12)  # alpha(0) of the trim
-    assert p_glide[a0] == pytest.approx(glide.flight.scenario.approach.glide_slope, abs=1e-12)
+    assert p_alpha.a0 == pytest.approx(trim.alpha, abs=1e-12)  # alpha(0) of the trim
+    assert p_glide.a0 == pytest.approx(glide.flight.scenario.approach.glide_slope, abs=1e-12)
     assert abs(trim.alpha - glide.flight.scenario.approach.glide_slope) > np.radians(1.0)
     s_glide, s_alpha = glide.solve(), alpha0.solve()
     assert s_glide.success and s_alpha.success
     # Each optimum's J, re-evaluated on its own trajectory with its own reference, agrees
     # with the OCP's; with the other reference it is worse (J measures distance to a line).
     spec_alpha = ObjectiveSpec(reference_angle=None, **_weights(alpha0))
-    spec_glide = ObjectiveSpec(reference_angle=p_glide[a0], **_weights(glide))
+    spec_glide = ObjectiveSpec(reference_angle=p_glide.a0, **_weights(glide))
     de0 = float(trim.delta_e)
     J_aa = objectives(s_alpha.trajectory, spec_alpha, delta_e0=de0).J
     J_ag = objectives(s_alpha.trajectory, spec_glide, delta_e0=de0).J
@@ -65,7 +64,7 @@ def test_acceleration_between_collocation_points_is_reported_and_bounded(setups,
     where the bound is active over whole arcs, 13 % here (36 % with 2 s intervals, 5 % with
     0.6 s; 7.5 % on the default scenario)."""
     glide, _ = setups
-    sol = glide.solve(glide.params(weight=weight))
+    sol = glide.solve(glide.params(objective=Objective.weighted(weight)))
     assert sol.success
     check = acceleration_check(glide.ocp, sol, dt=0.01)
     assert check.acc_max_ocp == pytest.approx(sol.acc_max)

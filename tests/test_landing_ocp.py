@@ -7,6 +7,7 @@ import pytest
 from conftest import small_landing_ocp
 
 from ocp.landing.fixed_control import PaperDesign, fixed_control_run
+from ocp.landing.objective import Objective
 from ocp.landing.problem import LandingOCP, LandingOptions
 from ocp.landing.solution import make_solution, resimulate
 from ocp.model.dynamics import LongitudinalDynamics
@@ -22,7 +23,9 @@ SX = SolverOptions(symbolic="SX")
 @pytest.fixture(scope="module")
 def setup():
     sc, dyn, trim, ocp = small_landing_ocp()
-    params = ocp.params(trim.state, trim.delta_e, trim.throttle, wind_scale=1.0, w=1.0)
+    params = ocp.params(
+        trim.state, trim.delta_e, trim.throttle, wind_scale=1.0, objective=Objective.j_only()
+    )
     sol = make_solution(ocp, ocp.solve(params))
     return sc, dyn, trim, ocp, params, sol
 
@@ -61,7 +64,9 @@ def test_optimum_beats_fixed_control(setup):
 def test_epsilon_constraint_binds_and_costs_J(setup):
     sc, dyn, trim, ocp, params, sol = setup
     eps = 0.6 * sol.acc_max
-    p = ocp.params(trim.state, trim.delta_e, trim.throttle, wind_scale=1.0, w=1.0, eps=eps)
+    p = ocp.params(
+        trim.state, trim.delta_e, trim.throttle, wind_scale=1.0, objective=Objective.bound(eps)
+    )
     tight = make_solution(ocp, ocp.solve(p, warm=sol.result))
     assert tight.success, tight.status
     assert tight.acc_max <= eps + 1e-5
@@ -72,7 +77,9 @@ def test_epsilon_constraint_binds_and_costs_J(setup):
 def test_warm_start_takes_fewer_iterations(setup):
     # The sweep use case: a small step of the epsilon bound from the previous optimum.
     sc, dyn, trim, ocp, params, sol = setup
-    p = ocp.params(trim.state, trim.delta_e, trim.throttle, w=1.0, eps=0.9 * sol.acc_max)
+    p = ocp.params(
+        trim.state, trim.delta_e, trim.throttle, objective=Objective.bound(0.9 * sol.acc_max)
+    )
     cold = ocp.solve(p)
     warm = ocp.solve(p, warm=sol.result)
     assert cold.success and warm.success

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from conftest import small_landing_ocp
 
+from ocp.landing.objective import Objective
 from ocp.landing.ruler import FineGrid
 from ocp.landing.solution import make_solution
 from ocp.solver.nlp import CollocationNLP, SolverOptions
@@ -41,22 +42,22 @@ def test_rows_lifted_by_weight_and_epsilon(small):
         [nlp.rows("path", "acc <= eps"), nlp.rows("boundary", "a_max <= eps")]
     )
     assert epi.size == eps_rows.size - 1 > 0
-    lbg, ubg = nlp.g_bounds(params(w=1.0))
+    lbg, ubg = nlp.g_bounds(params(objective=Objective.j_only()))
     assert _unbounded(lbg, ubg, epi) and _unbounded(lbg, ubg, eps_rows)
-    lbg, ubg = nlp.g_bounds(params(w=0.5))
+    lbg, ubg = nlp.g_bounds(params(objective=Objective.weighted(0.5)))
     assert np.all(ubg[epi] == 0.0) and _unbounded(lbg, ubg, eps_rows)
-    lbg, ubg = nlp.g_bounds(params(w=1.0, eps=3.0))
+    lbg, ubg = nlp.g_bounds(params(objective=Objective.bound(3.0)))
     assert _unbounded(lbg, ubg, epi) and np.all(ubg[eps_rows] == 0.0)
     # every other row keeps its built bounds
     others = np.setdiff1d(np.arange(nlp.n_g), np.concatenate([epi, eps_rows]))
-    lbg, ubg = nlp.g_bounds(params(w=1.0))
+    lbg, ubg = nlp.g_bounds(params(objective=Objective.j_only()))
     assert np.array_equal(lbg[others], nlp._lbg[others])
     assert np.array_equal(ubg[others], nlp._ubg[others])
 
 
 def test_j_only_optimum_unchanged_by_lifting(small):
     ocp, params = small
-    p = params(w=1.0)
+    p = params(objective=Objective.j_only())
     guess = ocp.default_guess(p)
     full = CollocationNLP(ocp.problem, ocp.transcription, ocp.solver)  # nothing lifted
     kept = full.solve(p, guess)
@@ -82,17 +83,19 @@ def test_j_only_optimum_unchanged_by_lifting(small):
 
 def test_weighted_solve_still_binds_the_epigraph(small):
     ocp, params = small
-    sol = make_solution(ocp, ocp.solve(params(w=0.0)))
+    sol = make_solution(ocp, ocp.solve(params(objective=Objective.acc_only())))
     assert sol.success, sol.status
     assert sol.a_max == pytest.approx(sol.acc_max, rel=1e-3)
 
 
 def test_ruler_has_no_bound_to_exceed_in_a_j_only_solve(small):
     ocp, params = small
-    sol = make_solution(ocp, ocp.solve(params(w=1.0)))
+    sol = make_solution(ocp, ocp.solve(params(objective=Objective.j_only())))
     m = FineGrid(ocp).measure(sol)
     assert m.bound_excess == -1.0
-    m_eps = FineGrid(ocp).measure(make_solution(ocp, ocp.solve(params(w=1.0, eps=3.0))))
+    m_eps = FineGrid(ocp).measure(
+        make_solution(ocp, ocp.solve(params(objective=Objective.bound(3.0))))
+    )
     assert m_eps.bound_excess == pytest.approx(m_eps.acc_max / 3.0 - 1.0)
 
 
@@ -104,10 +107,12 @@ def test_solver_blas_on_one_thread(small):
 
 def test_a_j_only_start_meets_the_epigraph_of_a_weighted_solve(small):
     ocp, params = small
-    j_only = ocp.solve(params(w=1.0))
+    j_only = ocp.solve(params(objective=Objective.j_only()))
     assert j_only.success and j_only.v[0] < 0.05
-    assert ocp.epigraph_start(j_only, params(w=1.0)) is j_only  # nothing to meet
-    p = params(w=0.5)
+    assert (
+        ocp.epigraph_start(j_only, params(objective=Objective.j_only())) is j_only
+    )  # nothing to meet
+    p = params(objective=Objective.weighted(0.5))
     start = ocp.epigraph_start(j_only, p)
     acc_max = make_solution(ocp, j_only).acc_max
     assert start.v[0] == pytest.approx(acc_max, rel=1e-6)

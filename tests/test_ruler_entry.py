@@ -12,7 +12,7 @@ from conftest import TINY
 
 from ocp.config import ConfigError
 from ocp.landing.config import ocp_config
-from ocp.landing.problem import PARAM_NAMES
+from ocp.landing.objective import Objective
 from ocp.landing.recipe import build_landing_ocp
 from ocp.landing.ruler import FineGrid, solve_on_ruler
 from ocp.landing.solution import control_history, make_solution
@@ -51,7 +51,7 @@ def _off_trim(setup):
 
 def test_rk4_ruler_matches_cvodes(trimmed):
     """The fixed-step RK4 re-flight equals CVODES (1e-9) flying the same control history."""
-    sol = trimmed.solve(trimmed.params(weight=1.0))
+    sol = trimmed.solve(trimmed.params(objective=Objective.j_only()))
     assert sol.success
     fine = FineGrid(trimmed.ocp).fly(sol.result)
     assert np.max(np.diff(fine.t)) <= 0.05 + 1e-12
@@ -66,15 +66,12 @@ def test_rk4_ruler_matches_cvodes(trimmed):
 def test_ruler_J_is_the_papers_J_on_the_fine_grid(trimmed):
     """J recomputed by hand (trapezoid of the integrand, terminal penalty) from the re-flown
     trajectory, with the NLP's references, equals the measurement."""
-    sol = trimmed.solve(trimmed.params(weight=1.0))
+    sol = trimmed.solve(trimmed.params(objective=Objective.j_only()))
     m = FineGrid(trimmed.ocp).measure(sol)
-    t, p = m.trajectory, sol.result.params
-    ix = {n: i for i, n in enumerate(PARAM_NAMES)}
+    t, p = m.trajectory, trimmed.ocp.unpack(sol.result.params)
     spec = trimmed.ocp.objective
-    L = running_cost(
-        t["x"], t["h"], t["delta_e"], p[ix["x0"]], p[ix["h0"]], p[ix["a0"]], p[ix["delta_e0"]], spec
-    )
-    J = np.trapezoid(L, t.t) + terminal_cost(t["vx"][-1], t["vh"][-1], p[ix["a0"]], spec)
+    L = running_cost(t["x"], t["h"], t["delta_e"], p.x0[0], p.x0[1], p.a0, p.delta_e0, spec)
+    J = np.trapezoid(L, t.t) + terminal_cost(t["vx"][-1], t["vh"][-1], p.a0, spec)
     assert m.J == pytest.approx(float(J), rel=1e-12)
     assert m.acc_max == pytest.approx(float(np.max(t["acc"])))
     assert m.J == pytest.approx(sol.J, rel=0.2)  # the same plan, another quadrature
@@ -83,20 +80,24 @@ def test_ruler_J_is_the_papers_J_on_the_fine_grid(trimmed):
 def test_backoff_enforces_the_bound_between_collocation_points(trimmed):
     """On a coarse mesh (2.5 s intervals) the acc-only optimum exceeds its bound between
     the constraint points by far more than 2 %; the back-off rounds bring it within 2 %."""
-    p = trimmed.params(weight=0.0)
+    p = trimmed.params(objective=Objective.acc_only())
     rs = solve_on_ruler(trimmed.ocp, p, FineGrid(trimmed.ocp))
     assert rs.solution.success
     assert rs.first_excess > 0.02 and rs.rounds >= 1
     assert rs.measurement.bound_excess <= 0.02
     # and the eps bound: J subject to acc <= eps holds on the fine grid
     eps = 1.2 * rs.measurement.acc_max
-    rs2 = solve_on_ruler(trimmed.ocp, trimmed.params(weight=1.0, eps=eps), FineGrid(trimmed.ocp))
+    rs2 = solve_on_ruler(
+        trimmed.ocp, trimmed.params(objective=Objective.bound(eps)), FineGrid(trimmed.ocp)
+    )
     assert rs2.solution.success and rs2.measurement.acc_max <= eps * 1.02
 
 
 def test_trimmed_entry_is_steady_and_passes_the_gate(trimmed):
     design = _off_trim(trimmed)
-    sol = make_solution(trimmed.ocp, trimmed.ocp.solve(trimmed.params(design, weight=1.0)))
+    sol = make_solution(
+        trimmed.ocp, trimmed.ocp.solve(trimmed.params(design, objective=Objective.j_only()))
+    )
     assert sol.success, sol.status
     res = sol.result
     _, out = trimmed.ocp.dyn.evaluate(res.x_nodes[0, :7], res.x_nodes[0, 7:9], 1.0)
@@ -117,7 +118,7 @@ def test_paper_entry_fixes_the_initial_acceleration(paper):
     """The paper's literal reading: the untrimmed design is the initial state, and its
     acceleration at t = 0 is what it is, whatever the controls do."""
     design = _off_trim(paper)
-    p = paper.params(design, weight=0.0)
+    p = paper.params(design, objective=Objective.acc_only())
     sol = paper.solve(p)
     assert sol.success
     x0 = p[:7]
@@ -132,8 +133,8 @@ def test_free_design_stays_in_its_box_and_beats_the_fixed_start(tiny, trimmed):
     box_hi = (0.12, 0.23, 0.07, -0.06)
     free = _setup(tiny, free_design=True, design_lower=box_lo, design_upper=box_hi)
     start = tuple(0.5 * (np.array(box_lo) + np.array(box_hi)))
-    fixed = trimmed.solve(trimmed.params(start, weight=1.0))
-    sol = free.solve(free.params(start, weight=1.0))
+    fixed = trimmed.solve(trimmed.params(start, objective=Objective.j_only()))
+    sol = free.solve(free.params(start, objective=Objective.j_only()))
     assert sol.success and fixed.success
     d = sol.result.v[-4:]
     assert np.all(d >= np.array(box_lo) - 1e-9) and np.all(d <= np.array(box_hi) + 1e-9)
@@ -155,9 +156,9 @@ def test_a_warm_start_over_its_cap_is_redone_from_the_guess(trimmed):
     the solve from the default guess (primal-only starts included: another weight); its
     iterations count, and the result is the guess's."""
     ocp, ruler = trimmed.ocp, FineGrid(trimmed.ocp)
-    neighbour = ocp.solve(trimmed.params(weight=1.0))
+    neighbour = ocp.solve(trimmed.params(objective=Objective.j_only()))
     assert neighbour.success
-    p = trimmed.params(weight=0.5)  # another weight: a primal-only start
+    p = trimmed.params(objective=Objective.weighted(0.5))  # another weight: a primal-only start
     cold = solve_on_ruler(ocp, p, ruler)
     capped = solve_on_ruler(ocp, p, ruler, warm=neighbour, warm_max_iter=1)
     assert capped.warm_retried and capped.solution.success

@@ -101,13 +101,14 @@ def test_free_final_time_problem_matches_casadi_ad_and_its_optimum(tr) -> None:
 
 
 def test_landing_ocp_with_wind_parameters_matches_casadi_ad(tmp_path) -> None:
+    from ocp.landing.objective import Objective
     from ocp.landing.recipe import build_landing_ocp
     from ocp.scenario import load_scenario
 
     path = tmp_path / "tiny.toml"
     path.write_text(TINY)
     setup = build_landing_ocp(load_scenario(path), wind_params=("KW", "X1"))
-    p = setup.params(weight=0.7, eps=None, wind_values={"KW": 18.0, "X1": 600.0})
+    p = setup.params(objective=Objective.weighted(0.7), wind_values={"KW": 18.0, "X1": 600.0})
     _assert_equal_to_ad(setup.ocp.nlp, p, seed=3)
     res = setup.ocp.solve(p)
     assert res.success, res.status

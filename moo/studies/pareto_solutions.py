@@ -21,6 +21,7 @@ from moo.evaluators import evaluator_class, get_evaluator
 from moo.metrics import pareto_mask
 from moo.problems import EvalTask, ProblemSpec, decode_warm
 from moo.store import RunStore
+from ocp.landing.objective import Objective
 from ocp.landing.solution import make_solution
 
 __all__ = ["write_pareto_solutions", "write_ga_solutions", "knee_index"]
@@ -57,13 +58,12 @@ def write_pareto_solutions(store: RunStore, spec: ProblemSpec) -> list[Path]:
             np.asarray(r.x, float),
             r.key,
             r.warm,
-            extra.get("w"),
-            extra.get("eps"),
+            Objective(extra["w"], extra.get("eps")) if extra.get("w") is not None else None,
         )
         if "params" in extra:  # the NLP parameters of the final solve (refs, back-off)
             p = np.asarray(extra["params"], dtype=float)
         else:
-            p = ev.params(task.x, w=task.w, eps=task.eps)
+            p = ev.params(task.x, task.objective)
 
         stored = decode_warm(task.warm, p)
         if stored.z.size != ev.ocp.nlp.n_z:

@@ -17,6 +17,7 @@ from moo.store import RunStore, StoreError
 from ocp.config import ConfigError, Key, key_of, parse_table, schema_of, tunable, tunable_tuple
 from ocp.landing.config import ocp_config
 from ocp.landing.design import DesignBox, design_box_from_config
+from ocp.landing.objective import FIFTH_VARIABLES
 
 __all__ = [
     "METHODS",
@@ -94,7 +95,7 @@ class RunSettings:
     )
     fifth: str = tunable(
         "w",
-        choices=("w", "eps"),
+        choices=FIFTH_VARIABLES,
         doc="fifth NSGA-II variable: the weight w of J or the acceleration bound eps",
     )
     exact_points: int = tunable(50, "-", 3, 10000, doc="points of the exact front")
@@ -214,7 +215,7 @@ def _parse_settings(raw: Mapping[str, Any], where: Path) -> RunSettings:
                 if f.name in raw:
                     spec.parse(raw[f.name], f.name)
         settings = RunSettings.from_dict(raw)
-        if settings.fifth not in ("w", "eps"):
+        if settings.fifth not in FIFTH_VARIABLES:
             raise ValueError(f"fifth = {settings.fifth!r}: expected 'w' or 'eps'")
         if settings.ga_encoding not in ("values", "increments"):
             raise ValueError(

@@ -46,7 +46,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Self
 
 import casadi as ca
 import numpy as np
@@ -57,7 +57,7 @@ from ocp.guidance.flight import ApproachStart, Flight, flight_duration_s
 from ocp.guidance.laws import ApproachReference
 from ocp.model import symbolic as sym
 from ocp.model.aircraft import Aircraft
-from ocp.model.dynamics import OUTPUT_NAMES, LongitudinalDynamics
+from ocp.model.dynamics import OUTPUT_NAMES, STATE_NAMES, LongitudinalDynamics
 from ocp.model.wind_field import WindField
 from ocp.solver.collocation import HermiteSimpson, Trapezoidal
 from ocp.solver.nlp import CollocationNLP, Guess, NLPResult
@@ -65,7 +65,15 @@ from ocp.solver.options import SolverOptions
 from ocp.solver.problem import Bounds, OptimalControlProblem
 from ocp.validate.replay import Measurement, ReplayOptions, replay
 
-__all__ = ["ControllerWind", "NMPC", "NMPCLaw", "NMPCSettings", "NMPC_SOLVERS", "fly_nmpc"]
+__all__ = [
+    "ControllerWind",
+    "NMPC",
+    "NMPCLaw",
+    "NMPCParams",
+    "NMPCSettings",
+    "NMPC_SOLVERS",
+    "fly_nmpc",
+]
 
 #: A capped (not converged) solve counts as a plan below this constraint violation.
 USABLE_VIOLATION = 1e-2
@@ -73,6 +81,8 @@ USABLE_VIOLATION = 1e-2
 NMPC_SOLVERS = ("ipopt", "rti")
 #: The controller wind's parameters, in the order of the NLP parameter vector.
 WIND_PARAMS = ("Wx0", "Wh0", "dWx_dx", "dWh_dx", "x_ref")
+#: Names of the NLP parameters (the landing OCP's names for the start, then the wind's).
+NMPC_PARAM_NAMES = (*(f"{n}0" for n in STATE_NAMES), "delta_e0", "throttle0", *WIND_PARAMS)
 #: Collocation of the NMPC's horizon (``NMPCSettings.transcription``).
 NMPC_TRANSCRIPTIONS = {"trapezoidal": Trapezoidal, "hermite-simpson": HermiteSimpson}
 
@@ -104,6 +114,66 @@ class ControllerWind(WindField):
     def _wind(self, x: Any, h: Any) -> tuple[Any, Any]:
         d = self.reach * sym.tanh((x - self.x_ref) / self.reach)
         return self.Wx0 + self.dWx_dx * d + 0.0 * h, self.Wh0 + self.dWh_dx * d + 0.0 * h
+
+
+@dataclass(frozen=True)
+class NMPCParams:
+    """The NLP parameters of one NMPC sample, by name (the landing OCP's names for the
+    start, :class:`ocp.landing.problem.LandingParams`); :meth:`pack` and :meth:`unpack`
+    are the only places that know the vector's layout (:data:`NMPC_PARAM_NAMES`).
+
+    Attributes
+    ----------
+    x0
+        The measured state ``(x m, h m, vx m/s, vh m/s, theta rad, q rad/s, power -)``.
+    delta_e0, throttle0
+        The controls applied last: elevator (rad) and throttle (-).
+    Wx0, Wh0, dWx_dx, dWh_dx, x_ref
+        The controller's wind (:class:`ControllerWind`): the estimate (m/s) at ``x_ref``
+        (m) and its along-track gradients (1/s).
+    """
+
+    x0: tuple[float, float, float, float, float, float, float]
+    delta_e0: float
+    throttle0: float
+    Wx0: float = 0.0
+    Wh0: float = 0.0
+    dWx_dx: float = 0.0
+    dWh_dx: float = 0.0
+    x_ref: float = 0.0
+
+    def __post_init__(self) -> None:
+        x0 = tuple(float(v) for v in np.asarray(self.x0, dtype=float).ravel())
+        if len(x0) != len(STATE_NAMES):
+            raise ValueError(f"x0 has {len(x0)} entries, expected {len(STATE_NAMES)}")
+        object.__setattr__(self, "x0", x0)
+        for name in ("delta_e0", "throttle0", *WIND_PARAMS):
+            object.__setattr__(self, name, float(getattr(self, name)))
+
+    @property
+    def start(self) -> np.ndarray:
+        """The augmented initial state ``[7 states, delta_e, throttle]`` (9,)."""
+        return np.array([*self.x0, self.delta_e0, self.throttle0])
+
+    def pack(self) -> np.ndarray:
+        """The NLP's parameter vector (:data:`NMPC_PARAM_NAMES`)."""
+        return np.array([*self.start, *(getattr(self, n) for n in WIND_PARAMS)])
+
+    @classmethod
+    def unpack(cls, params: np.ndarray) -> Self:
+        """The parameters in the NLP's vector ``params``."""
+        p = np.asarray(params, dtype=float).ravel()
+        if p.size != len(NMPC_PARAM_NAMES):
+            raise ValueError(f"params has {p.size} entries, expected {len(NMPC_PARAM_NAMES)}")
+        named = dict(zip(NMPC_PARAM_NAMES, p, strict=True))
+        x0 = tuple(named[f"{n}0"] for n in STATE_NAMES)
+        rest = ("delta_e0", "throttle0", *WIND_PARAMS)
+        return cls(x0=x0, **{n: named[n] for n in rest})  # type: ignore[arg-type]
+
+    @staticmethod
+    def symbols(p: ca.SX) -> dict[str, ca.SX]:
+        """The entries of a symbolic parameter vector ``p`` by name."""
+        return {n: p[i] for i, n in enumerate(NMPC_PARAM_NAMES)}
 
 
 @dataclass(frozen=True)
@@ -202,8 +272,8 @@ class NMPCSettings:
 class NMPC:
     """The receding-horizon NLP, built once for an aircraft and an approach.
 
-    ``solve(measurement-state x (7), applied controls u (2), wind parameters (5), guess)``;
-    parameters ``p = [x (7), u (2), Wx0, Wh0, dWx_dx, dWh_dx, x_ref]``.
+    ``solve(parameters, guess)``: the parameters (:class:`NMPCParams` packed) are the
+    measured state, the controls applied last and the controller wind's.
     """
 
     def __init__(self, aircraft: Aircraft, ref: ApproachReference, settings: NMPCSettings):
@@ -223,10 +293,11 @@ class NMPC:
     ) -> OptimalControlProblem:
         lim = ac.limits
         xa, r = ca.SX.sym("xa", 9), ca.SX.sym("rates", 2)
-        p = ca.SX.sym("p", 9 + len(WIND_PARAMS))
+        p = ca.SX.sym("p", len(NMPC_PARAM_NAMES))
+        P = NMPCParams.symbols(p)
         v = ca.SX.sym("v", 0)
         x, u = xa[:7], xa[7:9]
-        pd = ca.vertcat(1.0, p[9:])
+        pd = ca.vertcat(1.0, *(P[n] for n in WIND_PARAMS))
         f = ca.Function("f", [xa, r, p], [ca.vertcat(dyn.f(x, u, pd), r)])
         y = dyn.outputs(x, u, pd)
         alpha, V = y[OUTPUT_NAMES.index("alpha")], y[OUTPUT_NAMES.index("V")]
@@ -235,7 +306,7 @@ class NMPC:
         # airspeed reference: with ``ground_speed_reference`` the approach speed plus the
         # estimated headwind (the ground-speed law's energy reserve), within
         # [-tailwind margin, +headwind cap]; else the approach speed
-        Wx0 = p[9 + WIND_PARAMS.index("Wx0")]
+        Wx0 = P["Wx0"]
         V_cmd = ref.V_ref_mps
         if s.ground_speed_reference:
             additive = ca.fmax(-Wx0, -s.tailwind_speed_margin_mps)
@@ -256,6 +327,7 @@ class NMPC:
             + 1e3 * (excess / 0.01) ** 2
         )
         x0, xf, u0, uf = (ca.SX.sym(n, k) for n, k in (("x0", 9), ("xf", 9), ("u0", 2), ("uf", 2)))
+        start = [P[f"{n}0"] for n in STATE_NAMES] + [P["delta_e0"], P["throttle0"]]
         inf = np.inf
         rate = np.array([lim.delta_e_rate_max_rad_s, lim.throttle_rate_max_per_s])
         x_lo = [-inf, -50.0, 20.0, -60.0, -0.6, -1.0, 0.0, lim.delta_e_min_rad, lim.throttle_min]
@@ -270,15 +342,10 @@ class NMPC:
             path=ca.Function("path", [xa, r, v, p], [ca.vertcat(V)]),
             path_bounds=Bounds.of([30.0], [150.0], 1, "p"),
             lagrange=ca.Function("L", [xa, r, v, p], [cost]),
-            boundary=ca.Function("b", [x0, xf, u0, uf, v, p], [x0 - p[:9]]),
+            boundary=ca.Function("b", [x0, xf, u0, uf, v, p], [x0 - ca.vertcat(*start)]),
             boundary_bounds=Bounds.of(0.0, 0.0, 9, "start"),
             objective_scale=100.0,
-            param_names=(
-                *(f"x0_{i}" for i in range(7)),
-                "delta_e0",
-                "throttle0",
-                *WIND_PARAMS,
-            ),
+            param_names=NMPC_PARAM_NAMES,
             path_names=("airspeed",),
         )
 
@@ -286,7 +353,8 @@ class NMPC:
         """One sample's solve: cold by IPOPT (constant guess at the start) without
         ``guess``; else warm from it, by IPOPT or one SQP step (``settings.solver``)."""
         if guess is None:
-            g = Guess(np.array([0.0]), params[:9][None, :], np.zeros((1, 2)), np.zeros(0))
+            x0 = NMPCParams.unpack(params).start
+            g = Guess(np.array([0.0]), x0[None, :], np.zeros((1, 2)), np.zeros(0))
             return self.nlp.solve(params, g)
         if self.settings.solver == "rti":
             return self.nlp.solve_sqp(params, guess, 1, qpsol="osqp")
@@ -323,8 +391,16 @@ class NMPCLaw:
         vx = max(m.vx, 10.0)
         grad = (e.dWx_dt / vx, e.dWh_dt / vx) if s.wind_mode == "extrapolate" else (0.0, 0.0)
         grad = tuple(float(np.clip(g, -1.0, 1.0)) for g in grad)
-        x = [m.x, m.h, m.vx, m.vh, m.theta, m.q, m.power]
-        return np.array([*x, *self._u, e.Wx, e.Wh, *grad, m.x])
+        return NMPCParams(
+            x0=(m.x, m.h, m.vx, m.vh, m.theta, m.q, m.power),
+            delta_e0=self._u[0],
+            throttle0=self._u[1],
+            Wx0=e.Wx,
+            Wh0=e.Wh,
+            dWx_dx=grad[0],
+            dWh_dx=grad[1],
+            x_ref=m.x,
+        ).pack()
 
     def __call__(self, t: float, m: Measurement, u_ff: np.ndarray) -> tuple[float, float]:
         self.estimator.update(m)

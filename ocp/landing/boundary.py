@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 import casadi as ca
 import numpy as np
 
-from ocp.landing.problem import PARAM_NAMES, LandingOCP
+from ocp.landing.problem import LandingOCP, LandingParams
 from ocp.solver.nlp import CollocationNLP, Guess, NLPResult
 from ocp.solver.problem import Bounds, OptimalControlProblem
 
@@ -57,7 +57,6 @@ class BoundaryNLP:
         if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi and scale > 0):
             raise ValueError(f"bounds {bounds!r} / scale {scale!r}: need lo < hi, scale > 0")
         self.ocp, self.name = ocp, name
-        self.k_index = ocp.param_names.index(name)
         self.nlp = CollocationNLP(
             self._problem(ocp.problem, bounds, scale), ocp.transcription, ocp.solver
         )
@@ -65,14 +64,14 @@ class BoundaryNLP:
     def _problem(
         self, pr: OptimalControlProblem, bounds: tuple[float, float], scale: float
     ) -> OptimalControlProblem:
-        n_x, i = pr.n_x, self.k_index
+        n_x, name, wind = pr.n_x, self.name, self.ocp.dyn.wind_params
         xb, r = ca.SX.sym("xb", n_x + 1), ca.SX.sym("r", pr.n_u)
         v, p = ca.SX.sym("v", pr.n_v), ca.SX.sym("p", pr.n_p)
         x0b, xfb = ca.SX.sym("x0b", n_x + 1), ca.SX.sym("xfb", n_x + 1)
         u0, uf = ca.SX.sym("u0", pr.n_u), ca.SX.sym("uf", pr.n_u)
 
         def with_k(k: ca.SX) -> ca.SX:  # p with the parameter replaced by the state
-            return ca.vertcat(p[:i], k, p[i + 1 :])
+            return LandingParams.replace_symbol(p, name, k, wind)
 
         xa, ps = xb[:n_x], with_k(xb[n_x])
         dyn = ca.Function("f_b", [xb, r, p], [ca.vertcat(pr.dynamics(xa, r, ps), 0)])
@@ -107,14 +106,13 @@ class BoundaryNLP:
         """The boundary NLP's parameters from a landing solve's (weight w set to 0, so
         that only the acceleration epigraph and the rate regularization remain of the
         landing objective)."""
-        p = np.array(landing_params, dtype=float)
-        p[PARAM_NAMES.index("w")] = 0.0
-        return p
+        lp = self.ocp.unpack(landing_params)
+        return self.ocp.pack(replace(lp, objective=replace(lp.objective, w=0.0)))
 
     def solve(self, start: NLPResult) -> BoundaryResult:
         """Maximize from a feasible landing solution ``start`` of the same OCP."""
         start = self.ocp.epigraph_start(start, self.params(start.params))
-        k0 = float(start.params[self.k_index])
+        k0 = self.ocp.unpack(start.params).wind[self.name]
         n = start.x_points.shape[0]
         guess = Guess(
             start.t_points,

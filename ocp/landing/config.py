@@ -23,6 +23,7 @@ from ocp.config import (
     show_value,
     tunable,
 )
+from ocp.landing.objective import MODES, Objective
 from ocp.landing.problem import LandingOptions
 from ocp.model.aircraft import Aircraft
 from ocp.scenario import Scenario
@@ -66,7 +67,7 @@ class OCPConfig:
     )
     intervals: int = tunable(100, "-", 2, 2000, doc="mesh intervals N")
     degree: int = tunable(3, "-", 1, 9, doc="Radau points per interval")
-    mode: str = tunable("J", choices=("J", "acc", "weighted", "epsilon"), doc="objective mode")
+    mode: str = tunable("J", choices=MODES, doc="objective mode")
     w: float = tunable(0.5, "-", 0.0, 1.0, doc="weight of J in 'weighted' mode")
     eps: float = tunable(1.0, "m/s^2", 1e-3, 100.0, doc="acceleration bound in 'epsilon' mode")
     solver: SolverOptions = field(default_factory=SolverOptions)
@@ -74,15 +75,10 @@ class OCPConfig:
     resim_tol_V: float = tunable(0.1, "m/s", 1e-5, 10.0, doc="re-simulation tolerance on airspeed")
     max_refinements: int = tunable(2, "-", 0, 10, doc="mesh refinement rounds")
 
-    def weight_and_eps(self) -> tuple[float, float | None]:
-        """``(w, eps)`` NLP parameters of the configured objective mode."""
-        if self.mode == "J":
-            return 1.0, None
-        if self.mode == "acc":
-            return 0.0, None
-        if self.mode == "weighted":
-            return self.w, None
-        return 1.0, self.eps
+    @property
+    def objective(self) -> Objective:
+        """The configured objective: ``mode`` with its ``w`` or ``eps``."""
+        return Objective.from_mode(self.mode, self.w, self.eps)
 
 
 def ocp_schema() -> dict[str, Key]:

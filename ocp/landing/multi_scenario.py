@@ -48,11 +48,13 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import Self
 
 import casadi as ca
 import numpy as np
 
 from ocp.landing.config import ocp_config, with_aero_box
+from ocp.landing.objective import Objective
 from ocp.landing.problem import LandingOptions
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import OUTPUT_NAMES, STATE_NAMES, LongitudinalDynamics
@@ -69,6 +71,7 @@ from ocp.solver.problem import Bounds, OptimalControlProblem
 
 __all__ = [
     "ROBUST_PARAM_NAMES",
+    "RobustParams",
     "RobustPlan",
     "RobustPlanOCP",
     "RobustPlanSettings",
@@ -90,6 +93,73 @@ ROBUST_PARAM_NAMES = (
 _NS = len(STATE_NAMES)  # 7 flight states per scenario
 _A_MAX_HI = 50.0  # m/s^2: upper bound of the epigraph variable (as the landing OCP)
 _LAG = 0.5
+
+
+@dataclass(frozen=True)
+class RobustParams:
+    """The NLP parameters of the robust plan, by name (the landing OCP's names,
+    :class:`ocp.landing.problem.LandingParams`); :meth:`pack` and :meth:`unpack` are the
+    only places that know the vector's layout (:data:`ROBUST_PARAM_NAMES`).
+
+    Attributes
+    ----------
+    x0
+        The common start ``(x m, h m, vx m/s, vh m/s, theta rad, q rad/s, power -)``.
+    delta_e0, throttle0
+        The start's elevator (rad; J's elevator reference) and throttle (-).
+    w
+        Weight of J against acc_max, in [0, 1].
+    a0
+        Reference path angle of J, rad (descending positive).
+    J_ref, acc_ref
+        Normalizations of J (-) and acc_max (m/s^2).
+    """
+
+    x0: tuple[float, float, float, float, float, float, float]
+    delta_e0: float
+    throttle0: float
+    w: float
+    a0: float
+    J_ref: float
+    acc_ref: float
+
+    def __post_init__(self) -> None:
+        x0 = tuple(float(v) for v in np.asarray(self.x0, dtype=float).ravel())
+        if len(x0) != _NS:
+            raise ValueError(f"x0 has {len(x0)} entries, expected {_NS}")
+        if not 0.0 <= self.w <= 1.0:
+            raise ValueError(f"weight w = {self.w!r} outside [0, 1]")
+        object.__setattr__(self, "x0", x0)
+        for name in ("delta_e0", "throttle0", "w", "a0", "J_ref", "acc_ref"):
+            object.__setattr__(self, name, float(getattr(self, name)))
+
+    @property
+    def start(self) -> np.ndarray:
+        """``[7 states, delta_e, throttle]`` (9,)."""
+        return np.array([*self.x0, self.delta_e0, self.throttle0])
+
+    def pack(self) -> np.ndarray:
+        """The NLP's parameter vector (:data:`ROBUST_PARAM_NAMES`)."""
+        return np.array(
+            [*self.x0, self.delta_e0, self.throttle0, self.w, self.a0, self.J_ref, self.acc_ref]
+        )
+
+    @classmethod
+    def unpack(cls, params: np.ndarray) -> Self:
+        """The parameters in the NLP's vector ``params``."""
+        p = np.asarray(params, dtype=float).ravel()
+        if p.size != len(ROBUST_PARAM_NAMES):
+            raise ValueError(f"params has {p.size} entries, expected {len(ROBUST_PARAM_NAMES)}")
+        named = dict(zip(ROBUST_PARAM_NAMES, p, strict=True))
+        return cls(
+            x0=tuple(p[:_NS]),  # type: ignore[arg-type]
+            **{n: named[n] for n in ("delta_e0", "throttle0", "w", "a0", "J_ref", "acc_ref")},
+        )
+
+    @staticmethod
+    def symbols(p: ca.SX) -> dict[str, ca.SX]:
+        """The entries of a symbolic parameter vector ``p`` by name."""
+        return {n: p[i] for i, n in enumerate(ROBUST_PARAM_NAMES)}
 
 
 @dataclass(frozen=True)
@@ -279,7 +349,7 @@ class RobustPlanOCP:
         xa, r = ca.SX.sym("xa", n), ca.SX.sym("rates", 2)
         p = ca.SX.sym("p", len(ROBUST_PARAM_NAMES))
         v = ca.SX.sym("v", 1)
-        P = {name: p[i] for i, name in enumerate(ROBUST_PARAM_NAMES)}
+        P = RobustParams.symbols(p)
         a_max, u = v[0], xa[_NS * K :]
         idx = {name: i for i, name in enumerate(OUTPUT_NAMES)}
         xdots, path, Ls = [], [], []
@@ -314,7 +384,7 @@ class RobustPlanOCP:
             [w * (sum(phis) / K) / P["J_ref"] + (1 - w) * a_max / P["acc_ref"] + 1e-6 * a_max],
         )
         # The common start: every copy's 7 states, the shared elevator and throttle.
-        start = [x0s[_NS * k + i] - p[i] for k in range(K) for i in range(_NS)]
+        start = [x0s[_NS * k + i] - P[f"{s}0"] for k in range(K) for i, s in enumerate(STATE_NAMES)]
         start += [x0s[_NS * K] - P["delta_e0"], x0s[_NS * K + 1] - P["throttle0"]]
         u0s, ufs = ca.SX.sym("u0", 2), ca.SX.sym("uf", 2)
         boundary = ca.Function("b", [x0s, xfs, u0s, ufs, v, p], [ca.vertcat(*start)])
@@ -352,25 +422,31 @@ class RobustPlanOCP:
         )
 
     # ------------------------------------------------------------------------------------
-    def params(self, start: np.ndarray, w: float = 1.0) -> np.ndarray:
-        """NLP parameters for a start ``[7 states, delta_e, throttle]`` (9,) and weight
-        ``w`` of J in [0, 1]; a0 from the objective (the start's still-air alpha when
-        the reference angle is ``alpha(0)``), J_ref and acc_ref from the options."""
+    def params(self, start: np.ndarray, objective: Objective | None = None) -> np.ndarray:
+        """NLP parameters for a start ``[7 states, delta_e, throttle]`` (9,) and the
+        weight of J of ``objective`` (default J only; an acceleration bound ``eps`` is not
+        part of the robust plan); a0 from the definition of J (the start's still-air alpha
+        when the reference angle is ``alpha(0)``), J_ref and acc_ref from the options."""
         s = np.asarray(start, dtype=float).ravel()
         if s.size != _NS + 2 or not np.all(np.isfinite(s)):
             raise ValueError(f"start: need 9 finite numbers (7 states, delta_e, throttle), got {s}")
-        if not 0.0 <= w <= 1.0:
-            raise ValueError(f"weight w = {w!r} outside [0, 1]")
+        objective = Objective.j_only() if objective is None else objective
         _, out = LongitudinalDynamics(self.aircraft).evaluate(s[:_NS], s[_NS:], 0.0)
-        a0 = self.objective.angle(float(out["alpha"]))
-        return np.concatenate([s, [w, a0, self.options.J_ref, self.options.acc_ref]])
+        return RobustParams(
+            x0=tuple(s[:_NS]),  # type: ignore[arg-type]
+            delta_e0=s[_NS],
+            throttle0=s[_NS + 1],
+            w=objective.w,
+            a0=self.objective.angle(float(out["alpha"])),
+            J_ref=self.options.J_ref,
+            acc_ref=self.options.acc_ref,
+        ).pack()
 
     def default_guess(self, params: np.ndarray) -> Guess:
         """Every copy in straight flight along the reference line (at the start's speed and
         attitude), the controls held: the landing OCP's default guess, K times."""
-        p = np.asarray(params, dtype=float)
-        x0, u0 = p[:_NS], p[_NS : _NS + 2]
-        a0 = float(p[ROBUST_PARAM_NAMES.index("a0")])
+        p = RobustParams.unpack(params)
+        x0, u0, a0 = p.start[:_NS], p.start[_NS:], p.a0
         tf = float(self.options.duration)
         V = float(np.hypot(x0[2], x0[3]))
         vx, vh = V * np.cos(a0), -V * np.sin(a0)
@@ -395,11 +471,10 @@ class RobustPlanOCP:
         :meth:`default_guess`, which also ended in a worse local optimum (objective
         10.38 against 10.19).
         """
-        p = np.asarray(params, dtype=float)
+        p = RobustParams.unpack(params)
         K, opt = self.K, self.options
         lim = self.aircraft.limits
-        x0, u0 = p[:_NS], p[_NS : _NS + 2]
-        a0 = float(p[ROBUST_PARAM_NAMES.index("a0")])
+        x0, u0, a0 = p.start[:_NS], p.start[_NS:], p.a0
         f, V_of = self.problem.dynamics, self._airspeeds
         rate = np.array([lim.delta_e_rate_max_rad_s, lim.throttle_rate_max_per_s])
         lo = np.array([self.problem.x_bounds.lower[-2], lim.throttle_min])
@@ -558,5 +633,4 @@ def robust_plan(
     winds = [scenario.wind()] if winds is None else list(winds)
     ocp = RobustPlanOCP(aircraft, winds, scenario.objective, options, settings.intervals, solver)
     start = approach_trim_start(scenario, aircraft) if x_start_state is None else x_start_state
-    w, _ = cfg.weight_and_eps()  # (the epsilon mode's bound is not part of the robust plan)
-    return ocp.plan(ocp.solve(ocp.params(start, w)))
+    return ocp.plan(ocp.solve(ocp.params(start, cfg.objective)))

@@ -57,13 +57,14 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
-from typing import Literal
+from typing import Literal, Self
 
 import casadi as ca
 import numpy as np
 
 from ocp.config import tunable
 from ocp.landing.design import DESIGN_NAMES
+from ocp.landing.objective import EPS_OFF, Objective
 from ocp.model import atmosphere
 from ocp.model.dynamics import OUTPUT_NAMES, STATE_NAMES, LongitudinalDynamics
 from ocp.model.objectives import ObjectiveSpec, running_cost, terminal_cost
@@ -71,7 +72,15 @@ from ocp.solver.collocation import HermiteSimpson, Transcription
 from ocp.solver.nlp import CollocationNLP, Guess, NLPResult, SolverOptions
 from ocp.solver.problem import Bounds, OptimalControlProblem
 
-__all__ = ["LandingOptions", "LandingOCP", "PARAM_NAMES", "AUG_STATE_NAMES", "DESIGN_PARAMS"]
+__all__ = [
+    "LandingOptions",
+    "LandingOCP",
+    "LandingParams",
+    "PARAM_NAMES",
+    "AUG_STATE_NAMES",
+    "DESIGN_PARAMS",
+    "EPS_OFF",
+]
 
 AUG_STATE_NAMES = (*STATE_NAMES, "delta_e", "throttle")
 RATE_NAMES = ("delta_e_rate", "throttle_rate")
@@ -93,12 +102,138 @@ PARAM_NAMES = (
     "entry_gamma",
 )
 DESIGN_PARAMS = ("design_alpha0", "design_mach0", "design_theta0", "design_delta_e0")
-EPS_OFF = 1e3  # m/s^2: an epsilon this large never binds
+_ENTRY_STATE = PARAM_NAMES[: len(STATE_NAMES)]  # x0, h0, vx0, vh0, theta0, q0, power0
+_SLOT = {n: i for i, n in enumerate(PARAM_NAMES)}
 # IPOPT iterations after which a warm start is abandoned for a solve from the default
 # guess (the atlas's continuation, the Pareto evaluations' neighbour starts): converged
 # warm steps took 3-137 iterations on the atlas grid, the ones that lost their way ran to
 # IPOPT's 1000 (50-70 s) where the solve from the guess takes 90-220.
 WARM_MAX_ITER = 200
+
+
+@dataclass(frozen=True)
+class LandingParams:
+    """The NLP parameters of one landing solve, by name (SI units, radians).
+
+    The NLP takes them as one vector ``p`` (:data:`PARAM_NAMES`, then the wind
+    parameters); :meth:`pack` and :meth:`unpack` are the only places that know its
+    layout (the module docstring says what each parameter does).
+
+    Attributes
+    ----------
+    x0
+        Initial flight state ``(x m, h m, vx m/s, vh m/s, theta rad, q rad/s, power -)``
+        ("paper" entry); the entry point and the guess ("trimmed").
+    delta_e0, throttle0
+        Initial elevator (rad) and throttle (-) ("paper"); J's elevator reference and the
+        guess ("trimmed").
+    wind_scale
+        Wind multiplier (0 = still air).
+    objective
+        Weight ``w`` of J against acc_max and the bound ``eps`` (m/s^2).
+    a0
+        Reference path angle of J, rad (descending positive).
+    J_ref, acc_ref
+        Normalizations of J (-) and acc_max (m/s^2) in the weighted objective.
+    design
+        ``(alpha0 rad, mach0 -, theta0 rad, delta_e0 rad)``; with ``free_design`` the
+        initial guess of the design variables.
+    acc_scale
+        Back-off of the acceleration bounds, in (0, 1] (1 = none).
+    entry_gamma
+        Air-relative path angle of a trimmed entry, rad (negative descends).
+    wind
+        Values of the dynamics' ``wind_params`` (e.g. ``KW`` m/s, ``X1`` m, ``XL`` m).
+    """
+
+    x0: tuple[float, float, float, float, float, float, float]
+    delta_e0: float
+    throttle0: float
+    wind_scale: float
+    objective: Objective
+    a0: float
+    J_ref: float
+    acc_ref: float
+    design: tuple[float, float, float, float]
+    acc_scale: float = 1.0
+    entry_gamma: float = 0.0
+    wind: Mapping[str, float] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        x0 = tuple(float(v) for v in np.asarray(self.x0, dtype=float).ravel())
+        if len(x0) != len(STATE_NAMES):
+            raise ValueError(f"x0 has {len(x0)} entries, expected {len(STATE_NAMES)}")
+        design = tuple(float(v) for v in np.asarray(self.design, dtype=float).ravel())
+        if len(design) != len(DESIGN_PARAMS):
+            raise ValueError(f"design has {len(design)} entries, expected {len(DESIGN_PARAMS)}")
+        if not 0.0 < self.acc_scale <= 1.0:
+            raise ValueError(f"acc_scale = {self.acc_scale!r} outside (0, 1]")
+        object.__setattr__(self, "x0", x0)
+        object.__setattr__(self, "design", design)
+        object.__setattr__(self, "wind", {k: float(v) for k, v in self.wind.items()})
+        for name in ("delta_e0", "throttle0", "wind_scale", "a0", "J_ref", "acc_ref"):
+            object.__setattr__(self, name, float(getattr(self, name)))
+        object.__setattr__(self, "acc_scale", float(self.acc_scale))
+        object.__setattr__(self, "entry_gamma", float(self.entry_gamma))
+
+    def pack(self, wind_params: tuple[str, ...] = ()) -> np.ndarray:
+        """The NLP's parameter vector: :data:`PARAM_NAMES`, then the values of
+        ``wind_params`` (the dynamics' wind parameters, in their order)."""
+        if set(self.wind) != set(wind_params):
+            raise ValueError(
+                f"wind values {sorted(self.wind)} do not match the wind parameters {wind_params}"
+            )
+        named = {
+            **dict(zip(_ENTRY_STATE, self.x0, strict=True)),
+            "delta_e0": self.delta_e0,
+            "throttle0": self.throttle0,
+            "wind_scale": self.wind_scale,
+            "w": self.objective.w,
+            "eps": self.objective.eps_value,
+            "a0": self.a0,
+            "J_ref": self.J_ref,
+            "acc_ref": self.acc_ref,
+            **dict(zip(DESIGN_PARAMS, self.design, strict=True)),
+            "acc_scale": self.acc_scale,
+            "entry_gamma": self.entry_gamma,
+        }
+        return np.array([named[n] for n in PARAM_NAMES] + [self.wind[k] for k in wind_params])
+
+    @classmethod
+    def unpack(cls, params: np.ndarray, wind_params: tuple[str, ...] = ()) -> Self:
+        """The parameters in the NLP's vector ``params`` (:meth:`pack`'s layout)."""
+        p = np.asarray(params, dtype=float).ravel()
+        n = len(PARAM_NAMES)
+        if p.size != n + len(wind_params):
+            raise ValueError(f"params has {p.size} entries, expected {n + len(wind_params)}")
+        return cls(
+            x0=tuple(p[_SLOT[k]] for k in _ENTRY_STATE),  # type: ignore[arg-type]
+            delta_e0=p[_SLOT["delta_e0"]],
+            throttle0=p[_SLOT["throttle0"]],
+            wind_scale=p[_SLOT["wind_scale"]],
+            objective=Objective(p[_SLOT["w"]], p[_SLOT["eps"]]),
+            a0=p[_SLOT["a0"]],
+            J_ref=p[_SLOT["J_ref"]],
+            acc_ref=p[_SLOT["acc_ref"]],
+            design=tuple(p[_SLOT[k]] for k in DESIGN_PARAMS),  # type: ignore[arg-type]
+            acc_scale=p[_SLOT["acc_scale"]],
+            entry_gamma=p[_SLOT["entry_gamma"]],
+            wind={k: p[n + i] for i, k in enumerate(wind_params)},
+        )
+
+    @staticmethod
+    def symbols(p: ca.SX, wind_params: tuple[str, ...] = ()) -> dict[str, ca.SX]:
+        """The entries of a symbolic parameter vector ``p`` by name (:data:`PARAM_NAMES`,
+        then ``wind_params``), for building the NLP's functions."""
+        return {n: p[i] for i, n in enumerate(PARAM_NAMES + tuple(wind_params))}
+
+    @staticmethod
+    def replace_symbol(p: ca.SX, name: str, value: ca.SX, wind_params: tuple[str, ...]) -> ca.SX:
+        """``p`` with the entry ``name`` (a wind parameter or one of :data:`PARAM_NAMES`)
+        replaced by the expression ``value``: a parameter turned into a decision
+        variable (:mod:`ocp.landing.boundary`)."""
+        i = (PARAM_NAMES + tuple(wind_params)).index(name)
+        return ca.vertcat(p[:i], value, p[i + 1 :])
 
 
 @dataclass(frozen=True)
@@ -240,8 +375,8 @@ class LandingOCP:
         acc_max (``w < 1``), with ``a_max`` raised to the largest acceleration of its points
         (over the new ``acc_scale``, within ``a_max``'s bounds), so that the start meets the
         epigraph; else ``result`` itself."""
-        i_w, i_k = PARAM_NAMES.index("w"), PARAM_NAMES.index("acc_scale")
-        if result.params[i_w] < 1.0 or params[i_w] >= 1.0:
+        old, new = self.unpack(result.params), self.unpack(params)
+        if old.objective.w < 1.0 or new.objective.w >= 1.0:
             return result
         pr = self.problem
         M = result.x_points.shape[0]
@@ -255,9 +390,9 @@ class LandingOCP:
             )
         )
         j = pr.path_names.index("acc <= a_max")
-        acc2 = c[j] + (result.params[i_k] * v[0]) ** 2
+        acc2 = c[j] + (old.acc_scale * v[0]) ** 2
         lo, hi = pr.v_bounds.lower[0], pr.v_bounds.upper[0]
-        a_max = float(np.clip(np.sqrt(max(float(np.max(acc2)), 0.0)) / params[i_k], lo, hi))
+        a_max = float(np.clip(np.sqrt(max(float(np.max(acc2)), 0.0)) / new.acc_scale, lo, hi))
         v_new = v.copy()
         v_new[0] = max(v[0], a_max)
         z = result.z.copy()
@@ -274,9 +409,10 @@ class LandingOCP:
         was flat but for the barrier: on the atlas's continuation lines 22 % fewer IPOPT
         iterations, cold solves about 20 instead of 40 (docs/design_decisions.md)."""
         rows = []
-        if params[PARAM_NAMES.index("w")] >= 1.0:
+        objective = self.unpack(params).objective
+        if objective.w >= 1.0:
             rows.append(self._epigraph_rows)
-        if params[PARAM_NAMES.index("eps")] >= EPS_OFF:
+        if objective.eps is None:
             rows.append(self._eps_rows)
         return np.concatenate(rows) if rows else np.zeros(0, int)
 
@@ -296,9 +432,8 @@ class LandingOCP:
             )
         xa = ca.SX.sym("xa", 9)
         r = ca.SX.sym("rates", 2)
-        names = self.param_names
-        p = ca.SX.sym("p", len(names))
-        P = {n: p[i] for i, n in enumerate(names)}
+        p = ca.SX.sym("p", len(self.param_names))
+        P = LandingParams.symbols(p, dyn.wind_params)
         pd = ca.vertcat(P["wind_scale"], *(P[n] for n in dyn.wind_params))  # the dynamics' p
         x, u = xa[:7], xa[7:9]
         f_aug = ca.vertcat(dyn.f(x, u, pd), r)
@@ -414,7 +549,7 @@ class LandingOCP:
             state_names=AUG_STATE_NAMES,
             control_names=RATE_NAMES,
             static_names=tuple(n_v_names),
-            param_names=names,
+            param_names=self.param_names,
             path_names=("alpha", "airspeed", "mach", "acc <= a_max", "acc <= eps"),
             boundary_names=tuple(b_names),
             interior_names=("gate alpha", "gate theta", "gate delta_e"),
@@ -464,8 +599,7 @@ class LandingOCP:
         delta_e0: float,
         throttle0: float,
         wind_scale: float = 1.0,
-        w: float = 1.0,
-        eps: float | None = None,
+        objective: Objective | None = None,
         J_ref: float | None = None,
         acc_ref: float | None = None,
         design: tuple[float, float, float, float] | None = None,
@@ -475,19 +609,15 @@ class LandingOCP:
     ) -> np.ndarray:
         """The NLP parameter vector for one solve (see the module docstring).
 
-        ``design`` is ``(alpha0 rad, mach0 -, theta0 rad, delta_e0 rad)``; ``None`` takes it
-        from ``x0`` and ``delta_e0`` (alpha, Mach and theta of the state).  ``acc_scale`` in
-        (0, 1] backs the acceleration bounds off.  ``entry_gamma`` (rad) is the path angle
-        of a trimmed entry; ``None``: the air-relative path angle of ``x0``.
-        ``wind_values``: values of the dynamics' ``wind_params`` (appended after
-        :data:`PARAM_NAMES`; default the wind model's own).
+        ``objective``: what to minimize (default J only).  ``design`` is ``(alpha0 rad,
+        mach0 -, theta0 rad, delta_e0 rad)``; ``None`` takes it from ``x0`` and
+        ``delta_e0`` (alpha, Mach and theta of the state).  ``acc_scale`` in (0, 1] backs
+        the acceleration bounds off.  ``entry_gamma`` (rad) is the path angle of a trimmed
+        entry; ``None``: the air-relative path angle of ``x0``.  ``wind_values``: values of
+        the dynamics' ``wind_params`` (default the wind model's own).  J's reference angle
+        ``a0`` comes from the OCP's definition of J (``ObjectiveSpec.angle``) and the
+        design's alpha0.
         """
-        if not 0.0 <= w <= 1.0:
-            raise ValueError(f"weight w = {w!r} outside [0, 1]")
-        if eps is not None and not eps > 0:
-            raise ValueError(f"eps = {eps!r} m/s^2 must be positive")
-        if not 0.0 < acc_scale <= 1.0:
-            raise ValueError(f"acc_scale = {acc_scale!r} outside (0, 1]")
         x0 = np.asarray(x0, dtype=float).ravel()
         if x0.size != 7:
             raise ValueError(f"x0 has {x0.size} entries, expected 7")
@@ -498,25 +628,30 @@ class LandingOCP:
         _, out = self.dyn.evaluate(x0, np.array([delta_e0, throttle0]), params=pdyn)
         if design is None:
             design = (float(out["alpha"]), float(out["mach"]), float(x0[4]), float(delta_e0))
-        a0 = self.objective.angle(design[0])
-        return np.concatenate(
-            [
-                x0,
-                [
-                    delta_e0,
-                    throttle0,
-                    wind_scale,
-                    w,
-                    EPS_OFF if eps is None else eps,
-                    a0,
-                    self.options.J_ref if J_ref is None else J_ref,
-                    self.options.acc_ref if acc_ref is None else acc_ref,
-                ],
-                np.asarray(design, dtype=float),
-                [acc_scale, float(out["gamma"]) if entry_gamma is None else entry_gamma],
-                pdyn[1:],
-            ]
+        params = LandingParams(
+            x0=tuple(x0),  # type: ignore[arg-type]
+            delta_e0=delta_e0,
+            throttle0=throttle0,
+            wind_scale=wind_scale,
+            objective=Objective.j_only() if objective is None else objective,
+            a0=self.objective.angle(design[0]),
+            J_ref=self.options.J_ref if J_ref is None else J_ref,
+            acc_ref=self.options.acc_ref if acc_ref is None else acc_ref,
+            design=design,
+            acc_scale=acc_scale,
+            entry_gamma=float(out["gamma"]) if entry_gamma is None else entry_gamma,
+            wind=dict(zip(self.dyn.wind_params, pdyn[1:], strict=True)),
         )
+        return self.pack(params)
+
+    def pack(self, params: LandingParams) -> np.ndarray:
+        """The NLP's parameter vector of ``params`` (its wind values in the order of the
+        dynamics' ``wind_params``)."""
+        return params.pack(self.dyn.wind_params)
+
+    def unpack(self, params: np.ndarray) -> LandingParams:
+        """The named parameters of the NLP's vector ``params``."""
+        return LandingParams.unpack(params, self.dyn.wind_params)
 
     @property
     def param_names(self) -> tuple[str, ...]:
@@ -527,10 +662,8 @@ class LandingOCP:
     def dynamics_params(self, params: np.ndarray) -> np.ndarray:
         """The dynamics' parameter vector ``[wind_scale, *wind_params]`` inside the NLP
         parameters ``params`` (for re-simulating and evaluating a solution)."""
-        p = np.asarray(params, dtype=float).ravel()
-        if p.size != len(self.param_names):
-            raise ValueError(f"params has {p.size} entries, expected {len(self.param_names)}")
-        return np.concatenate([[p[PARAM_NAMES.index("wind_scale")]], p[len(PARAM_NAMES) :]])
+        lp = self.unpack(params)
+        return self.dyn.param_vector(lp.wind_scale, **lp.wind)
 
     def default_guess(self, params: np.ndarray) -> Guess:
         """Straight flight along the initial velocity at the initial attitude and controls.
@@ -539,16 +672,15 @@ class LandingOCP:
         the reference line, where J's distance term is small, and bends it through the
         wind.  With a free final time the guess covers the distance at the initial speed.
         """
-        p = np.asarray(params, dtype=float)
-        x0 = p[:7]
-        de0, thr0 = p[7], p[8]
+        p = self.unpack(params)
+        x0, de0, thr0 = p.x0, p.delta_e0, p.throttle0
         opt = self.options
         if opt.horizon == "distance":
             tf = float(np.clip(opt.distance / max(x0[2], 1.0), *opt.duration_bounds))
         else:
             tf = opt.duration
         t = np.array([0.0, tf])
-        a0 = p[PARAM_NAMES.index("a0")]
+        a0 = p.a0
         V = float(np.hypot(x0[2], x0[3]))
         vx, vh = V * np.cos(a0), -V * np.sin(a0)
         xs = np.array(
@@ -561,8 +693,7 @@ class LandingOCP:
         us = np.zeros((2, 2))
         v = [1.0] + ([tf] if opt.horizon == "distance" else [])
         if opt.free_design:
-            d = p[[PARAM_NAMES.index(n) for n in DESIGN_PARAMS]]
-            v += list(np.clip(d, opt.design_lower, opt.design_upper))
+            v += list(np.clip(p.design, opt.design_lower, opt.design_upper))
         return Guess(t=t, x=xs, u=us, v=np.array(v))
 
     def solve(
@@ -586,7 +717,6 @@ class LandingOCP:
         if warm is None:
             return self.nlp.solve(params, self.default_guess(params))
         warm = self.epigraph_start(warm, params)
-        i_w = PARAM_NAMES.index("w")
-        if abs(params[i_w] - warm.params[i_w]) > 1e-12:
+        if abs(self.unpack(params).objective.w - self.unpack(warm.params).objective.w) > 1e-12:
             warm_start = False
         return self.nlp.solve(params, warm, warm_start=warm_start, max_iter=warm_max_iter)

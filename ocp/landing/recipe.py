@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ocp.landing.config import OCPConfig, ocp_config, with_aero_box
+from ocp.landing.objective import Objective
 from ocp.landing.problem import LandingOCP
 from ocp.landing.solution import LandingSolution, make_solution
 from ocp.model import atmosphere
@@ -128,8 +129,7 @@ class LandingSetup:
         self,
         design: tuple[float, float, float, float] | None = None,
         *,
-        weight: float | None = None,
-        eps: float | None = None,
+        objective: Objective | None = None,
         wind_scale: float = 1.0,
         acc_scale: float = 1.0,
         J_ref: float | None = None,
@@ -145,9 +145,9 @@ class LandingSetup:
             approach itself (state and elevator of the trim).  With the ``"paper"`` entry
             it is the initial state; with ``"trimmed"`` (default) the entry flight
             condition and the gate (:mod:`ocp.landing.problem`).
-        weight, eps
-            Weight of J against acc_max and the acceleration bound (m/s^2); ``None`` for
-            both: the configured objective mode (``[ocp] mode``).
+        objective
+            What to minimize (weight of J against acc_max, acceleration bound); ``None``:
+            the configured objective (``[ocp] mode``).
         wind_scale
             Wind multiplier (0 = still air).
         acc_scale
@@ -160,10 +160,7 @@ class LandingSetup:
             default the scenario's).
         """
         trim = self.flight.trim
-        if weight is None and eps is None:
-            weight, eps = self.config.weight_and_eps()
-        elif weight is None:
-            weight = 1.0
+        objective = self.config.objective if objective is None else objective
         opts = self.ocp.options
         if design is None:
             x0, de0 = trim.state, trim.delta_e
@@ -180,8 +177,7 @@ class LandingSetup:
             float(de0),
             trim.throttle,
             wind_scale=wind_scale,
-            w=float(weight),
-            eps=eps,
+            objective=objective,
             J_ref=opts.J_ref if J_ref is None else J_ref,
             acc_ref=opts.acc_ref if acc_ref is None else acc_ref,
             design=tuple(float(d) for d in design),  # type: ignore[arg-type]

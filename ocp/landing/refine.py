@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ocp.landing.problem import PARAM_NAMES, LandingOCP
+from ocp.landing.problem import LandingOCP
 from ocp.landing.solution import LandingSolution, control_history, make_solution, resimulate
 from ocp.model.simulate import Simulator
 from ocp.solver.nlp import Guess
@@ -55,7 +55,7 @@ class RefinedSolution:
 def local_errors(ocp: LandingOCP, sol: LandingSolution, sim: Simulator) -> np.ndarray:
     """Per-interval one-step error: max(|dh| / 1 m, |dV| / 0.1 m/s) at the interval end."""
     res = sol.result
-    ws = float(res.params[PARAM_NAMES.index("wind_scale")])
+    ws = ocp.unpack(res.params).wind_scale
     hist = control_history(res)
     t, X = res.t_nodes, res.x_nodes
     err = np.zeros(t.size - 1)

@@ -18,13 +18,13 @@ problem re-solved, warm, until it holds (:func:`solve_on_ruler`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import casadi as ca
 import numpy as np
 
 from ocp.landing.design import DESIGN_NAMES
-from ocp.landing.problem import DESIGN_PARAMS, EPS_OFF, PARAM_NAMES, WARM_MAX_ITER, LandingOCP
+from ocp.landing.problem import PARAM_NAMES, WARM_MAX_ITER, LandingOCP
 from ocp.landing.solution import LandingSolution, make_solution
 from ocp.model.dynamics import OUTPUT_NAMES
 from ocp.model.objectives import running_cost, terminal_cost
@@ -34,7 +34,6 @@ from ocp.solver.nlp import NLPResult
 __all__ = ["FineGrid", "Measurement", "RulerSolution", "solve_on_ruler", "design_of", "RULER_DT_S"]
 
 RULER_DT_S = 0.05  # s: the largest step of the ruler's grid
-_I = {n: i for i, n in enumerate(PARAM_NAMES)}
 
 
 @dataclass(frozen=True)
@@ -133,7 +132,7 @@ class FineGrid:
         n = t.size - 1
         X = self._run_fn(n)(result.x_nodes[0], ra.T, rb.T, np.diff(t)[None, :], result.params)
         X = np.column_stack([result.x_nodes[0], np.asarray(X)]).T
-        ws = float(result.params[_I["wind_scale"]])
+        ws = self.ocp.unpack(result.params).wind_scale
         _, out = self.ocp.dyn.evaluate(X[:, :7], X[:, 7:9], ws)
         Y = np.column_stack([out[k] for k in OUTPUT_NAMES])
         return Trajectory(t=t, states=X[:, :7], controls=X[:, 7:9], outputs=Y, label="ruler")
@@ -142,26 +141,24 @@ class FineGrid:
         """J and acc_max of ``sol``'s plan on the fine grid, against the OCP's."""
         res = sol.result
         traj = self.fly(res)
-        p = res.params
+        p = self.ocp.unpack(res.params)
         spec, opt = self.ocp.objective, self.ocp.options
         if opt.entry == "paper" and opt.free_design:
             de_ref = float(res.v[self.ocp.problem.static_names.index("delta_e0")])
         else:
-            de_ref = float(p[_I["delta_e0"]])
-        a0 = float(p[_I["a0"]])
-        L = running_cost(
-            traj["x"], traj["h"], traj["delta_e"], p[_I["x0"]], p[_I["h0"]], a0, de_ref, spec
-        )
+            de_ref = p.delta_e0
+        a0 = p.a0
+        L = running_cost(traj["x"], traj["h"], traj["delta_e"], p.x0[0], p.x0[1], a0, de_ref, spec)
         J = float(np.trapezoid(L, traj.t)) + float(
             terminal_cost(traj["vx"][-1], traj["vh"][-1], a0, spec)
         )
         acc = traj["acc"]
         k = int(np.argmax(acc))
-        eps = float(p[_I["eps"]])
-        if not bound_is_active(p):  # J only: no acceleration bound to exceed
+        eps = p.objective.eps
+        if not p.objective.bounds_acceleration:  # J only: no acceleration bound to exceed
             bound = np.inf
         else:
-            bound = eps if eps < EPS_OFF else float(sol.a_max)
+            bound = eps if eps is not None else float(sol.a_max)
         return Measurement(
             J=J,
             acc_max=float(acc[k]),
@@ -213,14 +210,8 @@ def design_of(ocp: LandingOCP, res: NLPResult) -> tuple[float, float, float, flo
         names = ocp.problem.static_names
         d = [res.v[names.index(n)] for n in DESIGN_NAMES]
     else:
-        d = [res.params[_I[n]] for n in DESIGN_PARAMS]
+        d = ocp.unpack(res.params).design
     return tuple(float(v) for v in d)  # type: ignore[return-value]
-
-
-def bound_is_active(params: np.ndarray) -> bool:
-    """Whether the solve has an acceleration bound to enforce: a finite ``eps`` or a
-    weight on acc_max (``w < 1``)."""
-    return bool(params[_I["eps"]] < EPS_OFF or params[_I["w"]] < 1.0)
 
 
 def solve_on_ruler(
@@ -250,9 +241,11 @@ def solve_on_ruler(
     sol = make_solution(ocp, res)
     m = ruler.measure(sol)
     first, its, rounds = m.bound_excess, sol.iterations + lost, 0
-    while sol.success and bound_is_active(p) and m.bound_excess > tol and rounds < max_rounds:
-        p = p.copy()
-        p[_I["acc_scale"]] = p[_I["acc_scale"]] / (1.0 + m.bound_excess)
+    lp = ocp.unpack(p)
+    active = lp.objective.bounds_acceleration
+    while sol.success and active and m.bound_excess > tol and rounds < max_rounds:
+        lp = replace(lp, acc_scale=lp.acc_scale / (1.0 + m.bound_excess))
+        p = ocp.pack(lp)
         res2 = ocp.solve(p, warm=sol.result)
         rounds += 1
         its += res2.iterations
