@@ -48,13 +48,13 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Self
 
 import casadi as ca
 import numpy as np
 
 from ocp.landing.config import ocp_config, with_aero_box
 from ocp.landing.objective import Objective
+from ocp.landing.params import ROBUST_PARAM_NAMES, RobustParams
 from ocp.landing.problem import LandingOptions
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import OUTPUT_NAMES, STATE_NAMES, LongitudinalDynamics
@@ -79,87 +79,9 @@ __all__ = [
     "robust_plan",
 ]
 
-#: NLP parameters of the robust plan: the common start (7 states, elevator rad, throttle),
-#: the weight of J, the reference angle a0 (rad, descending positive), J_ref, acc_ref.
-ROBUST_PARAM_NAMES = (
-    *(f"{n}0" for n in STATE_NAMES),
-    "delta_e0",
-    "throttle0",
-    "w",
-    "a0",
-    "J_ref",
-    "acc_ref",
-)
 _NS = len(STATE_NAMES)  # 7 flight states per scenario
 _A_MAX_HI = 50.0  # m/s^2: upper bound of the epigraph variable (as the landing OCP)
 _LAG = 0.5
-
-
-@dataclass(frozen=True)
-class RobustParams:
-    """The NLP parameters of the robust plan, by name (the landing OCP's names,
-    :class:`ocp.landing.problem.LandingParams`); :meth:`pack` and :meth:`unpack` are the
-    only places that know the vector's layout (:data:`ROBUST_PARAM_NAMES`).
-
-    Attributes
-    ----------
-    x0
-        The common start ``(x m, h m, vx m/s, vh m/s, theta rad, q rad/s, power -)``.
-    delta_e0, throttle0
-        The start's elevator (rad; J's elevator reference) and throttle (-).
-    w
-        Weight of J against acc_max, in [0, 1].
-    a0
-        Reference path angle of J, rad (descending positive).
-    J_ref, acc_ref
-        Normalizations of J (-) and acc_max (m/s^2).
-    """
-
-    x0: tuple[float, float, float, float, float, float, float]
-    delta_e0: float
-    throttle0: float
-    w: float
-    a0: float
-    J_ref: float
-    acc_ref: float
-
-    def __post_init__(self) -> None:
-        x0 = tuple(float(v) for v in np.asarray(self.x0, dtype=float).ravel())
-        if len(x0) != _NS:
-            raise ValueError(f"x0 has {len(x0)} entries, expected {_NS}")
-        if not 0.0 <= self.w <= 1.0:
-            raise ValueError(f"weight w = {self.w!r} outside [0, 1]")
-        object.__setattr__(self, "x0", x0)
-        for name in ("delta_e0", "throttle0", "w", "a0", "J_ref", "acc_ref"):
-            object.__setattr__(self, name, float(getattr(self, name)))
-
-    @property
-    def start(self) -> np.ndarray:
-        """``[7 states, delta_e, throttle]`` (9,)."""
-        return np.array([*self.x0, self.delta_e0, self.throttle0])
-
-    def pack(self) -> np.ndarray:
-        """The NLP's parameter vector (:data:`ROBUST_PARAM_NAMES`)."""
-        return np.array(
-            [*self.x0, self.delta_e0, self.throttle0, self.w, self.a0, self.J_ref, self.acc_ref]
-        )
-
-    @classmethod
-    def unpack(cls, params: np.ndarray) -> Self:
-        """The parameters in the NLP's vector ``params``."""
-        p = np.asarray(params, dtype=float).ravel()
-        if p.size != len(ROBUST_PARAM_NAMES):
-            raise ValueError(f"params has {p.size} entries, expected {len(ROBUST_PARAM_NAMES)}")
-        named = dict(zip(ROBUST_PARAM_NAMES, p, strict=True))
-        return cls(
-            x0=tuple(p[:_NS]),  # type: ignore[arg-type]
-            **{n: named[n] for n in ("delta_e0", "throttle0", "w", "a0", "J_ref", "acc_ref")},
-        )
-
-    @staticmethod
-    def symbols(p: ca.SX) -> dict[str, ca.SX]:
-        """The entries of a symbolic parameter vector ``p`` by name."""
-        return {n: p[i] for i, n in enumerate(ROBUST_PARAM_NAMES)}
 
 
 @dataclass(frozen=True)
