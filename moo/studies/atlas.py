@@ -31,12 +31,12 @@ from moo.atlas_tasks import (
     AtlasSpec,
     AtlasTask,
     failed_line,
-    parse_objective,
     solve_line,
 )
 from moo.jsonl_log import append_jsonl, end_on_newline, read_jsonl
 from moo.parallel import make_executor
 from ocp.config import ConfigError
+from ocp.landing.objective import Objective
 from ocp.landing.wind_grid import WindGrid, parse_grid
 from ocp.plots.atlas import plot_atlas
 from ocp.scenario import Scenario, scenario_from_dict
@@ -184,7 +184,7 @@ def run_atlas(
     else:
         if scenario is None or grid is None:
             raise ValueError("run_atlas: a new run needs a scenario and a grid")
-        parse_objective(objective)
+        Objective.parse(objective)  # a bad --objective fails before any solve or file
         wgrid = parse_grid(grid, scenario.wind())
         fixed = wgrid.slice_index(slice_at)  # a bad slice fails before any solve or file
         if out.exists() and (not out.is_dir() or any(out.iterdir())):
