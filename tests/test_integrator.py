@@ -16,6 +16,7 @@ from moo.tasks import EvalTask, ProblemSpec
 from ocp.landing.batch import BatchSimulator
 from ocp.landing.config import ocp_config
 from ocp.landing.design import design_box_from_config
+from ocp.landing.objective import Objective
 from ocp.landing.problem import PARAM_NAMES
 from ocp.landing.recipe import build_landing_ocp
 from ocp.landing.ruler import FineGrid
@@ -90,7 +91,9 @@ def test_spool_history_is_the_lag_solution(example_aircraft):
 @pytest.fixture(scope="module")
 def small():
     sc, dyn, trim, ocp = small_landing_ocp()
-    params = ocp.params(trim.state, trim.delta_e, trim.throttle, wind_scale=1.0, w=1.0)
+    params = ocp.params(
+        trim.state, trim.delta_e, trim.throttle, wind_scale=1.0, objective=Objective.j_only()
+    )
     sol = make_solution(ocp, ocp.solve(params))
     assert sol.success, sol.status
     return dyn, ocp, sol
@@ -162,7 +165,7 @@ def test_ga_design_and_ocp_plan_with_the_same_controls_measure_the_same(paper):
     ga = ev.evaluate_batch([EvalTask("d", 0, 0, np.array(design))], ruler=True)[0]
     assert ga.success, ga.status
     assert ev.landing(True).sim.dt == pytest.approx(RULER_STEP)
-    p = setup.params(design, weight=1.0)
+    p = setup.params(design, objective=Objective.j_only())
     solved = setup.ocp.solve(p)
     x0 = np.concatenate([p[:7], [design[3], tr.throttle]])
     assert p[_I["throttle0"]] == pytest.approx(tr.throttle)

@@ -5,7 +5,9 @@ position ``delta_e`` (rad) and the throttle command (-), whose *rates* are the O
 controls (2).  The controls are therefore continuous, rate limited and flyable, and the
 engine's spool lag sits between the throttle command and the thrust.
 
-Parameters of the NLP (changed between solves without rebuilding)::
+Parameters of the NLP (changed between solves without rebuilding; by name the fields of
+:class:`~ocp.landing.params.LandingParams`, which alone packs them into the NLP's
+vector and unpacks them)::
 
     x0[7]            initial flight state (entry "paper"); the entry point and the guess
                      (entry "trimmed")
@@ -13,7 +15,8 @@ Parameters of the NLP (changed between solves without rebuilding)::
                      reference and the guess ("trimmed")
     wind_scale       wind multiplier (0 = still air)
     w                weight of J against acc_max (1 = J only, 0 = acc_max only)
-    eps              epsilon-constraint bound on the acceleration, m/s^2 (large = off)
+    eps              epsilon-constraint bound on the acceleration, m/s^2 (large = off);
+                     w and eps are LandingParams.objective (ocp.landing.objective)
     a0               reference path angle of J, rad (descending positive)
     J_ref, acc_ref   normalizations of the weighted objective
     design_*[4]      the design (alpha0 rad, mach0 -, theta0 rad, delta_e0 rad); with
@@ -64,6 +67,8 @@ import numpy as np
 
 from ocp.config import tunable
 from ocp.landing.design import DESIGN_NAMES
+from ocp.landing.objective import EPS_OFF, Objective
+from ocp.landing.params import DESIGN_PARAMS, PARAM_NAMES, LandingParams
 from ocp.model import atmosphere
 from ocp.model.dynamics import OUTPUT_NAMES, STATE_NAMES, LongitudinalDynamics
 from ocp.model.objectives import ObjectiveSpec, running_cost, terminal_cost
@@ -71,29 +76,18 @@ from ocp.solver.collocation import HermiteSimpson, Transcription
 from ocp.solver.nlp import CollocationNLP, Guess, NLPResult, SolverOptions
 from ocp.solver.problem import Bounds, OptimalControlProblem
 
-__all__ = ["LandingOptions", "LandingOCP", "PARAM_NAMES", "AUG_STATE_NAMES", "DESIGN_PARAMS"]
+__all__ = [
+    "LandingOptions",
+    "LandingOCP",
+    "LandingParams",
+    "PARAM_NAMES",
+    "AUG_STATE_NAMES",
+    "DESIGN_PARAMS",
+    "EPS_OFF",
+]
 
 AUG_STATE_NAMES = (*STATE_NAMES, "delta_e", "throttle")
 RATE_NAMES = ("delta_e_rate", "throttle_rate")
-PARAM_NAMES = (
-    *(f"{n}0" for n in STATE_NAMES),
-    "delta_e0",
-    "throttle0",
-    "wind_scale",
-    "w",
-    "eps",
-    "a0",
-    "J_ref",
-    "acc_ref",
-    "design_alpha0",
-    "design_mach0",
-    "design_theta0",
-    "design_delta_e0",
-    "acc_scale",
-    "entry_gamma",
-)
-DESIGN_PARAMS = ("design_alpha0", "design_mach0", "design_theta0", "design_delta_e0")
-EPS_OFF = 1e3  # m/s^2: an epsilon this large never binds
 # IPOPT iterations after which a warm start is abandoned for a solve from the default
 # guess (the atlas's continuation, the Pareto evaluations' neighbour starts): converged
 # warm steps took 3-137 iterations on the atlas grid, the ones that lost their way ran to
@@ -240,8 +234,8 @@ class LandingOCP:
         acc_max (``w < 1``), with ``a_max`` raised to the largest acceleration of its points
         (over the new ``acc_scale``, within ``a_max``'s bounds), so that the start meets the
         epigraph; else ``result`` itself."""
-        i_w, i_k = PARAM_NAMES.index("w"), PARAM_NAMES.index("acc_scale")
-        if result.params[i_w] < 1.0 or params[i_w] >= 1.0:
+        old, new = self.unpack(result.params), self.unpack(params)
+        if old.objective.w < 1.0 or new.objective.w >= 1.0:
             return result
         pr = self.problem
         M = result.x_points.shape[0]
@@ -255,9 +249,9 @@ class LandingOCP:
             )
         )
         j = pr.path_names.index("acc <= a_max")
-        acc2 = c[j] + (result.params[i_k] * v[0]) ** 2
+        acc2 = c[j] + (old.acc_scale * v[0]) ** 2
         lo, hi = pr.v_bounds.lower[0], pr.v_bounds.upper[0]
-        a_max = float(np.clip(np.sqrt(max(float(np.max(acc2)), 0.0)) / params[i_k], lo, hi))
+        a_max = float(np.clip(np.sqrt(max(float(np.max(acc2)), 0.0)) / new.acc_scale, lo, hi))
         v_new = v.copy()
         v_new[0] = max(v[0], a_max)
         z = result.z.copy()
@@ -274,9 +268,10 @@ class LandingOCP:
         was flat but for the barrier: on the atlas's continuation lines 22 % fewer IPOPT
         iterations, cold solves about 20 instead of 40 (docs/design_decisions.md)."""
         rows = []
-        if params[PARAM_NAMES.index("w")] >= 1.0:
+        objective = self.unpack(params).objective
+        if objective.w >= 1.0:
             rows.append(self._epigraph_rows)
-        if params[PARAM_NAMES.index("eps")] >= EPS_OFF:
+        if objective.eps is None:
             rows.append(self._eps_rows)
         return np.concatenate(rows) if rows else np.zeros(0, int)
 
@@ -296,9 +291,8 @@ class LandingOCP:
             )
         xa = ca.SX.sym("xa", 9)
         r = ca.SX.sym("rates", 2)
-        names = self.param_names
-        p = ca.SX.sym("p", len(names))
-        P = {n: p[i] for i, n in enumerate(names)}
+        p = ca.SX.sym("p", len(self.param_names))
+        P = LandingParams.symbols(p, dyn.wind_params)
         pd = ca.vertcat(P["wind_scale"], *(P[n] for n in dyn.wind_params))  # the dynamics' p
         x, u = xa[:7], xa[7:9]
         f_aug = ca.vertcat(dyn.f(x, u, pd), r)
@@ -414,7 +408,7 @@ class LandingOCP:
             state_names=AUG_STATE_NAMES,
             control_names=RATE_NAMES,
             static_names=tuple(n_v_names),
-            param_names=names,
+            param_names=self.param_names,
             path_names=("alpha", "airspeed", "mach", "acc <= a_max", "acc <= eps"),
             boundary_names=tuple(b_names),
             interior_names=("gate alpha", "gate theta", "gate delta_e"),
@@ -464,8 +458,7 @@ class LandingOCP:
         delta_e0: float,
         throttle0: float,
         wind_scale: float = 1.0,
-        w: float = 1.0,
-        eps: float | None = None,
+        objective: Objective | None = None,
         J_ref: float | None = None,
         acc_ref: float | None = None,
         design: tuple[float, float, float, float] | None = None,
@@ -475,19 +468,15 @@ class LandingOCP:
     ) -> np.ndarray:
         """The NLP parameter vector for one solve (see the module docstring).
 
-        ``design`` is ``(alpha0 rad, mach0 -, theta0 rad, delta_e0 rad)``; ``None`` takes it
-        from ``x0`` and ``delta_e0`` (alpha, Mach and theta of the state).  ``acc_scale`` in
-        (0, 1] backs the acceleration bounds off.  ``entry_gamma`` (rad) is the path angle
-        of a trimmed entry; ``None``: the air-relative path angle of ``x0``.
-        ``wind_values``: values of the dynamics' ``wind_params`` (appended after
-        :data:`PARAM_NAMES`; default the wind model's own).
+        ``objective``: what to minimize (default J only).  ``design`` is ``(alpha0 rad,
+        mach0 -, theta0 rad, delta_e0 rad)``; ``None`` takes it from ``x0`` and
+        ``delta_e0`` (alpha, Mach and theta of the state).  ``acc_scale`` in (0, 1] backs
+        the acceleration bounds off.  ``entry_gamma`` (rad) is the path angle of a trimmed
+        entry; ``None``: the air-relative path angle of ``x0``.  ``wind_values``: values of
+        the dynamics' ``wind_params`` (default the wind model's own).  J's reference angle
+        ``a0`` comes from the OCP's definition of J (``ObjectiveSpec.angle``) and the
+        design's alpha0.
         """
-        if not 0.0 <= w <= 1.0:
-            raise ValueError(f"weight w = {w!r} outside [0, 1]")
-        if eps is not None and not eps > 0:
-            raise ValueError(f"eps = {eps!r} m/s^2 must be positive")
-        if not 0.0 < acc_scale <= 1.0:
-            raise ValueError(f"acc_scale = {acc_scale!r} outside (0, 1]")
         x0 = np.asarray(x0, dtype=float).ravel()
         if x0.size != 7:
             raise ValueError(f"x0 has {x0.size} entries, expected 7")
@@ -498,25 +487,30 @@ class LandingOCP:
         _, out = self.dyn.evaluate(x0, np.array([delta_e0, throttle0]), params=pdyn)
         if design is None:
             design = (float(out["alpha"]), float(out["mach"]), float(x0[4]), float(delta_e0))
-        a0 = self.objective.angle(design[0])
-        return np.concatenate(
-            [
-                x0,
-                [
-                    delta_e0,
-                    throttle0,
-                    wind_scale,
-                    w,
-                    EPS_OFF if eps is None else eps,
-                    a0,
-                    self.options.J_ref if J_ref is None else J_ref,
-                    self.options.acc_ref if acc_ref is None else acc_ref,
-                ],
-                np.asarray(design, dtype=float),
-                [acc_scale, float(out["gamma"]) if entry_gamma is None else entry_gamma],
-                pdyn[1:],
-            ]
+        params = LandingParams(
+            x0=tuple(x0),  # type: ignore[arg-type]
+            delta_e0=delta_e0,
+            throttle0=throttle0,
+            wind_scale=wind_scale,
+            objective=Objective.j_only() if objective is None else objective,
+            a0=self.objective.angle(design[0]),
+            J_ref=self.options.J_ref if J_ref is None else J_ref,
+            acc_ref=self.options.acc_ref if acc_ref is None else acc_ref,
+            design=design,
+            acc_scale=acc_scale,
+            entry_gamma=float(out["gamma"]) if entry_gamma is None else entry_gamma,
+            wind=dict(zip(self.dyn.wind_params, pdyn[1:], strict=True)),
         )
+        return self.pack(params)
+
+    def pack(self, params: LandingParams) -> np.ndarray:
+        """The NLP's parameter vector of ``params`` (its wind values in the order of the
+        dynamics' ``wind_params``)."""
+        return params.pack(self.dyn.wind_params)
+
+    def unpack(self, params: np.ndarray) -> LandingParams:
+        """The named parameters of the NLP's vector ``params``."""
+        return LandingParams.unpack(params, self.dyn.wind_params)
 
     @property
     def param_names(self) -> tuple[str, ...]:
@@ -527,10 +521,8 @@ class LandingOCP:
     def dynamics_params(self, params: np.ndarray) -> np.ndarray:
         """The dynamics' parameter vector ``[wind_scale, *wind_params]`` inside the NLP
         parameters ``params`` (for re-simulating and evaluating a solution)."""
-        p = np.asarray(params, dtype=float).ravel()
-        if p.size != len(self.param_names):
-            raise ValueError(f"params has {p.size} entries, expected {len(self.param_names)}")
-        return np.concatenate([[p[PARAM_NAMES.index("wind_scale")]], p[len(PARAM_NAMES) :]])
+        lp = self.unpack(params)
+        return self.dyn.param_vector(lp.wind_scale, **lp.wind)
 
     def default_guess(self, params: np.ndarray) -> Guess:
         """Straight flight along the initial velocity at the initial attitude and controls.
@@ -539,16 +531,15 @@ class LandingOCP:
         the reference line, where J's distance term is small, and bends it through the
         wind.  With a free final time the guess covers the distance at the initial speed.
         """
-        p = np.asarray(params, dtype=float)
-        x0 = p[:7]
-        de0, thr0 = p[7], p[8]
+        p = self.unpack(params)
+        x0, de0, thr0 = p.x0, p.delta_e0, p.throttle0
         opt = self.options
         if opt.horizon == "distance":
             tf = float(np.clip(opt.distance / max(x0[2], 1.0), *opt.duration_bounds))
         else:
             tf = opt.duration
         t = np.array([0.0, tf])
-        a0 = p[PARAM_NAMES.index("a0")]
+        a0 = p.a0
         V = float(np.hypot(x0[2], x0[3]))
         vx, vh = V * np.cos(a0), -V * np.sin(a0)
         xs = np.array(
@@ -561,8 +552,7 @@ class LandingOCP:
         us = np.zeros((2, 2))
         v = [1.0] + ([tf] if opt.horizon == "distance" else [])
         if opt.free_design:
-            d = p[[PARAM_NAMES.index(n) for n in DESIGN_PARAMS]]
-            v += list(np.clip(d, opt.design_lower, opt.design_upper))
+            v += list(np.clip(p.design, opt.design_lower, opt.design_upper))
         return Guess(t=t, x=xs, u=us, v=np.array(v))
 
     def solve(
@@ -586,7 +576,6 @@ class LandingOCP:
         if warm is None:
             return self.nlp.solve(params, self.default_guess(params))
         warm = self.epigraph_start(warm, params)
-        i_w = PARAM_NAMES.index("w")
-        if abs(params[i_w] - warm.params[i_w]) > 1e-12:
+        if abs(self.unpack(params).objective.w - self.unpack(warm.params).objective.w) > 1e-12:
             warm_start = False
         return self.nlp.solve(params, warm, warm_start=warm_start, max_iter=warm_max_iter)
