@@ -8,7 +8,8 @@ the last one solved (a warm solve that fails, or has not converged in ``WARM_MAX
 iterations, is retried once from the default guess), so a
 task's results never depend on which worker ran it or on what ran before.  Workers build
 the landing OCP with the gridded wind parameters as NLP parameters once per process
-(:func:`ocp.landing.recipe.build_landing_ocp` ``wind_params``) and keep it; tasks stream
+(:func:`ocp.landing.recipe.build_landing_ocp` ``wind_params``, :func:`moo.runtime.context`)
+and keep it; tasks stream
 through the executors of :mod:`moo.parallel` (no barrier between lines).  With
 ``AtlasSpec.boundary`` a line ends with the boundary NLP (:mod:`ocp.landing.boundary`):
 the largest feasible value of the first parameter at the line's other values, started
@@ -20,8 +21,6 @@ taken as monotone along the first parameter, which holds for a burst's strength)
 
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 import time
 from collections.abc import Mapping
@@ -30,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from moo.tasks import failure_reason
+from moo.runtime import Spec, context, unit_of_work
 from ocp.config import ConfigError, schema_of
 from ocp.landing.boundary import BoundaryNLP
 from ocp.landing.problem import WARM_MAX_ITER as LANDING_WARM_MAX_ITER
@@ -43,7 +42,6 @@ __all__ = [
     "AtlasPoint",
     "AtlasSpec",
     "AtlasTask",
-    "failed_line",
     "parse_objective",
     "solve_line",
 ]
@@ -70,8 +68,8 @@ def parse_objective(text: str) -> tuple[float, float | None]:
 
 
 @dataclass(frozen=True)
-class AtlasSpec:
-    """Everything a worker needs (picklable); ``key`` names it."""
+class AtlasSpec(Spec):
+    """Everything a worker needs (picklable; ``key`` covers every field)."""
 
     scenario_doc: Mapping[str, Any]
     scenario_source: str
@@ -83,23 +81,6 @@ class AtlasSpec:
     @property
     def names(self) -> tuple[str, ...]:
         return tuple(self.grid)
-
-    @property
-    def key(self) -> str:
-        blob = json.dumps(
-            [
-                self.scenario_doc,
-                self.scenario_source,
-                {k: list(v) for k, v in self.grid.items()},
-                list(self.grid),
-                self.objective,
-                self.boundary,
-                *([True] if self.stop_at_infeasible else []),  # older runs keep their key
-            ],
-            sort_keys=True,
-            default=str,
-        )
-        return hashlib.sha1(blob.encode()).hexdigest()[:16]
 
     def scenario(self) -> Scenario:
         return scenario_from_dict(self.scenario_doc, source=self.scenario_source)
@@ -118,6 +99,10 @@ class AtlasTask:
     @property
     def key(self) -> str:
         return f"line{self.line:05d}"
+
+    def failed(self, reason: str, time_s: float, extra: Mapping[str, Any]) -> AtlasLine:
+        """A line that could not be solved (an error, a lost worker), with its reason."""
+        return AtlasLine(self.key, self.line, reason or "failed", (), time_s, dict(extra))
 
 
 @dataclass(frozen=True)
@@ -202,12 +187,6 @@ class AtlasLine:
         )
 
 
-def failed_line(task: AtlasTask, status: str, time_s: float = 0.0, **extra: Any) -> AtlasLine:
-    """A line that could not be solved (an error, a lost worker), with its reason."""
-    reason = failure_reason(status) or "failed"
-    return AtlasLine(task.key, task.line, reason, (), time_s, dict(extra))
-
-
 # A warm step that has not converged in this many IPOPT iterations is abandoned for a
 # solve from the default guess: on the default scenario the converged warm steps took
 # 4-137 iterations, while one that lost the continuation ran to IPOPT's 1000 (58 s; the
@@ -217,41 +196,47 @@ WARM_MAX_ITER = LANDING_WARM_MAX_ITER
 # Status of a point left unsolved by ``AtlasSpec.stop_at_infeasible``.
 SKIPPED = "Skipped_Beyond_Infeasible"
 
-_SETUPS: dict[str, LandingSetup] = {}
-_BOUNDARIES: dict[str, BoundaryNLP] = {}
+
+class AtlasContext:
+    """Per process and spec: the landing OCP with the gridded wind parameters, and (built
+    on first use) the boundary NLP of the first gridded parameter."""
+
+    def __init__(self, spec: AtlasSpec) -> None:
+        self.spec = spec
+        self.setup = build_landing_ocp(spec.scenario(), wind_params=spec.names)
+        self._boundary: BoundaryNLP | None = None
+
+    def boundary(self) -> BoundaryNLP:
+        """The boundary NLP; bounds the wind model's range of the key, scale the largest
+        grid value (at least 1)."""
+        if self._boundary is None:
+            spec, setup = self.spec, self.setup
+            name = spec.names[0]
+            key = schema_of(type(setup.flight.wind))[name]
+            lo, hi = key.si_bounds()
+            axis = np.asarray(spec.grid[name], float)
+            lo = float(axis.min() - 10.0 * max(1.0, np.ptp(axis))) if lo is None else lo
+            hi = float(axis.max() + 10.0 * max(1.0, np.ptp(axis))) if hi is None else hi
+            scale = max(1.0, float(np.max(np.abs(axis))))
+            self._boundary = BoundaryNLP(setup.ocp, name, (lo, hi), scale)
+        return self._boundary
 
 
 def atlas_setup(spec: AtlasSpec) -> LandingSetup:
     """The landing OCP with the gridded wind parameters, built once per process."""
-    setup = _SETUPS.get(spec.key)
-    if setup is None:
-        _SETUPS.clear()
-        setup = _SETUPS[spec.key] = build_landing_ocp(spec.scenario(), wind_params=spec.names)
-    return setup
+    return context(spec, AtlasContext).setup
 
 
-def atlas_boundary(spec: AtlasSpec, setup: LandingSetup) -> BoundaryNLP:
-    """The boundary NLP of the first gridded parameter, built once per process; bounds
-    the wind model's range of the key, scale the largest grid value (at least 1)."""
-    nlp = _BOUNDARIES.get(spec.key)
-    if nlp is None:
-        _BOUNDARIES.clear()
-        name = spec.names[0]
-        key = schema_of(type(setup.flight.wind))[name]
-        lo, hi = key.si_bounds()
-        axis = np.asarray(spec.grid[name], float)
-        lo = float(axis.min() - 10.0 * max(1.0, np.ptp(axis))) if lo is None else lo
-        hi = float(axis.max() + 10.0 * max(1.0, np.ptp(axis))) if hi is None else hi
-        scale = max(1.0, float(np.max(np.abs(axis))))
-        nlp = _BOUNDARIES[spec.key] = BoundaryNLP(setup.ocp, name, (lo, hi), scale)
-    return nlp
+def atlas_boundary(spec: AtlasSpec) -> BoundaryNLP:
+    """The boundary NLP of the first gridded parameter, built once per process."""
+    return context(spec, AtlasContext).boundary()
 
 
 def _line_boundary(spec: AtlasSpec, setup: LandingSetup, strongest: Any) -> dict[str, Any]:
     """The boundary NLP from the line's strongest feasible point, started from its
     continued solution and from its solution from the default guess (the landing OCP
     has local optima; each start ends at a local maximum): the larger maximum."""
-    nlp = atlas_boundary(spec, setup)
+    nlp = atlas_boundary(spec)
     starts = [strongest]
     cold = setup.ocp.solve(strongest.params)
     if cold.success:
@@ -292,41 +277,40 @@ def _point(setup: LandingSetup, index, values, res, warm: bool) -> AtlasPoint:  
     )
 
 
+@unit_of_work
 def solve_line(spec: AtlasSpec, task: AtlasTask) -> AtlasLine:
-    """Solve a line's points in order with warm continuation (the task function)."""
+    """Solve a line's points in order with warm continuation (the task function); errors
+    become a failed line."""
     t0 = time.perf_counter()
-    try:
-        setup = atlas_setup(spec)
-        w, eps = parse_objective(spec.objective)
-        points, prev, stop = [], None, None
-        for index in task.indices:
-            values = spec.values(index)
-            if stop is not None:  # beyond the line's first point without an approach
-                points.append(AtlasPoint(index, values, False, stop))
-                continue
-            p = setup.params(weight=w, eps=eps, wind_values=values)
-            warm = prev is not None
-            if warm:
-                res = setup.ocp.solve(p, prev, warm_max_iter=WARM_MAX_ITER)
-            else:
-                res = setup.ocp.solve(p)
-            spent = (0, 0.0)
-            if warm and not res.success:  # continuation lost: once more from the guess
-                spent = (res.iterations, res.solve_s)
-                res, warm = setup.ocp.solve(p), False
-            point = _point(setup, index, values, res, warm)  # its cost: both attempts
-            it, s = point.iterations + spent[0], point.solve_s + spent[1]
-            points.append(replace(point, iterations=it, solve_s=s))
-            if spec.stop_at_infeasible and not res.success:
-                name = spec.names[0]
-                stop = f"{SKIPPED} ({name} = {values[name]:g}: {res.status})"
-            if res.success:
-                prev = res
-        bnd = None
-        if spec.boundary and prev is not None:
-            bnd = _line_boundary(spec, setup, prev)
-        return AtlasLine(
-            task.key, task.line, "ok", tuple(points), time.perf_counter() - t0, boundary=bnd
-        )
-    except Exception as exc:  # noqa: BLE001 - a line that cannot be solved is a result
-        return failed_line(task, f"error: {type(exc).__name__}: {exc}", time.perf_counter() - t0)
+    setup = atlas_setup(spec)
+    w, eps = parse_objective(spec.objective)
+    points, prev, stop = [], None, None
+    for index in task.indices:
+        values = spec.values(index)
+        if stop is not None:  # beyond the line's first point without an approach
+            points.append(AtlasPoint(index, values, False, stop))
+            continue
+        p = setup.params(weight=w, eps=eps, wind_values=values)
+        warm = prev is not None
+        if warm:
+            res = setup.ocp.solve(p, prev, warm_max_iter=WARM_MAX_ITER)
+        else:
+            res = setup.ocp.solve(p)
+        spent = (0, 0.0)
+        if warm and not res.success:  # continuation lost: once more from the guess
+            spent = (res.iterations, res.solve_s)
+            res, warm = setup.ocp.solve(p), False
+        point = _point(setup, index, values, res, warm)  # its cost: both attempts
+        it, s = point.iterations + spent[0], point.solve_s + spent[1]
+        points.append(replace(point, iterations=it, solve_s=s))
+        if spec.stop_at_infeasible and not res.success:
+            name = spec.names[0]
+            stop = f"{SKIPPED} ({name} = {values[name]:g}: {res.status})"
+        if res.success:
+            prev = res
+    bnd = None
+    if spec.boundary and prev is not None:
+        bnd = _line_boundary(spec, setup, prev)
+    return AtlasLine(
+        task.key, task.line, "ok", tuple(points), time.perf_counter() - t0, boundary=bnd
+    )

@@ -5,24 +5,23 @@ function :func:`fly_task`, and the per-method statistics of the records.
 
 Workers rebuild the draw from ``(seed, index)`` (:func:`ocp.guidance.draws.microburst_draw`,
 its own generator), build the aircraft, the trimmed start and (for ``nmpc``) the NLP
-once per process, and return a :class:`FlightRecord`; a flight that raises is recorded
-as failed with the reason (:func:`failed_flight`, also what the executors record for a
-lost worker).  Results never depend on which worker flew what.
+once per process (:func:`moo.runtime.context`), and return a :class:`FlightRecord`; a
+flight that raises is recorded as failed with the reason (:meth:`FlightTask.failed`
+through :func:`moo.runtime.failed_result`, also what the executors record for a lost
+worker).  Results never depend on which worker flew what.
 """
 
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 import time
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
 
-from moo.tasks import failure_reason
+from moo.runtime import Spec, context, unit_of_work
 from ocp.config import ConfigError
 from ocp.guidance.draws import MicroburstDraw, MicroburstPrior, microburst_draw
 from ocp.guidance.flight import (
@@ -48,7 +47,6 @@ __all__ = [
     "FlightTask",
     "GuidanceSpec",
     "PlanArrays",
-    "failed_flight",
     "flight_key",
     "fly_task",
     "parse_methods",
@@ -108,16 +106,11 @@ class PlanArrays:
     def trajectory(self) -> Trajectory:
         return Trajectory(self.t, self.states, self.controls, self.outputs, self.label)
 
-    def digest(self) -> str:
-        h = hashlib.sha1()
-        for a in (self.t, self.states, self.controls):
-            h.update(np.ascontiguousarray(a, float).tobytes())
-        return h.hexdigest()[:16]
-
 
 @dataclass(frozen=True)
-class GuidanceSpec:
-    """What a worker needs to fly any task of a run (picklable; ``key`` names it)."""
+class GuidanceSpec(Spec):
+    """What a worker needs to fly any task of a run (picklable; ``key`` covers every
+    field, the plans' arrays included)."""
 
     scenario_doc: Mapping[str, Any]
     scenario_source: str
@@ -126,23 +119,6 @@ class GuidanceSpec:
     nmpc: NMPCSettings = field(default_factory=NMPCSettings)
     plans: Mapping[str, PlanArrays] = field(default_factory=dict)
     margin_s: float = 15.0
-
-    @property
-    def key(self) -> str:
-        blob = json.dumps(
-            [
-                self.scenario_doc,
-                self.scenario_source,
-                self.seed,
-                asdict(self.prior),
-                asdict(self.nmpc),
-                {k: v.digest() for k, v in sorted(self.plans.items())},
-                self.margin_s,
-            ],
-            sort_keys=True,
-            default=str,
-        )
-        return hashlib.sha1(blob.encode()).hexdigest()[:16]
 
     def scenario(self) -> Scenario:
         return scenario_from_dict(self.scenario_doc, source=self.scenario_source)
@@ -158,6 +134,10 @@ class FlightTask:
     @property
     def key(self) -> str:
         return flight_key(self.draw, self.method)
+
+    def failed(self, reason: str, time_s: float, extra: Mapping[str, Any]) -> FlightRecord:
+        """A flight that could not be flown, with its reason (``extra`` is not kept)."""
+        return FlightRecord(self.key, self.draw, self.method, reason or "failed", time_s=time_s)
 
 
 def flight_key(draw: int, method: str) -> str:
@@ -228,12 +208,6 @@ def _finite_or_none(v: Any) -> Any:
     return v
 
 
-def failed_flight(task: FlightTask, status: str, time_s: float = 0.0, **extra: Any) -> FlightRecord:
-    """A flight that could not be flown, with its reason (first line, 200 characters)."""
-    reason = failure_reason(status)
-    return FlightRecord(task.key, task.draw, task.method, reason or "failed", time_s=time_s)
-
-
 # ---------------------------------------------------------------------------- the worker
 class FlightContext:
     """Per process and spec: the scenario's aircraft, the trimmed start, the plans and
@@ -273,15 +247,9 @@ class FlightContext:
         raise ValueError(f"unknown method {method!r}; allowed {', '.join(METHODS)}")
 
 
-_CONTEXTS: dict[str, FlightContext] = {}
-
-
 def flight_context(spec: GuidanceSpec) -> FlightContext:
-    ctx = _CONTEXTS.get(spec.key)
-    if ctx is None:
-        _CONTEXTS.clear()  # one run at a time per process
-        ctx = _CONTEXTS[spec.key] = FlightContext(spec)
-    return ctx
+    """The flight context of ``spec`` for this process, built on first use only."""
+    return context(spec, FlightContext)
 
 
 def record_of(task: FlightTask, flight: Flight, ctx: FlightContext, time_s: float) -> FlightRecord:
@@ -325,16 +293,14 @@ def record_of(task: FlightTask, flight: Flight, ctx: FlightContext, time_s: floa
     )
 
 
+@unit_of_work
 def fly_task(spec: GuidanceSpec, task: FlightTask) -> FlightRecord:
     """Fly one task (the executors' task function); errors become failed records."""
     t0 = time.perf_counter()
-    try:
-        ctx = flight_context(spec)
-        wind = ctx.draw(task.draw).wind()
-        flight = ctx.fly(task.method, wind)
-        return record_of(task, flight, ctx, time.perf_counter() - t0)
-    except Exception as exc:  # noqa: BLE001 - a flight that cannot be flown is a result
-        return failed_flight(task, f"error: {type(exc).__name__}: {exc}", time.perf_counter() - t0)
+    ctx = flight_context(spec)
+    wind = ctx.draw(task.draw).wind()
+    flight = ctx.fly(task.method, wind)
+    return record_of(task, flight, ctx, time.perf_counter() - t0)
 
 
 # ---------------------------------------------------------------------------- statistics

@@ -1,9 +1,11 @@
 """Where evaluations run: in this process, a local process pool, or a Dask cluster.
 
-Every executor runs :func:`moo.evaluators.run_task` and yields results *as they complete*
-(the study stores each one at once).  Workers build the evaluator (the NLP, about 1-3 s)
-on their first task and keep it for the rest of the run (``moo.evaluators.get_evaluator``
-caches it per process), never per individual.
+Every executor runs a task function ``fn(spec, task)`` of the runtime (:mod:`moo.runtime`:
+an evaluation, a guided flight, an atlas line) and yields the records *as they complete*
+(the study stores each one at once).  Workers build their context (the NLP, about 1-3 s)
+on their first task and keep it for the rest of the run (:func:`moo.runtime.context`
+caches it per process), never per task.  A task that cannot run is recorded by
+:func:`moo.runtime.failed_result`.
 
 - ``workers == 1`` and no scheduler: :class:`SerialExecutor`, in this process.
 - ``workers > 1``: :class:`PoolExecutor`, ``concurrent.futures.ProcessPoolExecutor`` with
@@ -25,39 +27,23 @@ import signal
 import threading
 import time
 from collections import Counter, deque
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Protocol
 
-from moo.evaluators import run_task
-from moo.tasks import EvalResult, EvalTask, ProblemSpec, failed_result
+from moo.runtime import Record, Spec, Task, TaskFunction, failed_result
 
 __all__ = ["Executor", "SerialExecutor", "PoolExecutor", "DaskExecutor", "make_executor"]
 
 
-#: What the executors run for a task (default :func:`moo.evaluators.run_task`).  Any
-#: picklable ``fn(spec, task)`` serves (e.g. a guided flight of
-#: :mod:`moo.studies.guidance`) when ``task`` has a ``key`` and ``fail`` makes its
-#: failed result.
-TaskFunction = Callable[[ProblemSpec, EvalTask], EvalResult]
-#: How an executor records a task it could not run: ``fail(task, reason, **extra)``
-#: (default :func:`moo.tasks.failed_result`).
-FailFunction = Callable[..., EvalResult]
-
-
 class Executor(Protocol):
-    """Runs tasks and yields their results in completion order."""
+    """Runs ``fn(spec, task)`` for each task and yields the records in completion order
+    (a task that cannot run: its :func:`~moo.runtime.failed_result`)."""
 
     n_workers: int
 
-    def run(
-        self,
-        spec: ProblemSpec,
-        tasks: Iterable[EvalTask],
-        fn: TaskFunction = ...,
-        fail: FailFunction = ...,
-    ) -> Iterator[EvalResult]: ...
+    def run(self, spec: Spec, tasks: Iterable[Task], fn: TaskFunction) -> Iterator[Record]: ...
 
     def close(self) -> None: ...
 
@@ -72,13 +58,7 @@ class SerialExecutor:
 
     n_workers = 1
 
-    def run(
-        self,
-        spec: ProblemSpec,
-        tasks: Iterable[EvalTask],
-        fn: TaskFunction = run_task,
-        fail: FailFunction = failed_result,
-    ) -> Iterator[EvalResult]:
+    def run(self, spec: Spec, tasks: Iterable[Task], fn: TaskFunction) -> Iterator[Record]:
         interrupted = []
 
         def handler(signum, frame):  # noqa: ANN001
@@ -187,7 +167,7 @@ class PoolExecutor:
             self._workers = set()
         return self._pool
 
-    def _submit(self, spec: ProblemSpec, task: EvalTask, fn: TaskFunction) -> Future:
+    def _submit(self, spec: Spec, task: Task, fn: TaskFunction) -> Future:
         pool = self._get_pool()
         fut = pool.submit(fn, spec, task)
         # Remember the worker processes: a broken pool forgets them, and their exit codes
@@ -200,17 +180,11 @@ class PoolExecutor:
             self._pool.shutdown(wait=False, cancel_futures=True)
             self._pool = None
 
-    def run(
-        self,
-        spec: ProblemSpec,
-        tasks: Iterable[EvalTask],
-        fn: TaskFunction = run_task,
-        fail: FailFunction = failed_result,
-    ) -> Iterator[EvalResult]:
+    def run(self, spec: Spec, tasks: Iterable[Task], fn: TaskFunction) -> Iterator[Record]:
         fresh = deque(tasks)
-        suspects: deque[EvalTask] = deque()
+        suspects: deque[Task] = deque()
         attempts: Counter[str] = Counter()
-        inflight: dict[Future, EvalTask] = {}
+        inflight: dict[Future, Task] = {}
         try:
             while fresh or suspects or inflight:
                 if suspects:  # isolate: a suspect runs alone
@@ -230,7 +204,7 @@ class PoolExecutor:
                         broken = True
                         continue
                     except Exception as exc:  # noqa: BLE001 - e.g. an unpicklable result
-                        res = fail(inflight[f], f"error: {type(exc).__name__}: {exc}")
+                        res = failed_result(inflight[f], f"error: {type(exc).__name__}: {exc}")
                     inflight.pop(f)
                     yield res
                 if broken:
@@ -241,7 +215,7 @@ class PoolExecutor:
                     for t in inflight.values():
                         attempts[t.key] += 1
                         if alone and attempts[t.key] >= self.max_attempts:
-                            yield fail(
+                            yield failed_result(
                                 t, f"{reason}; {attempts[t.key]} attempts", crashes=attempts[t.key]
                             )
                         else:
@@ -285,13 +259,7 @@ class DaskExecutor:
         info = self.client.scheduler_info()
         self.n_workers = max(1, len(info.get("workers", {})))
 
-    def run(
-        self,
-        spec: ProblemSpec,
-        tasks: Iterable[EvalTask],
-        fn: TaskFunction = run_task,
-        fail: FailFunction = failed_result,
-    ) -> Iterator[EvalResult]:
+    def run(self, spec: Spec, tasks: Iterable[Task], fn: TaskFunction) -> Iterator[Record]:
         from distributed import as_completed
         from distributed.scheduler import KilledWorker
 
@@ -299,7 +267,7 @@ class DaskExecutor:
         if not tasks:
             return
         futs = {self.client.submit(fn, spec, t, pure=False): t for t in tasks}
-        suspects: list[EvalTask] = []
+        suspects: list[Task] = []
         try:
             for f in as_completed(list(futs)):
                 try:
@@ -307,16 +275,16 @@ class DaskExecutor:
                 except KilledWorker:
                     suspects.append(futs[f])
                 except Exception as exc:  # noqa: BLE001 - recorded, not fatal
-                    yield fail(futs[f], f"error: {type(exc).__name__}: {exc}")
+                    yield failed_result(futs[f], f"error: {type(exc).__name__}: {exc}")
             for t in suspects:  # alone, one after another
                 f = self.client.submit(fn, spec, t, pure=False)
                 futs[f] = t
                 try:
                     yield f.result()
                 except KilledWorker as exc:
-                    yield fail(t, f"worker lost twice: {exc}")
+                    yield failed_result(t, f"worker lost twice: {exc}")
                 except Exception as exc:  # noqa: BLE001 - recorded, not fatal
-                    yield fail(t, f"error: {type(exc).__name__}: {exc}")
+                    yield failed_result(t, f"error: {type(exc).__name__}: {exc}")
         finally:
             self.client.cancel([f for f in futs if not f.done()])
 

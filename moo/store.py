@@ -18,7 +18,12 @@ process loses at most the evaluations that were still running.
 A folder is checked, without writing anything, before it is opened (:meth:`RunStore.check`:
 a JSON ``settings.json``, an SQLite file with the run tables) or a new run starts in it
 (:meth:`RunStore.check_new`: no run, no other run's files), so a foreign or corrupted
-folder is refused in one line (:class:`StoreError`) and left as it was.
+folder is refused in one line (:class:`StoreError`) and left as it was.  A report opens
+a run read-only (:meth:`RunStore.open` ``read_only``): it writes nothing, so the run's
+wall time does not grow by the time spent reading it.
+
+:class:`RunStore` is the runtime's store (:class:`moo.runtime.Store`) of the
+multiobjective study; nothing outside it touches its database connection.
 """
 
 from __future__ import annotations
@@ -190,12 +195,14 @@ class EvalRecord:
 class RunStore:
     """A run folder with its SQLite database of evaluations.
 
-    Use :meth:`create` for a new run and :meth:`open` for an existing one.
+    Use :meth:`create` for a new run and :meth:`open` for an existing one (``read_only``
+    for a report: no writes, and closing saves no wall time).
     """
 
-    def __init__(self, folder: Path) -> None:
+    def __init__(self, folder: Path, read_only: bool = False) -> None:
         self.folder = Path(folder)
         self.db_path = self.folder / "evaluations.sqlite"
+        self.read_only = bool(read_only)
         existed = self.db_path.exists()
         self._con = sqlite3.connect(self.db_path, timeout=30.0)
         if existed:  # a run database, checked before anything is written to it
@@ -204,10 +211,11 @@ class RunStore:
             except StoreError:
                 self._con.close()
                 raise
-        self._con.execute("PRAGMA journal_mode=WAL")
-        self._con.execute("PRAGMA synchronous=NORMAL")
-        self._con.executescript(_SCHEMA)
-        self._con.commit()
+        if not self.read_only:
+            self._con.execute("PRAGMA journal_mode=WAL")
+            self._con.execute("PRAGMA synchronous=NORMAL")
+            self._con.executescript(_SCHEMA)
+            self._con.commit()
         self._session_start = time.perf_counter()
         # The wall time of earlier sessions: saved when a session closes; a killed one
         # saved nothing, but its evaluations carry the run wall time they finished at.
@@ -291,10 +299,11 @@ class RunStore:
         return settings
 
     @classmethod
-    def open(cls, folder: str | Path) -> RunStore:
-        """Open an existing run folder (checked first: :meth:`check`)."""
+    def open(cls, folder: str | Path, read_only: bool = False) -> RunStore:
+        """Open an existing run folder (checked first: :meth:`check`); ``read_only``:
+        to read it only (writes raise :class:`StoreError`, closing saves nothing)."""
         cls.check(folder)
-        return cls(Path(folder))
+        return cls(Path(folder), read_only=read_only)
 
     @property
     def settings(self) -> dict[str, Any]:
@@ -302,9 +311,14 @@ class RunStore:
         return json.loads((self.folder / "settings.json").read_text())
 
     def close(self) -> None:
-        """Save the accumulated wall time and close the database."""
-        self.set_meta("wall_s", repr(self.wall_s()))
+        """Save the accumulated wall time (unless read-only) and close the database."""
+        if not self.read_only:
+            self.set_meta("wall_s", repr(self.wall_s()))
         self._con.close()
+
+    def _writable(self) -> None:
+        if self.read_only:
+            raise StoreError(f"{self.folder}: opened read-only")
 
     def __enter__(self) -> RunStore:
         return self
@@ -318,6 +332,7 @@ class RunStore:
         return default if row is None else row[0]
 
     def set_meta(self, name: str, value: str) -> None:
+        self._writable()
         self._con.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)", (name, value))
         self._con.commit()
 
@@ -337,6 +352,7 @@ class RunStore:
     def put(self, rec: EvalRecord, commit: bool = True) -> EvalRecord:
         """Insert a finished evaluation (committed at once unless ``commit`` is false: then
         by the next :meth:`commit`); returns it with ``wall_at`` set."""
+        self._writable()
         wall_at = self.wall_s()
         self._con.execute(
             "INSERT INTO evaluations VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
@@ -377,6 +393,7 @@ class RunStore:
     ) -> None:
         """Replace the objectives, feasibility, status and facts of the finished evaluation
         ``key`` (a re-measurement; its design, times and warm start stay)."""
+        self._writable()
         self._con.execute(
             "UPDATE evaluations SET J = ?, acc_max = ?, success = ?, status = ?, extra = ? "
             "WHERE key = ?",

@@ -4,8 +4,6 @@
 
 from __future__ import annotations
 
-import hashlib
-import json
 import os
 import threading
 import time
@@ -15,6 +13,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from moo.runtime import Spec, failed_result, failure_reason
 from ocp.landing.design import DESIGN_NAMES, DesignBox
 from ocp.landing.knots import KnotControls
 from ocp.landing.recipe import flight_setup
@@ -41,8 +40,9 @@ BATCH_KINDS = ("fixed-control", "ga-control")
 
 
 @dataclass(frozen=True)
-class ProblemSpec:
-    """Everything a worker needs to build an evaluator (picklable, hashable by ``key``).
+class ProblemSpec(Spec):
+    """Everything a worker needs to build an evaluator (picklable; ``key`` covers every
+    field).
 
     Attributes
     ----------
@@ -144,28 +144,6 @@ class ProblemSpec:
             return np.concatenate([self._box_part(hi), self._knots().upper])
         return np.append(hi, self.fifth_bounds[1])
 
-    @property
-    def key(self) -> str:
-        """Digest identifying the evaluator (the per-process cache key)."""
-        blob = json.dumps(
-            [
-                self.kind,
-                self.scenario_doc,
-                self.scenario_source,
-                list(self.box.lower),
-                list(self.box.upper),
-                list(self.w_bounds),
-                self.wind_scale,
-                self.fifth,
-                self.ga_knots,
-                self.ga_encoding,
-                self.ga_dt_s,
-            ],
-            sort_keys=True,
-            default=str,
-        )
-        return hashlib.sha1(blob.encode()).hexdigest()[:16]
-
     def scenario(self) -> Scenario:
         return scenario_from_dict(self.scenario_doc, source=self.scenario_source)
 
@@ -189,6 +167,24 @@ class EvalTask:
     J_ref: float | None = None
     acc_ref: float | None = None
 
+    def failed(self, reason: str, time_s: float, extra: Mapping[str, Any]) -> EvalResult:
+        """The failed evaluation of this task (:func:`moo.runtime.failed_result`): no
+        objectives, the worker's pid among the facts; pymoo sees an infeasible design."""
+        return EvalResult(
+            self.key,
+            self.generation,
+            self.index,
+            np.asarray(self.x, float),
+            np.nan,
+            np.nan,
+            reason,
+            False,
+            0,
+            time_s,
+            self.warm_key,
+            {"pid": os.getpid(), **extra},
+        )
+
 
 @dataclass(frozen=True)
 class EvalResult:
@@ -208,6 +204,11 @@ class EvalResult:
     extra: dict[str, Any] = field(default_factory=dict)
     warm: bytes | None = None
 
+    @property
+    def ok(self) -> bool:
+        """Whether the evaluation counts as feasible (the runtime's record protocol)."""
+        return self.success
+
 
 def chained_task(
     key: str,
@@ -224,32 +225,6 @@ def chained_task(
     warm_key = prev.key if prev is not None and prev.success else None
     warm = store.warm_data(warm_key) if warm_key else None
     return EvalTask(key, generation, index, np.asarray(x, float), warm_key, warm, **overrides)
-
-
-def failure_reason(status: str) -> str:
-    """The stored reason of a failed task: the first line of ``status``, at most 200
-    characters."""
-    return (status.splitlines() or [""])[0][:200]
-
-
-def failed_result(task: EvalTask, status: str, time_s: float = 0.0, **extra: Any) -> EvalResult:
-    """A failed evaluation of ``task`` with its reason ``status`` (at most 200 characters,
-    first line); the study stores it and the optimizer sees an infeasible design."""
-    reason = failure_reason(status)
-    return EvalResult(
-        task.key,
-        task.generation,
-        task.index,
-        np.asarray(task.x, float),
-        np.nan,
-        np.nan,
-        reason,
-        False,
-        0,
-        float(time_s),
-        task.warm_key,
-        {"pid": os.getpid(), **extra},
-    )
 
 
 def constraint_violation(success: bool, extra: Mapping[str, Any] | None) -> float:

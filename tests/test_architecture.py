@@ -39,7 +39,11 @@ ALLOWED: dict[str, set[str]] = {
     "ocp.plots": {"ocp.model"},
     "ocp.validate": {"ocp.config", "ocp.model", "ocp.jsbsim", "ocp.landing", "ocp.scenario"},
     "ocp.examples": {"ocp.model", "ocp.solver"},
-    "moo": {"ocp", "surrogate"},
+    # The work-unit runtime and its executors know no study, evaluator or model.
+    "moo.jsonl_log": set(),
+    "moo.runtime": {"moo.jsonl_log"},
+    "moo.parallel": {"moo.runtime"},
+    "moo": {"ocp", "surrogate", "moo.runtime", "moo.parallel", "moo.jsonl_log"},
 }
 # The package entry points re-export names of their rooms.
 ENTRY_POINTS = {"ocp": {"ocp"}, "surrogate": {"surrogate"}, "moo": {"moo"}}
@@ -196,3 +200,7 @@ def test_rules_catch_a_violation(tmp_path: Path) -> None:
     assert not _allowed("ocp.landing.recipe", "moo.problems")
     assert _allowed("ocp.landing.recipe", "ocp.model.trim")
     assert _allowed("moo.cli.app", "moo.studies.solve")
+    assert not _allowed("moo.parallel", "moo.evaluators")
+    assert not _allowed("moo.runtime.spec", "ocp.config")
+    assert not _allowed("moo.runtime.store", "moo.store")
+    assert _allowed("moo.studies.atlas", "moo.runtime.store")

@@ -107,13 +107,12 @@ def test_a_flight_that_cannot_be_flown_is_a_recorded_result(spec) -> None:
 def test_a_lost_worker_is_recorded_and_the_others_fly(spec) -> None:
     from fault_tasks import faulty_flight
 
-    from moo.guidance_flights import failed_flight
     from moo.parallel import PoolExecutor
 
     ex = PoolExecutor(2)
     try:
         tasks = [FlightTask(0, "exit"), FlightTask(1, "no-reaction")]
-        out = {r.key: r for r in ex.run(spec, tasks, faulty_flight, failed_flight)}
+        out = {r.key: r for r in ex.run(spec, tasks, faulty_flight)}
     finally:
         ex.close()
     assert out["00000/exit"].status.startswith("worker process died (exit code 3)")

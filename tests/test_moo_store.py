@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import gc
 
 import numpy as np
 import pytest
@@ -99,7 +100,8 @@ def test_wall_time_of_a_killed_session_is_not_lost(tmp_path):
     st._wall_before = 100.0  # as if 100 s had passed in this session
     rec = st.put(_rec("g0000-i0000", [0.1, 0.2], 1.0, 1.0))
     assert rec.wall_at >= 100.0
-    st._con.close()  # killed: close() never ran, no wall_s saved
+    del st  # killed: close() never ran, no wall_s saved (the connection is dropped)
+    gc.collect()
     assert RunStore.open(tmp_path / "r").get_meta("wall_s") is None
     again = RunStore.open(tmp_path / "r")
     assert again.wall_s() >= rec.wall_at

@@ -30,12 +30,11 @@ from moo.atlas_tasks import (
     AtlasPoint,
     AtlasSpec,
     AtlasTask,
-    failed_line,
     parse_objective,
     solve_line,
 )
-from moo.jsonl_log import append_jsonl, end_on_newline, read_jsonl
 from moo.parallel import make_executor
+from moo.runtime import RecordLog
 from ocp.config import ConfigError
 from ocp.landing.wind_grid import WindGrid, parse_grid
 from ocp.plots.atlas import plot_atlas
@@ -129,7 +128,11 @@ class AtlasResult:
 def read_lines(path: Path) -> dict[str, AtlasLine]:
     """The solved lines of ``lines.jsonl`` by key (a torn last line is left out,
     :func:`moo.jsonl_log.read_jsonl`)."""
-    return {r.key: r for r in read_jsonl(path, AtlasLine.from_json, "an atlas line")}
+    return _log(path, read_only=True).by_key()
+
+
+def _log(path: Path, read_only: bool = False) -> RecordLog[AtlasLine]:
+    return RecordLog(path, AtlasLine.from_json, "an atlas line", read_only)
 
 
 def _grid_of(spec: AtlasSpec, scenario: Scenario) -> WindGrid:
@@ -212,8 +215,8 @@ def run_atlas(
         }
         (out / RUN_FILE).write_text(json.dumps(meta, indent=2, default=str) + "\n")
     path = out / LINES_FILE
-    done = read_lines(path)
-    end_on_newline(path, AtlasLine.from_json)
+    log = _log(path)
+    done = log.by_key()
     tasks = [
         AtlasTask(i, tuple(line))
         for i, line in enumerate(wgrid.lines())
@@ -234,17 +237,16 @@ def run_atlas(
         )
     new, t_solve = 0, time.perf_counter()
     try:
-        with path.open("a") as fh:
-            for res in executor.run(spec, tasks, solve_line, failed_line):  # type: ignore[arg-type]
-                append_jsonl(fh, res.to_json())
-                done[res.key] = res
-                new += sum(not p.skipped for p in res.points)
-                if bar is not None:
-                    bar.update(len(res.points) or len(wgrid.lines()[res.line]))
-                    bar.set_postfix(
-                        infeasible=sum(not p.feasible for r in done.values() for p in r.points)
-                    )
+        for res in executor.run(spec, tasks, solve_line):
+            done[log.put(res).key] = res
+            new += sum(not p.skipped for p in res.points)
+            if bar is not None:
+                bar.update(len(res.points) or len(wgrid.lines()[res.line]))
+                bar.set_postfix(
+                    infeasible=sum(not p.feasible for r in done.values() for p in r.points)
+                )
     finally:
+        log.close()
         if bar is not None:
             bar.close()
         executor.close()

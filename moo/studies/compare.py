@@ -93,11 +93,11 @@ def comparison_runs(folder: Path, method: str, seeds: Sequence[int]) -> list[Pat
 
 
 def _records(path: Path) -> tuple[list[EvalRecord], float]:
-    store = RunStore.open(path)
+    store = RunStore.open(path, read_only=True)
     try:
         return store.records(), float(store.get_meta("wall_s", "0") or 0.0)
     finally:
-        store._con.close()  # read-only: do not add this session's time
+        store.close()
 
 
 def _feasible(recs: list[EvalRecord]) -> np.ndarray:
@@ -266,11 +266,11 @@ def _check_comparison_folder(out: Path, methods: Sequence[str], seeds: Sequence[
 def _finished_summary(folder: Path) -> dict[str, Any] | None:
     """The summary of a finished sub-run (read, not resumed: a resume would add its
     session's time to the run's wall time), ``None`` if it has not finished."""
-    store = RunStore.open(folder)
+    store = RunStore.open(folder, read_only=True)
     try:
         return run_summary(store).to_json() if store.finished else None
     finally:
-        store._con.close()  # read-only: do not add this session's time
+        store.close()
 
 
 def run_comparison(

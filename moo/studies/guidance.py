@@ -42,14 +42,13 @@ from moo.guidance_flights import (
     FlightTask,
     GuidanceSpec,
     PlanArrays,
-    failed_flight,
     flight_key,
     fly_task,
     parse_methods,
     summarize_records,
 )
-from moo.jsonl_log import append_jsonl, end_on_newline, read_jsonl
-from moo.parallel import make_executor
+from moo.parallel import Executor, make_executor
+from moo.runtime import RecordLog
 from moo.studies.guidance_report import write_report
 from ocp.config import ConfigError
 from ocp.guidance.draws import MicroburstPrior, microburst_draw
@@ -104,7 +103,11 @@ class MonteCarloResult:
 def read_flights(path: Path) -> dict[str, FlightRecord]:
     """The records of ``flights.jsonl`` by key (the last of a key wins; a torn last line
     is ignored, :func:`moo.jsonl_log.read_jsonl`)."""
-    return {r.key: r for r in read_jsonl(path, FlightRecord.from_json, "a flight record")}
+    return _log(path, read_only=True).by_key()
+
+
+def _log(path: Path, read_only: bool = False) -> RecordLog[FlightRecord]:
+    return RecordLog(path, FlightRecord.from_json, "a flight record", read_only)
 
 
 def make_plans(scenario: Scenario, methods: Sequence[str]) -> dict[str, PlanArrays]:
@@ -264,8 +267,8 @@ def run_montecarlo(
     _write_json(out / "draws.json", [d.to_dict() for d in drawn])
 
     flights_path = out / FLIGHTS_FILE
-    records = read_flights(flights_path)
-    end_on_newline(flights_path, FlightRecord.from_json)
+    log = _log(flights_path)
+    records = log.by_key()
     todo = [
         FlightTask(d, m)
         for d in range(n_draws)
@@ -287,16 +290,15 @@ def run_montecarlo(
             dynamic_ncols=True,
         )
     try:
-        with flights_path.open("a") as fh:
-            for rec in _stream(executor, spec, todo):
-                append_jsonl(fh, rec.to_json())
-                records[rec.key] = rec
-                new += 1
-                if bar is not None:
-                    crashes = sum(r.crashed for r in records.values())
-                    bar.set_postfix(crashes=crashes, failed=sum(not r.ok for r in records.values()))
-                    bar.update(1)
+        for rec in _stream(executor, spec, todo):
+            records[log.put(rec).key] = rec
+            new += 1
+            if bar is not None:
+                crashes = sum(r.crashed for r in records.values())
+                bar.set_postfix(crashes=crashes, failed=sum(not r.ok for r in records.values()))
+                bar.update(1)
     finally:
+        log.close()
         if bar is not None:
             bar.close()
         executor.close()
@@ -323,8 +325,10 @@ def _tuples(d: Mapping[str, Any]) -> dict[str, Any]:
     return {k: tuple(v) if isinstance(v, list) else v for k, v in d.items()}
 
 
-def _stream(executor: Any, spec: GuidanceSpec, todo: list[FlightTask]) -> Iterator[FlightRecord]:
-    yield from executor.run(spec, todo, fly_task, failed_flight)
+def _stream(
+    executor: Executor, spec: GuidanceSpec, todo: list[FlightTask]
+) -> Iterator[FlightRecord]:
+    yield from executor.run(spec, todo, fly_task)  # type: ignore[misc]
 
 
 def _write_outputs(

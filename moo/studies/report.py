@@ -151,13 +151,13 @@ def _check_pareto_csv(sub: Path) -> None:
 def _run_section(sub: Path, title: str) -> tuple[str, Trajectory | None]:
     """The HTML of one run folder, and its knee trajectory."""
     _check_pareto_csv(sub)
-    store = RunStore.open(sub)
+    store = RunStore.open(sub, read_only=True)
     try:
         summ = run_summary(store)
         st = store.settings
         front = _front_table(store, summ.method)
     finally:
-        store._con.close()  # read-only: do not add this session's time
+        store.close()
     parts = [f"<h2>{html.escape(title)}</h2>"]
     rows = [[k, v] for k, v in summ.to_json().items() if k not in ("anchors", "dominating_exact")]
     parts.append(html_table(rows, ["key", "value"]))
@@ -253,11 +253,11 @@ def _comparison(folder: Path) -> tuple[list[str], dict[str, Trajectory]]:
             continue
         hv = []
         for r in runs:
-            st = RunStore.open(r)
+            st = RunStore.open(r, read_only=True)
             try:
                 summ = run_summary(st)
             finally:
-                st._con.close()
+                st.close()
             hv.append((summ.hypervolume, r, summ))
         hv.sort(key=lambda t: t[0])
         median_run = hv[len(hv) // 2][1]

@@ -37,7 +37,7 @@ import numpy as np
 from moo.anchors import ANCHOR_KEYS, Anchors, run_anchors
 from moo.baseline import run_kriging
 from moo.batch_eval import as_simulated, remeasure
-from moo.evaluators import get_evaluator
+from moo.evaluators import get_evaluator, run_task
 from moo.exact import front_gap, run_exact
 from moo.metrics import hypervolume, hypervolume_2d, pareto_mask
 from moo.parallel import Executor, SerialExecutor, make_executor
@@ -164,7 +164,7 @@ class Session:
             # Simulations: the whole batch in one call, in this process (threads).
             results = iter(get_evaluator(self.spec).evaluate_batch(todo)) if todo else iter(())
         else:
-            results = (executor or self.executor).run(self.spec, todo)
+            results = (executor or self.executor).run(self.spec, todo, run_task)
         batch = self.spec.kind in BATCH_KINDS  # one commit per batch of simulations
         for res in results:
             rec = self.store.put(
@@ -488,12 +488,12 @@ def run_summary(store: RunStore) -> RunSummary:
         anchors = Anchors(aJ.J, aJ.acc_max, aA.acc_max, aN.J).to_json()
     gap, exact_dir = None, store.folder / "exact"
     if s.method == "ocp-nsga2" and (exact_dir / "settings.json").exists():
-        ex = RunStore.open(exact_dir)
+        ex = RunStore.open(exact_dir, read_only=True)
         try:
             if ex.finished:
                 gap = front_gap(ok, ex.records())
         finally:
-            ex._con.close()  # read-only: do not add this session's time
+            ex.close()
     return RunSummary(
         run_dir=str(store.folder),
         method=s.method,
@@ -514,7 +514,7 @@ def run_summary(store: RunStore) -> RunSummary:
 def run_status(run_dir: str | Path) -> dict[str, Any]:
     """``{"run_dir", "method", "evaluations_done", "failed", "finished"}`` of a run."""
     method = load_settings(run_dir).method
-    store = RunStore.open(run_dir)
+    store = RunStore.open(run_dir, read_only=True)
     try:
         done, failed = store.count()
         return {
@@ -525,4 +525,4 @@ def run_status(run_dir: str | Path) -> dict[str, Any]:
             "finished": store.finished,
         }
     finally:
-        store._con.close()  # read-only: do not add this session's time
+        store.close()
