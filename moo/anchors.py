@@ -25,12 +25,15 @@ any ``w``) chosen so that its two ends keep the objective scales IPOPT was tuned
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from moo.problems import chained_task
 from ocp.landing.weights import nlp_refs
+
+if TYPE_CHECKING:
+    from moo.studies.session import Session
 
 __all__ = ["Anchors", "ANCHOR_KEYS", "run_anchors", "nlp_refs", "NADIR_EPS_FACTOR"]
 
@@ -80,7 +83,7 @@ class Anchors:
         }
 
 
-def run_anchors(session: Any, design: np.ndarray) -> Anchors | None:
+def run_anchors(session: Session, design: np.ndarray) -> Anchors | None:
     """Solve (or read back) the three anchors at ``design`` (the trimmed approach,
     ``(alpha0, mach0, theta0, delta_e0)``) in ``session``; ``None`` if one failed (the run
     then keeps the fixed ``[ocp]`` normalizations, and says so in its summary)."""

@@ -21,12 +21,13 @@ While fewer than 3 samples are feasible there is nothing to improve on: the roun
 designs most likely to survive (NSGA-II on ``-P(c <= 0)``, spread along the front).
 
 The plain GA baseline (``ga-baseline``) is NSGA-II over the same simulations, run by
-:func:`moo.study.run_ga`.
+:func:`moo.ga.run_ga`.
 """
 
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from pymoo.algorithms.moo.nsga2 import NSGA2
@@ -38,6 +39,9 @@ from moo.batch_eval import as_simulated
 from moo.problems import EvalTask
 from moo.store import EvalRecord
 from surrogate import Kriging, expected_improvement, latin_hypercube
+
+if TYPE_CHECKING:
+    from moo.studies.session import Session
 
 __all__ = [
     "run_kriging",
@@ -151,7 +155,7 @@ def select_infill(
     return np.array(chosen).reshape(-1, lower.size)
 
 
-def run_kriging(session) -> None:  # noqa: ANN001
+def run_kriging(session: Session) -> None:
     """The Kriging-assisted exploration in ``session`` (finished samples are read back)."""
     s, spec = session.settings, session.spec
     h0 = float(spec.scenario().approach.h0)

@@ -24,7 +24,7 @@ continuation (:func:`front_gap`).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -32,6 +32,9 @@ from moo.anchors import NADIR_EPS_FACTOR
 from moo.metrics import pareto_mask
 from moo.problems import chained_task
 from moo.store import EvalRecord
+
+if TYPE_CHECKING:
+    from moo.studies.session import Session
 
 __all__ = ["run_exact", "exact_eps_grid", "FrontGap", "front_gap", "start_designs"]
 
@@ -62,7 +65,7 @@ def _best(recs: list[EvalRecord], objective: int) -> EvalRecord | None:
     return min(ok, key=lambda r: (r.objectives[objective], r.key)) if ok else None
 
 
-def run_exact(session: Any) -> None:
+def run_exact(session: Session) -> None:
     """Run (or read back) the exact front in ``session`` (see the module docstring)."""
     s, store = session.settings, session.store
     box = s.box

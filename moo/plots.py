@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from moo.methods import method_of
 from moo.metrics import DEFAULT_NORMALIZATION, Normalization, hypervolume_history, pareto_mask
 from moo.sensitivity import design_sensitivity
 from ocp.landing.design import DESIGN_NAMES
@@ -168,7 +169,7 @@ def plot_run(
     folder = store.folder
     method = s["method"]
     F = np.array([r.objectives for r in ok]).reshape(-1, 2)
-    if method == "ga-control":  # knots aside: the flown design (gate or initial state)
+    if method_of(method).knots:  # knots aside: the flown design (gate or initial state)
         names = DESIGN_NAMES
         X = np.array([r.extra["design"] for r in ok]).reshape(-1, 4)
     else:
@@ -193,8 +194,7 @@ def plot_run(
             {method: (counts, hv)}, folder / "hypervolume.png", "model evaluations", method
         )
     )
-    no_sobol = ("exact", "eps-sweep", "weighted-sweep", "ga-control")
-    if method not in no_sobol and len(ok) >= 2 * len(names) + 2:
+    if method_of(method).sobol and len(ok) >= 2 * len(names) + 2:
         try:
             sJ, sa = design_sensitivity(ok, names, lo, hi, n=2048, seed=0)
         except (ValueError, np.linalg.LinAlgError):

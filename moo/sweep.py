@@ -26,12 +26,15 @@ The sweeps are a chain of warm starts, so they run sequentially in this process
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from moo.evaluators import get_evaluator
 from moo.tasks import chained_task
+
+if TYPE_CHECKING:
+    from moo.studies.session import Session
 
 __all__ = ["run_sweep", "eps_grid", "weight_grid", "W_LAST"]
 
@@ -55,7 +58,7 @@ def weight_grid(n: int) -> np.ndarray:
     return np.linspace(1.0, W_LAST, n)
 
 
-def run_sweep(session, kind: Literal["epsilon", "weighted"]) -> None:  # noqa: ANN001
+def run_sweep(session: Session, kind: Literal["epsilon", "weighted"]) -> None:
     """Run the sweep of ``kind`` in ``session`` (finished points are read back)."""
     s = session.settings
     n = s.evaluations or s.sweep_points

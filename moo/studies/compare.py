@@ -43,6 +43,7 @@ import numpy as np
 
 from moo.compare_plots import plot_comparison_fronts, plot_hv_bands
 from moo.exact import front_gap
+from moo.methods import METHOD_REGISTRY, method_of
 from moo.metrics import Normalization, hypervolume, hypervolume_2d, igd, pareto_mask
 from moo.plots import history
 from moo.store import FOREIGN_FILES, EvalRecord, RunStore, StoreError
@@ -65,7 +66,8 @@ __all__ = [
 ]
 
 COMPARED = ("exact", "ocp-nsga2", "eps-sweep", "ga-control", "ga-baseline", "ga-kriging")
-STOCHASTIC = ("ocp-nsga2", "ga-control", "ga-baseline", "ga-kriging")
+#: The seeded methods (run once per seed).
+STOCHASTIC = tuple(name for name, m in METHOD_REGISTRY.items() if m.stochastic)
 #: The keys of every method in comparison.json.
 METHOD_KEYS = (
     "hypervolume",
@@ -164,8 +166,8 @@ def comparison_metrics(
     best = _front(allF)
     nadir = allF.max(axis=0) if allF.size else np.ones(2)
     ref_raw = (float(NADIR_FACTOR * nadir[0]), float(NADIR_FACTOR * nadir[1]))
-    exact = data.get("exact", [([], 0.0)])[0][0]
-    walls_ocp = [w for _, w in data.get("ocp-nsga2", [])]
+    exact = next((d[0][0] for m, d in data.items() if method_of(m).optimizes_design), [])
+    walls_ocp = [w for m, d in data.items() if method_of(m).sets_equal_wall for _, w in d]
     equal_wall = float(np.median(walls_ocp)) if walls_ocp else None
     out: dict[str, Any] = {}
     hvs = {m: [_hv(r, norm) for r, _ in d] for m, d in data.items()}
@@ -301,7 +303,7 @@ def run_comparison(
     for m in methods:
         for s, d in zip(seed_list, comparison_runs(out, m, seed_list), strict=False):
             o = dict(overrides, seed=s) if m in STOCHASTIC else dict(overrides)
-            if m == "ga-control" and walls and not o.get("max_wall_s"):
+            if method_of(m).own_budget and walls and not o.get("max_wall_s"):
                 # The OCP study's wall time; generations until then, unless the budget
                 # was given in evaluations or generations.
                 o["max_wall_s"] = float(np.median(walls))
@@ -311,7 +313,7 @@ def run_comparison(
                 summ = _finished_summary(d) or resume_study(d, workers, scheduler, progress)
             else:
                 summ = run_study(scenario, m, d, workers, scheduler, progress, **o)
-            if m == "ocp-nsga2":
+            if method_of(m).sets_equal_wall:
                 walls.append(float(summ["wall_s"]))
     out.mkdir(parents=True, exist_ok=True)
     metrics = comparison_metrics(out, seed_list, methods)

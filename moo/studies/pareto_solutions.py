@@ -25,9 +25,6 @@ from ocp.landing.solution import make_solution
 
 __all__ = ["write_pareto_solutions", "write_ga_solutions", "knee_index"]
 
-OCP_METHODS = ("ocp-nsga2", "eps-sweep", "weighted-sweep", "exact")
-GA_METHODS = ("ga-control", "ga-baseline", "ga-kriging")
-
 
 def knee_index(F: np.ndarray) -> int:
     """Index of the point closest to the ideal point, objectives normalized by rank."""

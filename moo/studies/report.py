@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from moo.methods import METHOD_REGISTRY, method_of
 from moo.metrics import pareto_mask
 from moo.report_plots import plot_front_trajectories
 from moo.store import EvalRecord, RunStore, StoreError
@@ -65,7 +66,7 @@ _LABEL = {
 def _design(r: EvalRecord, method: str) -> list[float]:
     """``(alpha0, mach0, theta0, delta_e0)`` of an evaluation (rad): the flown gate or
     initial state of ``ga-control``, else the first four variables."""
-    if method == "ga-control":
+    if method_of(method).knots:
         return [float(v) for v in (r.extra or {}).get("design", [np.nan] * 4)]
     return [float(v) for v in np.asarray(r.x, float)[:4]]
 
@@ -82,7 +83,7 @@ def _front_table(store: RunStore, method: str, limit: int = 60) -> str:
     head = ["key", *(_LABEL[n] for n in DESIGN_NAMES)]
     extra_col = None
     for k in ("w", "eps"):
-        if any((r.extra or {}).get(k) is not None for r in front) and method != "ga-control":
+        if any((r.extra or {}).get(k) is not None for r in front) and not method_of(method).knots:
             extra_col = k
     if extra_col:
         head.append(fifth[extra_col])
@@ -112,12 +113,12 @@ def _settings_table(st: dict[str, Any]) -> str:
     for k in ("method", "seed", "pop", "generations", "evaluations", "wind_scale"):
         if k in st:
             rows.append([k, st[k]])
-    if st.get("method") == "ga-control":
-        for k in ("ga_knots", "ga_encoding", "ga_dt_s", "max_wall_s"):
-            if k in st:
-                rows.append([k, st[k]])
-    elif st.get("method") == "ocp-nsga2":
-        rows.append(["w bounds [-]", f"{st['w_bounds'][0]:g} .. {st['w_bounds'][1]:g}"])
+    shown = METHOD_REGISTRY[st["method"]].report_keys if st.get("method") in METHOD_REGISTRY else ()
+    for k in shown:
+        if k == "w_bounds":
+            rows.append(["w bounds [-]", f"{st['w_bounds'][0]:g} .. {st['w_bounds'][1]:g}"])
+        elif k in st:
+            rows.append([k, st[k]])
     for n, lo, hi in zip(DESIGN_NAMES, st["box_lower"], st["box_upper"], strict=True):
         conv = np.degrees if n in _DEG else float
         rows.append([f"box {_LABEL[n]}", f"{conv(lo):.4g} .. {conv(hi):.4g}"])
@@ -328,7 +329,9 @@ def _reference_angle(folder: Path, settings: Any, fallback: float) -> float:
     """J's reference angle (rad) of the scenario the folder's runs used."""
     try:
         if settings is None:
-            first = next(p for m in ("exact", "ocp-nsga2") for p in _method_runs(folder, m))
+            # any OCP method's run: the runs of a comparison share their scenario
+            ocp = [m.name for m in METHOD_REGISTRY.values() if not m.simulated]
+            first = next(p for m in ocp for p in _method_runs(folder, m))
             settings = load_settings(first)
         sc = scenario_from_dict(settings.scenario_doc or {}, source=settings.scenario_source)
         return float(sc.objective.angle(fallback))

@@ -11,6 +11,7 @@ from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
+from moo.methods import METHOD_REGISTRY, METHODS, method_of
 from moo.metrics import Normalization
 from moo.problems import ProblemSpec
 from moo.store import RunStore, StoreError
@@ -30,15 +31,6 @@ __all__ = [
     "with_method",
 ]
 
-METHODS = (
-    "ocp-nsga2",
-    "eps-sweep",
-    "weighted-sweep",
-    "ga-baseline",
-    "ga-kriging",
-    "exact",
-    "ga-control",
-)
 #: Settings added after the first runs were written: an older settings.json without them
 #: takes their defaults.
 _ADDED_LATER = (
@@ -253,7 +245,8 @@ def make_settings(scenario, method: str, **overrides: Any) -> RunSettings:  # no
     for k in _OVERRIDDEN:
         if k in o:
             o[k] = schema[k].parse(o[k], f"--{k}")
-    ga = method == "ga-control"  # its own population and generations
+    known = METHOD_REGISTRY.get(method)  # an unknown method: refused by RunSettings
+    ga = known is not None and known.own_budget  # its own population and generations
     pop = int(o.get("pop", m["ga_pop"] if ga else m["pop"]))
     if "points" in o:  # --points: the points of a sweep or of the exact front
         o["points"] = schema["exact_points"].parse(o["points"], "--points")
@@ -290,12 +283,8 @@ def make_settings(scenario, method: str, **overrides: Any) -> RunSettings:  # no
 
 def problem_spec(settings: RunSettings) -> ProblemSpec:
     """The evaluation problem of a run."""
-    if settings.method == "ga-control":
-        kind = "ga-control"
-    elif settings.method.startswith("ga-"):
-        kind = "fixed-control"
-    else:
-        kind = "exact" if settings.method == "exact" else "ocp"
+    method = method_of(settings.method)
+    kind = method.kind
     return ProblemSpec(
         kind,
         settings.scenario_doc or {},
@@ -303,7 +292,8 @@ def problem_spec(settings: RunSettings) -> ProblemSpec:
         settings.box,
         settings.w_bounds,
         settings.wind_scale,
-        fifth="eps" if kind == "exact" else settings.fifth,  # type: ignore[arg-type]
+        # the exact front bounds the acceleration, its weight is 1
+        fifth="eps" if method.optimizes_design else settings.fifth,  # type: ignore[arg-type]
         ga_knots=settings.ga_knots,
         ga_encoding=settings.ga_encoding,
         ga_dt_s=settings.ga_dt_s,

@@ -1,0 +1,202 @@
+"""The methods of a multiobjective run as objects, in one registry: what each evaluates
+(its problem ``kind``), whether it is seeded, how many evaluations it plans and how it
+runs, and the few facts the run, the comparison, the figures and the report ask of it.
+
+Methods (the ``method`` of a run)::
+
+    ocp-nsga2       NSGA-II over (alpha0, Ma0, theta0, delta_e0, w or eps), OCP in the
+                    loop, weights normalized by the anchors (moo.anchors); with
+                    ``exact_front`` the exact front in RUN/exact and the gap to it
+    eps-sweep       epsilon-constraint sweep of the OCP at the trim (moo.sweep)
+    weighted-sweep  weighted-sum sweep of the OCP at the trim (moo.sweep)
+    ga-baseline     the paper's GA: NSGA-II over fixed-control simulations
+    ga-kriging      the paper's Kriging-assisted exploration (moo.baseline)
+    exact           the exact front: design variables in the NLP, eps continuation
+                    (moo.exact)
+    ga-control      NSGA-II over the design and the control knots, simulated
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from moo.anchors import ANCHOR_KEYS, run_anchors
+from moo.baseline import run_kriging
+from moo.batch_eval import remeasure
+from moo.evaluators import get_evaluator
+from moo.exact import run_exact
+from moo.ga import run_ga, trim_design
+from moo.sweep import run_sweep
+from moo.tasks import BATCH_KINDS, Kind
+from ocp.config import ConfigError
+
+if TYPE_CHECKING:
+    from moo.studies.session import Session
+    from moo.studies.settings import RunSettings
+
+__all__ = ["Method", "METHOD_REGISTRY", "METHODS", "method_of"]
+
+
+@dataclass(frozen=True)
+class Method:
+    """One method of a multiobjective run.
+
+    Attributes
+    ----------
+    name
+        The ``method`` of ``settings.json`` and of the command line.
+    kind
+        The problem its evaluations solve (:class:`moo.tasks.ProblemSpec` ``kind``).
+    stochastic
+        Seeded: a comparison runs it once per seed.
+    drive
+        Runs the method in a session (after the anchors, when it uses them).
+    planned
+        The evaluations it plans for the run settings, anchors aside (the progress bar's
+        total).
+    anchors
+        Its weighted objective is normalized by the anchors, evaluated first.
+    in_process
+        Evaluated in the calling process (the sweeps: a chain of warm starts).
+    exact_front
+        May compute the exact front of its problem beside it (``RUN/exact``).
+    own_budget
+        Its own population and generations (``ga_pop``, ``ga_generations``); in a
+        comparison it runs for the wall time of the methods setting it.
+    sets_equal_wall
+        A comparison's equal wall time is the median of this method's runs.
+    sobol
+        Its figures include the Sobol indices of the design variables.
+    report_keys
+        The settings the HTML report shows for it beside the common ones.
+    """
+
+    name: str
+    kind: Kind
+    stochastic: bool
+    drive: Callable[[Session], None]
+    planned: Callable[[RunSettings], int]
+    anchors: bool = False
+    in_process: bool = False
+    exact_front: bool = False
+    own_budget: bool = False
+    sets_equal_wall: bool = False
+    sobol: bool = True
+    report_keys: tuple[str, ...] = ()
+
+    @property
+    def simulated(self) -> bool:
+        """Time-series simulations, evaluated a population at a time in this process and
+        measured again on the ruler at the end."""
+        return self.kind in BATCH_KINDS
+
+    @property
+    def optimizes_design(self) -> bool:
+        """The design variables are in the NLP: a stored design is the optimum, not the
+        task's guess (the exact front)."""
+        return self.kind == "exact"
+
+    @property
+    def warm_started(self) -> bool:
+        """Its OCP evaluations are warm-started from earlier designs."""
+        return self.kind == "ocp"
+
+    @property
+    def knots(self) -> bool:
+        """Its design includes control knots; the flown design (the gate or the initial
+        state) is each evaluation's ``extra["design"]``."""
+        return self.kind == "ga-control"
+
+    def evaluations(self, settings: RunSettings) -> int:
+        """The evaluations the run plans, the anchors included."""
+        return self.planned(settings) + (len(ANCHOR_KEYS) if self.anchors else 0)
+
+    def run(self, session: Session) -> None:
+        """Run the method in ``session``: the anchors first when it uses them, the
+        re-measurement of the simulations on the ruler last."""
+        if self.anchors:
+            session.use_anchors(run_anchors(session, trim_design(session)))
+        self.drive(session)
+        if self.simulated:
+            remeasure(session.store, get_evaluator(session.spec))
+
+
+def _epsilon_sweep(session: Session) -> None:
+    run_sweep(session, "epsilon")
+
+
+def _weighted_sweep(session: Session) -> None:
+    run_sweep(session, "weighted")
+
+
+def _sweep_points(s: RunSettings) -> int:
+    return s.evaluations or s.sweep_points
+
+
+def _generations(s: RunSettings) -> int:
+    return s.n_generations * s.pop
+
+
+def _kriging(s: RunSettings) -> int:
+    return s.evaluations or s.kriging_initial + s.generations * s.kriging_infill
+
+
+def _exact(s: RunSettings) -> int:
+    return 2 * s.exact_starts + s.exact_points - 2
+
+
+#: The methods, in the order of ``landing-opt`` and of ``settings.json``'s checks.
+METHOD_REGISTRY: dict[str, Method] = {
+    m.name: m
+    for m in (
+        Method(
+            "ocp-nsga2",
+            "ocp",
+            True,
+            run_ga,
+            _generations,
+            anchors=True,
+            exact_front=True,
+            sets_equal_wall=True,
+            report_keys=("w_bounds",),
+        ),
+        Method(
+            "eps-sweep", "ocp", False, _epsilon_sweep, _sweep_points, in_process=True, sobol=False
+        ),
+        Method(
+            "weighted-sweep",
+            "ocp",
+            False,
+            _weighted_sweep,
+            _sweep_points,
+            anchors=True,
+            in_process=True,
+            sobol=False,
+        ),
+        Method("ga-baseline", "fixed-control", True, run_ga, _generations),
+        Method("ga-kriging", "fixed-control", True, run_kriging, _kriging),
+        Method("exact", "exact", False, run_exact, _exact, sobol=False),
+        Method(
+            "ga-control",
+            "ga-control",
+            True,
+            run_ga,
+            _generations,
+            own_budget=True,
+            sobol=False,
+            report_keys=("ga_knots", "ga_encoding", "ga_dt_s", "max_wall_s"),
+        ),
+    )
+}
+#: The method names.
+METHODS = tuple(METHOD_REGISTRY)
+
+
+def method_of(name: str) -> Method:
+    """The method ``name``; an unknown name: ``ConfigError`` naming the allowed ones."""
+    try:
+        return METHOD_REGISTRY[name]
+    except (KeyError, TypeError):
+        raise ConfigError(f"method {name!r} unknown; allowed {', '.join(METHODS)}") from None
