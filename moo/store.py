@@ -225,10 +225,15 @@ class RunStore:
     # ------------------------------------------------------------------ lifecycle
     @classmethod
     def create(
-        cls, folder: str | Path, settings: Mapping[str, Any], scenario_text: str = ""
+        cls,
+        folder: str | Path,
+        settings: Mapping[str, Any],
+        scenario_text: str = "",
+        stamp: Mapping[str, Any] | None = None,
     ) -> RunStore:
         """Start a new run in ``folder`` (must not hold a run, or any other run's files:
-        :meth:`check_new`)."""
+        :meth:`check_new`); ``stamp``: the version and settings that write it
+        (:func:`moo.runtime.run_stamp`), checked on resume."""
         folder = Path(folder)
         cls.check_new(folder)
         try:
@@ -241,6 +246,8 @@ class RunStore:
         (folder / "settings.json").write_text(json.dumps(dict(settings), indent=2))
         store = cls(folder)
         store.set_meta("finished", "0")
+        if stamp is not None:
+            store.set_meta("stamp", json.dumps(dict(stamp)))
         return store
 
     @staticmethod
@@ -335,6 +342,15 @@ class RunStore:
         self._writable()
         self._con.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)", (name, value))
         self._con.commit()
+
+    @property
+    def stamp(self) -> dict[str, Any] | None:
+        """The version and settings that wrote the run (``None``: none recorded)."""
+        text = self.get_meta("stamp")
+        try:
+            return None if text is None else json.loads(text)
+        except ValueError:
+            return None
 
     def wall_s(self) -> float:
         """Run wall time, accumulated over all sessions of the run, s."""

@@ -561,21 +561,6 @@ def test_nmpc_speed_reference_adds_the_estimated_headwind(start) -> None:
         NMPCSettings(transcription="radau")
 
 
-def test_nmpc_settings_of_older_runs_keep_their_meaning() -> None:
-    """A run folder written before ``transcription`` and ``headwind_speed_cap_mps``
-    existed resumes with the controller it flew (Hermite-Simpson, no cap)."""
-    from dataclasses import asdict
-
-    from ocp.guidance.nmpc import NMPCSettings
-
-    old = asdict(NMPCSettings())
-    for key in ("transcription", "headwind_speed_cap_mps"):
-        del old[key]
-    s = NMPCSettings.from_stored(old)
-    assert s.transcription == "hermite-simpson" and s.headwind_speed_cap_mps is None
-    assert NMPCSettings.from_stored(asdict(NMPCSettings())) == NMPCSettings()
-
-
 def test_one_sqp_step_moves_the_plan_to_the_new_measured_state(start) -> None:
     """The real-time iteration (one SQP step, OSQP): from the converged plan of one state,
     one step for a state 5 m higher is a usable plan from the new state (the old plan

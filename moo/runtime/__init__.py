@@ -1,7 +1,8 @@
 """The work-unit runtime of the studies: what a worker needs (a :class:`Spec`, keyed by
 all of its fields), the per-process context built from it, the task and record
-protocols with the one failed-record helper, the task-function guard, and the store
-interface.  The multiobjective study's evaluations (:mod:`moo.tasks`), the guidance
+protocols with the one failed-record helper, the task-function guard, the store
+interface, and the stamp that ties a run folder to the version and settings that wrote
+it.  The multiobjective study's evaluations (:mod:`moo.tasks`), the guidance
 Monte Carlo's flights (:mod:`moo.guidance_flights`) and the atlas's lines
 (:mod:`moo.atlas_tasks`) are declared on it; the executors (:mod:`moo.parallel`) run
 any of them."""
@@ -16,20 +17,32 @@ from moo.runtime.records import (
     unit_of_work,
 )
 from moo.runtime.spec import Spec, canonical, digest
+from moo.runtime.stamp import (
+    StampError,
+    check_stamp,
+    check_version,
+    project_version,
+    run_stamp,
+)
 from moo.runtime.store import RecordLog, Store
 
 __all__ = [
     "Record",
     "RecordLog",
     "Spec",
+    "StampError",
     "Store",
     "Task",
     "TaskFunction",
     "canonical",
+    "check_stamp",
+    "check_version",
     "clear_contexts",
     "context",
     "digest",
     "failed_result",
     "failure_reason",
+    "project_version",
+    "run_stamp",
     "unit_of_work",
 ]

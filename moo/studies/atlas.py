@@ -34,7 +34,7 @@ from moo.atlas_tasks import (
     solve_line,
 )
 from moo.parallel import make_executor
-from moo.runtime import RecordLog
+from moo.runtime import RecordLog, check_stamp, check_version, run_stamp
 from ocp.config import ConfigError
 from ocp.landing.wind_grid import WindGrid, parse_grid
 from ocp.plots.atlas import plot_atlas
@@ -168,7 +168,8 @@ def run_atlas(
         if grid is not None:
             raise ConfigError(f"--resume {out}: the run's grid is fixed; do not give --grid")
         meta = json.loads(meta_path.read_text())
-        if stop_at_infeasible and not meta.get("stop_at_infeasible", False):
+        check_version(meta_path, meta.get("stamp"))
+        if stop_at_infeasible and not meta["stop_at_infeasible"]:
             raise ValueError(
                 f"--resume {out}: the run solves every point of a line; do not give "
                 "--stop-at-infeasible"
@@ -179,9 +180,10 @@ def run_atlas(
             meta["scenario_source"],
             {k: tuple(v) for k, v in meta["grid"].items()},
             meta["objective"],
-            bool(meta.get("boundary", True)),
-            bool(meta.get("stop_at_infeasible", False)),
+            bool(meta["boundary"]),
+            bool(meta["stop_at_infeasible"]),
         )
+        check_stamp(meta_path, meta.get("stamp"), spec)
         wgrid = _grid_of(spec, scenario)
         fixed = wgrid.slice_index(slice_at)
     else:
@@ -212,6 +214,7 @@ def run_atlas(
             "objective": objective,
             "boundary": with_boundary,
             "stop_at_infeasible": stop_at_infeasible,
+            "stamp": run_stamp(spec),
         }
         (out / RUN_FILE).write_text(json.dumps(meta, indent=2, default=str) + "\n")
     path = out / LINES_FILE

@@ -48,7 +48,7 @@ from moo.guidance_flights import (
     summarize_records,
 )
 from moo.parallel import Executor, make_executor
-from moo.runtime import RecordLog
+from moo.runtime import RecordLog, check_stamp, check_version, run_stamp
 from moo.studies.guidance_report import write_report
 from ocp.config import ConfigError
 from ocp.guidance.draws import MicroburstPrior, microburst_draw
@@ -62,9 +62,6 @@ from ocp.scenario import Scenario, scenario_from_dict
 __all__ = ["MonteCarloResult", "read_flights", "run_montecarlo", "METHODS"]
 
 RUN_FILE = "montecarlo.json"
-#: Run-folder format: 2 scores ground contact by the aircraft's wheels (format 1 by its
-#: CG), so flights of a format-1 folder mean something else and are not resumed.
-FORMAT = 2
 
 
 # ---------------------------------------------------------------------------- the run
@@ -206,12 +203,7 @@ def run_montecarlo(
         if not meta_path.exists():
             raise ValueError(f"--resume {out}: no {RUN_FILE} there (not a guidance Monte Carlo)")
         meta = json.loads(meta_path.read_text())
-        if meta.get("format") != FORMAT:
-            raise ValueError(
-                f"--resume {out}: run folder format {meta.get('format')!r}, this landing-opt "
-                f"writes format {FORMAT} (crashes scored by the wheels, not the CG); start a "
-                "new run"
-            )
+        check_version(meta_path, meta.get("stamp"))
         if seed is not None and seed != meta["seed"]:
             raise ConfigError(f"--seed {seed}: the run in {out} has seed {meta['seed']}")
         if draws is not None and draws < meta["draws"]:
@@ -225,10 +217,11 @@ def run_montecarlo(
             meta["scenario_source"],
             int(meta["seed"]),
             MicroburstPrior(**_tuples(meta["prior"])),
-            NMPCSettings.from_stored(meta["nmpc"]),
+            NMPCSettings(**meta["nmpc"]),
             _load_plans(out / "plans.npz"),
-            float(meta.get("margin_s", 15.0)),
+            float(meta["margin_s"]),
         )
+        check_stamp(meta_path, meta.get("stamp"), _stamped(spec))
         n_draws = draws or int(meta["draws"])
     else:
         if scenario is None:
@@ -250,7 +243,7 @@ def run_montecarlo(
     _save_plans(out / "plans.npz", spec.plans)
     meta = {
         "kind": "guidance-montecarlo",
-        "format": FORMAT,
+        "stamp": run_stamp(_stamped(spec)),
         "seed": spec.seed,
         "draws": n_draws,
         "methods": list(run_methods),
@@ -318,6 +311,12 @@ def run_montecarlo(
     result = replace(result, files=files)
     _write_json(out / "summary.json", result.to_json())
     return result
+
+
+def _stamped(spec: GuidanceSpec) -> GuidanceSpec:
+    """What shapes the flights of a run, for its stamp: the spec without the plans (made
+    from its scenario once, kept in ``plans.npz``, added to when methods are)."""
+    return replace(spec, plans={})
 
 
 def _tuples(d: Mapping[str, Any]) -> dict[str, Any]:

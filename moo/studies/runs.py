@@ -26,6 +26,7 @@ from moo.methods import METHODS, method_of
 from moo.metrics import hypervolume, pareto_mask
 from moo.parallel import Executor, SerialExecutor, make_executor
 from moo.plots import plot_run
+from moo.runtime import run_stamp
 from moo.store import EvalRecord, RunStore, StoreError
 from moo.studies.pareto_solutions import write_ga_solutions, write_pareto_solutions
 from moo.studies.session import Session
@@ -33,11 +34,13 @@ from moo.studies.settings import (
     RunSettings,
     _parse_settings,
     check_executor,
+    check_run_stamp,
     check_tables,
     load_settings,
     make_settings,
     moo_config,
     problem_spec,
+    stamped_settings,
     with_method,
 )
 from ocp.config import ConfigError
@@ -125,9 +128,11 @@ def _exact_front(
     folder = store.folder / "exact"
     exact_settings = replace(settings, method="exact")
     if (folder / "settings.json").exists():
-        ex_store = RunStore.open(folder)
+        ex_store = _open_to_resume(folder, exact_settings)
     else:
-        ex_store = RunStore.create(folder, exact_settings.to_dict(), "")
+        ex_store = RunStore.create(
+            folder, exact_settings.to_dict(), "", run_stamp(stamped_settings(exact_settings))
+        )
     try:
         _execute(ex_store, exact_settings, workers, scheduler, progress, plots)
         return ex_store.records()
@@ -157,7 +162,9 @@ def run_study(
     RunStore.check_new(out)
     executor = _connect(settings, scheduler)
     try:
-        store = RunStore.create(out, settings.to_dict(), text)
+        store = RunStore.create(
+            out, settings.to_dict(), text, run_stamp(stamped_settings(settings))
+        )
     except BaseException:
         if executor is not None:
             executor.close()
@@ -182,9 +189,11 @@ def resume_study(
         problem_spec(settings).scenario().check_inputs()
     except ConfigError as exc:
         raise StoreError(f"{Path(run_dir) / 'settings.json'}: saved scenario: {exc}") from None
+    with RunStore.open(run_dir, read_only=True) as ro:
+        check_run_stamp(ro, settings)  # before any connection or write
     executor = _connect(settings, scheduler)
     try:
-        store = RunStore.open(run_dir)
+        store = _open_to_resume(run_dir, settings)
     except BaseException:
         if executor is not None:
             executor.close()
@@ -193,6 +202,18 @@ def resume_study(
         return _execute(store, settings, workers, scheduler, progress, plots, executor)
     finally:
         store.close()
+
+
+def _open_to_resume(folder: str | Path, settings: RunSettings) -> RunStore:
+    """The run of ``folder`` opened to continue it, after checking that this version
+    wrote it with ``settings`` (:func:`~moo.studies.settings.check_run_stamp`)."""
+    store = RunStore.open(folder)
+    try:
+        check_run_stamp(store, settings)
+    except BaseException:
+        store.close()
+        raise
+    return store
 
 
 @dataclass(frozen=True)

@@ -14,6 +14,7 @@ from typing import Any
 from moo.methods import METHOD_REGISTRY, METHODS, method_of
 from moo.metrics import Normalization
 from moo.problems import ProblemSpec
+from moo.runtime import StampError, check_stamp
 from moo.store import RunStore, StoreError
 from ocp.config import ConfigError, Key, key_of, parse_table, schema_of, tunable, tunable_tuple
 from ocp.landing.config import ocp_config
@@ -29,22 +30,9 @@ __all__ = [
     "check_tables",
     "load_settings",
     "with_method",
+    "stamped_settings",
+    "check_run_stamp",
 ]
-
-#: Settings added after the first runs were written: an older settings.json without them
-#: takes their defaults.
-_ADDED_LATER = (
-    "fifth",
-    "exact_points",
-    "exact_starts",
-    "exact_front",
-    "ga_pop",
-    "ga_generations",
-    "ga_knots",
-    "ga_encoding",
-    "ga_dt_s",
-    "max_wall_s",
-)
 
 
 @dataclass(frozen=True)
@@ -196,7 +184,6 @@ def load_settings(run_dir: str | Path) -> RunSettings:
 def _parse_settings(raw: Mapping[str, Any], where: Path) -> RunSettings:
     """:meth:`RunSettings.from_dict` of a saved ``settings.json`` (``where``), checked."""
     missing = [f.name for f in fields(RunSettings) if f.name not in raw]
-    missing = [m for m in missing if m not in _ADDED_LATER]
     if missing:
         raise StoreError(f"{where}: corrupted run settings (no {missing[0]!r})")
     try:
@@ -298,6 +285,21 @@ def problem_spec(settings: RunSettings) -> ProblemSpec:
         ga_encoding=settings.ga_encoding,
         ga_dt_s=settings.ga_dt_s,
     )
+
+
+def stamped_settings(settings: RunSettings) -> dict[str, Any]:
+    """What shapes a run's evaluations, for its stamp (:func:`moo.runtime.run_stamp`):
+    the run settings and the evaluation problem they give."""
+    return {"run": settings, "problem": problem_spec(settings)}
+
+
+def check_run_stamp(store: RunStore, settings: RunSettings) -> None:
+    """Refuse (:class:`~moo.store.StoreError`, one line naming the difference) to resume
+    the run of ``store`` unless this version wrote it with ``settings``."""
+    try:
+        check_stamp(store.folder, store.stamp, stamped_settings(settings))
+    except StampError as exc:
+        raise StoreError(str(exc)) from None
 
 
 def with_method(settings: RunSettings, method: str) -> RunSettings:

@@ -164,17 +164,6 @@ class NMPCSettings:
     tailwind_speed_margin_mps: float = 0.0
     headwind_speed_cap_mps: float | None = None
 
-    #: What runs stored before a setting existed meant, where it is not the default
-    #: (their ``montecarlo.json``; ``headwind_speed_cap_mps`` is absent there and its
-    #: default, no cap, is what they flew).
-    LEGACY: ClassVar[dict[str, Any]] = {"transcription": "hermite-simpson"}
-
-    @classmethod
-    def from_stored(cls, stored: dict[str, Any]) -> NMPCSettings:
-        """The settings a run folder stored (``asdict``), older runs' missing keys as
-        they were then (:attr:`LEGACY`)."""
-        return cls(**(cls.LEGACY | stored))
-
     def __post_init__(self) -> None:
         if self.wind_mode not in ESTIMATOR_MODES:
             raise ValueError(f"wind_mode = {self.wind_mode!r}: allowed {ESTIMATOR_MODES}")
