@@ -187,6 +187,11 @@ class EvalRecord:
     warm: bytes | None = None
 
     @property
+    def ok(self) -> bool:
+        """Whether the evaluation counts as feasible (the runtime's record protocol)."""
+        return self.success
+
+    @property
     def objectives(self) -> np.ndarray:
         """``[J, acc_max]``."""
         return np.array([self.J, self.acc_max], dtype=float)

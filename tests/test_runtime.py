@@ -182,3 +182,13 @@ def test_a_record_log_keeps_the_last_record_of_a_key(tmp_path) -> None:
         ro.put(FlightRecord("00002/nmpc", 2, "nmpc", "ok"))
     RecordLog(path, FlightRecord.from_json, "a flight record").close()  # cuts the torn line
     assert path.read_text().endswith("}\n")
+
+
+def test_the_records_of_every_unit_follow_the_record_protocol() -> None:
+    from moo.runtime import Record
+
+    ev = EvalRecord("g0-i0", 0, 0, np.zeros(2), 1.0, 2.0, "ok", False)
+    fl = FlightRecord("00000/nmpc", 0, "nmpc", "ok")
+    line = AtlasLine("line00000", 0, "error: x")
+    assert all(isinstance(r, Record) for r in (ev, fl, line))
+    assert (ev.ok, fl.ok, line.ok) == (False, True, False)

@@ -225,7 +225,11 @@ def run_atlas(
         for i, line in enumerate(wgrid.lines())
         if f"line{i:05d}" not in done
     ]
-    executor = make_executor(workers, scheduler)
+    try:
+        executor = make_executor(workers, scheduler)
+    except BaseException:
+        log.close()
+        raise
     bar = None
     if progress and tasks:
         from tqdm import tqdm

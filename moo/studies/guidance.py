@@ -268,7 +268,11 @@ def run_montecarlo(
         for m in run_methods
         if flight_key(d, m) not in records
     ]
-    executor = make_executor(workers, scheduler)
+    try:
+        executor = make_executor(workers, scheduler)
+    except BaseException:
+        log.close()
+        raise
     new = 0
     bar = None
     if progress and todo:
