@@ -71,8 +71,3 @@ class Spec:
     def key(self) -> str:
         """Digest of every field (the per-process context cache key)."""
         return digest(self)
-
-    def settings(self) -> dict[str, Any]:
-        """Every field as plain JSON data (:func:`canonical`): what a run folder records
-        of the settings that shape its work."""
-        return canonical(self)
