@@ -30,11 +30,10 @@ from moo.atlas_tasks import (
     AtlasPoint,
     AtlasSpec,
     AtlasTask,
-    failed_line,
     solve_line,
 )
-from moo.jsonl_log import append_jsonl, end_on_newline, read_jsonl
 from moo.parallel import make_executor
+from moo.runtime import RecordLog, check_stamp, check_version, run_stamp
 from ocp.config import ConfigError
 from ocp.landing.objective import Objective
 from ocp.landing.wind_grid import WindGrid, parse_grid
@@ -129,7 +128,11 @@ class AtlasResult:
 def read_lines(path: Path) -> dict[str, AtlasLine]:
     """The solved lines of ``lines.jsonl`` by key (a torn last line is left out,
     :func:`moo.jsonl_log.read_jsonl`)."""
-    return {r.key: r for r in read_jsonl(path, AtlasLine.from_json, "an atlas line")}
+    return _log(path, read_only=True).by_key()
+
+
+def _log(path: Path, read_only: bool = False) -> RecordLog[AtlasLine]:
+    return RecordLog(path, AtlasLine.from_json, "an atlas line", read_only)
 
 
 def _grid_of(spec: AtlasSpec, scenario: Scenario) -> WindGrid:
@@ -165,7 +168,8 @@ def run_atlas(
         if grid is not None:
             raise ConfigError(f"--resume {out}: the run's grid is fixed; do not give --grid")
         meta = json.loads(meta_path.read_text())
-        if stop_at_infeasible and not meta.get("stop_at_infeasible", False):
+        check_version(meta_path, meta.get("stamp"))
+        if stop_at_infeasible and not meta["stop_at_infeasible"]:
             raise ValueError(
                 f"--resume {out}: the run solves every point of a line; do not give "
                 "--stop-at-infeasible"
@@ -176,9 +180,10 @@ def run_atlas(
             meta["scenario_source"],
             {k: tuple(v) for k, v in meta["grid"].items()},
             meta["objective"],
-            bool(meta.get("boundary", True)),
-            bool(meta.get("stop_at_infeasible", False)),
+            bool(meta["boundary"]),
+            bool(meta["stop_at_infeasible"]),
         )
+        check_stamp(meta_path, meta.get("stamp"), spec)
         wgrid = _grid_of(spec, scenario)
         fixed = wgrid.slice_index(slice_at)
     else:
@@ -209,17 +214,22 @@ def run_atlas(
             "objective": objective,
             "boundary": with_boundary,
             "stop_at_infeasible": stop_at_infeasible,
+            "stamp": run_stamp(spec),
         }
         (out / RUN_FILE).write_text(json.dumps(meta, indent=2, default=str) + "\n")
     path = out / LINES_FILE
-    done = read_lines(path)
-    end_on_newline(path, AtlasLine.from_json)
+    log = _log(path)
+    done = log.by_key()
     tasks = [
         AtlasTask(i, tuple(line))
         for i, line in enumerate(wgrid.lines())
         if f"line{i:05d}" not in done
     ]
-    executor = make_executor(workers, scheduler)
+    try:
+        executor = make_executor(workers, scheduler)
+    except BaseException:
+        log.close()
+        raise
     bar = None
     if progress and tasks:
         from tqdm import tqdm
@@ -234,17 +244,16 @@ def run_atlas(
         )
     new, t_solve = 0, time.perf_counter()
     try:
-        with path.open("a") as fh:
-            for res in executor.run(spec, tasks, solve_line, failed_line):  # type: ignore[arg-type]
-                append_jsonl(fh, res.to_json())
-                done[res.key] = res
-                new += sum(not p.skipped for p in res.points)
-                if bar is not None:
-                    bar.update(len(res.points) or len(wgrid.lines()[res.line]))
-                    bar.set_postfix(
-                        infeasible=sum(not p.feasible for r in done.values() for p in r.points)
-                    )
+        for res in executor.run(spec, tasks, solve_line):
+            done[log.put(res).key] = res
+            new += sum(not p.skipped for p in res.points)
+            if bar is not None:
+                bar.update(len(res.points) or len(wgrid.lines()[res.line]))
+                bar.set_postfix(
+                    infeasible=sum(not p.feasible for r in done.values() for p in r.points)
+                )
     finally:
+        log.close()
         if bar is not None:
             bar.close()
         executor.close()

@@ -42,14 +42,13 @@ from moo.guidance_flights import (
     FlightTask,
     GuidanceSpec,
     PlanArrays,
-    failed_flight,
     flight_key,
     fly_task,
     parse_methods,
     summarize_records,
 )
-from moo.jsonl_log import append_jsonl, end_on_newline, read_jsonl
-from moo.parallel import make_executor
+from moo.parallel import Executor, make_executor
+from moo.runtime import RecordLog, check_stamp, check_version, run_stamp
 from moo.studies.guidance_report import write_report
 from ocp.config import ConfigError
 from ocp.guidance.draws import MicroburstPrior, microburst_draw
@@ -63,9 +62,6 @@ from ocp.scenario import Scenario, scenario_from_dict
 __all__ = ["MonteCarloResult", "read_flights", "run_montecarlo", "METHODS"]
 
 RUN_FILE = "montecarlo.json"
-#: Run-folder format: 2 scores ground contact by the aircraft's wheels (format 1 by its
-#: CG), so flights of a format-1 folder mean something else and are not resumed.
-FORMAT = 2
 
 
 # ---------------------------------------------------------------------------- the run
@@ -104,7 +100,11 @@ class MonteCarloResult:
 def read_flights(path: Path) -> dict[str, FlightRecord]:
     """The records of ``flights.jsonl`` by key (the last of a key wins; a torn last line
     is ignored, :func:`moo.jsonl_log.read_jsonl`)."""
-    return {r.key: r for r in read_jsonl(path, FlightRecord.from_json, "a flight record")}
+    return _log(path, read_only=True).by_key()
+
+
+def _log(path: Path, read_only: bool = False) -> RecordLog[FlightRecord]:
+    return RecordLog(path, FlightRecord.from_json, "a flight record", read_only)
 
 
 def make_plans(scenario: Scenario, methods: Sequence[str]) -> dict[str, PlanArrays]:
@@ -203,12 +203,7 @@ def run_montecarlo(
         if not meta_path.exists():
             raise ValueError(f"--resume {out}: no {RUN_FILE} there (not a guidance Monte Carlo)")
         meta = json.loads(meta_path.read_text())
-        if meta.get("format") != FORMAT:
-            raise ValueError(
-                f"--resume {out}: run folder format {meta.get('format')!r}, this landing-opt "
-                f"writes format {FORMAT} (crashes scored by the wheels, not the CG); start a "
-                "new run"
-            )
+        check_version(meta_path, meta.get("stamp"))
         if seed is not None and seed != meta["seed"]:
             raise ConfigError(f"--seed {seed}: the run in {out} has seed {meta['seed']}")
         if draws is not None and draws < meta["draws"]:
@@ -222,10 +217,11 @@ def run_montecarlo(
             meta["scenario_source"],
             int(meta["seed"]),
             MicroburstPrior(**_tuples(meta["prior"])),
-            NMPCSettings.from_stored(meta["nmpc"]),
+            NMPCSettings(**meta["nmpc"]),
             _load_plans(out / "plans.npz"),
-            float(meta.get("margin_s", 15.0)),
+            float(meta["margin_s"]),
         )
+        check_stamp(meta_path, meta.get("stamp"), _stamped(spec))
         n_draws = draws or int(meta["draws"])
     else:
         if scenario is None:
@@ -247,7 +243,7 @@ def run_montecarlo(
     _save_plans(out / "plans.npz", spec.plans)
     meta = {
         "kind": "guidance-montecarlo",
-        "format": FORMAT,
+        "stamp": run_stamp(_stamped(spec)),
         "seed": spec.seed,
         "draws": n_draws,
         "methods": list(run_methods),
@@ -264,15 +260,19 @@ def run_montecarlo(
     _write_json(out / "draws.json", [d.to_dict() for d in drawn])
 
     flights_path = out / FLIGHTS_FILE
-    records = read_flights(flights_path)
-    end_on_newline(flights_path, FlightRecord.from_json)
+    log = _log(flights_path)
+    records = log.by_key()
     todo = [
         FlightTask(d, m)
         for d in range(n_draws)
         for m in run_methods
         if flight_key(d, m) not in records
     ]
-    executor = make_executor(workers, scheduler)
+    try:
+        executor = make_executor(workers, scheduler)
+    except BaseException:
+        log.close()
+        raise
     new = 0
     bar = None
     if progress and todo:
@@ -287,16 +287,15 @@ def run_montecarlo(
             dynamic_ncols=True,
         )
     try:
-        with flights_path.open("a") as fh:
-            for rec in _stream(executor, spec, todo):
-                append_jsonl(fh, rec.to_json())
-                records[rec.key] = rec
-                new += 1
-                if bar is not None:
-                    crashes = sum(r.crashed for r in records.values())
-                    bar.set_postfix(crashes=crashes, failed=sum(not r.ok for r in records.values()))
-                    bar.update(1)
+        for rec in _stream(executor, spec, todo):
+            records[log.put(rec).key] = rec
+            new += 1
+            if bar is not None:
+                crashes = sum(r.crashed for r in records.values())
+                bar.set_postfix(crashes=crashes, failed=sum(not r.ok for r in records.values()))
+                bar.update(1)
     finally:
+        log.close()
         if bar is not None:
             bar.close()
         executor.close()
@@ -318,13 +317,21 @@ def run_montecarlo(
     return result
 
 
+def _stamped(spec: GuidanceSpec) -> GuidanceSpec:
+    """What shapes the flights of a run, for its stamp: the spec without the plans (made
+    from its scenario once, kept in ``plans.npz``, added to when methods are)."""
+    return replace(spec, plans={})
+
+
 def _tuples(d: Mapping[str, Any]) -> dict[str, Any]:
     """JSON lists back to the tuples of a frozen dataclass's fields."""
     return {k: tuple(v) if isinstance(v, list) else v for k, v in d.items()}
 
 
-def _stream(executor: Any, spec: GuidanceSpec, todo: list[FlightTask]) -> Iterator[FlightRecord]:
-    yield from executor.run(spec, todo, fly_task, failed_flight)
+def _stream(
+    executor: Executor, spec: GuidanceSpec, todo: list[FlightTask]
+) -> Iterator[FlightRecord]:
+    yield from executor.run(spec, todo, fly_task)  # type: ignore[misc]
 
 
 def _write_outputs(

@@ -11,8 +11,10 @@ from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
+from moo.methods import METHOD_REGISTRY, METHODS, method_of
 from moo.metrics import Normalization
 from moo.problems import ProblemSpec
+from moo.runtime import StampError, check_stamp
 from moo.store import RunStore, StoreError
 from ocp.config import ConfigError, Key, key_of, parse_table, schema_of, tunable, tunable_tuple
 from ocp.landing.config import ocp_config
@@ -29,31 +31,9 @@ __all__ = [
     "check_tables",
     "load_settings",
     "with_method",
+    "stamped_settings",
+    "check_run_stamp",
 ]
-
-METHODS = (
-    "ocp-nsga2",
-    "eps-sweep",
-    "weighted-sweep",
-    "ga-baseline",
-    "ga-kriging",
-    "exact",
-    "ga-control",
-)
-#: Settings added after the first runs were written: an older settings.json without them
-#: takes their defaults.
-_ADDED_LATER = (
-    "fifth",
-    "exact_points",
-    "exact_starts",
-    "exact_front",
-    "ga_pop",
-    "ga_generations",
-    "ga_knots",
-    "ga_encoding",
-    "ga_dt_s",
-    "max_wall_s",
-)
 
 
 @dataclass(frozen=True)
@@ -205,7 +185,6 @@ def load_settings(run_dir: str | Path) -> RunSettings:
 def _parse_settings(raw: Mapping[str, Any], where: Path) -> RunSettings:
     """:meth:`RunSettings.from_dict` of a saved ``settings.json`` (``where``), checked."""
     missing = [f.name for f in fields(RunSettings) if f.name not in raw]
-    missing = [m for m in missing if m not in _ADDED_LATER]
     if missing:
         raise StoreError(f"{where}: corrupted run settings (no {missing[0]!r})")
     try:
@@ -254,7 +233,8 @@ def make_settings(scenario, method: str, **overrides: Any) -> RunSettings:  # no
     for k in _OVERRIDDEN:
         if k in o:
             o[k] = schema[k].parse(o[k], f"--{k}")
-    ga = method == "ga-control"  # its own population and generations
+    known = METHOD_REGISTRY.get(method)  # an unknown method: refused by RunSettings
+    ga = known is not None and known.own_budget  # its own population and generations
     pop = int(o.get("pop", m["ga_pop"] if ga else m["pop"]))
     if "points" in o:  # --points: the points of a sweep or of the exact front
         o["points"] = schema["exact_points"].parse(o["points"], "--points")
@@ -291,12 +271,8 @@ def make_settings(scenario, method: str, **overrides: Any) -> RunSettings:  # no
 
 def problem_spec(settings: RunSettings) -> ProblemSpec:
     """The evaluation problem of a run."""
-    if settings.method == "ga-control":
-        kind = "ga-control"
-    elif settings.method.startswith("ga-"):
-        kind = "fixed-control"
-    else:
-        kind = "exact" if settings.method == "exact" else "ocp"
+    method = method_of(settings.method)
+    kind = method.kind
     return ProblemSpec(
         kind,
         settings.scenario_doc or {},
@@ -304,11 +280,27 @@ def problem_spec(settings: RunSettings) -> ProblemSpec:
         settings.box,
         settings.w_bounds,
         settings.wind_scale,
-        fifth="eps" if kind == "exact" else settings.fifth,  # type: ignore[arg-type]
+        # the exact front bounds the acceleration, its weight is 1
+        fifth="eps" if method.optimizes_design else settings.fifth,  # type: ignore[arg-type]
         ga_knots=settings.ga_knots,
         ga_encoding=settings.ga_encoding,
         ga_dt_s=settings.ga_dt_s,
     )
+
+
+def stamped_settings(settings: RunSettings) -> dict[str, Any]:
+    """What shapes a run's evaluations, for its stamp (:func:`moo.runtime.run_stamp`):
+    the run settings and the evaluation problem they give."""
+    return {"run": settings, "problem": problem_spec(settings)}
+
+
+def check_run_stamp(store: RunStore, settings: RunSettings) -> None:
+    """Refuse (:class:`~moo.store.StoreError`, one line naming the difference) to resume
+    the run of ``store`` unless this version wrote it with ``settings``."""
+    try:
+        check_stamp(store.folder, store.stamp, stamped_settings(settings))
+    except StampError as exc:
+        raise StoreError(str(exc)) from None
 
 
 def with_method(settings: RunSettings, method: str) -> RunSettings:
