@@ -34,7 +34,8 @@ from ocp.guidance.flight import (
 )
 from ocp.guidance.laws import CLASSIC_LAWS
 from ocp.guidance.nmpc import NMPC, NMPCSettings, fly_nmpc
-from ocp.guidance.statistics import summarize
+from ocp.guidance.sensing import SensingModel, SensorDraw
+from ocp.guidance.statistics import paired_comparison, summarize
 from ocp.model.dynamics import LongitudinalDynamics
 from ocp.model.trajectory import Trajectory
 from ocp.scenario import Scenario, scenario_from_dict
@@ -119,6 +120,13 @@ class GuidanceSpec(Spec):
     nmpc: NMPCSettings = field(default_factory=NMPCSettings)
     plans: Mapping[str, PlanArrays] = field(default_factory=dict)
     margin_s: float = 15.0
+    sensing: SensingModel = field(default_factory=SensingModel)
+    nmpc_latency: bool = True
+
+    @property
+    def ideal_sensors(self) -> bool:
+        """Perfect air data in smooth air, the NMPC's plans applied at once."""
+        return self.sensing == SensingModel.ideal_sensors() and not self.nmpc_latency
 
     def scenario(self) -> Scenario:
         return scenario_from_dict(self.scenario_doc, source=self.scenario_source)
@@ -234,16 +242,27 @@ class FlightContext:
             index, self.spec.seed, ap.x0, self.start.x_threshold_m, self.spec.prior
         )
 
-    def fly(self, method: str, wind: Any) -> Flight:
+    def sensors(self, index: int) -> SensorDraw:
+        """The sensors and turbulence of draw ``index`` (the same for every method)."""
+        return self.spec.sensing.draw(self.spec.seed, index)
+
+    def fly(self, method: str, wind: Any, sensors: SensorDraw | None = None) -> Flight:
         st, margin = self.start, self.spec.margin_s
         if method in CLASSIC_LAWS:
-            return fly_law(method, st, wind, margin_s=margin)
+            return fly_law(method, st, wind, margin_s=margin, sensors=sensors)
         if method in PLAN_METHODS:
             if method not in self.plans:
                 raise ValueError(f"no plan for {method!r} in this run")
-            return fly_plan(self.plans[method], st, wind, margin_s=margin)
+            return fly_plan(self.plans[method], st, wind, margin_s=margin, sensors=sensors)
         if method == "nmpc":
-            return fly_nmpc(self.nmpc(), st, wind, margin_s=margin)
+            return fly_nmpc(
+                self.nmpc(),
+                st,
+                wind,
+                margin_s=margin,
+                sensors=sensors,
+                latency=self.spec.nmpc_latency,
+            )
         raise ValueError(f"unknown method {method!r}; allowed {', '.join(METHODS)}")
 
 
@@ -294,7 +313,7 @@ def fly_task(spec: GuidanceSpec, task: FlightTask) -> FlightRecord:
     t0 = time.perf_counter()
     ctx = flight_context(spec)
     wind = ctx.draw(task.draw).wind()
-    flight = ctx.fly(task.method, wind)
+    flight = ctx.fly(task.method, wind, ctx.sensors(task.draw))
     return record_of(task, flight, ctx, time.perf_counter() - t0)
 
 
@@ -302,8 +321,10 @@ def fly_task(spec: GuidanceSpec, task: FlightTask) -> FlightRecord:
 def summarize_records(
     records: Iterable[FlightRecord], methods: Sequence[str], draws: int
 ) -> dict[str, Any]:
-    """Per method, over the draws ``0 .. draws-1`` flown: ``p_crash`` (bootstrap and
-    Wilson intervals), ``p_stabilized``, ``J_median``, ``acc_max_median`` (a crash
+    """Per method, over the draws ``0 .. draws-1`` flown: ``p_crash`` (bootstrap, Wilson
+    and exact Clopper-Pearson intervals), ``paired_vs_nmpc`` (every other method against
+    the NMPC on the draws both flew: :func:`~ocp.guidance.statistics.paired_comparison`),
+    ``p_stabilized``, ``J_median``, ``acc_max_median`` (a crash
     counts as infinitely bad: ``null`` when at least half crashed), ``h_margin_p5_m``,
     ``flights``, ``failed``; NMPC solve times over all its solves; the draws that crashed
     every method flown on them (``lethal_draws``)."""
@@ -326,6 +347,18 @@ def summarize_records(
         s["flights"] = s.pop("draws")
         s["failed"] = failed[m]
         out[m] = s
+    ref = {r.draw: r for r in by_method.get("nmpc", [])}
+    for m in methods:
+        if m == "nmpc" or not ref or not by_method[m]:
+            continue
+        pairs = [(ref[r.draw], r) for r in by_method[m] if r.draw in ref]
+        if pairs:
+            out[m]["paired_vs_nmpc"] = paired_comparison(
+                [a.crashed for a, _ in pairs],
+                [b.crashed for _, b in pairs],
+                [a.J for a, _ in pairs],
+                [b.J for _, b in pairs],
+            )
     solves = [v for r in by_method.get("nmpc", []) for v in (r.nmpc or {}).get("solve_ms", [])]
     ms = np.asarray(solves, float)
     nmpc_ms = (

@@ -99,6 +99,34 @@ def spec():
     return GuidanceSpec(dict(sc.raw), str(sc.source), seed=0)
 
 
+def test_every_method_is_compared_with_the_nmpc_on_the_same_draws() -> None:
+    recs = [_rec(d, "nmpc", d == 5, J=100.0) for d in range(20)]
+    recs += [_rec(d, "ground-speed", d in (1, 2, 3), J=150.0) for d in range(20)]
+    recs += [_rec(d, "no-reaction", True) for d in range(10)]  # flew half the draws
+    s = summarize_records(recs, ("nmpc", "ground-speed", "no-reaction"), 20)
+    gs = s["methods"]["ground-speed"]
+    assert "paired_vs_nmpc" not in s["methods"]["nmpc"]
+    pv = gs["paired_vs_nmpc"]
+    assert (pv["nmpc_better"], pv["nmpc_worse"]) == (3, 1)
+    assert pv["p_value"] == pytest.approx(2 * (1 + 4) / 16)  # exact McNemar, 3 against 1
+    assert pv["J_ratio_median"] == pytest.approx(1.5) and pv["pairs"] == 16
+    nr = s["methods"]["no-reaction"]["paired_vs_nmpc"]
+    assert (nr["nmpc_better"], nr["nmpc_worse"], nr["pairs"]) == (10, 0, 0)
+    assert nr["J_ratio_median"] is None
+    lo, hi = gs["p_crash_exact"]
+    assert lo == pytest.approx(0.0321, abs=1e-3) and hi == pytest.approx(0.3789, abs=1e-3)
+
+
+def test_the_draws_sensors_are_the_same_for_every_method(spec) -> None:
+    from moo.guidance_flights import flight_context
+    from ocp.guidance.sensing import SensingModel
+
+    ctx = flight_context(spec)
+    assert ctx.sensors(3) == SensingModel().draw(spec.seed, 3)
+    assert ctx.sensors(3) != ctx.sensors(4)
+    assert not spec.ideal_sensors and spec.nmpc_latency
+
+
 def test_a_flight_that_cannot_be_flown_is_a_recorded_result(spec) -> None:
     r = fly_task(spec, FlightTask(0, "robust-plan"))  # no plan in this spec
     assert not r.ok and r.status == "error: ValueError: no plan for 'robust-plan' in this run"
@@ -172,9 +200,11 @@ def test_a_killed_run_resumes_to_the_flights_of_an_uninterrupted_one(tmp_path) -
     j = full.to_json()
     for key in ("draws", "seed", "methods", "nmpc_solve_ms", "nmpc_fallbacks"):
         assert key in j
+    assert j["ideal_sensors"] is False
     assert set(j["methods"]["ground-speed"]) >= {
         "p_crash",
         "p_crash_ci",
+        "p_crash_exact",
         "p_stabilized",
         "J_median",
         "acc_max_median",
@@ -197,6 +227,8 @@ def test_a_killed_run_resumes_to_the_flights_of_an_uninterrupted_one(tmp_path) -
     # more draws add flights and keep the earlier ones; another seed is refused
     more = run_montecarlo(None, cut, resume=True, draws=3, workers=1)
     assert more.flights_new == 2 and more.draws == 3
+    with pytest.raises(ConfigError, match="flies with real sensing"):
+        run_montecarlo(None, cut, resume=True, ideal_sensors=True)
     with pytest.raises(ConfigError, match="the run in .* has seed 0"):
         run_montecarlo(None, cut, resume=True, seed=1)
     with pytest.raises(ConfigError, match="below the run's 3"):

@@ -2,14 +2,14 @@
 guidance through unknown microbursts, flown in JSBSim (``docs/guidance.md``).
 
 Thin: parses, calls :func:`moo.studies.guidance.run_montecarlo` or
-:func:`moo.studies.guidance_fly.fly_methods`, prints.  ``montecarlo --json`` prints one
-JSON object on the last stdout line with the keys ``draws``, ``seed``, ``methods``
-(``{name: {"p_crash", "p_crash_ci", "p_stabilized", "J_median", "acc_max_median",
-"h_margin_p5_m", ...}}``), ``nmpc_solve_ms`` (``{"median", "p95", "max"}``) and
-``nmpc_fallbacks`` (and ``run_dir``, ``failed``, ``lethal_draws``, ...); a median that
-is infinite (half the flights or more crashed) is ``null``.  Bad input (an unknown
-method, no method, ``--draws`` below 1, a seed below 0, an occupied ``--out``) gets one
-stderr line and exit status 2, before any flight.
+:func:`moo.studies.guidance_fly.fly_methods`, prints.  ``montecarlo --json`` prints one JSON
+object on the last stdout line with the keys ``draws``, ``seed``, ``methods`` (``{name:
+{"p_crash", "p_crash_ci", "p_crash_exact", "p_stabilized", "J_median", "acc_max_median",
+"h_margin_p5_m", "paired_vs_nmpc", ...}}``), ``ideal_sensors``, ``nmpc_solve_ms``
+(``{"median", "p95", "max"}``) and ``nmpc_fallbacks`` (and ``run_dir``, ``failed``,
+``lethal_draws``, ...); a median that is infinite (half the flights or more crashed) is
+``null``.  Bad input (an unknown method, no method, ``--draws`` below 1, a seed below 0, an
+occupied ``--out``) gets one stderr line and exit status 2, before any flight.
 """
 
 from __future__ import annotations
@@ -58,6 +58,7 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
             scheduler=args.scheduler,
             resume=bool(args.resume),
             progress=not args.no_progress,
+            ideal_sensors=args.ideal_sensors,
         )
     except ConfigError:
         raise  # main() reports it with its key and range
@@ -84,6 +85,15 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
                 f"median {_fmt(v['acc_max_median'], '.3f')}  h_margin p5 "
                 f"{v['h_margin_p5_m']:.1f} m"
             )
+            pv = v.get("paired_vs_nmpc")
+            if pv:
+                jr = pv["J_ratio_median"]
+                ratio = "n/a" if jr is None else f"{jr:.2f}"
+                print(
+                    f"  {'':18s} vs nmpc on the same draws: nmpc better {pv['nmpc_better']}, "
+                    f"worse {pv['nmpc_worse']} (McNemar p = {pv['p_value']:.3g}); J ratio "
+                    f"median {ratio}"
+                )
         ms = s["nmpc_solve_ms"]
         if ms.get("solves"):
             print(
@@ -159,6 +169,13 @@ def register(subparsers: Any, common: Common) -> None:
     )
     sp.add_argument("--resume", metavar="RUN", default=None, help="continue the run in RUN")
     sp.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sp.add_argument(
+        "--ideal-sensors",
+        action="store_true",
+        help="perfect air data in smooth air, NMPC plans applied at once (default: air-data "
+        "bias and noise, JSBSim turbulence of 15-30 kt at 20 ft, the NMPC's solve time as "
+        "latency, drawn per draw)",
+    )
     sp.set_defaults(func=cmd_montecarlo)
 
     fp = gsub.add_parser("fly", help="fly one method in JSBSim and plot it over the others")

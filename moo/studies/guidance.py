@@ -55,6 +55,7 @@ from ocp.guidance.draws import MicroburstPrior, microburst_draw
 from ocp.guidance.nmpc import NMPCSettings
 from ocp.guidance.outcome import threshold_x_m
 from ocp.guidance.robust import robust_plan_for_draws
+from ocp.guidance.sensing import SensingModel
 from ocp.landing.recipe import build_landing_ocp
 from ocp.plots.guidance import plot_crash_probability
 from ocp.scenario import Scenario, scenario_from_dict
@@ -78,11 +79,13 @@ class MonteCarloResult:
     wall_s: float
     workers: int
     files: tuple[str, ...]
+    ideal_sensors: bool = False
 
     def to_json(self) -> dict[str, Any]:
         return {
             "draws": self.draws,
             "seed": self.seed,
+            "ideal_sensors": self.ideal_sensors,
             "methods": self.summary["methods"],
             "nmpc_solve_ms": self.summary["nmpc_solve_ms"],
             "nmpc_fallbacks": self.summary["nmpc_fallbacks"],
@@ -182,14 +185,17 @@ def run_montecarlo(
     progress: bool = False,
     prior: MicroburstPrior | None = None,
     nmpc: NMPCSettings | None = None,
+    ideal_sensors: bool = False,
 ) -> MonteCarloResult:
     """Fly ``methods`` through ``draws`` seeded microbursts; store each flight as it ends.
 
     New run (``resume`` False): ``scenario`` given, ``out`` absent or empty; defaults
-    100 draws, seed 0, all methods.  Resumed run: the scenario, seed, prior and plans are
-    the run's; ``draws`` (at least the run's) and ``methods`` (added to the run's) may
-    extend it.  Bad values raise ``ConfigError`` / ``ValueError`` with one line, before
-    any flight.
+    100 draws, seed 0, all methods, real sensing (:mod:`ocp.guidance.sensing`: air-data
+    errors and JSBSim turbulence drawn per draw, the NMPC's solve time as latency);
+    ``ideal_sensors``: perfect sensors in smooth air, plans applied at once.  Resumed
+    run: the scenario, seed, prior and plans are the run's; ``draws`` (at least the
+    run's) and ``methods`` (added to the run's) may extend it.  Bad values raise
+    ``ConfigError`` / ``ValueError`` with one line, before any flight.
     """
     t_start = time.perf_counter()
     out = Path(out)
@@ -220,7 +226,11 @@ def run_montecarlo(
             NMPCSettings(**meta["nmpc"]),
             _load_plans(out / "plans.npz"),
             float(meta["margin_s"]),
+            SensingModel(**_tuples(meta["sensing"])),
+            bool(meta["nmpc_latency"]),
         )
+        if ideal_sensors and not spec.ideal_sensors:
+            raise ConfigError(f"--ideal-sensors: the run in {out} flies with real sensing")
         check_stamp(meta_path, meta.get("stamp"), _stamped(spec))
         n_draws = draws or int(meta["draws"])
     else:
@@ -235,6 +245,8 @@ def run_montecarlo(
             0 if seed is None else seed,
             prior or MicroburstPrior(),
             nmpc or NMPCSettings(),
+            sensing=SensingModel.ideal_sensors() if ideal_sensors else SensingModel(),
+            nmpc_latency=not ideal_sensors,
         )
     missing = [m for m in run_methods if m in PLAN_METHODS and m not in spec.plans]
     if missing:
@@ -252,6 +264,8 @@ def run_montecarlo(
         "prior": asdict(spec.prior),
         "nmpc": asdict(spec.nmpc),
         "margin_s": spec.margin_s,
+        "sensing": asdict(spec.sensing),
+        "nmpc_latency": spec.nmpc_latency,
     }
     _write_json(out / RUN_FILE, meta)
     ap = scenario.approach
@@ -310,6 +324,7 @@ def run_montecarlo(
         time.perf_counter() - t_start,
         executor.n_workers,
         (),
+        spec.ideal_sensors,
     )
     files = _write_outputs(out, result, records, spec)
     result = replace(result, files=files)

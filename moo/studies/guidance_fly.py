@@ -1,9 +1,10 @@
 """``landing-opt guidance fly``: one method flown in JSBSim, plotted over the others.
 
-The wind is the scenario's own (default) or draw ``draw`` of a Monte Carlo seed
-(:func:`ocp.guidance.draws.microburst_draw`, the same draw ``landing-opt guidance
-montecarlo`` flies).  Every method starts from the trimmed approach; the plans of
-``open-loop-optimal`` and ``robust-plan`` are made here when one of them is flown.
+The wind is the scenario's own (default: perfect sensors in smooth air) or draw ``draw`` of
+a Monte Carlo seed (:func:`ocp.guidance.draws.microburst_draw`, the same draw ``landing-opt
+guidance montecarlo`` flies, with that draw's sensors and turbulence).  Every method starts
+from the trimmed approach; the plans of ``open-loop-optimal`` and ``robust-plan`` are made
+here when one of them is flown.
 Writes ``OUT/flights.png`` (the chosen method first, the others over it, crashes marked),
 ``OUT/<method>.csv`` (the JSBSim trajectory of each flight) and ``OUT/summary.json``.
 """
@@ -104,7 +105,7 @@ def fly_methods(
         wind_doc = {"source": "draw", "seed": seed, **d.to_dict()}
     flights, records, files = {}, {}, []
     for m in names:
-        f = ctx.fly(m, wind)
+        f = ctx.fly(m, wind, None if draw is None else ctx.sensors(draw))
         flights[m] = f
         rec = record_of(FlightTask(draw or 0, m), f, ctx, 0.0).to_json()
         rec.pop("nmpc", None)
