@@ -32,7 +32,15 @@ from ocp.solver.problem import OptimalControlProblem
 from ocp.solver.structured import PointModel, build_structured_derivatives
 from ocp.solver.threads import limit_solver_blas_threads
 
-__all__ = ["SolverOptions", "Guess", "NLPResult", "Violation", "CollocationNLP"]
+__all__ = [
+    "SolverOptions",
+    "Guess",
+    "NLPResult",
+    "SolveProfile",
+    "SolveTimes",
+    "Violation",
+    "CollocationNLP",
+]
 
 
 @dataclass(frozen=True)
@@ -77,6 +85,101 @@ class Violation:
     t: float | None
 
 
+#: CasADi's timer names of the NLP evaluations, by :class:`SolveTimes` field.
+_EVALUATIONS = {
+    "objective": "nlp_f",
+    "constraints": "nlp_g",
+    "gradient": "nlp_grad_f",
+    "jacobian": "nlp_jac_g",
+    "hessian": "nlp_hess_l",
+}
+
+
+@dataclass(frozen=True)
+class SolveTimes:
+    """Time of one solve spent in each NLP evaluation, s, and the solver's total, s.
+
+    Attributes
+    ----------
+    objective, constraints
+        Objective ``f`` and constraint ``g`` evaluations (every trial point).
+    gradient, jacobian, hessian
+        Objective gradient, constraint Jacobian and Lagrangian Hessian evaluations.
+    total
+        The whole solver call.
+    """
+
+    objective: float
+    constraints: float
+    gradient: float
+    jacobian: float
+    hessian: float
+    total: float
+
+    @property
+    def evaluations(self) -> float:
+        """Sum of the five NLP evaluations, s."""
+        return self.objective + self.constraints + self.gradient + self.jacobian + self.hessian
+
+    @property
+    def rest(self) -> float:
+        """``total`` minus the evaluations, s: the solver's own work (for IPOPT the
+        factorizations and solves of its linear solver, the line search and the
+        bookkeeping), never negative."""
+        return max(self.total - self.evaluations, 0.0)
+
+    def items(self) -> dict[str, float]:
+        """Seconds by item: the five evaluations and ``rest`` (they add up to ``total``)."""
+        out = {name: float(getattr(self, name)) for name in _EVALUATIONS}
+        out["rest"] = self.rest
+        return out
+
+
+@dataclass(frozen=True)
+class SolveProfile:
+    """Where one solve's time went, from the NLP solver's own timers (``stats()``).
+
+    Attributes
+    ----------
+    iterations
+        Solver iterations of the solve.
+    wall, proc
+        Wall-clock and process (CPU, all threads) seconds by item (:class:`SolveTimes`).
+    calls
+        Number of calls of each evaluation, by the :class:`SolveTimes` field name.
+    """
+
+    iterations: int
+    wall: SolveTimes
+    proc: SolveTimes
+    calls: dict[str, int]
+
+    @classmethod
+    def from_stats(cls, stats: dict[str, Any]) -> SolveProfile | None:
+        """The profile in a CasADi ``nlpsol`` ``stats()`` dict; ``None`` without the
+        solver's total timer (a solver built without ``record_time``)."""
+        if "t_wall_total" not in stats:
+            return None
+
+        def times(kind: str) -> SolveTimes:
+            ev = {k: float(stats.get(f"t_{kind}_{v}", 0.0)) for k, v in _EVALUATIONS.items()}
+            return SolveTimes(**ev, total=float(stats.get(f"t_{kind}_total", 0.0)))
+
+        return cls(
+            iterations=int(stats.get("iter_count", 0)),
+            wall=times("wall"),
+            proc=times("proc"),
+            calls={k: int(stats.get(f"n_call_{v}", 0)) for k, v in _EVALUATIONS.items()},
+        )
+
+    def per_iteration(self, wall: bool = True) -> dict[str, float]:
+        """Seconds per iteration by item (:meth:`SolveTimes.items`), wall or process
+        time; per solve when there was no iteration."""
+        t = self.wall if wall else self.proc
+        n = max(self.iterations, 1)
+        return {k: v / n for k, v in t.items().items()}
+
+
 @dataclass(frozen=True)
 class NLPResult:
     """IPOPT's answer, unpacked into named arrays (problem units, not scaled).
@@ -109,6 +212,12 @@ class NLPResult:
         Scaled primal solution (the NLP decision vector z) and multipliers, for warm starts.
     params
         The parameter vector of the solve.
+    integrals
+        The reported integrals (``CollocationNLP(integrals=...)``), by name.
+    profile
+        Where the solve's time went (:class:`SolveProfile`, the solver's own timers);
+        ``None`` for a result that was not solved (:meth:`CollocationNLP.result_of`, an
+        evaluation error).
     """
 
     status: str
@@ -130,6 +239,7 @@ class NLPResult:
     lam_g: np.ndarray
     params: np.ndarray
     integrals: dict[str, float] = field(default_factory=dict)
+    profile: SolveProfile | None = None
 
 
 _SUCCESS = {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
@@ -507,6 +617,7 @@ class CollocationNLP:
                     "show_eval_warnings": False,
                     "tol_pr": 1e-6,
                     "tol_du": 1e-6,
+                    "record_time": True,
                 },
             )
         args: dict[str, Any] = {"p": p, "lbx": self._lbz, "ubx": self._ubz}
@@ -576,6 +687,7 @@ class CollocationNLP:
             lam_x=np.asarray(sol["lam_x"]).ravel(),
             lam_g=np.asarray(sol["lam_g"]).ravel(),
             params=p,
+            profile=SolveProfile.from_stats(stats),
             integrals=dict(
                 zip(
                     self._integrand_fns,

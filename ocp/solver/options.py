@@ -133,6 +133,7 @@ class SolverOptions:
         return {
             "ipopt": ip,
             "print_time": False,
+            "record_time": True,  # the solver's timers in stats() (NLPResult.profile)
             "error_on_fail": False,
             "expand": bool(self.expand),
         }
