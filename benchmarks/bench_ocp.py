@@ -6,11 +6,20 @@ CasADi's AD of the whole graph instead; MX+JIT0: that with the model compiled, i
 derivatives not), and warm re-solves for a changed weight and
 for an epsilon step.  Default scenario: JSBSim 737 through the KW/X1/XL microburst, 60 s.
 
-    python benchmarks/bench_ocp.py [--runs 3] [--sizes 25 50 100 200] [--quick]
+    python benchmarks/bench_ocp.py [--runs 3] [--sizes 25 50 100 200] [--quick] [--anchor-only]
+
+First an anchor block, timed in the same run: the windshear abort landing written as one
+plain CasADi script (``anchor_windshear.py``, Radau degree 3, N = 200), the project's
+solve of the same NLP (``ocp.examples.abort_landing.build_nlp(200, "radau")``, SX and
+MX+JIT graphs), and the default landing OCP's cold solve (the scenario as loaded:
+Hermite-Simpson N = 100, Kriging aerodynamics, MX+JIT), each as a ratio to the anchor
+(medians of ``--runs``, the solves alternating), then the default OCP's per-iteration
+profile (IPOPT's own timers, ``NLPResult.profile``) and its warm epsilon step.
+``--anchor-only`` stops there.
 
 ``--quick``: Hermite-Simpson at the default mesh (N = 100) only, unless ``--sizes`` is given.
 The last lines compare the Kriging and analytic aerodynamics per IPOPT iteration (same
-method, graph and run), the ratio of issue 13's cost target (<= 1.5x), and per call of the
+method, graph and run), against the cost target (<= 1.5x), and per call of the
 Lagrangian Hessian and of the constraint Jacobian (IPOPT's own timers, median over the
 cold solves): the per-iteration ratio also carries the linear algebra and a different
 mix of iterations when the two models converge in different numbers of iterations.
@@ -24,29 +33,34 @@ from __future__ import annotations
 import argparse
 import platform
 import statistics
+import subprocess
 import sys
 import time
 from pathlib import Path
 
 import casadi as ca
+import numpy as np
 
+from ocp.examples.abort_landing import build_nlp, initial_guess, solver_options
 from ocp.landing.config import with_aero_box
-from ocp.landing.problem import LandingOCP, LandingOptions
-from ocp.landing.recipe import trim_scenario
+from ocp.landing.problem import PARAM_NAMES, LandingOCP, LandingOptions
+from ocp.landing.recipe import build_landing_ocp, trim_scenario
+from ocp.landing.solution import make_solution
 from ocp.model.dynamics import LongitudinalDynamics
 from ocp.scenario import load_scenario
 from ocp.solver.collocation import HermiteSimpson, Radau
-from ocp.solver.nlp import SolverOptions
+from ocp.solver.nlp import SolveProfile, SolverOptions
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import anchor_windshear  # noqa: E402
 from _machine import cpu_model  # noqa: E402
 
 GRAPHS = {
-    # IPOPT's Jacobian and Hessian assembled from the compiled point derivatives (stop 22)
+    # IPOPT's Jacobian and Hessian assembled from the compiled point derivatives
     "MX+JIT": SolverOptions(symbolic="MX", jit=True),
-    # CasADi's AD of the whole graph, the point derivatives compiled (stops 21-22)
+    # CasADi's AD of the whole graph, the point derivatives compiled
     "MX+JITad": SolverOptions(symbolic="MX", jit=True, structured_derivatives=False),
-    # the model compiled, its derivatives in CasADi's SX virtual machine (before stop 21)
+    # the model compiled, its derivatives in CasADi's SX virtual machine
     "MX+JIT0": SolverOptions(
         symbolic="MX", jit=True, jit_derivatives=0, structured_derivatives=False
     ),
@@ -55,22 +69,44 @@ GRAPHS = {
 }
 
 
+def commit() -> str:
+    """The checked-out commit of this tree (short hash, ``+`` when it has local changes)."""
+    here = Path(__file__).resolve().parent
+    try:
+        h = subprocess.run(
+            ["git", "-C", str(here), "rev-parse", "--short", "HEAD"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+    return h + ("+" if dirty else "")
+
+
 def bench(dyn, sc, trim, opts, tr, graph, runs):
     t0 = time.perf_counter()
     ocp = LandingOCP(dyn, sc.objective, opts, tr, GRAPHS[graph])
     build = time.perf_counter() - t0
     p = ocp.params(trim.state, trim.delta_e, trim.throttle, w=1.0)
     first = ocp.solve(p)  # triggers lazy derivative compilation (JIT) once
-    times, res, hess_ms, jac_ms = [], first, [], []
+    times, res, hess_ms, jac_ms, cold = [], first, [], [], []
     for _ in range(runs):
         res = ocp.solve(p)
+        cold.append(res)
         times.append(res.solve_s)
-        st = ocp.nlp._solver_cold.stats()  # per-function timers of the last cold solve
-        hess_ms.append(1e3 * st["t_wall_nlp_hess_l"] / max(st["n_call_nlp_hess_l"], 1))
-        jac_ms.append(1e3 * st["t_wall_nlp_jac_g"] / max(st["n_call_nlp_jac_g"], 1))
+        prof = res.profile  # the solver's per-function timers of this cold solve
+        hess_ms.append(1e3 * prof.wall.hessian / max(prof.calls["hessian"], 1))
+        jac_ms.append(1e3 * prof.wall.jacobian / max(prof.calls["jacobian"], 1))
     pw = ocp.params(trim.state, trim.delta_e, trim.throttle, w=0.9)
     warm_w = [ocp.solve(pw, warm=res) for _ in range(runs)]
-    pe = ocp.params(trim.state, trim.delta_e, trim.throttle, w=1.0, eps=0.9 * res.v[0])
+    pe = ocp.params(trim.state, trim.delta_e, trim.throttle, w=1.0, eps=eps_step(ocp, res))
     warm_e = [ocp.solve(pe, warm=res) for _ in range(runs)]
     return {
         "method": tr.describe(),
@@ -79,7 +115,7 @@ def bench(dyn, sc, trim, opts, tr, graph, runs):
         "build_s": build,
         "solve_s": statistics.median(times),
         "iters": res.iterations,
-        "status": res.status,
+        "status": statuses([first, *cold, *warm_w, *warm_e]),
         "hess_ms": statistics.median(hess_ms),
         "jac_ms": statistics.median(jac_ms),
         "warm_w_s": statistics.median(r.solve_s for r in warm_w),
@@ -89,6 +125,89 @@ def bench(dyn, sc, trim, opts, tr, graph, runs):
     }
 
 
+def eps_step(ocp: LandingOCP, res) -> float:
+    """The epsilon bound of the warm step, m/s^2: 0.9 of the acceleration maximum flown
+    by the J-only optimum ``res`` (its ``a_max`` is free there: the epigraph rows are
+    lifted when the objective ignores it)."""
+    return 0.9 * make_solution(ocp, res).acc_max
+
+
+def statuses(results) -> str:
+    """Every solve's IPOPT status, counted (``"Solve_Succeeded x10"``)."""
+    counts: dict[str, int] = {}
+    for r in results:
+        counts[r.status] = counts.get(r.status, 0) + 1
+    return ", ".join(f"{k} x{n}" for k, n in counts.items())
+
+
+def profile_line(prof: SolveProfile) -> str:
+    """The per-iteration split of one solve (IPOPT's wall timers), ms an iteration."""
+    per = prof.per_iteration()
+    names = {
+        "objective": "f",
+        "constraints": "g",
+        "gradient": "grad f",
+        "jacobian": "jac g",
+        "hessian": "hess L",
+        "rest": "linear solver + rest",
+    }
+    parts = ", ".join(f"{names[k]} {1e3 * v:.2f}" for k, v in per.items())
+    return f"{1e3 * prof.wall.total / max(prof.iterations, 1):.2f} ms/iter = {parts}"
+
+
+def anchor_block(runs: int) -> None:
+    """Anchor, the project's solve of the same NLP and the default landing OCP, timed
+    alternately in this run; ratios of medians to the anchor."""
+    a = anchor_windshear.build(200)
+    projects = {g: build_nlp(200, "radau", options=solver_options(g)) for g in ("SX", "MX")}
+    setup = build_landing_ocp(load_scenario())
+    ocp, p = setup.ocp, setup.params()
+    guess, k = initial_guess(), np.array([1.0])
+    ocp.solve(p)  # the lazy derivative compilation (JIT) once, untimed
+    for nlp in projects.values():
+        nlp.solve(k, guess)
+    t_anchor, t_proj, cold, status_a = [], {g: [] for g in projects}, [], []
+    for _ in range(runs):
+        r = anchor_windshear.solve(a)
+        t_anchor.append(r["solve_s"])
+        status_a.append(r)
+        for g, nlp in projects.items():
+            t_proj[g].append(nlp.solve(k, guess))
+        cold.append(ocp.solve(p))
+    med_a = statistics.median(t_anchor)
+    r0 = status_a[0]
+    print(
+        f"anchor: windshear radau3(N=200) plain CasADi, n_w {a['n_w']}: "
+        f"{med_a:.4f} s, {r0['iterations']} it, h_min {r0['h_min_ft']:.5f} ft; "
+        + ", ".join(f"{s['status']}" for s in status_a)
+    )
+    for g, res in t_proj.items():
+        med = statistics.median(x.solve_s for x in res)
+        print(
+            f"  project, same NLP, {g:<3}: {med:.4f} s = {med / med_a:.2f}x anchor, "
+            f"{res[0].iterations} it, h_min {res[0].v[0]:.5f} ft; {statuses(res)}"
+        )
+    med = statistics.median(x.solve_s for x in cold)
+    print(
+        f"  default landing OCP cold ({ocp.transcription.describe()}, n_w {ocp.nlp.n_z}): "
+        f"{med:.4f} s = {med / med_a:.2f}x anchor, {cold[0].iterations} it; {statuses(cold)}"
+    )
+    mid = sorted(cold, key=lambda x: x.solve_s)[len(cold) // 2]
+    print(f"  default OCP cold profile: {profile_line(mid.profile)}")
+    a_prof = SolveProfile.from_stats(a["solver"].stats())  # its last solve
+    print(f"  anchor profile:           {profile_line(a_prof)}")
+    for frac in (0.99, 0.9):
+        eps = frac / 0.9 * eps_step(ocp, mid)
+        pe = p.copy()
+        pe[PARAM_NAMES.index("eps")] = eps
+        warm = [ocp.solve(pe, warm=mid) for _ in range(runs)]
+        med_w = statistics.median(x.solve_s for x in warm)
+        print(
+            f"  warm from it, eps = {frac} acc_max = {eps:.3f} m/s^2: {med_w:.4f} s = "
+            f"{med_w / med_a:.2f}x anchor, {warm[0].iterations} it; {statuses(warm)}"
+        )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--runs", type=int, default=3)
@@ -96,7 +215,17 @@ def main() -> None:
     ap.add_argument(
         "--quick", action="store_true", help="Hermite-Simpson only, N = 100 unless --sizes"
     )
+    ap.add_argument(
+        "--anchor-only", action="store_true", help="only the anchor block (and the profile)"
+    )
     args = ap.parse_args()
+    print(
+        f"machine: {cpu_model()}, {platform.python_version()}, casadi {ca.__version__}; "
+        f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, commit {commit()}"
+    )
+    anchor_block(args.runs)
+    if args.anchor_only:
+        return
     sc = load_scenario()
     trims = {}
     models = {}
@@ -105,7 +234,6 @@ def main() -> None:
         dyn = LongitudinalDynamics(ac, wind=sc.wind())
         models[aero] = (dyn, with_aero_box(LandingOptions(), ac))
         trims[aero] = trim_scenario(sc, dyn)
-    print(f"machine: {cpu_model()}, {platform.python_version()}, casadi {ca.__version__}")
     print(
         "scenario: default (JSBSim 737, microburst KW = 15 m/s), 60 s horizon; "
         f"median of {args.runs} solves; warm: w 1 -> 0.9 and eps = 0.9 a_max"
