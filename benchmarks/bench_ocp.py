@@ -236,7 +236,7 @@ def main() -> None:
         trims[aero] = trim_scenario(sc, dyn)
     print(
         "scenario: default (JSBSim 737, microburst KW = 15 m/s), 60 s horizon; "
-        f"median of {args.runs} solves; warm: w 1 -> 0.9 and eps = 0.9 a_max"
+        f"median of {args.runs} solves; warm: w 1 -> 0.9 and eps = 0.9 acc_max of the J optimum"
     )
     head = (
         f"{'aero':<9}{'method':<24}{'graph':<10}{'n_w':>6}{'build_s':>8}{'solve_s':>8}"

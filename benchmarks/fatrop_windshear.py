@@ -148,6 +148,15 @@ def solvers(st: dict[str, Any]) -> dict[str, ca.Function]:
     }
 
 
+def per_iteration(stats: dict[str, Any]) -> str:
+    """``evaluations + rest`` ms per iteration of one solve (the solver's wall timers)."""
+    names = ("f", "g", "grad_f", "jac_g", "hess_l")
+    ev = sum(float(stats.get(f"t_wall_nlp_{k}", 0.0)) for k in names)
+    n = max(int(stats.get("iter_count", 1)), 1)
+    rest = max(float(stats["t_wall_total"]) - ev, 0.0)
+    return f"{1e3 * ev / n:.2f} + {1e3 * rest / n:.2f} ms/it"
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--N", type=int, default=200, help="Radau intervals (default 200)")
@@ -162,11 +171,13 @@ def main() -> None:
     sv = solvers(st)
     times: dict[str, list[float]] = {"anchor": [], **{name: [] for name in sv}}
     last: dict[str, Any] = {}
+    split: dict[str, str] = {}
     for _ in range(args.runs):
         r = aw.solve(anchor)
         times["anchor"].append(r["solve_s"])
         st_a = anchor["solver"].stats()
         last["anchor"] = (r["h_min_ft"], str(st_a["unified_return_status"]), r["iterations"])
+        split["anchor"] = per_iteration(st_a)
         for name, s in sv.items():
             sol = s(**st["args"])
             stats = s.stats()
@@ -174,6 +185,7 @@ def main() -> None:
             h = float(sol["x"][-1]) * aw.V_SCALE
             status = str(stats.get("unified_return_status", stats.get("return_status")))
             last[name] = (h, status, int(stats.get("iter_count", -1)))
+            split[name] = per_iteration(stats)
     med_a = statistics.median(times["anchor"])
     print(
         f"windshear radau3(N={args.N}), median of {args.runs} solves, ratio to the anchor "
@@ -185,7 +197,7 @@ def main() -> None:
         med = statistics.median(ts)
         print(
             f"  {name:<7} {med:8.4f} s = {med / med_a:5.2f}x  {it:4d} it  "
-            f"h_min {h:.5f} ft  {status}"
+            f"h_min {h:.5f} ft  {status}  {split[name]}"
         )
 
 
