@@ -43,6 +43,8 @@ __all__ = [
     "AtlasPoint",
     "AtlasSpec",
     "AtlasTask",
+    "PROVEN_INFEASIBLE",
+    "VERDICTS",
     "parse_objective",
     "solve_line",
 ]
@@ -96,7 +98,10 @@ class AtlasPoint:
 
     ``feasible``: the solver found an approach meeting every constraint;
     ``h_min_m`` the lowest height, ``V_margin_mps`` the least airspeed above the OCP's
-    lower bound, ``alpha_margin_deg`` the least angle of attack below its limit."""
+    lower bound, ``alpha_margin_deg`` the least angle of attack below its limit;
+    ``attempts``: the starts it took (continued, from the default guess, from the
+    still-air optimum).  :attr:`verdict` tells a proven infeasible point apart from a
+    solver failure."""
 
     index: tuple[int, ...]
     values: dict[str, float]
@@ -110,11 +115,24 @@ class AtlasPoint:
     h_min_m: float = math.nan
     V_margin_mps: float = math.nan
     alpha_margin_deg: float = math.nan
+    attempts: int = 1
 
     @property
     def skipped(self) -> bool:
         """Left unsolved by ``AtlasSpec.stop_at_infeasible``."""
         return self.status.startswith(SKIPPED)
+
+    @property
+    def verdict(self) -> str:
+        """``"feasible"``; ``"infeasible"``: IPOPT's infeasibility detection stopped the
+        last start (it converged to a point of locally minimal constraint violation);
+        ``"failed"``: every start ended otherwise (iteration limit, restoration failure,
+        an evaluation error), which says nothing about the point; ``"skipped"``."""
+        if self.feasible:
+            return "feasible"
+        if self.skipped:
+            return "skipped"
+        return "infeasible" if self.status in PROVEN_INFEASIBLE else "failed"
 
     def to_json(self) -> dict[str, Any]:
         out = {}
@@ -122,11 +140,12 @@ class AtlasPoint:
             v = getattr(self, f.name)
             out[f.name] = None if isinstance(v, float) and not math.isfinite(v) else v
         out["index"] = list(self.index)
+        out["verdict"] = self.verdict
         return out
 
     @classmethod
     def from_json(cls, d: Mapping[str, Any]) -> AtlasPoint:
-        kw = dict(d)
+        kw = {k: v for k, v in d.items() if k != "verdict"}
         kw["index"] = tuple(kw["index"])
         for k in ("J", "acc_max", "h_min_m", "V_margin_mps", "alpha_margin_deg"):
             kw[k] = math.nan if kw.get(k) is None else float(kw[k])
@@ -180,6 +199,10 @@ WARM_MAX_ITER = LANDING_WARM_MAX_ITER
 
 # Status of a point left unsolved by ``AtlasSpec.stop_at_infeasible``.
 SKIPPED = "Skipped_Beyond_Infeasible"
+# IPOPT statuses that say the constraints cannot be met (locally), not that it gave up.
+PROVEN_INFEASIBLE = frozenset({"Infeasible_Problem_Detected"})
+# What a point's result says (:attr:`AtlasPoint.verdict`).
+VERDICTS = ("feasible", "infeasible", "failed", "skipped")
 
 
 class AtlasContext:
@@ -229,8 +252,14 @@ def _line_boundary(spec: AtlasSpec, setup: LandingSetup, strongest: Any) -> dict
     results = [nlp.solve(s) for s in starts]
     ok = [b for b in results if b.success]
     best = max(ok, key=lambda b: b.value) if ok else results[0]
+    lo, hi = nlp.bounds
+    at_bound = best.success and min(abs(best.value - lo), abs(best.value - hi)) <= 1e-6 * max(
+        1.0, hi - lo
+    )
     return {
         "value": best.value if best.success else None,
+        "at_bound": bool(at_bound),
+        "search_range": [lo, hi],
         "status": best.status,
         "iterations": sum(b.iterations for b in results),
         "solve_s": sum(b.solve_s for b in results),
@@ -262,6 +291,18 @@ def _point(setup: LandingSetup, index, values, res, warm: bool) -> AtlasPoint:  
     )
 
 
+def _from_still_air(
+    setup: LandingSetup, objective: Objective, values: Mapping[str, float]
+) -> tuple[Any, bool, tuple[int, float]]:
+    """Solve ``values`` from the still-air optimum of the same problem: the result, whether
+    it was a warm start, and the iterations and seconds of the still-air solve."""
+    calm = setup.ocp.solve(setup.params(objective=objective, wind_scale=0.0, wind_values=values))
+    p = setup.params(objective=objective, wind_values=values)
+    if not calm.success:
+        return setup.ocp.solve(p), False, (calm.iterations, calm.solve_s)
+    return setup.ocp.solve(p, calm), True, (calm.iterations, calm.solve_s)
+
+
 @unit_of_work
 def solve_line(spec: AtlasSpec, task: AtlasTask) -> AtlasLine:
     """Solve a line's points in order with warm continuation (the task function); errors
@@ -281,13 +322,19 @@ def solve_line(spec: AtlasSpec, task: AtlasTask) -> AtlasLine:
             res = setup.ocp.solve(p, prev, warm_max_iter=WARM_MAX_ITER)
         else:
             res = setup.ocp.solve(p)
-        spent = (0, 0.0)
+        spent, attempts = (0, 0.0), 1
         if warm and not res.success:  # continuation lost: once more from the guess
-            spent = (res.iterations, res.solve_s)
+            spent, attempts = (res.iterations, res.solve_s), 2
             res, warm = setup.ocp.solve(p), False
-        point = _point(setup, index, values, res, warm)  # its cost: both attempts
+        if not res.success and res.status not in PROVEN_INFEASIBLE:
+            # another start before the point counts as without an approach: the still-air
+            # optimum of the same problem, continued into the wind
+            spent = (spent[0] + res.iterations, spent[1] + res.solve_s)
+            res, warm, more = _from_still_air(setup, objective, values)
+            spent, attempts = (spent[0] + more[0], spent[1] + more[1]), attempts + 1
+        point = _point(setup, index, values, res, warm)  # its cost: every attempt
         it, s = point.iterations + spent[0], point.solve_s + spent[1]
-        points.append(replace(point, iterations=it, solve_s=s))
+        points.append(replace(point, iterations=it, solve_s=s, attempts=attempts))
         if spec.stop_at_infeasible and not res.success:
             name = spec.names[0]
             stop = f"{SKIPPED} ({name} = {values[name]:g}: {res.status})"

@@ -5,6 +5,8 @@ command line's bad input."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from conftest import TINY
@@ -63,6 +65,38 @@ def test_boundary_is_the_largest_feasible_value_per_line() -> None:
     ]
 
 
+def test_a_point_says_whether_it_is_infeasible_or_its_solver_failed() -> None:
+    from moo.atlas_tasks import SKIPPED
+
+    def point(feasible: bool, status: str) -> AtlasPoint:
+        return AtlasPoint((0, 0), {}, feasible, status)
+
+    assert point(True, "Solve_Succeeded").verdict == "feasible"
+    assert point(False, "Infeasible_Problem_Detected").verdict == "infeasible"
+    assert point(False, "Maximum_Iterations_Exceeded").verdict == "failed"
+    assert point(False, "Restoration_Failed").verdict == "failed"
+    assert point(False, f"{SKIPPED} (KW = 35: x)").verdict == "skipped"
+    p = point(False, "Maximum_Iterations_Exceeded")
+    assert AtlasPoint.from_json(p.to_json()) == p and p.to_json()["verdict"] == "failed"
+
+
+def test_the_survivable_fraction_counts_every_grid_point(tmp_path) -> None:
+    """A failed line's points count as points without a known approach."""
+    from moo.studies.atlas import AtlasResult
+
+    g = parse_grid("KW=5:25:3,X1=0:1000:2", KWMicroburst())
+    solved = [AtlasPoint((k, 0), g.values((k, 0)), k < 2, "s") for k in range(3)]
+    res = AtlasResult(tmp_path, g, tuple(solved), None, 3, 1.0, 1.0, 1, 1, (), 60.0)
+    j = res.to_json()
+    assert j["survivable_fraction"] == pytest.approx(2 / 6)  # not 2 / 3
+    assert j["survivable_over"] == {
+        "points": 6,
+        "box": {"KW": [5.0, 25.0], "X1": [0.0, 1000.0]},
+        "horizon_s": 60.0,
+    }
+    assert (j["infeasible"], j["solver_failed"]) == (0, 1)
+
+
 @pytest.fixture(scope="module")
 def tiny(tmp_path_factory):
     from ocp.scenario import load_scenario
@@ -100,6 +134,7 @@ def test_a_small_atlas_finds_the_boundary(atlas) -> None:
     assert [b["X1_m"] for b in j["boundary"]] == [300.0, 900.0]
     for b, expected in zip(j["boundary"], BOUNDARY_KW, strict=True):
         assert b["KW_max_grid_mps"] == 25.0 and b["status"] == "Solve_Succeeded"
+        assert b["at_bound"] is False  # an edge inside the search range
         assert 25.0 <= b["KW_max_mps"] < 45.0
         assert b["KW_max_mps"] == pytest.approx(expected, rel=0.01)
     assert j["survivable_fraction"] == pytest.approx(4 / 6)
@@ -224,6 +259,35 @@ def test_a_warm_start_over_its_iteration_cap_is_retried_from_the_guess(tiny, mon
     assert second.J == pytest.approx(at._point(setup, second.index, {}, cold, False).J, rel=1e-9)
     monkeypatch.setattr(at, "WARM_MAX_ITER", 1000)
     assert at.solve_line(spec, task).points[1].warm  # an ordinary cap keeps the step warm
+
+
+def test_a_failed_solve_is_retried_from_the_still_air_optimum(tiny, monkeypatch) -> None:
+    """A point whose solve from the guess stops without a verdict (here made to look like
+    an iteration limit) gets another start before it counts as without an approach."""
+    import moo.atlas_tasks as at
+    from ocp.landing.wind_grid import parse_grid
+
+    g = parse_grid("KW=10:10:1,X1=300:300:1", tiny.wind())
+    grid = {n: tuple(float(v) for v in a) for n, a in zip(g.names, g.axes, strict=True)}
+    spec = at.AtlasSpec(dict(tiny.raw), str(tiny.source), grid, "J", False)
+    setup = at.atlas_setup(spec)
+    cls = type(setup.ocp)
+    real, calls = cls.solve, []
+
+    def first_gives_up(self, params, warm=None, **kw):
+        res = real(self, params, warm, **kw)
+        calls.append(res)
+        if len(calls) == 1:
+            return replace(res, success=False, status="Maximum_Iterations_Exceeded")
+        return res
+
+    monkeypatch.setattr(cls, "solve", first_gives_up)
+    (point,) = at.solve_line(spec, at.AtlasTask(0, tuple(g.lines()[0]))).points
+    assert len(calls) == 3  # the given-up solve, the still-air one, the continued one
+    assert point.feasible and point.attempts == 2 and point.warm
+    assert point.iterations == sum(c.iterations for c in calls)
+    calm = setup.ocp.unpack(calls[1].params)
+    assert calm.wind_scale == 0.0 and setup.ocp.unpack(calls[2].params).wind_scale == 1.0
 
 
 def test_stop_at_infeasible_skips_the_stronger_points_and_says_so(atlas, tiny, tmp_path):

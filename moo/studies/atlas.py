@@ -18,6 +18,7 @@ point) and given beside the grid's value (``{"X1_m", "XL_m", "KW_max_mps",
 from __future__ import annotations
 
 import json
+import math
 import sys
 import time
 from collections.abc import Iterable, Mapping
@@ -26,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from moo.atlas_tasks import (
+    VERDICTS,
     AtlasLine,
     AtlasPoint,
     AtlasSpec,
@@ -84,6 +86,7 @@ def boundary(
             row[first] = None if b is None else b.get("value")
             row[_label(grid.names[0], grid.units[0], "max_grid")] = v
             row["status"] = "no feasible grid point" if b is None else b.get("status")
+            row["at_bound"] = bool(b.get("at_bound")) if b is not None else False
         out.append(row)
     return out
 
@@ -102,11 +105,16 @@ class AtlasResult:
     workers: int
     failed_lines: int
     files: tuple[str, ...]
+    horizon_s: float = math.nan
 
     def to_json(self) -> dict[str, Any]:
         n = len(self.points)
         feasible = sum(p.feasible for p in self.points)
         skipped = sum(p.skipped for p in self.points)
+        verdicts = {v: sum(p.verdict == v for p in self.points) for v in VERDICTS}
+        # every grid point counts: a failed line's points and the points skipped beyond a
+        # line's first infeasible one are points without a known approach
+        total = self.grid.size
         return {
             "run_dir": str(self.run_dir),
             "solves": n - skipped,
@@ -115,7 +123,17 @@ class AtlasResult:
             "wall_s": self.wall_s,
             "solves_per_s": self.solves_new / self.solve_wall_s if self.solve_wall_s > 0 else None,
             "workers": self.workers,
-            "survivable_fraction": feasible / n if n else None,
+            "survivable_fraction": feasible / total if total else None,
+            "survivable_over": {
+                "points": total,
+                "box": {
+                    name: [float(min(axis)), float(max(axis))]
+                    for name, axis in zip(self.grid.names, self.grid.axes, strict=True)
+                },
+                "horizon_s": self.horizon_s,
+            },
+            "infeasible": verdicts["infeasible"],
+            "solver_failed": verdicts["failed"],
             "boundary": boundary(self.grid, self.points, self.nlp_boundary),
             "grid": self.grid.to_json(),
             "points": self.grid.size,
@@ -279,6 +297,7 @@ def run_atlas(
         executor.n_workers,
         failed_lines,
         tuple(files),
+        float(scenario.approach.duration),
     )
     (out / "summary.json").write_text(json.dumps(result.to_json(), indent=2) + "\n")
     return result

@@ -56,6 +56,7 @@ class BoundaryNLP:
         lo, hi = bounds
         if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi and scale > 0):
             raise ValueError(f"bounds {bounds!r} / scale {scale!r}: need lo < hi, scale > 0")
+        self.bounds = (float(lo), float(hi))
         self.ocp, self.name = ocp, name
         self.nlp = CollocationNLP(
             self._problem(ocp.problem, bounds, scale), ocp.transcription, ocp.solver
