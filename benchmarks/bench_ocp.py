@@ -24,7 +24,7 @@ Lagrangian Hessian and of the constraint Jacobian (IPOPT's own timers, median ov
 cold solves): the per-iteration ratio also carries the linear algebra and a different
 mix of iterations when the two models converge in different numbers of iterations.
 
-The JIT rows reuse the on-disk object cache (``ocp.jit_cache``): their build time is the
+The JIT rows reuse the on-disk object cache (``ocp.solver.jit_cache``): their build time is the
 cached build; the first build of a new model compiles for 10-30 s more.
 """
 

@@ -16,7 +16,7 @@ infeasible and recorded with its status.
 
 Fixed control (``kind="fixed-control"``): the design is ``(alpha0, mach0, theta0,
 delta_e0)``, the aircraft flies with the elevator held at ``delta_e0`` and the trim
-throttle (:func:`ocp.fixed_control.fixed_control_run`), the paper's evaluation, on an
+throttle (:func:`ocp.landing.fixed_control.fixed_control_run`), the paper's evaluation, on an
 output grid of at most the ruler's 0.05 s.
 """
 

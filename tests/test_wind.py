@@ -1,4 +1,5 @@
-"""Tests of the wind models (ocp.wind, ocp.wind_models) and their plots (ocp.wind_plot)."""
+"""Tests of the wind models (ocp.model.wind, ocp.model.wind_models) and their figures
+(ocp.plots.wind)."""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 """Worked examples that pose classic problems with the generic OCP machinery.
 
-Each example builds an :class:`ocp.problem.OptimalControlProblem` from plain CasADi
-functions and solves it with :class:`ocp.nlp.CollocationNLP`; none of them uses the
+Each example builds an :class:`ocp.solver.problem.OptimalControlProblem` from plain CasADi
+functions and solves it with :class:`ocp.solver.nlp.CollocationNLP`; none of them uses the
 landing-specific layers (aircraft, aero database, scenario).
 
 * :mod:`ocp.examples.abort_landing` -- the windshear abort-landing benchmark

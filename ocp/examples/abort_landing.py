@@ -3,13 +3,13 @@
 Boeing 727 point-mass model in feet and seconds (Miele, Wang, Tzeng, Melvin, JOTA 55,
 1987; Bulirsch, Montrone, Pesch, JOTA 70, 1991; Betts, *Practical Methods for Optimal
 Control*, 2nd ed., 2010).  The aircraft aborts a landing at 600 ft in the Miele windshear
-(:func:`ocp.wind_models.miele_A`, :func:`~ocp.wind_models.miele_B`); the pilot ramps the
+(:func:`ocp.model.wind_models.miele_A`, :func:`~ocp.model.wind_models.miele_B`); the pilot ramps the
 power setting up and the only control is the angle-of-attack rate.  The objective is to
 *maximize the minimum altitude* over ``[0, 40 s]``, posed with an epigraph static variable
 ``h_min`` and the path constraint ``h(t) >= h_min`` at every collocation point.
 
 Everything is built from plain ``casadi.Function`` objects and solved with the generic
-:class:`~ocp.problem.OptimalControlProblem` / :class:`~ocp.nlp.CollocationNLP`: this
+:class:`~ocp.solver.problem.OptimalControlProblem` / :class:`~ocp.solver.nlp.CollocationNLP`: this
 module is also the tutorial of how a user poses their own problem (``docs/abort_landing.md``).
 
 States ``[x ft, h ft, V ft/s, gamma rad, alpha rad, t s]``, control ``[alpha_dot rad/s]``,
@@ -330,7 +330,7 @@ class AbortLandingSolution:
     n_variables, n_constraints
         NLP size.
     result
-        The full :class:`~ocp.nlp.NLPResult` (trajectory at nodes and points).
+        The full :class:`~ocp.solver.nlp.NLPResult` (trajectory at nodes and points).
     """
 
     h_min_ft: float

@@ -1,6 +1,6 @@
 """The landing approach as an optimal control problem.
 
-Augmented state (9): the 7 flight states of :mod:`ocp.dynamics` plus the elevator
+Augmented state (9): the 7 flight states of :mod:`ocp.model.dynamics` plus the elevator
 position ``delta_e`` (rad) and the throttle command (-), whose *rates* are the OCP's
 controls (2).  The controls are therefore continuous, rate limited and flyable, and the
 engine's spool lag sits between the throttle command and the thrust.

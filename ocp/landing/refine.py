@@ -1,6 +1,6 @@
 """Verification by re-simulation, and mesh refinement where the local error is largest.
 
-The optimal control history is re-simulated with CVODES (``ocp.solution.resimulate``)
+The optimal control history is re-simulated with CVODES (``ocp.landing.solution.resimulate``)
 and compared with the collocated trajectory.  When the altitude or airspeed deviation
 exceeds its tolerance, each mesh interval's *local* error is estimated by integrating
 that interval alone from its collocated start node under the optimal controls and

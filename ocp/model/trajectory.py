@@ -3,7 +3,7 @@
 A :class:`Trajectory` holds the time grid, the states, the controls and the dynamics'
 outputs as read-only arrays, accessed by name (``traj["h"]``, ``traj["alpha"]``).  It
 exports to CSV (one column per series, units in the header) and is what the objectives
-(:mod:`ocp.objectives`) and the plots consume, whether it came from a time-series
+(:mod:`ocp.model.objectives`) and the plots consume, whether it came from a time-series
 simulation or from a collocation solution.
 """
 
@@ -49,11 +49,11 @@ class Trajectory:
     t
         Time, s, shape (n,).
     states
-        Shape (n, 7), columns :data:`ocp.dynamics.STATE_NAMES`.
+        Shape (n, 7), columns :data:`ocp.model.dynamics.STATE_NAMES`.
     controls
-        Shape (n, 2), columns :data:`ocp.dynamics.CONTROL_NAMES`.
+        Shape (n, 2), columns :data:`ocp.model.dynamics.CONTROL_NAMES`.
     outputs
-        Shape (n, n_y), columns :data:`ocp.dynamics.OUTPUT_NAMES`.
+        Shape (n, n_y), columns :data:`ocp.model.dynamics.OUTPUT_NAMES`.
     label
         Short description (legend text).
     """

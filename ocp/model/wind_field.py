@@ -63,7 +63,7 @@ def check_range(
 class WindField(ABC):
     """Protocol and shared machinery of a 2-D wind field ``(Wx, Wh) = wind(x, h)``.
 
-    Subclasses implement :meth:`_wind` with backend-agnostic arithmetic (``ocp.symbolic``),
+    Subclasses implement :meth:`_wind` with backend-agnostic arithmetic (``ocp.model.symbolic``),
     and are frozen dataclasses whose fields (declared with :func:`ocp.config.tunable`) are
     the model parameters in SI units; their ``__post_init__`` calls
     :meth:`_check_ranges`.

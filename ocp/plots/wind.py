@@ -1,6 +1,6 @@
 """Figures of a wind field in the x-h plane (matplotlib object API, no global state).
 
-``python -m ocp.wind_plot DIR`` writes the documentation figures ``wind_*.png`` to DIR.
+``python -m ocp.plots.wind DIR`` writes the documentation figures ``wind_*.png`` to DIR.
 """
 
 from __future__ import annotations

@@ -1,9 +1,9 @@
-"""Transcribe an :class:`~ocp.problem.OptimalControlProblem` into one NLP and solve it
+"""Transcribe an :class:`~ocp.solver.problem.OptimalControlProblem` into one NLP and solve it
 with IPOPT, rebuilding nothing between solves.
 
 The NLP is built once.  One per-point function (dynamics, path constraints and running
 costs, with common subexpressions eliminated) is mapped over every mesh point; by default
-the graph is MX with that function JIT-compiled (``ocp.jit_cache``), or SX with
+the graph is MX with that function JIT-compiled (``ocp.solver.jit_cache``), or SX with
 everything inlined (``SolverOptions.symbolic``).  Decision variables are scaled by the
 problem's nominal magnitudes.  Parameters (initial state, weights, epsilon, wind
 intensity, ...) are NLP parameters: :meth:`CollocationNLP.solve` changes them and

@@ -38,7 +38,7 @@ class SolverOptions:
     expand
         Expand an MX graph to SX inside ``nlpsol``.
     jit
-        Compile the per-point model to C, cached on disk (``ocp.jit_cache``); ``None``
+        Compile the per-point model to C, cached on disk (``ocp.solver.jit_cache``); ``None``
         compiles when ``symbolic == "MX"`` and gcc is available.
     jit_derivatives
         Levels of the per-point model's derivative Functions compiled with it (1: the

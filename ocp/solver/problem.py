@@ -1,7 +1,7 @@
 """A generic optimal control problem, independent of any discretization.
 
-The problem holds physics, bounds and objective; a transcription (``ocp.collocation``)
-holds the discretization; :class:`ocp.nlp.CollocationNLP` combines them into one NLP that
+The problem holds physics, bounds and objective; a transcription (``ocp.solver.collocation``)
+holds the discretization; :class:`ocp.solver.nlp.CollocationNLP` combines them into one NLP that
 is built once and re-solved with new parameter values.
 
 All callables are ``casadi.Function`` objects with these signatures (column vectors)::
