@@ -20,8 +20,8 @@ def cpu_model() -> str:
 def machine_anchor_ms(repeats: int = 5) -> float:
     """A fixed workload that no project code changes: one CasADi SX function (a chain of
     2000 elementary operations) evaluated at 2000 points through its virtual machine,
-    median of ``repeats``, ms.  Benchmarks print it so that figures from different days
-    on this shared machine can be compared as ratios."""
+    median of ``repeats``, ms.  Benchmarks print it so that figures measured at different
+    times or on different machines can be compared as ratios."""
     import statistics
     import time
 

@@ -9,7 +9,7 @@ Run::
 For each worker count, ``--runs`` fresh atlases of the default scenario (737, Kriging
 aerodynamics, Hermite-Simpson N = 100; or ``--scenario``, e.g. a coarser ``[ocp]
 intervals`` for a survey) over the grid, without the boundary NLP unless
-``--boundary``; prints the median wall time, solves per second (this session's solves
+``--boundary``; prints the median wall time, solves per second (this run's new solves
 over the solving wall time, worker start-up and NLP build included), the speed-up
 against the first worker count and the time 1000 solves would take at that rate.
 ``--save-points``: the last atlas's points as JSON (to compare meshes point by point).

@@ -6,7 +6,7 @@ as the named anchor measured in the same run, one cold solve of the fixed-design
 
     python benchmarks/bench_exact.py [--points 50] [--repeat 1] [--starts 1] [--out DIR]
 
-Target of issue 11: 50 points, at least 45 solved, under 10 s on 2 cores.
+Target: 50 points, at least 45 solved, under 10 s on 2 cores.
 """
 
 from __future__ import annotations

@@ -24,7 +24,8 @@ methods) is drawn; each output (CL, CD, Cm) is fitted separately by every method
   ``surrogate.GradientKriging`` with the constant trend, the linear trend (universal
   Kriging), or the trend chosen per output by block-LOO; their verdicts compare the
   median over the Latin hypercubes with 0.8 x the best library setting's median, same
-  run and samples, and with the library medians quoted in issue 13.
+  run and samples, and with the library medians of an earlier run
+  (``QUOTED_LIBRARY_MEDIAN``).
 
 Measured: fit time per output (median of 3, one BLAS thread), prediction time of 10,000
 points, RMSE and max error on a 50 x 50 grid (20^3 in 3-D) in percent of the output range
@@ -716,8 +717,8 @@ def verdicts(rows: list[Row]) -> list[str]:
 #: The gradient-enhanced target: at least this much below the best library's median.
 GEK_MARGIN = 0.20
 #: Best SMT / scikit-learn median grid RMSE (%) over 5 Latin hypercubes on DATCOM, as
-#: quoted in issue 13 (an earlier run; this run's own library medians are the fair ruler).
-ISSUE13_LIBRARY_MEDIAN = {
+#: quoted from an earlier run (this run's own library medians are the fair ruler).
+QUOTED_LIBRARY_MEDIAN = {
     15: {"CL": 0.278, "CD": 1.289, "Cm": 0.334},
     30: {"CL": 0.123, "CD": 0.673, "Cm": 0.258},
     60: {"CL": 0.087, "CD": 0.354, "Cm": 0.116},
@@ -747,11 +748,11 @@ def gek_verdicts(rows: list[Row], label: str = "ours-gek") -> list[str]:
             f"target <= {target:.3f} % -> {'MET' if med <= target else 'NOT MET'} "
             f"({100.0 * (1.0 - med / lib[best_m]):+.0f} % below)"
         )
-        quoted = ISSUE13_LIBRARY_MEDIAN.get(n, {}).get(o) if ds == "datcom" else None
+        quoted = QUOTED_LIBRARY_MEDIAN.get(n, {}).get(o) if ds == "datcom" else None
         if quoted is not None:
             ok = med <= (1.0 - GEK_MARGIN) * quoted
             out.append(
-                f"    vs issue 13's quoted library median {quoted:.3f} %: "
+                f"    vs the quoted library median {quoted:.3f} %: "
                 f"{100.0 * (1.0 - med / quoted):+.0f} % below -> {'MET' if ok else 'NOT MET'}"
             )
     return out

@@ -54,7 +54,7 @@ __all__ = [
     "summarize_records",
 ]
 
-#: The methods of the comparison (issue 14), in the order of the reports.
+#: The methods of the comparison, in the order of the reports.
 METHODS = (
     "nmpc",
     "open-loop-optimal",

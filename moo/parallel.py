@@ -107,8 +107,8 @@ def _dead_workers_codes(
 
     The pool's own manager thread reaps the same processes: when it wins the race for a
     process's status, this thread's poll sees no child and reads ``None`` until that
-    thread has stored the code, so an empty answer is read again (seen under load: a
-    segfaulted worker reported without its signal)."""
+    thread has stored the code, so an empty answer is read again (otherwise a
+    segfaulted worker can be reported without its signal)."""
     procs = list(processes)
     deadline = time.monotonic() + timeout_s
     for proc in procs:

@@ -1,8 +1,8 @@
 """The robust multi-scenario plan (``ocp.landing.multi_scenario``, ``ocp.guidance.robust``).
 
 The solves build JIT-compiled NLPs, compiled afresh in every test session (the session
-uses a private cache, tests/conftest.py): about 30 s for K = 1 and 3 min for K = 4 on
-this machine, then 2-30 s of IPOPT; the whole file takes about 5 min, hence ``slow``.
+uses a private cache, tests/conftest.py): the K = 4 build takes minutes on 2 cores,
+hence ``slow``.
 """
 
 from __future__ import annotations

@@ -26,9 +26,10 @@ the project's KW/X1/XL microburst (``KWMicroburst``) and the Oseguera-Bowles dow
   wide (Oseguera-Bowles).  The JAWS-tied distributions above are broad in size and rarely
   give a strong *and* narrow burst (about 0.1 % of draws), which is what no law survives
   on this approach (a KW burst of dV 50 m/s with peaks 1 km apart crashes every classic
-  law, ``docs/guidance.md``); issue 14 asks for such draws.  The tail is decided by a
-  second generator ``default_rng([seed, index, 1])``, so every other draw is exactly
-  that of the JAWS-tied distributions alone (``severe_fraction = 0``).
+  law, ``docs/guidance.md``); a comparison of laws needs such draws to tell them
+  apart.  The tail is decided by a second generator ``default_rng([seed, index, 1])``,
+  so every other draw is exactly that of the JAWS-tied distributions alone
+  (``severe_fraction = 0``).
 
 Draw ``i`` of seed ``s`` uses its own generator ``default_rng([s, i])``: asking for more
 draws adds draws and never changes the earlier ones (a resumed Monte Carlo sees the same).

@@ -15,7 +15,7 @@ radians; ``delta_e`` > 0 is nose down)::
 ``h_path(x) = h0 - (x - x0) tan(glide_slope)``, ``vh_path = -vx tan(glide_slope)``.
 **Windshear detection** (the reactive laws): the F-factor ``F = (dWx/dt)/g - Wh/V`` of the
 estimated wind above ``f_trigger`` (0.1, the hazard level of the FAA windshear training
-aid) latches the reaction.  The laws (issue 14's names):
+aid) latches the reaction.  The laws:
 
 * ``no-reaction``: the trim controls held.
 * ``altitude-guidance``: glide-path hold with the commanded altitude never below
@@ -123,7 +123,8 @@ class LawGains:
                 raise ValueError(f"LawGains.{f.name} = {v!r}: allowed [0, 100]")
 
 
-#: The classic laws of issue 14 (the optimization-based ones live elsewhere).
+#: The classic laws (the optimization-based methods live in :mod:`ocp.guidance.nmpc` and
+#: :mod:`ocp.guidance.robust`).
 CLASSIC_LAWS = ("no-reaction", "altitude-guidance", "constant-pitch", "max-alpha", "ground-speed")
 
 

@@ -1,6 +1,6 @@
 """How a flown approach ended: crash, stabilized arrival, altitude margin.
 
-The criteria of the guidance Monte Carlo (issue 14), on a flown trajectory (``x`` along
+The criteria of the guidance Monte Carlo, on a flown trajectory (``x`` along
 track, ``h`` CG height above the runway, ``V`` true airspeed, ``alpha``, ground velocity
 ``vx``/``vh``; SI units, radians):
 
