@@ -14,7 +14,7 @@ over the solving wall time, worker start-up and NLP build included), the speed-u
 against the first worker count and the time 1000 solves would take at that rate.
 ``--save-points``: the last atlas's points as JSON (to compare meshes point by point).
 Anchor of the same run: one cold solve of the default landing OCP (median of 3).
-Issue 15's targets: 2 workers at least 1.7x the throughput of 1; 1000 solves in at most
+Targets: 2 workers at least 1.7x the throughput of 1; 1000 solves in at most
 5 min on 2 cores.
 
 ``--pareto``: also the default Pareto study (``landing-opt pareto``'s defaults: OCP-NSGA-II

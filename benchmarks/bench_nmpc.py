@@ -13,7 +13,7 @@ interval count and collocation asked for; prints the
 solve time median, 95th percentile and maximum over the flight's solves (about 900),
 the median iterations, the samples that kept the previous plan, the solves over the
 100 ms budget, and the outcome.  Anchor of the same run: one cold solve of the same NLP
-from the trimmed state (median of 5).  Issue 14's targets: median <= 20 ms, p95 <= 100 ms.
+from the trimmed state (median of 5).  Targets: median <= 20 ms, p95 <= 100 ms.
 """
 
 from __future__ import annotations

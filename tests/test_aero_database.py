@@ -148,7 +148,7 @@ def test_fixed_coordinate_is_dropped():
 
 # ------------------------------------------------------------------------------ accuracy
 def test_grid_error_of_default_jsbsim_database(db60, src):
-    """Issue 13's targets on the default database (hinge warp at the 737's breakpoints):
+    """The accuracy targets on the default database (hinge warp at the 737's breakpoints):
     grid RMSE CD <= 0.3 % and max <= 1.5 %, CL and Cm RMSE <= 0.1 %, cond(R) < 1e10.
     Measured (JSBSim 1.3.3, seed 0, stops on the LOO target at 35 samples): CL 0.050 %,
     CD 0.093 % (max 0.53 %), Cm 0.018 %."""
