@@ -1,0 +1,115 @@
+"""The project's text speaks of the project: no development diary in README, docs or code.
+
+A reader of a docstring or a document needs what a thing does and why, not when or in
+which work step it was made, nor on which computer someone once timed it.  This test scans
+README.md, docs/**/*.md and every .py file under the packages, tests and benchmarks for
+the phrases such diaries are made of (work-step and ticket numbers, "this machine",
+"under load", dated measurements) and fails naming each file:line.  Dates are allowed only
+in benchmark result files (docs/benchmarks_*.md), whose runs are stamped.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: (name, pattern) of the phrases no project text may contain (case-insensitive).
+BANNED = (
+    ("work-step number", r"\bstops? \d+"),
+    ("ticket number", r"\bissues? \d+|\bissue-\d+"),
+    ("ticket reference", r"\bthe issue's\b|\bthe issue (?:asks|quotes|says|wants)\b"),
+    ("the author's computer", r"\bthis (?:\d-core |shared |quiet )?machine\b"),
+    ("machine load", r"\bunder load\b|\bnothing else running\b"),
+    ("construction note", r"\bbeing built\b|\bin progress\)|\bnext engineer\b"),
+)
+#: Only in Markdown: there "session" can only mean the author's working session (in code
+#: it is the evaluation session of a run, ``moo.studies.session``).
+BANNED_MD = (("working session", r"\b(?:this|previous|last) session\b"),)
+DATE = ("dated note", r"\b20\d\d-\d\d-\d\d\b")
+#: Known lines still to be rewritten (file, a fragment of the line).  Keep this short: an
+#: entry only excuses the one line it names.
+KNOWN = (
+    ("docs/comparison.md", "Measured on this 2-core machine while the test"),
+    ("docs/guidance.md", "**Against issue 14's target**"),
+)
+
+_COMPILED = [(n, re.compile(p, re.IGNORECASE)) for n, p in BANNED]
+_COMPILED_MD = [(n, re.compile(p, re.IGNORECASE)) for n, p in BANNED_MD]
+_DATE = (DATE[0], re.compile(DATE[1]))
+
+
+def project_text_files(root: Path = ROOT) -> list[Path]:
+    """README.md, docs/**/*.md and the .py files of the packages, tests and benchmarks,
+    without this file."""
+    files = [root / "README.md", *sorted((root / "docs").rglob("*.md"))]
+    for pkg in ("ocp", "moo", "surrogate", "tests", "benchmarks"):
+        files += sorted((root / pkg).rglob("*.py"))
+    this = Path(__file__).resolve()
+    return [f for f in files if f.is_file() and f.resolve() != this]
+
+
+def dates_allowed(path: Path, root: Path = ROOT) -> bool:
+    """Benchmark result files (docs/benchmarks_*.md) carry the date of their runs."""
+    rel = path.relative_to(root)
+    return rel.parts[0] == "docs" and rel.name.startswith("benchmarks_") and rel.suffix == ".md"
+
+
+def violations(path: Path, root: Path = ROOT) -> list[str]:
+    """``file:line: [name] line`` for every banned phrase in ``path``."""
+    rules = list(_COMPILED)
+    if path.suffix == ".md":
+        rules += _COMPILED_MD
+    if not dates_allowed(path, root):
+        rules.append(_DATE)
+    out = []
+    text = path.read_text(encoding="utf-8", errors="replace")
+    rel = path.relative_to(root).as_posix()
+    known = [frag for f, frag in KNOWN if f == rel]
+    for i, line in enumerate(text.splitlines(), 1):
+        if any(frag in line for frag in known):
+            continue
+        for name, rx in rules:
+            if rx.search(line):
+                out.append(f"{rel}:{i}: [{name}] {line.strip()[:120]}")
+    return out
+
+
+def test_scan_covers_the_project():
+    files = {f.relative_to(ROOT).as_posix() for f in project_text_files()}
+    assert "README.md" in files
+    assert "docs/design_decisions.md" in files
+    assert "ocp/landing/ruler.py" in files
+    assert "tests/test_project_text.py" not in files
+
+
+def test_no_development_diary_in_project_text():
+    found = [v for f in project_text_files() for v in violations(f)]
+    assert not found, "project text speaks of its own making:\n" + "\n".join(found)
+
+
+@pytest.mark.parametrize(
+    ("name", "line", "expect"),
+    [
+        ("docs/x.md", "measured at stop 23 on the default scenario", True),
+        ("docs/x.md", "issue 14's eight methods", True),
+        ("ocp/x.py", '"""Runs on this machine in 2 s."""', True),
+        ("ocp/x.py", "# seen under load", True),
+        ("ocp/x.py", "# measured (2026-12-21, fresh clone)", True),
+        ("docs/x.md", "Measured and not kept this session: MUMPS", True),
+        ("docs/benchmarks_x.md", "Run on 2026-12-12 with", False),
+        ("docs/x.md", "`--stop-at-infeasible` stops the line", False),
+        ("ocp/x.py", "session.evaluate(tasks)  # this session's evaluations", False),
+    ],
+)
+def test_a_planted_violation_is_found(tmp_path, name, line, expect):
+    path = tmp_path / name
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(f"first line\n{line}\n")
+    found = violations(path, tmp_path)
+    assert bool(found) is expect, found
+    if expect:
+        assert found[0].startswith(f"{name}:2: ")
