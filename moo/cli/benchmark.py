@@ -149,7 +149,7 @@ def cmd_robustness(args: argparse.Namespace) -> int:
         else DEFAULT_DESIGN_BOX
     )
     failed = 0
-    with tqdm(total=args.n, desc="robustness", unit="solve", file=sys.stderr) as bar:
+    with tqdm(total=args.n, desc="robustness", unit="solve", file=sys.stderr, disable=None) as bar:
 
         def progress(i: int, status: str) -> None:
             nonlocal failed
@@ -228,7 +228,9 @@ def _add_simulation(sub: Any, common: Common) -> None:
         default=6,
         help="flights also flown by CVODES (default 6)",
     )
-    sp.add_argument("--seed", type=int_at_least(0), default=0, help="seed of the designs")
+    sp.add_argument(
+        "--seed", type=int_at_least(0), default=0, help="seed of the designs (default 0)"
+    )
     sp.set_defaults(func=cmd_simulation)
 
 

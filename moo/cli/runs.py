@@ -37,11 +37,37 @@ def _print(args: argparse.Namespace, obj: dict[str, Any], lines: str) -> None:
         print_json(obj, default=float)
 
 
+#: The budget defaults of the scenario's ``[moo]`` table (``moo.studies.settings.RunSettings``;
+#: written out here so that ``--help`` needs no import; a test compares them).
+BUDGET_DEFAULTS = {"seed": 0, "pop": 16, "generations": 6, "evaluations": 0}
+GA_CONTROL_DEFAULTS = {"ga_pop": 100, "ga_generations": 100}
+
+
 def _budget(sp: argparse.ArgumentParser, out_default: str) -> None:
-    sp.add_argument("--evaluations", type=int, default=None, help="model evaluation budget")
-    sp.add_argument("--generations", type=int, default=None, help="GA generations / rounds")
-    sp.add_argument("--pop", type=int, default=None, help="population size")
-    sp.add_argument("--seed", type=int, default=None, help="random seed")
+    d, g = BUDGET_DEFAULTS, GA_CONTROL_DEFAULTS
+    sp.add_argument(
+        "--evaluations",
+        type=int,
+        default=None,
+        help=f"model evaluation budget (default: [moo] evaluations, {d['evaluations']} ="
+        " pop x generations)",
+    )
+    sp.add_argument(
+        "--generations",
+        type=int,
+        default=None,
+        help=f"GA generations / rounds (default: [moo] generations, {d['generations']};"
+        f" ga-control: ga_generations, {g['ga_generations']})",
+    )
+    sp.add_argument(
+        "--pop",
+        type=int,
+        default=None,
+        help=f"population size (default: [moo] pop, {d['pop']}; ga-control: ga_pop, {g['ga_pop']})",
+    )
+    sp.add_argument(
+        "--seed", type=int, default=None, help=f"random seed (default: [moo] seed, {d['seed']})"
+    )
     sp.add_argument("--out", default=out_default, help=f"run folder (default {out_default})")
     add_executor_options(sp, workers_type=int)
     sp.add_argument("--no-wind", action="store_true", help="still air (wind scale 0)")
@@ -273,7 +299,12 @@ def register(sub: Any, common: Common) -> None:
     common(sp)
     _budget(sp, "runs/sweep")
     sp.add_argument("--kind", choices=("epsilon", "weighted"), default="epsilon")
-    sp.add_argument("--points", type=int, default=None, help="points of the sweep")
+    sp.add_argument(
+        "--points",
+        type=int,
+        default=None,
+        help="points of the sweep (default: [moo] sweep_points, 12)",
+    )
     sp.add_argument("--resume", metavar="RUN", default=None, help="continue the run in RUN")
     sp.set_defaults(func=cmd_sweep)
 
@@ -289,7 +320,13 @@ def register(sub: Any, common: Common) -> None:
 
     sp = sub.add_parser("report", help="self-contained HTML report of a run folder")
     sp.add_argument("run", metavar="RUN")
-    sp.add_argument("--output", default=None, help="HTML file (default RUN/report.html)")
+    sp.add_argument(
+        "--out",
+        "--output",
+        dest="output",
+        default=None,
+        help="HTML file to write (default RUN/report.html; --output is the same)",
+    )
     add_json_options(sp)
     sp.set_defaults(func=cmd_report)
 

@@ -238,6 +238,7 @@ def run_atlas(
             total=wgrid.size,
             initial=wgrid.size - sum(len(t.indices) for t in tasks),
             file=sys.stderr,
+            disable=None,  # drawn only on a terminal: logs stay clean
             unit="solve",
             desc="atlas",
             dynamic_ncols=True,

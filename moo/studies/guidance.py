@@ -296,6 +296,7 @@ def run_montecarlo(
             total=n_draws * len(run_methods),
             initial=n_draws * len(run_methods) - len(todo),
             file=sys.stderr,
+            disable=None,  # drawn only on a terminal: logs stay clean
             unit="flight",
             desc=f"{n_draws} draws x {len(run_methods)} methods",
             dynamic_ncols=True,

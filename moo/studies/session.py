@@ -70,6 +70,7 @@ class Session:
                 total=None if settings.max_wall_s else total,
                 initial=done,
                 file=sys.stderr,
+                disable=None,  # drawn only on a terminal: logs stay clean
                 unit="eval",
                 desc=settings.method,
                 dynamic_ncols=True,

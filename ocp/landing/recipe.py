@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from ocp.config import UNIT_TO_SI, ConfigError
 from ocp.landing.config import OCPConfig, ocp_config, with_aero_box
 from ocp.landing.objective import Objective
 from ocp.landing.problem import LandingOCP
@@ -35,9 +36,21 @@ __all__ = ["FlightSetup", "LandingSetup", "flight_setup", "build_landing_ocp", "
 
 
 def trim_scenario(scenario: Scenario, dyn: LongitudinalDynamics) -> TrimResult:
-    """Trim the scenario's approach (still air, glide slope descending)."""
+    """Trim the scenario's approach (still air, glide slope descending).
+
+    An airspeed inside its key's range can still be one at which the aircraft has no
+    steady approach (too slow for its lift or its elevator); that is a scenario error,
+    reported as a :class:`ConfigError` naming ``approach.airspeed`` and its value in kt.
+    """
     ap = scenario.approach
-    return trim_glide(dyn, ap.airspeed, -ap.glide_slope, ap.h0, x0=ap.x0)
+    try:
+        return trim_glide(dyn, ap.airspeed, -ap.glide_slope, ap.h0, x0=ap.x0)
+    except ValueError as exc:
+        kt = ap.airspeed / UNIT_TO_SI["kt"][1]
+        raise ConfigError(
+            f"approach.airspeed: value {kt:g} kt cannot be trimmed on the "
+            f"{np.degrees(ap.glide_slope):g} deg glide path at {ap.h0:g} m ({exc})"
+        ) from exc
 
 
 @dataclass(frozen=True)

@@ -121,7 +121,15 @@ def trim_glide(
     res = ca.vertcat(xdot[2] / dyn.g0, xdot[3] / dyn.g0, xdot[5])
     g = ca.Function("trim_res", [z], [res])
     solver = ca.rootfinder(
-        "trim", "newton", g, {"abstol": tol, "max_iter": 100, "error_on_fail": False}
+        "trim",
+        "newton",
+        g,
+        {
+            "abstol": tol,
+            "max_iter": 100,
+            "error_on_fail": False,
+            "show_eval_warnings": False,
+        },
     )
     zs = np.asarray(solver(ca.DM(guess))).ravel()
     r = float(np.max(np.abs(np.asarray(g(zs)).ravel())))
