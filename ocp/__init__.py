@@ -2,11 +2,14 @@
 
 Public entry points (import the submodules for the rest)::
 
-    from ocp import load_scenario, LongitudinalDynamics, trim_glide, Simulator
+    from ocp import load_scenario, build_landing_ocp   # scenario -> landing OCP
+    from ocp import LongitudinalDynamics, trim_glide, Simulator
 """
 
 from ocp.config import ConfigError
 from ocp.jsbsim.b737 import default_aircraft
+from ocp.landing.recipe import LandingSetup, build_landing_ocp
+from ocp.landing.solution import LandingSolution, Resimulation
 from ocp.model.aircraft import Aircraft, Limits, aircraft_from_toml
 from ocp.model.dynamics import (
     CONTROL_NAMES,
@@ -26,6 +29,8 @@ __all__ = [
     "CONTROL_NAMES",
     "ConfigError",
     "ControlHistory",
+    "LandingSetup",
+    "LandingSolution",
     "Limits",
     "LongitudinalDynamics",
     "OUTPUT_NAMES",
@@ -34,9 +39,11 @@ __all__ = [
     "STATE_NAMES",
     "Scenario",
     "Simulator",
+    "Resimulation",
     "Trajectory",
     "TrimResult",
     "aircraft_from_toml",
+    "build_landing_ocp",
     "default_aircraft",
     "load_scenario",
     "objectives",

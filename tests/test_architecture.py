@@ -26,7 +26,14 @@ ALLOWED: dict[str, set[str]] = {
     "ocp.jsbsim": {"ocp.config", "ocp.aero.base", "ocp.model"},
     "ocp.aero": {"ocp.config", "ocp.aero.base", "ocp.model", "ocp.jsbsim", "surrogate"},
     "ocp.scenario": {"ocp.config", "ocp.model", "ocp.aero", "ocp.jsbsim"},
-    "ocp.landing": {"ocp.config", "ocp.model", "ocp.solver", "ocp.scenario", "ocp.aero.base"},
+    "ocp.landing": {
+        "ocp.config",
+        "ocp.model",
+        "ocp.solver",
+        "ocp.scenario",
+        "ocp.aero.base",
+        "ocp.plots",
+    },
     "ocp.guidance": {
         "ocp.config",
         "ocp.model",

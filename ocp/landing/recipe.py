@@ -204,7 +204,9 @@ class LandingSetup:
         trimmed approach in the configured objective mode) and name the result.  A solver
         failure is a solution with its status and violations, not an exception."""
         p = self.params() if params is None else params
-        return make_solution(self.ocp, self.ocp.solve(p))
+        solution = make_solution(self.ocp, self.ocp.solve(p))
+        object.__setattr__(solution, "_setup", self)  # for solution.resimulate() and .plot()
+        return solution
 
 
 def build_landing_ocp(

@@ -5,6 +5,8 @@ re-simulation check of the optimal controls.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -12,7 +14,11 @@ from ocp.landing.problem import LandingOCP
 from ocp.model.dynamics import OUTPUT_NAMES
 from ocp.model.simulate import ControlHistory, Simulator
 from ocp.model.trajectory import Trajectory
+from ocp.plots.trajectories import plot_trajectories
 from ocp.solver.nlp import NLPResult, Violation
+
+if TYPE_CHECKING:
+    from ocp.landing.recipe import LandingSetup
 
 __all__ = [
     "AccelerationCheck",
@@ -47,6 +53,10 @@ class LandingSolution:
         The largest violations, named.
     result
         The raw NLP result (for warm starts).
+
+    A solution from :meth:`ocp.landing.recipe.LandingSetup.solve` knows the setup that
+    made it, so :meth:`resimulate` and :meth:`plot` need no arguments; the link is not
+    pickled and :func:`dataclasses.replace` drops it.
     """
 
     status: str
@@ -60,6 +70,44 @@ class LandingSolution:
     max_violation: float
     violations: tuple[Violation, ...]
     result: NLPResult
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state.pop("_setup", None)  # the OCP's compiled functions stay in this process
+        return state
+
+    def _landing_setup(self) -> LandingSetup:
+        setup = self.__dict__.get("_setup")
+        if setup is None:
+            raise ValueError(
+                "this solution does not know its OCP (it did not come from "
+                "LandingSetup.solve); call ocp.landing.solution.resimulate(ocp, solution)"
+            )
+        return setup
+
+    def resimulate(self, ocp: LandingOCP | None = None) -> Resimulation:
+        """Fly the optimal control history with CVODES from the solution's initial state
+        (:func:`resimulate`); the largest altitude (m) and airspeed (m/s) differences to
+        the collocated trajectory tell how well the mesh resolves the flight."""
+        return resimulate(ocp or self._landing_setup().ocp, self)
+
+    def plot(self, path: str | Path, resimulated: bool = True, title: str = "") -> Path:
+        """The optimal trajectory (and, with ``resimulated``, its CVODES re-flight) on the
+        trajectory panels with the scenario's glide path and the microburst's region
+        shaded (:func:`ocp.plots.trajectories.plot_trajectories`); ``path`` is a .png or
+        .svg file.  Returns the path written."""
+        setup = self._landing_setup()
+        ap = setup.flight.scenario.approach
+        trajectories = [self.trajectory]
+        if resimulated:
+            trajectories.append(self.resimulate().trajectory)
+        return plot_trajectories(
+            trajectories,
+            path,
+            glide_path=(ap.x0, ap.h0, ap.glide_slope),
+            wind_region=setup.flight.wind.region(),
+            title=title,
+        )
 
     def summary(self) -> dict:
         """JSON-friendly summary."""
