@@ -88,6 +88,7 @@ def test_an_untrimmable_airspeed_is_one_line_and_leaves_no_folder(tmp_path):
         assert len(lines) == 1, err
         assert lines[0].startswith("landing-opt: configuration error: approach.airspeed: ")
         assert "72 kt" in lines[0] and "cannot be trimmed" in lines[0]
+        assert "allowed [60, 400] kt" in lines[0]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["slow.toml"]
 
 

@@ -13,13 +13,14 @@ bounds" is answered in one place.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from ocp.config import UNIT_TO_SI, ConfigError
+from ocp.config import UNIT_TO_SI, ConfigError, key_of
 from ocp.landing.config import OCPConfig, ocp_config, with_aero_box
 from ocp.landing.objective import Objective
 from ocp.landing.problem import LandingOCP
@@ -47,9 +48,11 @@ def trim_scenario(scenario: Scenario, dyn: LongitudinalDynamics) -> TrimResult:
         return trim_glide(dyn, ap.airspeed, -ap.glide_slope, ap.h0, x0=ap.x0)
     except ValueError as exc:
         kt = ap.airspeed / UNIT_TO_SI["kt"][1]
+        key = {f.name: key_of(f) for f in dataclasses.fields(ap)}["airspeed"]
         raise ConfigError(
             f"approach.airspeed: value {kt:g} kt cannot be trimmed on the "
-            f"{np.degrees(ap.glide_slope):g} deg glide path at {ap.h0:g} m ({exc})"
+            f"{np.degrees(ap.glide_slope):g} deg glide path at {ap.h0:g} m; allowed "
+            f"{key.range_text()} at which the aircraft flies the glide path steadily ({exc})"
         ) from exc
 
 
