@@ -13,12 +13,14 @@ bounds" is answered in one place.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from ocp.config import UNIT_TO_SI, ConfigError, key_of
 from ocp.landing.config import OCPConfig, ocp_config, with_aero_box
 from ocp.landing.objective import Objective
 from ocp.landing.problem import LandingOCP
@@ -35,9 +37,23 @@ __all__ = ["FlightSetup", "LandingSetup", "flight_setup", "build_landing_ocp", "
 
 
 def trim_scenario(scenario: Scenario, dyn: LongitudinalDynamics) -> TrimResult:
-    """Trim the scenario's approach (still air, glide slope descending)."""
+    """Trim the scenario's approach (still air, glide slope descending).
+
+    An airspeed inside its key's range can still be one at which the aircraft has no
+    steady approach (too slow for its lift or its elevator); that is a scenario error,
+    reported as a :class:`ConfigError` naming ``approach.airspeed`` and its value in kt.
+    """
     ap = scenario.approach
-    return trim_glide(dyn, ap.airspeed, -ap.glide_slope, ap.h0, x0=ap.x0)
+    try:
+        return trim_glide(dyn, ap.airspeed, -ap.glide_slope, ap.h0, x0=ap.x0)
+    except ValueError as exc:
+        kt = ap.airspeed / UNIT_TO_SI["kt"][1]
+        key = {f.name: key_of(f) for f in dataclasses.fields(ap)}["airspeed"]
+        raise ConfigError(
+            f"approach.airspeed: value {kt:g} kt cannot be trimmed on the "
+            f"{np.degrees(ap.glide_slope):g} deg glide path at {ap.h0:g} m; allowed "
+            f"{key.range_text()} at which the aircraft flies the glide path steadily ({exc})"
+        ) from exc
 
 
 @dataclass(frozen=True)
@@ -191,7 +207,9 @@ class LandingSetup:
         trimmed approach in the configured objective mode) and name the result.  A solver
         failure is a solution with its status and violations, not an exception."""
         p = self.params() if params is None else params
-        return make_solution(self.ocp, self.ocp.solve(p))
+        solution = make_solution(self.ocp, self.ocp.solve(p))
+        object.__setattr__(solution, "_setup", self)  # for solution.resimulate() and .plot()
+        return solution
 
 
 def build_landing_ocp(
