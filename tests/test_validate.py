@@ -295,7 +295,8 @@ def test_breakdown_rows_isolate_engine_and_airframe(spool_plan, dyn737):
 
 def test_default_latitude_matches_model_gravity():
     from ocp.model.atmosphere import G0
-    from ocp.validate.replay import DEFAULT_LAT_DEG, apparent_gravity
+    from ocp.validate.gravity import apparent_gravity
+    from ocp.validate.replay import DEFAULT_LAT_DEG
 
     assert abs(apparent_gravity(DEFAULT_LAT_DEG) - G0) < 5e-5
     assert abs(apparent_gravity(45.0) - G0) > 1e-3  # the former default: -0.022 %

@@ -60,7 +60,6 @@ __all__ = [
     "replay",
     "engine_n2_range",
     "n2_command",
-    "apparent_gravity",
 ]
 
 #: The scenario's ``aircraft.model`` of the JSBSim 737 (the only aircraft JSBSim flies here).
@@ -72,8 +71,8 @@ PSF = 47.88025898  # Pa per pound per square foot
 
 #: Replay latitude (deg, geodetic) at which JSBSim's apparent gravity at 190 m and 72 m/s
 #: (the middle of the default approach) equals ``g0`` (measured with
-#: :func:`apparent_gravity`, JSBSim 1.3.3: 9.806651 m/s^2; 9.804845 at 45 deg; it varies
-#: by -3.4e-4 / +3.5e-4 m/s^2 at 300 m / 75 m).
+#: :func:`ocp.validate.gravity.apparent_gravity`, JSBSim 1.3.3: 9.806651 m/s^2; 9.804845
+#: at 45 deg; it varies by -3.4e-4 / +3.5e-4 m/s^2 at 300 m / 75 m).
 DEFAULT_LAT_DEG = 47.0
 
 #: Values of ``ReplayOptions.engine_command``.
@@ -320,48 +319,6 @@ def n2_command(
     U = np.asarray(u(t), float)
     ps = spool_history(thrust, float(plan.states[0, 6]), t, U[:, 1], h)
     return ControlHistory(t, np.column_stack([U[:, 0], ps]), kind="linear")
-
-
-def apparent_gravity(
-    lat_deg: float, h_m: float = 190.0, V_mps: float = 72.0, options: ReplayOptions | None = None
-) -> float:
-    """JSBSim's apparent vertical gravity (m/s^2) flying north at ``lat_deg``.
-
-    Flies the landing-configured aircraft north (level attitude, 3 % descent) for 2 s and
-    averages ``dv_down/dt - F_down/m`` (``F`` the total non-gravitational force from
-    ``forces/fb[xz]-total-lbs``): gravitation minus centrifugal, plus the Earth-curvature
-    term ``V^2/R`` of a north-going flight (Coriolis is lateral).  The 3-DoF model's
-    counterpart is ``g0``.
-    """
-    opts = options or ReplayOptions()
-    if not (-80.0 <= lat_deg <= 80.0):
-        raise ValueError(f"lat_deg = {lat_deg}: allowed [-80, 80] deg")
-    fdm = make_fdm(opts.aircraft, opts.root, opts.dt)
-    set_landing_configuration(fdm)
-    freeze_fuel(fdm)
-    start_engines(fdm)
-    set_controls(fdm, 0.0, 0.45, opts.elevator_cmd_per_rad)
-    fdm["ic/lat-geod-deg"] = lat_deg
-    fdm["ic/long-gc-deg"] = 0.0
-    fdm["ic/terrain-elevation-ft"] = 0.0
-    fdm["ic/h-agl-ft"] = h_m / FT
-    fdm["ic/psi-true-rad"] = 0.0
-    fdm["ic/vn-fps"] = V_mps / FT
-    fdm["ic/vd-fps"] = 0.03 * V_mps / FT
-    fdm["ic/theta-rad"] = 0.0
-    if not fdm.run_ic():
-        raise RuntimeError("JSBSim run_ic() failed")
-    vd, fd = [], []
-    for _ in range(int(round(2.0 / opts.dt))):
-        fdm.run()
-        m = fdm["inertia/weight-lbs"] * LB
-        th = fdm["attitude/theta-rad"]
-        fx = fdm["forces/fbx-total-lbs"] * LBF / m
-        fz = fdm["forces/fbz-total-lbs"] * LBF / m
-        vd.append(fdm["velocities/v-down-fps"] * FT)
-        fd.append(-math.sin(th) * fx + math.cos(th) * fz)
-    a = np.gradient(np.array(vd), opts.dt)
-    return float(np.mean((a - np.array(fd))[10:-10]))
 
 
 def set_turbulence(fdm: Any, w20_mps: float, seed: int) -> None:
