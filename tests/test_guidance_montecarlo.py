@@ -111,7 +111,7 @@ def test_every_method_is_compared_with_the_nmpc_on_the_same_draws() -> None:
     assert pv["p_value"] == pytest.approx(2 * (1 + 4) / 16)  # exact McNemar, 3 against 1
     assert pv["J_ratio_median"] == pytest.approx(1.5) and pv["pairs"] == 16
     nr = s["methods"]["no-reaction"]["paired_vs_nmpc"]
-    assert (nr["nmpc_better"], nr["nmpc_worse"], nr["pairs"]) == (10, 0, 0)
+    assert (nr["nmpc_better"], nr["nmpc_worse"], nr["pairs"]) == (9, 0, 0)  # draw 5: both
     assert nr["J_ratio_median"] is None
     lo, hi = gs["p_crash_exact"]
     assert lo == pytest.approx(0.0321, abs=1e-3) and hi == pytest.approx(0.3789, abs=1e-3)
