@@ -129,6 +129,8 @@ def test_a_monte_carlo_of_another_version_or_settings_is_not_resumed(tmp_path, s
         "prior": asdict(MicroburstPrior()),
         "nmpc": {**asdict(NMPCSettings()), "horizon_s": 21.0},
         "margin_s": 15.0,
+        "sensing": asdict(spec.sensing),
+        "nmpc_latency": spec.nmpc_latency,
     }
     run = tmp_path / "mc"
     run.mkdir()

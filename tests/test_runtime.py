@@ -50,6 +50,8 @@ SPECS: list[tuple[Spec, dict[str, Any]]] = [
             "nmpc": None,
             "plans": {"open-loop-optimal": _PLAN},
             "margin_s": 16.0,
+            "sensing": None,  # nested: field by field below
+            "nmpc_latency": False,
         },
     ),
     (
