@@ -151,29 +151,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return _run(args, "eps-sweep" if args.kind == "epsilon" else "weighted-sweep")
 
 
-def cmd_compare(args: argparse.Namespace) -> int:
-    """``compare``: every method on one scenario, several seeds, one table."""
-    from moo.store import StoreError  # lazy (see moo.cli)
-    from moo.studies.compare import run_comparison
-    from ocp.config import ConfigError
-
-    scenario = load_scenario(args.scenario)
-    try:
-        c = json_dict(
-            run_comparison(
-                scenario,
-                args.out,
-                args.workers,
-                args.scheduler,
-                not args.no_progress,
-                seeds=args.seeds,
-                **_overrides(args),
-            )
-        )
-    except ConfigError:
-        raise
-    except (StoreError, ValueError) as exc:
-        return fail("landing-opt", exc)
+def _compare_lines(c: dict[str, Any], out: str) -> list[str]:
+    """The table of one strength's comparison ``c`` (the object of today's ``compare``)."""
     head = f"{'method':<12}{'HV median':>10}{'HV IQR':>17}{'HV raw':>8}{'HV@wall':>8}"
     lines = [head + f"{'IGD exact':>10}{'evals':>8}{'wall_s':>8}{'n_pareto':>9}"]
     for m, d in c["methods"].items():
@@ -190,8 +169,60 @@ def cmd_compare(args: argparse.Namespace) -> int:
     lines.append(
         f"seeds {c['seeds']}; reference point (J, acc_max) = {tuple(c['reference_point'])} "
         f"(raw: {tuple(round(v, 4) for v in c['reference_point_raw'])}); equal wall time "
-        f"{'-' if eq is None else f'{eq:.1f} s'}; folder {args.out}"
+        f"{'-' if eq is None else f'{eq:.1f} s'}; folder {out}"
     )
+    return lines
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    """``compare``: every method on one scenario at each microburst strength, several
+    seeds, one table per strength."""
+    from moo.store import StoreError  # lazy (see moo.cli)
+    from moo.studies.compare import (
+        DEFAULT_SEVERITIES,
+        parse_severities,
+        run_severities,
+        severity_folder,
+    )
+    from ocp.config import ConfigError
+
+    try:
+        if args.severity is not None and args.no_wind:
+            raise ValueError(
+                f"--severity: value {args.severity!r} given with --no-wind; "
+                "allowed one of them (--no-wind is --severity 0)"
+            )
+        if args.severity is not None:
+            severities = parse_severities(args.severity)
+        else:
+            severities = [0.0] if args.no_wind else list(DEFAULT_SEVERITIES)
+    except ValueError as exc:
+        return fail("landing-opt", exc)
+    scenario = load_scenario(args.scenario)
+    try:
+        c = json_dict(
+            run_severities(
+                scenario,
+                args.out,
+                severities,
+                args.workers,
+                args.scheduler,
+                not args.no_progress,
+                seeds=args.seeds,
+                **{**_overrides(args), "wind_scale": None},
+            )
+        )
+    except ConfigError:
+        raise
+    except (StoreError, ValueError) as exc:
+        return fail("landing-opt", exc)
+    if "by_severity" not in c:
+        _print(args, c, "\n".join(_compare_lines(c, args.out)))
+        return 0
+    lines: list[str] = []
+    for key, one in c["by_severity"].items():
+        lines.append(f"severity {key} (wind x{key}):")
+        lines += _compare_lines(one, str(severity_folder(args.out, float(key))))
     _print(args, c, "\n".join(lines))
     return 0
 
@@ -284,6 +315,13 @@ def register(sub: Any, common: Common) -> None:
     _budget(sp, "runs/compare")
     sp.add_argument(
         "--seeds", type=int, default=5, help="seeds of every stochastic method (default 5)"
+    )
+    sp.add_argument(
+        "--severity",
+        default=None,
+        metavar="S1,S2,...",
+        help="microburst strengths (wind scale of the scenario's microburst, 0 = still "
+        "air), comma-separated (default 0,0.25,0.5,1; one strength: today's single table)",
     )
     sp.set_defaults(func=cmd_compare)
 
