@@ -156,7 +156,9 @@ def select_infill(
 
 
 def run_kriging(session: Session) -> None:
-    """The Kriging-assisted exploration in ``session`` (finished samples are read back)."""
+    """The Kriging-assisted exploration in ``session`` (finished samples are read back).
+    With ``max_cpu_s`` no round starts once the run's CPU time
+    (:meth:`moo.store.RunStore.cpu_s`, the model fits included) has passed it."""
     s, spec = session.settings, session.spec
     h0 = float(spec.scenario().approach.h0)
     lo, hi = spec.lower, spec.upper
@@ -168,6 +170,8 @@ def run_kriging(session: Session) -> None:
     X0 = latin_hypercube(n0, np.column_stack([lo, hi]), seed=s.seed)
     session.evaluate([EvalTask(f"g0000-i{i:04d}", 0, i, x) for i, x in enumerate(X0)])
     for r in range(1, rounds + 1):
+        if s.max_cpu_s and session.store.cpu_s() > s.max_cpu_s:
+            break  # the CPU budget of an equal-compute comparison: its own loop stops
         recs = [as_simulated(q) for q in session.store.records()]
         n_left = (s.evaluations - len(recs)) if s.evaluations else n_add
         if n_left <= 0:

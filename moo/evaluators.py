@@ -3,6 +3,10 @@
 
 from __future__ import annotations
 
+import os
+import time
+from dataclasses import replace
+
 from moo.batch_eval import BatchEvaluator, ControlGAEvaluator, FixedControlEvaluator
 from moo.problems import ExactEvaluator, OCPEvaluator
 from moo.runtime import context, unit_of_work
@@ -38,5 +42,10 @@ def get_evaluator(spec: ProblemSpec) -> Evaluator:
 def run_task(spec: ProblemSpec, task: EvalTask) -> EvalResult:
     """Evaluate one task in this process (the function shipped to pool and Dask workers);
     anything unexpected becomes a failed evaluation carrying the error text, so one bad
-    design never stops a run."""
-    return get_evaluator(spec).evaluate(task)
+    design never stops a run.  ``extra`` gains ``cpu_s`` (the CPU time of the evaluation
+    in this process, s) and ``pid`` (this process): the run counts a worker's CPU time in
+    its budget (:meth:`moo.store.RunStore.cpu_s`)."""
+    t0 = time.process_time()
+    res = get_evaluator(spec).evaluate(task)
+    cpu = time.process_time() - t0
+    return replace(res, extra={**res.extra, "cpu_s": cpu, "pid": res.extra.get("pid", os.getpid())})

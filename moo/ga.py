@@ -35,7 +35,9 @@ def run_ga(session: Session) -> None:
     """NSGA-II by ask-and-tell over the session's problem (ocp-nsga2, ga-baseline,
     ga-control).  With ``max_wall_s`` the loop stops after the first generation that ends
     beyond it (the budget of equal-wall-time comparisons; the generations done then depend
-    on the machine)."""
+    on the machine); with ``max_cpu_s`` likewise after the generation whose end passes that
+    CPU time of the run (:meth:`moo.store.RunStore.cpu_s`: the budget of equal-compute
+    comparisons)."""
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.core.evaluator import Evaluator
     from pymoo.core.termination import NoTermination
@@ -66,6 +68,8 @@ def run_ga(session: Session) -> None:
         Evaluator().eval(StaticProblem(problem, F=F, G=G), pop)
         algo.tell(infills=pop)
         if s.max_wall_s and session.store.wall_s() > s.max_wall_s:
+            break
+        if s.max_cpu_s and session.store.cpu_s() > s.max_cpu_s:
             break
 
 

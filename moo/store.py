@@ -226,6 +226,17 @@ class RunStore:
         # saved nothing, but its evaluations carry the run wall time they finished at.
         (last,) = self._con.execute("SELECT MAX(wall_at) FROM evaluations").fetchone()
         self._wall_before = max(float(self.get_meta("wall_s", "0")), float(last or 0.0))
+        # The CPU time likewise: saved at close; a killed session's evaluations carry the
+        # run CPU time they finished at (``extra["cpu_at"]``).
+        self._cpu_start = time.process_time()
+        self._cpu_workers = 0.0
+        try:
+            (cpu_last,) = self._con.execute(
+                "SELECT MAX(json_extract(extra, '$.cpu_at')) FROM evaluations"
+            ).fetchone()
+        except sqlite3.Error:  # no JSON functions in this SQLite
+            cpu_last = None
+        self._cpu_before = max(float(self.get_meta("cpu_s", "0")), float(cpu_last or 0.0))
 
     # ------------------------------------------------------------------ lifecycle
     @classmethod
@@ -326,6 +337,7 @@ class RunStore:
         """Save the accumulated wall time (unless read-only) and close the database."""
         if not self.read_only:
             self.set_meta("wall_s", repr(self.wall_s()))
+            self.set_meta("cpu_s", repr(self.cpu_s()))
         self._con.close()
 
     def _writable(self) -> None:
@@ -361,6 +373,21 @@ class RunStore:
         """Run wall time, accumulated over all sessions of the run, s."""
         return self._wall_before + time.perf_counter() - self._session_start
 
+    def cpu_s(self) -> float:
+        """Run CPU time, accumulated over all sessions of the run, s: this process's CPU
+        time (all its threads: the driver, the batched simulations, in-process
+        evaluations) since the store was opened, plus the CPU time of the evaluations run
+        in other processes (:meth:`add_worker_cpu`).  The budget of a comparison's
+        equal-compute rule: unlike wall time it does not grow when the machine is shared.
+        A read-only store reports the saved value."""
+        if self.read_only:
+            return self._cpu_before
+        return self._cpu_before + time.process_time() - self._cpu_start + self._cpu_workers
+
+    def add_worker_cpu(self, seconds: float) -> None:
+        """Count ``seconds`` of CPU time an evaluation spent in a worker process."""
+        self._cpu_workers += max(0.0, float(seconds))
+
     @property
     def finished(self) -> bool:
         return self.get_meta("finished", "0") == "1"
@@ -368,6 +395,7 @@ class RunStore:
     def mark_finished(self) -> None:
         self.set_meta("finished", "1")
         self.set_meta("wall_s", repr(self.wall_s()))
+        self.set_meta("cpu_s", repr(self.cpu_s()))
 
     # ------------------------------------------------------------------ evaluations
     def put(self, rec: EvalRecord, commit: bool = True) -> EvalRecord:

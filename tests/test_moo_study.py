@@ -247,6 +247,7 @@ SETTINGS_KEYS = [
     "ga_encoding",
     "ga_dt_s",
     "max_wall_s",
+    "max_cpu_s",
     "scenario_source",
     "scenario_doc",
 ]

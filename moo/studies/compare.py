@@ -86,7 +86,13 @@ METHOD_KEYS = (
     "igd",
     "failed",
     "seeds",
+    "cpu_s",
+    "cpu_s_per_seed",
+    "evaluations_per_seed",
+    "hypervolume_at_equal_cpu",
 )
+#: The keys of :data:`METHOD_KEYS` holding lists (not columns of comparison.csv).
+LIST_KEYS = ("hypervolume_iqr", "seeds", "cpu_s_per_seed", "evaluations_per_seed")
 NADIR_FACTOR = 1.1
 #: Generations of ga-control in a comparison: its wall-time budget ends it first.
 GA_CONTROL_MAX_GENERATIONS = 10000
@@ -105,6 +111,11 @@ def _records(path: Path) -> tuple[list[EvalRecord], float]:
         return store.records(), float(store.get_meta("wall_s", "0") or 0.0)
     finally:
         store.close()
+
+
+def _cpu_at(r: EvalRecord) -> float:
+    """The run CPU time when ``r`` finished, s (0 for records written without it)."""
+    return float((r.extra or {}).get("cpu_at", 0.0))
 
 
 def _feasible(recs: list[EvalRecord]) -> np.ndarray:
@@ -174,6 +185,10 @@ def comparison_metrics(
     exact = next((d[0][0] for m, d in data.items() if method_of(m).optimizes_design), [])
     walls_ocp = [w for m, d in data.items() if method_of(m).sets_equal_wall for _, w in d]
     equal_wall = float(np.median(walls_ocp)) if walls_ocp else None
+    cpu = {m: [_run_cpu(p) for p in paths] for m, paths in runs.items()}
+    budget = _read_budget(folder)
+    cpus_ocp = [c for m in runs if method_of(m).sets_equal_wall for c in cpu[m]]
+    equal_cpu = budget if budget is not None else (float(np.median(cpus_ocp)) if cpus_ocp else None)
     out: dict[str, Any] = {}
     hvs = {m: [_hv(r, norm) for r, _ in d] for m, d in data.items()}
     for m, d in data.items():
@@ -195,6 +210,16 @@ def comparison_metrics(
             "igd": _median_or_none([_finite(igd(_feasible(r), best, norm)) for r, _ in d]),
             "failed": float(np.median([sum(not q.success for q in r) for r, _ in d])),
             "seeds": [load_settings(p).seed for p in runs[m]] if m in STOCHASTIC else [],
+            "cpu_s": float(np.median(cpu[m])),
+            "cpu_s_per_seed": cpu[m],
+            "evaluations_per_seed": [len(r) for r, _ in d],
+            "hypervolume_at_equal_cpu": (
+                float(
+                    np.median([_hv([q for q in r if _cpu_at(q) <= equal_cpu], norm) for r, _ in d])
+                )
+                if equal_cpu is not None
+                else None
+            ),
         }
     wind = "still air" if s0.wind_scale == 0 else f"wind x{s0.wind_scale:g}"
     title = f"{(s0.scenario_doc or {}).get('scenario', {}).get('name', '')} ({wind})"
@@ -212,6 +237,7 @@ def comparison_metrics(
             "raw_reference": f"{NADIR_FACTOR} x the nadir of all fronts",
         },
         "equal_wall_s": equal_wall,
+        "budget": {"rule": BUDGET_RULE, "cpu_s_per_seed": equal_cpu},
         "wind_scale": s0.wind_scale,
         "title": title,
         "methods": out,
@@ -304,6 +330,41 @@ def _check_comparison(
     return seed_list
 
 
+BUDGET_FILE = "budget.json"
+
+
+def _read_budget(out: Path) -> float | None:
+    """The CPU budget per seed fixed by the first session of the comparison in ``out``
+    (``None``: not yet fixed).  Fixed once, so that seeds added later get the same."""
+    try:
+        return float(json.loads((out / BUDGET_FILE).read_text())["cpu_s"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def _write_budget(out: Path, cpu_s: float) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    (out / BUDGET_FILE).write_text(json.dumps({"cpu_s": cpu_s, "rule": BUDGET_RULE}, indent=2))
+
+
+def _run_cpu(path: Path) -> float:
+    """The CPU time of the run in ``path`` (its processes and workers), s."""
+    store = RunStore.open(path, read_only=True)
+    try:
+        return store.cpu_s()
+    finally:
+        store.close()
+
+
+#: The equal-compute rule of a comparison, as comparison.json states it.
+BUDGET_RULE = (
+    "every stochastic method gets, per seed, the median CPU time of the ocp-nsga2 seeds "
+    "(CPU seconds of the run's own process and of its evaluations in worker processes, "
+    "not wall time); it stops after the generation (Kriging round) that passes it, unless "
+    "its budget was given as evaluations or generations"
+)
+
+
 def run_comparison(
     scenario,  # noqa: ANN001
     out: str | Path,
@@ -334,22 +395,29 @@ def _run_checked(
 ) -> dict[str, Any]:
     """:func:`run_comparison` after its checks."""
     overrides = {**overrides, "exact_front": False}
-    walls: list[float] = []
+    cpus: list[float] = []
+    budget = _read_budget(out)
     for m in methods:
         for s, d in zip(seed_list, comparison_runs(out, m, seed_list), strict=False):
             o = dict(overrides, seed=s) if m in STOCHASTIC else dict(overrides)
-            if method_of(m).own_budget and walls and not o.get("max_wall_s"):
-                # The OCP study's wall time; generations until then, unless the budget
-                # was given in evaluations or generations.
-                o["max_wall_s"] = float(np.median(walls))
-                if o.get("evaluations") is None and o.get("generations") is None:
-                    o["generations"] = GA_CONTROL_MAX_GENERATIONS
+            setter = method_of(m).sets_equal_wall
+            if m in STOCHASTIC and not setter and not o.get("max_cpu_s"):
+                if budget is None and cpus:
+                    budget = float(np.median(cpus))
+                    _write_budget(out, budget)
+                if budget is not None:
+                    # The OCP study's CPU time per seed; generations (rounds) until then,
+                    # unless the budget was given in evaluations or generations.
+                    o["max_cpu_s"] = budget
+                    if o.get("evaluations") is None and o.get("generations") is None:
+                        o["generations"] = GA_CONTROL_MAX_GENERATIONS
             if (d / "evaluations.sqlite").exists():
-                summ = _finished_summary(d) or resume_study(d, workers, scheduler, progress)
+                if _finished_summary(d) is None:
+                    resume_study(d, workers, scheduler, progress)
             else:
-                summ = run_study(scenario, m, d, workers, scheduler, progress, **o)
-            if method_of(m).sets_equal_wall:
-                walls.append(float(summ["wall_s"]))
+                run_study(scenario, m, d, workers, scheduler, progress, **o)
+            if setter:
+                cpus.append(_run_cpu(d))
     out.mkdir(parents=True, exist_ok=True)
     metrics = comparison_metrics(out, seed_list, methods)
     result = {
@@ -360,12 +428,13 @@ def _run_checked(
         "wind_scale": metrics["wind_scale"],
         "reference_point_raw": metrics["reference_point_raw"],
         "equal_wall_s": metrics["equal_wall_s"],
+        "budget": metrics["budget"],
         "methods": metrics["methods"],
     }
     (out / "comparison.json").write_text(json.dumps(result, indent=2))
     with (out / "comparison.csv").open("w", newline="") as fh:
         w = csv.writer(fh)
-        cols = [c for c in METHOD_KEYS if c not in ("hypervolume_iqr", "seeds")]
+        cols = [c for c in METHOD_KEYS if c not in LIST_KEYS]
         w.writerow(["method", *cols, "hypervolume_q25", "hypervolume_q75"])
         for m, d in result["methods"].items():
             w.writerow([m, *(d[c] for c in cols), *d["hypervolume_iqr"]])

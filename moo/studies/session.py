@@ -5,6 +5,7 @@ stored as each completes)."""
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Iterable, Sequence
 from dataclasses import replace
@@ -67,7 +68,7 @@ class Session:
             done, _ = store.count()
             self._bar = tqdm(
                 # a wall-time budget ends the run before any count: no total, no ETA
-                total=None if settings.max_wall_s else total,
+                total=None if settings.max_wall_s or settings.max_cpu_s else total,
                 initial=done,
                 file=sys.stderr,
                 unit="eval",
@@ -121,7 +122,12 @@ class Session:
             results = get_evaluator(self.spec).evaluate_batch(todo) if todo else []
         else:
             results = (executor or self.executor).run(self.spec, todo, run_task)
+        me = os.getpid()
         for res in results:
+            extra = dict(res.extra)
+            if extra.get("pid", me) != me:  # a worker's CPU time (in-process: counted)
+                self.store.add_worker_cpu(float(extra.get("cpu_s", 0.0)))
+            extra["cpu_at"] = self.store.cpu_s()
             rec = self.store.put(
                 EvalRecord(
                     res.key,
@@ -136,7 +142,7 @@ class Session:
                     res.time_s,
                     0.0,
                     res.warm_key,
-                    res.extra,
+                    extra,
                     res.warm,
                 ),
                 commit=not batch,

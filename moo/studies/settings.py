@@ -95,6 +95,14 @@ class RunSettings:
     max_wall_s: float = tunable(
         0.0, "s", 0.0, 1e7, doc="GA methods: stop after the generation that passes it; 0 = off"
     )
+    max_cpu_s: float = tunable(
+        0.0,
+        "s",
+        0.0,
+        1e7,
+        doc="GA methods and ga-kriging: stop after the generation (round) that passes this "
+        "CPU time of the run's own processes; 0 = off",
+    )
     scenario_source: str = ""
     scenario_doc: Mapping[str, Any] | None = None
 
@@ -263,6 +271,7 @@ def make_settings(scenario, method: str, **overrides: Any) -> RunSettings:  # no
         ga_encoding=str(o.get("ga_encoding", m["ga_encoding"])),
         ga_dt_s=float(o.get("ga_dt_s", m["ga_dt_s"])),
         max_wall_s=float(o.get("max_wall_s", m["max_wall_s"])),
+        max_cpu_s=float(o.get("max_cpu_s", m["max_cpu_s"])),
         hv=(m["hv_J_min"], m["hv_J_max"], m["hv_acc_max"]),
         scenario_source=scenario.source,
         scenario_doc=dict(scenario.raw),
