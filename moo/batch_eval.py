@@ -32,7 +32,7 @@ from moo.store import EvalRecord, RunStore
 from moo.tasks import EvalResult, EvalTask, EvaluatorBase, ProblemSpec, failed_result
 from ocp.landing.batch_problem import NO_TRIM_VIOLATION, BatchLanding, FlightScores
 from ocp.landing.knots import KnotControls
-from ocp.landing.ruler import RULER_DT_S
+from ocp.landing.ruler import RULER_DT_S, RULER_FEASIBILITY_TOL, path_violations
 from ocp.model.dynamics import OUTPUT_NAMES
 from ocp.model.trajectory import Trajectory
 
@@ -70,9 +70,44 @@ class BatchEvaluator(EvaluatorBase):
         raise NotImplementedError
 
     def result(
-        self, task: EvalTask, sc: FlightScores, i: int, valid: bool, time_s: float
+        self, task: EvalTask, sc: FlightScores, i: int, valid: bool, time_s: float, tol: float
     ) -> EvalResult:
+        """The result of flight ``i``; ``tol``: the summed normalized violation it may have
+        and still be feasible (0 on the GA's step; :data:`RULER_FEASIBILITY_TOL` on the
+        ruler, the tolerance of every method's flights there)."""
         raise NotImplementedError
+
+    def on_ruler(self, res: EvalResult, prob: BatchLanding, fl: Any, i: int) -> EvalResult:
+        """``res`` of flight ``i`` of ``fl`` flown on the ruler, checked against every path
+        constraint of the landing OCP (:func:`ocp.landing.ruler.path_violations`): the
+        same rule as the OCP plans' (a violation above the tolerance is infeasible)."""
+        if not res.success:
+            return res
+        opt = prob.options
+        terms = path_violations(
+            fl.state("h")[i],
+            fl.outputs["alpha"][i],
+            fl.outputs["V"][i],
+            fl.outputs["mach"][i],
+            fl.state("theta")[i],
+            fl.state("q")[i],
+            fl.state("power")[i],
+            opt.h_floor,
+            prob.alpha_range,
+            (opt.V_min, opt.V_max),
+            (opt.mach_box[0], opt.mach_box[1]),
+        )
+        v = float(sum(terms.values()))
+        extra = {
+            **res.extra,
+            "ruler_feasible": v <= RULER_FEASIBILITY_TOL,
+            "ruler_violation": v,
+            "ruler_violations": {k: t for k, t in terms.items() if t > 0},
+        }
+        if v <= RULER_FEASIBILITY_TOL:
+            return replace(res, extra=extra)
+        worst = max(terms, key=terms.get)
+        return replace(res, success=False, status=f"path: {worst}", extra=extra)
 
     def evaluate(self, task: EvalTask) -> EvalResult:
         return self.evaluate_batch([task])[0]
@@ -115,7 +150,11 @@ class BatchEvaluator(EvaluatorBase):
             dt = time.perf_counter() - t0
             return [failed_result(t, f"error: {exc}", dt / len(tasks)) for t in tasks]
         per = (time.perf_counter() - t0) / len(tasks)
-        return [self.result(t, sc, i, bool(valid[i]), per) for i, t in enumerate(tasks)]
+        tol = RULER_FEASIBILITY_TOL if ruler else 0.0
+        out = [self.result(t, sc, i, bool(valid[i]), per, tol) for i, t in enumerate(tasks)]
+        if ruler:
+            out = [self.on_ruler(r, prob, fl, i) for i, r in enumerate(out)]
+        return out
 
 
 def _ok(task: EvalTask, J: float, acc: float, status: str, time_s: float, **extra: Any):
@@ -145,7 +184,7 @@ class FixedControlEvaluator(BatchEvaluator):
         return x0, U, valid, prob.elevator_reference(D[:, 3]), D[:, 0]
 
     def result(
-        self, task: EvalTask, sc: FlightScores, i: int, valid: bool, time_s: float
+        self, task: EvalTask, sc: FlightScores, i: int, valid: bool, time_s: float, tol: float
     ) -> EvalResult:
         if not valid:
             return failed_result(task, "error: design outside the model's range", time_s)
@@ -212,7 +251,7 @@ class ControlGAEvaluator(BatchEvaluator):
         return [float(v) for v in x[:4]]
 
     def result(
-        self, task: EvalTask, sc: FlightScores, i: int, valid: bool, time_s: float
+        self, task: EvalTask, sc: FlightScores, i: int, valid: bool, time_s: float, tol: float
     ) -> EvalResult:
         common = {
             "h_min": float(sc.h_min[i]),
@@ -224,7 +263,7 @@ class ControlGAEvaluator(BatchEvaluator):
                 task, "infeasible: no steady entry", time_s, violation=NO_TRIM_VIOLATION, **common
             )
         v = float(sc.violation[i])
-        if v > 0.0 or not (np.isfinite(sc.J[i]) and np.isfinite(sc.acc_max[i])):
+        if v > tol or not (np.isfinite(sc.J[i]) and np.isfinite(sc.acc_max[i])):
             worst = sc.worst(i) or "not finite"
             terms = {k: round(float(t[i]), 6) for k, t in sc.terms.items() if t[i] > 0}
             return failed_result(

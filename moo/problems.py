@@ -148,6 +148,11 @@ class OCPEvaluator(EvaluatorBase):
         sol, m = rs.solution, rs.measurement
         objective = self.ocp.unpack(p).objective
         ok = bool(sol.success and np.isfinite(m.J) and np.isfinite(m.acc_max))
+        # The ruler's feasibility (the path constraints on the 0.05 s grid, not only at
+        # the collocation points) is recorded beside the solver's: continuations and warm
+        # starts follow the solver, a comparison counts a plan feasible only when both hold
+        # (moo.studies.compare), the rule of the GA designs re-flown on the ruler.
+        status = sol.status
         return EvalResult(
             task.key,
             task.generation,
@@ -155,7 +160,7 @@ class OCPEvaluator(EvaluatorBase):
             np.asarray(task.x, float),
             float(m.J),
             float(m.acc_max),
-            sol.status,
+            status,
             ok,
             int(rs.iterations),
             time.perf_counter() - t0,
@@ -173,6 +178,9 @@ class OCPEvaluator(EvaluatorBase):
                 "acc_excess": m.excess,
                 "bound_excess_first": rs.first_excess,
                 "bound_excess": m.bound_excess,
+                "ruler_feasible": bool(m.feasible),
+                "ruler_violation": m.violation,
+                "ruler_violations": {k: v for k, v in m.violations.items() if v > 0},
                 "backoff_rounds": rs.rounds,
                 "warm_retried": rs.warm_retried,
                 "design": list(rs.design),

@@ -163,7 +163,9 @@ def test_ga_design_and_ocp_plan_with_the_same_controls_measure_the_same(paper):
     box = design_box_from_config(sc.raw.get("design"))
     ev = FixedControlEvaluator(ProblemSpec("fixed-control", dict(sc.raw), sc.source, box))
     ga = ev.evaluate_batch([EvalTask("d", 0, 0, np.array(design))], ruler=True)[0]
-    assert ga.success, ga.status
+    # held controls stall in the microburst: measured, then infeasible on the ruler's path
+    # constraints (tests/test_ruler_feasibility.py)
+    assert ga.status == "path: alpha" and ga.extra["ruler_feasible"] is False
     assert ev.landing(True).sim.dt == pytest.approx(RULER_STEP)
     p = setup.params(design, objective=Objective.j_only())
     solved = setup.ocp.solve(p)

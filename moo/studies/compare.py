@@ -36,6 +36,7 @@ from __future__ import annotations
 import csv
 import json
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -90,6 +91,7 @@ METHOD_KEYS = (
     "cpu_s_per_seed",
     "evaluations_per_seed",
     "hypervolume_at_equal_cpu",
+    "ruler_infeasible",
 )
 #: The keys of :data:`METHOD_KEYS` holding lists (not columns of comparison.csv).
 LIST_KEYS = ("hypervolume_iqr", "seeds", "cpu_s_per_seed", "evaluations_per_seed")
@@ -105,10 +107,25 @@ def comparison_runs(folder: Path, method: str, seeds: Sequence[int]) -> list[Pat
     return [folder / method]
 
 
+def ruler_feasible(r: EvalRecord) -> EvalRecord:
+    """``r`` as the comparison counts it: feasible only when its optimizer counted it so
+    *and* its flight met every path constraint on the ruler (``extra["ruler_feasible"]``,
+    written for OCP plans and GA designs alike; records without it are taken as they are)."""
+    if r.success and (r.extra or {}).get("ruler_feasible") is False:
+        return replace(r, success=False)
+    return r
+
+
+def _off_ruler(r: EvalRecord) -> bool:
+    """``r`` met its optimizer's rule but broke a path constraint on the ruler."""
+    return (r.extra or {}).get("ruler_feasible") is False
+
+
 def _records(path: Path) -> tuple[list[EvalRecord], float]:
     store = RunStore.open(path, read_only=True)
     try:
-        return store.records(), float(store.get_meta("wall_s", "0") or 0.0)
+        recs = [ruler_feasible(r) for r in store.records()]
+        return recs, float(store.get_meta("wall_s", "0") or 0.0)
     finally:
         store.close()
 
@@ -210,6 +227,7 @@ def comparison_metrics(
             "igd": _median_or_none([_finite(igd(_feasible(r), best, norm)) for r, _ in d]),
             "failed": float(np.median([sum(not q.success for q in r) for r, _ in d])),
             "seeds": [load_settings(p).seed for p in runs[m]] if m in STOCHASTIC else [],
+            "ruler_infeasible": float(np.median([sum(_off_ruler(q) for q in r) for r, _ in d])),
             "cpu_s": float(np.median(cpu[m])),
             "cpu_s_per_seed": cpu[m],
             "evaluations_per_seed": [len(r) for r, _ in d],

@@ -15,11 +15,17 @@ the small scenario's plan (tests/test_ruler_entry.py).
 Where the fine-grid acceleration exceeds the OCP's bound by more than ``tol`` (2 %), the
 bound is backed off (``acc_scale = 1 / (1 + excess)`` times the previous scale) and the
 problem re-solved, warm, until it holds (:func:`solve_on_ruler`).
+
+Every other path constraint and state bound of the landing OCP is checked on the same grid
+(:func:`path_violations`: altitude floor, angle of attack, airspeed, Mach, attitude,
+power; the normalization of the GA methods' :mod:`ocp.landing.batch_problem`), for OCP
+plans and GA designs alike: a flight whose summed normalized violation on the ruler
+exceeds :data:`RULER_FEASIBILITY_TOL` is infeasible, whichever method proposed it.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -32,9 +38,72 @@ from ocp.model.objectives import running_cost, terminal_cost
 from ocp.model.trajectory import Trajectory
 from ocp.solver.nlp import NLPResult
 
-__all__ = ["FineGrid", "Measurement", "RulerSolution", "solve_on_ruler", "design_of", "RULER_DT_S"]
+__all__ = [
+    "FineGrid",
+    "Measurement",
+    "RulerSolution",
+    "solve_on_ruler",
+    "design_of",
+    "path_violations",
+    "PATH_TERMS",
+    "RULER_DT_S",
+    "RULER_FEASIBILITY_TOL",
+]
 
 RULER_DT_S = 0.05  # s: the largest step of the ruler's grid
+#: Largest summed normalized path violation of a feasible flight on the ruler (-): 0.1 is
+#: 1 m below the altitude floor, 1 mrad of angle of attack or attitude, 0.1 m/s of
+#: airspeed, 0.001 of Mach or of power, so that a plan riding a bound between its
+#: collocation points by a hair stays feasible, and anything a pilot would notice does not.
+RULER_FEASIBILITY_TOL = 0.1
+#: The path terms of :func:`path_violations` and their scales (the violation is the largest
+#: excess along the flight divided by the scale).
+PATH_TERMS = {
+    "altitude": "h >= h_floor, 10 m",
+    "alpha": "alpha in the aircraft's and database's range, 0.01 rad",
+    "airspeed": "V in [V_min, V_max], 1 m/s",
+    "mach": "Mach in the database's box, 0.01",
+    "attitude": "|theta| <= 0.6 rad and |q| <= 1 rad/s, 0.01 rad (rad/s)",
+    "power": "power in [0, 1], 0.01",
+}
+
+
+def path_violations(
+    h: np.ndarray,
+    alpha: np.ndarray,
+    V: np.ndarray,
+    mach: np.ndarray,
+    theta: np.ndarray,
+    q: np.ndarray,
+    power: np.ndarray,
+    h_floor: float,
+    alpha_range: tuple[float, float],
+    V_range: tuple[float, float],
+    mach_range: tuple[float, float],
+) -> dict[str, float]:
+    """The normalized path violations of one flight (0 = within the bound), :data:`PATH_TERMS`.
+
+    ``h`` m, ``alpha`` rad, ``V`` m/s, ``mach`` -, ``theta`` rad, ``q`` rad/s, ``power`` -,
+    each shape (n,) on the flight's grid; the bounds are the landing OCP's (the state
+    bounds and the path constraints of :mod:`ocp.landing.problem`).  A non-finite sample
+    counts as a violation of 1000 scales."""
+
+    def excess(v: np.ndarray, scale: float) -> float:
+        v = np.asarray(v, float)
+        if v.size == 0:
+            return 0.0
+        worst = np.nan_to_num(v, nan=1e3 * scale, posinf=1e3 * scale, neginf=0.0).max()
+        return max(float(worst), 0.0) / scale
+
+    a_lo, a_hi = alpha_range
+    return {
+        "altitude": excess(h_floor - np.asarray(h), 10.0),
+        "alpha": excess(np.maximum(alpha - a_hi, a_lo - alpha), 0.01),
+        "airspeed": excess(np.maximum(V - V_range[1], V_range[0] - V), 1.0),
+        "mach": excess(np.maximum(mach - mach_range[1], mach_range[0] - mach), 0.01),
+        "attitude": max(excess(np.abs(theta) - 0.6, 0.01), excess(np.abs(q) - 1.0, 0.01)),
+        "power": excess(np.maximum(power - 1.0, -np.asarray(power)), 0.01),
+    }
 
 
 @dataclass(frozen=True)
@@ -59,6 +128,8 @@ class Measurement:
         Largest step of the grid, s.
     trajectory
         The re-flown trajectory on the fine grid.
+    violations
+        Its normalized path violations (:func:`path_violations`; 0 = within the bound).
     """
 
     J: float
@@ -70,6 +141,18 @@ class Measurement:
     bound_excess: float
     dt_s: float
     trajectory: Trajectory
+    violations: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def violation(self) -> float:
+        """Summed normalized path violation on the fine grid, -."""
+        return float(sum(self.violations.values()))
+
+    @property
+    def feasible(self) -> bool:
+        """Every path constraint holds on the fine grid (within
+        :data:`RULER_FEASIBILITY_TOL`)."""
+        return self.violation <= RULER_FEASIBILITY_TOL
 
 
 class FineGrid:
@@ -146,6 +229,24 @@ class FineGrid:
             bound_excess=float(acc[k] / bound - 1.0) if bound > 0 else np.inf,
             dt_s=self.dt,
             trajectory=traj,
+            violations=self.violations(traj),
+        )
+
+    def violations(self, traj: Trajectory) -> dict[str, float]:
+        """The normalized path violations of ``traj`` against the OCP's bounds."""
+        opt, lim = self.ocp.options, self.ocp.dyn.aircraft.limits
+        return path_violations(
+            traj["h"],
+            traj["alpha"],
+            traj["V"],
+            traj["mach"],
+            traj["theta"],
+            traj["q"],
+            traj["power"],
+            opt.h_floor,
+            (max(lim.alpha_min_rad, opt.alpha_box[0]), min(lim.alpha_max_rad, opt.alpha_box[1])),
+            (opt.V_min, opt.V_max),
+            (opt.mach_box[0], opt.mach_box[1]),
         )
 
 
