@@ -14,6 +14,11 @@ epsilon-constraint continuation from the J-only end to the acc-only end.
    The list is cut in two continuation chains, one from each end towards the middle,
    warm-started along the chain; the chains' steps run in pairs, one per worker.
 
+3. ``nadir``: the nadir of J, solved: minimize J subject to ``acc(t) <= 1.02 acc_min``
+   (:data:`moo.anchors.NADIR_EPS_FACTOR`, the anchors' rule), warm from the acc end.  The
+   acc end's own J is arbitrary (J has no weight there), so the front's extent in J is
+   the nadir's J, not the acc end's (:func:`exact_reference`).
+
 Every point is measured on the ruler (:mod:`ocp.landing.ruler`), the epsilon bound backed
 off where the fine grid exceeds it.  Every eps point is Pareto-optimal for the problem
 (NSGA-II's four design variables plus the optimal controls) up to local optimality: an
@@ -37,7 +42,19 @@ from ocp.landing.objective import Objective
 if TYPE_CHECKING:
     from moo.studies.session import Session
 
-__all__ = ["run_exact", "exact_eps_grid", "FrontGap", "front_gap", "start_designs"]
+__all__ = [
+    "run_exact",
+    "exact_eps_grid",
+    "FrontGap",
+    "front_gap",
+    "start_designs",
+    "ExactReference",
+    "exact_reference",
+    "NADIR_KEY",
+]
+
+#: The key of the exact front's nadir solve.
+NADIR_KEY = "nadir"
 
 
 END_MARGIN = 0.02  # the eps grid stops this fraction of the acc range above acc_min
@@ -94,6 +111,15 @@ def run_exact(session: Session) -> None:
     end_acc = _best(recs[1::2], 1)
     if end_J is None or end_acc is None:
         return  # recorded as failed; nothing to continue between
+    eps_nadir = float(end_acc.acc_max * NADIR_EPS_FACTOR)
+    x_nadir = np.append(starts[0], eps_nadir)
+    session.evaluate(
+        [
+            chained_task(
+                NADIR_KEY, 0, 200, x_nadir, end_acc, store, objective=Objective.bound(eps_nadir)
+            )
+        ]
+    )
     eps = exact_eps_grid(end_J.acc_max, end_acc.acc_max, s.exact_points - 2)
     half = (eps.size + 1) // 2
     chain_J = list(range(half))  # from the J end down
@@ -155,3 +181,51 @@ def front_gap(records: list[EvalRecord], exact: list[EvalRecord]) -> FrontGap:
     lo, span = E.min(axis=0), np.maximum(np.ptp(E, axis=0), 1e-12)
     value = float(IGD((E - lo) / span)((F - lo) / span)) if F.size else float("inf")
     return FrontGap(value, dominating)
+
+
+@dataclass(frozen=True)
+class ExactReference:
+    """The exact front as the reference of an IGD, with its ideal and nadir points.
+
+    Attributes
+    ----------
+    front
+        The non-dominated exact points, shape (n, 2) ``(J, acc_max)``; without the acc
+        end (its J is arbitrary) when the nadir was solved.
+    ideal
+        ``(J of the J end, acc_max of the acc end)``.
+    nadir
+        ``(J of the nadir solve, acc_max of the J end)``; without a nadir solve the
+        largest J and acc_max of the front (the acc end's J: labelled by
+        ``nadir_solved``).
+    nadir_solved
+        The J of the nadir comes from its own solve.
+    """
+
+    front: np.ndarray
+    ideal: tuple[float, float]
+    nadir: tuple[float, float]
+    nadir_solved: bool
+
+    def scale(self, F: np.ndarray) -> np.ndarray:
+        """``F`` (n, 2) mapped linearly so that the ideal is (0, 0) and the nadir (1, 1)."""
+        lo = np.asarray(self.ideal)
+        span = np.maximum(np.asarray(self.nadir) - lo, 1e-12 * np.maximum(np.abs(lo), 1.0))
+        return (np.asarray(F, float).reshape(-1, 2) - lo) / span
+
+
+def exact_reference(exact: list[EvalRecord]) -> ExactReference | None:
+    """The reference of the exact run's records ``exact`` (``None``: no feasible point)."""
+    ok = [r for r in exact if r.success]
+    if not ok:
+        return None
+    nadir = next((r for r in ok if r.key == NADIR_KEY), None)
+    pts = [r for r in ok if nadir is None or not r.key.startswith("end-acc")]
+    E = np.array([r.objectives for r in pts]).reshape(-1, 2)
+    E = E[pareto_mask(E)]
+    acc_min = float(min(r.acc_max for r in ok))
+    ideal = (float(E[:, 0].min()), acc_min)
+    if nadir is not None:
+        E = E[E[:, 0] <= nadir.J * (1 + 1e-12)]
+        return ExactReference(E, ideal, (float(nadir.J), float(E[:, 1].max())), True)
+    return ExactReference(E, ideal, (float(E[:, 0].max()), float(E[:, 1].max())), False)

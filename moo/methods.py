@@ -144,7 +144,7 @@ def _kriging(s: RunSettings) -> int:
 
 
 def _exact(s: RunSettings) -> int:
-    return 2 * s.exact_starts + s.exact_points - 2
+    return 2 * s.exact_starts + s.exact_points - 2 + 1  # the ends, the eps points, the nadir
 
 
 #: The methods, in the order of ``landing-opt`` and of ``settings.json``'s checks.

@@ -19,11 +19,13 @@ measured with the same ones).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 __all__ = [
+    "igd_scaled",
     "Normalization",
     "DEFAULT_NORMALIZATION",
     "pareto_mask",
@@ -165,6 +167,24 @@ def igd(
     if Z.shape[0] == 0 or R.shape[0] == 0:
         return float("inf")
     return float(IGD(R)(Z))
+
+
+def igd_scaled(
+    F: np.ndarray, reference_front: np.ndarray, scale: Callable[[np.ndarray], np.ndarray]
+) -> float:
+    """IGD of the non-dominated points of ``F`` (n, 2) to ``reference_front`` after both are
+    mapped by ``scale`` (e.g. :meth:`moo.exact.ExactReference.scale`: ideal at 0, nadir
+    at 1, so each objective weighs by the front's own extent); ``inf`` when ``F`` has no
+    finite point.  Dominated points of ``F`` are left out: a method is measured by its
+    front, not by the points it rejected."""
+    from pymoo.indicators.igd import IGD
+
+    F = np.asarray(F, float).reshape(-1, 2)
+    F = F[np.all(np.isfinite(F), axis=1)]
+    R = np.asarray(reference_front, float).reshape(-1, 2)
+    if F.shape[0] == 0 or R.shape[0] == 0:
+        return float("inf")
+    return float(IGD(scale(R))(scale(F[pareto_mask(F)])))
 
 
 def hypervolume_history(

@@ -126,7 +126,8 @@ def exact(tiny, tmp_path_factory):
 
 def test_exact_front_is_solved_in_the_box_and_non_dominated(exact, tiny):
     out, s, recs = exact
-    assert s["method"] == "exact" and s["evaluations_total"] == 6 and s["failed"] == 0
+    # the 2 ends, 4 eps points and the nadir (min J at acc <= 1.02 acc_min)
+    assert s["method"] == "exact" and s["evaluations_total"] == 7 and s["failed"] == 0
     # the two ends are at most weakly optimal (J is free at the acc end, the J end ties
     # with the first eps point); the eps points trade
     assert s["n_pareto"] >= 4
@@ -188,13 +189,13 @@ def test_pareto_measures_itself_against_the_exact_front(tiny, tmp_path):
     )
     assert s["exact_run_dir"] == str(out / "exact")
     with RunStore.open(out / "exact") as ex:
-        assert ex.finished and len(ex.records()) == 4
+        assert ex.finished and len(ex.records()) == 4 + 1  # the nadir solve beside
         exact_recs = ex.records()
     with RunStore.open(out) as st_:
         recs = [r for r in st_.records() if r.success]
     E = np.array([r.objectives for r in exact_recs if r.success])
     F = np.array([r.objectives for r in recs])
-    assert len(recs) == s["evaluations_total"] == 3 + 4 and len(E) == 4
+    assert len(recs) == s["evaluations_total"] == 3 + 4 and len(E) == 5
     assert s["igd_to_exact"] == pytest.approx(_igd(F, E), rel=1e-9)
     anchors = np.array([r.objectives for r in recs if r.key in ANCHOR_KEYS])
     assert 0.0 < s["igd_to_exact"] <= _igd(anchors, E) * (1 + 1e-12)

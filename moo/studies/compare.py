@@ -43,9 +43,16 @@ from typing import Any
 import numpy as np
 
 from moo.compare_plots import plot_comparison_fronts, plot_hv_bands
-from moo.exact import front_gap
+from moo.exact import exact_reference, front_gap
 from moo.methods import METHOD_REGISTRY, method_of
-from moo.metrics import Normalization, hypervolume, hypervolume_2d, igd, pareto_mask
+from moo.metrics import (
+    Normalization,
+    hypervolume,
+    hypervolume_2d,
+    igd,
+    igd_scaled,
+    pareto_mask,
+)
 from moo.plots import history
 from moo.store import FOREIGN_FILES, EvalRecord, RunStore, StoreError
 from moo.studies.runs import (
@@ -92,9 +99,17 @@ METHOD_KEYS = (
     "evaluations_per_seed",
     "hypervolume_at_equal_cpu",
     "ruler_infeasible",
+    "igd_exact",
+    "failure_reasons",
 )
 #: The keys of :data:`METHOD_KEYS` holding lists (not columns of comparison.csv).
-LIST_KEYS = ("hypervolume_iqr", "seeds", "cpu_s_per_seed", "evaluations_per_seed")
+LIST_KEYS = (
+    "hypervolume_iqr",
+    "seeds",
+    "cpu_s_per_seed",
+    "evaluations_per_seed",
+    "failure_reasons",
+)
 NADIR_FACTOR = 1.1
 #: Generations of ga-control in a comparison: its wall-time budget ends it first.
 GA_CONTROL_MAX_GENERATIONS = 10000
@@ -119,6 +134,35 @@ def ruler_feasible(r: EvalRecord) -> EvalRecord:
 def _off_ruler(r: EvalRecord) -> bool:
     """``r`` met its optimizer's rule but broke a path constraint on the ruler."""
     return (r.extra or {}).get("ruler_feasible") is False
+
+
+def failure_reason(r: EvalRecord) -> str | None:
+    """Why the comparison counts ``r`` infeasible (``None``: it is feasible):
+    ``ruler: <term>`` for a path constraint broken on the ruler (the largest term),
+    ``crashed`` for ground contact, else ``solver: <status>`` (its first words)."""
+    if r.success:
+        return None
+    e = r.extra or {}
+    terms = e.get("ruler_violations") or {}
+    if e.get("ruler_feasible") is False and terms:
+        return f"ruler: {max(terms, key=terms.get)}"
+    if e.get("crashed"):
+        return "crashed"
+    status = str(r.status)
+    if "path: " in status:
+        return "ruler: " + status.split("path: ", 1)[1].rstrip(")")
+    return "solver: " + " ".join(status.split(":")[0].split()[:3])
+
+
+def _reasons(runs: list[list[EvalRecord]]) -> dict[str, int]:
+    """The failure reasons of every seed's records, counted (largest first)."""
+    n: dict[str, int] = {}
+    for recs in runs:
+        for r in recs:
+            why = failure_reason(r)
+            if why is not None:
+                n[why] = n.get(why, 0) + 1
+    return dict(sorted(n.items(), key=lambda kv: (-kv[1], kv[0])))
 
 
 def _records(path: Path) -> tuple[list[EvalRecord], float]:
@@ -206,6 +250,7 @@ def comparison_metrics(
     budget = _read_budget(folder)
     cpus_ocp = [c for m in runs if method_of(m).sets_equal_wall for c in cpu[m]]
     equal_cpu = budget if budget is not None else (float(np.median(cpus_ocp)) if cpus_ocp else None)
+    ref = exact_reference(exact) if exact else None
     out: dict[str, Any] = {}
     hvs = {m: [_hv(r, norm) for r, _ in d] for m, d in data.items()}
     for m, d in data.items():
@@ -227,6 +272,12 @@ def comparison_metrics(
             "igd": _median_or_none([_finite(igd(_feasible(r), best, norm)) for r, _ in d]),
             "failed": float(np.median([sum(not q.success for q in r) for r, _ in d])),
             "seeds": [load_settings(p).seed for p in runs[m]] if m in STOCHASTIC else [],
+            "igd_exact": (
+                _median_or_none([_finite(igd_scaled(f, ref.front, ref.scale)) for f in fronts[m]])
+                if ref is not None
+                else None
+            ),
+            "failure_reasons": _reasons([r for r, _ in d]),
             "ruler_infeasible": float(np.median([sum(_off_ruler(q) for q in r) for r, _ in d])),
             "cpu_s": float(np.median(cpu[m])),
             "cpu_s_per_seed": cpu[m],
@@ -256,6 +307,19 @@ def comparison_metrics(
         },
         "equal_wall_s": equal_wall,
         "budget": {"rule": BUDGET_RULE, "cpu_s_per_seed": equal_cpu},
+        "exact_reference": (
+            {
+                "ideal": list(ref.ideal),
+                "nadir": list(ref.nadir),
+                "nadir_solved": ref.nadir_solved,
+                "points": int(ref.front.shape[0]),
+                "igd_exact": "IGD of each method's non-dominated ruler-feasible set to the "
+                "exact front, both objectives scaled linearly from the ideal (0) to the "
+                "nadir (1); the nadir's J from its own solve (min J, acc <= 1.02 acc_min)",
+            }
+            if ref is not None
+            else None
+        ),
         "wind_scale": s0.wind_scale,
         "title": title,
         "methods": out,
@@ -447,6 +511,7 @@ def _run_checked(
         "reference_point_raw": metrics["reference_point_raw"],
         "equal_wall_s": metrics["equal_wall_s"],
         "budget": metrics["budget"],
+        "exact_reference": metrics["exact_reference"],
         "methods": metrics["methods"],
     }
     (out / "comparison.json").write_text(json.dumps(result, indent=2))
