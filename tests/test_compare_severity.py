@@ -18,9 +18,9 @@ import pytest
 from conftest import TINY
 
 from moo.store import RunStore
-from moo.studies.compare import (
+from moo.studies.compare import run_comparison
+from moo.studies.severities import (
     parse_severities,
-    run_comparison,
     run_severities,
     severity_folder,
     severity_key,

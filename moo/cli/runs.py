@@ -178,7 +178,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     """``compare``: every method on one scenario at each microburst strength, several
     seeds, one table per strength."""
     from moo.store import StoreError  # lazy (see moo.cli)
-    from moo.studies.compare import (
+    from moo.studies.severities import (
         DEFAULT_SEVERITIES,
         parse_severities,
         run_severities,
