@@ -11,7 +11,7 @@ import numpy as np
 from moo.metrics import pareto_mask
 from ocp.plots.trajectories import new_figure, save_figure
 
-__all__ = ["plot_comparison_fronts", "plot_hv_bands"]
+__all__ = ["plot_comparison_fronts", "plot_hv_bands", "plot_hv_by_severity"]
 
 
 def plot_comparison_fronts(
@@ -84,6 +84,34 @@ def plot_hv_bands(
     ax.set_xlabel(xlabel)
     ax.set_ylabel("hypervolume (normalized)")
     ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(title, fontsize=9)
+    return save_figure(fig, path, dpi=90)
+
+
+def plot_hv_by_severity(data: Mapping[str, object], path: str | Path, title: str = "") -> Path:
+    """Median normalized hypervolume (line, markers) and its interquartile range (error
+    bars) against the microburst strength (the wind scale, -), one line per method, from
+    the ``{"severities", "by_severity"}`` object of a comparison across strengths."""
+    by = data["by_severity"]  # type: ignore[index]
+    keys = list(by)  # type: ignore[arg-type]
+    x = np.array([float(k) for k in keys])
+    methods: list[str] = []
+    for c in by.values():  # type: ignore[union-attr]
+        methods += [m for m in c["methods"] if m not in methods]
+    fig = new_figure(7.0, 4.2)
+    ax = fig.subplots()
+    for i, m in enumerate(methods):
+        rows = [by[k]["methods"].get(m) for k in keys]  # type: ignore[index]
+        med = np.array([np.nan if r is None else r["hypervolume"] for r in rows], float)
+        iqr = np.array([[np.nan] * 2 if r is None else r["hypervolume_iqr"] for r in rows], float)
+        err = np.vstack([med - iqr[:, 0], iqr[:, 1] - med])
+        color = "k" if m == "exact" else f"C{i}"
+        ax.errorbar(x, med, yerr=err, fmt="o-", ms=4, capsize=3, color=color, label=m)
+    ax.set_xlabel("microburst strength (wind scale)")
+    ax.set_ylabel("hypervolume (normalized), median and IQR over the seeds")
+    ax.set_ylim(bottom=-0.02)
+    ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title(title, fontsize=9)
     return save_figure(fig, path, dpi=90)

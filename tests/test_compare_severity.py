@@ -114,6 +114,7 @@ def test_strengths_and_their_resume(scenario, tmp_path):
     c = run_severities(scenario, out, [0.0, 1.0], workers=1, seeds=1, methods=METHODS, **BUDGET)
     assert c["severities"] == [0.0, 1.0] and list(c["by_severity"]) == ["0", "1"]
     assert json.loads((out / "compare.json").read_text()) == c
+    assert (out / "hv_severity.png").stat().st_size > 1000  # the figure across strengths
     for key, one in c["by_severity"].items():
         assert one["wind_scale"] == float(key) and one["seeds"] == [0]
         assert set(one["methods"]) == set(METHODS)

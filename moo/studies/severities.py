@@ -2,10 +2,11 @@
 at each wind scale of the scenario's microburst (0 = still air, 1 = the scenario's own
 wind), the same seeds, the same budget rule and the same ruler at each.
 
-One comparison folder per strength, ``OUT/severity-S/`` (:func:`severity_folder`), and
-``OUT/compare.json`` = ``{"severities": [...], "by_severity": {"S": object}}``, each object
-the one-strength comparison's.  One strength alone keeps the one-strength layout and
-object.
+One comparison folder per strength, ``OUT/severity-S/`` (:func:`severity_folder`);
+``OUT/hv_severity.png``, the median hypervolume and its IQR against the strength per
+method; ``OUT/compare.json`` = ``{"severities": [...], "by_severity": {"S": object}}``,
+each object the one-strength comparison's.  One strength alone keeps the one-strength
+layout and object.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from moo.compare_plots import plot_hv_by_severity
 from moo.store import FOREIGN_FILES, StoreError
 from moo.studies.compare import COMPARED, _check_comparison, _run_checked, run_comparison
 
@@ -34,6 +36,8 @@ DEFAULT_SEVERITIES = (0.0, 0.25, 0.5, 1.0)
 #: The file of a comparison across strengths (each strength's folder has its own
 #: ``comparison.json``).
 SEVERITY_FILE = "compare.json"
+#: The figure of the hypervolume against the strength (median and IQR per method).
+HV_SEVERITY_FIGURE = "hv_severity.png"
 
 
 def parse_severities(text: str) -> list[float]:
@@ -137,4 +141,6 @@ def run_severities(
     result = {"severities": sev, "by_severity": by}
     out.mkdir(parents=True, exist_ok=True)
     (out / SEVERITY_FILE).write_text(json.dumps(result, indent=2))
+    title = f"{scenario.name}: hypervolume against the microburst strength"
+    plot_hv_by_severity(result, out / HV_SEVERITY_FIGURE, title)
     return result
