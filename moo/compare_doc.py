@@ -116,8 +116,8 @@ def _reasons(m: Mapping[str, Any], k: int = 2) -> str:
 
 def _table(c: Mapping[str, Any]) -> list[str]:
     head = (
-        "| method | HV median | HV IQR | HV raw | IGD to exact | evaluations | CPU s | wall s "
-        "| non-dominated | infeasible | why infeasible (all seeds) |"
+        "| method | HV median | HV IQR | HV raw | IGD to exact | evaluations | CPU s (search) "
+        "| wall s | non-dominated | infeasible | why infeasible (all seeds) |"
     )
     rows = [head, "| " + " | ".join(["---"] * 11) + " |"]
     for name, m in c["methods"].items():
@@ -125,7 +125,8 @@ def _table(c: Mapping[str, Any]) -> list[str]:
         rows.append(
             f"| {name} | {_f(m['hypervolume'])} | [{_f(q1)}, {_f(q3)}] "
             f"| {_f(m['hypervolume_raw'])} | {_f(m.get('igd_exact'), 3)} "
-            f"| {m['evaluations']:.0f} | {_f(m.get('cpu_s'), 1)} | {_f(m['wall_s'], 1)} "
+            f"| {m['evaluations']:.0f} | {_f(m.get('cpu_s'), 1)} ({_f(m.get('cpu_s_search'), 1)}) "
+            f"| {_f(m['wall_s'], 1)} "
             f"| {m['n_pareto']:.0f} | {m['failed']:.0f} | {_reasons(m)} |"
         )
     return rows
@@ -242,7 +243,9 @@ def render(data: Mapping[str, Any], source: str, command: str) -> str:
         "(min J with acc <= 1.02 acc_min), not taken from the acc end, whose J is arbitrary.",
         "- **Statistics.** Medians over the seeds; HV is the normalized hypervolume "
         "(`log10 J` between the scenario's `hv_J_min` and `hv_J_max`, `acc_max / "
-        "hv_acc_max`, reference point (1, 1)); HV raw the hypervolume of `(J, acc_max)` to "
+        "hv_acc_max`, reference point (1, 1)); CPU s the run's CPU time (its re-measurement on "
+        "the ruler and its figures included), in brackets when its search's last evaluation "
+        "finished (what the budget stops); HV raw the hypervolume of `(J, acc_max)` to "
         "1.1 x the nadir of all fronts; `infeasible` the median count of infeasible "
         "evaluations per seed, the reasons counted over all seeds.",
         "",

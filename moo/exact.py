@@ -215,7 +215,8 @@ class ExactReference:
 
 
 def exact_reference(exact: list[EvalRecord]) -> ExactReference | None:
-    """The reference of the exact run's records ``exact`` (``None``: no feasible point)."""
+    """The reference of the exact run's records ``exact`` (``None``: no feasible point, or
+    a front of one point, which has no extent to scale by)."""
     ok = [r for r in exact if r.success]
     if not ok:
         return None
@@ -227,5 +228,9 @@ def exact_reference(exact: list[EvalRecord]) -> ExactReference | None:
     ideal = (float(E[:, 0].min()), acc_min)
     if nadir is not None:
         E = E[E[:, 0] <= nadir.J * (1 + 1e-12)]
-        return ExactReference(E, ideal, (float(nadir.J), float(E[:, 1].max())), True)
-    return ExactReference(E, ideal, (float(E[:, 0].max()), float(E[:, 1].max())), False)
+        ref = ExactReference(E, ideal, (float(nadir.J), float(E[:, 1].max())), True)
+    else:
+        ref = ExactReference(E, ideal, (float(E[:, 0].max()), float(E[:, 1].max())), False)
+    if E.shape[0] < 2 or not all(n > i for n, i in zip(ref.nadir, ref.ideal, strict=True)):
+        return None
+    return ref

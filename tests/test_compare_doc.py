@@ -27,6 +27,7 @@ def _method(hv: float, reasons: dict | None = None, evals: float = 20.0) -> dict
         "failed": float(sum((reasons or {}).values())),
         "seeds": [0, 1],
         "cpu_s": 2.5,
+        "cpu_s_search": 2.25,
         "cpu_s_per_seed": [2.4, 2.6],
         "evaluations_per_seed": [evals, evals],
         "hypervolume_at_equal_cpu": hv,

@@ -55,6 +55,8 @@ def test_without_a_nadir_solve_the_acc_end_sets_the_extent():
     ref = exact_reference([r for r in EXACT if r.key != NADIR_KEY])
     assert ref is not None and not ref.nadir_solved and ref.nadir == (100.0, 3.0)
     assert exact_reference([_rec("end-J-00", 1.0, 1.0, ok=False)]) is None
+    # one point (still air: the ends coincide) has no extent: no IGD reference
+    assert exact_reference([_rec("end-J-00", 1.0, 1.0), _rec(NADIR_KEY, 1.0, 1.0)]) is None
 
 
 def test_failure_reasons_name_the_rule_that_failed():
@@ -69,6 +71,7 @@ def test_failure_reasons_name_the_rule_that_failed():
     ga = "infeasible on the ruler (path: airspeed)"
     assert failure_reason(rec(False, ga, {})) == "ruler: airspeed"
     assert failure_reason(rec(False, "crashed: ground contact", {"crashed": True})) == "crashed"
+    assert failure_reason(rec(False, "infeasible: alpha", {})) == "GA step: alpha"
     assert failure_reason(rec(False, "Infeasible_Problem_Detected", {})) == (
         "solver: Infeasible_Problem_Detected"
     )

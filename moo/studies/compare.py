@@ -96,6 +96,7 @@ METHOD_KEYS = (
     "ruler_infeasible",
     "igd_exact",
     "failure_reasons",
+    "cpu_s_search",
 )
 #: The keys of :data:`METHOD_KEYS` holding lists (not columns of comparison.csv).
 LIST_KEYS = (
@@ -146,6 +147,8 @@ def failure_reason(r: EvalRecord) -> str | None:
     status = str(r.status)
     if "path: " in status:
         return "ruler: " + status.split("path: ", 1)[1].rstrip(")")
+    if status.startswith("infeasible: "):  # the GA's own step (ga-control's constraints)
+        return "GA step: " + status.split(": ", 1)[1]
     return "solver: " + " ".join(status.split(":")[0].split()[:3])
 
 
@@ -275,6 +278,9 @@ def comparison_metrics(
             "failure_reasons": _reasons([r for r, _ in d]),
             "ruler_infeasible": float(np.median([sum(_off_ruler(q) for q in r) for r, _ in d])),
             "cpu_s": float(np.median(cpu[m])),
+            "cpu_s_search": float(
+                np.median([max((_cpu_at(q) for q in r), default=0.0) for r, _ in d])
+            ),
             "cpu_s_per_seed": cpu[m],
             "evaluations_per_seed": [len(r) for r, _ in d],
             "hypervolume_at_equal_cpu": (
