@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import re
+import shutil
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -260,6 +261,11 @@ def render(data: Mapping[str, Any], source: str, command: str) -> str:
         "",
         *_summary(data),
         "",
+        "![hypervolume against the strength](figures/compare_hv_severity.png)",
+        "",
+        "Per strength below: the table, the verdict, and the fronts of the median-hypervolume "
+        "seed of each method over the exact front (faint: every feasible evaluation).",
+        "",
     ]
     for key, c in by.items():
         b = (c.get("budget") or {}).get("cpu_s_per_seed")
@@ -276,6 +282,8 @@ def render(data: Mapping[str, Any], source: str, command: str) -> str:
             "Verdict:",
             "",
             *[f"- {v}" for v in verdicts(c)],
+            "",
+            f"![fronts at severity {key}](figures/{figure_name(key)})",
             "",
         ]
     L += [
@@ -302,18 +310,45 @@ def render(data: Mapping[str, Any], source: str, command: str) -> str:
     return "\n".join(L)
 
 
+def figure_name(key: str) -> str:
+    """The page's file name of the fronts at strength ``key``."""
+    return f"compare_fronts_severity-{key}.png"
+
+
+def copy_figures(run: Path, data: Mapping[str, Any], dest: Path) -> list[Path]:
+    """Copy the figures of the comparison folder ``run`` that the page shows into
+    ``dest`` (the across-strength hypervolume and each strength's fronts)."""
+    dest.mkdir(parents=True, exist_ok=True)
+    pairs = [(run / "hv_severity.png", dest / "compare_hv_severity.png")]
+    one = len(data["by_severity"]) == 1 and not (run / "hv_severity.png").exists()
+    for key in data["by_severity"]:
+        src = run / "fronts.png" if one else run / f"severity-{key}" / "fronts.png"
+        pairs.append((src, dest / figure_name(key)))
+    done = []
+    for src, dst in pairs:
+        if src.exists():
+            shutil.copyfile(src, dst)
+            done.append(dst)
+    return done
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Command line: print the page, or ``--check PAGE`` it against the JSON."""
     ap = argparse.ArgumentParser(prog="python -m moo.compare_doc", description=__doc__)
     ap.add_argument("json", help="compare.json (or one strength's comparison.json)")
     ap.add_argument("--command", default=None, help="the command that wrote the JSON")
     ap.add_argument("--check", metavar="PAGE", default=None, help="exit 1 if PAGE is stale")
+    ap.add_argument(
+        "--figures", metavar="DIR", default=None, help="also copy the run's figures to DIR"
+    )
     args = ap.parse_args(argv)
     try:
         data = load_comparison(args.json)
     except (OSError, ValueError) as exc:
         print(f"moo.compare_doc: {args.json}: {exc}", file=sys.stderr)
         return 2
+    if args.figures is not None:
+        copy_figures(Path(args.json).parent, data, Path(args.figures))
     if args.check is None:
         sys.stdout.write(render(data, args.json, args.command or "landing-opt compare"))
         return 0

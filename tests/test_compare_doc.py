@@ -124,3 +124,22 @@ def test_unreadable_json_is_one_line(tmp_path, bad):
     js.write_text(bad)
     code, _, err = _run(str(js))
     assert code == 2 and len(err.strip().splitlines()) == 1
+
+
+def test_figures_are_copied_under_the_page_names(tmp_path):
+    from moo.compare_doc import copy_figures
+
+    run = tmp_path / "run"
+    for key in ("0", "1"):
+        (run / f"severity-{key}").mkdir(parents=True)
+        (run / f"severity-{key}" / "fronts.png").write_bytes(key.encode())
+    (run / "hv_severity.png").write_bytes(b"hv")
+    done = copy_figures(run, DATA, tmp_path / "fig")
+    assert sorted(p.name for p in done) == [
+        "compare_fronts_severity-0.png",
+        "compare_fronts_severity-1.png",
+        "compare_hv_severity.png",
+    ]
+    assert (tmp_path / "fig" / "compare_fronts_severity-1.png").read_bytes() == b"1"
+    page = render(DATA, "x", "c")
+    assert all(f"figures/{p.name}" in page for p in done)
