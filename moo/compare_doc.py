@@ -165,9 +165,14 @@ def verdicts(c: Mapping[str, Any]) -> list[str]:
                 f"({hv[name] / ocp:.0%}; {used})."
             )
         else:
+            why = (
+                "its elevator and throttle are held: it chooses only the initial state"
+                if name in PAPER_METHODS
+                else "its knots and its search are coarser than the OCP's controls"
+            )
             out.append(
                 f"**{name} falls behind**: {hv[name]:.4f}, {hv[name] / ocp:.0%} of "
-                f"ocp-nsga2's {ocp:.4f} ({used}); infeasible: {_reasons(m, 2)}."
+                f"ocp-nsga2's {ocp:.4f} ({used}); {why}; infeasible: {_reasons(m, 2)}."
             )
     beaten = [k for k in PAPER_METHODS + ("ga-control",) if k in hv and ocp is not None]
     beaten = [k for k in beaten if hv[k] > ocp]
@@ -176,6 +181,16 @@ def verdicts(c: Mapping[str, Any]) -> list[str]:
             f"**The project loses here**: {', '.join(beaten)} beat ocp-nsga2 "
             f"({', '.join(f'{hv[k]:.4f}' for k in beaten)} against {ocp:.4f})."
         )
+    for name in ("exact", "ocp-nsga2", "eps-sweep"):
+        lost = {k: n for k, n in (ms.get(name, {}).get("failure_reasons") or {}).items()}
+        lost = {k: n for k, n in lost.items() if k.startswith("ruler: ")}
+        if lost:
+            out.append(
+                f"**{name} loses plans on the ruler**: "
+                + ", ".join(f"{k} ({n})" for k, n in lost.items())
+                + " over all seeds: the OCP holds its bounds at the collocation points, "
+                "and between them the flight leaves them by more than the tolerance."
+            )
     if "exact" in hv:
         above = [k for k in hv if k != "exact" and hv[k] > hv["exact"]]
         if above:

@@ -71,6 +71,12 @@ def test_verdicts_are_rules_on_the_numbers():
     assert fails and "ruler: alpha (30)" in fails[0] and "crashed (2)" in fails[0]
     assert any("ga-kriging is competitive" in v for v in strong)
     assert not any("project loses" in v for v in strong)
+    assert any("held" in v for v in calm if "ga-kriging falls behind" in v)
+    assert not any("loses plans on the ruler" in v for v in strong)
+    lossy = json.loads(json.dumps(DATA["by_severity"]["1"]))
+    lossy["methods"]["ocp-nsga2"]["failure_reasons"] = {"ruler: power": 5, "solver: x": 1}
+    lost = [v for v in verdicts(lossy) if "ocp-nsga2 loses plans on the ruler" in v]
+    assert lost and "ruler: power (5)" in lost[0] and "solver" not in lost[0]
 
 
 def test_page_carries_every_number_and_the_command(tmp_path):
