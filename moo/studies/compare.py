@@ -36,15 +36,23 @@ from __future__ import annotations
 import csv
 import json
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from moo.compare_plots import plot_comparison_fronts, plot_hv_bands
-from moo.exact import front_gap
+from moo.exact import exact_reference, front_gap
 from moo.methods import METHOD_REGISTRY, method_of
-from moo.metrics import Normalization, hypervolume, hypervolume_2d, igd, pareto_mask
+from moo.metrics import (
+    Normalization,
+    hypervolume,
+    hypervolume_2d,
+    igd,
+    igd_scaled,
+    pareto_mask,
+)
 from moo.plots import history
 from moo.store import FOREIGN_FILES, EvalRecord, RunStore, StoreError
 from moo.studies.runs import (
@@ -81,6 +89,22 @@ METHOD_KEYS = (
     "igd",
     "failed",
     "seeds",
+    "cpu_s",
+    "cpu_s_per_seed",
+    "evaluations_per_seed",
+    "hypervolume_at_equal_cpu",
+    "ruler_infeasible",
+    "igd_exact",
+    "failure_reasons",
+    "cpu_s_search",
+)
+#: The keys of :data:`METHOD_KEYS` holding lists (not columns of comparison.csv).
+LIST_KEYS = (
+    "hypervolume_iqr",
+    "seeds",
+    "cpu_s_per_seed",
+    "evaluations_per_seed",
+    "failure_reasons",
 )
 NADIR_FACTOR = 1.1
 #: Generations of ga-control in a comparison: its wall-time budget ends it first.
@@ -94,12 +118,63 @@ def comparison_runs(folder: Path, method: str, seeds: Sequence[int]) -> list[Pat
     return [folder / method]
 
 
+def ruler_feasible(r: EvalRecord) -> EvalRecord:
+    """``r`` as the comparison counts it: feasible only when its optimizer counted it so
+    *and* its flight met every path constraint on the ruler (``extra["ruler_feasible"]``,
+    written for OCP plans and GA designs alike; records without it are taken as they are)."""
+    if r.success and (r.extra or {}).get("ruler_feasible") is False:
+        return replace(r, success=False)
+    return r
+
+
+def _off_ruler(r: EvalRecord) -> bool:
+    """``r`` met its optimizer's rule but broke a path constraint on the ruler."""
+    return (r.extra or {}).get("ruler_feasible") is False
+
+
+def failure_reason(r: EvalRecord) -> str | None:
+    """Why the comparison counts ``r`` infeasible (``None``: it is feasible):
+    ``ruler: <term>`` for a path constraint broken on the ruler (the largest term),
+    ``crashed`` for ground contact, else ``solver: <status>`` (its first words)."""
+    if r.success:
+        return None
+    e = r.extra or {}
+    terms = e.get("ruler_violations") or {}
+    if e.get("ruler_feasible") is False and terms:
+        return f"ruler: {max(terms, key=terms.get)}"
+    if e.get("crashed"):
+        return "crashed"
+    status = str(r.status)
+    if "path: " in status:
+        return "ruler: " + status.split("path: ", 1)[1].rstrip(")")
+    if status.startswith("infeasible: "):  # the GA's own step (ga-control's constraints)
+        return "GA step: " + status.split(": ", 1)[1]
+    return "solver: " + " ".join(status.split(":")[0].split()[:3])
+
+
+def _reasons(runs: list[list[EvalRecord]]) -> dict[str, int]:
+    """The failure reasons of every seed's records, counted (largest first)."""
+    n: dict[str, int] = {}
+    for recs in runs:
+        for r in recs:
+            why = failure_reason(r)
+            if why is not None:
+                n[why] = n.get(why, 0) + 1
+    return dict(sorted(n.items(), key=lambda kv: (-kv[1], kv[0])))
+
+
 def _records(path: Path) -> tuple[list[EvalRecord], float]:
     store = RunStore.open(path, read_only=True)
     try:
-        return store.records(), float(store.get_meta("wall_s", "0") or 0.0)
+        recs = [ruler_feasible(r) for r in store.records()]
+        return recs, float(store.get_meta("wall_s", "0") or 0.0)
     finally:
         store.close()
+
+
+def _cpu_at(r: EvalRecord) -> float:
+    """The run CPU time when ``r`` finished, s (0 for records written without it)."""
+    return float((r.extra or {}).get("cpu_at", 0.0))
 
 
 def _feasible(recs: list[EvalRecord]) -> np.ndarray:
@@ -169,6 +244,11 @@ def comparison_metrics(
     exact = next((d[0][0] for m, d in data.items() if method_of(m).optimizes_design), [])
     walls_ocp = [w for m, d in data.items() if method_of(m).sets_equal_wall for _, w in d]
     equal_wall = float(np.median(walls_ocp)) if walls_ocp else None
+    cpu = {m: [_run_cpu(p) for p in paths] for m, paths in runs.items()}
+    budget = _read_budget(folder)
+    cpus_ocp = [c for m in runs if method_of(m).sets_equal_wall for c in cpu[m]]
+    equal_cpu = budget if budget is not None else (float(np.median(cpus_ocp)) if cpus_ocp else None)
+    ref = exact_reference(exact) if exact else None
     out: dict[str, Any] = {}
     hvs = {m: [_hv(r, norm) for r, _ in d] for m, d in data.items()}
     for m, d in data.items():
@@ -190,6 +270,26 @@ def comparison_metrics(
             "igd": _median_or_none([_finite(igd(_feasible(r), best, norm)) for r, _ in d]),
             "failed": float(np.median([sum(not q.success for q in r) for r, _ in d])),
             "seeds": [load_settings(p).seed for p in runs[m]] if m in STOCHASTIC else [],
+            "igd_exact": (
+                _median_or_none([_finite(igd_scaled(f, ref.front, ref.scale)) for f in fronts[m]])
+                if ref is not None
+                else None
+            ),
+            "failure_reasons": _reasons([r for r, _ in d]),
+            "ruler_infeasible": float(np.median([sum(_off_ruler(q) for q in r) for r, _ in d])),
+            "cpu_s": float(np.median(cpu[m])),
+            "cpu_s_search": float(
+                np.median([max((_cpu_at(q) for q in r), default=0.0) for r, _ in d])
+            ),
+            "cpu_s_per_seed": cpu[m],
+            "evaluations_per_seed": [len(r) for r, _ in d],
+            "hypervolume_at_equal_cpu": (
+                float(
+                    np.median([_hv([q for q in r if _cpu_at(q) <= equal_cpu], norm) for r, _ in d])
+                )
+                if equal_cpu is not None
+                else None
+            ),
         }
     wind = "still air" if s0.wind_scale == 0 else f"wind x{s0.wind_scale:g}"
     title = f"{(s0.scenario_doc or {}).get('scenario', {}).get('name', '')} ({wind})"
@@ -207,6 +307,20 @@ def comparison_metrics(
             "raw_reference": f"{NADIR_FACTOR} x the nadir of all fronts",
         },
         "equal_wall_s": equal_wall,
+        "budget": {"rule": BUDGET_RULE, "cpu_s_per_seed": equal_cpu},
+        "exact_reference": (
+            {
+                "ideal": list(ref.ideal),
+                "nadir": list(ref.nadir),
+                "nadir_solved": ref.nadir_solved,
+                "points": int(ref.front.shape[0]),
+                "igd_exact": "IGD of each method's non-dominated ruler-feasible set to the "
+                "exact front, both objectives scaled linearly from the ideal (0) to the "
+                "nadir (1); the nadir's J from its own solve (min J, acc <= 1.02 acc_min)",
+            }
+            if ref is not None
+            else None
+        ),
         "wind_scale": s0.wind_scale,
         "title": title,
         "methods": out,
@@ -275,6 +389,65 @@ def _finished_summary(folder: Path) -> dict[str, Any] | None:
         store.close()
 
 
+def _check_comparison(
+    scenario,  # noqa: ANN001
+    out: Path,
+    workers: int | None,
+    scheduler: str | None,
+    seeds: int,
+    methods: Sequence[str],
+    overrides: dict[str, Any],
+) -> list[int]:
+    """Check everything a comparison into ``out`` needs before its first evaluation
+    (``seeds``, ``out`` and its sub-folders, ``workers``, ``scheduler``, the settings);
+    returns the seeds."""
+    if isinstance(seeds, bool) or not isinstance(seeds, int) or not 1 <= seeds <= 1000:
+        raise ValueError(f"--seeds: value {seeds!r} out of range; allowed an integer in [1, 1000]")
+    base = make_settings(scenario, "ocp-nsga2", **overrides).seed
+    seed_list = [base + k for k in range(seeds)]
+    _check_comparison_folder(out, methods, seed_list)
+    check_executor(workers, scheduler)
+    for m in methods:
+        make_settings(scenario, m, **overrides)
+    scenario.check_inputs()
+    return seed_list
+
+
+BUDGET_FILE = "budget.json"
+
+
+def _read_budget(out: Path) -> float | None:
+    """The CPU budget per seed fixed by the first session of the comparison in ``out``
+    (``None``: not yet fixed).  Fixed once, so that seeds added later get the same."""
+    try:
+        return float(json.loads((out / BUDGET_FILE).read_text())["cpu_s"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def _write_budget(out: Path, cpu_s: float) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    (out / BUDGET_FILE).write_text(json.dumps({"cpu_s": cpu_s, "rule": BUDGET_RULE}, indent=2))
+
+
+def _run_cpu(path: Path) -> float:
+    """The CPU time of the run in ``path`` (its processes and workers), s."""
+    store = RunStore.open(path, read_only=True)
+    try:
+        return store.cpu_s()
+    finally:
+        store.close()
+
+
+#: The equal-compute rule of a comparison, as comparison.json states it.
+BUDGET_RULE = (
+    "every stochastic method gets, per seed, the median CPU time of the ocp-nsga2 seeds "
+    "(CPU seconds of the run's own process and of its evaluations in worker processes, "
+    "not wall time); it stops after the generation (Kriging round) that passes it, unless "
+    "its budget was given as evaluations or generations"
+)
+
+
 def run_comparison(
     scenario,  # noqa: ANN001
     out: str | Path,
@@ -288,33 +461,46 @@ def run_comparison(
     """Run (or resume) ``methods`` into ``out`` (``seeds`` seeds of the stochastic ones) and
     compare them.  Everything is checked before the first evaluation: ``seeds``, ``out``
     and its sub-folders, ``workers``, ``scheduler`` and the settings."""
-    if isinstance(seeds, bool) or not isinstance(seeds, int) or not 1 <= seeds <= 1000:
-        raise ValueError(f"--seeds: value {seeds!r} out of range; allowed an integer in [1, 1000]")
     out = Path(out)
-    base = make_settings(scenario, "ocp-nsga2", **overrides).seed
-    seed_list = [base + k for k in range(seeds)]
-    _check_comparison_folder(out, methods, seed_list)
-    check_executor(workers, scheduler)
-    for m in methods:
-        make_settings(scenario, m, **overrides)
-    scenario.check_inputs()
+    seed_list = _check_comparison(scenario, out, workers, scheduler, seeds, methods, overrides)
+    return _run_checked(scenario, out, workers, scheduler, progress, seed_list, methods, overrides)
+
+
+def _run_checked(
+    scenario,  # noqa: ANN001
+    out: Path,
+    workers: int | None,
+    scheduler: str | None,
+    progress: bool,
+    seed_list: list[int],
+    methods: Sequence[str],
+    overrides: dict[str, Any],
+) -> dict[str, Any]:
+    """:func:`run_comparison` after its checks."""
     overrides = {**overrides, "exact_front": False}
-    walls: list[float] = []
+    cpus: list[float] = []
+    budget = _read_budget(out)
     for m in methods:
         for s, d in zip(seed_list, comparison_runs(out, m, seed_list), strict=False):
             o = dict(overrides, seed=s) if m in STOCHASTIC else dict(overrides)
-            if method_of(m).own_budget and walls and not o.get("max_wall_s"):
-                # The OCP study's wall time; generations until then, unless the budget
-                # was given in evaluations or generations.
-                o["max_wall_s"] = float(np.median(walls))
-                if o.get("evaluations") is None and o.get("generations") is None:
-                    o["generations"] = GA_CONTROL_MAX_GENERATIONS
+            setter = method_of(m).sets_equal_wall
+            if m in STOCHASTIC and not setter and not o.get("max_cpu_s"):
+                if budget is None and cpus:
+                    budget = float(np.median(cpus))
+                    _write_budget(out, budget)
+                if budget is not None:
+                    # The OCP study's CPU time per seed; generations (rounds) until then,
+                    # unless the budget was given in evaluations or generations.
+                    o["max_cpu_s"] = budget
+                    if o.get("evaluations") is None and o.get("generations") is None:
+                        o["generations"] = GA_CONTROL_MAX_GENERATIONS
             if (d / "evaluations.sqlite").exists():
-                summ = _finished_summary(d) or resume_study(d, workers, scheduler, progress)
+                if _finished_summary(d) is None:
+                    resume_study(d, workers, scheduler, progress)
             else:
-                summ = run_study(scenario, m, d, workers, scheduler, progress, **o)
-            if method_of(m).sets_equal_wall:
-                walls.append(float(summ["wall_s"]))
+                run_study(scenario, m, d, workers, scheduler, progress, **o)
+            if setter:
+                cpus.append(_run_cpu(d))
     out.mkdir(parents=True, exist_ok=True)
     metrics = comparison_metrics(out, seed_list, methods)
     result = {
@@ -325,12 +511,14 @@ def run_comparison(
         "wind_scale": metrics["wind_scale"],
         "reference_point_raw": metrics["reference_point_raw"],
         "equal_wall_s": metrics["equal_wall_s"],
+        "budget": metrics["budget"],
+        "exact_reference": metrics["exact_reference"],
         "methods": metrics["methods"],
     }
     (out / "comparison.json").write_text(json.dumps(result, indent=2))
     with (out / "comparison.csv").open("w", newline="") as fh:
         w = csv.writer(fh)
-        cols = [c for c in METHOD_KEYS if c not in ("hypervolume_iqr", "seeds")]
+        cols = [c for c in METHOD_KEYS if c not in LIST_KEYS]
         w.writerow(["method", *cols, "hypervolume_q25", "hypervolume_q75"])
         for m, d in result["methods"].items():
             w.writerow([m, *(d[c] for c in cols), *d["hypervolume_iqr"]])
