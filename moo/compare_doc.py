@@ -149,8 +149,9 @@ def verdicts(c: Mapping[str, Any]) -> list[str]:
         if name not in ms:
             continue
         m = ms[name]
-        used = f"{m['evaluations']:.0f} evaluations in {m.get('cpu_s', 0.0):.1f} CPU s" + (
-            f" (budget {budget:.1f} CPU s per seed)" if budget is not None else ""
+        cpu = m.get("cpu_s_search", m.get("cpu_s", 0.0))
+        used = f"{m['evaluations']:.0f} evaluations in {cpu:.1f} CPU s of search" + (
+            f", budget {budget:.1f} CPU s per seed" if budget is not None else ""
         )
         if hv[name] == 0.0:
             out.append(

@@ -149,3 +149,14 @@ def test_figures_are_copied_under_the_page_names(tmp_path):
     assert (tmp_path / "fig" / "compare_fronts_severity-1.png").read_bytes() == b"1"
     page = render(DATA, "x", "c")
     assert all(f"figures/{p.name}" in page for p in done)
+
+
+def test_the_committed_page_is_rendered_from_the_committed_json():
+    """docs/comparison.md is the page of docs/comparison.json (the run it shows)."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    code, _, err = _run(
+        str(root / "docs" / "comparison.json"), "--check", str(root / "docs" / "comparison.md")
+    )
+    assert code == 0, err
