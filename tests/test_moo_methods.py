@@ -40,7 +40,7 @@ def test_the_planned_evaluations_of_each_method(scenario) -> None:
     assert n["ocp-nsga2"] == 3 * 8 + len(ANCHOR_KEYS)
     assert n["ga-baseline"] == 3 * 8
     assert n["eps-sweep"] == 5 and n["weighted-sweep"] == 5 + len(ANCHOR_KEYS)
-    assert n["exact"] == 2 * 2 + 5 - 2
+    assert n["exact"] == 2 * 2 + 5 - 2 + 1  # the ends, the eps points, the nadir
     assert n["ga-kriging"] == s.kriging_initial + 3 * s.kriging_infill
     ga = make_settings(scenario, "ga-control")
     assert ga.pop == ga.ga_pop and ga.generations == ga.ga_generations

@@ -71,7 +71,9 @@ def _non_dominated_keys(folder):
 # seed 3.  The tolerance 1e-3 admits J changes of ~3 % on another BLAS/platform; another
 # front (another optimum, objective or normalization) moves the value by more.
 HV_OCP_NSGA2 = 0.5617505  # trimmed entry, anchors, ruler (0.5395083 before: paper entry)
-HV_GA_BASELINE = 0.1754354
+# the paper's GA with its designs that leave the OCP's path bounds on the ruler infeasible
+# (0.1754354 before the ruler checked them)
+HV_GA_BASELINE = 0.1445134
 
 
 @pytest.fixture(scope="module")
