@@ -32,7 +32,7 @@ BANNED_MD = (("working session", r"\b(?:this|previous|last) session\b"),)
 DATE = ("dated note", r"\b20\d\d-\d\d-\d\d\b")
 #: Known lines still to be rewritten (file, a fragment of the line).  Keep this short: an
 #: entry only excuses the one line it names.
-KNOWN = (("docs/comparison.md", "Measured on this 2-core machine while the test"),)
+KNOWN: tuple[tuple[str, str], ...] = ()
 
 _COMPILED = [(n, re.compile(p, re.IGNORECASE)) for n, p in BANNED]
 _COMPILED_MD = [(n, re.compile(p, re.IGNORECASE)) for n, p in BANNED_MD]
