@@ -48,6 +48,18 @@ WA, WB = 6e-8, -4e-11
 WC = -math.log(25.0 / 30.6) * 1e-12
 
 
+#: IPOPT's options for the anchor (and for any solve that is timed against it).
+IPOPT = {
+    "max_iter": 1000,
+    "tol": 1e-8,
+    "constr_viol_tol": 1e-8,
+    "print_level": 0,
+    "linear_solver": "mumps",
+    "sb": "yes",
+    "mu_strategy": "monotone",
+}
+
+
 def _wind_de() -> tuple[float, float]:
     """``d, e`` of ``d x^3 + e x^4`` meeting ``-51 exp(-c (x - 2300)^4)`` C1 at 500 ft."""
     v = -51.0 * math.exp(-WC * (500.0 - 2300.0) ** 4)
@@ -165,16 +177,7 @@ def build(n: int = 200) -> dict[str, Any]:
     ubg = np.concatenate([np.zeros(n_def), np.full(len(path), np.inf), np.zeros(7)])
     w = ca.vertcat(ca.vec(Xz), ca.vec(Uz), ca.vec(XIz), Hz)
     nlp = {"x": w, "p": k, "f": -hmin / OBJ_SCALE, "g": g}
-    ipopt = {
-        "max_iter": 1000,
-        "tol": 1e-8,
-        "constr_viol_tol": 1e-8,
-        "print_level": 0,
-        "linear_solver": "mumps",
-        "sb": "yes",
-        "mu_strategy": "monotone",
-    }
-    opts = {"ipopt": ipopt, "print_time": False, "record_time": True, "error_on_fail": False}
+    opts = {"ipopt": dict(IPOPT), "print_time": False, "record_time": True, "error_on_fail": False}
     solver = ca.nlpsol("anchor", "ipopt", nlp, opts)
     m = n + 1 + n * ni
     lbx = np.concatenate(

@@ -129,15 +129,7 @@ def solvers(st: dict[str, Any]) -> dict[str, ca.Function]:
         "fatrop": {"print_level": 0, "tol": 1e-8, "max_iter": 1000},
     }
     ip = {
-        "ipopt": {
-            "max_iter": 1000,
-            "tol": 1e-8,
-            "constr_viol_tol": 1e-8,
-            "print_level": 0,
-            "linear_solver": "mumps",
-            "sb": "yes",
-            "mu_strategy": "monotone",
-        },
+        "ipopt": dict(aw.IPOPT),
         "print_time": False,
         "record_time": True,
         "error_on_fail": False,
