@@ -97,7 +97,7 @@ def test_wall_time_of_a_killed_session_is_not_lost(tmp_path):
     """A session killed before closing saved no wall time; its evaluations' wall_at does
     (a wall-time budget would otherwise start again from zero on resume)."""
     st = RunStore.create(tmp_path / "r", {})
-    st._wall_before = 100.0  # as if 100 s had passed in this session
+    st._wall_before = 100.0  # as if an earlier run of the folder had taken 100 s
     rec = st.put(_rec("g0000-i0000", [0.1, 0.2], 1.0, 1.0))
     assert rec.wall_at >= 100.0
     del st  # killed: close() never ran, no wall_s saved (the connection is dropped)

@@ -229,7 +229,7 @@ class RunSummary:
     evaluations_total
         Evaluations in the store (successful or failed).
     evaluations_new
-        Evaluations done by this session (0 when only read).
+        Evaluations done by this call (0 when the run was only read).
     failed
         Failed evaluations.
     n_pareto

@@ -41,7 +41,7 @@ class Session:
     norm
         The normalization of the objectives for the hypervolume.
     new
-        Evaluations done by this session.
+        Evaluations done since the run was opened or resumed.
     anchors
         The anchors of the run, once :meth:`use_anchors` set them.
     """
