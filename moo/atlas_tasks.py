@@ -292,12 +292,12 @@ def _point(setup: LandingSetup, index, values, res, warm: bool) -> AtlasPoint:  
 
 
 def _from_still_air(
-    setup: LandingSetup, objective: Objective, values: Mapping[str, float]
+    setup: LandingSetup, objective: Objective, values: Mapping[str, float], p: np.ndarray
 ) -> tuple[Any, bool, tuple[int, float]]:
-    """Solve ``values`` from the still-air optimum of the same problem: the result, whether
-    it was a warm start, and the iterations and seconds of the still-air solve."""
+    """Solve ``p`` (the point ``values``) from the still-air optimum of the same problem: the
+    result, whether it was a warm start, and the iterations and seconds of the still-air
+    solve."""
     calm = setup.ocp.solve(setup.params(objective=objective, wind_scale=0.0, wind_values=values))
-    p = setup.params(objective=objective, wind_values=values)
     if not calm.success:
         return setup.ocp.solve(p), False, (calm.iterations, calm.solve_s)
     return setup.ocp.solve(p, calm), True, (calm.iterations, calm.solve_s)
@@ -330,7 +330,7 @@ def solve_line(spec: AtlasSpec, task: AtlasTask) -> AtlasLine:
             # another start before the point counts as without an approach: the still-air
             # optimum of the same problem, continued into the wind
             spent = (spent[0] + res.iterations, spent[1] + res.solve_s)
-            res, warm, more = _from_still_air(setup, objective, values)
+            res, warm, more = _from_still_air(setup, objective, values, p)
             spent, attempts = (spent[0] + more[0], spent[1] + more[1]), attempts + 1
         point = _point(setup, index, values, res, warm)  # its cost: every attempt
         it, s = point.iterations + spent[0], point.solve_s + spent[1]

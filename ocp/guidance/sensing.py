@@ -59,18 +59,11 @@ class SensorDraw:
 
     @property
     def ideal(self) -> bool:
-        """No error and no turbulence."""
+        """No error and no turbulence (every field but the seeds zero)."""
         return all(
-            v == 0.0
-            for v in (
-                self.V_bias_mps,
-                self.alpha_bias_rad,
-                self.V_noise_mps,
-                self.alpha_noise_rad,
-                self.theta_noise_rad,
-                self.ground_speed_noise_mps,
-                self.turbulence_w20_mps,
-            )
+            getattr(self, name) == 0.0
+            for name in self.__dataclass_fields__
+            if name not in ("jsbsim_seed", "noise_seed")
         )
 
     def to_dict(self) -> dict[str, Any]:
