@@ -26,7 +26,7 @@ from _machine import cpu_model  # noqa: E402
 
 
 def _one(scenario, out: Path, workers: int, points: int, starts: int) -> dict:
-    from moo.store import RunStore
+    from moo.evaluations.run_store import RunStore
     from moo.studies.runs import run_study
 
     shutil.rmtree(out, ignore_errors=True)

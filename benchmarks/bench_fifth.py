@@ -29,7 +29,7 @@ from _machine import cpu_model  # noqa: E402
 
 
 def _hv_curve(recs, anchors) -> tuple[list[int], list[float]]:
-    from moo.metrics import hypervolume_2d
+    from moo.metrics.fronts import hypervolume_2d
 
     a = anchors
     J_range = a["J_nadir"] - a["J_utopia"]
@@ -49,7 +49,7 @@ def _hv_curve(recs, anchors) -> tuple[list[int], list[float]]:
 
 
 def main() -> None:
-    from moo.store import RunStore
+    from moo.evaluations.run_store import RunStore
     from moo.studies.runs import run_study
     from ocp.scenario import load_scenario, scenario_from_dict
 

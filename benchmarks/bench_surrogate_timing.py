@@ -3,19 +3,19 @@
 Three measurements, each the median of ``--runs`` repetitions after a warm-up:
 
 * One default ``Kriging()`` fit of one output on 60 of the 3-D points of
-  ``tests/test_kriging.py`` (``latin_hypercube(70, BOX3, seed=4,
+  ``tests/surrogate/test_kriging.py`` (``latin_hypercube(70, BOX3, seed=4,
   optimization="random-cd")``, its ``smooth3``), and the prediction with standard
   deviations of a two-output fit on 10,000 Latin-hypercube points (seed 0).  Targets:
   the fit below 0.5 s, the prediction below 2 s.
 
 * ``Kriging(kernel="auto", optimize_nugget="auto")`` against one default ``Kriging()`` fit
   on the same data: 60 Latin-hypercube points in [-1, 1] x [0, 2] (seed 3), two outputs
-  (a smooth one and one with a kink, as ``tests/test_surrogate_auto.py``).  Target:
+  (a smooth one and one with a kink, as ``tests/surrogate/test_auto_kernel.py``).  Target:
   ``t_auto < 8 t_one + 0.2 s`` (4 candidate fits with fewer starts; measured 1.7x:
   172 ms and 295 ms on a 2-core Xeon at 2.0 GHz).
 * ``ocp.aero.jsbsim_source.JSBSimAeroSource.evaluate`` on 300 points of its default box
   (alpha, Mach, delta_e; seed 2, away from the table kinks, as
-  ``tests/test_jsbsim_source.py``).  Target: below 1 ms per point (measured 100 us on the
+  ``tests/ocp/aero/test_jsbsim_source.py``).  Target: below 1 ms per point (measured 100 us on the
   same machine).
 
 Run from the repository root::
@@ -51,7 +51,7 @@ N_FIT = 60
 N_POINTS = 300
 AUTO_RATIO_MAX, AUTO_OFFSET_S = 8.0, 0.2  # t_auto < 8 t_one + 0.2 s
 PER_POINT_MAX_S = 1e-3
-# The 3-D case of tests/test_kriging.py: deliberately unscaled units.
+# The 3-D case of tests/surrogate/test_kriging.py: deliberately unscaled units.
 BOX3 = np.array([[-10.0, 20.0], [0.1, 0.5], [1e3, 3e3]])
 N_FIT3, N_PREDICT = 60, 10_000
 FIT3_MAX_S, PREDICT_MAX_S = 0.5, 2.0
@@ -63,7 +63,7 @@ def mixed(X: np.ndarray) -> np.ndarray:
 
 
 def smooth3(X: np.ndarray) -> np.ndarray:
-    """The smooth two-output function of ``tests/test_kriging.py`` on BOX3, (n, 2)."""
+    """The smooth two-output function of ``tests/surrogate/test_kriging.py`` on BOX3, (n, 2)."""
     u = (X - BOX3[:, 0]) / (BOX3[:, 1] - BOX3[:, 0])
     return np.c_[
         np.sin(3 * u[:, 0]) * np.cos(2 * u[:, 1]) + u[:, 2] ** 2,

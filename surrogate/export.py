@@ -24,7 +24,7 @@ from scipy.linalg import solve_triangular
 from .kernels import VAR_SMOOTH_EPS
 
 if TYPE_CHECKING:
-    from .kriging import Kriging
+    from .prediction import KrigingPredictor
 
 __all__ = [
     "to_casadi",
@@ -69,7 +69,9 @@ class SmoothnessReport:
         return bool(np.all(self.max_error <= self.tol))
 
 
-def _mean_expressions(model: Kriging, x: ca.SX, with_std: bool) -> tuple[ca.SX, ca.SX | None]:
+def _mean_expressions(
+    model: KrigingPredictor, x: ca.SX, with_std: bool
+) -> tuple[ca.SX, ca.SX | None]:
     n = model.X_unit_.shape[0]
     z = x if model.warp is None else model.warp.apply_casadi(x)
     u = (z - ca.DM(model.input_lower_)) / ca.DM(model.input_width_)  # (d_z, 1)
@@ -92,7 +94,7 @@ def _mean_expressions(model: Kriging, x: ca.SX, with_std: bool) -> tuple[ca.SX, 
 
 
 def to_casadi(
-    model: Kriging,
+    model: KrigingPredictor,
     with_std: bool = False,
     check_smoothness: bool = True,
     tol: float = SMOOTHNESS_TOL,
@@ -148,7 +150,7 @@ def to_casadi(
 
 
 def check_smoothness_fn(
-    model: Kriging,
+    model: KrigingPredictor,
     f: ca.Function,
     n_points: int = 32,
     step: float = 1e-6,
@@ -192,7 +194,7 @@ def check_smoothness_fn(
 
 
 def check_smoothness(
-    model: Kriging,
+    model: KrigingPredictor,
     n_points: int = 32,
     step: float = 1e-6,
     tol: float = SMOOTHNESS_TOL,

@@ -13,7 +13,8 @@ EXAMPLE_AIRCRAFT = REPO / "ocp" / "data" / "example_aircraft.toml"
 
 # A small, fast scenario for the multiobjective tests: 30 s through a short microburst,
 # the symbolic 737 (no database build), 12 mesh intervals; pareto without the exact front
-# (tests/test_exact_front.py runs it).  [moo] stays the last table: tests append keys to it.
+# (tests/moo/methods/test_exact_front.py runs it).  [moo] stays the last table: tests append
+# keys to it.
 TINY = """
 [scenario]
 name = "tiny"

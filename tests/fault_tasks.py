@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from moo.problems import EvalResult, EvalTask, ProblemSpec
+from moo.evaluations.problems import EvalResult, EvalTask, ProblemSpec
 
 OK, EXIT, SIGKILL, SEGFAULT, RAISE, CRASH_ONCE, SLOW = range(7)
 
@@ -60,9 +60,9 @@ def faulty(spec: ProblemSpec, task: EvalTask) -> EvalResult:
 
 
 def faulty_flight(spec, task):  # noqa: ANN001, ANN201 - GuidanceSpec, FlightTask
-    """A guided flight (:func:`moo.guidance_flights.fly_task`) whose method ``"exit"``
+    """A guided flight (:func:`moo.evaluations.guidance.fly_task`) whose method ``"exit"``
     kills its worker instead."""
-    from moo.guidance_flights import fly_task
+    from moo.evaluations.guidance import fly_task
 
     if task.method == "exit":
         os._exit(3)

@@ -1,13 +1,14 @@
 """The ``landing-opt`` command line, stopped at a known evaluation, for the kill-and-resume
-test (``tests/test_moo_resume.py``).
+test (``tests/moo/studies/test_resume.py``).
 
 ``main([FD, N, *ARGS])`` runs ``moo.cli.main(ARGS)``.  After the
-:meth:`~moo.store.RunStore.put` that brings the run's ``evaluations`` table to ``N`` rows
-(as the run's own connection sees it, committed or not), it writes that count to the file
-descriptor ``FD`` (a pipe the test reads) and sleeps until a signal ends it.  The run,
-its store and its evaluations are the real ones; only the moment of the interrupt is
-fixed (just after an evaluation is stored, as a Ctrl-C between two evaluations), so that
-the test waits for an event of the run instead of polling the store against the clock.
+:meth:`~moo.evaluations.run_store.RunStore.put` that brings the run's ``evaluations``
+table to ``N`` rows (as the run's own connection sees it, committed or not), it writes that
+count to the file descriptor ``FD`` (a pipe the test reads) and sleeps until a signal
+ends it.  The run, its store and its evaluations are the real ones; only the moment of the
+interrupt is fixed (just after an evaluation is stored, as a Ctrl-C between two
+evaluations), so that the test waits for an event of the run instead of polling the store
+against the clock.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import sys
 import time
 
 import moo.cli
-from moo.store import RunStore
+from moo.evaluations.run_store import RunStore
 
 
 def pause_after(rows: int, fd: int) -> None:

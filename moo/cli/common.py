@@ -165,7 +165,7 @@ def add_executor_options(
     sp: argparse.ArgumentParser, workers_type: Callable[[str], int] | None = None
 ) -> None:
     """``--workers`` (local processes) and ``--scheduler`` (a Dask address), the options of
-    every command that runs on :func:`moo.parallel.make_executor`."""
+    every command that runs on :func:`moo.runtime.executors.make_executor`."""
     sp.add_argument(
         "--workers",
         type=workers_type or int_at_least(1),

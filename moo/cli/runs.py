@@ -108,7 +108,7 @@ _RESUMED_BY = {m: cmd for cmd, methods in _RESUMES.items() for m in methods}
 
 def _run(args: argparse.Namespace, method: str) -> int:
     """Run (or ``--resume``) the study of ``method``; print its summary."""
-    from moo.store import StoreError  # lazy (see moo.cli)
+    from moo.evaluations.run_store import StoreError  # lazy (see moo.cli)
     from moo.studies.runs import load_settings, resume_study, run_study
     from ocp.config import ConfigError
 
@@ -203,7 +203,7 @@ def _compare_lines(c: dict[str, Any], out: str) -> list[str]:
 def cmd_compare(args: argparse.Namespace) -> int:
     """``compare``: every method on one scenario at each microburst strength, several
     seeds, one table per strength."""
-    from moo.store import StoreError  # lazy (see moo.cli)
+    from moo.evaluations.run_store import StoreError  # lazy (see moo.cli)
     from moo.studies.severities import (
         DEFAULT_SEVERITIES,
         parse_severities,
@@ -255,7 +255,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 def cmd_report(args: argparse.Namespace) -> int:
     """``report RUN``: the HTML report of a run folder."""
-    from moo.store import StoreError  # lazy (see moo.cli)
+    from moo.evaluations.run_store import StoreError  # lazy (see moo.cli)
     from moo.studies.report import write_report
 
     try:
@@ -268,7 +268,7 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 def cmd_status(args: argparse.Namespace) -> int:
     """``status RUN``: progress of a run folder."""
-    from moo.store import StoreError  # lazy (see moo.cli)
+    from moo.evaluations.run_store import StoreError  # lazy (see moo.cli)
     from moo.studies.runs import run_status
 
     try:

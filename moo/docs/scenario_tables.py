@@ -12,9 +12,9 @@ The document holds one region per table between marker comments::
 
 and everything outside the regions (the prose) is left as written.  Usage::
 
-    python -m moo.scenario_docs            # print every table
-    python -m moo.scenario_docs --write    # rewrite the regions of docs/scenario.md
-    python -m moo.scenario_docs --check    # exit status 1 when docs/scenario.md is stale
+    python -m moo.docs.scenario_tables            # print every table
+    python -m moo.docs.scenario_tables --write    # rewrite the regions of docs/scenario.md
+    python -m moo.docs.scenario_tables --check    # exit status 1 when docs/scenario.md is stale
 
 The ``[moo]`` table is declared on :class:`moo.studies.runs.RunSettings`, so this module
 (and only this one in ``ocp``) imports the ``moo`` layer; nothing in ``ocp`` imports it.
@@ -168,7 +168,7 @@ def render(text: str, tables: Mapping[str, Mapping[str, Key]] | None = None) -> 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Command line: print the tables, or ``--write`` / ``--check`` the document."""
-    parser = argparse.ArgumentParser(prog="python -m moo.scenario_docs", description=__doc__)
+    parser = argparse.ArgumentParser(prog="python -m moo.docs.scenario_tables", description=__doc__)
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--write", action="store_true", help="rewrite the document's tables")
     group.add_argument("--check", action="store_true", help="exit 1 if the document is stale")
@@ -182,7 +182,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.check:
         if new != text:
             print(
-                f"{args.path}: key tables are stale; run python -m moo.scenario_docs --write",
+                f"{args.path}: key tables are stale; "
+                "run python -m moo.docs.scenario_tables --write",
                 file=sys.stderr,
             )
             return 1

@@ -7,10 +7,10 @@ import os
 import time
 from dataclasses import replace
 
-from moo.batch_eval import BatchEvaluator, ControlGAEvaluator, FixedControlEvaluator
-from moo.problems import ExactEvaluator, OCPEvaluator
+from moo.evaluations.problems import ExactEvaluator, OCPEvaluator
+from moo.evaluations.simulated import BatchEvaluator, ControlGAEvaluator, FixedControlEvaluator
+from moo.evaluations.tasks import EvalResult, EvalTask, ProblemSpec
 from moo.runtime import context, unit_of_work
-from moo.tasks import EvalResult, EvalTask, ProblemSpec
 
 __all__ = ["get_evaluator", "evaluator_class", "run_task", "Evaluator"]
 
@@ -44,7 +44,7 @@ def run_task(spec: ProblemSpec, task: EvalTask) -> EvalResult:
     anything unexpected becomes a failed evaluation carrying the error text, so one bad
     design never stops a run.  ``extra`` gains ``cpu_s`` (the CPU time of the evaluation
     in this process, s) and ``pid`` (this process): the run counts a worker's CPU time in
-    its budget (:meth:`moo.store.RunStore.cpu_s`)."""
+    its budget (:meth:`moo.evaluations.run_store.RunStore.cpu_s`)."""
     t0 = time.process_time()
     res = get_evaluator(spec).evaluate(task)
     cpu = time.process_time() - t0

@@ -8,7 +8,7 @@ the approach is the scenario's ``[ocp] entry`` (:mod:`ocp.landing.problem`: a tr
 entry with a gate by default, the paper's initial state with ``"paper"``).  The prebuilt
 :class:`ocp.landing.LandingOCP` is re-solved with weight ``w`` of ``J / J_ref`` against
 ``acc_max / acc_ref``, the references being the scenario's anchors carried by the task
-(``EvalTask.J_ref``/``acc_ref``, from :mod:`moo.anchors`), or with ``w = 1`` and the bound
+(``EvalTask.J_ref``/``acc_ref``, from :mod:`moo.methods.anchors`), or with ``w = 1`` and the bound
 ``eps``.  The objectives ``(J, acc_max)`` are measured on the ruler
 (:mod:`ocp.landing.ruler`: the plan re-flown on a 0.05 s grid, the acceleration bound
 backed off where it is exceeded between the collocation points).  An IPOPT failure is
@@ -16,7 +16,7 @@ infeasible and recorded with its status.
 
 Fixed control (``kind="fixed-control"``): the design is ``(alpha0, mach0, theta0,
 delta_e0)``, the aircraft flies with the elevator held at ``delta_e0`` and the trim
-throttle (:func:`ocp.landing.fixed_control.fixed_control_run`), the paper's evaluation, on an
+throttle (:func:`ocp.population.fixed_control.fixed_control_run`), the paper's evaluation, on an
 output grid of at most the ruler's 0.05 s.
 """
 
@@ -29,7 +29,7 @@ from dataclasses import replace
 import numpy as np
 from pymoo.core.problem import Problem
 
-from moo.tasks import (
+from moo.evaluations.tasks import (
     FAILED_F,
     EvalResult,
     EvalTask,

@@ -40,7 +40,7 @@ from typing import Any
 
 import numpy as np
 
-from moo.metrics import pareto_mask
+from moo.metrics.fronts import pareto_mask
 
 __all__ = ["EvalRecord", "RunStore", "design_hash", "StoreError", "FOREIGN_FILES"]
 
@@ -113,7 +113,7 @@ def _check_database(path: Path) -> None:
     No connection of its own: the tables are checked by the connection that opens the
     store (:func:`_check_tables`).  Extra short-lived connections to a run that another
     process is writing made a concurrent reader see "database disk image is malformed"
-    now and then (``tests/test_moo_resume.py``)."""
+    now and then (``tests/moo/studies/test_resume.py``)."""
     if not path.is_file():
         raise StoreError(f"{path}: not a run database (not a file)")
     with path.open("rb") as fh:

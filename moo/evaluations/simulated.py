@@ -1,6 +1,6 @@
 """Evaluators of the genetic-algorithm methods: a whole population of time-series
-simulations per call (:class:`ocp.landing.batch.BatchSimulator`), scored by the landing
-problem's own definitions (:class:`ocp.landing.batch_problem.BatchLanding`).
+simulations per call (:class:`ocp.population.simulator.BatchSimulator`), scored by the landing
+problem's own definitions (:class:`ocp.population.scoring.BatchLanding`).
 
 - ``fixed-control`` (``ga-baseline``, ``ga-kriging``): the paper's design
   ``(alpha0, mach0, theta0, delta_e0)`` is the initial state, the elevator is held at
@@ -9,7 +9,7 @@ problem's own definitions (:class:`ocp.landing.batch_problem.BatchLanding`).
 - ``ga-control``: the design variables of the scenario's entry (the entry Mach with the
   default trimmed entry, whose gate ``alpha``, ``theta``, ``delta_e`` at ``entry_s`` must lie
   in the design box; all four with the paper's entry) and ``K`` knots of the elevator and
-  of the throttle (:mod:`ocp.landing.knots`), with the OCP's rate limits, spool dynamics,
+  of the throttle (:mod:`ocp.population.knots`), with the OCP's rate limits, spool dynamics,
   ranges and path constraints; infeasible designs carry their summed normalized violation.
 
 The GA sees the objectives on the simulation's step ``ga_dt_s``; :func:`remeasure` re-flies
@@ -27,14 +27,14 @@ from typing import Any
 
 import numpy as np
 
-from moo.metrics import pareto_mask
-from moo.store import EvalRecord, RunStore
-from moo.tasks import EvalResult, EvalTask, EvaluatorBase, ProblemSpec, failed_result
-from ocp.landing.batch_problem import NO_TRIM_VIOLATION, BatchLanding, FlightScores
-from ocp.landing.knots import KnotControls
+from moo.evaluations.run_store import EvalRecord, RunStore
+from moo.evaluations.tasks import EvalResult, EvalTask, EvaluatorBase, ProblemSpec, failed_result
+from moo.metrics.fronts import pareto_mask
 from ocp.landing.ruler import RULER_DT_S, RULER_FEASIBILITY_TOL, path_violations
 from ocp.model.dynamics import OUTPUT_NAMES
 from ocp.model.trajectory import Trajectory
+from ocp.population.knots import KnotControls
+from ocp.population.scoring import NO_TRIM_VIOLATION, BatchLanding, FlightScores
 
 __all__ = [
     "BatchEvaluator",

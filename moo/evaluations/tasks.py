@@ -15,9 +15,9 @@ import numpy as np
 
 from moo.runtime import Spec, failed_result, failure_reason
 from ocp.landing.design import DESIGN_NAMES, DesignBox
-from ocp.landing.knots import KnotControls
 from ocp.landing.objective import FIFTH_VARIABLES, Objective
 from ocp.landing.recipe import flight_setup
+from ocp.population.knots import KnotControls
 from ocp.scenario import Scenario, scenario_from_dict
 
 __all__ = [
@@ -65,9 +65,9 @@ class ProblemSpec(Spec):
     eps_bounds
         Bounds of ``eps`` when it is the fifth variable, m/s^2 (from the anchors).
     ga_knots, ga_encoding
-        ``ga-control``: knots per control and their encoding (:mod:`ocp.landing.knots`).
+        ``ga-control``: knots per control and their encoding (:mod:`ocp.population.knots`).
     ga_dt_s
-        Step of the batched simulation of the GA methods, s (:mod:`ocp.landing.batch`).
+        Step of the batched simulation of the GA methods, s (:mod:`ocp.population.simulator`).
     """
 
     kind: Kind
@@ -194,7 +194,8 @@ class EvalTask:
 
 @dataclass(frozen=True)
 class EvalResult:
-    """What a worker returns (converted to a :class:`moo.store.EvalRecord` by the study)."""
+    """What a worker returns (converted to a :class:`moo.evaluations.run_store.EvalRecord`
+    by the study)."""
 
     key: str
     generation: int
@@ -226,8 +227,9 @@ def chained_task(
     **overrides: Any,
 ) -> EvalTask:
     """The next task of a chain of warm starts: warm-started from the record ``prev`` when
-    it succeeded (its stored solution read from ``store``, a :class:`moo.store.RunStore`),
-    cold otherwise; ``overrides`` are the task's ``objective``, ... ."""
+    it succeeded (its stored solution read from ``store``, a
+    :class:`moo.evaluations.run_store.RunStore`), cold otherwise; ``overrides`` are the
+    task's ``objective``, ... ."""
     warm_key = prev.key if prev is not None and prev.success else None
     warm = store.warm_data(warm_key) if warm_key else None
     return EvalTask(key, generation, index, np.asarray(x, float), warm_key, warm, **overrides)

@@ -44,8 +44,8 @@ def plot_atlas(
     boundary: Mapping[tuple[int, ...], Mapping[str, Any] | None] | None = None,
     fixed: tuple[int, ...] | None = None,
 ):
-    """Write the atlas figure of ``points`` (``moo.atlas_tasks.AtlasPoint``) on ``grid``
-    (``ocp.landing.wind_grid.WindGrid``) to ``path`` (.png or .svg), with the boundary
+    """Write the atlas figure of ``points`` (``moo.evaluations.atlas.AtlasPoint``) on ``grid``
+    (``moo.studies.wind_grid.WindGrid``) to ``path`` (.png or .svg), with the boundary
     NLP's values ``boundary`` (by the other parameters' indices) where given, on the
     plane through the indices ``fixed`` of axes 3, 4, ... (default their middle);
     returns the Figure."""

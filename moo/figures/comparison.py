@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from moo.metrics import pareto_mask
+from moo.metrics.fronts import pareto_mask
 from ocp.plots.trajectories import new_figure, save_figure
 
 __all__ = ["plot_comparison_fronts", "plot_hv_bands", "plot_hv_by_severity"]

@@ -8,9 +8,14 @@ from pathlib import Path
 
 import numpy as np
 
-from moo.methods import method_of
-from moo.metrics import DEFAULT_NORMALIZATION, Normalization, hypervolume_history, pareto_mask
-from moo.sensitivity import design_sensitivity
+from moo.methods.registry import method_of
+from moo.metrics.fronts import (
+    DEFAULT_NORMALIZATION,
+    Normalization,
+    hypervolume_history,
+    pareto_mask,
+)
+from moo.metrics.sensitivity import design_sensitivity
 from ocp.landing.design import DESIGN_NAMES
 from ocp.plots.trajectories import new_figure, save_figure
 

@@ -29,12 +29,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from moo.problems import chained_task
+from moo.evaluations.problems import chained_task
 from ocp.landing.objective import Objective
 from ocp.landing.weights import nlp_refs
 
 if TYPE_CHECKING:
-    from moo.studies.session import Session
+    from moo.methods.driver import Session
 
 __all__ = ["Anchors", "ANCHOR_KEYS", "run_anchors", "nlp_refs", "NADIR_EPS_FACTOR"]
 

@@ -4,7 +4,8 @@ Othman and Kanazaki explore ``(alpha0, Ma0, theta0, delta_e0)`` with Kriging mod
 both objectives and a genetic algorithm maximizing their expected improvements:
 
 1. round 0: a Latin hypercube of ``kriging_initial`` designs (seeded), each evaluated by
-   the fixed-control time-series simulation (:class:`moo.batch_eval.FixedControlEvaluator`);
+   the fixed-control time-series simulation
+   (:class:`moo.evaluations.simulated.FixedControlEvaluator`);
 2. every round ``r >= 1``: fit :class:`surrogate.Kriging` models of ``log10 J`` (J spans
    decades; ``[moo] kriging_log_J = false`` models J itself) and of ``acc_max`` on all
    successful samples (in key order, so the fit is reproducible); run NSGA-II (pop
@@ -21,7 +22,7 @@ While fewer than 3 samples are feasible there is nothing to improve on: the roun
 designs most likely to survive (NSGA-II on ``-P(c <= 0)``, spread along the front).
 
 The plain GA baseline (``ga-baseline``) is NSGA-II over the same simulations, run by
-:func:`moo.ga.run_ga`.
+:func:`moo.methods.nsga2.run_ga`.
 """
 
 from __future__ import annotations
@@ -35,13 +36,14 @@ from pymoo.core.problem import Problem
 from pymoo.optimize import minimize
 from scipy.stats import norm
 
-from moo.batch_eval import as_simulated
-from moo.problems import EvalTask
-from moo.store import EvalRecord
+from moo.evaluations.problems import EvalTask
+from moo.evaluations.run_store import EvalRecord
+from moo.evaluations.simulated import as_simulated
+from moo.metrics.sensitivity import fit_objective_models
 from surrogate import Kriging, expected_improvement, latin_hypercube
 
 if TYPE_CHECKING:
-    from moo.studies.session import Session
+    from moo.methods.driver import Session
 
 __all__ = [
     "run_kriging",
@@ -70,29 +72,6 @@ def fit_margin_model(
     X, keep = np.unique(X, axis=0, return_index=True)
     model = Kriging("gaussian", bounds=np.column_stack([lower, upper]), n_starts=2, seed=seed)
     return model.fit(X, c[keep])
-
-
-def fit_objective_models(
-    records: list[EvalRecord],
-    lower: np.ndarray,
-    upper: np.ndarray,
-    log_J: bool = True,
-    seed: int = 0,
-) -> tuple[Kriging, np.ndarray]:
-    """Kriging of ``[log10 J or J, acc_max]`` on the successful ``records`` (key order).
-
-    Returns the model (2 outputs) and the training outputs, shape (n, 2).
-    """
-    ok = sorted((r for r in records if r.success), key=lambda r: r.key)
-    if len(ok) < 3:
-        raise ValueError(f"need at least 3 successful samples for Kriging, got {len(ok)}")
-    X = np.array([r.x for r in ok])
-    J = np.array([r.J for r in ok])
-    Y = np.column_stack([np.log10(np.maximum(J, 1e-12)) if log_J else J, [r.acc_max for r in ok]])
-    X, keep = np.unique(X, axis=0, return_index=True)
-    Y = Y[keep]
-    model = Kriging("gaussian", bounds=np.column_stack([lower, upper]), n_starts=2, seed=seed)
-    return model.fit(X, Y), Y
 
 
 def _feasibility(margin: Kriging, X: np.ndarray) -> np.ndarray:
@@ -158,7 +137,7 @@ def select_infill(
 def run_kriging(session: Session) -> None:
     """The Kriging-assisted exploration in ``session`` (finished samples are read back).
     With ``max_cpu_s`` no round starts once the run's CPU time
-    (:meth:`moo.store.RunStore.cpu_s`, the model fits included) has passed it."""
+    (:meth:`moo.evaluations.run_store.RunStore.cpu_s`, the model fits included) has passed it."""
     s, spec = session.settings, session.spec
     h0 = float(spec.scenario().approach.h0)
     lo, hi = spec.lower, spec.upper

@@ -15,7 +15,7 @@ epsilon-constraint continuation from the J-only end to the acc-only end.
    warm-started along the chain; the chains' steps run in pairs, one per worker.
 
 3. ``nadir``: the nadir of J, solved: minimize J subject to ``acc(t) <= 1.02 acc_min``
-   (:data:`moo.anchors.NADIR_EPS_FACTOR`, the anchors' rule), warm from the acc end.  The
+   (:data:`moo.methods.anchors.NADIR_EPS_FACTOR`, the anchors' rule), warm from the acc end.  The
    acc end's own J is arbitrary (J has no weight there), so the front's extent in J is
    the nadir's J, not the acc end's (:func:`exact_reference`).
 
@@ -33,14 +33,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from moo.anchors import NADIR_EPS_FACTOR
-from moo.metrics import pareto_mask
-from moo.problems import chained_task
-from moo.store import EvalRecord
+from moo.evaluations.problems import chained_task
+from moo.evaluations.run_store import EvalRecord
+from moo.methods.anchors import NADIR_EPS_FACTOR
+from moo.metrics.fronts import pareto_mask
 from ocp.landing.objective import Objective
 
 if TYPE_CHECKING:
-    from moo.studies.session import Session
+    from moo.methods.driver import Session
 
 __all__ = [
     "run_exact",

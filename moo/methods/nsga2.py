@@ -8,13 +8,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from moo.batch_eval import as_simulated
-from moo.problems import FAILED_F, EvalTask, constraint_violation, pymoo_problem
-from moo.store import EvalRecord
+from moo.evaluations.problems import FAILED_F, EvalTask, constraint_violation, pymoo_problem
+from moo.evaluations.run_store import EvalRecord
+from moo.evaluations.simulated import as_simulated
 from ocp.landing.recipe import flight_setup
 
 if TYPE_CHECKING:
-    from moo.studies.session import Session
+    from moo.methods.driver import Session
 
 __all__ = ["run_ga", "trim_design"]
 

@@ -5,14 +5,14 @@ runs, and the few facts the run, the comparison, the figures and the report ask 
 Methods (the ``method`` of a run)::
 
     ocp-nsga2       NSGA-II over (alpha0, Ma0, theta0, delta_e0, w or eps), OCP in the
-                    loop, weights normalized by the anchors (moo.anchors); with
+                    loop, weights normalized by the anchors (moo.methods.anchors); with
                     ``exact_front`` the exact front in RUN/exact and the gap to it
-    eps-sweep       epsilon-constraint sweep of the OCP at the trim (moo.sweep)
-    weighted-sweep  weighted-sum sweep of the OCP at the trim (moo.sweep)
+    eps-sweep       epsilon-constraint sweep of the OCP at the trim (moo.methods.sweep)
+    weighted-sweep  weighted-sum sweep of the OCP at the trim (moo.methods.sweep)
     ga-baseline     the paper's GA: NSGA-II over fixed-control simulations
-    ga-kriging      the paper's Kriging-assisted exploration (moo.baseline)
+    ga-kriging      the paper's Kriging-assisted exploration (moo.methods.baseline)
     exact           the exact front: design variables in the NLP, eps continuation
-                    (moo.exact)
+                    (moo.methods.exact_front)
     ga-control      NSGA-II over the design and the control knots, simulated
 """
 
@@ -20,21 +20,29 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import Protocol
 
-from moo.anchors import ANCHOR_KEYS, run_anchors
-from moo.baseline import run_kriging
-from moo.batch_eval import remeasure
-from moo.evaluators import get_evaluator
-from moo.exact import run_exact
-from moo.ga import run_ga, trim_design
-from moo.sweep import run_sweep
-from moo.tasks import BATCH_KINDS, Kind
+from moo.evaluations.evaluators import get_evaluator
+from moo.evaluations.simulated import remeasure
+from moo.evaluations.tasks import BATCH_KINDS, Kind
+from moo.methods.anchors import ANCHOR_KEYS, Anchors, run_anchors
+from moo.methods.baseline import run_kriging
+from moo.methods.driver import DriverSettings
+from moo.methods.driver import Session as DriverSession
+from moo.methods.exact_front import run_exact
+from moo.methods.nsga2 import run_ga, trim_design
+from moo.methods.sweep import run_sweep
 from ocp.config import ConfigError
 
-if TYPE_CHECKING:
-    from moo.studies.session import Session
-    from moo.studies.settings import RunSettings
+
+class Session(DriverSession, Protocol):
+    """The session :meth:`Method.run` is given: a driver's session that also takes the
+    anchors normalizing its weighted objective."""
+
+    def use_anchors(self, anchors: Anchors | None) -> None:
+        """Normalize the weighted objective of every later task by ``anchors``."""
+        ...
+
 
 __all__ = ["Method", "METHOD_REGISTRY", "METHODS", "method_of"]
 
@@ -48,7 +56,7 @@ class Method:
     name
         The ``method`` of ``settings.json`` and of the command line.
     kind
-        The problem its evaluations solve (:class:`moo.tasks.ProblemSpec` ``kind``).
+        The problem its evaluations solve (:class:`moo.evaluations.tasks.ProblemSpec` ``kind``).
     stochastic
         Seeded: a comparison runs it once per seed.
     drive
@@ -77,7 +85,7 @@ class Method:
     kind: Kind
     stochastic: bool
     drive: Callable[[Session], None]
-    planned: Callable[[RunSettings], int]
+    planned: Callable[[DriverSettings], int]
     anchors: bool = False
     in_process: bool = False
     exact_front: bool = False
@@ -109,7 +117,7 @@ class Method:
         state) is each evaluation's ``extra["design"]``."""
         return self.kind == "ga-control"
 
-    def evaluations(self, settings: RunSettings) -> int:
+    def evaluations(self, settings: DriverSettings) -> int:
         """The evaluations the run plans, the anchors included."""
         return self.planned(settings) + (len(ANCHOR_KEYS) if self.anchors else 0)
 
@@ -131,19 +139,19 @@ def _weighted_sweep(session: Session) -> None:
     run_sweep(session, "weighted")
 
 
-def _sweep_points(s: RunSettings) -> int:
+def _sweep_points(s: DriverSettings) -> int:
     return s.evaluations or s.sweep_points
 
 
-def _generations(s: RunSettings) -> int:
+def _generations(s: DriverSettings) -> int:
     return s.n_generations * s.pop
 
 
-def _kriging(s: RunSettings) -> int:
+def _kriging(s: DriverSettings) -> int:
     return s.evaluations or s.kriging_initial + s.generations * s.kriging_infill
 
 
-def _exact(s: RunSettings) -> int:
+def _exact(s: DriverSettings) -> int:
     return 2 * s.exact_starts + s.exact_points - 2 + 1  # the ends, the eps points, the nadir
 
 

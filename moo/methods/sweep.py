@@ -12,7 +12,7 @@ Epsilon-constraint sweep (``eps-sweep``), ``n`` evaluations:
 Every point of the sweep is Pareto-optimal for the OCP from the trim (J minimal for its
 acceleration bound), also in the non-convex parts of the front.
 
-Weighted-sum sweep (``weighted-sweep``): first the three anchors (:mod:`moo.anchors`),
+Weighted-sum sweep (``weighted-sweep``): first the three anchors (:mod:`moo.methods.anchors`),
 then minimize ``w J / J_range + (1 - w) acc_max / acc_range`` (the anchors' ranges) for
 ``n`` weights from 1 down to ``W_LAST = 1e-3``, warm-started along the sweep.  The last
 weight is not 0: at ``w = 0`` J is free and the optimum only weakly Pareto-optimal (J of
@@ -30,12 +30,12 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from moo.evaluators import get_evaluator
-from moo.tasks import chained_task
+from moo.evaluations.evaluators import get_evaluator
+from moo.evaluations.tasks import chained_task
 from ocp.landing.objective import Objective
 
 if TYPE_CHECKING:
-    from moo.studies.session import Session
+    from moo.methods.driver import Session
 
 __all__ = ["run_sweep", "eps_grid", "weight_grid", "W_LAST"]
 

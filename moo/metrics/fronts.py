@@ -173,8 +173,8 @@ def igd_scaled(
     F: np.ndarray, reference_front: np.ndarray, scale: Callable[[np.ndarray], np.ndarray]
 ) -> float:
     """IGD of the non-dominated points of ``F`` (n, 2) to ``reference_front`` after both are
-    mapped by ``scale`` (e.g. :meth:`moo.exact.ExactReference.scale`: ideal at 0, nadir
-    at 1, so each objective weighs by the front's own extent); ``inf`` when ``F`` has no
+    mapped by ``scale`` (e.g. :meth:`moo.methods.exact_front.ExactReference.scale`: ideal at
+    0, nadir at 1, so each objective weighs by the front's own extent); ``inf`` when ``F`` has no
     finite point.  Dominated points of ``F`` are left out: a method is measured by its
     front, not by the points it rejected."""
     from pymoo.indicators.igd import IGD

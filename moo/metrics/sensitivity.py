@@ -18,12 +18,57 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
-from moo.baseline import fit_objective_models
+from surrogate import Kriging
 
-__all__ = ["SobolIndices", "sobol_indices", "design_sensitivity"]
+__all__ = [
+    "ObjectiveRecord",
+    "SobolIndices",
+    "design_sensitivity",
+    "fit_objective_models",
+    "sobol_indices",
+]
+
+
+class ObjectiveRecord(Protocol):
+    """One evaluation as the objective models read it (an ``EvalRecord`` of a run)."""
+
+    @property
+    def key(self) -> str: ...
+    @property
+    def x(self) -> np.ndarray: ...
+    @property
+    def J(self) -> float: ...
+    @property
+    def acc_max(self) -> float: ...
+    @property
+    def success(self) -> bool: ...
+
+
+def fit_objective_models(
+    records: Sequence[ObjectiveRecord],
+    lower: np.ndarray,
+    upper: np.ndarray,
+    log_J: bool = True,
+    seed: int = 0,
+) -> tuple[Kriging, np.ndarray]:
+    """Kriging of ``[log10 J or J, acc_max]`` on the successful ``records`` (key order).
+
+    Returns the model (2 outputs) and the training outputs, shape (n, 2).
+    """
+    ok = sorted((r for r in records if r.success), key=lambda r: r.key)
+    if len(ok) < 3:
+        raise ValueError(f"need at least 3 successful samples for Kriging, got {len(ok)}")
+    X = np.array([r.x for r in ok])
+    J = np.array([r.J for r in ok])
+    Y = np.column_stack([np.log10(np.maximum(J, 1e-12)) if log_J else J, [r.acc_max for r in ok]])
+    X, keep = np.unique(X, axis=0, return_index=True)
+    Y = Y[keep]
+    model = Kriging("gaussian", bounds=np.column_stack([lower, upper]), n_starts=2, seed=seed)
+    return model.fit(X, Y), Y
 
 
 @dataclass(frozen=True)

@@ -2,9 +2,9 @@
 all of its fields), the per-process context built from it, the task and record
 protocols with the one failed-record helper, the task-function guard, the store
 interface, and the stamp that ties a run folder to the version and settings that wrote
-it.  The multiobjective study's evaluations (:mod:`moo.tasks`), the guidance
-Monte Carlo's flights (:mod:`moo.guidance_flights`) and the atlas's lines
-(:mod:`moo.atlas_tasks`) are declared on it; the executors (:mod:`moo.parallel`) run
+it.  The multiobjective study's evaluations (:mod:`moo.evaluations.tasks`), the guidance
+Monte Carlo's flights (:mod:`moo.evaluations.guidance`) and the atlas's lines
+(:mod:`moo.evaluations.atlas`) are declared on it; the executors (:mod:`moo.runtime.executors`) run
 any of them."""
 
 from moo.runtime.context import clear_contexts, context

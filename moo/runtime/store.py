@@ -1,7 +1,7 @@
 """The store interface of the runtime: where the records of a run are kept, opened for
 writing by the run or read-only by a report; :class:`RecordLog` is the JSON-lines store
-(one record per line, :mod:`moo.jsonl_log`) of the guidance Monte Carlo and the atlas.
-The SQLite store of the multiobjective study is :class:`moo.store.RunStore`."""
+(one record per line, :mod:`moo.runtime.jsonl_log`) of the guidance Monte Carlo and the atlas.
+The SQLite store of the multiobjective study is :class:`moo.evaluations.run_store.RunStore`."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import IO, Any, Generic, Protocol, TypeVar
 
-from moo.jsonl_log import append_jsonl, end_on_newline, read_jsonl
+from moo.runtime.jsonl_log import append_jsonl, end_on_newline, read_jsonl
 from moo.runtime.records import Record
 
 __all__ = ["Store", "RecordLog", "ReadOnlyError"]

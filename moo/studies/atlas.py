@@ -4,7 +4,7 @@ project's executors, resumable; the survivability boundary from the grid.
 A run folder holds ``atlas.json`` (scenario, grid, objective), ``lines.jsonl`` (one
 line of JSON per solved continuation line, appended and flushed as each ends; a torn
 last line is cut on resume and that line solved again), ``summary.json`` (the
-``--json`` object) and ``atlas.png`` (contour maps, :mod:`ocp.plots.atlas`).  Each point
+``--json`` object) and ``atlas.png`` (contour maps, :mod:`moo.figures.atlas`).  Each point
 records whether a feasible approach exists (the solver's status), its optimal J and
 acc_max for the chosen objective, and its altitude, airspeed and angle-of-attack
 margins.  The boundary: for each combination of the other parameters, the largest value
@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from moo.atlas_tasks import (
+from moo.evaluations.atlas import (
     VERDICTS,
     AtlasLine,
     AtlasPoint,
@@ -34,12 +34,12 @@ from moo.atlas_tasks import (
     AtlasTask,
     solve_line,
 )
-from moo.parallel import make_executor
+from moo.figures.atlas import plot_atlas
 from moo.runtime import RecordLog, check_stamp, check_version, run_stamp
+from moo.runtime.executors import make_executor
+from moo.studies.wind_grid import WindGrid, parse_grid
 from ocp.config import ConfigError
 from ocp.landing.objective import Objective
-from ocp.landing.wind_grid import WindGrid, parse_grid
-from ocp.plots.atlas import plot_atlas
 from ocp.scenario import Scenario, scenario_from_dict
 
 __all__ = ["AtlasResult", "boundary", "run_atlas"]
@@ -145,7 +145,7 @@ class AtlasResult:
 
 def read_lines(path: Path) -> dict[str, AtlasLine]:
     """The solved lines of ``lines.jsonl`` by key (a torn last line is left out,
-    :func:`moo.jsonl_log.read_jsonl`)."""
+    :func:`moo.runtime.jsonl_log.read_jsonl`)."""
     return _log(path, read_only=True).by_key()
 
 

@@ -16,14 +16,14 @@ OCP plans re-flown by RK4 on <= 0.05 s, the GA methods' fronts re-flown on 0.05 
 every front is measured the same way:
 
 * ``hypervolume``: median over the seeds of the normalized hypervolume
-  (:mod:`moo.metrics`: ``log10 J`` between ``hv_J_min`` and ``hv_J_max``, ``acc_max /
+  (:mod:`moo.metrics.fronts`: ``log10 J`` between ``hv_J_min`` and ``hv_J_max``, ``acc_max /
   hv_acc_max``, reference point (1, 1)), with the interquartile range ``hypervolume_iqr``;
 * ``hypervolume_raw``: the same on the raw objectives ``(J, acc_max)``, reference point
   1.1 x the nadir of all fronts together, as a fraction of the box from (0, 0) to it;
 * ``hypervolume_at_equal_wall``: the normalized hypervolume of what each seed had found at
   ``equal_wall_s`` (the median wall time of the ocp-nsga2 seeds);
 * ``igd_to_exact``: the IGD of the method's evaluations to the exact front
-  (:func:`moo.exact.front_gap`), and ``igd`` to the best combined front (all methods);
+  (:func:`moo.methods.exact_front.front_gap`), and ``igd`` to the best combined front (all methods);
 * ``evaluations``, ``wall_s``, ``n_pareto``: medians over the seeds.
 
 ``comparison.json``, ``comparison.csv``, the overlaid fronts and the hypervolume curves
@@ -42,10 +42,12 @@ from typing import Any
 
 import numpy as np
 
-from moo.compare_plots import plot_comparison_fronts, plot_hv_bands
-from moo.exact import exact_reference, front_gap
-from moo.methods import METHOD_REGISTRY, method_of
-from moo.metrics import (
+from moo.evaluations.run_store import FOREIGN_FILES, EvalRecord, RunStore, StoreError
+from moo.figures.comparison import plot_comparison_fronts, plot_hv_bands
+from moo.figures.runs import history
+from moo.methods.exact_front import exact_reference, front_gap
+from moo.methods.registry import METHOD_REGISTRY, method_of
+from moo.metrics.fronts import (
     Normalization,
     hypervolume,
     hypervolume_2d,
@@ -53,8 +55,6 @@ from moo.metrics import (
     igd_scaled,
     pareto_mask,
 )
-from moo.plots import history
-from moo.store import FOREIGN_FILES, EvalRecord, RunStore, StoreError
 from moo.studies.runs import (
     check_executor,
     load_settings,

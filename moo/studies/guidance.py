@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from moo.guidance_flights import (
+from moo.evaluations.guidance import (
     FLIGHTS_FILE,
     METHODS,
     PLAN_METHODS,
@@ -47,8 +47,9 @@ from moo.guidance_flights import (
     parse_methods,
     summarize_records,
 )
-from moo.parallel import Executor, make_executor
+from moo.figures.guidance import plot_crash_probability
 from moo.runtime import RecordLog, check_stamp, check_version, run_stamp
+from moo.runtime.executors import Executor, make_executor
 from moo.studies.guidance_report import write_report
 from ocp.config import ConfigError
 from ocp.guidance.draws import MicroburstPrior, microburst_draw
@@ -57,7 +58,6 @@ from ocp.guidance.outcome import threshold_x_m
 from ocp.guidance.robust import robust_plan_for_draws
 from ocp.guidance.sensing import SensingModel
 from ocp.landing.recipe import build_landing_ocp
-from ocp.plots.guidance import plot_crash_probability
 from ocp.scenario import Scenario, scenario_from_dict
 
 __all__ = ["MonteCarloResult", "read_flights", "run_montecarlo", "METHODS"]
@@ -102,7 +102,7 @@ class MonteCarloResult:
 
 def read_flights(path: Path) -> dict[str, FlightRecord]:
     """The records of ``flights.jsonl`` by key (the last of a key wins; a torn last line
-    is ignored, :func:`moo.jsonl_log.read_jsonl`)."""
+    is ignored, :func:`moo.runtime.jsonl_log.read_jsonl`)."""
     return _log(path, read_only=True).by_key()
 
 

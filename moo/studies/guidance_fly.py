@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from moo.guidance_flights import (
+from moo.evaluations.guidance import (
     METHODS,
     FlightTask,
     GuidanceSpec,
@@ -24,11 +24,11 @@ from moo.guidance_flights import (
     parse_methods,
     record_of,
 )
+from moo.figures.guidance import plot_guided_flights
 from moo.studies.guidance import make_plans
 from ocp.config import ConfigError
 from ocp.guidance.draws import microburst_draw
 from ocp.guidance.outcome import threshold_x_m
-from ocp.plots.guidance import plot_guided_flights
 from ocp.scenario import Scenario
 
 __all__ = ["FlyResult", "fly_methods"]

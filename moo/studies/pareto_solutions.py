@@ -17,10 +17,10 @@ from pathlib import Path
 
 import numpy as np
 
-from moo.evaluators import evaluator_class, get_evaluator
-from moo.metrics import pareto_mask
-from moo.problems import EvalTask, ProblemSpec, decode_warm
-from moo.store import RunStore
+from moo.evaluations.evaluators import evaluator_class, get_evaluator
+from moo.evaluations.problems import EvalTask, ProblemSpec, decode_warm
+from moo.evaluations.run_store import RunStore
+from moo.metrics.fronts import pareto_mask
 from ocp.landing.objective import Objective
 from ocp.landing.solution import make_solution
 

@@ -19,10 +19,10 @@ from typing import Any
 
 import numpy as np
 
-from moo.methods import METHOD_REGISTRY, method_of
-from moo.metrics import pareto_mask
-from moo.report_plots import plot_front_trajectories
-from moo.store import EvalRecord, RunStore, StoreError
+from moo.evaluations.run_store import EvalRecord, RunStore, StoreError
+from moo.figures.report import plot_front_trajectories
+from moo.methods.registry import METHOD_REGISTRY, method_of
+from moo.metrics.fronts import pareto_mask
 from moo.studies.html_page import html_figure, html_page, html_table
 from moo.studies.runs import load_settings, run_summary
 from ocp.landing.design import DESIGN_NAMES

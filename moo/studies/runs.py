@@ -1,5 +1,5 @@
 """Orchestration of a multiobjective run: start or resume it in its run folder, run its
-method (:mod:`moo.methods`) in a session (:mod:`moo.studies.session`), write
+method (:mod:`moo.methods.registry`) in a session (:mod:`moo.studies.session`), write
 its front, solutions, figures and summary (settings: :mod:`moo.studies.settings`).
 
 Determinism: pymoo's NSGA-II is seeded; every generation's population is evaluated as a
@@ -20,14 +20,14 @@ from typing import Any
 
 import numpy as np
 
-from moo.anchors import ANCHOR_KEYS, Anchors
-from moo.exact import front_gap
-from moo.methods import METHODS, method_of
-from moo.metrics import hypervolume, pareto_mask
-from moo.parallel import Executor, SerialExecutor, make_executor
-from moo.plots import plot_run
+from moo.evaluations.run_store import EvalRecord, RunStore, StoreError
+from moo.figures.runs import plot_run
+from moo.methods.anchors import ANCHOR_KEYS, Anchors
+from moo.methods.exact_front import front_gap
+from moo.methods.registry import METHODS, method_of
+from moo.metrics.fronts import hypervolume, pareto_mask
 from moo.runtime import run_stamp
-from moo.store import EvalRecord, RunStore, StoreError
+from moo.runtime.executors import Executor, SerialExecutor, make_executor
 from moo.studies.pareto_solutions import write_ga_solutions, write_pareto_solutions
 from moo.studies.session import Session
 from moo.studies.settings import (
@@ -241,12 +241,12 @@ class RunSummary:
     front_acc_max_at_start
         Non-dominated designs whose acc_max (on the ruler) occurs in the first second.
     anchors
-        Utopia and nadir of the anchors (:class:`moo.anchors.Anchors`), when the run has
+        Utopia and nadir of the anchors (:class:`moo.methods.anchors.Anchors`), when the run has
         them.
     exact_run_dir, igd_to_exact, dominating_exact
         With the exact front (``ocp-nsga2`` with ``exact_front``): its run folder, the
-        IGD of this run's evaluations to it (:func:`moo.exact.front_gap`) and the keys of
-        the evaluations dominating it.
+        IGD of this run's evaluations to it (:func:`moo.methods.exact_front.front_gap`) and
+        the keys of the evaluations dominating it.
     """
 
     run_dir: str

@@ -1,5 +1,5 @@
 """The resumable evaluation session of a multiobjective run: what every method driver
-(:mod:`moo.methods`) is given — the run's store, settings, method, problem,
+(:mod:`moo.methods.registry`) is given — the run's store, settings, method, problem,
 executor and anchors — and how it evaluates tasks (stored ones read back, the rest run and
 stored as each completes)."""
 
@@ -12,14 +12,14 @@ from dataclasses import replace
 
 import numpy as np
 
-from moo.anchors import Anchors
-from moo.evaluators import get_evaluator, run_task
-from moo.methods import Method, method_of
-from moo.metrics import Normalization, hypervolume_2d
-from moo.parallel import Executor
-from moo.store import EvalRecord, RunStore
+from moo.evaluations.evaluators import get_evaluator, run_task
+from moo.evaluations.run_store import EvalRecord, RunStore
+from moo.evaluations.tasks import EvalResult, EvalTask, ProblemSpec
+from moo.methods.anchors import Anchors
+from moo.methods.registry import Method, method_of
+from moo.metrics.fronts import Normalization, hypervolume_2d
+from moo.runtime.executors import Executor
 from moo.studies.settings import RunSettings, problem_spec
-from moo.tasks import EvalResult, EvalTask, ProblemSpec
 
 __all__ = ["Session"]
 
@@ -33,11 +33,11 @@ class Session:
     store
         The run folder's store, written as each evaluation completes.
     settings, method
-        The run settings and their method (:func:`moo.methods.method_of`).
+        The run settings and their method (:func:`moo.methods.registry.method_of`).
     spec
         The evaluation problem (refined by :meth:`use_anchors`).
     executor
-        Where the evaluations run (:mod:`moo.parallel`).
+        Where the evaluations run (:mod:`moo.runtime.executors`).
     norm
         The normalization of the objectives for the hypervolume.
     new

@@ -11,11 +11,11 @@ from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
-from moo.methods import METHOD_REGISTRY, METHODS, method_of
-from moo.metrics import Normalization
-from moo.problems import ProblemSpec
+from moo.evaluations.problems import ProblemSpec
+from moo.evaluations.run_store import RunStore, StoreError
+from moo.methods.registry import METHOD_REGISTRY, METHODS, method_of
+from moo.metrics.fronts import Normalization
 from moo.runtime import StampError, check_stamp
-from moo.store import RunStore, StoreError
 from ocp.config import ConfigError, Key, key_of, parse_table, schema_of, tunable, tunable_tuple
 from ocp.landing.config import ocp_config
 from ocp.landing.design import DesignBox, design_box_from_config
@@ -185,7 +185,7 @@ def check_executor(workers: int | None, scheduler: str | None) -> None:
 def load_settings(run_dir: str | Path) -> RunSettings:
     """The settings of the run folder ``run_dir``, checked without writing anything: a
     foreign folder or a hand-edited or corrupted ``settings.json`` is refused in one line
-    (:class:`~moo.store.StoreError`) before any work."""
+    (:class:`~moo.evaluations.run_store.StoreError`) before any work."""
     folder = Path(run_dir)
     return _parse_settings(RunStore.check(folder), folder / "settings.json")
 
@@ -304,8 +304,8 @@ def stamped_settings(settings: RunSettings) -> dict[str, Any]:
 
 
 def check_run_stamp(store: RunStore, settings: RunSettings) -> None:
-    """Refuse (:class:`~moo.store.StoreError`, one line naming the difference) to resume
-    the run of ``store`` unless this version wrote it with ``settings``."""
+    """Refuse (:class:`~moo.evaluations.run_store.StoreError`, one line naming the
+    difference) to resume the run of ``store`` unless this version wrote it with ``settings``."""
     try:
         check_stamp(store.folder, store.stamp, stamped_settings(settings))
     except StampError as exc:

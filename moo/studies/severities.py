@@ -18,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from moo.compare_plots import plot_hv_by_severity
-from moo.store import FOREIGN_FILES, StoreError
+from moo.evaluations.run_store import FOREIGN_FILES, StoreError
+from moo.figures.comparison import plot_hv_by_severity
 from moo.studies.compare import COMPARED, _check_comparison, _run_checked, run_comparison
 
 __all__ = [

@@ -4,7 +4,7 @@
 ``simulations`` flights of the scenario's approach (the full horizon), each from a random
 design of the ``ga-control`` problem (seeded: entry Mach in the design box, elevator and
 throttle knots uniform in their ranges), are flown together by
-:class:`ocp.landing.batch.BatchSimulator`; the median wall time over ``repeats`` calls
+:class:`ocp.population.simulator.BatchSimulator`; the median wall time over ``repeats`` calls
 gives the throughput.  A few of them (``reference``) are flown again by CVODES (BDF,
 tolerances 1e-9, :class:`ocp.model.simulate.Simulator`) under the same piecewise-linear
 controls, and the largest altitude difference up to the ground contact (where the model
@@ -20,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from moo.batch_eval import ControlGAEvaluator
-from moo.tasks import ProblemSpec
+from moo.evaluations.simulated import ControlGAEvaluator
+from moo.evaluations.tasks import ProblemSpec
 from ocp.landing.design import design_box_from_config
 from ocp.model.integrator import SPOOL_SUBSTEPS
 from ocp.model.simulate import ControlHistory, Simulator

@@ -11,12 +11,12 @@ from typing import Any
 
 import numpy as np
 
-from ocp.landing.fixed_control import PaperDesign, fixed_control_run
 from ocp.landing.recipe import flight_setup
 from ocp.model.objectives import glide_deviation
 from ocp.model.simulate import Simulator
 from ocp.model.trajectory import Trajectory
 from ocp.plots.trajectories import plot_trajectories
+from ocp.population.fixed_control import PaperDesign, fixed_control_run
 from ocp.scenario import ApproachSpec, Scenario
 
 __all__ = [

@@ -10,13 +10,13 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from ocp.landing.fixed_control import PaperDesign, fixed_control_run
 from ocp.landing.recipe import build_landing_ocp
 from ocp.landing.refine import solve_with_refinement
 from ocp.landing.solution import make_solution, resimulate
 from ocp.model.simulate import Simulator
 from ocp.model.trajectory import Trajectory
 from ocp.plots.trajectories import plot_trajectories
+from ocp.population.fixed_control import PaperDesign, fixed_control_run
 from ocp.scenario import Scenario
 
 __all__ = ["MeshRoundSummary", "StillAirSummary", "SolveSummary", "run_solve_study"]

@@ -2,7 +2,8 @@
 
 An *exact source* answers static longitudinal coefficients at points of its valid box,
 plus constant dynamic derivatives.  It is sampled (never differentiated) to build the
-Kriging aerodynamic database, and used as the truth when the database is validated.
+Kriging aerodynamic database, and used as the truth when the database is validated.  Its
+valid box is an :class:`~ocp.model.aero_box.AeroBox`.
 
 Conventions (SI, radians):
 
@@ -16,53 +17,13 @@ Conventions (SI, radians):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-__all__ = ["AeroBox", "AeroSource", "COEFFICIENTS", "INPUTS"]
+from ocp.model.aero_box import AeroBox
 
-INPUTS = ("alpha", "mach", "delta_e")
-COEFFICIENTS = ("CL", "CD", "Cm")
-
-
-@dataclass(frozen=True)
-class AeroBox:
-    """Valid input box of a source: ``lower[i] <= input_i <= upper[i]`` (rad, -, rad).
-
-    A coordinate with ``lower == upper`` is fixed (e.g. a DATCOM case with one Mach).
-    """
-
-    alpha: tuple[float, float]
-    mach: tuple[float, float]
-    delta_e: tuple[float, float]
-
-    def __post_init__(self) -> None:
-        for name in INPUTS:
-            lo, hi = getattr(self, name)
-            if not (np.isfinite(lo) and np.isfinite(hi)) or lo > hi:
-                raise ValueError(f"AeroBox.{name}: need finite lower <= upper, got ({lo}, {hi})")
-
-    @property
-    def lower(self) -> np.ndarray:
-        """Lower corner, shape (3,)."""
-        return np.array([self.alpha[0], self.mach[0], self.delta_e[0]], dtype=float)
-
-    @property
-    def upper(self) -> np.ndarray:
-        """Upper corner, shape (3,)."""
-        return np.array([self.alpha[1], self.mach[1], self.delta_e[1]], dtype=float)
-
-    @property
-    def free(self) -> np.ndarray:
-        """Mask of the coordinates that vary, shape (3,)."""
-        return self.upper > self.lower
-
-    def contains(self, X: np.ndarray, tol: float = 1e-12) -> np.ndarray:
-        """Which rows of ``X`` (n, 3) lie inside the box."""
-        X = np.atleast_2d(X)
-        return np.all((X >= self.lower - tol) & (X <= self.upper + tol), axis=1)
+__all__ = ["AeroSource", "KINK_WIDTHS", "source_breakpoints"]
 
 
 #: Rounding width of the hinge features at a source's breakpoints, per coordinate

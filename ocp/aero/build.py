@@ -21,11 +21,12 @@ from typing import Any, Literal
 
 import numpy as np
 
-from ocp.aero.base import COEFFICIENTS, KINK_WIDTHS, AeroBox, source_breakpoints
+from ocp.aero.base import KINK_WIDTHS, source_breakpoints
 from ocp.aero.cache import box_list, cache_key, database_path, source_dynamics, source_fingerprint
 from ocp.aero.database import AeroDatabase, DatabaseSettings
 from ocp.aero.jsbsim_source import DEFAULT_BOX, JSBSimAeroSource
 from ocp.aero.sources import DatcomSource, TableSource
+from ocp.model.aero_box import COEFFICIENTS, AeroBox
 from surrogate import AdaptiveSampler, HingeWarp, RoundRecord
 from surrogate import to_casadi as _to_casadi
 

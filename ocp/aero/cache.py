@@ -15,15 +15,13 @@ import os
 from collections.abc import Mapping
 from dataclasses import asdict, fields, is_dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import jsbsim
 import numpy as np
 
-from ocp.aero.base import AeroBox
-
-if TYPE_CHECKING:  # annotation only: ocp.aero.database imports this module
-    from ocp.aero.database import DatabaseSettings
+from ocp.aero.build_settings import DatabaseSettings
+from ocp.model.aero_box import AeroBox
 
 __all__ = [
     "FORMAT_VERSION",

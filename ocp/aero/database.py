@@ -30,82 +30,21 @@ This module holds the built database (:class:`AeroDatabase`: predictions, summar
 from __future__ import annotations
 
 import json
-import math
 import os
 import tempfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
-from ocp.aero.base import COEFFICIENTS, AeroBox
+from ocp.aero.build_settings import DatabaseSettings
 from ocp.aero.cache import FORMAT_VERSION, box_list
 from ocp.aero.kriging_aero import KrigingAero
+from ocp.model.aero_box import COEFFICIENTS, AeroBox
 from surrogate import Kriging, RoundRecord, load_model, save_model
 
 __all__ = ["DatabaseSettings", "AeroDatabase"]
-
-
-@dataclass(frozen=True)
-class DatabaseSettings:
-    """Build settings of a database (all part of the cache key).
-
-    Attributes
-    ----------
-    n_initial : int
-        Latin-hypercube size (>= 2, and >= number of free coordinates + 1).
-    n_max : int
-        Sample budget (>= n_initial).
-    k_per_round : int
-        Infill points per round (>= 1).
-    target_loo_pct : float
-        Stop when every output's LOO RMSE is <= this percent of its range (> 0).
-    seed : int
-        Seed of the design, the candidates and the fits.
-    kernel : {"auto", "gaussian", "matern52"}
-        Correlation kernel; ``"auto"`` (default): per output, Gaussian or Matern-5/2,
-        whichever has the lower closed-form LOO RMSE (chosen again in every adaptive
-        round; the nugget stays the interpolating floor). On the JSBSim 737 (60 samples,
-        seeds 0-3, 50 x 50 grid) it gives grid RMSE CL 0.09-0.12 %, CD 0.85-0.96 %,
-        Cm 0.08-0.12 %, against CL 0.24-0.44 %, CD 0.97-3.0 %, Cm 0.12-0.15 % with
-        "gaussian" (most outputs end with Matern-5/2).
-    warp : {"auto", "none"}
-        Input warping at the source's known corners (``surrogate.HingeWarp``).
-        ``"auto"`` (default): when the source declares them (``source.breakpoints()``,
-        e.g. the table breakpoints of a JSBSim aircraft), one smoothed hinge feature per
-        breakpoint strictly inside the sampled box; ``"none"``: the raw inputs only. See
-        ``docs/aero_database.md`` ("Accuracy").
-    """
-
-    n_initial: int = 30
-    n_max: int = 60
-    k_per_round: int = 5
-    target_loo_pct: float = 0.5
-    seed: int = 0
-    kernel: Literal["gaussian", "matern52", "auto"] = "auto"
-    warp: Literal["auto", "none"] = "auto"
-
-    def __post_init__(self) -> None:
-        for name, lo in (("n_initial", 2), ("k_per_round", 1), ("seed", 0)):
-            v = getattr(self, name)
-            if isinstance(v, bool) or int(v) != v or v < lo:
-                raise ValueError(f"{name}={v!r}: must be an integer >= {lo}")
-        if int(self.n_max) != self.n_max or self.n_max < self.n_initial:
-            raise ValueError(
-                f"n_max={self.n_max!r}: must be an integer >= n_initial={self.n_initial}"
-            )
-        if not (math.isfinite(self.target_loo_pct) and self.target_loo_pct > 0.0):
-            raise ValueError(f"target_loo_pct={self.target_loo_pct!r}: must be > 0 (percent)")
-        if self.kernel not in ("gaussian", "matern52", "auto"):
-            raise ValueError(
-                f"kernel={self.kernel!r}: allowed 'gaussian', 'matern52' or "
-                "'auto' (per output by LOO, see surrogate.Kriging)"
-            )
-        if self.warp not in ("auto", "none"):
-            raise ValueError(
-                f"warp={self.warp!r}: allowed 'auto' (hinges at the source's breakpoints) or 'none'"
-            )
 
 
 @dataclass(frozen=True, eq=False)

@@ -28,11 +28,11 @@ from pathlib import Path
 import jsbsim
 import numpy as np
 
-from ocp.aero.base import AeroBox
 from ocp.jsbsim.aero import read_aero
 from ocp.jsbsim.b737 import elevator_range_rad
 from ocp.jsbsim.fdm import FT, landing_fdm, set_initial_state
 from ocp.jsbsim.tables import model_xml
+from ocp.model.aero_box import AeroBox
 
 __all__ = ["JSBSimAeroSource", "DEFAULT_BOX"]
 

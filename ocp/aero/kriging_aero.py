@@ -10,19 +10,16 @@ JSBSim model (:class:`JSBSimGroundEffect`).  :func:`database_aircraft` puts it i
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING, Any, Literal
+from typing import Any, Literal, Protocol
 
 import casadi as ca
 import numpy as np
 
-from ocp.aero.base import COEFFICIENTS
 from ocp.jsbsim.aero import JSBSimAero
+from ocp.model.aero_box import COEFFICIENTS, AeroBox
 from ocp.model.aircraft import Aircraft
 from surrogate import Kriging
 from surrogate import to_casadi as _to_casadi
-
-if TYPE_CHECKING:  # annotation only: ocp.aero.database imports this module
-    from ocp.aero.database import AeroDatabase
 
 __all__ = ["JSBSimGroundEffect", "KrigingAero", "database_aircraft"]
 
@@ -138,8 +135,24 @@ class KrigingAero:
         return {"CLq": self.CLq, "Cmq": self.Cmq, "CLadot": 0.0, "Cmadot": self.Cmadot}
 
 
+class FittedDatabase(Protocol):
+    """What :func:`database_aircraft` reads of a database (an
+    :class:`ocp.aero.database.AeroDatabase`, which imports this module)."""
+
+    @property
+    def source_name(self) -> str: ...
+    @property
+    def n_samples(self) -> int: ...
+    @property
+    def box(self) -> AeroBox: ...
+
+    def aero(self, ground_effect: JSBSimGroundEffect | None = None) -> KrigingAero:
+        """The database as symbolic aerodynamics."""
+        ...
+
+
 def database_aircraft(
-    aircraft: Aircraft, database: AeroDatabase, ground_effect: bool | Literal["auto"] = "auto"
+    aircraft: Aircraft, database: FittedDatabase, ground_effect: bool | Literal["auto"] = "auto"
 ) -> Aircraft:
     """``aircraft`` with the database as its aerodynamics (:class:`KrigingAero`).
 
@@ -147,7 +160,7 @@ def database_aircraft(
     ----------
     aircraft : Aircraft
         Mass, inertia, geometry, thrust and limits are kept.
-    database : AeroDatabase
+    database : FittedDatabase
         Its box (rad, -, rad) becomes the aircraft's ``aero_box`` (the OCP keeps alpha,
         Mach and elevator inside it, :func:`ocp.landing.config.with_aero_box`).
     ground_effect : bool or "auto"

@@ -14,9 +14,9 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from ocp.aero.base import COEFFICIENTS
 from ocp.aero.database import AeroDatabase
 from ocp.aero.validation import error_map
+from ocp.model.aero_box import COEFFICIENTS
 from surrogate import plot_loo
 
 __all__ = ["plot_database_loo", "plot_error_map", "plot_coefficient_curves"]

@@ -28,8 +28,8 @@ from typing import Literal
 import numpy as np
 from scipy.interpolate import LinearNDInterpolator, PchipInterpolator, RegularGridInterpolator
 
-from ocp.aero.base import COEFFICIENTS, AeroBox
 from ocp.aero.datcom import DatcomOutput, SymmetricFlap, read_datcom
+from ocp.model.aero_box import COEFFICIENTS, AeroBox
 
 __all__ = ["DatcomSource", "CallableSource", "TableSource", "check_points", "DYNAMIC_KEYS"]
 

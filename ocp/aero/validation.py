@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from ocp.aero.base import COEFFICIENTS
 from ocp.aero.database import AeroDatabase
+from ocp.model.aero_box import COEFFICIENTS
 
 __all__ = ["ErrorMap", "error_map", "envelope_errors", "validate_database"]
 

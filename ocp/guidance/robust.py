@@ -2,10 +2,10 @@
 
 :func:`robust_plan_for_draws` draws ``settings.scenarios`` microbursts with
 ``draw_microbursts(K, settings.seed, x0, x_threshold)`` (the prior of the Monte Carlo,
-another seed: see :class:`~ocp.landing.multi_scenario.RobustPlanSettings`), takes the
+another seed: see :class:`~ocp.guidance.robust_plan.RobustPlanSettings`), takes the
 start of every guided flight (the first row of :func:`~ocp.guidance.flight.approach_start`'s
 plan: state and trim controls) and solves
-:func:`~ocp.landing.multi_scenario.robust_plan`.  Fly the result with
+:func:`~ocp.guidance.robust_plan.robust_plan`.  Fly the result with
 ``fly_plan(plan.trajectory, start, wind)``: the tracking loop holds the scenarios' mean
 path, its feed-forward is the robust control history.
 """
@@ -17,7 +17,7 @@ import numpy as np
 from ocp.guidance.draws import MicroburstDraw, draw_microbursts
 from ocp.guidance.flight import ApproachStart, approach_start
 from ocp.guidance.outcome import threshold_x_m
-from ocp.landing.multi_scenario import RobustPlan, RobustPlanSettings, robust_plan
+from ocp.guidance.robust_plan import RobustPlan, RobustPlanSettings, robust_plan
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import LongitudinalDynamics
 from ocp.scenario import Scenario

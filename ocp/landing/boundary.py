@@ -14,7 +14,7 @@ altitude floor, rate limits, the trimmed entry and its gate).  The small second 
 (the acceleration epigraph and the rate regularization) keeps the controls determined
 where the maximum is flat.  Solved by IPOPT from a feasible grid solution (its states,
 controls and static variables, with ``k`` at its grid value), so the answer is a local
-maximum near the grid's boundary: ``tests/test_atlas.py`` checks it lies between the
+maximum near the grid's boundary: ``tests/moo/studies/test_atlas.py`` checks it lies between the
 largest feasible and the smallest infeasible grid value.
 """
 

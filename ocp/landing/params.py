@@ -1,6 +1,6 @@
 """The NLP parameters of the landing problems by name: :class:`LandingParams` for the
 landing OCP (:mod:`ocp.landing.problem`) and :class:`RobustParams` for the robust
-multi-scenario plan (:mod:`ocp.landing.multi_scenario`).
+multi-scenario plan (:mod:`ocp.guidance.robust_plan`).
 
 Each problem's NLP takes its parameters as one flat vector ``p`` (changed between solves
 without rebuilding); ``pack`` and ``unpack`` here are the only code that knows where each

@@ -18,7 +18,7 @@ from ocp.plots.trajectories import plot_trajectories
 from ocp.solver.nlp import NLPResult, Violation
 
 if TYPE_CHECKING:
-    from ocp.landing.recipe import LandingSetup
+    from ocp.landing.solved_setup import SolvedSetup as LandingSetup
 
 __all__ = [
     "AccelerationCheck",

@@ -1,7 +1,7 @@
 """The weighted objective of the landing OCP normalized by a front's ranges.
 
 A user's trade is ``w J / J_range + (1 - w) acc_max / acc_range`` (ranges: nadir minus
-utopia, :mod:`moo.anchors`).  The NLP minimizes ``w J / J_ref + (1 - w) a_max / acc_ref``
+utopia, :mod:`moo.methods.anchors`).  The NLP minimizes ``w J / J_ref + (1 - w) a_max / acc_ref``
 plus a small rate regularization whose weight was tuned against the objective scales
 ``J / 1e4`` (``w = 1``) and ``acc_max / 1`` (``w = 0``); :func:`nlp_refs` gives the NLP the
 user's trade times a positive factor ``S(w)`` that keeps those two scales at the ends

@@ -42,9 +42,9 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
-from ocp.aero.base import AeroBox
 from ocp.config import ConfigError, Key, load_toml, parse_table
 from ocp.model import atmosphere
+from ocp.model.aero_box import AeroBox
 
 __all__ = [
     "AeroModel",

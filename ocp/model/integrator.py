@@ -2,8 +2,8 @@
 
 Every fixed-step flight of the project is integrated here: the ruler's re-flight of OCP
 plans (:mod:`ocp.landing.ruler`), the batched population simulation of the genetic
-algorithms (:mod:`ocp.landing.batch`), the robust plan's flown guess
-(:mod:`ocp.landing.multi_scenario`) and the engine command of the JSBSim replay
+algorithms (:mod:`ocp.population.simulator`), the robust plan's flown guess
+(:mod:`ocp.guidance.robust_plan`) and the engine command of the JSBSim replay
 (:mod:`ocp.validate.replay`).  CVODES (:mod:`ocp.model.simulate`) is the variable-step
 reference they are checked against.
 

@@ -25,13 +25,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ocp.landing.batch import BatchFlights, BatchSimulator, EntryTrim
 from ocp.landing.config import ocp_config, with_aero_box
 from ocp.landing.design import DesignBox
 from ocp.landing.problem import LandingOptions
 from ocp.landing.recipe import FlightSetup
 from ocp.model.dynamics import state_from_paper_variables
 from ocp.model.objectives import running_cost, terminal_cost
+from ocp.population.simulator import BatchFlights, BatchSimulator, EntryTrim
 
 __all__ = ["BatchLanding", "FlightScores", "VIOLATION_TERMS", "NO_TRIM_VIOLATION"]
 

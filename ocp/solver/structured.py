@@ -20,7 +20,7 @@ outer graph, expanded to SX.  Terms that are structurally zero (``L_FF`` for an 
 function linear in ``F``, ``L_zF`` with a fixed final time) and point evaluations the
 outer derivatives do not depend on are left out at build time.
 
-Equal to CasADi's own derivatives to rounding (``tests/test_structured_derivatives.py``);
+Equal to CasADi's own derivatives to rounding (``tests/ocp/solver/test_structured_derivatives.py``);
 a constraint Jacobian call measured 4-5x cheaper, a Hessian call 2x, on the landing OCP
 (``docs/ocp.md``).
 """

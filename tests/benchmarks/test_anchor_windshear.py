@@ -13,7 +13,7 @@ import pytest
 
 from ocp.examples.abort_landing import build_nlp, initial_guess
 
-BENCH = Path(__file__).resolve().parents[1] / "benchmarks"
+BENCH = Path(__file__).resolve().parents[2] / "benchmarks"
 
 
 def _load(name: str):

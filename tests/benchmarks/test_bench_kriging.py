@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-REPO = Path(__file__).resolve().parents[1]
-DATCOM = Path(__file__).resolve().parents[2] / "shared" / "data" / "datcom" / "B-737.out"
+REPO = Path(__file__).resolve().parents[2]
+DATCOM = Path(__file__).resolve().parents[3] / "shared" / "data" / "datcom" / "B-737.out"
 
 pytestmark = pytest.mark.skipif(not DATCOM.is_file(), reason="DATCOM B-737 data absent")
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from moo.guidance_flights import FlightRecord, summarize_records
+from moo.evaluations.guidance import FlightRecord, summarize_records
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 import guidance_results as gr  # noqa: E402
 

@@ -14,7 +14,7 @@ from moo.cli.aero import register
 from ocp.model.dynamics import OUTPUT_NAMES
 from ocp.model.trajectory import Trajectory
 
-DATCOM = Path(__file__).resolve().parents[2] / "shared" / "data" / "datcom" / "B-737.out"
+DATCOM = Path(__file__).resolve().parents[3] / "shared" / "data" / "datcom" / "B-737.out"
 SMALL = ["--n-initial", "12", "--n-max", "17"]
 
 # Accuracy of the SMALL databases (seed 0, 12 + 5 samples, 20 x 20 grid at the middle Mach),

@@ -7,7 +7,7 @@ empty, foreign and corrupted run folders.  Each exits with status 2 and one
 ``landing-opt...`` line on stderr (argparse's own errors: its usage, then one error
 line), no traceback, before any long work (the studies are replaced by a sentinel that
 fails the test if reached), and every file under the test's folders is byte-identical
-afterwards (none added).  The scenario tables themselves: ``tests/test_bad_input.py``.
+afterwards (none added).  The scenario tables themselves: ``tests/cli/test_bad_scenario_input.py``.
 """
 
 from __future__ import annotations
@@ -27,15 +27,15 @@ from typing import Any
 
 import numpy as np
 import pytest
-from conftest import TINY
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import moo.cli
-from moo.store import EvalRecord, RunStore
+from moo.evaluations.run_store import EvalRecord, RunStore
 from moo.studies.runs import make_settings
 from ocp.model.trajectory import Trajectory
 from ocp.scenario import load_scenario
+from tests.conftest import TINY
 
 FAST = settings(
     max_examples=8, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]

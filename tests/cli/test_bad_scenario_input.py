@@ -5,7 +5,7 @@ infinities, wrong and unknown units, unknown keys and tables, tables that are no
 inconsistent pairs of keys, arbitrary documents and arbitrary file contents.  Each raises
 :class:`ConfigError` with one line naming the key (or the file), the value and the
 allowed range; values at the ends of a range are accepted.  The command line's side
-(exit status 2, run folders untouched) is ``tests/test_bad_input_cli.py``.
+(exit status 2, run folders untouched) is ``tests/cli/test_bad_options.py``.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from moo.scenario_docs import schemas
+from moo.docs.scenario_tables import schemas
 from moo.studies.runs import make_settings, moo_config
 from ocp.config import UNIT_TO_SI, ConfigError, Key, key_text, parse_table, show_value
 from ocp.landing.config import ocp_config

@@ -20,7 +20,7 @@ from moo.cli import runs as cli_runs
 from moo.cli.app import build_parser
 from moo.studies.settings import RunSettings
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 LAUNCH = "import sys, moo.cli; sys.exit(moo.cli.main(sys.argv[1:]))"
 
 

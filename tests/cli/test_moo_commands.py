@@ -5,9 +5,9 @@ from __future__ import annotations
 import json
 
 import pytest
-from conftest import TINY
 
 import moo.cli.app
+from tests.conftest import TINY
 
 RUN_KEYS = {
     "run_dir",

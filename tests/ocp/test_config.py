@@ -7,7 +7,6 @@ import math
 from dataclasses import fields
 
 import pytest
-from conftest import EXAMPLE_AIRCRAFT
 
 from moo.studies.runs import RunSettings
 from ocp.config import (
@@ -29,6 +28,7 @@ from ocp.model.wind import KWMicroburst
 from ocp.model.wind_models import MieleWindshear, OsegueraBowles
 from ocp.scenario import AeroSpec, ApproachSpec, load_scenario
 from ocp.solver.nlp import SolverOptions
+from tests.conftest import EXAMPLE_AIRCRAFT
 
 
 def _write(tmp_path, text: str, name: str = "s.toml"):

@@ -10,7 +10,7 @@ import json
 
 import pytest
 
-from moo.compare_doc import load_comparison, main, render, verdicts
+from moo.docs.comparison_page import load_comparison, main, render, verdicts
 
 
 def _method(hv: float, reasons: dict | None = None, evals: float = 20.0) -> dict:
@@ -133,7 +133,7 @@ def test_unreadable_json_is_one_line(tmp_path, bad):
 
 
 def test_figures_are_copied_under_the_page_names(tmp_path):
-    from moo.compare_doc import copy_figures
+    from moo.docs.comparison_page import copy_figures
 
     run = tmp_path / "run"
     for key in ("0", "1"):
@@ -155,7 +155,7 @@ def test_the_committed_page_is_rendered_from_the_committed_json():
     """docs/comparison.md is the page of docs/comparison.json (the run it shows)."""
     from pathlib import Path
 
-    root = Path(__file__).resolve().parents[1]
+    root = Path(__file__).resolve().parents[3]
     code, _, err = _run(
         str(root / "docs" / "comparison.json"), "--check", str(root / "docs" / "comparison.md")
     )

@@ -5,7 +5,14 @@ from __future__ import annotations
 
 import pytest
 
-from moo.scenario_docs import DOC_PATH, main, markdown_table, markdown_tables, render, schemas
+from moo.docs.scenario_tables import (
+    DOC_PATH,
+    main,
+    markdown_table,
+    markdown_tables,
+    render,
+    schemas,
+)
 from ocp.config import parse_table
 from ocp.scenario import _TABLES
 
@@ -13,7 +20,7 @@ from ocp.scenario import _TABLES
 def test_docs_scenario_md_matches_the_declarations():
     text = DOC_PATH.read_text()
     assert render(text) == text, (
-        "docs/scenario.md key tables are stale: run python -m moo.scenario_docs --write"
+        "docs/scenario.md key tables are stale: run python -m moo.docs.scenario_tables --write"
     )
 
 

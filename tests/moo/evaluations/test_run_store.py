@@ -8,7 +8,7 @@ import gc
 import numpy as np
 import pytest
 
-from moo.store import EvalRecord, RunStore, StoreError, design_hash
+from moo.evaluations.run_store import EvalRecord, RunStore, StoreError, design_hash
 
 
 def _rec(key: str, x, J: float, acc: float, ok: bool = True) -> EvalRecord:

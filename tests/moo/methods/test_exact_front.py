@@ -7,17 +7,17 @@ import json
 
 import numpy as np
 import pytest
-from conftest import TINY
 from hypothesis import given
 from hypothesis import strategies as st
 
-from moo.anchors import ANCHOR_KEYS, Anchors
-from moo.exact import exact_eps_grid, front_gap, start_designs
-from moo.metrics import pareto_mask
-from moo.store import EvalRecord, RunStore
+from moo.evaluations.run_store import EvalRecord, RunStore
+from moo.methods.anchors import ANCHOR_KEYS, Anchors
+from moo.methods.exact_front import exact_eps_grid, front_gap, start_designs
+from moo.metrics.fronts import pareto_mask
 from moo.studies.runs import run_study
 from ocp.landing.weights import nlp_refs
 from ocp.scenario import load_scenario
+from tests.conftest import TINY
 
 
 @pytest.fixture(scope="module")

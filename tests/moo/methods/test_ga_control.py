@@ -8,16 +8,16 @@ import tomllib
 
 import numpy as np
 import pytest
-from conftest import TINY
 
-from moo.batch_eval import ControlGAEvaluator
-from moo.store import RunStore
+from moo.evaluations.run_store import RunStore
+from moo.evaluations.simulated import ControlGAEvaluator
 from moo.studies.runs import resume_study, run_study
 from moo.studies.settings import load_settings, problem_spec
-from ocp.landing.batch_problem import BatchLanding
 from ocp.model.simulate import ControlHistory, Simulator
 from ocp.model.trajectory import Trajectory
+from ocp.population.scoring import BatchLanding
 from ocp.scenario import scenario_from_dict
+from tests.conftest import TINY
 
 
 @pytest.fixture(scope="module")

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import pytest
 
-from moo.anchors import ANCHOR_KEYS
-from moo.methods import METHOD_REGISTRY, METHODS, method_of
+from moo.methods.anchors import ANCHOR_KEYS
+from moo.methods.registry import METHOD_REGISTRY, METHODS, method_of
 from moo.studies.compare import STOCHASTIC
 from moo.studies.settings import make_settings, problem_spec
 from ocp.config import ConfigError

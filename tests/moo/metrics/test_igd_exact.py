@@ -7,9 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from moo.exact import NADIR_KEY, exact_reference
-from moo.metrics import igd_scaled
-from moo.store import EvalRecord
+from moo.evaluations.run_store import EvalRecord
+from moo.methods.exact_front import NADIR_KEY, exact_reference
+from moo.metrics.fronts import igd_scaled
 
 
 def _rec(key: str, J: float, acc: float, ok: bool = True) -> EvalRecord:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from moo.metrics import (
+from moo.metrics.fronts import (
     Normalization,
     dominates_front,
     hypervolume,
@@ -14,7 +14,7 @@ from moo.metrics import (
     igd,
     pareto_mask,
 )
-from moo.sensitivity import sobol_indices
+from moo.metrics.sensitivity import sobol_indices
 
 
 def test_pareto_mask_drops_dominated_and_nan():

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fault_tasks import CRASH_ONCE, EXIT, OK, RAISE, SEGFAULT, SIGKILL, SLOW, faulty
 
-from moo.parallel import DaskExecutor, PoolExecutor, SerialExecutor
-from moo.problems import EvalTask, ProblemSpec
+from moo.evaluations.problems import EvalTask, ProblemSpec
+from moo.runtime.executors import DaskExecutor, PoolExecutor, SerialExecutor
 from ocp.landing.design import DEFAULT_DESIGN_BOX
+from tests.fault_tasks import CRASH_ONCE, EXIT, OK, RAISE, SEGFAULT, SIGKILL, SLOW, faulty
 
 
 def _spec(folder) -> ProblemSpec:
@@ -88,7 +88,8 @@ def dask_client():
     distributed = pytest.importorskip("distributed")
     import cloudpickle
     import dask
-    import fault_tasks
+
+    from tests import fault_tasks
 
     cloudpickle.register_pickle_by_value(fault_tasks)  # workers need not import tests/
     with dask.config.set({"distributed.scheduler.allowed-failures": 1}):

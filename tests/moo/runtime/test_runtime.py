@@ -10,11 +10,11 @@ from typing import Any
 import numpy as np
 import pytest
 
-from moo.atlas_tasks import AtlasLine, AtlasSpec, AtlasTask
-from moo.guidance_flights import FlightRecord, FlightTask, GuidanceSpec, PlanArrays
+from moo.evaluations.atlas import AtlasLine, AtlasSpec, AtlasTask
+from moo.evaluations.guidance import FlightRecord, FlightTask, GuidanceSpec, PlanArrays
+from moo.evaluations.run_store import EvalRecord, RunStore, StoreError
+from moo.evaluations.tasks import EvalTask, ProblemSpec
 from moo.runtime import RecordLog, Spec, context, failed_result, unit_of_work
-from moo.store import EvalRecord, RunStore, StoreError
-from moo.tasks import EvalTask, ProblemSpec
 from ocp.landing.design import DEFAULT_DESIGN_BOX, DesignBox
 
 _DOC = {"ocp": {"entry": "trimmed"}, "wind": {"KW": 10.0}}

@@ -1,7 +1,7 @@
 """Run folders record the version and the settings that wrote them; resuming one written
 by another version or with other settings is refused in one line naming the difference,
-before any work (resuming within one version and settings: tests/test_moo_resume.py,
-tests/test_guidance_montecarlo.py, tests/test_atlas.py)."""
+before any work (resuming within one version and settings: tests/moo/studies/test_resume.py,
+tests/moo/studies/test_guidance.py, tests/moo/studies/test_atlas.py)."""
 
 from __future__ import annotations
 
@@ -13,10 +13,10 @@ from pathlib import Path
 
 import pytest
 
-from moo.atlas_tasks import AtlasSpec
-from moo.guidance_flights import GuidanceSpec
+from moo.evaluations.atlas import AtlasSpec
+from moo.evaluations.guidance import GuidanceSpec
+from moo.evaluations.run_store import RunStore, StoreError
 from moo.runtime import StampError, check_stamp, project_version, run_stamp
-from moo.store import RunStore, StoreError
 from moo.studies.runs import make_settings, resume_study
 from moo.studies.settings import stamped_settings
 from ocp.guidance.draws import MicroburstPrior

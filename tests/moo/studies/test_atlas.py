@@ -9,14 +9,14 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from conftest import TINY
 
-from moo.atlas_tasks import AtlasPoint, parse_objective
+from moo.evaluations.atlas import AtlasPoint, parse_objective
 from moo.studies.atlas import boundary
+from moo.studies.wind_grid import parse_grid
 from ocp.config import ConfigError
 from ocp.landing.objective import Objective
-from ocp.landing.wind_grid import parse_grid
 from ocp.model.wind_models import KWMicroburst, OsegueraBowles
+from tests.conftest import TINY
 
 GRID = "KW=5:45:3,X1=300:900:2"
 # The boundary NLP's KW (m/s) on GRID's lines X1 = 300 m and 900 m, as measured.
@@ -66,7 +66,7 @@ def test_boundary_is_the_largest_feasible_value_per_line() -> None:
 
 
 def test_a_point_says_whether_it_is_infeasible_or_its_solver_failed() -> None:
-    from moo.atlas_tasks import SKIPPED
+    from moo.evaluations.atlas import SKIPPED
 
     def point(feasible: bool, status: str) -> AtlasPoint:
         return AtlasPoint((0, 0), {}, feasible, status)
@@ -238,8 +238,8 @@ def test_a_warm_start_over_its_iteration_cap_is_retried_from_the_guess(tiny, mon
     """With the warm cap at one iteration every continuation step is abandoned and solved
     again from the default guess: the points are the cold solves' own, and their cost
     counts both attempts."""
-    import moo.atlas_tasks as at
-    from ocp.landing.wind_grid import parse_grid
+    import moo.evaluations.atlas as at
+    from moo.studies.wind_grid import parse_grid
 
     g = parse_grid("KW=5:15:2,X1=300:300:1", tiny.wind())
     grid = {n: tuple(float(v) for v in a) for n, a in zip(g.names, g.axes, strict=True)}
@@ -264,8 +264,8 @@ def test_a_warm_start_over_its_iteration_cap_is_retried_from_the_guess(tiny, mon
 def test_a_failed_solve_is_retried_from_the_still_air_optimum(tiny, monkeypatch) -> None:
     """A point whose solve from the guess stops without a verdict (here made to look like
     an iteration limit) gets another start before it counts as without an approach."""
-    import moo.atlas_tasks as at
-    from ocp.landing.wind_grid import parse_grid
+    import moo.evaluations.atlas as at
+    from moo.studies.wind_grid import parse_grid
 
     g = parse_grid("KW=10:10:1,X1=300:300:1", tiny.wind())
     grid = {n: tuple(float(v) for v in a) for n, a in zip(g.names, g.axes, strict=True)}
@@ -293,7 +293,7 @@ def test_a_failed_solve_is_retried_from_the_still_air_optimum(tiny, monkeypatch)
 def test_stop_at_infeasible_skips_the_stronger_points_and_says_so(atlas, tiny, tmp_path):
     """A line ends at its first point without an approach; the stronger points are
     recorded unsolved, counted apart, and the full atlas agrees that they are infeasible."""
-    from moo.atlas_tasks import SKIPPED
+    from moo.evaluations.atlas import SKIPPED
     from moo.studies.atlas import run_atlas
 
     res = run_atlas(
@@ -322,7 +322,7 @@ def test_the_figure_slices_where_asked_and_a_bad_slice_is_one_line(tmp_path) -> 
     import subprocess
     import sys
 
-    from ocp.plots.atlas import plot_atlas
+    from moo.figures.atlas import plot_atlas
 
     g = parse_grid("KW=5:25:3,X1=0:3000:2,XL=1000:3000:3", KWMicroburst())
     assert g.slice_index(None) == (1,)

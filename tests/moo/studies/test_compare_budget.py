@@ -13,12 +13,12 @@ import json
 import time
 
 import pytest
-from conftest import TINY
 
-from moo.store import RunStore
+from moo.evaluations.run_store import RunStore
 from moo.studies.compare import BUDGET_FILE, run_comparison
 from moo.studies.runs import load_settings, run_study
 from ocp.scenario import load_scenario
+from tests.conftest import TINY
 
 
 @pytest.fixture

@@ -10,7 +10,7 @@ import sys
 
 import pytest
 
-from moo.guidance_flights import (
+from moo.evaluations.guidance import (
     METHODS,
     FlightRecord,
     FlightTask,
@@ -118,7 +118,7 @@ def test_every_method_is_compared_with_the_nmpc_on_the_same_draws() -> None:
 
 
 def test_the_draws_sensors_are_the_same_for_every_method(spec) -> None:
-    from moo.guidance_flights import flight_context
+    from moo.evaluations.guidance import flight_context
     from ocp.guidance.sensing import SensingModel
 
     ctx = flight_context(spec)
@@ -133,9 +133,8 @@ def test_a_flight_that_cannot_be_flown_is_a_recorded_result(spec) -> None:
 
 
 def test_a_lost_worker_is_recorded_and_the_others_fly(spec) -> None:
-    from fault_tasks import faulty_flight
-
-    from moo.parallel import PoolExecutor
+    from moo.runtime.executors import PoolExecutor
+    from tests.fault_tasks import faulty_flight
 
     ex = PoolExecutor(2)
     try:

@@ -6,12 +6,12 @@ import csv
 
 import numpy as np
 import pytest
-from conftest import TINY
 
 from moo.studies.pareto_solutions import knee_index
 from moo.studies.runs import run_study
 from ocp.model.trajectory import Trajectory
 from ocp.scenario import load_scenario
+from tests.conftest import TINY
 
 
 def test_knee_of_a_front():

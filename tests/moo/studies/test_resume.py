@@ -13,9 +13,9 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import TINY
 
-from moo.store import RunStore
+from moo.evaluations.run_store import RunStore
+from tests.conftest import TINY
 
 # The landing-opt command line, in a child process that the test can kill; PAUSED stops
 # it at a known number of stored evaluations (tests/paused_cli.py).
@@ -50,7 +50,7 @@ def _start(args: list[str], pause_at: int | None = None) -> tuple[subprocess.Pop
         text=True,
         start_new_session=True,
         pass_fds=fds,
-        cwd=Path(__file__).resolve().parents[1],
+        cwd=Path(__file__).resolve().parents[3],
     )
     if pause_at is not None:
         os.close(w)  # the child holds the only write end: EOF if it ends without pausing

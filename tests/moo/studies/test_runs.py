@@ -9,15 +9,15 @@ import os
 
 import numpy as np
 import pytest
-from conftest import TINY
 
-from moo.evaluators import run_task
-from moo.metrics import dominates_front, pareto_mask
-from moo.problems import EvalTask, ProblemSpec
-from moo.store import RunStore
+from moo.evaluations.evaluators import run_task
+from moo.evaluations.problems import EvalTask, ProblemSpec
+from moo.evaluations.run_store import RunStore
+from moo.metrics.fronts import dominates_front, pareto_mask
 from moo.studies.runs import RunSettings, RunSummary, make_settings, run_study, run_summary
 from ocp.config import ConfigError
 from ocp.scenario import load_scenario
+from tests.conftest import TINY
 
 
 @pytest.fixture(scope="module")
@@ -41,7 +41,7 @@ def _front(folder):
 
 
 def _hv_by_hand(F, J_min=1e-4, J_max=1e8, acc_hi=10.0):
-    """Hypervolume of raw ``F = [[J, acc_max], ...]`` without moo.metrics: the staircase
+    """Hypervolume of raw ``F = [[J, acc_max], ...]`` without moo.metrics.fronts: the staircase
     area up to the reference point (1, 1) of (log10 J from J_min to J_max, acc_max/acc_hi)
     (the documented normalization, defaults of the [moo] hv_* keys)."""
     f1 = np.maximum(np.log10(F[:, 0] / J_min) / np.log10(J_max / J_min), 0.0)
@@ -85,12 +85,12 @@ def serial_run(tiny, tmp_path_factory):
 
 def test_ocp_run_summary_and_warm_starts(serial_run):
     out, s = serial_run
-    # 3 anchors (moo.anchors) + 6 x 2 designs
+    # 3 anchors (moo.methods.anchors) + 6 x 2 designs
     assert s["evaluations_total"] == 15 and s["evaluations_new"] == 15
     assert s["failed"] == 0
     assert set(s["anchors"]) == {"J_utopia", "acc_nadir", "acc_utopia", "J_nadir"}
     # The stored front (pareto.csv) is the non-dominated set of the evaluations, and the
-    # summary's hypervolume is that front's area, recomputed here without moo.metrics.
+    # summary's hypervolume is that front's area, recomputed here without moo.metrics.fronts.
     with (out / "pareto.csv").open() as fh:
         front = list(csv.DictReader(fh))
     assert {r["key"] for r in front} == _non_dominated_keys(out)

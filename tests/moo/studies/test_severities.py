@@ -15,9 +15,8 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import TINY
 
-from moo.store import RunStore
+from moo.evaluations.run_store import RunStore
 from moo.studies.compare import run_comparison
 from moo.studies.severities import (
     parse_severities,
@@ -26,6 +25,7 @@ from moo.studies.severities import (
     severity_key,
 )
 from ocp.scenario import load_scenario
+from tests.conftest import TINY
 
 METHODS = ("ocp-nsga2", "ga-baseline")
 BUDGET = {"pop": 4, "generations": 1, "evaluations": 4}

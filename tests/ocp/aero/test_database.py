@@ -10,7 +10,6 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from ocp.aero.base import AeroBox
 from ocp.aero.build import build_database, get_database, make_source, source_warp
 from ocp.aero.cache import CACHE_ENV, cache_dir, cache_key, source_fingerprint
 from ocp.aero.database import AeroDatabase, DatabaseSettings
@@ -22,9 +21,10 @@ from ocp.aero.validation import error_map, validate_database
 from ocp.landing.config import with_aero_box
 from ocp.landing.envelope import default_envelope
 from ocp.landing.problem import LandingOptions
+from ocp.model.aero_box import AeroBox
 
-REPO = Path(__file__).resolve().parents[1]
-DATCOM = Path(__file__).resolve().parents[2] / "shared" / "data" / "datcom" / "B-737.out"
+REPO = Path(__file__).resolve().parents[3]
+DATCOM = Path(__file__).resolve().parents[4] / "shared" / "data" / "datcom" / "B-737.out"
 SMALL = {"n_initial": 15, "n_max": 25, "target_loo_pct": 0.01}  # the budget binds
 
 

@@ -21,7 +21,7 @@ from ocp.aero.base import AeroSource
 from ocp.aero.datcom import DatcomParseError, read_datcom
 from ocp.aero.sources import DatcomSource
 
-DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "datcom"
+DATA = Path(__file__).resolve().parents[4] / "shared" / "data" / "datcom"
 B737 = DATA / "B-737.out"
 
 

@@ -8,8 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ocp.aero.base import AeroBox, AeroSource
+from ocp.aero.base import AeroSource
 from ocp.aero.sources import CallableSource, TableSource, check_points
+from ocp.model.aero_box import AeroBox
 
 BOX = AeroBox(
     alpha=(math.radians(-10), math.radians(20)),

@@ -33,7 +33,7 @@ from ocp.examples.abort_landing import (
 )
 from ocp.model.wind_models import miele_A, miele_B
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[3]
 C = AbortLandingConstants()
 H_MIN_CONVERGED_FT = 502.277  # HS N=400 (502.2769), Radau N=200 (502.2675)
 H_MIN_LITERATURE_FT = 502.0  # published implementations (see module docstring)

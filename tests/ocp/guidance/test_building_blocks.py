@@ -517,8 +517,8 @@ def test_the_tracked_plan_has_the_classic_laws_stick_shaker(start) -> None:
 
 
 def test_guided_flights_figure(start, tmp_path) -> None:
+    from moo.figures.guidance import plot_guided_flights
     from ocp.guidance.flight import fly_law
-    from ocp.plots.guidance import plot_guided_flights
 
     st, sc = start
     ap = sc.approach

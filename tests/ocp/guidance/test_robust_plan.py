@@ -1,4 +1,4 @@
-"""The robust multi-scenario plan (``ocp.landing.multi_scenario``, ``ocp.guidance.robust``).
+"""The robust multi-scenario plan (``ocp.guidance.robust_plan``, ``ocp.guidance.robust``).
 
 The solves build JIT-compiled NLPs, compiled afresh in every test session (the session
 uses a private cache, tests/conftest.py): the K = 4 build takes minutes on 2 cores,
@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ocp.landing.multi_scenario import RobustPlanSettings
+from ocp.guidance.robust_plan import RobustPlanSettings
 
 
 def test_settings_are_validated() -> None:
@@ -44,7 +44,7 @@ def setup():
 def nominal(setup):
     """K = 1: the scenario's own microburst, from the guided flights' start."""
     from ocp.guidance.robust import start_state
-    from ocp.landing.multi_scenario import robust_plan
+    from ocp.guidance.robust_plan import robust_plan
 
     sc, ac, st = setup
     return robust_plan(sc, None, RobustPlanSettings(), start_state(st), aircraft=ac)

@@ -9,13 +9,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from moo.atlas_tasks import parse_objective
-from moo.tasks import ProblemSpec
+from moo.evaluations.atlas import parse_objective
+from moo.evaluations.tasks import ProblemSpec
 from ocp.config import ConfigError
 from ocp.guidance.nmpc import NMPCParams
+from ocp.guidance.robust_plan import ROBUST_PARAM_NAMES, RobustParams
 from ocp.landing.config import ocp_config
 from ocp.landing.design import DEFAULT_DESIGN_BOX
-from ocp.landing.multi_scenario import ROBUST_PARAM_NAMES, RobustParams
 from ocp.landing.objective import EPS_OFF, Objective
 from ocp.landing.problem import PARAM_NAMES, LandingParams
 from ocp.scenario import scenario_from_dict

@@ -4,16 +4,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import small_landing_ocp
 
-from ocp.landing.fixed_control import PaperDesign, fixed_control_run
 from ocp.landing.objective import Objective
 from ocp.landing.problem import LandingOCP, LandingOptions
 from ocp.landing.solution import make_solution, resimulate
 from ocp.model.dynamics import LongitudinalDynamics
 from ocp.model.simulate import Simulator
+from ocp.population.fixed_control import PaperDesign, fixed_control_run
 from ocp.solver.collocation import HermiteSimpson, Radau, Trapezoidal
 from ocp.solver.nlp import SolverOptions
+from tests.conftest import small_landing_ocp
 
 # The default graph (MX with the per-point model JIT-compiled) is tested once below; the
 # other tests use SX, which needs no compiler, to keep the suite fast.

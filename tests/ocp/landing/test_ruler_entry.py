@@ -8,7 +8,6 @@ import dataclasses
 
 import numpy as np
 import pytest
-from conftest import TINY
 
 from ocp.config import ConfigError
 from ocp.landing.config import ocp_config
@@ -18,6 +17,7 @@ from ocp.landing.ruler import FineGrid, solve_on_ruler
 from ocp.landing.solution import control_history, make_solution
 from ocp.model.simulate import Simulator
 from ocp.scenario import load_scenario, scenario_from_dict
+from tests.conftest import TINY
 
 
 @pytest.fixture(scope="module")

@@ -9,12 +9,11 @@ import tomllib
 
 import numpy as np
 import pytest
-from conftest import TINY
 
-from moo.batch_eval import FixedControlEvaluator
-from moo.store import EvalRecord
+from moo.evaluations.run_store import EvalRecord
+from moo.evaluations.simulated import FixedControlEvaluator
+from moo.evaluations.tasks import EvalTask, ProblemSpec
 from moo.studies.compare import ruler_feasible
-from moo.tasks import EvalTask, ProblemSpec
 from ocp.landing.config import ocp_config
 from ocp.landing.design import design_box_from_config
 from ocp.landing.objective import Objective
@@ -27,6 +26,7 @@ from ocp.landing.ruler import (
 )
 from ocp.landing.solution import make_solution
 from ocp.scenario import scenario_from_dict
+from tests.conftest import TINY
 
 BOUNDS = dict(h_floor=15.0, alpha_range=(-0.1, 0.2), V_range=(55.0, 110.0), mach_range=(0.1, 0.4))
 

@@ -9,11 +9,11 @@ import pickle
 import tomllib
 
 import pytest
-from conftest import TINY
 
 import ocp
 from ocp.landing.solution import resimulate
 from ocp.scenario import scenario_from_dict
+from tests.conftest import TINY
 
 
 @pytest.fixture(scope="module")

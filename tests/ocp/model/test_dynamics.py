@@ -5,11 +5,11 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 import pytest
-from conftest import UniformWind
 
 from ocp.model.dynamics import LongitudinalDynamics, state_from_paper_variables
 from ocp.model.simulate import ControlHistory, Simulator
 from ocp.model.trim import trim_glide
+from tests.conftest import UniformWind
 
 GAMMA = np.radians(-3.0)
 

@@ -9,11 +9,9 @@ import tomllib
 
 import numpy as np
 import pytest
-from conftest import TINY, small_landing_ocp
 
-from moo.batch_eval import FixedControlEvaluator
-from moo.tasks import EvalTask, ProblemSpec
-from ocp.landing.batch import BatchSimulator
+from moo.evaluations.simulated import FixedControlEvaluator
+from moo.evaluations.tasks import EvalTask, ProblemSpec
 from ocp.landing.config import ocp_config
 from ocp.landing.design import design_box_from_config
 from ocp.landing.objective import Objective
@@ -25,7 +23,9 @@ from ocp.model.integrator import LandingRK4, rk4, spool_history
 from ocp.model.objectives import running_cost, terminal_cost
 from ocp.model.simulate import ControlHistory, Simulator
 from ocp.model.trim import trim_glide
+from ocp.population.simulator import BatchSimulator
 from ocp.scenario import scenario_from_dict
+from tests.conftest import TINY, small_landing_ocp
 
 _I = {n: i for i, n in enumerate(PARAM_NAMES)}
 
@@ -164,7 +164,7 @@ def test_ga_design_and_ocp_plan_with_the_same_controls_measure_the_same(paper):
     ev = FixedControlEvaluator(ProblemSpec("fixed-control", dict(sc.raw), sc.source, box))
     ga = ev.evaluate_batch([EvalTask("d", 0, 0, np.array(design))], ruler=True)[0]
     # held controls stall in the microburst: measured, then infeasible on the ruler's path
-    # constraints (tests/test_ruler_feasibility.py)
+    # constraints (tests/ocp/landing/test_ruler_feasibility.py)
     assert ga.status == "path: alpha" and ga.extra["ruler_feasible"] is False
     assert ev.landing(True).sim.dt == pytest.approx(RULER_STEP)
     p = setup.params(design, objective=Objective.j_only())

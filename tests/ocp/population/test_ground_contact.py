@@ -6,12 +6,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from moo.batch_eval import FixedControlEvaluator
-from moo.problems import EvalTask, ProblemSpec, constraint_violation
+from moo.evaluations.problems import EvalTask, ProblemSpec, constraint_violation
+from moo.evaluations.simulated import FixedControlEvaluator
 from ocp.landing.design import DEFAULT_DESIGN_BOX
-from ocp.landing.fixed_control import PaperDesign, fixed_control_run
 from ocp.landing.recipe import flight_setup
 from ocp.model.simulate import ControlHistory, Simulator
+from ocp.population.fixed_control import PaperDesign, fixed_control_run
 from ocp.scenario import scenario_from_dict
 
 DOC = {

@@ -6,17 +6,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import TINY
 
-from ocp.landing.batch import BatchSimulator, EntryTrim
-from ocp.landing.batch_problem import BatchLanding
 from ocp.landing.design import DEFAULT_DESIGN_BOX
-from ocp.landing.knots import KnotControls
 from ocp.landing.recipe import flight_setup
 from ocp.model.objectives import objectives
 from ocp.model.simulate import ControlHistory, Simulator
 from ocp.model.trajectory import Trajectory
+from ocp.population.knots import KnotControls
+from ocp.population.scoring import BatchLanding
+from ocp.population.simulator import BatchSimulator, EntryTrim
 from ocp.scenario import scenario_from_dict
+from tests.conftest import TINY
 
 
 def _scenario(wind: bool = True):

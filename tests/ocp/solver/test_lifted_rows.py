@@ -9,13 +9,13 @@ import os
 
 import numpy as np
 import pytest
-from conftest import small_landing_ocp
 
 from ocp.landing.objective import Objective
 from ocp.landing.ruler import FineGrid
 from ocp.landing.solution import make_solution
 from ocp.solver.nlp import CollocationNLP, SolverOptions
 from ocp.solver.threads import limit_solver_blas_threads
+from tests.conftest import small_landing_ocp
 
 SX = SolverOptions(symbolic="SX")
 

@@ -9,11 +9,11 @@ from dataclasses import replace
 import casadi as ca
 import numpy as np
 import pytest
-from conftest import TINY
 
 from ocp.solver.collocation import HermiteSimpson, Radau, Trapezoidal
 from ocp.solver.nlp import CollocationNLP, Guess, SolverOptions
 from ocp.solver.problem import Bounds, OptimalControlProblem
+from tests.conftest import TINY
 
 
 def _ad_derivatives(nlp: CollocationNLP) -> tuple[ca.Function, ca.Function]:
