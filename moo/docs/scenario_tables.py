@@ -46,7 +46,7 @@ __all__ = [
 ]
 
 #: The document this module maintains (repository checkout).
-DOC_PATH = Path(__file__).resolve().parents[1] / "docs" / "scenario.md"
+DOC_PATH = Path(__file__).resolve().parents[2] / "docs" / "scenario.md"
 
 _REGION = re.compile(
     r"(<!-- keys: (?P<name>[\w.]+) -->\n)(?P<body>.*?)(<!-- /keys: (?P=name) -->)", re.S
