@@ -13,9 +13,11 @@ from ocp.landing.batch_problem import BatchLanding
 from ocp.landing.design import DEFAULT_DESIGN_BOX
 from ocp.landing.knots import KnotControls
 from ocp.landing.recipe import flight_setup
+from ocp.model import atmosphere
 from ocp.model.objectives import objectives
 from ocp.model.simulate import ControlHistory, Simulator
 from ocp.model.trajectory import Trajectory
+from ocp.model.trim import trim_glide
 from ocp.scenario import scenario_from_dict
 
 
@@ -104,6 +106,22 @@ def test_entry_trim_is_steady_in_the_local_wind(flight, calm):
     assert ok.all()
     xdot, _ = flight.dyn.evaluate(X[:, :7], X[:, 7:9], 1.0)
     assert np.max(np.abs(xdot[:, [2, 3, 5, 6]])) < 1e-7  # no acceleration, pitch or spool rate
+
+
+def test_entry_trim_in_still_air_is_trim_glide(calm):
+    """The population trim solves the same steady-glide equations as ``trim_glide``: in
+    still air, at several entry Mach numbers, the same state, elevator and throttle."""
+    ap, tr = calm.scenario.approach, calm.trim
+    et = EntryTrim(calm.dyn, ap.x0, ap.h0, -ap.glide_slope, (tr.theta, tr.delta_e, tr.throttle))
+    mach = np.array([0.19, 0.2, tr.mach, 0.23, 0.25])
+    X, ok = et.states(mach, 0.0)
+    assert ok.all()
+    a = float(atmosphere.speed_of_sound(ap.h0))
+    for m, x in zip(mach, X, strict=True):
+        ref = trim_glide(calm.dyn, m * a, -ap.glide_slope, ap.h0, x0=ap.x0)
+        np.testing.assert_allclose(x[:7], ref.state, rtol=0.0, atol=1e-9)
+        np.testing.assert_allclose(x[7:], ref.control, rtol=0.0, atol=1e-10)
+        assert abs(x[4] - ref.theta) < 1e-10
 
 
 @pytest.mark.parametrize("encoding", ["values", "increments"])

@@ -22,7 +22,7 @@ from ocp.model.dynamics import LongitudinalDynamics
 from ocp.model.objectives import Objectives, ObjectiveSpec, objectives
 from ocp.model.simulate import ControlHistory, Simulator
 from ocp.model.trajectory import Trajectory
-from ocp.model.trim import trim_glide
+from ocp.model.trim import approach_trim
 from ocp.validate.closed_loop import TrackingController
 from ocp.validate.replay import ControlLaw, Measurement, ReplayOptions, replay
 
@@ -79,12 +79,12 @@ class ApproachStart:
 def approach_start(
     approach: Any, dyn: LongitudinalDynamics, jsbsim_aircraft: str = "737"
 ) -> ApproachStart:
-    """Trim ``dyn`` on the ``approach`` (``airspeed``, ``glide_slope``, ``h0``, ``x0``);
+    """Trim ``dyn`` on the ``approach`` (``airspeed``, ``glide_slope``, ``h0``, ``x0``:
+    :func:`ocp.model.trim.approach_trim`);
     the ground contact points are those of the JSBSim aircraft the flights fly."""
-    tr = trim_glide(dyn, approach.airspeed, -approach.glide_slope, approach.h0)
+    tr = approach_trim(approach, dyn)
     t = np.linspace(0.0, 10.0, 101)
     x0 = np.array(tr.state, float)
-    x0[0] = approach.x0
     plan = Simulator(dyn).run(x0, t, ControlHistory.constant(tr.control), wind_scale=0.0)
     ref = ApproachReference(
         approach.x0,

@@ -32,6 +32,7 @@ import numpy as np
 from ocp.model import atmosphere
 from ocp.model.dynamics import LongitudinalDynamics
 from ocp.model.integrator import AUG_STATE_NAMES, SPOOL_SUBSTEPS, LandingRK4
+from ocp.model.trim import steady_glide_residual
 from ocp.solver.jit_cache import compiler_available, jit_options
 
 __all__ = ["BatchSimulator", "BatchFlights", "EntryTrim", "BATCH_OUTPUTS", "SPOOL_SUBSTEPS"]
@@ -175,9 +176,23 @@ class EntryTrim:
 
     The OCP's trimmed entry (:mod:`ocp.landing.problem`): at ``(x0, h0)`` the aircraft flies
     at Mach ``mach0`` on the air-relative path angle ``gamma`` through the local wind, with
-    zero acceleration, pitch rate and spool rate.  Unknowns: pitch attitude (rad), elevator
-    (rad) and throttle (-, the engine power equal to it); Newton's method from the
-    still-air trim of the approach, batched by a CasADi ``rootfinder`` map.
+    zero acceleration, pitch rate and spool rate.  The equations are those of the still-air
+    trim, :func:`ocp.model.trim.steady_glide_residual` (unknowns angle of attack rad,
+    elevator rad and throttle -, the engine power equal to it), with the airspeed
+    ``mach0 * a(h0)`` and the wind scale as parameters: Newton's method from the still-air
+    trim of the approach, batched by a CasADi ``rootfinder`` map.  In still air each entry
+    is :func:`ocp.model.trim.trim_glide` at its airspeed.
+
+    Parameters
+    ----------
+    dyn
+        Equations of motion (``p = [wind_scale]`` only).
+    x0, h0
+        Entry position and altitude, m.
+    gamma
+        Air-relative flight-path angle, rad.
+    guess
+        Newton start ``(theta rad, delta_e rad, throttle -)``.
     """
 
     def __init__(
@@ -191,29 +206,30 @@ class EntryTrim:
         if dyn.n_p != 1:
             raise ValueError(f"the entry trim takes wind_scale only; wind_params {dyn.wind_params}")
         self.dyn, self.x0, self.h0, self.gamma = dyn, float(x0), float(h0), float(gamma)
-        self.guess = np.asarray(guess, dtype=float)
-        z = ca.SX.sym("z", 3)  # theta, delta_e, throttle
+        theta, delta_e, throttle = (float(g) for g in guess)
+        self.guess = np.array([theta - self.gamma, delta_e, throttle])  # alpha, de, throttle
+        z = ca.SX.sym("z", 3)  # alpha, delta_e, throttle
         par = ca.SX.sym("par", 2)  # mach0, wind_scale
-        state = self._state(par[0], par[1], z)
-        xdot = dyn.f(state[:7], state[7:9], par[1])
-        res = ca.vertcat(xdot[2] / dyn.g0, xdot[3] / dyn.g0, xdot[5])
+        state, res = self._glide(par[0], par[1], z)
         g = ca.Function("entry_residual", [z, par], [res])
         self._residual = g
+        self._state_of = ca.Function("entry_state", [z, par], [ca.vertcat(state, z[1], z[2])])
         self._solve = ca.rootfinder(
             "entry_trim", "newton", g, {"error_on_fail": False, "max_iter": 50, "abstol": 1e-12}
         )
-        self._maps: dict[int, tuple[ca.Function, ca.Function]] = {}
+        self._maps: dict[int, tuple[ca.Function, ca.Function, ca.Function]] = {}
 
-    def _state(self, mach0, wind_scale, z):  # noqa: ANN001, ANN202
+    def _glide(self, mach0: ca.SX, wind_scale: ca.SX, z: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """State (7,) and steady-glide residual (3,) at Mach ``mach0`` through the wind."""
         V0 = mach0 * atmosphere.speed_of_sound(self.h0)
         if self.dyn.wind is None:
-            Wx, Wh = 0.0, 0.0
+            wind: tuple[ca.SX | float, ca.SX | float] = (0.0, 0.0)
         else:
             Wx, Wh = self.dyn.wind.wind(self.x0, self.h0)
-            Wx, Wh = Wx * wind_scale, Wh * wind_scale
-        vx = V0 * np.cos(self.gamma) + Wx
-        vh = V0 * np.sin(self.gamma) + Wh
-        return ca.vertcat(self.x0, self.h0, vx, vh, z[0], 0.0, z[2], z[1], z[2])
+            wind = (Wx * wind_scale, Wh * wind_scale)
+        return steady_glide_residual(
+            self.dyn, z, V0, self.gamma, self.h0, self.x0, p=wind_scale, wind=wind
+        )
 
     def states(
         self, mach0: np.ndarray, wind_scale: float = 1.0, tol: float = 1e-8
@@ -223,16 +239,11 @@ class EntryTrim:
         mach0 = np.atleast_1d(np.asarray(mach0, dtype=float))
         N = mach0.size
         if N not in self._maps:
-            self._maps[N] = (self._solve.map(N), self._residual.map(N))
-        solve, resid = self._maps[N]
+            self._maps[N] = (self._solve.map(N), self._residual.map(N), self._state_of.map(N))
+        solve, resid, state = self._maps[N]
         P = np.vstack([mach0, np.full(N, float(wind_scale))])
         Z = np.asarray(solve(np.tile(self.guess[:, None], (1, N)), P))
         r = np.abs(np.asarray(resid(Z, P))).max(axis=0)
         ok = np.isfinite(r) & (r < tol) & (Z[2] >= 0.0) & (Z[2] <= 1.0)
-        X = np.vstack(
-            [
-                np.asarray(self._state(m, wind_scale, z)).ravel()
-                for m, z in zip(mach0, Z.T, strict=True)
-            ]
-        )
+        X = np.asarray(state(Z, P)).T
         return X, ok

@@ -62,7 +62,7 @@ from ocp.model.integrator import rk4_function
 from ocp.model.objectives import ObjectiveSpec, running_cost, terminal_cost
 from ocp.model.simulate import ControlHistory
 from ocp.model.trajectory import Trajectory
-from ocp.model.trim import trim_glide
+from ocp.model.trim import approach_trim
 from ocp.model.wind_field import WindField
 from ocp.scenario import Scenario
 from ocp.solver.collocation import HermiteSimpson
@@ -212,15 +212,11 @@ class RobustPlan:
 def approach_trim_start(scenario: Scenario, aircraft: Aircraft) -> np.ndarray:
     """The trimmed approach as a start ``[7 states, delta_e rad, throttle]`` (9,).
 
-    The same trim as ``ocp.guidance.flight.approach_start(scenario.approach,
-    LongitudinalDynamics(aircraft))``: still air, the approach's airspeed and glide slope
-    at ``h0``, placed at ``x0``.
+    :func:`ocp.model.trim.approach_trim` (as ``ocp.guidance.flight.approach_start``):
+    still air, the approach's airspeed and glide slope at ``h0``, placed at ``x0``.
     """
-    ap = scenario.approach
-    tr = trim_glide(LongitudinalDynamics(aircraft), ap.airspeed, -ap.glide_slope, ap.h0)
-    x = np.array(tr.state, float)
-    x[0] = ap.x0
-    return np.concatenate([x, np.asarray(tr.control, float)])
+    tr = approach_trim(scenario.approach, LongitudinalDynamics(aircraft))
+    return np.concatenate([np.asarray(tr.state, float), np.asarray(tr.control, float)])
 
 
 class RobustPlanOCP:

@@ -13,14 +13,12 @@ bounds" is answered in one place.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from ocp.config import UNIT_TO_SI, ConfigError, key_of
 from ocp.landing.config import OCPConfig, ocp_config, with_aero_box
 from ocp.landing.objective import Objective
 from ocp.landing.problem import LandingOCP
@@ -28,7 +26,7 @@ from ocp.landing.solution import LandingSolution, make_solution
 from ocp.model import atmosphere
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import LongitudinalDynamics, state_from_paper_variables
-from ocp.model.trim import TrimResult, trim_glide
+from ocp.model.trim import TrimResult, approach_trim
 from ocp.model.wind import WindField
 from ocp.scenario import Scenario
 from ocp.solver.collocation import Transcription, make_transcription
@@ -37,23 +35,14 @@ __all__ = ["FlightSetup", "LandingSetup", "flight_setup", "build_landing_ocp", "
 
 
 def trim_scenario(scenario: Scenario, dyn: LongitudinalDynamics) -> TrimResult:
-    """Trim the scenario's approach (still air, glide slope descending).
+    """Trim the scenario's approach (still air, glide slope descending):
+    :func:`ocp.model.trim.approach_trim` of ``scenario.approach``.
 
     An airspeed inside its key's range can still be one at which the aircraft has no
     steady approach (too slow for its lift or its elevator); that is a scenario error,
     reported as a :class:`ConfigError` naming ``approach.airspeed`` and its value in kt.
     """
-    ap = scenario.approach
-    try:
-        return trim_glide(dyn, ap.airspeed, -ap.glide_slope, ap.h0, x0=ap.x0)
-    except ValueError as exc:
-        kt = ap.airspeed / UNIT_TO_SI["kt"][1]
-        key = {f.name: key_of(f) for f in dataclasses.fields(ap)}["airspeed"]
-        raise ConfigError(
-            f"approach.airspeed: value {kt:g} kt cannot be trimmed on the "
-            f"{np.degrees(ap.glide_slope):g} deg glide path at {ap.h0:g} m; allowed "
-            f"{key.range_text()} at which the aircraft flies the glide path steadily ({exc})"
-        ) from exc
+    return approach_trim(scenario.approach, dyn)
 
 
 @dataclass(frozen=True)
@@ -109,7 +98,7 @@ class FlightSetup:
         ap = self.scenario.approach
         V = mach0 * float(atmosphere.speed_of_sound(ap.h0))
         try:
-            return trim_glide(self.dyn, V, -ap.glide_slope, ap.h0, x0=ap.x0).state
+            return approach_trim(ap, self.dyn, airspeed=V).state
         except ValueError:
             return self.initial_state(alpha0, mach0, theta0, wind_scale)
 
