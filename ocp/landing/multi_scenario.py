@@ -56,6 +56,7 @@ from ocp.landing.config import ocp_config, with_aero_box
 from ocp.landing.objective import Objective
 from ocp.landing.params import ROBUST_PARAM_NAMES, RobustParams
 from ocp.landing.problem import LandingOptions
+from ocp.landing.solution import control_history
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import OUTPUT_NAMES, STATE_NAMES, LongitudinalDynamics
 from ocp.model.integrator import rk4_function
@@ -487,19 +488,9 @@ def _describe(w: WindField) -> str:
 
 def shared_controls(res: NLPResult, K: int, per_interval: int = 10) -> ControlHistory:
     """The shared elevator and throttle of a K-scenario result as a dense piecewise-linear
-    history: within each mesh interval the rates are linear in time, so the controls are
-    ``c(t) = c_k + r_k s + (r_{k+1} - r_k) s^2 / (2 h)``, sampled ``per_interval`` times
-    (as :func:`ocp.landing.solution.control_history`)."""
-    tn, X, R = res.t_nodes, res.x_nodes[:, _NS * K :], res.u_nodes
-    ts, us = [], []
-    for k in range(tn.size - 1):
-        h = tn[k + 1] - tn[k]
-        s = np.linspace(0.0, h, per_interval, endpoint=False)
-        ts.append(tn[k] + s)
-        us.append(X[k] + np.outer(s, R[k]) + np.outer(s**2 / (2 * h), R[k + 1] - R[k]))
-    ts.append([tn[-1]])
-    us.append(X[-1:])
-    return ControlHistory(np.concatenate(ts), np.vstack(us), kind="linear")
+    history: :func:`ocp.landing.solution.control_history` of the controls after the K
+    scenarios' states."""
+    return control_history(res, per_interval, first=_NS * K)
 
 
 def robust_plan(

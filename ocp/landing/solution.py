@@ -151,24 +151,19 @@ def make_solution(ocp: LandingOCP, result: NLPResult) -> LandingSolution:
     )
 
 
-def control_history(result: NLPResult, per_interval: int = 10) -> ControlHistory:
-    """The optimal elevator and throttle as a dense piecewise-linear history.
+def control_history(result: NLPResult, per_interval: int = 10, first: int = 7) -> ControlHistory:
+    """The optimal elevator and throttle of an NLP result as a dense piecewise-linear
+    history (:meth:`ControlHistory.from_rates`).
 
-    Within each mesh interval the rates are linear in time (the OCP's control
-    representation), so ``delta_e`` and ``throttle`` are the exact integrals
-    ``c(t) = c_k + r_k s + (r_{k+1} - r_k) s^2 / (2 h)``, sampled ``per_interval`` times.
+    The controls are the states ``first, first + 1`` of the result (the landing OCP's
+    augmented state: 7; the robust plan's shared controls after its K scenarios) and the
+    rates its controls, linear in time within each mesh interval (the OCP's control
+    representation), so ``delta_e`` and ``throttle`` are exact quadratic integrals,
+    sampled ``per_interval`` times.
     """
-    tn, X, R = result.t_nodes, result.x_nodes, result.u_nodes
-    ts, us = [], []
-    for k in range(tn.size - 1):
-        h = tn[k + 1] - tn[k]
-        s = np.linspace(0.0, h, per_interval, endpoint=False)
-        c = X[k, 7:9] + np.outer(s, R[k]) + np.outer(s**2 / (2 * h), R[k + 1] - R[k])
-        ts.append(tn[k] + s)
-        us.append(c)
-    ts.append([tn[-1]])
-    us.append(X[-1:, 7:9])
-    return ControlHistory(np.concatenate(ts), np.vstack(us), kind="linear")
+    return ControlHistory.from_rates(
+        result.t_nodes, result.x_nodes[:, first : first + 2], result.u_nodes, per_interval
+    )
 
 
 @dataclass(frozen=True)

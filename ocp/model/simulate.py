@@ -63,6 +63,59 @@ class ControlHistory:
         """The same control for all time (the paper's fixed control)."""
         return cls(np.array([0.0]), np.atleast_2d(np.asarray(u, dtype=float)), "constant")
 
+    @classmethod
+    def from_rates(
+        cls,
+        t: np.ndarray,
+        c: np.ndarray,
+        rates: np.ndarray,
+        per_interval: int = 10,
+        rates_end: np.ndarray | None = None,
+    ) -> ControlHistory:
+        """Controls whose rates are linear in time on each interval, as a dense
+        piecewise-linear history: the one conversion of an optimal-control result (the
+        landing OCP's, the robust plan's, a replayed plan's) into controls.
+
+        On interval ``k`` of length ``h`` the controls are the exact integrals
+        ``c(t) = c_k + r_k s + (r'_k - r_k) s^2 / (2 h)`` (``s = t - t_k``), sampled
+        ``per_interval`` times; the last node closes the history.
+
+        Parameters
+        ----------
+        t
+            Node times, s, shape (n,), increasing.
+        c
+            Controls ``(delta_e rad, throttle -)`` at the nodes, shape (n, 2).
+        rates
+            Control rates (rad/s, 1/s): at the nodes, shape (n, 2), so ``r'_k = r_{k+1}``;
+            or, with ``rates_end``, at the start of each interval, shape (n - 1, 2).
+        per_interval
+            Samples per interval (>= 1).
+        rates_end
+            Rates at the end of each interval, shape (n - 1, 2) (``None``: continuous
+            rates, ``rates[1:]``).
+        """
+        t = np.asarray(t, dtype=float).ravel()
+        c = np.asarray(c, dtype=float)
+        R = np.asarray(rates, dtype=float)
+        r0, r1 = (R[:-1], R[1:]) if rates_end is None else (R, np.asarray(rates_end, float))
+        if c.shape != (t.size, 2) or r0.shape != (t.size - 1, 2) or r1.shape != r0.shape:
+            raise ValueError(
+                f"ControlHistory.from_rates: shapes t {t.shape}, c {c.shape}, rates "
+                f"{R.shape}; expected (n,), (n, 2) and (n, 2) or (n - 1, 2) with rates_end"
+            )
+        if per_interval < 1:
+            raise ValueError(f"per_interval = {per_interval!r} must be at least 1")
+        ts, us = [], []
+        for k in range(t.size - 1):
+            h = t[k + 1] - t[k]
+            s = np.linspace(0.0, h, per_interval, endpoint=False)
+            ts.append(t[k] + s)
+            us.append(c[k] + np.outer(s, r0[k]) + np.outer(s**2 / (2 * h), r1[k] - r0[k]))
+        ts.append(t[-1:])
+        us.append(c[-1:])
+        return cls(np.concatenate(ts), np.vstack(us), kind="linear")
+
     def __call__(self, t: float | np.ndarray) -> np.ndarray:
         """Controls at time(s) ``t``: shape (2,) or (n, 2)."""
         tt = np.atleast_1d(np.asarray(t, dtype=float))

@@ -250,9 +250,10 @@ def plan_controls(plan: Trajectory, per_interval: int = 12) -> ControlHistory:
 
     A Hermite-Simpson solution lists nodes and interval midpoints (an odd number of samples
     with every odd sample at the middle of its neighbours); its controls are quadratic in
-    each interval (``ocp.landing.solution.control_history``), so the parabola through the three
-    samples of an interval reproduces them exactly; it is sampled ``per_interval`` times.
-    Other grids are interpolated linearly.  Duplicate times are dropped.
+    each interval (``ocp.landing.solution.control_history``): the three samples of an
+    interval give the rates at its ends, and :meth:`ControlHistory.from_rates` integrates
+    them, ``per_interval`` samples an interval, reproducing the samples exactly.  Other
+    grids are interpolated linearly.  Duplicate times are dropped.
     """
     t = np.asarray(plan.t, float) - float(plan.t[0])
     keep = np.concatenate([[True], np.diff(t) > 1e-12])
@@ -265,19 +266,13 @@ def plan_controls(plan: Trajectory, per_interval: int = 12) -> ControlHistory:
     )
     if not hs:
         return ControlHistory(t, u, kind="linear")
-    ts, us = [], []
-    s = np.linspace(0.0, 1.0, per_interval, endpoint=False)
-    for k in range(0, n - 1, 2):
-        u0, um, u1 = u[k], u[k + 1], u[k + 2]
-        # Lagrange parabola through s = 0, 1/2, 1.
-        w0 = 2.0 * (s - 0.5) * (s - 1.0)
-        wm = -4.0 * s * (s - 1.0)
-        w1 = 2.0 * s * (s - 0.5)
-        ts.append(t[k] + s * (t[k + 2] - t[k]))
-        us.append(np.outer(w0, u0) + np.outer(wm, um) + np.outer(w1, u1))
-    ts.append(t[-1:])
-    us.append(u[-1:])
-    return ControlHistory(np.concatenate(ts), np.vstack(us), kind="linear")
+    u0, um, u1 = u[0:-1:2], u[1::2], u[2::2]
+    H = (t[2::2] - t[0:-1:2])[:, None]
+    # The parabola through s = 0, H/2, H: slopes of the chord (A) and of the first half (B).
+    A, B = (u1 - u0) / H, (um - u0) / H
+    return ControlHistory.from_rates(
+        t[0::2], u[0::2], 4.0 * B - A, per_interval, rates_end=3.0 * A - 4.0 * B
+    )
 
 
 def n2_command(
