@@ -33,9 +33,9 @@ from moo.runtime import Spec, context, unit_of_work
 from ocp.config import schema_of
 from ocp.landing.boundary import BoundaryNLP
 from ocp.landing.objective import Objective
-from ocp.landing.problem import WARM_MAX_ITER as LANDING_WARM_MAX_ITER
 from ocp.landing.recipe import LandingSetup, build_landing_ocp
 from ocp.landing.solution import make_solution
+from ocp.landing.warm_start import WARM_MAX_ITER, solve_warm_or_cold
 from ocp.scenario import Scenario, scenario_from_dict
 
 __all__ = [
@@ -191,12 +191,6 @@ class AtlasLine:
         )
 
 
-# A warm step that has not converged in this many IPOPT iterations is abandoned for a
-# solve from the default guess: on the default scenario the converged warm steps took
-# 4-137 iterations, while one that lost the continuation ran to IPOPT's 1000 (58 s; the
-# solve from the guess then took 168).  The same cap as the Pareto evaluations'.
-WARM_MAX_ITER = LANDING_WARM_MAX_ITER
-
 # Status of a point left unsolved by ``AtlasSpec.stop_at_infeasible``.
 SKIPPED = "Skipped_Beyond_Infeasible"
 # IPOPT statuses that say the constraints cannot be met (locally), not that it gave up.
@@ -317,15 +311,10 @@ def solve_line(spec: AtlasSpec, task: AtlasTask) -> AtlasLine:
             points.append(AtlasPoint(index, values, False, stop))
             continue
         p = setup.params(objective=objective, wind_values=values)
-        warm = prev is not None
-        if warm:
-            res = setup.ocp.solve(p, prev, warm_max_iter=WARM_MAX_ITER)
-        else:
-            res = setup.ocp.solve(p)
-        spent, attempts = (0, 0.0), 1
-        if warm and not res.success:  # continuation lost: once more from the guess
-            spent, attempts = (res.iterations, res.solve_s), 2
-            res, warm = setup.ocp.solve(p), False
+        # The continuation step; lost (failed or over the warm limit): once more from the guess.
+        ws = solve_warm_or_cold(setup.ocp, p, prev, WARM_MAX_ITER)
+        res, warm = ws.result, ws.warm
+        spent, attempts = (ws.lost_iterations, ws.lost_s), 1 + int(ws.retried)
         if not res.success and res.status not in PROVEN_INFEASIBLE:
             # another start before the point counts as without an approach: the still-air
             # optimum of the same problem, continued into the wind

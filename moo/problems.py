@@ -183,6 +183,7 @@ class OCPEvaluator(EvaluatorBase):
                 "ruler_violations": {k: v for k, v in m.violations.items() if v > 0},
                 "backoff_rounds": rs.rounds,
                 "warm_retried": rs.warm_retried,
+                "warm_abandoned": rs.warm_abandoned,
                 "design": list(rs.design),
                 "params": [float(v) for v in rs.solution.result.params],
             },

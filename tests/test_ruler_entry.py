@@ -16,6 +16,7 @@ from ocp.landing.objective import Objective
 from ocp.landing.recipe import build_landing_ocp
 from ocp.landing.ruler import FineGrid, solve_on_ruler
 from ocp.landing.solution import control_history, make_solution
+from ocp.landing.warm_start import WARM_MAX_ITER, solve_warm_or_cold
 from ocp.model.simulate import Simulator
 from ocp.scenario import load_scenario, scenario_from_dict
 
@@ -181,3 +182,26 @@ def test_a_warm_start_over_its_cap_is_redone_from_the_guess(trimmed):
     assert capped.measurement.J == pytest.approx(cold.measurement.J, rel=1e-9)
     kept = solve_on_ruler(ocp, p, ruler, warm=neighbour, warm_max_iter=None)
     assert not kept.warm_retried and kept.solution.success
+    assert capped.warm_abandoned == "iteration limit" and kept.warm_abandoned is None
+
+
+def test_the_warm_policy_abandons_a_start_over_its_limit_for_the_cold_result(trimmed):
+    """``solve_warm_or_cold``: a warm start over a one-iteration limit is abandoned, the
+    result is the solve from the default guess (same iterations, same optimum) and the
+    abandoned attempt's cost and reason are reported; within the limit the warm result is
+    kept; without a start, the cold solve."""
+    ocp = trimmed.ocp
+    neighbour = ocp.solve(trimmed.params(objective=Objective.j_only()))
+    p = trimmed.params(objective=Objective.j_only(), wind_scale=0.9)
+    cold = ocp.solve(p)
+    assert neighbour.success and cold.success
+    capped = solve_warm_or_cold(ocp, p, neighbour, max_iter=1)
+    assert capped.retried and not capped.warm and capped.abandoned == "iteration limit"
+    assert capped.lost_iterations == 1 and capped.lost_s > 0.0
+    assert capped.result.success and capped.result.iterations == cold.iterations
+    np.testing.assert_allclose(capped.result.z, cold.z, rtol=0.0, atol=1e-9)
+    kept = solve_warm_or_cold(ocp, p, neighbour)
+    assert kept.warm and not kept.retried and kept.lost_iterations == 0
+    assert kept.result.success and kept.result.iterations <= WARM_MAX_ITER
+    none = solve_warm_or_cold(ocp, p, None)
+    assert not none.warm and not none.retried and none.result.iterations == cold.iterations

@@ -88,11 +88,6 @@ __all__ = [
 
 AUG_STATE_NAMES = (*STATE_NAMES, "delta_e", "throttle")
 RATE_NAMES = ("delta_e_rate", "throttle_rate")
-# IPOPT iterations after which a warm start is abandoned for a solve from the default
-# guess (the atlas's continuation, the Pareto evaluations' neighbour starts): converged
-# warm steps took 3-137 iterations on the atlas grid, the ones that lost their way ran to
-# IPOPT's 1000 (50-70 s) where the solve from the guess takes 90-220.
-WARM_MAX_ITER = 200
 
 
 @dataclass(frozen=True)
@@ -564,7 +559,8 @@ class LandingOCP:
     ) -> NLPResult:
         """Solve for ``params`` from the default guess or warm from a previous result
         (``warm_max_iter``: the iteration limit of a start from ``warm``, default the
-        solver options').
+        solver options'; abandoning a warm start is
+        :func:`ocp.landing.warm_start.solve_warm_or_cold`).
 
         A warm start whose weight ``w`` differs from the previous solve's is a new
         problem for the interior-point method (the acceleration epigraph changes from

@@ -30,8 +30,9 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ocp.landing.design import DESIGN_NAMES
-from ocp.landing.problem import WARM_MAX_ITER, LandingOCP
+from ocp.landing.problem import LandingOCP
 from ocp.landing.solution import LandingSolution, make_solution
+from ocp.landing.warm_start import WARM_MAX_ITER, solve_warm_or_cold
 from ocp.model.dynamics import OUTPUT_NAMES
 from ocp.model.integrator import LandingRK4
 from ocp.model.objectives import running_cost, terminal_cost
@@ -271,6 +272,8 @@ class RulerSolution:
     warm_retried
         The warm start failed (or passed ``warm_max_iter``) and the solve was redone
         from the default guess.
+    warm_abandoned
+        Why (:attr:`ocp.landing.warm_start.WarmSolve.abandoned`; ``None``: not abandoned).
     """
 
     solution: LandingSolution
@@ -280,6 +283,7 @@ class RulerSolution:
     iterations: int
     design: tuple[float, float, float, float]
     warm_retried: bool = False
+    warm_abandoned: str | None = None
 
 
 def design_of(ocp: LandingOCP, res: NLPResult) -> tuple[float, float, float, float]:
@@ -306,19 +310,17 @@ def solve_on_ruler(
     ``max_rounds`` times and while each round lowers the excess.
 
     A warm start that fails or has not converged in ``warm_max_iter`` iterations (``None``:
-    IPOPT's limit) is redone once from the default guess.  A failed solve is returned as
+    IPOPT's limit) is redone once from the default guess
+    (:func:`ocp.landing.warm_start.solve_warm_or_cold`).  A failed solve is returned as
     it is (measured from its last iterate); a failed or useless back-off round keeps the
     previous solve (its ``bound_excess`` tells by how much the bound is exceeded on the
     ruler: near the least acceleration, where the acceleration between the collocation
     points is of the size of the bound)."""
     p = np.array(params, dtype=float)
-    res = ocp.solve(p, warm=warm, warm_max_iter=warm_max_iter)
-    lost, retried = 0, warm is not None and not res.success
-    if retried:  # the neighbour's start lost its way
-        lost, res = res.iterations, ocp.solve(p)
-    sol = make_solution(ocp, res)
+    ws = solve_warm_or_cold(ocp, p, warm, warm_max_iter)
+    sol = make_solution(ocp, ws.result)
     m = ruler.measure(sol)
-    first, its, rounds = m.bound_excess, sol.iterations + lost, 0
+    first, its, rounds = m.bound_excess, sol.iterations + ws.lost_iterations, 0
     lp = ocp.unpack(p)
     active = lp.objective.bounds_acceleration
     while sol.success and active and m.bound_excess > tol and rounds < max_rounds:
@@ -335,4 +337,6 @@ def solve_on_ruler(
             break
         sol, m = sol2, m2
     design = design_of(ocp, sol.result)
-    return RulerSolution(sol, m, rounds, first, its, design, warm_retried=retried)
+    return RulerSolution(
+        sol, m, rounds, first, its, design, warm_retried=ws.retried, warm_abandoned=ws.abandoned
+    )

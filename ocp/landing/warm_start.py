@@ -1,0 +1,81 @@
+"""The warm-start policy of the landing OCP's re-solves: try warm, else redo cold.
+
+A solve started from a neighbour's result (the atlas's continuation along a line of
+winds, the Pareto evaluations' nearest earlier design) is cheap when it works and
+expensive when it loses its way.  The policy is declared here once: a warm start that
+fails, or has not converged within :data:`WARM_MAX_ITER` IPOPT iterations, is abandoned
+and the point is solved again from the default guess; the outcome says whether and why the
+warm start was abandoned and what it cost.
+
+The NMPC of the guided flights has another policy (real time: on a failed solve it keeps
+flying the previous plan, ``ocp.guidance.nmpc``); the ruler's back-off rounds keep the
+previous solve on a failure (``ocp.landing.ruler``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ocp.landing.problem import LandingOCP
+from ocp.solver.nlp import NLPResult
+
+__all__ = ["WARM_MAX_ITER", "WarmSolve", "solve_warm_or_cold"]
+
+# IPOPT iterations after which a warm start is abandoned for a solve from the default
+# guess (the atlas's continuation, the Pareto evaluations' neighbour starts): converged
+# warm steps took 3-137 iterations on the atlas grid, the ones that lost their way ran to
+# IPOPT's 1000 (50-70 s) where the solve from the guess takes 90-220.
+WARM_MAX_ITER = 200
+
+# IPOPT's status of a solve stopped by its iteration limit.
+_ITERATION_LIMIT = "Maximum_Iterations_Exceeded"
+
+
+@dataclass(frozen=True)
+class WarmSolve:
+    """The outcome of :func:`solve_warm_or_cold`.
+
+    Attributes
+    ----------
+    result
+        The kept solve: the warm one, or the one from the default guess that replaced it.
+    warm
+        ``result`` is the warm start's (``False``: no warm start given, or abandoned).
+    abandoned
+        Why the warm start was abandoned (``None``: it was kept or there was none):
+        ``"iteration limit"`` (not converged within the limit) or ``"failed: <status>"``.
+    lost_iterations, lost_s
+        IPOPT iterations and seconds of the abandoned warm start (0 when none).
+    """
+
+    result: NLPResult
+    warm: bool
+    abandoned: str | None = None
+    lost_iterations: int = 0
+    lost_s: float = 0.0
+
+    @property
+    def retried(self) -> bool:
+        """The warm start was abandoned and the point solved again from the guess."""
+        return self.abandoned is not None
+
+
+def solve_warm_or_cold(
+    ocp: LandingOCP,
+    params: np.ndarray,
+    warm: NLPResult | None,
+    max_iter: int | None = WARM_MAX_ITER,
+) -> WarmSolve:
+    """Solve ``params`` warm from ``warm``; a warm start that fails or has not converged in
+    ``max_iter`` IPOPT iterations (``None``: IPOPT's own limit) is abandoned and the point
+    solved from the default guess.  Without ``warm``: the solve from the default guess.
+    """
+    if warm is None:
+        return WarmSolve(ocp.solve(params), warm=False)
+    res = ocp.solve(params, warm=warm, warm_max_iter=max_iter)
+    if res.success:
+        return WarmSolve(res, warm=True)
+    why = "iteration limit" if res.status == _ITERATION_LIMIT else f"failed: {res.status}"
+    return WarmSolve(ocp.solve(params), False, why, int(res.iterations), float(res.solve_s))
