@@ -36,7 +36,7 @@ def run_ga(session: Session) -> None:
     ga-control).  With ``max_wall_s`` the loop stops after the first generation that ends
     beyond it (the budget of equal-wall-time comparisons; the generations done then depend
     on the machine); with ``max_cpu_s`` likewise after the generation whose end passes that
-    CPU time of the run (:meth:`moo.store.RunStore.cpu_s`: the budget of equal-compute
+    CPU time of the run (:meth:`moo.evaluations.run_store.RunStore.cpu_s`: the budget of equal-compute
     comparisons)."""
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.core.evaluator import Evaluator

@@ -1,6 +1,6 @@
 """The landing problem evaluated on batches of simulated flights: the same entry, the same
 J and acc_max, the same bounds and path constraints as the OCP (:mod:`ocp.landing.problem`),
-measured on the flights of :class:`ocp.landing.batch.BatchSimulator`.
+measured on the flights of :class:`ocp.population.simulator.BatchSimulator`.
 
 Constraint violations are normalized and summed (0 = feasible), one term per OCP
 constraint group, each the largest excess along the flight divided by a scale::
