@@ -36,6 +36,7 @@ import casadi as ca
 import numpy as np
 
 from ocp.model.dynamics import OUTPUT_NAMES, LongitudinalDynamics, spool_rate
+from ocp.model.landing_model import AUG_STATE_NAMES
 
 __all__ = [
     "AUG_STATE_NAMES",
@@ -47,8 +48,6 @@ __all__ = [
     "spool_history",
 ]
 
-#: The augmented landing state: the 7 flight states, elevator (rad), throttle command (-).
-AUG_STATE_NAMES = ("x", "h", "vx", "vh", "theta", "q", "power", "delta_e", "throttle")
 #: RK4 substeps of the engine spool inside one step (even: the half step is a substep end).
 SPOOL_SUBSTEPS = 8
 
