@@ -70,7 +70,17 @@ from ocp.landing.design import DESIGN_NAMES
 from ocp.landing.objective import EPS_OFF, Objective
 from ocp.landing.params import DESIGN_PARAMS, PARAM_NAMES, LandingParams
 from ocp.model import atmosphere
-from ocp.model.dynamics import OUTPUT_NAMES, STATE_NAMES, LongitudinalDynamics
+from ocp.model.dynamics import STATE_NAMES, LongitudinalDynamics
+from ocp.model.landing_model import (
+    AUG_STATE_NAMES,
+    N_AUG,
+    N_FLIGHT,
+    PATH_NAMES,
+    RATE_NAMES,
+    augmented_rhs,
+    landing_envelope,
+    path_values,
+)
 from ocp.model.objectives import ObjectiveSpec, running_cost, terminal_cost
 from ocp.solver.collocation import HermiteSimpson, Transcription
 from ocp.solver.nlp import CollocationNLP, Guess, NLPResult, SolverOptions
@@ -86,8 +96,6 @@ __all__ = [
     "EPS_OFF",
 ]
 
-AUG_STATE_NAMES = (*STATE_NAMES, "delta_e", "throttle")
-RATE_NAMES = ("delta_e_rate", "throttle_rate")
 # IPOPT iterations after which a warm start is abandoned for a solve from the default
 # guess (the atlas's continuation, the Pareto evaluations' neighbour starts): converged
 # warm steps took 3-137 iterations on the atlas grid, the ones that lost their way ran to
@@ -284,24 +292,23 @@ class LandingOCP:
         if clash:
             raise ValueError(f"wind parameters {clash} clash with the landing OCP's {PARAM_NAMES}")
         lim = dyn.aircraft.limits
+        env = landing_envelope(lim, opt)
         if opt.free_design and spec.reference_angle is None:
             raise ValueError(
                 "free design variables need a fixed reference angle of J "
                 "([objective] reference_angle = 'glide_slope' or a number of degrees)"
             )
-        xa = ca.SX.sym("xa", 9)
-        r = ca.SX.sym("rates", 2)
+        xa = ca.SX.sym("xa", N_AUG)
+        r = ca.SX.sym("rates", len(RATE_NAMES))
         p = ca.SX.sym("p", len(self.param_names))
         P = LandingParams.symbols(p, dyn.wind_params)
         pd = ca.vertcat(P["wind_scale"], *(P[n] for n in dyn.wind_params))  # the dynamics' p
-        x, u = xa[:7], xa[7:9]
-        f_aug = ca.vertcat(dyn.f(x, u, pd), r)
+        x, u = xa[:N_FLIGHT], xa[N_FLIGHT:N_AUG]
+        f_aug = augmented_rhs(dyn, xa, r, pd)
         dynamics = ca.Function("f_aug", [xa, r, p], [f_aug], ["x", "u", "p"], ["xdot"])
 
-        y = dyn.outputs(x, u, pd)
-        idx = {n: i for i, n in enumerate(OUTPUT_NAMES)}
-        alpha, V, mach = y[idx["alpha"]], y[idx["V"]], y[idx["mach"]]
-        acc2 = y[idx["acc_x"]] ** 2 + y[idx["acc_z"]] ** 2
+        y = path_values(dyn.outputs(x, u, pd))
+        alpha, acc2 = y["alpha"], y["acc2"]
         n_v_names = ["a_max"] + (["tf"] if opt.horizon == "distance" else [])
         if opt.free_design:
             n_v_names += list(DESIGN_NAMES)
@@ -318,38 +325,35 @@ class LandingOCP:
             [xa, r, v, p],
             [
                 ca.vertcat(
-                    alpha, V, mach, acc2 - (kappa * a_max) ** 2, acc2 - (kappa * P["eps"]) ** 2
+                    *(y[n] for n in PATH_NAMES),
+                    acc2 - (kappa * a_max) ** 2,
+                    acc2 - (kappa * P["eps"]) ** 2,
                 )
             ],
         )
-        alpha_lo = max(lim.alpha_min_rad, opt.alpha_box[0])
-        alpha_hi = min(lim.alpha_max_rad, opt.alpha_box[1])
+        p_lo, p_hi = env.path_bounds(PATH_NAMES)
         path_bounds = Bounds.of(
-            [alpha_lo, opt.V_min, opt.mach_box[0], -np.inf, -np.inf],
-            [alpha_hi, opt.V_max, opt.mach_box[1], 0.0, 0.0],
-            5,
-            "path",
+            [*p_lo, -np.inf, -np.inf], [*p_hi, 0.0, 0.0], len(PATH_NAMES) + 2, "path"
         )
 
         w = P["w"]
         # J's elevator reference: the initial elevator (paper), fixed or free.
         de_ref = D[3] if (opt.entry == "paper" and opt.free_design) else P["delta_e0"]
         L = running_cost(x[0], x[1], u[0], P["x0"], P["h0"], P["a0"], de_ref, spec)
-        reg = opt.rate_regularization * (
-            (r[0] / lim.delta_e_rate_max_rad_s) ** 2 + (r[1] / lim.throttle_rate_max_per_s) ** 2
-        )
+        rate = env.rate_limits
+        reg = opt.rate_regularization * ((r[0] / rate[0]) ** 2 + (r[1] / rate[1]) ** 2)
         lagrange = ca.Function("L", [xa, r, v, p], [w * L / P["J_ref"] + reg])
         # The paper's integrand alone, integrated with the same quadrature for reports.
         integrals = {"J_integral": ca.Function("J_L", [xa, r, v, p], [L])}
         terminal_J = ca.Function("phi_J", [xa, p], [terminal_cost(xa[2], xa[3], P["a0"], spec)])
-        x0s, xfs = ca.SX.sym("x0", 9), ca.SX.sym("xf", 9)
+        x0s, xfs = ca.SX.sym("x0", N_AUG), ca.SX.sym("xf", N_AUG)
         phi = terminal_cost(xfs[2], xfs[3], P["a0"], spec)
         mayer = ca.Function(
             "phi",
             [x0s, xfs, v, p],
             [w * phi / P["J_ref"] + (1 - w) * a_max / P["acc_ref"] + 1e-6 * a_max],
         )
-        u0s, ufs = ca.SX.sym("u0", 2), ca.SX.sym("uf", 2)
+        u0s, ufs = ca.SX.sym("u0", len(RATE_NAMES)), ca.SX.sym("uf", len(RATE_NAMES))
         init, b_names = self._initial_constraints(x0s, D, P, pd)
         b_lo, b_hi = [0.0] * len(init), [0.0] * len(init)
         # a_max <= eps (the epsilon-constraint), as a boundary-type constraint on v.
@@ -370,10 +374,6 @@ class LandingOCP:
                 "gate", [xa, v, p], [ca.vertcat(alpha - D[0], xa[4] - D[2], xa[7] - D[3])]
             )
 
-        de_lo = max(lim.delta_e_min_rad, opt.delta_e_box[0])
-        de_hi = min(lim.delta_e_max_rad, opt.delta_e_box[1])
-        x_lo = [-np.inf, opt.h_floor, -np.inf, -np.inf, -0.6, -1.0, 0.0, de_lo, lim.throttle_min]
-        x_hi = [np.inf, np.inf, np.inf, np.inf, 0.6, 1.0, 1.0, de_hi, lim.throttle_max]
         v_lo = [0.0] + ([opt.duration_bounds[0]] if opt.horizon == "distance" else [])
         v_hi = [50.0] + ([opt.duration_bounds[1]] if opt.horizon == "distance" else [])
         v_sc = [1.0] + ([opt.duration] if opt.horizon == "distance" else [])
@@ -381,18 +381,12 @@ class LandingOCP:
             v_lo += list(opt.design_lower)
             v_hi += list(opt.design_upper)
             v_sc += [0.05, 0.02, 0.05, 0.05]
-        V_nom = 0.5 * (opt.V_min + opt.V_max)
         problem = OptimalControlProblem(
             dynamics=dynamics,
-            x_bounds=Bounds.of(x_lo, x_hi, 9, "x"),
-            u_bounds=Bounds.of(
-                [-lim.delta_e_rate_max_rad_s, -lim.throttle_rate_max_per_s],
-                [lim.delta_e_rate_max_rad_s, lim.throttle_rate_max_per_s],
-                2,
-                "rates",
-            ),
-            x_scale=np.array([V_nom * opt.duration, 300.0, V_nom, 5.0, 0.1, 0.05, 0.5, 0.1, 0.5]),
-            u_scale=np.array([lim.delta_e_rate_max_rad_s, lim.throttle_rate_max_per_s]),
+            x_bounds=Bounds.of(env.x_lower, env.x_upper, N_AUG, "x"),
+            u_bounds=Bounds.of(env.u_lower, env.u_upper, len(RATE_NAMES), "rates"),
+            x_scale=env.x_scale,
+            u_scale=env.u_scale,
             tf="tf" if opt.horizon == "distance" else opt.duration,
             v_bounds=Bounds.of(v_lo, v_hi, len(n_v_names), "v"),
             v_scale=np.array(v_sc),
@@ -409,7 +403,7 @@ class LandingOCP:
             control_names=RATE_NAMES,
             static_names=tuple(n_v_names),
             param_names=self.param_names,
-            path_names=("alpha", "airspeed", "mach", "acc <= a_max", "acc <= eps"),
+            path_names=(*PATH_NAMES, "acc <= a_max", "acc <= eps"),
             boundary_names=tuple(b_names),
             interior_names=("gate alpha", "gate theta", "gate delta_e"),
         )
