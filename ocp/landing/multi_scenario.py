@@ -59,6 +59,15 @@ from ocp.landing.problem import LandingOptions
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import OUTPUT_NAMES, STATE_NAMES, LongitudinalDynamics
 from ocp.model.integrator import rk4_function
+from ocp.model.landing_model import (
+    CONTROL_STATES,
+    N_FLIGHT,
+    PATH_NAMES,
+    RATE_NAMES,
+    copy_names,
+    landing_envelope,
+    path_values,
+)
 from ocp.model.objectives import ObjectiveSpec, running_cost, terminal_cost
 from ocp.model.simulate import ControlHistory
 from ocp.model.trajectory import Trajectory
@@ -80,7 +89,7 @@ __all__ = [
     "robust_plan",
 ]
 
-_NS = len(STATE_NAMES)  # 7 flight states per scenario
+_NS = N_FLIGHT  # 7 flight states per scenario
 _A_MAX_HI = 50.0  # m/s^2: upper bound of the epigraph variable (as the landing OCP)
 _LAG = 0.5
 
@@ -267,33 +276,33 @@ class RobustPlanOCP:
     # ------------------------------------------------------------------------------------
     def _problem(self) -> OptimalControlProblem:
         K, opt, spec = self.K, self.options, self.objective
-        lim = self.aircraft.limits
-        n = _NS * K + 2
-        xa, r = ca.SX.sym("xa", n), ca.SX.sym("rates", 2)
+        env = landing_envelope(self.aircraft.limits, opt)
+        n_u = len(RATE_NAMES)
+        n = _NS * K + len(CONTROL_STATES)
+        xa, r = ca.SX.sym("xa", n), ca.SX.sym("rates", n_u)
         p = ca.SX.sym("p", len(ROBUST_PARAM_NAMES))
         v = ca.SX.sym("v", 1)
         P = RobustParams.symbols(p)
         a_max, u = v[0], xa[_NS * K :]
-        idx = {name: i for i, name in enumerate(OUTPUT_NAMES)}
         xdots, path, Ls = [], [], []
         for k, dyn in enumerate(self.dyns):
             xk = xa[_NS * k : _NS * (k + 1)]
-            xdot, y = dyn.fy(xk, u, 1.0)
+            xdot, y_all = dyn.fy(xk, u, 1.0)
             xdots.append(xdot)
-            acc2 = y[idx["acc_x"]] ** 2 + y[idx["acc_z"]] ** 2
-            path += [y[idx["alpha"]], y[idx["V"]], y[idx["mach"]], acc2 - a_max**2]
+            y = path_values(y_all)
+            path += [*(y[name] for name in PATH_NAMES), y["acc2"] - a_max**2]
             Ls.append(
                 running_cost(xk[0], xk[1], u[0], P["x0"], P["h0"], P["a0"], P["delta_e0"], spec)
             )
         dynamics = ca.Function("f_robust", [xa, r, p], [ca.vertcat(*xdots, r)])
-        self._airspeeds = ca.Function("V", [xa], [ca.vertcat(*path[1::4])])
-        alpha_lo = max(lim.alpha_min_rad, opt.alpha_box[0])
-        alpha_hi = min(lim.alpha_max_rad, opt.alpha_box[1])
-        p_lo = [alpha_lo, opt.V_min, opt.mach_box[0], -np.inf] * K
-        p_hi = [alpha_hi, opt.V_max, opt.mach_box[1], 0.0] * K
-        reg = opt.rate_regularization * (
-            (r[0] / lim.delta_e_rate_max_rad_s) ** 2 + (r[1] / lim.throttle_rate_max_per_s) ** 2
-        )
+        n_path = len(PATH_NAMES) + 1
+        i_V = PATH_NAMES.index("airspeed")
+        self._airspeeds = ca.Function("V", [xa], [ca.vertcat(*path[i_V::n_path])])
+        lo1, hi1 = env.path_bounds(PATH_NAMES)
+        p_lo = [*lo1, -np.inf] * K
+        p_hi = [*hi1, 0.0] * K
+        rate = env.rate_limits
+        reg = opt.rate_regularization * ((r[0] / rate[0]) ** 2 + (r[1] / rate[1]) ** 2)
         w = P["w"]
         L_mean = sum(Ls) / K
         lagrange = ca.Function("L", [xa, r, v, p], [w * L_mean / P["J_ref"] + reg])
@@ -309,39 +318,32 @@ class RobustPlanOCP:
         # The common start: every copy's 7 states, the shared elevator and throttle.
         start = [x0s[_NS * k + i] - P[f"{s}0"] for k in range(K) for i, s in enumerate(STATE_NAMES)]
         start += [x0s[_NS * K] - P["delta_e0"], x0s[_NS * K + 1] - P["throttle0"]]
-        u0s, ufs = ca.SX.sym("u0", 2), ca.SX.sym("uf", 2)
+        u0s, ufs = ca.SX.sym("u0", n_u), ca.SX.sym("uf", n_u)
         boundary = ca.Function("b", [x0s, xfs, u0s, ufs, v, p], [ca.vertcat(*start)])
-        de_lo = max(lim.delta_e_min_rad, opt.delta_e_box[0])
-        de_hi = min(lim.delta_e_max_rad, opt.delta_e_box[1])
-        inf = np.inf
-        x_lo = [-inf, opt.h_floor, -inf, -inf, -0.6, -1.0, 0.0] * K + [de_lo, lim.throttle_min]
-        x_hi = [inf, inf, inf, inf, 0.6, 1.0, 1.0] * K + [de_hi, lim.throttle_max]
-        V_nom = 0.5 * (opt.V_min + opt.V_max)
-        x_sc = [V_nom * opt.duration, 300.0, V_nom, 5.0, 0.1, 0.05, 0.5] * K + [0.1, 0.5]
-        rate = np.array([lim.delta_e_rate_max_rad_s, lim.throttle_rate_max_per_s])
-        names = tuple(f"{s}_{k}" for k in range(K) for s in STATE_NAMES)
-        out_names = ("alpha", "airspeed", "mach", "acc <= a_max")
+        x_lo, x_hi, x_sc = env.copies(K)
+        names = copy_names(K)
+        out_names = (*PATH_NAMES, "acc <= a_max")
         return OptimalControlProblem(
             dynamics=dynamics,
             x_bounds=Bounds.of(x_lo, x_hi, n, "x"),
-            u_bounds=Bounds.of(-rate, rate, 2, "rates"),
-            x_scale=np.array(x_sc),
-            u_scale=rate,
+            u_bounds=Bounds.of(env.u_lower, env.u_upper, n_u, "rates"),
+            x_scale=x_sc,
+            u_scale=env.u_scale,
             tf=float(opt.duration),
             v_bounds=Bounds.of([0.0], [_A_MAX_HI], 1, "v"),
             v_scale=np.array([1.0]),
             path=ca.Function("path", [xa, r, v, p], [ca.vertcat(*path)]),
-            path_bounds=Bounds.of(p_lo, p_hi, 4 * K, "path"),
+            path_bounds=Bounds.of(p_lo, p_hi, n_path * K, "path"),
             lagrange=lagrange,
             mayer=mayer,
             boundary=boundary,
             boundary_bounds=Bounds.of(0.0, 0.0, len(start), "start"),
-            state_names=(*names, "delta_e", "throttle"),
-            control_names=("delta_e_rate", "throttle_rate"),
+            state_names=names,
+            control_names=RATE_NAMES,
             static_names=("a_max",),
             param_names=ROBUST_PARAM_NAMES,
             path_names=tuple(f"{c} {k}" for k in range(K) for c in out_names),
-            boundary_names=tuple(f"start {s}" for s in (*names, "delta_e", "throttle")),
+            boundary_names=tuple(f"start {s}" for s in names),
         )
 
     # ------------------------------------------------------------------------------------
@@ -397,12 +399,10 @@ class RobustPlanOCP:
         """
         p = RobustParams.unpack(params)
         K, opt = self.K, self.options
-        lim = self.aircraft.limits
         x0, u0, a0 = p.start[:_NS], p.start[_NS:], p.a0
         step, V_of = rk4_function(self.problem.dynamics), self._airspeeds
-        rate = np.array([lim.delta_e_rate_max_rad_s, lim.throttle_rate_max_per_s])
-        lo = np.array([self.problem.x_bounds.lower[-2], lim.throttle_min])
-        hi = np.array([self.problem.x_bounds.upper[-2], lim.throttle_max])
+        rate = self.problem.u_bounds.upper  # the rate limits
+        lo, hi = self.problem.x_bounds.lower[-2:], self.problem.x_bounds.upper[-2:]
         n = int(round(float(opt.duration) / dt))
         X = np.concatenate([np.tile(x0, K), u0])
         V0 = float(np.mean(np.asarray(V_of(X)).ravel()))
