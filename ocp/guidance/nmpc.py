@@ -58,7 +58,16 @@ from ocp.guidance.laws import ApproachReference
 from ocp.guidance.sensing import SensorDraw
 from ocp.model import symbolic as sym
 from ocp.model.aircraft import Aircraft
-from ocp.model.dynamics import OUTPUT_NAMES, STATE_NAMES, LongitudinalDynamics
+from ocp.model.dynamics import STATE_NAMES, LongitudinalDynamics
+from ocp.model.landing_model import (
+    MEASURED_START,
+    N_AUG,
+    N_FLIGHT,
+    RATE_NAMES,
+    augmented_rhs,
+    landing_envelope,
+    path_values,
+)
 from ocp.model.wind_field import WindField
 from ocp.solver.collocation import HermiteSimpson, Trapezoidal
 from ocp.solver.nlp import CollocationNLP, Guess, NLPResult
@@ -282,15 +291,17 @@ class NMPC:
         dyn: LongitudinalDynamics, ac: Aircraft, ref: ApproachReference, s: NMPCSettings
     ) -> OptimalControlProblem:
         lim = ac.limits
-        xa, r = ca.SX.sym("xa", 9), ca.SX.sym("rates", 2)
+        # the measured start may lie beyond the plans' envelope: its named, wider variant
+        env = landing_envelope(lim, None, MEASURED_START)
+        xa, r = ca.SX.sym("xa", N_AUG), ca.SX.sym("rates", len(RATE_NAMES))
         p = ca.SX.sym("p", len(NMPC_PARAM_NAMES))
         P = NMPCParams.symbols(p)
         v = ca.SX.sym("v", 0)
-        x, u = xa[:7], xa[7:9]
+        x, u = xa[:N_FLIGHT], xa[N_FLIGHT:N_AUG]
         pd = ca.vertcat(1.0, *(P[n] for n in WIND_PARAMS))
-        f = ca.Function("f", [xa, r, p], [ca.vertcat(dyn.f(x, u, pd), r)])
-        y = dyn.outputs(x, u, pd)
-        alpha, V = y[OUTPUT_NAMES.index("alpha")], y[OUTPUT_NAMES.index("V")]
+        f = ca.Function("f", [xa, r, p], [augmented_rhs(dyn, xa, r, pd)])
+        y = path_values(dyn.outputs(x, u, pd))
+        alpha, V = y["alpha"], y["airspeed"]
         tg = math.tan(ref.glide_slope_rad)
         h_gp = ref.h0 - (x[0] - ref.x0) * tg
         # airspeed reference: with ``ground_speed_reference`` the approach speed plus the
@@ -316,27 +327,27 @@ class NMPC:
             + 0.1 * (r[1] / 0.5) ** 2
             + 1e3 * (excess / 0.01) ** 2
         )
-        x0, xf, u0, uf = (ca.SX.sym(n, k) for n, k in (("x0", 9), ("xf", 9), ("u0", 2), ("uf", 2)))
+        n_u = len(RATE_NAMES)
+        x0, xf = ca.SX.sym("x0", N_AUG), ca.SX.sym("xf", N_AUG)
+        u0, uf = ca.SX.sym("u0", n_u), ca.SX.sym("uf", n_u)
         start = [P[f"{n}0"] for n in STATE_NAMES] + [P["delta_e0"], P["throttle0"]]
-        inf = np.inf
-        rate = np.array([lim.delta_e_rate_max_rad_s, lim.throttle_rate_max_per_s])
-        x_lo = [-inf, -50.0, 20.0, -60.0, -0.6, -1.0, 0.0, lim.delta_e_min_rad, lim.throttle_min]
-        x_hi = [inf, 3000.0, 200.0, 60.0, 0.7, 1.0, 1.0, lim.delta_e_max_rad, lim.throttle_max]
+        path_names = tuple(env.path)  # the airspeed
+        p_lo, p_hi = env.path_bounds(path_names)
         return OptimalControlProblem(
             dynamics=f,
-            x_bounds=Bounds.of(x_lo, x_hi, 9, "x"),
-            u_bounds=Bounds.of(-rate, rate, 2, "rates"),
-            x_scale=np.array([1500.0, 100.0, 70.0, 5.0, 0.1, 0.05, 0.5, 0.1, 0.5]),
-            u_scale=rate,
+            x_bounds=Bounds.of(env.x_lower, env.x_upper, N_AUG, "x"),
+            u_bounds=Bounds.of(env.u_lower, env.u_upper, n_u, "rates"),
+            x_scale=env.x_scale,
+            u_scale=env.u_scale,
             tf=s.horizon_s,
-            path=ca.Function("path", [xa, r, v, p], [ca.vertcat(V)]),
-            path_bounds=Bounds.of([30.0], [150.0], 1, "p"),
+            path=ca.Function("path", [xa, r, v, p], [ca.vertcat(*(y[n] for n in path_names))]),
+            path_bounds=Bounds.of(p_lo, p_hi, len(path_names), "p"),
             lagrange=ca.Function("L", [xa, r, v, p], [cost]),
             boundary=ca.Function("b", [x0, xf, u0, uf, v, p], [x0 - ca.vertcat(*start)]),
-            boundary_bounds=Bounds.of(0.0, 0.0, 9, "start"),
+            boundary_bounds=Bounds.of(0.0, 0.0, N_AUG, "start"),
             objective_scale=100.0,
             param_names=NMPC_PARAM_NAMES,
-            path_names=("airspeed",),
+            path_names=path_names,
         )
 
     def solve(self, params: np.ndarray, guess: NLPResult | None) -> NLPResult:
