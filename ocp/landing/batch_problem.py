@@ -9,14 +9,16 @@ constraint group, each the largest excess along the flight divided by a scale::
     alpha         alpha in the aircraft's and database's  0.01 rad
     airspeed      V in [V_min, V_max]                     1 m/s
     mach          Mach in the database's box              0.01
-    attitude      |theta| <= 0.6 rad, |q| <= 1 rad/s      0.01 rad (rad/s)
-    power         power in [0, 1]                         0.01
+    attitude      theta, q within their bounds            0.01 rad (rad/s)
+    power         power within its bounds                 0.01
     gate          (trimmed entry) alpha, theta, delta_e at entry_s inside the design box
     ground        contact before the end of the horizon: the fraction not flown
 
-The elevator and throttle ranges and rate limits hold by construction of the control
-histories (:mod:`ocp.landing.knots`); a trimmed entry that has no steady solution (no
-converged trim, throttle outside [0, 1]) is infeasible with violation 10.
+The bounds are those of the landing model's declaration
+(:func:`ocp.model.landing_model.landing_envelope`: theta within 0.6 rad, q within 1 rad/s,
+power in [0, 1]).  The elevator and throttle ranges and rate limits hold by construction
+of the control histories (:mod:`ocp.landing.knots`); a trimmed entry that has no steady
+solution (no converged trim, throttle outside [0, 1]) is infeasible with violation 10.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ from ocp.landing.design import DesignBox
 from ocp.landing.problem import LandingOptions
 from ocp.landing.recipe import FlightSetup
 from ocp.model.dynamics import state_from_paper_variables
+from ocp.model.landing_model import LandingEnvelope, landing_envelope
 from ocp.model.objectives import running_cost, terminal_cost
 
 __all__ = ["BatchLanding", "FlightScores", "VIOLATION_TERMS", "NO_TRIM_VIOLATION"]
@@ -100,19 +103,15 @@ class BatchLanding:
         self.approach = sc.approach
         self.spec = sc.objective
         self.sim = BatchSimulator(flight.dyn, self.approach.duration, dt)
-        lim = flight.aircraft.limits
         opt = self.options
-        self.alpha_range = (
-            max(lim.alpha_min_rad, opt.alpha_box[0]),
-            min(lim.alpha_max_rad, opt.alpha_box[1]),
-        )
-        self.delta_e_range = (
-            max(lim.delta_e_min_rad, opt.delta_e_box[0]),
-            min(lim.delta_e_max_rad, opt.delta_e_box[1]),
-        )
-        self.throttle_range = (lim.throttle_min, lim.throttle_max)
-        self.delta_e_rate_max = lim.delta_e_rate_max_rad_s
-        self.throttle_rate_max = lim.throttle_rate_max_per_s
+        #: The OCP's bounds (the landing model's plan envelope).
+        self.envelope: LandingEnvelope = landing_envelope(flight.aircraft.limits, opt)
+        env = self.envelope
+        self.alpha_range = env.path["alpha"]
+        self.delta_e_range = env.bounds("delta_e")
+        self.throttle_range = env.bounds("throttle")
+        self.delta_e_rate_max = env.bounds("delta_e_rate")[1]
+        self.throttle_rate_max = env.bounds("throttle_rate")[1]
         ap, tr = self.approach, flight.trim
         self.entry_trim = EntryTrim(
             flight.dyn, ap.x0, ap.h0, -ap.glide_slope, (tr.theta, tr.delta_e, tr.throttle)
@@ -178,7 +177,7 @@ class BatchLanding:
         ``de_ref`` (N,), rad; ``alpha0`` (N,) for a reference angle ``alpha0``)."""
         t = fl.t
         N = len(fl)
-        ap, spec, opt = self.approach, self.spec, self.options
+        ap, spec = self.approach, self.spec
         h = fl.state("h")
         below = ~(h > 0.0)  # NaN counts as below
         below[:, 0] = False
@@ -216,17 +215,23 @@ class BatchLanding:
             return np.maximum(np.nan_to_num(v.max(axis=1), nan=1e3, neginf=0.0), 0.0)
 
         al, V, ma = fl.outputs["alpha"], fl.outputs["V"], fl.outputs["mach"]
-        a_lo, a_hi = self.alpha_range
+        env = self.envelope
+
+        def outside(v: np.ndarray, bounds: tuple[float, float]) -> np.ndarray:
+            """How far ``v`` lies outside ``(lower, upper)`` (negative inside)."""
+            return np.maximum(v - bounds[1], bounds[0] - v)
+
         terms = {
-            "altitude": excess(opt.h_floor - h) / 10.0,
-            "alpha": excess(np.maximum(al - a_hi, a_lo - al)) / 0.01,
-            "airspeed": excess(np.maximum(V - opt.V_max, opt.V_min - V)) / 1.0,
-            "mach": excess(np.maximum(ma - opt.mach_box[1], opt.mach_box[0] - ma)) / 0.01,
+            "altitude": excess(env.bounds("h")[0] - h) / 10.0,
+            "alpha": excess(outside(al, env.path["alpha"])) / 0.01,
+            "airspeed": excess(outside(V, env.path["airspeed"])) / 1.0,
+            "mach": excess(outside(ma, env.path["mach"])) / 0.01,
             "attitude": np.maximum(
-                excess(np.abs(fl.state("theta")) - 0.6), excess(np.abs(fl.state("q")) - 1.0)
+                excess(outside(fl.state("theta"), env.bounds("theta"))),
+                excess(outside(fl.state("q"), env.bounds("q"))),
             )
             / 0.01,
-            "power": excess(np.maximum(fl.state("power") - 1.0, -fl.state("power"))) / 0.01,
+            "power": excess(outside(fl.state("power"), env.bounds("power"))) / 0.01,
             "gate": np.zeros(N),
             "ground": np.where(crashed, 1.0 - (contact_t - t[0]) / (t[-1] - t[0]), 0.0),
         }
