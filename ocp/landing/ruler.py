@@ -34,6 +34,7 @@ from ocp.landing.problem import WARM_MAX_ITER, LandingOCP
 from ocp.landing.solution import LandingSolution, make_solution
 from ocp.model.dynamics import OUTPUT_NAMES
 from ocp.model.integrator import LandingRK4
+from ocp.model.landing_model import declared_bounds, landing_envelope
 from ocp.model.objectives import running_cost, terminal_cost
 from ocp.model.trajectory import Trajectory
 from ocp.solver.nlp import NLPResult
@@ -63,9 +64,11 @@ PATH_TERMS = {
     "alpha": "alpha in the aircraft's and database's range, 0.01 rad",
     "airspeed": "V in [V_min, V_max], 1 m/s",
     "mach": "Mach in the database's box, 0.01",
-    "attitude": "|theta| <= 0.6 rad and |q| <= 1 rad/s, 0.01 rad (rad/s)",
-    "power": "power in [0, 1], 0.01",
+    "attitude": "theta and q within the landing model's bounds, 0.01 rad (rad/s)",
+    "power": "power within the landing model's bounds, 0.01",
 }
+#: The landing model's bounds of the attitude and power (the same for every aircraft).
+_THETA, _Q, _POWER = (declared_bounds(n) for n in ("theta", "q", "power"))
 
 
 def path_violations(
@@ -85,7 +88,7 @@ def path_violations(
 
     ``h`` m, ``alpha`` rad, ``V`` m/s, ``mach`` -, ``theta`` rad, ``q`` rad/s, ``power`` -,
     each shape (n,) on the flight's grid; the bounds are the landing OCP's (the state
-    bounds and the path constraints of :mod:`ocp.landing.problem`).  A non-finite sample
+    bounds and the path constraints of :mod:`ocp.model.landing_model`).  A non-finite sample
     counts as a violation of 1000 scales."""
 
     def excess(v: np.ndarray, scale: float) -> float:
@@ -96,13 +99,17 @@ def path_violations(
         return max(float(worst), 0.0) / scale
 
     a_lo, a_hi = alpha_range
+    theta, q, power = (np.asarray(v, float) for v in (theta, q, power))
     return {
         "altitude": excess(h_floor - np.asarray(h), 10.0),
         "alpha": excess(np.maximum(alpha - a_hi, a_lo - alpha), 0.01),
         "airspeed": excess(np.maximum(V - V_range[1], V_range[0] - V), 1.0),
         "mach": excess(np.maximum(mach - mach_range[1], mach_range[0] - mach), 0.01),
-        "attitude": max(excess(np.abs(theta) - 0.6, 0.01), excess(np.abs(q) - 1.0, 0.01)),
-        "power": excess(np.maximum(power - 1.0, -np.asarray(power)), 0.01),
+        "attitude": max(
+            excess(np.maximum(theta - _THETA[1], _THETA[0] - theta), 0.01),
+            excess(np.maximum(q - _Q[1], _Q[0] - q), 0.01),
+        ),
+        "power": excess(np.maximum(power - _POWER[1], _POWER[0] - power), 0.01),
     }
 
 
@@ -234,7 +241,7 @@ class FineGrid:
 
     def violations(self, traj: Trajectory) -> dict[str, float]:
         """The normalized path violations of ``traj`` against the OCP's bounds."""
-        opt, lim = self.ocp.options, self.ocp.dyn.aircraft.limits
+        env = landing_envelope(self.ocp.dyn.aircraft.limits, self.ocp.options)
         return path_violations(
             traj["h"],
             traj["alpha"],
@@ -243,10 +250,10 @@ class FineGrid:
             traj["theta"],
             traj["q"],
             traj["power"],
-            opt.h_floor,
-            (max(lim.alpha_min_rad, opt.alpha_box[0]), min(lim.alpha_max_rad, opt.alpha_box[1])),
-            (opt.V_min, opt.V_max),
-            (opt.mach_box[0], opt.mach_box[1]),
+            env.bounds("h")[0],
+            env.path["alpha"],
+            env.path["airspeed"],
+            env.path["mach"],
         )
 
 

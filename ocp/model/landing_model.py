@@ -81,6 +81,7 @@ __all__ = [
     "augmented_dynamics",
     "augmented_rhs",
     "copy_names",
+    "declared_bounds",
     "landing_envelope",
     "path_values",
 ]
@@ -391,6 +392,15 @@ def landing_envelope(
         path=path,  # type: ignore[arg-type]
         variant=variant.name,
     )
+
+
+def declared_bounds(name: str) -> tuple[float, float]:
+    """The declared ``(lower, upper)`` of the augmented state ``name`` where both are
+    numbers, the same for every aircraft and options (theta, q, power)."""
+    v = AUGMENTED_STATES[AUG_STATE_NAMES.index(name)]
+    if callable(v.lower) or callable(v.upper):
+        raise ValueError(f"the bounds of {name!r} derive from the limits or options")
+    return float(v.lower), float(v.upper)
 
 
 def copy_names(K: int) -> tuple[str, ...]:
