@@ -60,6 +60,7 @@ from ocp.model import symbolic as sym
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import STATE_NAMES, LongitudinalDynamics
 from ocp.model.landing_model import (
+    AUG_STATE_NAMES,
     MEASURED_START,
     N_AUG,
     N_FLIGHT,
@@ -346,6 +347,8 @@ class NMPC:
             boundary=ca.Function("b", [x0, xf, u0, uf, v, p], [x0 - ca.vertcat(*start)]),
             boundary_bounds=Bounds.of(0.0, 0.0, N_AUG, "start"),
             objective_scale=100.0,
+            state_names=AUG_STATE_NAMES,
+            control_names=RATE_NAMES,
             param_names=NMPC_PARAM_NAMES,
             path_names=path_names,
         )
