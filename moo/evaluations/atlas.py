@@ -36,6 +36,7 @@ from ocp.landing.objective import Objective
 from ocp.landing.recipe import LandingSetup, build_landing_ocp
 from ocp.landing.solution import make_solution
 from ocp.landing.warm_start import WARM_MAX_ITER, solve_warm_or_cold
+from ocp.model.landing_model import landing_envelope
 from ocp.scenario import Scenario, scenario_from_dict
 
 __all__ = [
@@ -267,8 +268,7 @@ def _point(setup: LandingSetup, index, values, res, warm: bool) -> AtlasPoint:  
         return AtlasPoint(index, values, False, res.status, res.iterations, res.solve_s, warm)
     sol = make_solution(setup.ocp, res)
     tr, opt = sol.trajectory, setup.ocp.options
-    lim = setup.ocp.dyn.aircraft.limits
-    alpha_hi = min(lim.alpha_max_rad, opt.alpha_box[1])
+    alpha_hi = landing_envelope(setup.ocp.dyn.aircraft.limits, opt).path["alpha"][1]
     return AtlasPoint(
         index,
         values,

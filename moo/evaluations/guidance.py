@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
 from typing import Any
 
@@ -32,17 +32,23 @@ from ocp.guidance.flight import (
     fly_law,
     fly_plan,
 )
-from ocp.guidance.laws import CLASSIC_LAWS
 from ocp.guidance.nmpc import NMPC, NMPCSettings, fly_nmpc
+from ocp.guidance.robust import robust_plan_for_draws
 from ocp.guidance.sensing import SensingModel, SensorDraw
 from ocp.guidance.statistics import paired_comparison, summarize
+from ocp.landing.recipe import build_landing_ocp
 from ocp.model.dynamics import LongitudinalDynamics
 from ocp.model.trajectory import Trajectory
 from ocp.scenario import Scenario, scenario_from_dict
 
 __all__ = [
+    "GUIDANCE_METHODS",
+    "GuidanceMethod",
     "METHODS",
     "PLAN_METHODS",
+    "REFERENCE_METHOD",
+    "guidance_method",
+    "make_plans",
     "FLIGHTS_FILE",
     "FlightRecord",
     "FlightTask",
@@ -54,19 +60,119 @@ __all__ = [
     "summarize_records",
 ]
 
-#: The methods of the comparison, in the order of the reports.
-METHODS = (
-    "nmpc",
-    "open-loop-optimal",
-    "robust-plan",
-    "constant-pitch",
-    "max-alpha",
-    "altitude-guidance",
-    "ground-speed",
-    "no-reaction",
+
+@dataclass(frozen=True)
+class GuidanceMethod:
+    """One method of the comparison: its name, how one flight is flown
+    (``fly(context, wind, sensors)``) and, for a method that flies a plan made before the
+    flights, how that plan is made (``plan(scenario)``: solved once per run, in the study's
+    process, and stored in ``plans.npz``)."""
+
+    name: str
+    fly: Callable[[FlightContext, Any, SensorDraw | None], Flight]
+    description: str
+    plan: Callable[[Scenario], PlanArrays] | None = None
+
+    @property
+    def needs_plan(self) -> bool:
+        return self.plan is not None
+
+
+def _nominal_optimum(scenario: Scenario) -> PlanArrays:
+    sol = build_landing_ocp(scenario).solve()
+    if not sol.success:
+        raise ValueError(f"open-loop-optimal: the nominal optimum failed ({sol.status})")
+    return PlanArrays.of(sol.trajectory)
+
+
+def _robust_plan(scenario: Scenario) -> PlanArrays:
+    rp = robust_plan_for_draws(scenario)
+    if not rp.success:
+        raise ValueError(f"robust-plan: the multi-scenario OCP failed ({rp.status})")
+    return PlanArrays.of(rp.trajectory)
+
+
+def _classic(name: str) -> Callable[[FlightContext, Any, SensorDraw | None], Flight]:
+    def fly(ctx: FlightContext, wind: Any, sensors: SensorDraw | None) -> Flight:
+        return fly_law(name, ctx.start, wind, margin_s=ctx.spec.margin_s, sensors=sensors)
+
+    return fly
+
+
+def _planned(name: str) -> Callable[[FlightContext, Any, SensorDraw | None], Flight]:
+    def fly(ctx: FlightContext, wind: Any, sensors: SensorDraw | None) -> Flight:
+        if name not in ctx.plans:
+            raise ValueError(f"no plan for {name!r} in this run")
+        return fly_plan(
+            ctx.plans[name], ctx.start, wind, margin_s=ctx.spec.margin_s, sensors=sensors
+        )
+
+    return fly
+
+
+def _fly_nmpc(ctx: FlightContext, wind: Any, sensors: SensorDraw | None) -> Flight:
+    return fly_nmpc(
+        ctx.nmpc(),
+        ctx.start,
+        wind,
+        margin_s=ctx.spec.margin_s,
+        sensors=sensors,
+        latency=ctx.spec.nmpc_latency,
+    )
+
+
+#: The classic laws (:data:`ocp.guidance.laws.CLASSIC_LAWS`) in the order of the reports.
+_CLASSIC_DESCRIPTIONS = {
+    "constant-pitch": "escape at a constant pitch attitude once the windshear is detected",
+    "max-alpha": "escape at the stick-shaker angle of attack once detected",
+    "altitude-guidance": "glide-path tracking on pitch, airspeed on throttle",
+    "ground-speed": "glide-path tracking, throttle on ground speed (energy reserve)",
+    "no-reaction": "trimmed controls held",
+}
+#: The methods of the comparison, in the order of the reports; the first is the one the
+#: others are paired against.
+GUIDANCE_METHODS: tuple[GuidanceMethod, ...] = (
+    GuidanceMethod("nmpc", _fly_nmpc, "receding-horizon NLP on the estimated wind"),
+    GuidanceMethod(
+        "open-loop-optimal",
+        _planned("open-loop-optimal"),
+        "the landing optimum of the scenario's nominal wind, tracked with alpha protection",
+        plan=_nominal_optimum,
+    ),
+    GuidanceMethod(
+        "robust-plan",
+        _planned("robust-plan"),
+        "one plan optimized over several microbursts, tracked with alpha protection",
+        plan=_robust_plan,
+    ),
+    *(GuidanceMethod(n, _classic(n), d) for n, d in _CLASSIC_DESCRIPTIONS.items()),
 )
+METHODS = tuple(m.name for m in GUIDANCE_METHODS)
+#: The method every other one is compared with on the same draws.
+REFERENCE_METHOD = GUIDANCE_METHODS[0].name
 #: The methods that fly a plan made before the flights.
-PLAN_METHODS = ("open-loop-optimal", "robust-plan")
+PLAN_METHODS = tuple(m.name for m in GUIDANCE_METHODS if m.needs_plan)
+_BY_NAME = {m.name: m for m in GUIDANCE_METHODS}
+
+
+def guidance_method(name: str) -> GuidanceMethod:
+    """The method called ``name``; an unknown name is a ``ValueError`` naming the allowed."""
+    if name not in _BY_NAME:
+        raise ValueError(f"unknown method {name!r}; allowed {', '.join(METHODS)}")
+    return _BY_NAME[name]
+
+
+def make_plans(scenario: Scenario, methods: Sequence[str]) -> dict[str, PlanArrays]:
+    """The plans of the plan methods among ``methods`` (made in this process, once per
+    run)."""
+    plans: dict[str, PlanArrays] = {}
+    for name in methods:
+        plan = guidance_method(name).plan
+        if plan is not None:
+            plans[name] = plan(scenario)
+    return plans
+
+
 #: The flight records of a run folder, one JSON line each.
 FLIGHTS_FILE = "flights.jsonl"
 
@@ -247,23 +353,8 @@ class FlightContext:
         return self.spec.sensing.draw(self.spec.seed, index)
 
     def fly(self, method: str, wind: Any, sensors: SensorDraw | None = None) -> Flight:
-        st, margin = self.start, self.spec.margin_s
-        if method in CLASSIC_LAWS:
-            return fly_law(method, st, wind, margin_s=margin, sensors=sensors)
-        if method in PLAN_METHODS:
-            if method not in self.plans:
-                raise ValueError(f"no plan for {method!r} in this run")
-            return fly_plan(self.plans[method], st, wind, margin_s=margin, sensors=sensors)
-        if method == "nmpc":
-            return fly_nmpc(
-                self.nmpc(),
-                st,
-                wind,
-                margin_s=margin,
-                sensors=sensors,
-                latency=self.spec.nmpc_latency,
-            )
-        raise ValueError(f"unknown method {method!r}; allowed {', '.join(METHODS)}")
+        """Fly the method named ``method`` (:data:`GUIDANCE_METHODS`) through ``wind``."""
+        return guidance_method(method).fly(self, wind, sensors)
 
 
 def flight_context(spec: GuidanceSpec) -> FlightContext:
@@ -347,9 +438,9 @@ def summarize_records(
         s["flights"] = s.pop("draws")
         s["failed"] = failed[m]
         out[m] = s
-    ref = {r.draw: r for r in by_method.get("nmpc", [])}
+    ref = {r.draw: r for r in by_method.get(REFERENCE_METHOD, [])}
     for m in methods:
-        if m == "nmpc" or not ref or not by_method[m]:
+        if m == REFERENCE_METHOD or not ref or not by_method[m]:
             continue
         pairs = [(ref[r.draw], r) for r in by_method[m] if r.draw in ref]
         if pairs:

@@ -44,6 +44,7 @@ from moo.evaluations.guidance import (
     PlanArrays,
     flight_key,
     fly_task,
+    make_plans,
     parse_methods,
     summarize_records,
 )
@@ -55,9 +56,7 @@ from ocp.config import ConfigError
 from ocp.guidance.draws import MicroburstPrior, microburst_draw
 from ocp.guidance.nmpc import NMPCSettings
 from ocp.guidance.outcome import threshold_x_m
-from ocp.guidance.robust import robust_plan_for_draws
 from ocp.guidance.sensing import SensingModel
-from ocp.landing.recipe import build_landing_ocp
 from ocp.scenario import Scenario, scenario_from_dict
 
 __all__ = ["MonteCarloResult", "read_flights", "run_montecarlo", "METHODS"]
@@ -108,22 +107,6 @@ def read_flights(path: Path) -> dict[str, FlightRecord]:
 
 def _log(path: Path, read_only: bool = False) -> RecordLog[FlightRecord]:
     return RecordLog(path, FlightRecord.from_json, "a flight record", read_only)
-
-
-def make_plans(scenario: Scenario, methods: Sequence[str]) -> dict[str, PlanArrays]:
-    """The plans of the plan methods asked for (made in this process, once per run)."""
-    plans: dict[str, PlanArrays] = {}
-    if "open-loop-optimal" in methods:
-        sol = build_landing_ocp(scenario).solve()
-        if not sol.success:
-            raise ValueError(f"open-loop-optimal: the nominal optimum failed ({sol.status})")
-        plans["open-loop-optimal"] = PlanArrays.of(sol.trajectory)
-    if "robust-plan" in methods:
-        rp = robust_plan_for_draws(scenario)
-        if not rp.success:
-            raise ValueError(f"robust-plan: the multi-scenario OCP failed ({rp.status})")
-        plans["robust-plan"] = PlanArrays.of(rp.trajectory)
-    return plans
 
 
 def _save_plans(path: Path, plans: Mapping[str, PlanArrays]) -> None:

@@ -21,11 +21,11 @@ from moo.evaluations.guidance import (
     FlightTask,
     GuidanceSpec,
     flight_context,
+    make_plans,
     parse_methods,
     record_of,
 )
 from moo.figures.guidance import plot_guided_flights
-from moo.studies.guidance import make_plans
 from ocp.config import ConfigError
 from ocp.guidance.draws import microburst_draw
 from ocp.guidance.outcome import threshold_x_m
