@@ -43,9 +43,10 @@ reproducible; solves over ``budget_ms`` of wall time are counted (``late``), and
 
 from __future__ import annotations
 
+import functools
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar, Self
 
 import casadi as ca
@@ -55,6 +56,7 @@ from ocp.config import tunable
 from ocp.guidance.estimator import ESTIMATOR_MODES, WindEstimator
 from ocp.guidance.flight import ApproachStart, Flight, sensed_replay
 from ocp.guidance.laws import ApproachReference
+from ocp.guidance.outcome import stall_alpha_rad
 from ocp.guidance.sensing import SensorDraw
 from ocp.model import symbolic as sym
 from ocp.model.aircraft import Aircraft
@@ -73,7 +75,10 @@ __all__ = [
     "NMPCParams",
     "NMPCSettings",
     "NMPC_SOLVERS",
+    "controller_aircraft",
     "fly_nmpc",
+    "plant_stall_alpha_rad",
+    "stall_penalty",
 ]
 
 #: A capped (not converged) solve counts as a plan below this constraint violation.
@@ -93,6 +98,51 @@ def _softplus(z: Any) -> Any:
     form gives an infinite value and a NaN derivative for z above 709, which a full SQP
     step can reach)."""
     return ca.fmax(z, 0.0) + ca.log1p(ca.exp(-ca.fabs(z)))
+
+
+def stall_penalty(alpha: Any, limit_rad: float, width_rad: float, weight: float) -> Any:
+    """The NMPC's cost per second of angle of attack ``alpha`` (rad, symbolic or float)
+    near the plant's stall: ``weight (softplus_w(alpha - limit) / w)^2`` with ``w =
+    width_rad``, a smooth one-sided quadratic that is about ``weight`` at ``limit_rad +
+    w`` and negligible ``3 w`` below the limit (``weight * 2e-3``).  A penalty, not a
+    bound: a measured state already beyond the limit (a gust, a vane bias) must not make
+    the NLP infeasible; its weight makes the optimizer give up height before it gives up
+    the margin to stall (1 s above stall is a crash)."""
+    excess = width_rad * _softplus((alpha - limit_rad) / width_rad)
+    return weight * (excess / width_rad) ** 2
+
+
+@functools.cache
+def plant_stall_alpha_rad(jsbsim_aircraft: str = "737") -> float:
+    """Angle of attack of maximum lift (rad) of the flown JSBSim aircraft in its own
+    aerodynamic tables (:func:`~ocp.guidance.outcome.stall_alpha_rad` on
+    :func:`~ocp.jsbsim.b737.load_jsbsim_737`'s aerodynamics): the law's estimate of the
+    plant's stall, as a stick shaker is set from the type's data, not from the
+    controller's fitted model (whose maximum of lift may sit elsewhere)."""
+    from ocp.jsbsim.b737 import load_jsbsim_737  # lazy: a live JSBSim executive
+
+    return stall_alpha_rad(load_jsbsim_737(aircraft=jsbsim_aircraft).aero)
+
+
+def controller_aircraft(aircraft: Aircraft, spool_width: float | None) -> Aircraft:
+    """``aircraft`` as the NMPC's model flies it: its engine's spool switch widened to
+    ``spool_width`` (-, of ``throttle - power``; ``None``, or an engine model without a
+    rate-limited spool: unchanged).
+
+    JSBSim's turbine spools at a rate limit; the model smooths the sign switch with
+    ``tanh((throttle - power) / spool_width)``, so near its target the spool is a lag of
+    ``spool_width / rate``: with the plant's 0.02 about 0.1 s up and 0.03 s down at
+    approach power.  The NMPC's collocation intervals are 1 s long: a trapezoidal defect
+    cannot follow a lag 10-30 times shorter than its interval (the discrete lag rings,
+    factor ``(1 - h / 2 tau) / (1 + h / 2 tau)`` about -0.9, and the tanh's saturation
+    gives the defect several roots), and every throttle movement the turbulence calls for
+    left IPOPT at its iteration cap with the power defects violated.  A wider switch
+    keeps the plant's rate limit for large throttle steps and slows only the last few
+    percent of a spool, which the 1 s mesh does not resolve anyway."""
+    thrust = aircraft.thrust
+    if spool_width is None or not hasattr(thrust, "spool_width"):
+        return aircraft
+    return replace(aircraft, thrust=replace(thrust, spool_width=float(spool_width)))
 
 
 @dataclass(frozen=True)
@@ -218,6 +268,18 @@ class NMPCSettings:
         The commanded height follows the glide path down to this height, m (a smooth
         maximum of width 1 m).  At 15 m (the classic laws' floor) the 20 s preview made
         the controller flare before the threshold and cross it 6.6 m high in still air.
+    spool_width
+        Width of the controller model's engine spool switch (:func:`controller_aircraft`;
+        ``None``: the plant model's 0.02).
+    alpha_stall_rad
+        The plant's stall angle the stall penalty is taken from, rad; ``None``: the flown
+        JSBSim aircraft's own (:func:`plant_stall_alpha_rad`, 13.2 deg for the 737).
+    stall_margin_rad, stall_width_rad, stall_weight
+        The stall penalty (:func:`stall_penalty`) starts at ``alpha_stall_rad -
+        stall_margin_rad`` (rad) with smoothing width ``stall_width_rad`` (rad) and weight
+        ``stall_weight`` (per second, against 1 per m^2 of height error).  The margin is
+        the plant's, not the controller model's approach limit: it must cover the gusts
+        of the turbulence and the vane's bias, which the controller's prediction lacks.
     """
 
     horizon_s: float = 20.0
@@ -234,6 +296,11 @@ class NMPCSettings:
     ground_speed_reference: bool = True
     tailwind_speed_margin_mps: float = 0.0
     headwind_speed_cap_mps: float | None = None
+    spool_width: float | None = 0.1
+    alpha_stall_rad: float | None = None
+    stall_margin_rad: float = 0.03
+    stall_width_rad: float = 0.01
+    stall_weight: float = 1e3
 
     def __post_init__(self) -> None:
         if self.wind_mode not in ESTIMATOR_MODES:
@@ -250,6 +317,18 @@ class NMPCSettings:
             raise ValueError(
                 f"NMPCSettings.transcription = {self.transcription!r}: allowed "
                 f"{tuple(NMPC_TRANSCRIPTIONS)}"
+            )
+        positive = {"stall_width_rad": self.stall_width_rad, "stall_weight": self.stall_weight}
+        if self.spool_width is not None:
+            positive["spool_width"] = self.spool_width
+        if self.alpha_stall_rad is not None:
+            positive["alpha_stall_rad"] = self.alpha_stall_rad
+        for name, v in positive.items():
+            if not (isinstance(v, int | float) and math.isfinite(v) and v > 0.0):
+                raise ValueError(f"NMPCSettings.{name} = {v!r}: must be > 0")
+        if not (math.isfinite(self.stall_margin_rad) and 0.0 <= self.stall_margin_rad < 0.2):
+            raise ValueError(
+                f"NMPCSettings.stall_margin_rad = {self.stall_margin_rad!r}: allowed [0, 0.2)"
             )
         speeds = {"tailwind_speed_margin_mps": self.tailwind_speed_margin_mps}
         if self.headwind_speed_cap_mps is not None:
@@ -269,13 +348,21 @@ class NMPC:
     def __init__(self, aircraft: Aircraft, ref: ApproachReference, settings: NMPCSettings):
         self.settings, self.ref = settings, ref
         t0 = time.perf_counter()
-        dyn = LongitudinalDynamics(aircraft, ControllerWind(), wind_params=WIND_PARAMS)
+        model = controller_aircraft(aircraft, settings.spool_width)
+        dyn = LongitudinalDynamics(model, ControllerWind(), wind_params=WIND_PARAMS)
         self.nlp = CollocationNLP(
             self._problem(dyn, aircraft, ref, settings),
             NMPC_TRANSCRIPTIONS[settings.transcription](settings.intervals),
             SolverOptions(symbolic="MX", jit=settings.jit, max_iter=settings.max_iter, tol=1e-6),
         )
         self.build_s = time.perf_counter() - t0
+
+    @staticmethod
+    def alpha_limit_rad(s: NMPCSettings) -> float:
+        """Where the stall penalty starts, rad: the plant's stall angle (``alpha_stall_rad``
+        or :func:`plant_stall_alpha_rad`) less ``stall_margin_rad``."""
+        stall = plant_stall_alpha_rad() if s.alpha_stall_rad is None else s.alpha_stall_rad
+        return stall - s.stall_margin_rad
 
     @staticmethod
     def _problem(
@@ -305,16 +392,14 @@ class NMPC:
             V_cmd = ref.V_ref_mps + additive
         floor = s.path_floor_m
         h_cmd = floor + _softplus(h_gp - floor)  # smooth max(h_gp, floor), width 1 m
-        # alpha above the approach limit is penalized, not forbidden: a measured state
-        # already beyond it must not make the NLP infeasible
-        excess = 0.01 * _softplus((alpha - lim.alpha_max_rad) / 0.01)
+        # alpha near the plant's stall is penalized, not forbidden (stall_penalty)
         cost = (
             ((x[1] - h_cmd) / s.height_scale_m) ** 2
             + 0.5 * (x[3] + x[2] * tg) ** 2
             + ((V - V_cmd) / 2.0) ** 2
             + 10.0 * (r[0] / 0.05) ** 2
             + 0.1 * (r[1] / 0.5) ** 2
-            + 1e3 * (excess / 0.01) ** 2
+            + stall_penalty(alpha, NMPC.alpha_limit_rad(s), s.stall_width_rad, s.stall_weight)
         )
         x0, xf, u0, uf = (ca.SX.sym(n, k) for n, k in (("x0", 9), ("xf", 9), ("u0", 2), ("uf", 2)))
         start = [P[f"{n}0"] for n in STATE_NAMES] + [P["delta_e0"], P["throttle0"]]
