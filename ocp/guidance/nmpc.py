@@ -11,8 +11,8 @@ track from its rate (``"extrapolate"``: ``dW/dx = (dW/dt) / vx``, saturating sof
 after ``reach``).  Cost (per second, scaled)::
 
     ((h - h_cmd(x)) / 1 m)^2 + 0.5 ((vh - vh_path) / 1 m/s)^2 + ((V - V_cmd) / 2 m/s)^2
-      + 10 (rate_delta_e / 0.05 rad/s)^2 + 0.1 (rate_throttle / 0.5 1/s)^2
-      + 1e3 (softplus_0.01(alpha - alpha_max) / 0.01 rad)^2
+      + w_e (rate_delta_e / 0.05 rad/s)^2 + 0.1 (rate_throttle / 0.5 1/s)^2
+      + 1e3 (softplus_0.01(alpha - (alpha_stall - margin)) / 0.01 rad)^2
 
 ``h_cmd`` is the glide path (a smooth maximum of width 1 m with ``path_floor_m`` = 0:
 with the classic laws' 15 m floor the 20 s preview flared before the threshold and
@@ -24,10 +24,19 @@ below V_ref in a tailwind (``tailwind_speed_margin_mps`` = 0: a 5 kt allowance p
 19 unstabilized Monte Carlo arrivals just under the stabilized window's V_ref - 5 kt).
 The headwind additive is not capped by default: airline practice caps it (about 15 kt),
 but a 10 kt cap (``headwind_speed_cap_mps``) stalled the controller in the 1.5x default
-microburst, with Hermite-Simpson and trapezoidal collocation alike. Alpha above the
-aircraft's approach limit is penalized (a hard bound would make the NLP infeasible from
-a measured state already beyond it); the airspeed in [30, 150] m/s, the elevator and
-throttle within their ranges and rate limits. Solved by IPOPT (trapezoidal collocation,
+microburst, with Hermite-Simpson and trapezoidal collocation alike. Alpha near stall
+is penalized (:func:`stall_penalty`; a hard bound would make the NLP infeasible from a
+measured state already beyond it) from ``alpha_stall - margin``: the *plant's* stall
+angle (the flown JSBSim aircraft's CLmax angle, :func:`plant_stall_alpha_rad`, 13.2 deg
+for the 737) less ``stall_margin_rad``, not the controller model's approach limit; the
+penalty's wall makes the optimizer give up height before the margin to stall.  The
+airspeed in [30, 150] m/s, the elevator and throttle within their ranges and rate
+limits.  The controller's engine model spools with a switch widened to its 1 s mesh
+(:func:`controller_aircraft`, ``spool_width`` 0.1): with the plant's 0.02 switch the
+spool is a 0.03-0.1 s lag that the trapezoidal defects cannot follow, and under
+turbulence and noisy air data every throttle movement left IPOPT at the iteration cap
+with violated power defects (a third of the samples kept the previous plan).  Solved
+by IPOPT (trapezoidal collocation,
 ``intervals`` = 20 of 1 s, at most ``max_iter`` = 25 iterations: Hermite-Simpson on the
 same mesh evaluates the model at twice the points and took twice the time per solve; on
 10 intervals of 2 s it was as fast but hit the iteration cap 50 times in the 1.5x
@@ -263,11 +272,19 @@ class NMPCSettings:
         Monte Carlo draws (0 and 1 of seed 0) and 1.5x the default microburst (J of
         the JSBSim flight): 5 m gave J 1365 / 231 on the draws, 2 m 555 / 123 / 16477,
         1 m 325 / 79 / 9414 (all stabilized): J is mostly the squared distance to the
-        glide path, so the controller must hold the path tightly.
+        glide path, so the controller must hold the path tightly.  Under real sensing
+        (draws 0 and 1 of seed 0 with their sensors and turbulence) 1 m with
+        ``elevator_rate_weight`` 10 gave J 1342 / 726, 0.5 m 1035 / 554, 0.5 m with
+        the weight 1 688 / 412 (the ground-speed law: 568 / 544).
     path_floor_m
         The commanded height follows the glide path down to this height, m (a smooth
         maximum of width 1 m).  At 15 m (the classic laws' floor) the 20 s preview made
         the controller flare before the threshold and cross it 6.6 m high in still air.
+    elevator_rate_weight
+        Weight of the elevator rate's cost ``(rate_delta_e / 0.05 rad/s)^2``, per second.
+        At 10 (the smooth-air setting) the controller let turbulence push it 3 m rms off
+        the glide path on draw 0 of seed 0 (the ground-speed law: 1.9 m); at 1 it moves
+        the elevator as much as that law does and holds the path to 2.1 m.
     spool_width
         Width of the controller model's engine spool switch (:func:`controller_aircraft`;
         ``None``: the plant model's 0.02).
@@ -292,10 +309,11 @@ class NMPCSettings:
     jit: bool = True
     solver: str = "ipopt"
     path_floor_m: float = 0.0
-    height_scale_m: float = 1.0
+    height_scale_m: float = 0.5
     ground_speed_reference: bool = True
     tailwind_speed_margin_mps: float = 0.0
     headwind_speed_cap_mps: float | None = None
+    elevator_rate_weight: float = 1.0
     spool_width: float | None = 0.1
     alpha_stall_rad: float | None = None
     stall_margin_rad: float = 0.03
@@ -318,7 +336,11 @@ class NMPCSettings:
                 f"NMPCSettings.transcription = {self.transcription!r}: allowed "
                 f"{tuple(NMPC_TRANSCRIPTIONS)}"
             )
-        positive = {"stall_width_rad": self.stall_width_rad, "stall_weight": self.stall_weight}
+        positive = {
+            "stall_width_rad": self.stall_width_rad,
+            "stall_weight": self.stall_weight,
+            "elevator_rate_weight": self.elevator_rate_weight,
+        }
         if self.spool_width is not None:
             positive["spool_width"] = self.spool_width
         if self.alpha_stall_rad is not None:
@@ -397,7 +419,7 @@ class NMPC:
             ((x[1] - h_cmd) / s.height_scale_m) ** 2
             + 0.5 * (x[3] + x[2] * tg) ** 2
             + ((V - V_cmd) / 2.0) ** 2
-            + 10.0 * (r[0] / 0.05) ** 2
+            + s.elevator_rate_weight * (r[0] / 0.05) ** 2
             + 0.1 * (r[1] / 0.5) ** 2
             + stall_penalty(alpha, NMPC.alpha_limit_rad(s), s.stall_width_rad, s.stall_weight)
         )
