@@ -6,7 +6,7 @@ OCP in the loop (``kind="ocp"``): the design is ``(alpha0, mach0, theta0, delta_
 (or ``eps`` instead of ``w``: ``ProblemSpec.fifth``).  How the four design variables start
 the approach is the scenario's ``[ocp] entry`` (:mod:`ocp.landing.problem`: a trimmed
 entry with a gate by default, the paper's initial state with ``"paper"``).  The prebuilt
-:class:`ocp.landing.LandingOCP` is re-solved with weight ``w`` of ``J / J_ref`` against
+:class:`ocp.landing.problem.LandingOCP` is re-solved with weight ``w`` of ``J / J_ref`` against
 ``acc_max / acc_ref``, the references being the scenario's anchors carried by the task
 (``EvalTask.J_ref``/``acc_ref``, from :mod:`moo.methods.anchors`), or with ``w = 1`` and the bound
 ``eps``.  The objectives ``(J, acc_max)`` are measured on the ruler

@@ -10,7 +10,8 @@ throttle are exactly the plan's quadratic pieces) by the project's fixed-step RK
 grid of at most ``dt`` (default 0.05 s), aligned with the mesh nodes, and J and acc_max
 are evaluated on that grid (trapezoidal J, the same integrand, references and terminal
 penalty as the OCP).  RK4 at 0.05 s against CVODES at 1e-9: below 5 mm of altitude on
-the small scenario's plan (``tests/test_ruler_entry.py::test_rk4_ruler_matches_cvodes``).
+the small scenario's plan
+(``tests/ocp/landing/test_ruler_entry.py::test_rk4_ruler_matches_cvodes``).
 
 Where the fine-grid acceleration exceeds the OCP's bound by more than ``tol`` (2 %), the
 bound is backed off (``acc_scale = 1 / (1 + excess)`` times the previous scale) and the

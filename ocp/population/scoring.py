@@ -17,7 +17,7 @@ constraint group, each the largest excess along the flight divided by a scale::
 The bounds are those of the landing model's declaration
 (:func:`ocp.model.landing_model.landing_envelope`: theta within 0.6 rad, q within 1 rad/s,
 power in [0, 1]).  The elevator and throttle ranges and rate limits hold by construction
-of the control histories (:mod:`ocp.landing.knots`); a trimmed entry that has no steady
+of the control histories (:mod:`ocp.population.knots`); a trimmed entry that has no steady
 solution (no converged trim, throttle outside [0, 1]) is infeasible with violation 10.
 """
 
