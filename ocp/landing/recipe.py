@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -22,7 +23,9 @@ import numpy as np
 from ocp.landing.config import OCPConfig, ocp_config, with_aero_box
 from ocp.landing.objective import Objective
 from ocp.landing.problem import LandingOCP
+from ocp.landing.saved import WarmSource, warm_result
 from ocp.landing.solution import LandingSolution, make_solution
+from ocp.landing.warm_start import WARM_MAX_ITER, solve_warm_or_cold
 from ocp.model import atmosphere
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import LongitudinalDynamics, state_from_paper_variables
@@ -191,12 +194,42 @@ class LandingSetup:
             wind_values=wind_values,
         )
 
-    def solve(self, params: np.ndarray | None = None) -> LandingSolution:
-        """Solve from the default guess for ``params`` (default: :meth:`params` ``()``, the
-        trimmed approach in the configured objective mode) and name the result.  A solver
-        failure is a solution with its status and violations, not an exception."""
+    def solve(
+        self,
+        params: np.ndarray | None = None,
+        *,
+        warm: WarmSource | None = None,
+        warm_max_iter: int | None = WARM_MAX_ITER,
+    ) -> LandingSolution:
+        """Solve for ``params`` (default: :meth:`params` ``()``, the trimmed approach in the
+        configured objective mode) and name the result.  A solver failure is a solution
+        with its status and violations, not an exception.
+
+        Parameters
+        ----------
+        params
+            The NLP parameter vector (:meth:`params`).
+        warm
+            Start from a previous solve of the same NLP instead of the default guess: a
+            :class:`~ocp.landing.solution.LandingSolution`, an
+            :class:`~ocp.solver.nlp.NLPResult`, or a ``landing-opt solve`` run folder or
+            its ``solution.npz`` (:mod:`ocp.landing.saved`; another mesh, transcription
+            or problem size is a :class:`~ocp.landing.saved.WarmStartError`).  The start
+            follows the one warm policy (:func:`ocp.landing.warm_start.solve_warm_or_cold`):
+            not converged within ``warm_max_iter`` IPOPT iterations, or failed, it is
+            abandoned for a solve from the default guess; ``solution.warm`` says which.
+        warm_max_iter
+            IPOPT iterations after which a warm start is abandoned (``None``: IPOPT's
+            own limit).
+        """
         p = self.params() if params is None else params
-        solution = make_solution(self.ocp, self.ocp.solve(p))
+        if warm is None:
+            solution = make_solution(self.ocp, self.ocp.solve(p))
+        else:
+            start = warm_result(self.ocp, warm)
+            outcome = solve_warm_or_cold(self.ocp, p, start, warm_max_iter)
+            source = str(warm) if isinstance(warm, str | Path) else type(warm).__name__
+            solution = make_solution(self.ocp, outcome.result, outcome.report(source))
         object.__setattr__(solution, "_setup", self)  # for solution.resimulate() and .plot()
         return solution
 

@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ocp.landing.problem import LandingOCP
+from ocp.landing.warm_start import WarmReport
 from ocp.model.dynamics import OUTPUT_NAMES
 from ocp.model.simulate import ControlHistory, Simulator
 from ocp.model.trajectory import Trajectory
@@ -27,7 +28,16 @@ __all__ = [
     "control_history",
     "make_solution",
     "resimulate",
+    "save_solution",
+    "SOLUTION_FILE",
 ]
+
+
+#: The file of a run folder holding its solution as a warm start (:func:`save_solution`).
+SOLUTION_FILE = "solution.npz"
+
+#: Written into every solution file; a file without it was not written here.
+SOLUTION_FORMAT = "landing-opt solution 1"
 
 
 @dataclass(frozen=True)
@@ -53,6 +63,9 @@ class LandingSolution:
         The largest violations, named.
     result
         The raw NLP result (for warm starts).
+    warm
+        How the warm start went, for a solve asked to start warm
+        (``LandingSetup.solve(warm=...)``); ``None`` for a solve from the default guess.
 
     A solution from :meth:`ocp.landing.recipe.LandingSetup.solve` knows the setup that
     made it, so :meth:`resimulate` and :meth:`plot` need no arguments; the link is not
@@ -70,6 +83,7 @@ class LandingSolution:
     max_violation: float
     violations: tuple[Violation, ...]
     result: NLPResult
+    warm: WarmReport | None = None
 
     def __getstate__(self) -> dict[str, Any]:
         state = dict(self.__dict__)
@@ -109,6 +123,12 @@ class LandingSolution:
             title=title,
         )
 
+    def save(self, path: str | Path) -> Path:
+        """Write the solution as a warm start (:func:`save_solution`):
+        ``path`` is a ``.npz`` file or a folder that gets ``solution.npz``.  Returns the
+        file written."""
+        return save_solution(path, self._landing_setup().ocp, self)
+
     def summary(self) -> dict:
         """JSON-friendly summary."""
         return {
@@ -125,8 +145,11 @@ class LandingSolution:
         }
 
 
-def make_solution(ocp: LandingOCP, result: NLPResult) -> LandingSolution:
-    """Unpack an NLP result into a :class:`LandingSolution`."""
+def make_solution(
+    ocp: LandingOCP, result: NLPResult, warm: WarmReport | None = None
+) -> LandingSolution:
+    """Unpack an NLP result into a :class:`LandingSolution` (``warm``: how its warm start
+    went, when it was asked to start warm)."""
     X = result.x_points
     t = result.t_points
     states, controls = X[:, :7], X[:, 7:9]
@@ -148,7 +171,42 @@ def make_solution(ocp: LandingOCP, result: NLPResult) -> LandingSolution:
         max_violation=result.max_violation,
         violations=result.violations,
         result=result,
+        warm=warm,
     )
+
+
+def save_solution(path: str | Path, ocp: LandingOCP, solution: LandingSolution) -> Path:
+    """Write ``solution`` of ``ocp`` to ``path`` (a ``.npz`` file, or a folder that gets
+    :data:`SOLUTION_FILE`) as a warm start: the NLP's scaled primal point and multipliers,
+    the parameters and the transcription and mesh (read back by
+    :func:`ocp.landing.saved.load_solution`).  Returns the file written."""
+    p = Path(path)
+    if p.suffix != ".npz":
+        p = p / SOLUTION_FILE
+    p.parent.mkdir(parents=True, exist_ok=True)
+    tr = ocp.transcription
+    assert tr is not None
+    res = solution.result
+    tmp = p.with_name(p.name + ".tmp.npz")
+    np.savez(
+        tmp,
+        format=np.array(SOLUTION_FORMAT),
+        z=res.z,
+        lam_x=res.lam_x,
+        lam_g=res.lam_g,
+        params=np.asarray(res.params, dtype=float),
+        param_names=np.array(ocp.param_names),
+        method=np.array(tr.name),
+        degree=np.array(int(getattr(tr, "degree", 3))),
+        mesh=np.asarray(tr.mesh, dtype=float),
+        n_g=np.array(ocp.nlp.n_g),
+        status=np.array(solution.status),
+        iterations=np.array(solution.iterations),
+        J=np.array(solution.J),
+        acc_max=np.array(solution.acc_max),
+    )
+    tmp.replace(p)
+    return p
 
 
 def control_history(result: NLPResult, per_interval: int = 10, first: int = 7) -> ControlHistory:

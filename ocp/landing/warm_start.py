@@ -21,7 +21,7 @@ import numpy as np
 from ocp.landing.problem import LandingOCP
 from ocp.solver.nlp import NLPResult
 
-__all__ = ["WARM_MAX_ITER", "WarmSolve", "solve_warm_or_cold"]
+__all__ = ["WARM_MAX_ITER", "WarmReport", "WarmSolve", "solve_warm_or_cold"]
 
 # IPOPT iterations after which a warm start is abandoned for a solve from the default
 # guess (the atlas's continuation, the Pareto evaluations' neighbour starts): converged
@@ -31,6 +31,32 @@ WARM_MAX_ITER = 200
 
 # IPOPT's status of a solve stopped by its iteration limit.
 _ITERATION_LIMIT = "Maximum_Iterations_Exceeded"
+
+
+@dataclass(frozen=True)
+class WarmReport:
+    """How a solve asked to start warm went (``LandingSolution.warm``).
+
+    Attributes
+    ----------
+    source
+        Where the start came from: the run folder or file given, or ``"LandingSolution"``
+        / ``"NLPResult"`` for an object in memory.
+    abandoned
+        ``None``: the warm solve was kept; else why it was abandoned for a solve from the
+        default guess (``"iteration limit"``, ``"failed: <status>"``).
+    iterations, solve_s
+        IPOPT iterations and seconds of the warm solve (kept or abandoned).
+    """
+
+    source: str
+    abandoned: str | None
+    iterations: int
+    solve_s: float
+
+    def to_json(self) -> dict[str, object]:
+        """``{"from", "abandoned", "iterations"}`` (the ``warm`` of ``solve --json``)."""
+        return {"from": self.source, "abandoned": self.abandoned, "iterations": self.iterations}
 
 
 @dataclass(frozen=True)
@@ -60,6 +86,12 @@ class WarmSolve:
     def retried(self) -> bool:
         """The warm start was abandoned and the point solved again from the guess."""
         return self.abandoned is not None
+
+    def report(self, source: str) -> WarmReport:
+        """The outcome of a warm start from ``source`` (when one was given)."""
+        if self.abandoned is None:
+            return WarmReport(source, None, int(self.result.iterations), float(self.result.solve_s))
+        return WarmReport(source, self.abandoned, self.lost_iterations, self.lost_s)
 
 
 def solve_warm_or_cold(
