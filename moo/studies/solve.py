@@ -1,6 +1,7 @@
 """``landing-opt solve``: build the scenario's landing OCP, solve it, verify it, write a run
-folder (config used, solution CSV, summary JSON, plots), optionally compared with the same
-OCP in still air and with the paper's fixed-control trajectory from the same initial state.
+folder (config used, solution CSV, the solution as a warm start, summary JSON, plots),
+optionally compared with the same OCP in still air and with the paper's fixed-control
+trajectory from the same initial state, optionally warm-started from another run folder.
 """
 
 from __future__ import annotations
@@ -10,14 +11,20 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from ocp.landing.problem import LandingOCP
 from ocp.landing.recipe import build_landing_ocp
-from ocp.landing.refine import solve_with_refinement
-from ocp.landing.solution import make_solution, resimulate
+from ocp.landing.refine import replace_transcription, solve_with_refinement
+from ocp.landing.saved import WarmStartError, load_solution
+from ocp.landing.solution import make_solution, resimulate, save_solution
+from ocp.landing.warm_start import WarmReport
 from ocp.model.simulate import Simulator
 from ocp.model.trajectory import Trajectory
 from ocp.plots.trajectories import plot_trajectories
 from ocp.population.fixed_control import PaperDesign, fixed_control_run
 from ocp.scenario import Scenario
+from ocp.solver.nlp import NLPResult
 
 __all__ = ["MeshRoundSummary", "StillAirSummary", "SolveSummary", "run_solve_study"]
 
@@ -79,6 +86,8 @@ class SolveSummary:
         The largest constraint violations (``LandingSolution.summary()["violations"]``).
     still_air
         The still-air solve, with ``compare`` only.
+    warm
+        How the warm start from another run went (``warm`` given), else ``None``.
     """
 
     status: str
@@ -98,6 +107,7 @@ class SolveSummary:
     resim_within_tolerance: bool
     violations: tuple[dict[str, Any], ...]
     still_air: StillAirSummary | None = None
+    warm: WarmReport | None = None
 
     @property
     def success(self) -> bool:
@@ -105,7 +115,8 @@ class SolveSummary:
         return self.status in SUCCESS_STATUSES
 
     def to_json(self) -> dict[str, Any]:
-        """The ``summary.json`` object (``still_air`` only with ``compare``)."""
+        """The ``summary.json`` object (``still_air`` only with ``compare``; ``warm``,
+        ``{"from", "abandoned", "iterations"}``, only with a warm start)."""
         out: dict[str, Any] = {
             "status": self.status,
             "J": self.J,
@@ -124,27 +135,44 @@ class SolveSummary:
             "resim_within_tolerance": self.resim_within_tolerance,
             "violations": [dict(v) for v in self.violations],
         }
+        if self.warm is not None:
+            out["warm"] = self.warm.to_json()
         if self.still_air is not None:
             out["still_air"] = self.still_air.to_json()
         return out
 
 
 def run_solve_study(
-    scenario: Scenario, out_dir: str | Path, compare: bool = False, plots: bool = True
+    scenario: Scenario,
+    out_dir: str | Path,
+    compare: bool = False,
+    plots: bool = True,
+    warm: str | Path | None = None,
 ) -> SolveSummary:
     """Solve the scenario's landing OCP and write the run folder; returns the summary.
 
-    Writes ``scenario.toml``, ``solution.csv``, ``resimulated.csv``, ``summary.json``,
-    with ``compare`` ``solution_still_air.csv`` and with ``plots`` ``solution.png``.
+    Writes ``scenario.toml``, ``solution.csv``, ``solution.npz`` (the solution as a warm
+    start, :func:`ocp.landing.solution.save_solution`), ``resimulated.csv``,
+    ``summary.json``, with ``compare`` ``solution_still_air.csv`` and with ``plots``
+    ``solution.png``.
+
+    ``warm``: a run folder of this command (or its ``solution.npz``) to start from.  The
+    OCP is built on that run's mesh (its final, refined one) when only the mesh differs,
+    then refined as usual.  A missing or foreign path, another transcription or another
+    problem size is a :class:`~ocp.landing.saved.WarmStartError`, raised before the run
+    folder is made.
     """
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     setup = build_landing_ocp(scenario)
     cfg, ocp = setup.config, setup.ocp
     dyn, wind, trim = setup.flight.dyn, setup.flight.wind, setup.flight.trim
     params = setup.params()
+    start = None
+    if warm is not None:
+        ocp, start = _warm_start(ocp, warm)
+    out.mkdir(parents=True, exist_ok=True)
     refined = solve_with_refinement(
-        ocp, params, cfg.resim_tol_h, cfg.resim_tol_V, max_rounds=cfg.max_refinements
+        ocp, params, cfg.resim_tol_h, cfg.resim_tol_V, max_rounds=cfg.max_refinements, warm=start
     )
     sol, ocp = refined.solution, refined.ocp
     tr = ocp.transcription
@@ -154,6 +182,7 @@ def run_solve_study(
         Path(scenario.source).read_bytes() if scenario.source else b""
     )
     sol.trajectory.to_csv(out / "solution.csv")
+    save_solution(out, ocp, sol)
     rs.trajectory.to_csv(out / "resimulated.csv")
     ap = scenario.approach
     design = PaperDesign(trim.alpha, trim.mach, trim.theta, trim.delta_e)
@@ -180,6 +209,7 @@ def run_solve_study(
         ),
         resim_within_tolerance=refined.converged,
         violations=tuple(sol.summary()["violations"]),
+        warm=None if refined.warm is None else refined.warm.report(str(warm)),
     )
     trajs = [sol.trajectory]
     if compare:
@@ -200,6 +230,23 @@ def run_solve_study(
         )
     (out / "summary.json").write_text(json.dumps(summary.to_json(), indent=2, default=float))
     return summary
+
+
+def _warm_start(ocp: LandingOCP, warm: str | Path) -> tuple[LandingOCP, NLPResult]:
+    """The OCP to solve and its start from the run folder or file ``warm``: ``ocp``
+    itself, or ``ocp`` on the saved mesh when the saved solution differs from it only by
+    its mesh (a refined run)."""
+    saved = load_solution(warm)
+    tr, mine = ocp.transcription, saved.transcription
+    assert tr is not None
+    if type(mine) is not type(tr) or getattr(mine, "degree", 0) != getattr(tr, "degree", 0):
+        raise WarmStartError(
+            f"{saved.path}: solved on {saved.describe()}, this scenario's OCP is "
+            f"{tr.describe()} (another transcription)"
+        )
+    if mine.describe() != tr.describe() or not np.allclose(mine.mesh, tr.mesh, atol=1e-12):
+        ocp = replace_transcription(ocp, mine)
+    return ocp, saved.result_for(ocp)
 
 
 def _relabel(traj: Trajectory, label: str) -> Trajectory:

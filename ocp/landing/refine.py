@@ -18,8 +18,9 @@ import numpy as np
 
 from ocp.landing.problem import LandingOCP
 from ocp.landing.solution import LandingSolution, control_history, make_solution, resimulate
+from ocp.landing.warm_start import WARM_MAX_ITER, WarmSolve, solve_warm_or_cold
 from ocp.model.simulate import Simulator
-from ocp.solver.nlp import Guess
+from ocp.solver.nlp import Guess, NLPResult
 
 __all__ = [
     "RefinementRound",
@@ -44,12 +45,14 @@ class RefinementRound:
 
 @dataclass(frozen=True)
 class RefinedSolution:
-    """The final solution, its OCP (on the final mesh) and the history of the loop."""
+    """The final solution, its OCP (on the final mesh) and the history of the loop;
+    ``warm``: the outcome of the first round's warm start, when one was given."""
 
     solution: LandingSolution
     ocp: LandingOCP
     rounds: tuple[RefinementRound, ...]
     converged: bool
+    warm: WarmSolve | None = None
 
 
 def local_errors(ocp: LandingOCP, sol: LandingSolution, sim: Simulator) -> np.ndarray:
@@ -80,6 +83,7 @@ def solve_with_refinement(
     tol_V_mps: float = 0.05,
     max_rounds: int = 3,
     split_fraction: float = 0.25,
+    warm: NLPResult | None = None,
 ) -> RefinedSolution:
     """Solve, verify by re-simulation, and refine the mesh until within tolerance.
 
@@ -95,12 +99,17 @@ def solve_with_refinement(
         Largest number of refinements (rebuilds).
     split_fraction
         Fraction of intervals (those with the largest local errors) split per round.
+    warm
+        A start of the first round from a previous solve of ``ocp``'s NLP, through the
+        one warm policy (:func:`ocp.landing.warm_start.solve_warm_or_cold`); the later
+        rounds start from the previous round's solution on their finer mesh.
     """
     if not 0 < split_fraction <= 1:
         raise ValueError(f"split_fraction = {split_fraction!r} outside (0, 1]")
     sim = Simulator(ocp.dyn)
     rounds: list[RefinementRound] = []
-    sol = make_solution(ocp, ocp.solve(params))
+    first = None if warm is None else solve_warm_or_cold(ocp, params, warm, WARM_MAX_ITER)
+    sol = make_solution(ocp, ocp.solve(params) if first is None else first.result)
     for r in range(max_rounds + 1):
         rs = resimulate(ocp, sol, sim)
         tr = ocp.transcription
@@ -111,7 +120,7 @@ def solve_with_refinement(
         )
         ok = rs.max_dh_m <= tol_h_m and rs.max_dV_mps <= tol_V_mps
         if ok or not sol.success or r == max_rounds:
-            return RefinedSolution(sol, ocp, tuple(rounds), ok and sol.success)
+            return RefinedSolution(sol, ocp, tuple(rounds), ok and sol.success, first)
         err = local_errors(ocp, sol, sim)
         worse = len(rounds) > 1 and rs.max_dh_m >= rounds[-2].max_dh_m
         if worse:

@@ -121,10 +121,12 @@ class SavedSolution:
         nlp = ocp.nlp
         sizes = (self.z.size, self.n_g, self.param_names)
         if sizes != (nlp.n_z, nlp.n_g, ocp.param_names):
+            names = set(self.param_names) ^ set(ocp.param_names)
+            differ = f"; parameters not in both: {', '.join(sorted(names))}" if names else ""
             raise WarmStartError(
                 f"{self.path}: another problem ({self.z.size} variables, {self.n_g} "
-                f"constraints, parameters {', '.join(self.param_names)}; this OCP has "
-                f"{nlp.n_z}, {nlp.n_g}, {', '.join(ocp.param_names)})"
+                f"constraints, {len(self.param_names)} parameters; this OCP has {nlp.n_z}, "
+                f"{nlp.n_g}, {len(ocp.param_names)}{differ})"
             )
         return nlp.result_of(self.z, self.params, self.lam_x, self.lam_g, self.status)
 
