@@ -4,6 +4,9 @@ baseline, sweeps, metrics, resumable parallel runs, reports and the ``landing-op
 Public entry points (imported lazily, so ``import moo`` stays cheap)::
 
     from moo import run_study, resume_study, run_comparison, write_report
+
+    result = run_study(scenario, "ocp-nsga2", "runs/demo")  # a StudyResult
+    result.X, result.F, result.front_F, result.records, result.run_dir
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ __all__ = [
     "make_settings",
     "run_study",
     "resume_study",
+    "StudyResult",
     "run_summary",
     "run_status",
     "run_comparison",
@@ -43,6 +47,7 @@ _WHERE = {
     "make_settings": "studies.runs",
     "run_study": "studies.runs",
     "resume_study": "studies.runs",
+    "StudyResult": "studies.study_result",
     "run_summary": "studies.runs",
     "run_status": "studies.runs",
     "run_comparison": "studies.compare",

@@ -96,13 +96,25 @@ def _human(s: dict[str, Any]) -> str:
     )
 
 
-#: The methods whose runs each subcommand continues with ``--resume``.
-_RESUMES = {
+#: The methods of each subcommand (``--method``), by their registry names
+#: (:data:`moo.methods.registry.METHODS`, the names of ``moo.run_study``): written out
+#: here so that ``--help`` needs no import; a test compares them with the registry.  Each
+#: subcommand also continues (``--resume``) the runs of its methods.
+COMMAND_METHODS = {
     "pareto": ("ocp-nsga2", "exact"),
     "baseline": ("ga-baseline", "ga-kriging", "ga-control"),
     "sweep": ("eps-sweep", "weighted-sweep"),
 }
-#: The subcommand that continues a run of each method.
+#: The short names ``--method`` (and ``sweep --kind``) took before, still accepted.
+METHOD_ALIASES = {
+    "nsga2": "ocp-nsga2",
+    "plain": "ga-baseline",
+    "kriging": "ga-kriging",
+    "control": "ga-control",
+    "epsilon": "eps-sweep",
+    "weighted": "weighted-sweep",
+}
+_RESUMES = COMMAND_METHODS
 _RESUMED_BY = {m: cmd for cmd, methods in _RESUMES.items() for m in methods}
 
 
@@ -160,21 +172,32 @@ def _run(args: argparse.Namespace, method: str) -> int:
     return 0
 
 
+def _method(args: argparse.Namespace, default: str) -> str:
+    """The registry name of the subcommand's ``--method`` (an alias resolved)."""
+    name = getattr(args, "method", None) or default
+    return METHOD_ALIASES.get(name, name)
+
+
 def cmd_pareto(args: argparse.Namespace) -> int:
     """``pareto``: NSGA-II with the OCP in the loop, or the exact front."""
-    return _run(args, "exact" if args.method == "exact" else "ocp-nsga2")
+    return _run(args, _method(args, "ocp-nsga2"))
 
 
 def cmd_baseline(args: argparse.Namespace) -> int:
     """``baseline``: the paper's GA (plain, or on a Kriging model), or the GA with the
-    OCP's freedom (``--method control``)."""
-    method = "kriging" if args.kriging else args.method
-    return _run(args, {"kriging": "ga-kriging", "control": "ga-control"}.get(method, "ga-baseline"))
+    OCP's freedom (``--method ga-control``)."""
+    return _run(args, "ga-kriging" if args.kriging else _method(args, "ga-baseline"))
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    """``sweep``: epsilon-constraint or weighted-sum sweep."""
-    return _run(args, "eps-sweep" if args.kind == "epsilon" else "weighted-sweep")
+    """``sweep``: epsilon-constraint or weighted-sum sweep (``--method``, or ``--kind``)."""
+    return _run(args, _method(args, METHOD_ALIASES[args.kind]))
+
+
+def _choices(command: str) -> tuple[str, ...]:
+    """``--method`` choices of ``command``: its registry names, then their aliases."""
+    names = COMMAND_METHODS[command]
+    return (*names, *(a for a, m in METHOD_ALIASES.items() if m in names))
 
 
 def _compare_lines(c: dict[str, Any], out: str) -> list[str]:
@@ -295,10 +318,11 @@ def register(sub: Any, common: Common) -> None:
     _budget(sp, "runs/pareto")
     sp.add_argument(
         "--method",
-        choices=("nsga2", "exact"),
-        default="nsga2",
-        help="nsga2 (default): NSGA-II, OCP in the loop; exact: design variables in the "
-        "NLP, epsilon-constraint continuation",
+        choices=_choices("pareto"),
+        default="ocp-nsga2",
+        help="ocp-nsga2 (default; alias nsga2): NSGA-II, OCP in the loop; exact: design "
+        "variables in the NLP, epsilon-constraint continuation (the names of "
+        "moo.run_study)",
     )
     sp.add_argument("--points", type=int, default=None, help="points of the exact front (50)")
     sp.add_argument(
@@ -317,19 +341,32 @@ def register(sub: Any, common: Common) -> None:
     _budget(sp, "runs/baseline")
     sp.add_argument(
         "--method",
-        choices=("plain", "kriging", "control"),
-        default="plain",
-        help="plain: the paper's fixed-control GA; kriging: its Kriging-EI variant; "
-        "control: NSGA-II over design and elevator/throttle knots (ga-control)",
+        choices=_choices("baseline"),
+        default="ga-baseline",
+        help="ga-baseline (default; alias plain): the paper's fixed-control GA; "
+        "ga-kriging (kriging): its Kriging-EI variant; ga-control (control): NSGA-II "
+        "over design and elevator/throttle knots (the names of moo.run_study)",
     )
-    sp.add_argument("--kriging", action="store_true", help="same as --method kriging")
+    sp.add_argument("--kriging", action="store_true", help="same as --method ga-kriging")
     sp.add_argument("--resume", metavar="RUN", default=None, help="continue the run in RUN")
     sp.set_defaults(func=cmd_baseline)
 
     sp = sub.add_parser("sweep", help="epsilon-constraint (or weighted-sum) sweep at the trim")
     common(sp)
     _budget(sp, "runs/sweep")
-    sp.add_argument("--kind", choices=("epsilon", "weighted"), default="epsilon")
+    sp.add_argument(
+        "--method",
+        choices=_choices("sweep"),
+        default=None,
+        help="eps-sweep (alias epsilon): epsilon-constraint; weighted-sweep (weighted): "
+        "weighted sum (the names of moo.run_study; default from --kind)",
+    )
+    sp.add_argument(
+        "--kind",
+        choices=("epsilon", "weighted"),
+        default="epsilon",
+        help="the sweep when --method is not given (default epsilon)",
+    )
     sp.add_argument(
         "--points",
         type=int,

@@ -1,6 +1,8 @@
 """The methods of a multiobjective run as objects, in one registry: what each evaluates
 (its problem ``kind``), whether it is seeded, how many evaluations it plans and how it
 runs, and the few facts the run, the comparison, the figures and the report ask of it.
+Their names are the ``method`` of ``moo.run_study`` and of ``landing-opt
+pareto/baseline/sweep --method`` alike.
 
 Methods (the ``method`` of a run)::
 
@@ -79,6 +81,8 @@ class Method:
         Its figures include the Sobol indices of the design variables.
     report_keys
         The settings the HTML report shows for it beside the common ones.
+    command
+        The ``landing-opt`` subcommand that runs it (``--method NAME``) and resumes it.
     """
 
     name: str
@@ -93,6 +97,7 @@ class Method:
     sets_equal_wall: bool = False
     sobol: bool = True
     report_keys: tuple[str, ...] = ()
+    command: str = "pareto"
 
     @property
     def simulated(self) -> bool:
@@ -171,7 +176,14 @@ METHOD_REGISTRY: dict[str, Method] = {
             report_keys=("w_bounds",),
         ),
         Method(
-            "eps-sweep", "ocp", False, _epsilon_sweep, _sweep_points, in_process=True, sobol=False
+            "eps-sweep",
+            "ocp",
+            False,
+            _epsilon_sweep,
+            _sweep_points,
+            in_process=True,
+            sobol=False,
+            command="sweep",
         ),
         Method(
             "weighted-sweep",
@@ -182,9 +194,10 @@ METHOD_REGISTRY: dict[str, Method] = {
             anchors=True,
             in_process=True,
             sobol=False,
+            command="sweep",
         ),
-        Method("ga-baseline", "fixed-control", True, run_ga, _generations),
-        Method("ga-kriging", "fixed-control", True, run_kriging, _kriging),
+        Method("ga-baseline", "fixed-control", True, run_ga, _generations, command="baseline"),
+        Method("ga-kriging", "fixed-control", True, run_kriging, _kriging, command="baseline"),
         Method("exact", "exact", False, run_exact, _exact, sobol=False),
         Method(
             "ga-control",
@@ -195,6 +208,7 @@ METHOD_REGISTRY: dict[str, Method] = {
             own_budget=True,
             sobol=False,
             report_keys=("ga_knots", "ga_encoding", "ga_dt_s", "max_wall_s"),
+            command="baseline",
         ),
     )
 }

@@ -43,12 +43,15 @@ from moo.studies.settings import (
     stamped_settings,
     with_method,
 )
+from moo.studies.study_result import StudyResult, study_result
 from ocp.config import ConfigError
+from ocp.scenario import Scenario, load_scenario
 
 __all__ = [
     "METHODS",
     "RunSettings",
     "RunSummary",
+    "StudyResult",
     "moo_config",
     "make_settings",
     "Session",
@@ -87,7 +90,7 @@ def _execute(
     progress: bool,
     plots: bool,
     executor: Executor | None = None,
-) -> dict[str, Any]:
+) -> StudyResult:
     method = method_of(settings.method)
     if executor is None:
         executor = SerialExecutor() if method.in_process else make_executor(workers, scheduler)
@@ -112,7 +115,7 @@ def _execute(
     # run_summary measures the run against RUN/exact when it is there
     summary = replace(run_summary(store), evaluations_new=session.new).to_json()
     (store.folder / "summary.json").write_text(json.dumps(summary, indent=2))
-    return summary
+    return study_result(store, settings.method, session.spec.names, summary)
 
 
 def _exact_front(
@@ -141,20 +144,46 @@ def _exact_front(
 
 
 def run_study(
-    scenario,
+    scenario: Scenario | str | Path,
     method: str,
     out: str | Path,
-    workers: int | None = None,  # noqa: ANN001
+    workers: int | None = None,
     scheduler: str | None = None,
     progress: bool = False,
     plots: bool = True,
     **overrides: Any,
-) -> dict[str, Any]:
-    """Start a run of ``method`` on ``scenario`` in the new folder ``out``; its summary.
+) -> StudyResult:
+    """Start a run of ``method`` on ``scenario`` in the new folder ``out``.
+
+    Parameters
+    ----------
+    scenario
+        The scenario, or the path of its TOML file.
+    method
+        A method of :data:`moo.methods.registry.METHODS` (``"ocp-nsga2"``, ``"exact"``,
+        ``"eps-sweep"``, ``"weighted-sweep"``, ``"ga-baseline"``, ``"ga-kriging"``,
+        ``"ga-control"``): the names ``landing-opt pareto/baseline/sweep --method``
+        takes.  An unknown name is a :class:`~ocp.config.ConfigError` listing them.
+    out
+        The run folder, made here (an existing run is refused; continue it with
+        :func:`resume_study`).
+    workers, scheduler
+        Local worker processes, or the address of a Dask scheduler.
+    progress, plots
+        Draw a progress bar on stderr; write the run's figures.
+    overrides
+        Run settings overriding the scenario's ``[moo]`` table (``pop``,
+        ``generations``, ``evaluations``, ``seed``, ``points``, ``wind_scale``, ...).
+
+    Returns the run's :class:`~moo.studies.study_result.StudyResult` (designs ``X``,
+    objectives ``F``, the front, the records; a mapping of ``summary.json`` as well).
 
     Everything is checked before the folder is made: the settings, ``workers`` and
     ``scheduler``, the scenario's files (:meth:`~ocp.scenario.Scenario.check_inputs`).
     """
+    method_of(method)
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario)
     settings = make_settings(scenario, method, **overrides)
     check_executor(workers, scheduler)
     scenario.check_inputs()
@@ -181,8 +210,9 @@ def resume_study(
     scheduler: str | None = None,
     progress: bool = False,
     plots: bool = True,
-) -> dict[str, Any]:
-    """Continue the run in ``run_dir`` without redoing finished evaluations."""
+) -> StudyResult:
+    """Continue the run in ``run_dir`` without redoing finished evaluations; the run's
+    :class:`~moo.studies.study_result.StudyResult`."""
     check_executor(workers, scheduler)
     settings = load_settings(run_dir)
     try:  # the saved scenario, as the evaluations will read it
