@@ -11,12 +11,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from ocp.landing.problem import LandingOCP
 from ocp.landing.recipe import build_landing_ocp
-from ocp.landing.refine import replace_transcription, solve_with_refinement
-from ocp.landing.saved import WarmStartError, load_solution
+from ocp.landing.refine import solve_with_refinement
+from ocp.landing.saved import warm_on_saved_mesh
 from ocp.landing.solution import make_solution, resimulate, save_solution
 from ocp.landing.warm_start import WarmReport
 from ocp.model.simulate import Simulator
@@ -24,7 +21,6 @@ from ocp.model.trajectory import Trajectory
 from ocp.plots.trajectories import plot_trajectories
 from ocp.population.fixed_control import PaperDesign, fixed_control_run
 from ocp.scenario import Scenario
-from ocp.solver.nlp import NLPResult
 
 __all__ = ["MeshRoundSummary", "StillAirSummary", "SolveSummary", "run_solve_study"]
 
@@ -169,7 +165,7 @@ def run_solve_study(
     params = setup.params()
     start = None
     if warm is not None:
-        ocp, start = _warm_start(ocp, warm)
+        ocp, start = warm_on_saved_mesh(ocp, warm)
     out.mkdir(parents=True, exist_ok=True)
     refined = solve_with_refinement(
         ocp, params, cfg.resim_tol_h, cfg.resim_tol_V, max_rounds=cfg.max_refinements, warm=start
@@ -230,23 +226,6 @@ def run_solve_study(
         )
     (out / "summary.json").write_text(json.dumps(summary.to_json(), indent=2, default=float))
     return summary
-
-
-def _warm_start(ocp: LandingOCP, warm: str | Path) -> tuple[LandingOCP, NLPResult]:
-    """The OCP to solve and its start from the run folder or file ``warm``: ``ocp``
-    itself, or ``ocp`` on the saved mesh when the saved solution differs from it only by
-    its mesh (a refined run)."""
-    saved = load_solution(warm)
-    tr, mine = ocp.transcription, saved.transcription
-    assert tr is not None
-    if type(mine) is not type(tr) or getattr(mine, "degree", 0) != getattr(tr, "degree", 0):
-        raise WarmStartError(
-            f"{saved.path}: solved on {saved.describe()}, this scenario's OCP is "
-            f"{tr.describe()} (another transcription)"
-        )
-    if mine.describe() != tr.describe() or not np.allclose(mine.mesh, tr.mesh, atol=1e-12):
-        ocp = replace_transcription(ocp, mine)
-    return ocp, saved.result_for(ocp)
 
 
 def _relabel(traj: Trajectory, label: str) -> Trajectory:

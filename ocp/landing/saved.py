@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from ocp.landing.problem import LandingOCP
+from ocp.landing.refine import replace_transcription
 from ocp.landing.solution import (
     SOLUTION_FILE,
     SOLUTION_FORMAT,
@@ -40,6 +41,7 @@ __all__ = [
     "WarmStartError",
     "load_solution",
     "save_solution",
+    "warm_on_saved_mesh",
     "warm_result",
 ]
 
@@ -187,3 +189,21 @@ def warm_result(ocp: LandingOCP, warm: WarmSource) -> NLPResult:
             )
         return warm
     return load_solution(warm).result_for(ocp)
+
+
+def warm_on_saved_mesh(ocp: LandingOCP, warm: str | Path) -> tuple[LandingOCP, NLPResult]:
+    """The OCP to solve and its start from the run folder or file ``warm``: ``ocp`` itself,
+    or ``ocp`` rebuilt on the saved mesh when the saved solution differs from it only by
+    its mesh (a refined run; ``landing-opt solve --warm``).  Another transcription or
+    problem size is a :class:`WarmStartError`."""
+    saved = load_solution(warm)
+    tr, mine = ocp.transcription, saved.transcription
+    assert tr is not None
+    if type(mine) is not type(tr) or getattr(mine, "degree", 0) != getattr(tr, "degree", 0):
+        raise WarmStartError(
+            f"{saved.path}: solved on {saved.describe()}, this scenario's OCP is "
+            f"{tr.describe()} (another transcription)"
+        )
+    if mine.describe() != tr.describe() or not np.allclose(mine.mesh, tr.mesh, atol=1e-12):
+        ocp = replace_transcription(ocp, mine)
+    return ocp, saved.result_for(ocp)
