@@ -1,6 +1,7 @@
 """``landing-opt solve``: build the scenario's landing OCP, solve it, verify it, write a run
-folder (config used, solution CSV, summary JSON, plots), optionally compared with the same
-OCP in still air and with the paper's fixed-control trajectory from the same initial state.
+folder (config used, solution CSV, the solution as a warm start, summary JSON, plots),
+optionally compared with the same OCP in still air and with the paper's fixed-control
+trajectory from the same initial state, optionally warm-started from another run folder.
 """
 
 from __future__ import annotations
@@ -12,7 +13,9 @@ from typing import Any
 
 from ocp.landing.recipe import build_landing_ocp
 from ocp.landing.refine import solve_with_refinement
-from ocp.landing.solution import make_solution, resimulate
+from ocp.landing.saved import warm_on_saved_mesh
+from ocp.landing.solution import make_solution, resimulate, save_solution
+from ocp.landing.warm_start import WarmReport
 from ocp.model.simulate import Simulator
 from ocp.model.trajectory import Trajectory
 from ocp.plots.trajectories import plot_trajectories
@@ -79,6 +82,8 @@ class SolveSummary:
         The largest constraint violations (``LandingSolution.summary()["violations"]``).
     still_air
         The still-air solve, with ``compare`` only.
+    warm
+        How the warm start from another run went (``warm`` given), else ``None``.
     """
 
     status: str
@@ -98,6 +103,7 @@ class SolveSummary:
     resim_within_tolerance: bool
     violations: tuple[dict[str, Any], ...]
     still_air: StillAirSummary | None = None
+    warm: WarmReport | None = None
 
     @property
     def success(self) -> bool:
@@ -105,7 +111,8 @@ class SolveSummary:
         return self.status in SUCCESS_STATUSES
 
     def to_json(self) -> dict[str, Any]:
-        """The ``summary.json`` object (``still_air`` only with ``compare``)."""
+        """The ``summary.json`` object (``still_air`` only with ``compare``; ``warm``,
+        ``{"from", "abandoned", "iterations"}``, only with a warm start)."""
         out: dict[str, Any] = {
             "status": self.status,
             "J": self.J,
@@ -124,27 +131,44 @@ class SolveSummary:
             "resim_within_tolerance": self.resim_within_tolerance,
             "violations": [dict(v) for v in self.violations],
         }
+        if self.warm is not None:
+            out["warm"] = self.warm.to_json()
         if self.still_air is not None:
             out["still_air"] = self.still_air.to_json()
         return out
 
 
 def run_solve_study(
-    scenario: Scenario, out_dir: str | Path, compare: bool = False, plots: bool = True
+    scenario: Scenario,
+    out_dir: str | Path,
+    compare: bool = False,
+    plots: bool = True,
+    warm: str | Path | None = None,
 ) -> SolveSummary:
     """Solve the scenario's landing OCP and write the run folder; returns the summary.
 
-    Writes ``scenario.toml``, ``solution.csv``, ``resimulated.csv``, ``summary.json``,
-    with ``compare`` ``solution_still_air.csv`` and with ``plots`` ``solution.png``.
+    Writes ``scenario.toml``, ``solution.csv``, ``solution.npz`` (the solution as a warm
+    start, :func:`ocp.landing.solution.save_solution`), ``resimulated.csv``,
+    ``summary.json``, with ``compare`` ``solution_still_air.csv`` and with ``plots``
+    ``solution.png``.
+
+    ``warm``: a run folder of this command (or its ``solution.npz``) to start from.  The
+    OCP is built on that run's mesh (its final, refined one) when only the mesh differs,
+    then refined as usual.  A missing or foreign path, another transcription or another
+    problem size is a :class:`~ocp.landing.saved.WarmStartError`, raised before the run
+    folder is made.
     """
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     setup = build_landing_ocp(scenario)
     cfg, ocp = setup.config, setup.ocp
     dyn, wind, trim = setup.flight.dyn, setup.flight.wind, setup.flight.trim
     params = setup.params()
+    start = None
+    if warm is not None:
+        ocp, start = warm_on_saved_mesh(ocp, warm)
+    out.mkdir(parents=True, exist_ok=True)
     refined = solve_with_refinement(
-        ocp, params, cfg.resim_tol_h, cfg.resim_tol_V, max_rounds=cfg.max_refinements
+        ocp, params, cfg.resim_tol_h, cfg.resim_tol_V, max_rounds=cfg.max_refinements, warm=start
     )
     sol, ocp = refined.solution, refined.ocp
     tr = ocp.transcription
@@ -154,6 +178,7 @@ def run_solve_study(
         Path(scenario.source).read_bytes() if scenario.source else b""
     )
     sol.trajectory.to_csv(out / "solution.csv")
+    save_solution(out, ocp, sol)
     rs.trajectory.to_csv(out / "resimulated.csv")
     ap = scenario.approach
     design = PaperDesign(trim.alpha, trim.mach, trim.theta, trim.delta_e)
@@ -180,6 +205,7 @@ def run_solve_study(
         ),
         resim_within_tolerance=refined.converged,
         violations=tuple(sol.summary()["violations"]),
+        warm=None if refined.warm is None else refined.warm.report(str(warm)),
     )
     trajs = [sol.trajectory]
     if compare:
