@@ -67,6 +67,7 @@ from ocp.guidance.flight import ApproachStart, Flight, sensed_replay
 from ocp.guidance.laws import ApproachReference
 from ocp.guidance.outcome import stall_alpha_rad
 from ocp.guidance.sensing import SensorDraw
+from ocp.jsbsim.b737 import load_jsbsim_737
 from ocp.model import symbolic as sym
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import STATE_NAMES, LongitudinalDynamics
@@ -138,8 +139,6 @@ def plant_stall_alpha_rad(jsbsim_aircraft: str = "737") -> float:
     :func:`~ocp.jsbsim.b737.load_jsbsim_737`'s aerodynamics): the law's estimate of the
     plant's stall, as a stick shaker is set from the type's data, not from the
     controller's fitted model (whose maximum of lift may sit elsewhere)."""
-    from ocp.jsbsim.b737 import load_jsbsim_737  # lazy: a live JSBSim executive
-
     return stall_alpha_rad(load_jsbsim_737(aircraft=jsbsim_aircraft).aero)
 
 
