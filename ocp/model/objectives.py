@@ -3,7 +3,7 @@
 J (trajectory cost), after Othman and Kanazaki::
 
     J = phi[x(tf)] + integral_0^tf L dt
-    L = 2 [ (h - h0) cos a0 + (x - x0) sin a0 ]^2 + 0.04 (delta_e - delta_e0)^2
+    L = 2 [ (h - h0) cos a0 + (x - x0) sin a0 ]^2 + 0.04 (delta_e - delta_e_ref)^2
     phi = w_phi (gamma_g(tf) - gamma_ref)^2
 
 Distances in metres and the elevator in **degrees** (the paper's nomenclature), so the
@@ -16,6 +16,16 @@ is the default here (``reference_angle=None``); the default scenario passes the 
 glide slope.  ``phi`` penalizes the final ground flight-path angle ``gamma_g = atan2(dh/dt, dx/dt)``
 (deg) against ``gamma_ref = -a0``; the weight ``w_phi`` (1/deg^2 in units of J) is ours,
 as the paper gives no value.
+
+The elevator reference ``delta_e_ref`` (``[objective] elevator_reference``):
+
+* ``"trim"`` (default, the common ruler of every method): the elevator of the trimmed
+  approach, the one the OCP of the default trimmed entry references (with the paper's
+  entry, whose initial state is the design, the OCP references the design's
+  ``delta_e(0)``, as it always did);
+* ``"held"`` (the paper's J): the initial elevator ``delta_e(0)`` of the flight itself, so
+  a fixed control (the paper's method: the elevator held at ``delta_e(0)``) has a zero
+  elevator term.
 
 acc_max is the largest magnitude of the Earth-frame acceleration of the aircraft::
 
@@ -31,7 +41,7 @@ output grid; the transcription's own quadrature inside the OCP).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -41,6 +51,8 @@ from ocp.model.trajectory import Trajectory
 
 __all__ = [
     "ObjectiveSpec",
+    "ELEVATOR_REFERENCES",
+    "elevator_term",
     "running_cost",
     "terminal_cost",
     "glide_deviation",
@@ -49,6 +61,8 @@ __all__ = [
 ]
 
 _DEG = 180.0 / np.pi
+#: The choices of ``[objective] elevator_reference``.
+ELEVATOR_REFERENCES = ("trim", "held")
 
 
 @dataclass(frozen=True)
@@ -66,6 +80,9 @@ class ObjectiveSpec:
         Weight of the elevator term, 1/deg^2 (paper: 0.04).
     w_terminal
         Weight of the final path-angle penalty ``phi``, 1/deg^2 (ours: 100).
+    elevator_reference
+        J's elevator reference: ``"trim"`` (the trimmed approach's elevator, the common
+        ruler) or ``"held"`` (the flight's own ``delta_e(0)``, the paper's J).
     """
 
     # The [objective] table writes the angle as a string, which the scenario resolves
@@ -80,6 +97,22 @@ class ObjectiveSpec:
     w_terminal: float = tunable(
         100.0, "-", 0.0, 1e9, doc="weight of the final path-angle penalty, 1/deg^2"
     )
+    elevator_reference: Literal["trim", "held"] = tunable(
+        "trim",
+        choices=ELEVATOR_REFERENCES,
+        doc="J's elevator reference: 'trim' (the trimmed approach's elevator, the common "
+        "ruler) or 'held' (the flight's own delta_e(0), the paper's J)",
+    )
+
+    @property
+    def held(self) -> bool:
+        """J's elevator reference is the flight's own initial elevator (the paper's J)."""
+        return self.elevator_reference == "held"
+
+    def elevator_ref(self, trim: Any, initial: Any) -> Any:
+        """J's elevator reference (rad): ``initial`` (the flight's ``delta_e(0)``) when
+        ``"held"``, else ``trim`` (the caller's common reference)."""
+        return initial if self.held else trim
 
     def angle(self, alpha0: float) -> float:
         """The reference angle a0 (rad) for an approach starting at ``alpha0``."""
@@ -89,6 +122,12 @@ class ObjectiveSpec:
 def glide_deviation(x: Any, h: Any, x0: float, h0: float, a0: float) -> Any:
     """Signed perpendicular distance (m) above the line descending at ``a0`` through (x0, h0)."""
     return (h - h0) * np.cos(a0) + (x - x0) * np.sin(a0)
+
+
+def elevator_term(delta_e: Any, delta_e_ref: Any, spec: ObjectiveSpec) -> Any:
+    """The elevator part of L (deg^2 in units of J): ``w_elevator ((delta_e - delta_e_ref)
+    in degrees)^2``, elevators in rad."""
+    return spec.w_elevator * ((delta_e - delta_e_ref) * _DEG) ** 2
 
 
 def running_cost(
@@ -101,13 +140,14 @@ def running_cost(
     delta_e0: Any,
     spec: ObjectiveSpec,
 ) -> Any:
-    """The integrand L (m^2 + deg^2): distance to the reference line and elevator effort."""
+    """The integrand L (m^2 + deg^2): distance to the reference line and elevator effort
+    against the reference elevator ``delta_e0`` (rad; resolved by the caller, see
+    :meth:`ObjectiveSpec.elevator_ref`)."""
     if sym.is_symbolic(a0):
         d = (h - h0) * sym.cos(a0) + (x - x0) * sym.sin(a0)
     else:
         d = glide_deviation(x, h, x0, h0, a0)
-    de_deg = (delta_e - delta_e0) * _DEG
-    return spec.w_distance * d**2 + spec.w_elevator * de_deg**2
+    return spec.w_distance * d**2 + elevator_term(delta_e, delta_e0, spec)
 
 
 def terminal_cost(vx: Any, vh: Any, a0: Any, spec: ObjectiveSpec) -> Any:
@@ -152,13 +192,15 @@ def objectives(traj: Trajectory, spec: ObjectiveSpec, delta_e0: float | None = N
     spec
         Weights and reference angle.
     delta_e0
-        Reference elevator (rad); default the trajectory's initial elevator, as the paper.
+        The common reference elevator (rad) of ``elevator_reference = "trim"``; default
+        the trajectory's initial elevator.  With ``"held"`` the reference is always the
+        trajectory's initial elevator.
     """
     if len(traj) < 2:
         raise ValueError("objectives need a trajectory with at least 2 samples")
     x, h = traj["x"], traj["h"]
     de = traj["delta_e"]
-    de0 = float(de[0]) if delta_e0 is None else float(delta_e0)
+    de0 = float(de[0]) if (delta_e0 is None or spec.held) else float(delta_e0)
     a0 = spec.angle(traj["alpha"][0])
     L = running_cost(x, h, de, float(x[0]), float(h[0]), a0, de0, spec)
     J_int = float(np.trapezoid(L, traj.t))
