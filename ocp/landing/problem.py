@@ -12,7 +12,8 @@ vector and unpacks them)::
     x0[7]            initial flight state (entry "paper"); the entry point and the guess
                      (entry "trimmed")
     delta_e0, thr0   initial elevator (rad) and throttle (-) ("paper"); J's elevator
-                     reference and the guess ("trimmed")
+                     reference (with [objective] elevator_reference = "trim") and the
+                     guess ("trimmed")
     wind_scale       wind multiplier (0 = still air)
     w                weight of J against acc_max (1 = J only, 0 = acc_max only)
     eps              epsilon-constraint bound on the acceleration, m/s^2 (large = off);
@@ -94,7 +95,12 @@ __all__ = [
     "AUG_STATE_NAMES",
     "DESIGN_PARAMS",
     "EPS_OFF",
+    "HELD_REFERENCE",
 ]
+
+#: The static variable holding the flight's initial elevator (rad), J's elevator reference
+#: with ``[objective] elevator_reference = "held"`` and the trimmed entry.
+HELD_REFERENCE = "delta_e_held"
 
 
 @dataclass(frozen=True)
@@ -306,6 +312,8 @@ class LandingOCP:
         n_v_names = ["a_max"] + (["tf"] if opt.horizon == "distance" else [])
         if opt.free_design:
             n_v_names += list(DESIGN_NAMES)
+        if self.held_reference_variable:
+            n_v_names.append(HELD_REFERENCE)
         v = ca.SX.sym("v", len(n_v_names))
         a_max = v[0]
         # The design: static decision variables (free) or parameters (fixed).
@@ -331,8 +339,11 @@ class LandingOCP:
         )
 
         w = P["w"]
-        # J's elevator reference: the initial elevator (paper), fixed or free.
+        # J's elevator reference: "trim", the trimmed approach's elevator (trimmed entry) or
+        # the design's delta_e(0) (paper entry); "held", the flight's own delta_e(0).
         de_ref = D[3] if (opt.entry == "paper" and opt.free_design) else P["delta_e0"]
+        if self.held_reference_variable:
+            de_ref = v[n_v_names.index(HELD_REFERENCE)]
         L = running_cost(x[0], x[1], u[0], P["x0"], P["h0"], P["a0"], de_ref, spec)
         rate = env.rate_limits
         reg = opt.rate_regularization * ((r[0] / rate[0]) ** 2 + (r[1] / rate[1]) ** 2)
@@ -349,6 +360,9 @@ class LandingOCP:
         )
         u0s, ufs = ca.SX.sym("u0", len(RATE_NAMES)), ca.SX.sym("uf", len(RATE_NAMES))
         init, b_names = self._initial_constraints(x0s, D, P, pd)
+        if self.held_reference_variable:
+            init.append(x0s[7] - v[n_v_names.index(HELD_REFERENCE)])
+            b_names.append("held elevator reference")
         b_lo, b_hi = [0.0] * len(init), [0.0] * len(init)
         # a_max <= eps (the epsilon-constraint), as a boundary-type constraint on v.
         init.append(a_max - P["eps"])
@@ -375,6 +389,10 @@ class LandingOCP:
             v_lo += list(opt.design_lower)
             v_hi += list(opt.design_upper)
             v_sc += [0.05, 0.02, 0.05, 0.05]
+        if self.held_reference_variable:
+            v_lo.append(env.bounds("delta_e")[0])
+            v_hi.append(env.bounds("delta_e")[1])
+            v_sc.append(0.05)
         problem = OptimalControlProblem(
             dynamics=dynamics,
             x_bounds=Bounds.of(env.x_lower, env.x_upper, N_AUG, "x"),
@@ -501,6 +519,13 @@ class LandingOCP:
         return LandingParams.unpack(params, self.dyn.wind_params)
 
     @property
+    def held_reference_variable(self) -> bool:
+        """J references the flight's own initial elevator, which the trimmed entry leaves
+        free: the static variable :data:`HELD_REFERENCE` equals it (the paper's entry
+        fixes it to the design's ``delta_e(0)``, already the reference)."""
+        return self.objective.held and self.options.entry == "trimmed"
+
+    @property
     def param_names(self) -> tuple[str, ...]:
         """Names of the NLP parameters: :data:`PARAM_NAMES`, then the dynamics'
         ``wind_params`` (e.g. ``KW``, ``X1``, ``XL``: one NLP for a family of winds)."""
@@ -541,6 +566,8 @@ class LandingOCP:
         v = [1.0] + ([tf] if opt.horizon == "distance" else [])
         if opt.free_design:
             v += list(np.clip(p.design, opt.design_lower, opt.design_upper))
+        if self.held_reference_variable:
+            v.append(de0)
         return Guess(t=t, x=xs, u=us, v=np.array(v))
 
     def solve(

@@ -215,6 +215,8 @@ class FineGrid:
             de_ref = float(res.v[self.ocp.problem.static_names.index("delta_e0")])
         else:
             de_ref = p.delta_e0
+        # "held": the flight's own initial elevator (the re-flown plan starts at the OCP's).
+        de_ref = spec.elevator_ref(de_ref, float(traj["delta_e"][0]))
         a0 = p.a0
         L = running_cost(traj["x"], traj["h"], traj["delta_e"], p.x0[0], p.x0[1], a0, de_ref, spec)
         J = float(np.trapezoid(L, traj.t)) + float(
