@@ -5,7 +5,9 @@ problem's own definitions (:class:`ocp.population.scoring.BatchLanding`).
 - ``fixed-control`` (``ga-baseline``, ``ga-kriging``): the paper's design
   ``(alpha0, mach0, theta0, delta_e0)`` is the initial state, the elevator is held at
   ``delta_e0`` and the throttle at the trim throttle; a flight that reaches the ground is
-  infeasible (violation: the fraction of the horizon not flown).
+  infeasible (violation: the fraction of the horizon not flown).  Beside J (against the
+  scenario's ``[objective] elevator_reference``) each feasible flight keeps the paper's J,
+  against its held elevator ``delta_e(0)`` (no elevator term), as ``extra["J_held"]``.
 - ``ga-control``: the design variables of the scenario's entry (the entry Mach with the
   default trimmed entry, whose gate ``alpha``, ``theta``, ``delta_e`` at ``entry_s`` must lie
   in the design box; all four with the paper's entry) and ``K`` knots of the elevator and
@@ -210,7 +212,14 @@ class FixedControlEvaluator(BatchEvaluator):
         if not (np.isfinite(J) and np.isfinite(acc)):
             return failed_result(task, "simulation_not_finite", time_s, **common)
         return _ok(
-            task, J, acc, "simulated", time_s, t_acc_max_s=float(sc.t_acc_max_s[i]), **common
+            task,
+            J,
+            acc,
+            "simulated",
+            time_s,
+            t_acc_max_s=float(sc.t_acc_max_s[i]),
+            J_held=float(sc.J_held[i]),
+            **common,
         )
 
 

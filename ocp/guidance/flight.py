@@ -114,8 +114,9 @@ def horizon_objectives(
     traj: Trajectory, spec: ObjectiveSpec, horizon_s: float, delta_e0: float
 ) -> Objectives:
     """J and acc_max of a flight over its first ``horizon_s`` seconds (the optimizer's
-    horizon and ruler: ``ocp.model.objectives.objectives`` with the trim elevator as the
-    reference ``delta_e0``)."""
+    horizon and ruler: ``ocp.model.objectives.objectives`` with the trim elevator
+    ``delta_e0`` as the reference, or the flight's own initial elevator with
+    ``[objective] elevator_reference = "held"``)."""
     keep = np.asarray(traj.t) <= traj.t[0] + horizon_s + 1e-9
     sub = Trajectory(
         traj.t[keep], traj.states[keep], traj.controls[keep], traj.outputs[keep], traj.label
@@ -128,7 +129,7 @@ def flight_objectives(
 ) -> Objectives:
     """J and acc_max of a guided flight over the whole approach: from its start to the
     threshold (the first sample at or past ``x_thr``), or to the crash, or to the end of
-    a flight that never arrived; the trim elevator is the reference ``delta_e0``.  The
+    a flight that never arrived; J's elevator reference as :func:`horizon_objectives`.  The
     optimizer's horizon is not the flight's: a flight of 90 s is scored over 90 s."""
     t = np.asarray(traj.t, float)
     if outcome.crashed:

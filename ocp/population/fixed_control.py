@@ -94,6 +94,7 @@ def fixed_control_run(
     x0: float = 0.0,
     wind_scale: float = 1.0,
     label: str = "fixed control",
+    delta_e_trim: float | None = None,
 ) -> FixedControlResult:
     """Simulate the paper's fixed-control approach from ``design``.
 
@@ -113,6 +114,11 @@ def fixed_control_run(
         Objective definition.
     wind_scale
         Wind multiplier (0 = still air).
+    delta_e_trim
+        J's elevator reference with ``[objective] elevator_reference = "trim"``, rad: the
+        trimmed approach's elevator; ``None``: the held elevator (the callers that fly the
+        trim itself).  With ``"held"`` the reference is the held elevator, so J has no
+        elevator term.
 
     The flight ends at ground contact (``Simulator.run(stop_at_ground=True)``), recorded in
     the result as a crash with its time and distance.
@@ -129,7 +135,8 @@ def fixed_control_run(
     )
     controls = ControlHistory.constant((design.delta_e0, throttle))
     traj = sim.run(state0, t, controls, wind_scale=wind_scale, label=label, stop_at_ground=True)
-    obj = objectives(traj, spec, delta_e0=design.delta_e0)
+    ref = design.delta_e0 if delta_e_trim is None else delta_e_trim
+    obj = objectives(traj, spec, delta_e0=ref)
     if traj["h"][-1] > 0.0:
         return FixedControlResult(design, traj, obj)
     return FixedControlResult(design, traj, obj, True, float(traj.t[-1]), float(traj["x"][-1]))

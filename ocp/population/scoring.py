@@ -49,7 +49,11 @@ class FlightScores:
     Attributes
     ----------
     J, acc_max
-        Objectives of the flown part (J m^2 s + deg^2 s, acc_max m/s^2), shape (N,).
+        Objectives of the flown part (J m^2 s + deg^2 s, acc_max m/s^2), shape (N,); J
+        against the scenario's elevator reference (``[objective] elevator_reference``).
+    J_held
+        The paper's J (m^2 s + deg^2 s): against each flight's own initial elevator
+        ``delta_e(0)``, shape (N,) (``J`` itself with ``elevator_reference = "held"``).
     violation
         Sum of the normalized violations, shape (N,) (0 = feasible).
     terms
@@ -65,6 +69,7 @@ class FlightScores:
     """
 
     J: np.ndarray
+    J_held: np.ndarray
     acc_max: np.ndarray
     violation: np.ndarray
     terms: dict[str, np.ndarray]
@@ -162,12 +167,15 @@ class BatchLanding:
         U = np.column_stack([designs[:, 3], np.full(designs.shape[0], thr)])
         return X, U, ok
 
-    def elevator_reference(self, designs_de0: np.ndarray) -> np.ndarray:
-        """J's reference elevator (rad), as the OCP: the design's initial elevator with the
-        paper's entry, the trimmed approach's elevator with a trimmed entry."""
-        if self.options.entry == "paper":
-            return np.asarray(designs_de0, float)
-        return np.full(np.shape(designs_de0), self.flight.trim.delta_e)
+    def elevator_reference(self, initial_de: np.ndarray) -> np.ndarray:
+        """J's reference elevator (rad) of flights starting at the elevators ``initial_de``
+        (N,), as the OCP: with ``[objective] elevator_reference = "held"`` the flights' own
+        initial elevators; with ``"trim"`` the trimmed approach's elevator (trimmed entry)
+        or the design's initial elevator (the paper's entry)."""
+        de0 = np.asarray(initial_de, float)
+        if self.spec.held or self.options.entry == "paper":
+            return de0
+        return np.full(np.shape(de0), self.flight.trim.delta_e)
 
     # ---------------------------------------------------------------- scores
     def scores(
@@ -198,14 +206,18 @@ class BatchLanding:
             if spec.reference_angle is not None
             else np.asarray(alpha0 if alpha0 is not None else fl.outputs["alpha"][:, 0], float)
         )
-        L = running_cost(
-            x_pos, h, fl.state("delta_e"), ap.x0, ap.h0, a0[:, None], de_ref[:, None], spec
-        )
-        L = np.where(flown, L, 0.0)
-        J = np.trapezoid(L, t, axis=1)
         last = np.where(crashed, k_hit - 1, t.size - 1)
         rows = np.arange(N)
-        J = J + terminal_cost(fl.state("vx")[rows, last], fl.state("vh")[rows, last], a0, spec)
+        de = fl.state("delta_e")
+        phi = terminal_cost(fl.state("vx")[rows, last], fl.state("vh")[rows, last], a0, spec)
+
+        def cost(ref: np.ndarray) -> np.ndarray:
+            """J of the flown part against the reference elevators ``ref`` (N,), rad."""
+            L = running_cost(x_pos, h, de, ap.x0, ap.h0, a0[:, None], ref[:, None], spec)
+            return np.trapezoid(np.where(flown, L, 0.0), t, axis=1) + phi
+
+        J = cost(np.asarray(de_ref, float))
+        J_held = J if spec.held else cost(de[:, 0])
         acc = np.where(flown, fl.outputs["acc"], -np.inf)
         k_acc = np.argmax(acc, axis=1)
         acc_max = acc[rows, k_acc]
@@ -248,6 +260,7 @@ class BatchLanding:
         violation = np.sum([v for v in terms.values()], axis=0)
         return FlightScores(
             J=np.where(np.isfinite(J), J, np.nan),
+            J_held=np.where(np.isfinite(J_held), J_held, np.nan),
             acc_max=acc_max,
             violation=violation,
             terms=terms,
