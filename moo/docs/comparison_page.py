@@ -115,12 +115,20 @@ def _reasons(m: Mapping[str, Any], k: int = 2) -> str:
     return ", ".join(f"{why} ({n})" for why, n in list(r.items())[:k]) or "-"
 
 
+def _has_paper_J(c: Mapping[str, Any]) -> bool:
+    """The comparison ``c`` reports the paper's J (written since ``J_paper_best`` exists;
+    older JSON renders without its columns)."""
+    return any("J_paper_best" in m for m in c["methods"].values())
+
+
 def _table(c: Mapping[str, Any]) -> list[str]:
+    paper = _has_paper_J(c)
     head = (
         "| method | HV median | HV IQR | HV raw | IGD to exact | evaluations | CPU s (search) "
         "| wall s | non-dominated | infeasible | why infeasible (all seeds) |"
+        + (" J best | J best, paper's J |" if paper else "")
     )
-    rows = [head, "| " + " | ".join(["---"] * 11) + " |"]
+    rows = [head, "| " + " | ".join(["---"] * (13 if paper else 11)) + " |"]
     for name, m in c["methods"].items():
         q1, q3 = m["hypervolume_iqr"]
         rows.append(
@@ -129,6 +137,7 @@ def _table(c: Mapping[str, Any]) -> list[str]:
             f"| {m['evaluations']:.0f} | {_f(m.get('cpu_s'), 1)} ({_f(m.get('cpu_s_search'), 1)}) "
             f"| {_f(m['wall_s'], 1)} "
             f"| {m['n_pareto']:.0f} | {m['failed']:.0f} | {_reasons(m)} |"
+            + (f" {_f(m.get('J_best'))} | {_f(m.get('J_paper_best'))} |" if paper else "")
         )
     return rows
 
@@ -266,6 +275,18 @@ def render(data: Mapping[str, Any], source: str, command: str) -> str:
         "finished (what the budget stops); HV raw the hypervolume of `(J, acc_max)` to "
         "1.1 x the nadir of all fronts; `infeasible` the median count of infeasible "
         "evaluations per seed, the reasons counted over all seeds.",
+        *(
+            [
+                "- **The paper's J.** J's elevator reference is the scenario's "
+                "`[objective] elevator_reference` for every method (`trim`: the trimmed "
+                "approach's elevator); `J best, paper's J` is the smallest J of the "
+                "fixed-control methods' ruler-measured designs against their own held "
+                "elevator `delta_e(0)` (the paper's definition: no elevator term), beside "
+                "`J best`, the smallest J on the common ruler."
+            ]
+            if any(_has_paper_J(c) for c in by.values())
+            else []
+        ),
         "",
         "## This run",
         "",

@@ -24,7 +24,13 @@ every front is measured the same way:
   ``equal_wall_s`` (the median wall time of the ocp-nsga2 seeds);
 * ``igd_to_exact``: the IGD of the method's evaluations to the exact front
   (:func:`moo.methods.exact_front.front_gap`), and ``igd`` to the best combined front (all methods);
-* ``evaluations``, ``wall_s``, ``n_pareto``: medians over the seeds.
+* ``evaluations``, ``wall_s``, ``n_pareto``: medians over the seeds;
+* ``J_best``: the smallest J of the method's feasible evaluations (J against the
+  scenario's ``[objective] elevator_reference``, the common ruler), median over the seeds;
+* ``J_paper_best``: the fixed-control methods (``ga-baseline``, ``ga-kriging``): the
+  smallest paper's J (against each flight's held elevator ``delta_e(0)``, no elevator term;
+  ``extra["J_held"]``) of their feasible designs re-flown on the ruler, median over the
+  seeds; ``None`` for the other methods and for runs stored without it.
 
 ``comparison.json``, ``comparison.csv``, the overlaid fronts and the hypervolume curves
 (median and interquartile band over the seeds, against evaluations and wall time) are
@@ -97,6 +103,8 @@ METHOD_KEYS = (
     "igd_exact",
     "failure_reasons",
     "cpu_s_search",
+    "J_best",
+    "J_paper_best",
 )
 #: The keys of :data:`METHOD_KEYS` holding lists (not columns of comparison.csv).
 LIST_KEYS = (
@@ -179,6 +187,25 @@ def _cpu_at(r: EvalRecord) -> float:
 
 def _feasible(recs: list[EvalRecord]) -> np.ndarray:
     return np.array([r.objectives for r in recs if r.success]).reshape(-1, 2)
+
+
+def _J_best(recs: list[EvalRecord]) -> float | None:
+    """The smallest J (m^2 s + deg^2 s) of the feasible evaluations ``recs`` (``None``
+    without any)."""
+    F = _feasible(recs)
+    return float(F[:, 0].min()) if F.size else None
+
+
+def _J_paper_best(recs: list[EvalRecord]) -> float | None:
+    """The smallest paper's J (``extra["J_held"]``, m^2 s + deg^2 s) of the feasible
+    evaluations ``recs`` measured on the ruler (``None`` without any)."""
+    J = [
+        float(r.extra["J_held"])
+        for r in recs
+        if r.success and (r.extra or {}).get("ruler") and "J_held" in r.extra
+    ]
+    J = [j for j in J if np.isfinite(j)]
+    return min(J) if J else None
 
 
 def _front(F: np.ndarray) -> np.ndarray:
@@ -280,6 +307,12 @@ def comparison_metrics(
             "cpu_s": float(np.median(cpu[m])),
             "cpu_s_search": float(
                 np.median([max((_cpu_at(q) for q in r), default=0.0) for r, _ in d])
+            ),
+            "J_best": _median_or_none([_J_best(r) for r, _ in d]),
+            "J_paper_best": (
+                _median_or_none([_J_paper_best(r) for r, _ in d])
+                if method_of(m).kind == "fixed-control"
+                else None
             ),
             "cpu_s_per_seed": cpu[m],
             "evaluations_per_seed": [len(r) for r, _ in d],
