@@ -59,6 +59,8 @@ RULER_DT_S = 0.05  # s: the largest step of the ruler's grid
 #: airspeed, 0.001 of Mach or of power, so that a plan riding a bound between its
 #: collocation points by a hair stays feasible, and anything a pilot would notice does not.
 RULER_FEASIBILITY_TOL = 0.1
+#: The landing model's bounds of the attitude and power (the same for every aircraft).
+_THETA, _Q, _POWER = (declared_bounds(n) for n in ("theta", "q", "power"))
 #: The path terms of :func:`path_violations` and their scales (the violation is the largest
 #: excess along the flight divided by the scale).
 PATH_TERMS = {
@@ -66,11 +68,12 @@ PATH_TERMS = {
     "alpha": "alpha in the aircraft's and database's range, 0.01 rad",
     "airspeed": "V in [V_min, V_max], 1 m/s",
     "mach": "Mach in the database's box, 0.01",
-    "attitude": "theta and q within the landing model's bounds, 0.01 rad (rad/s)",
-    "power": "power within the landing model's bounds, 0.01",
+    "attitude": (
+        f"theta in [{_THETA[0]:g}, {_THETA[1]:g}] rad and q in [{_Q[0]:g}, {_Q[1]:g}] rad/s, "
+        "0.01 rad (rad/s)"
+    ),
+    "power": f"power in [{_POWER[0]:g}, {_POWER[1]:g}], 0.01",
 }
-#: The landing model's bounds of the attitude and power (the same for every aircraft).
-_THETA, _Q, _POWER = (declared_bounds(n) for n in ("theta", "q", "power"))
 
 
 def path_violations(
