@@ -2,9 +2,9 @@
 
 ``summarize(outcomes)`` turns the :class:`~ocp.guidance.outcome.FlightOutcome` of every
 draw of one method into its figures: probability of crash with a percentile-bootstrap
-interval (resampling the draws), the Wilson score interval and the exact
-(Clopper-Pearson) interval, probability of a stabilized arrival, and the 5th percentile
-of the altitude margin.  With all draws equal (0 or n crashes) the bootstrap interval
+interval (resampling the draws) and scipy's Wilson score and exact (Clopper-Pearson)
+intervals, probability of a stabilized arrival, and the 5th percentile of the altitude
+margin.  With all draws equal (0 or n crashes) the bootstrap interval
 collapses to the point; the Wilson and exact intervals do not.
 
 Every method flies the same draws, so two methods are compared draw by draw
@@ -16,9 +16,7 @@ unpaired intervals cannot.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
-from statistics import NormalDist
 
 import numpy as np
 from scipy.stats import binomtest
@@ -51,15 +49,13 @@ def bootstrap_ci(
 
 
 def wilson_ci(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
-    """Wilson score interval of a proportion ``k / n``."""
+    """Wilson score interval of a proportion ``k / n`` (scipy's binomial test, method
+    ``"wilson"``: the score interval without continuity correction, equal to the closed
+    form ``(p + z^2/2n -+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n)``)."""
     if not (n >= 1 and 0 <= k <= n):
         raise ValueError(f"wilson_ci: need 0 <= k <= n, n >= 1; got k = {k}, n = {n}")
-    z = NormalDist().inv_cdf(0.5 * (1.0 + level))
-    p = k / n
-    den = 1.0 + z * z / n
-    mid = (p + z * z / (2 * n)) / den
-    half = z * math.sqrt(p * (1.0 - p) / n + z * z / (4 * n * n)) / den
-    return max(0.0, mid - half), min(1.0, mid + half)
+    ci = binomtest(int(k), int(n)).proportion_ci(confidence_level=level, method="wilson")
+    return float(ci.low), float(ci.high)
 
 
 def clopper_pearson_ci(k: int, n: int, level: float = 0.95) -> tuple[float, float]:

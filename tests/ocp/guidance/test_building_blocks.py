@@ -410,6 +410,26 @@ def test_bootstrap_and_wilson_intervals_cover_the_rate() -> None:
         bootstrap_ci([])
 
 
+def test_wilson_interval_is_the_closed_form_score_interval() -> None:
+    # scipy's "wilson" (no continuity correction) is the textbook score interval
+    from statistics import NormalDist
+
+    from ocp.guidance.statistics import wilson_ci
+
+    for level in (0.9, 0.95, 0.99):
+        z = NormalDist().inv_cdf(0.5 * (1.0 + level))
+        for k, n in ((0, 1), (1, 1), (0, 20), (3, 20), (30, 100), (7, 200), (999, 1000)):
+            p = k / n
+            den = 1.0 + z * z / n
+            mid = (p + z * z / (2 * n)) / den
+            half = z * np.sqrt(p * (1.0 - p) / n + z * z / (4 * n * n)) / den
+            lo, hi = wilson_ci(k, n, level)
+            assert lo == pytest.approx(max(0.0, mid - half), abs=1e-12)
+            assert hi == pytest.approx(min(1.0, mid + half), abs=1e-12)
+    with pytest.raises(ValueError, match="0 <= k <= n"):
+        wilson_ci(5, 4)
+
+
 def test_exact_interval_has_the_closed_form_at_the_ends() -> None:
     from ocp.guidance.statistics import clopper_pearson_ci
 
