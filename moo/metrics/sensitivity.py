@@ -1,26 +1,31 @@
 """Variance-based sensitivity of J and acc_max to the design variables.
 
-Sobol indices are estimated on cheap Kriging models of ``log10 J`` and ``acc_max`` fitted to
-a run's successful evaluations (the models stand in for the OCP or the simulation), with
-Saltelli's sampling: two independent uniform matrices ``A`` and ``B`` (``n`` x ``d``) over
-the design box and, for each variable ``i``, ``AB_i`` = ``A`` with column ``i`` from ``B``.
-With ``V = Var[f(A), f(B)]``::
+Sobol indices are computed by :func:`scipy.stats.sobol_indices` on cheap Kriging models of
+``log10 J`` and ``acc_max`` fitted to a run's successful evaluations (the models stand in
+for the OCP or the simulation), each design variable uniform over its range of the design
+box.  scipy draws two matrices ``A`` and ``B`` (``n`` points each) from a scrambled Sobol
+sequence, forms ``AB_i`` (``A`` with variable ``i`` from ``B``) and applies Saltelli's 2010
+estimators of the first-order index ``S_i`` and the total index ``ST_i``: ``n (d + 2)``
+model evaluations for ``d`` variables; ``n`` must be a power of 2.
 
-    S_i  = mean( f(B) (f(AB_i) - f(A)) ) / V          (Saltelli 2010, first order)
-    ST_i = mean( (f(A) - f(AB_i))^2 ) / (2 V)         (Jansen 1999, total)
-
-``n (d + 2)`` model evaluations per output.  The estimates carry Monte-Carlo error of
-order ``1 / sqrt(n)`` (a few 0.01 for the default ``n = 4096``) and the Kriging model's own
-error; read them as a ranking, not to two decimals.
+Each index comes with a BCa bootstrap interval (:meth:`SobolResult.bootstrap
+<scipy.stats._sensitivity_analysis.SobolResult.bootstrap>`, resampling the ``n`` rows of
+``A``, ``B``, ``AB_i``).  The interval covers the Monte Carlo error of the estimator on the
+model, not the Kriging model's error against the OCP or the simulation: an interval that
+excludes another index ranks the two on the model; how far the model is from the truth
+is measured by its cross-validation (``surrogate``), not here.
 """
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
+from scipy.stats import DegenerateDataWarning, uniform
+from scipy.stats import sobol_indices as scipy_sobol_indices
 
 from surrogate import Kriging
 
@@ -29,6 +34,7 @@ __all__ = [
     "SobolIndices",
     "design_sensitivity",
     "fit_objective_models",
+    "sobol_analysis",
     "sobol_indices",
 ]
 
@@ -73,7 +79,7 @@ def fit_objective_models(
 
 @dataclass(frozen=True)
 class SobolIndices:
-    """First-order and total Sobol indices of one output.
+    """First-order and total Sobol indices of one output, with bootstrap intervals.
 
     Attributes
     ----------
@@ -82,9 +88,15 @@ class SobolIndices:
     names
         Input names, (d,).
     first, total
-        Indices, (d,).
+        Indices (dimensionless, shares of the output's variance), (d,).
     variance
-        Total variance of the output over the box.
+        Variance of the output over the box, in the output's unit squared (from all
+        ``n (d + 2)`` evaluations, each uniform over the box).
+    first_order_ci, total_order_ci
+        Bootstrap intervals ``[low, high]`` of ``first`` and ``total``, (d, 2): Monte Carlo
+        error of the estimator only.
+    level
+        Confidence level of the intervals.
     """
 
     output: str
@@ -92,14 +104,98 @@ class SobolIndices:
     first: np.ndarray
     total: np.ndarray
     variance: float
+    first_order_ci: np.ndarray
+    total_order_ci: np.ndarray
+    level: float = 0.95
 
     def as_dict(self) -> dict:
+        """JSON form: ``{"output", "variance", "first", "total", "first_ci", "total_ci",
+        "level"}``, the indices and intervals keyed by input name."""
+
+        def per_name(v: np.ndarray) -> dict:
+            return {n: np.asarray(x, float).tolist() for n, x in zip(self.names, v, strict=True)}
+
         return {
             "output": self.output,
             "variance": self.variance,
-            "first": dict(zip(self.names, map(float, self.first), strict=True)),
-            "total": dict(zip(self.names, map(float, self.total), strict=True)),
+            "first": per_name(self.first),
+            "total": per_name(self.total),
+            "first_ci": per_name(self.first_order_ci),
+            "total_ci": per_name(self.total_order_ci),
+            "level": self.level,
         }
+
+
+def sobol_analysis(
+    f: Callable[[np.ndarray], np.ndarray],
+    lower: np.ndarray,
+    upper: np.ndarray,
+    outputs: Sequence[str],
+    n: int = 4096,
+    seed: int = 0,
+    names: Sequence[str] | None = None,
+    level: float = 0.95,
+    n_resamples: int = 999,
+) -> tuple[SobolIndices, ...]:
+    """Sobol indices of every output of a vectorized ``f`` over the box ``[lower, upper]``.
+
+    ``f`` maps points ``X`` (m, d), in the box's units, to ``(m, s)`` values, one column per
+    name in ``outputs`` (or ``(m,)`` for one output).  ``n`` (a power of 2, at least 16) is
+    the number of points of each of scipy's matrices ``A`` and ``B``: ``f`` is evaluated at
+    ``n (d + 2)`` points.  ``seed`` fixes the Sobol sequence's scrambling and the bootstrap
+    resampling (``n_resamples`` resamples at confidence ``level``), so equal arguments give
+    equal indices and intervals.
+    """
+    lower, upper = np.asarray(lower, float).ravel(), np.asarray(upper, float).ravel()
+    d, s = lower.size, len(outputs)
+    if n < 16 or n & (n - 1):
+        raise ValueError(f"n = {n} must be a power of 2, at least 16 (scipy's Sobol sampling)")
+    if lower.shape != upper.shape or not np.all(upper > lower):
+        raise ValueError("need upper > lower for every variable")
+    if not 0.0 < level < 1.0:
+        raise ValueError(f"level = {level!r}: must be in (0, 1)")
+    seen: list[np.ndarray] = []
+
+    def func(x: np.ndarray) -> np.ndarray:  # scipy's layout: x (d, m) -> (s, m)
+        y = np.asarray(f(x.T), float).reshape(x.shape[1], s).T
+        seen.append(y)
+        return y
+
+    dists = [uniform(loc=lo, scale=hi - lo) for lo, hi in zip(lower, upper, strict=True)]
+    res = scipy_sobol_indices(func=func, n=n, dists=dists, rng=seed)
+    # scipy's bootstrap takes no generator and draws from NumPy's global one: seed that
+    # for reproducible intervals, then restore the caller's state (not thread-safe).
+    state = np.random.get_state()  # noqa: NPY002
+    np.random.seed(seed)  # noqa: NPY002
+    try:
+        with np.errstate(divide="ignore", invalid="ignore"), warnings.catch_warnings():
+            # an index equal in every resample (e.g. an output constant in a variable)
+            # has no BCa interval: scipy warns and returns NaN, replaced by the point below
+            warnings.simplefilter("ignore", DegenerateDataWarning)
+            boot = res.bootstrap(confidence_level=level, n_resamples=n_resamples)
+    finally:
+        np.random.set_state(state)  # noqa: NPY002
+    variance = np.var(np.concatenate(seen, axis=1), axis=1)
+    first = np.reshape(res.first_order, (s, d))
+    total = np.reshape(res.total_order, (s, d))
+
+    def ci(est: np.ndarray, b) -> np.ndarray:  # noqa: ANN001
+        lo = np.reshape(b.confidence_interval.low, (s, d))
+        hi = np.reshape(b.confidence_interval.high, (s, d))
+        out = np.stack([lo, hi], axis=-1)
+        # no spread (a constant output, or one constant in a variable): the point interval
+        return np.where(np.isfinite(out), out, est[..., None])
+
+    fci, tci = ci(first, boot.first_order), ci(total, boot.total_order)
+    names = tuple(names) if names is not None else tuple(f"x{i}" for i in range(d))
+    if len(names) != d:
+        raise ValueError(f"{len(names)} names for {d} variables")
+    return tuple(
+        SobolIndices(
+            outputs[k], names, first[k], total[k], float(variance[k]), fci[k], tci[k], level
+        )
+        for k in range(s)
+    )
 
 
 def sobol_indices(
@@ -110,45 +206,31 @@ def sobol_indices(
     seed: int = 0,
     names: Sequence[str] | None = None,
     output: str = "f",
+    level: float = 0.95,
+    n_resamples: int = 999,
 ) -> SobolIndices:
-    """Sobol indices of a vectorized ``f`` (X (m, d) -> (m,)) over the box ``[lower, upper]``."""
-    lower, upper = np.asarray(lower, float), np.asarray(upper, float)
-    d = lower.size
-    if n < 16:
-        raise ValueError(f"n = {n} must be at least 16")
-    rng = np.random.default_rng(seed)
-    A = lower + rng.random((n, d)) * (upper - lower)
-    B = lower + rng.random((n, d)) * (upper - lower)
-    fA, fB = np.asarray(f(A), float).ravel(), np.asarray(f(B), float).ravel()
-    V = float(np.var(np.concatenate([fA, fB])))
-    first, total = np.zeros(d), np.zeros(d)
-    for i in range(d):
-        ABi = A.copy()
-        ABi[:, i] = B[:, i]
-        fAB = np.asarray(f(ABi), float).ravel()
-        if V > 0:
-            first[i] = np.mean(fB * (fAB - fA)) / V
-            total[i] = 0.5 * np.mean((fA - fAB) ** 2) / V
-    names = tuple(names) if names is not None else tuple(f"x{i}" for i in range(d))
-    return SobolIndices(output, names, first, total, V)
+    """Sobol indices of a vectorized ``f`` (X (m, d) -> (m,)) over the box ``[lower, upper]``,
+    with bootstrap intervals (:func:`sobol_analysis` with one output; ``n`` a power of 2,
+    ``n (d + 2)`` evaluations)."""
+    return sobol_analysis(f, lower, upper, (output,), n, seed, names, level, n_resamples)[0]
 
 
 def design_sensitivity(
-    records,
+    records: Sequence[ObjectiveRecord],
     names: Sequence[str],
-    lower: np.ndarray,  # noqa: ANN001
+    lower: np.ndarray,
     upper: np.ndarray,
     n: int = 4096,
     seed: int = 0,
+    level: float = 0.95,
+    n_resamples: int = 999,
 ) -> tuple[SobolIndices, SobolIndices]:
-    """Sobol indices of ``log10 J`` and ``acc_max`` from Kriging models of ``records``."""
-
-    model, _ = fit_objective_models(
-        list(records), np.asarray(lower), np.asarray(upper), log_J=True, seed=seed
+    """Sobol indices of ``log10 J`` and ``acc_max`` (m/s^2) from Kriging models of
+    ``records`` over the design box ``[lower, upper]`` (the design variables' units), both
+    outputs from the same ``n (d + 2)`` model evaluations (``n`` a power of 2)."""
+    lower, upper = np.asarray(lower, float), np.asarray(upper, float)
+    model, _ = fit_objective_models(list(records), lower, upper, log_J=True, seed=seed)
+    sJ, sa = sobol_analysis(
+        model.predict, lower, upper, ("log10 J", "acc_max"), n, seed, names, level, n_resamples
     )
-    out = []
-    for k, name in enumerate(("log10 J", "acc_max")):
-        out.append(
-            sobol_indices(lambda X, k=k: model.predict(X)[:, k], lower, upper, n, seed, names, name)
-        )
-    return out[0], out[1]
+    return sJ, sa

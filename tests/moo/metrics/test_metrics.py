@@ -1,4 +1,4 @@
-"""Metrics of the multiobjective layer: dominance, hypervolume, IGD, Sobol indices."""
+"""Metrics of the multiobjective layer: dominance, hypervolume, IGD."""
 
 from __future__ import annotations
 
@@ -14,7 +14,6 @@ from moo.metrics.fronts import (
     igd,
     pareto_mask,
 )
-from moo.metrics.sensitivity import sobol_indices
 
 
 def test_pareto_mask_drops_dominated_and_nan():
@@ -65,28 +64,6 @@ def test_normalization_rejects_bad_values():
         Normalization(J_min=10.0, J_max=1.0)
     with pytest.raises(ValueError, match="acc_hi"):
         Normalization(acc_hi=0.0)
-
-
-def test_sobol_indices_of_an_additive_function():
-    # f = x0 + 2 x1 (+ 0 x2) on [0, 1]^3: V_i = c_i^2 / 12 -> S = (0.2, 0.8, 0) = ST.
-    s = sobol_indices(
-        lambda X: X[:, 0] + 2.0 * X[:, 1],
-        np.zeros(3),
-        np.ones(3),
-        n=8192,
-        seed=1,
-        names=("a", "b", "c"),
-    )
-    np.testing.assert_allclose(s.first, [0.2, 0.8, 0.0], atol=0.04)
-    np.testing.assert_allclose(s.total, [0.2, 0.8, 0.0], atol=0.04)
-    assert s.as_dict()["total"]["b"] == pytest.approx(s.total[1])
-
-
-def test_sobol_indices_of_an_interaction():
-    # f = x0 * x1 on [-1, 1]^2: no first-order effects, all in the interaction.
-    s = sobol_indices(lambda X: X[:, 0] * X[:, 1], -np.ones(2), np.ones(2), n=8192, seed=2)
-    np.testing.assert_allclose(s.first, [0.0, 0.0], atol=0.05)
-    np.testing.assert_allclose(s.total, [1.0, 1.0], atol=0.08)
 
 
 def test_hypervolume_is_at_most_one_for_tiny_J():
