@@ -15,7 +15,7 @@ from moo.metrics.fronts import (
     hypervolume_history,
     pareto_mask,
 )
-from moo.metrics.sensitivity import design_sensitivity
+from moo.metrics.sensitivity import SobolIndices, design_sensitivity
 from ocp.landing.design import DESIGN_NAMES
 from ocp.plots.trajectories import new_figure, save_figure
 
@@ -134,19 +134,46 @@ def plot_hv_history(
     return _save(fig, path)
 
 
-def plot_sensitivity(indices: Sequence, path: str | Path, title: str = "") -> Path:
-    """Bar chart of first-order and total Sobol indices, one panel per output."""
-    fig, axes = _figure(3.4 * len(indices), 3.2, ncols=len(indices))
+_OUTPUT_UNITS = {"acc_max": "m/s$^2$"}
+
+
+def plot_sensitivity(indices: Sequence[SobolIndices], path: str | Path, title: str = "") -> Path:
+    """Bar chart of first-order and total Sobol indices, one panel per output, with each
+    index's bootstrap interval as an error bar (Monte Carlo error of the estimator)."""
+    fig, axes = _figure(3.4 * len(indices), 3.6, ncols=len(indices))
+    lowest, highest = -0.05, 1.05
+    level = round(100 * indices[0].level)
     for ax, s in zip(axes, indices, strict=True):
         x = np.arange(len(s.names))
-        ax.bar(x - 0.2, s.first, 0.4, label="first order")
-        ax.bar(x + 0.2, s.total, 0.4, label="total")
+        for dx, est, ci, label in (
+            (-0.2, s.first, s.first_order_ci, "first order"),
+            (0.2, s.total, s.total_order_ci, "total"),
+        ):
+            err = np.clip(np.stack([est - ci[:, 0], ci[:, 1] - est]), 0.0, None)
+            ax.bar(x + dx, est, 0.4, label=label)
+            ax.errorbar(
+                x + dx,
+                est,
+                yerr=err,
+                fmt="none",
+                ecolor="k",
+                elinewidth=1,
+                capsize=3,
+                label=f"{level} % bootstrap interval" if dx > 0 else None,
+            )
+            lowest, highest = min(lowest, float(ci.min()) - 0.02), max(highest, float(ci.max()))
         ax.set_xticks(x)
-        ax.set_xticklabels(s.names, fontsize=8, rotation=20)
-        ax.set_title(s.output, fontsize=9)
-        ax.set_ylim(0, 1.05)
+        ax.set_xticklabels(
+            [f"{n} ({_UNITS[n]})" if n in _UNITS else n for n in s.names], fontsize=8, rotation=20
+        )
+        unit = _OUTPUT_UNITS.get(s.output)
+        ax.set_title(f"{s.output} ({unit})" if unit else s.output, fontsize=9)
         ax.grid(True, axis="y", alpha=0.3)
-    axes[0].legend(fontsize=8)
+    for ax in axes:
+        ax.set_ylim(lowest, highest + 0.03)
+    axes[0].set_ylabel("Sobol index (share of variance, -)")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=8)
     fig.suptitle(title, fontsize=9)
     return _save(fig, path)
 
