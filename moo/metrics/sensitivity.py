@@ -11,9 +11,13 @@ model evaluations for ``d`` variables; ``n`` must be a power of 2.
 Each index comes with a BCa bootstrap interval (:meth:`SobolResult.bootstrap
 <scipy.stats._sensitivity_analysis.SobolResult.bootstrap>`, resampling the ``n`` rows of
 ``A``, ``B``, ``AB_i``).  The interval covers the Monte Carlo error of the estimator on the
-model, not the Kriging model's error against the OCP or the simulation: an interval that
-excludes another index ranks the two on the model; how far the model is from the truth
-is measured by its cross-validation (``surrogate``), not here.
+model only, not the Kriging model's own error against the OCP or the simulation: two
+indices whose intervals do not overlap are told apart on the model.  The resampling
+treats the rows as independent draws; on scipy's scrambled Sobol rows the error is
+smaller than that, so the intervals err on the wide side.
+
+``n`` counts the points of each of ``A`` and ``B`` (default 4096; 2048 for a run's
+figure); seeded, equal arguments give equal indices and intervals.
 """
 
 from __future__ import annotations
