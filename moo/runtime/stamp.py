@@ -1,10 +1,12 @@
 """What a run folder records of the code and the settings that wrote it, and the check
 that refuses to resume it with another version or other settings.
 
-The stamp is ``{"version", "settings_hash", "settings"}``: the project version
-(``importlib.metadata.version("landing-opt")``), the digest of every setting that shapes
-the run's work (:func:`moo.runtime.digest`) and those settings as plain JSON, so that a
-refusal names the first setting that differs.  A folder's records mean what the code and
+The stamp is ``{"version", "settings_hash", "settings", "provenance"}``: the project
+version (``importlib.metadata.version("landing-opt")``), the digest of every setting that
+shapes the run's work (:func:`moo.runtime.digest`), those settings as plain JSON, so that a
+refusal names the first setting that differs, and where the run came from (commit, date,
+package versions, machine: :func:`moo.runtime.provenance.provenance`; shown in the report,
+never compared).  A folder's records mean what the code and
 settings that wrote them computed; mixing in records of another version or other
 settings would silently give a run that no single configuration produced."""
 
@@ -15,6 +17,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from moo.runtime.provenance import provenance
 from moo.runtime.spec import canonical, digest
 
 __all__ = ["StampError", "project_version", "run_stamp", "check_stamp", "check_version"]
@@ -31,9 +34,15 @@ def project_version() -> str:
 
 def run_stamp(settings: Any) -> dict[str, Any]:
     """The stamp of a run with ``settings`` (anything :func:`moo.runtime.canonical`
-    takes: a spec, a mapping of specs and settings) by this version."""
+    takes: a spec, a mapping of specs and settings) by this version, with the
+    provenance of the process that makes it."""
     plain = canonical(settings)
-    return {"version": project_version(), "settings_hash": digest(plain), "settings": plain}
+    return {
+        "version": project_version(),
+        "settings_hash": digest(plain),
+        "settings": plain,
+        "provenance": provenance(),
+    }
 
 
 def _difference(before: Any, now: Any, path: str = "") -> str:

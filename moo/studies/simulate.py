@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from moo.runtime import write_run_file
 from ocp.landing.recipe import flight_setup
 from ocp.model.objectives import glide_deviation
 from ocp.model.simulate import Simulator
@@ -136,8 +137,10 @@ def run_simulation_study(
 ) -> SimulationStudy:
     """Trim, then fly the fixed trim controls with and without the scenario's wind.
 
-    Writes ``trajectory_wind.csv``, ``trajectory_calm.csv``, ``approach.png`` and
-    ``summary.json`` into ``out_dir``.
+    Writes ``scenario.toml`` (the scenario file flown; empty for the built-in one),
+    ``trajectory_wind.csv``, ``trajectory_calm.csv``, ``approach.png``, ``summary.json``
+    and ``run.json`` (the kind of run and its provenance,
+    :func:`moo.runtime.write_run_file`) into ``out_dir``.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -204,6 +207,11 @@ def run_simulation_study(
     )
     (out / "summary.json").write_text(json.dumps(summary.to_json(), indent=2, default=str))
     files["summary"] = str(out / "summary.json")
+    (out / "scenario.toml").write_bytes(
+        Path(scenario.source).read_bytes() if scenario.source else b""
+    )
+    files["scenario"] = str(out / "scenario.toml")
+    files["run"] = str(write_run_file(out, "simulate"))
     return SimulationStudy(summary=summary, files=files)
 
 

@@ -11,6 +11,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from moo.runtime import write_run_file
 from ocp.landing.recipe import build_landing_ocp
 from ocp.landing.refine import solve_with_refinement
 from ocp.landing.saved import warm_on_saved_mesh
@@ -149,8 +150,9 @@ def run_solve_study(
 
     Writes ``scenario.toml``, ``solution.csv``, ``solution.npz`` (the solution as a warm
     start, :func:`ocp.landing.solution.save_solution`), ``resimulated.csv``,
-    ``summary.json``, with ``compare`` ``solution_still_air.csv`` and with ``plots``
-    ``solution.png``.
+    ``summary.json``, ``run.json`` (the kind of run and its provenance,
+    :func:`moo.runtime.write_run_file`), with ``compare`` ``solution_still_air.csv`` and
+    with ``plots`` ``solution.png``.
 
     ``warm``: a run folder of this command (or its ``solution.npz``) to start from.  The
     OCP is built on that run's mesh (its final, refined one) when only the mesh differs,
@@ -225,6 +227,7 @@ def run_solve_study(
             title=f"{scenario.name}: optimal approach ({tr.describe()})",
         )
     (out / "summary.json").write_text(json.dumps(summary.to_json(), indent=2, default=float))
+    write_run_file(out, "solve")
     return summary
 
 
