@@ -277,7 +277,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    """``report RUN``: the HTML report of a run folder."""
+    """``report RUN``: the HTML report of a run folder of any kind
+    (:data:`moo.studies.report.KINDS`); a folder that is none: one line, status 2."""
     from moo.evaluations.run_store import StoreError  # lazy (see moo.cli)
     from moo.studies.report import write_report
 
@@ -393,7 +394,11 @@ def register(sub: Any, common: Common) -> None:
     )
     sp.set_defaults(func=cmd_compare)
 
-    sp = sub.add_parser("report", help="self-contained HTML report of a run folder")
+    sp = sub.add_parser(
+        "report",
+        help="self-contained HTML report of a run folder (solve, simulate, pareto, "
+        "baseline, sweep, compare, guidance montecarlo, atlas)",
+    )
     sp.add_argument("run", metavar="RUN")
     sp.add_argument(
         "--out",
