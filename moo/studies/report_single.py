@@ -86,6 +86,19 @@ def read_json(path: Path) -> dict[str, Any]:
     return doc
 
 
+def _summary(folder: Path, kind: str) -> dict[str, Any]:
+    """The run's ``summary.json``, checked to hold the objectives (one-line
+    :class:`StoreError` otherwise)."""
+    path = folder / "summary.json"
+    if not path.exists():
+        raise StoreError(f"{folder}: the {kind} run has not finished (no summary.json)")
+    s = read_json(path)
+    missing = [k for k in ("J", "acc_max") if not isinstance(s.get(k), int | float)]
+    if missing:
+        raise StoreError(f"{path}: not a {kind} summary (no {', '.join(missing)})")
+    return s
+
+
 def _run_provenance(folder: Path) -> str:
     p = folder / RUN_FILE
     doc = read_json(p) if p.exists() else {}
@@ -100,7 +113,7 @@ def _objective(mode: str, sc: Any) -> str:
 
 def solve_page(folder: Path) -> Page:
     """The page of a ``solve`` run folder."""
-    s = read_json(folder / "summary.json")
+    s = _summary(folder, "solve")
     sc = scenario_from_file(folder / "scenario.toml")
     name = sc.name if sc else folder.name
     parts = [scenario_block(sc, _objective(str(s.get("mode", "J")), sc), name=name)]
@@ -149,7 +162,7 @@ def solve_page(folder: Path) -> Page:
 
 def simulate_page(folder: Path) -> Page:
     """The page of a ``simulate`` run folder."""
-    s = read_json(folder / "summary.json")
+    s = _summary(folder, "simulate")
     toml = folder / "scenario.toml"
     sc = scenario_from_file(toml) if toml.exists() else None
     extra = [] if sc else [("aircraft", s.get("aircraft"), ""), ("wind", s.get("wind"), "")]

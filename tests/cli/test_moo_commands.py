@@ -8,6 +8,7 @@ import pytest
 
 import moo.cli.app
 from tests.conftest import TINY
+from tests.moo.studies.test_report import check_page
 
 RUN_KEYS = {
     "run_dir",
@@ -128,8 +129,12 @@ def test_compare_still_air(cli, tmp_path):
         assert (tmp_path / "c" / f).exists()
     code, rep, _ = cli("report", str(tmp_path / "c"), "--json")
     page = (tmp_path / "c" / "report.html").read_text()
-    assert code == 0 and "trajectories.png" in page and "ga-control" in page
+    assert code == 0 and "ga-control" in page
     assert "box_lower" not in page and "alpha0 [deg]" in page  # degrees, not radian lists
+    # the table of every method shows comparison.json's median hypervolume
+    hv = {m: d["hypervolume"] for m, d in c["methods"].items()}
+    parsed = check_page(tmp_path / "c" / "report.html", "landing-opt compare: 6 methods", hv)
+    assert len(parsed.captions) == parsed.images >= 4  # fronts, 2 HV curves, trajectories
     # a second run resumes every sub-run: nothing is evaluated again
     code, again, _ = cli(*argv)
     assert code == 0 and again["methods"]["exact"] == c["methods"]["exact"]
