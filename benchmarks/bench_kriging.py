@@ -32,7 +32,7 @@ points, RMSE and max error on a 50 x 50 grid (20^3 in 3-D) in percent of the out
 over that grid, and cond(R) rebuilt from each method's fitted hyperparameters. Then the
 CasADi cost of the exported Kriging Function (values, Jacobian, Lagrangian Hessian) over
 10,000 points, interpreted and JIT-compiled, against ``casadi.interpolant('bspline')`` on
-the DATCOM table's own breakpoints. Results: ``docs/benchmarks_kriging.md``.
+the DATCOM table's own breakpoints. Results: ``docs/results/benchmarks_kriging.md``.
 """
 
 from __future__ import annotations

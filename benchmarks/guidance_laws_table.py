@@ -1,5 +1,5 @@
 """The classic laws through the default microburst at four strengths, as the markdown
-table of ``docs/guidance.md`` ("The classic laws").
+table of ``docs/guides/guidance.md`` ("The classic laws").
 
 Each row is one JSBSim flight (:func:`ocp.guidance.flight.fly_law`) from the trimmed
 approach of the built-in scenario; crashes are scored by the 737's wheels

@@ -1,4 +1,4 @@
-"""The guidance Monte Carlo's results in ``docs/guidance.md``, rendered from a run's JSON.
+"""The guidance Monte Carlo's results in ``docs/guides/guidance.md``, rendered from a run's JSON.
 
 The page's block between ``<!-- guidance-results:begin -->`` and
 ``<!-- guidance-results:end -->`` is generated from a ``summary.json`` that
@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
-DOC = ROOT / "docs" / "guidance.md"
+DOC = ROOT / "docs" / "guides" / "guidance.md"
 BEGIN, END = "<!-- guidance-results:begin -->", "<!-- guidance-results:end -->"
 #: The classic laws (the NMPC's J median is compared with theirs).
 CLASSIC = ("constant-pitch", "max-alpha", "altitude-guidance", "ground-speed", "no-reaction")
@@ -155,7 +155,9 @@ def replace_block(page: str, block: str) -> str:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("summary", type=Path, help="a Monte Carlo run's summary.json")
-    ap.add_argument("--doc", type=Path, default=DOC, help="the page (default docs/guidance.md)")
+    ap.add_argument(
+        "--doc", type=Path, default=DOC, help="the page (default docs/guides/guidance.md)"
+    )
     mode = ap.add_mutually_exclusive_group()
     mode.add_argument("--write", action="store_true", help="rewrite the page's block")
     mode.add_argument("--check", action="store_true", help="exit 1 when the page differs")

@@ -64,7 +64,7 @@ class Kernel:
         input units (the unit box). ``None`` lets the model pick a heuristic start.
     length_scale_bounds : (float, float) or "auto"
         Bounds of every length scale in normalized input units. ``"auto"``: derived from
-        the sample spacing at fit time (see ``docs/kriging.md``).
+        the sample spacing at fit time (see ``docs/guides/kriging.md``).
     """
 
     length_scale: float | tuple[float, ...] | None = None

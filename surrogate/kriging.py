@@ -2,7 +2,7 @@
 
 ``Kriging(...)`` only stores its arguments; :meth:`Kriging.fit` validates the data,
 normalizes inputs (unit box) and outputs (standardized), fits one model per output
-column and returns ``self``. Learned state ends in ``_``. See ``docs/kriging.md`` for
+column and returns ``self``. Learned state ends in ``_``. See ``docs/guides/kriging.md`` for
 the equations and the conditioning strategy.
 """
 
@@ -50,7 +50,7 @@ class Kriging(KrigingPredictor):
         Correlation kernel. Its ``length_scale`` (normalized units) is the warm start
         of the likelihood maximization, or the fixed value when ``optimizer=None``.
         ``"auto"``: per output, fit the Gaussian and the Matern-5/2 kernel and keep the
-        one with the lowest closed-form leave-one-out RMSE (see ``docs/kriging.md``).
+        one with the lowest closed-form leave-one-out RMSE (see ``docs/guides/kriging.md``).
         The choice is in ``fit_report_`` and ``kernels_``.
     nugget : float
         Nugget floor (relative to the process variance), >= 0. Default 1e-10.

@@ -1,4 +1,4 @@
-"""The example of docs/api.md runs as written, on the tiny scenario."""
+"""The example of docs/reference/api.md runs as written, on the tiny scenario."""
 
 from __future__ import annotations
 
@@ -14,9 +14,9 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _example() -> str:
-    text = (ROOT / "docs" / "api.md").read_text()
+    text = (ROOT / "docs" / "reference" / "api.md").read_text()
     block = re.search(r"<!-- api:begin -->\s*```python\n(.*?)```\s*<!-- api:end -->", text, re.S)
-    assert block is not None, "docs/api.md has no example between the markers"
+    assert block is not None, "docs/reference/api.md has no example between the markers"
     return block.group(1)
 
 
@@ -27,7 +27,7 @@ def test_api_example_runs(tmp_path: Path) -> None:
     os.chdir(tmp_path)
     try:
         with contextlib.redirect_stdout(out):
-            exec(compile(_example(), "docs/api.md", "exec"), {"__name__": "__api__"})
+            exec(compile(_example(), "docs/reference/api.md", "exec"), {"__name__": "__api__"})
     finally:
         os.chdir(cwd)
     printed = out.getvalue()

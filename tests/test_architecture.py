@@ -1,10 +1,10 @@
 """The architecture holds: rooms import only downwards, no import cycles (not even through
 imports made for annotations only), imports at the top of each module (but the documented
-lazy entry points), modules of at most 600 lines, and the diagram of docs/architecture.md
+lazy entry points), modules of at most 600 lines, and the diagram of docs/reference/architecture.md
 draws exactly the arrows between rooms that the code has.
 
-The rules are those of docs/architecture.md; each test names the offending module and line,
-or the missing or extra arrow.
+The rules are those of docs/reference/architecture.md; each test names the offending module
+and line, or the missing or extra arrow.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("surrogate", "ocp", "moo")
 MAX_LINES = 600
-DIAGRAM = ROOT / "docs" / "architecture.md"
+DIAGRAM = ROOT / "docs" / "reference" / "architecture.md"
 
 # Rooms, bottom to top.  A room may import its own modules and the rooms listed for it
 # ("ocp" allows every room of ocp/).
@@ -73,7 +73,7 @@ ALLOWED: dict[str, set[str]] = {
 # The package entry points re-export names of their rooms.
 ENTRY_POINTS = ("ocp", "surrogate", "moo")
 
-# Function-level imports of project modules allowed (documented in docs/architecture.md):
+# Function-level imports of project modules allowed (documented in docs/reference/architecture.md):
 # the command line imports a study only when its subcommand runs, so `landing-opt --help`
 # and argument errors stay fast (no CasADi, pymoo or matplotlib import).
 LAZY_ALLOWED_PREFIXES = ("moo.cli.",)
@@ -272,7 +272,9 @@ def test_layers_import_only_downwards(graph: list[Import]) -> None:
         for i in graph
         if not _allowed(i.importer, i.imported)
     ]
-    assert not bad, "imports against the layering of docs/architecture.md:\n" + "\n".join(bad)
+    assert not bad, "imports against the layering of docs/reference/architecture.md:\n" + "\n".join(
+        bad
+    )
 
 
 def test_no_import_cycles(graph: list[Import]) -> None:
@@ -314,9 +316,11 @@ def test_every_module_is_in_a_room() -> None:
 
 
 def test_diagram_draws_the_room_graph(graph: list[Import]) -> None:
-    """docs/architecture.md's diagram has exactly the arrows between rooms of the code."""
+    """docs/reference/architecture.md's diagram has exactly the arrows between rooms of the code."""
     diff = arrow_differences(diagram_arrows(DIAGRAM.read_text()), graph)
-    assert not diff, "docs/architecture.md's diagram and the imports differ:\n" + "\n".join(diff)
+    assert not diff, (
+        "docs/reference/architecture.md's diagram and the imports differ:\n" + "\n".join(diff)
+    )
 
 
 def test_rules_catch_a_violation() -> None:

@@ -5,7 +5,7 @@ which work step it was made, nor on which computer someone once timed it.  This 
 README.md, docs/**/*.md and every .py file under the packages, tests and benchmarks for
 the phrases such diaries are made of (work-step and ticket numbers, "this machine",
 "under load", dated measurements) and fails naming each file:line.  Dates are allowed only
-in benchmark result files (docs/benchmarks_*.md), whose runs are stamped.
+in benchmark result files (docs/results/benchmarks_*.md), whose runs are stamped.
 """
 
 from __future__ import annotations
@@ -50,7 +50,7 @@ def project_text_files(root: Path = ROOT) -> list[Path]:
 
 
 def dates_allowed(path: Path, root: Path = ROOT) -> bool:
-    """Benchmark result files (docs/benchmarks_*.md) carry the date of their runs."""
+    """Benchmark result files (docs/results/benchmarks_*.md) carry the date of their runs."""
     rel = path.relative_to(root)
     return rel.parts[0] == "docs" and rel.name.startswith("benchmarks_") and rel.suffix == ".md"
 
@@ -78,7 +78,7 @@ def violations(path: Path, root: Path = ROOT) -> list[str]:
 def test_scan_covers_the_project():
     files = {f.relative_to(ROOT).as_posix() for f in project_text_files()}
     assert "README.md" in files
-    assert "docs/design_decisions.md" in files
+    assert "docs/reference/design_decisions.md" in files
     assert "ocp/landing/ruler.py" in files
     assert "tests/test_project_text.py" not in files
 
@@ -97,7 +97,7 @@ def test_no_development_diary_in_project_text():
         ("ocp/x.py", "# seen under load", True),
         ("ocp/x.py", "# measured (2026-12-21, fresh clone)", True),
         ("docs/x.md", "Measured and not kept this session: MUMPS", True),
-        ("docs/benchmarks_x.md", "Run on 2026-12-12 with", False),
+        ("docs/results/benchmarks_x.md", "Run on 2026-12-12 with", False),
         ("docs/x.md", "`--stop-at-infeasible` stops the line", False),
         ("ocp/x.py", "session.evaluate(tasks)  # this session's evaluations", False),
     ],

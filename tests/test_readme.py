@@ -33,7 +33,7 @@ def test_readme_python_quickstart_runs(tmp_path: Path) -> None:
     printed = out.getvalue()
     status, J, acc = re.search(r"(\w+): J = ([\d.]+), acc_max = ([\d.]+) m/s\^2", printed).groups()
     assert status == "Solve_Succeeded"
-    # The default optimum (docs/ocp.md): J about 8.8, acc_max about 1.96 m/s^2.
+    # The default optimum (docs/guides/ocp.md): J about 8.8, acc_max about 1.96 m/s^2.
     assert 5.0 < float(J) < 15.0 and 1.0 < float(acc) < 3.0
     dh = float(re.search(r"max \|dh\| = ([\d.]+) m", printed).group(1))
     assert dh < 0.5  # the re-simulation tolerance of the solve study
@@ -64,6 +64,6 @@ def test_readme_is_short_and_its_links_exist() -> None:
     text = (ROOT / "README.md").read_text()
     assert len(text.splitlines()) <= 100
     targets = re.findall(r"\]\(([^)#]+)\)", text)
-    assert "docs/cli.md" in targets
+    assert "docs/reference/cli.md" in targets
     missing = [t for t in targets if not t.startswith("http") and not (ROOT / t).exists()]
     assert not missing, missing

@@ -1,7 +1,7 @@
 """Every module, object, file and command the project's text names exists.
 
 Modules move between packages; a document or docstring that still names the old place
-sends its reader nowhere.  This test collects, from README.md, docs/*.md,
+sends its reader nowhere.  This test collects, from README.md, docs/**/*.md,
 benchmarks/README.md, the benchmark scripts and the docstrings and comments of the
 packages:
 
@@ -9,10 +9,12 @@ packages:
   ``:func:`ocp.model.trim.trim_glide```, ``moo.methods.registry.METHOD_REGISTRY``),
   resolved by :func:`importlib.util.find_spec` and, for the objects, ``getattr`` on the
   imported module;
-* project file paths (``ocp/landing/ruler.py``, ``docs/ocp.md``, ``benchmarks/x.py``);
+* project file paths (``ocp/landing/ruler.py``, ``docs/guides/ocp.md``, ``benchmarks/x.py``);
 * ``landing-opt COMMAND [SUBCOMMAND] --option`` invocations in code, checked against the
   real parser of :func:`moo.cli.app.build_parser` (never run);
-* ``python -m MODULE`` and ``python benchmarks/SCRIPT.py`` lines,
+* ``python -m MODULE`` and ``python benchmarks/SCRIPT.py`` lines;
+* relative Markdown links and images (``[text](../figures/x.png)``), resolved against the
+  folder of the page that holds them,
 
 and fails listing every reference that does not resolve, as ``file:line: reference``.
 Names of other packages (``casadi.``, ``numpy.``, ``pymoo.``) are not checked.
@@ -36,7 +38,7 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("surrogate", "ocp", "moo")
 #: Top folders whose files the text may name by path.
 PATH_ROOTS = (*PACKAGES, "tests", "benchmarks", "docs")
-#: File extensions: ``docs/ocp.md`` is a file, not the attribute ``md`` of ``ocp``.
+#: File extensions: ``docs/guides/ocp.md`` is a file, not the attribute ``md`` of ``ocp``.
 EXTENSIONS = frozenset(
     "py md toml json jsonl csv png svg html txt npz yaml yml cfg ini xml pdf".split()
 )
@@ -51,6 +53,10 @@ PYTHON_SCRIPT = re.compile(r"\bpython3?\s+((?:[\w-]+/)*[\w-]+\.py)\b")
 COMMAND = re.compile(r"(?:(?<=^)|(?<=[\s`'\"(]))landing-opt(?=\s)")
 OPTION = re.compile(r"(?<![\w-])--[A-Za-z0-9][\w-]*")
 FENCE = re.compile(r"^\s*(```|~~~)")
+#: A Markdown link or image ``[text](target "title")``; group 1 is the target.
+LINK = re.compile(r"\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
+#: A link target that is no file of the project: a URL, a mail address, an in-page anchor.
+EXTERNAL = re.compile(r"^(?:[a-z][a-z0-9+.-]*:|#)", re.I)
 
 
 @dataclass(frozen=True)
@@ -86,7 +92,7 @@ class Chunk:
 
 def text_files(root: Path = ROOT) -> tuple[list[Path], list[Path]]:
     """(Markdown files, Python files) whose text is checked."""
-    md = [root / "README.md", root / "benchmarks" / "README.md", *sorted(root.glob("docs/*.md"))]
+    md = [root / "README.md", root / "benchmarks" / "README.md", *sorted(root.glob("docs/**/*.md"))]
     py = sorted((root / "benchmarks").glob("*.py"))
     for pkg in PACKAGES:
         py += sorted((root / pkg).rglob("*.py"))
@@ -276,6 +282,25 @@ def path_exists(path: str, root: Path = ROOT) -> bool:
     return (root / path.rstrip("/")).exists()
 
 
+def link_refs(cs: Iterable[Chunk]) -> list[Ref]:
+    """Relative link and image targets of the Markdown prose (inline code blanked), without
+    their ``#anchor``."""
+    refs = []
+    for c in cs:
+        if c.kind != "prose":
+            continue
+        text = re.sub(r"(`+).+?\1", lambda m: re.sub(r"[^\n]", " ", m.group(0)), c.text, flags=re.S)
+        for r in _find(Chunk(c.file, c.line, text, c.kind), LINK, 1):
+            if not EXTERNAL.match(r.text) and r.text.split("#", 1)[0]:
+                refs.append(Ref(r.file, r.line, r.text.split("#", 1)[0]))
+    return refs
+
+
+def link_resolves(ref: Ref, root: Path = ROOT) -> bool:
+    """A relative link resolves from the folder of its page to an existing file."""
+    return ((root / ref.file).parent / ref.text).exists()
+
+
 # -- commands --------------------------------------------------------------------------
 
 
@@ -392,6 +417,7 @@ def unresolved(cs: list[Chunk], root: Path = ROOT) -> list[str]:
     mods, scripts = python_refs(cs)
     bad += [f"{r} (python -m: nothing to run)" for r in mods if not runnable(r.text)]
     bad += [f"{r} (no such script)" for r in scripts if not path_exists(r.text, root)]
+    bad += [f"{r} (broken link)" for r in link_refs(cs) if not link_resolves(r, root)]
     return sorted(set(bad), key=lambda b: (b.split(":")[0], int(b.split(":")[1]), b))
 
 
@@ -414,6 +440,8 @@ def test_made_up_references_are_caught() -> None:
         "landing-opt nonexistent --json\n"
         "```\n"
         "An error between `ocp.V_min` and `ocp.no_such_key`.\n"
+        "A [missing page](nonexistent.md), [its anchor](nonexistent.md#part), "
+        "![a figure](figures/none.png).\n"
     )
     py = '"""Uses :mod:`moo.nonexistent`."""\n# and ocp.model.trim.trim_glide.nothing\n'
     cs = [*markdown_chunks(md, "x.md"), *python_chunks(py, "x.py")]
@@ -428,6 +456,8 @@ def test_made_up_references_are_caught() -> None:
         "x.md:7: benchmarks/nonexistent.py (no such script)",
         "x.md:8: landing-opt nonexistent --json (unknown command 'nonexistent')",
         "x.md:10: ocp.no_such_key",
+        "x.md:11: nonexistent.md (broken link)",
+        "x.md:11: figures/none.png (broken link)",
         "x.py:1: moo.nonexistent",
         "x.py:2: ocp.model.trim.trim_glide.nothing",
     ):
@@ -438,9 +468,11 @@ def test_real_references_pass() -> None:
     md = (
         "`ocp.landing.ruler`, :mod:`moo.runtime.executors`, :func:`ocp.model.trim.trim_glide`,"
         "\n:class:`~ocp.guidance.nmpc.NMPC`, `moo.methods.registry.METHOD_REGISTRY`, "
-        "`casadi.Function`, `docs/ocp.md`, `ocp/landing/ruler.py`\n"
+        "`casadi.Function`, `docs/guides/ocp.md`, `ocp/landing/ruler.py`\n"
         "`landing-opt solve --out DIR --json`, `landing-opt aero build/validate/plot --json`,"
         " `landing-opt pareto / baseline / sweep [--pop N --seed S]`, `ocp.V_min`\n"
+        "[the guide](docs/guides/ocp.md#formulation), [a site](https://example.org), "
+        "`[not a link](nowhere.md)`\n"
         "```python\n"
         "ocp = LandingOCP(dyn, objective, options, HermiteSimpson(50))\n"
         "sol = ocp.solve(ocp.params(x0))\n"

@@ -1,5 +1,5 @@
 """``landing-opt atlas``: the survivability atlas over the microburst family
-(``docs/atlas.md``).
+(``docs/guides/atlas.md``).
 
 Thin: parses, calls :func:`moo.studies.atlas.run_atlas`, prints.  ``--json`` prints one
 JSON object on the last stdout line with the keys ``run_dir``, ``solves``, ``failed``,

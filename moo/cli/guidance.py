@@ -1,5 +1,5 @@
 """``landing-opt guidance montecarlo`` and ``landing-opt guidance fly``: feedback
-guidance through unknown microbursts, flown in JSBSim (``docs/guidance.md``).
+guidance through unknown microbursts, flown in JSBSim (``docs/guides/guidance.md``).
 
 Thin: parses, calls :func:`moo.studies.guidance.run_montecarlo` or
 :func:`moo.studies.guidance_fly.fly_methods`, prints.  ``montecarlo --json`` prints one JSON

@@ -7,7 +7,7 @@ stdout line with exactly the keys ``max_dh_m``, ``max_dV_mps``, ``max_dtheta_deg
 (plus ``closed_loop`` with the same keys under ``--closed-loop``, and ``breakdown`` under
 ``--breakdown``).  A run made for another aircraft than JSBSim's 737 is
 refused on one stderr line with exit status 2.  ``--engine-command throttle`` replays the
-plan's throttle instead of its N2 history (``docs/validation.md``, "Engine command").
+plan's throttle instead of its N2 history (``docs/results/validation.md``, "Engine command").
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""``docs/comparison.md`` rendered from a comparison's JSON, verdicts included.
+"""``docs/results/comparison.md`` rendered from a comparison's JSON, verdicts included.
 
 The page is the comparison: every number in it comes from the JSON that
 ``landing-opt compare`` wrote (``OUT/compare.json`` across strengths, or one strength's
@@ -8,8 +8,8 @@ path terms, the budget rule).  Nothing is typed in by hand, so the page cannot d
 from a run::
 
     python -m moo.docs.comparison_page RUN/compare.json --command "landing-opt compare ..." \\
-        > docs/comparison.md                      # render
-    python -m moo.docs.comparison_page RUN/compare.json --check docs/comparison.md
+        > docs/results/comparison.md              # render
+    python -m moo.docs.comparison_page RUN/compare.json --check docs/results/comparison.md
                                                   # exit 1 when page and JSON disagree
 
 The command that produced the JSON is written into the page's first line, which
@@ -299,7 +299,7 @@ def render(data: Mapping[str, Any], source: str, command: str) -> str:
         "",
         *_summary(data),
         "",
-        "![hypervolume against the strength](figures/compare_hv_severity.png)",
+        "![hypervolume against the strength](../figures/compare_hv_severity.png)",
         "",
         "Per strength below: the table, the verdict, and the fronts of the median-hypervolume "
         "seed of each method over the exact front (faint: every feasible evaluation).",
@@ -321,7 +321,7 @@ def render(data: Mapping[str, Any], source: str, command: str) -> str:
             "",
             *[f"- {v}" for v in verdicts(c)],
             "",
-            f"![fronts at severity {key}](figures/{figure_name(key)})",
+            f"![fronts at severity {key}](../figures/{figure_name(key)})",
             "",
         ]
     L += [
@@ -335,14 +335,14 @@ def render(data: Mapping[str, Any], source: str, command: str) -> str:
         "landing-opt compare benchmarks/compare_budget.toml --seeds 5 --out runs/compare_budget",
         "python -m moo.docs.comparison_page runs/compare_budget/compare.json --command "
         '"landing-opt compare benchmarks/compare_budget.toml --seeds 5 '
-        '--out runs/compare_budget" > docs/comparison.md',
+        '--out runs/compare_budget" > docs/results/comparison.md',
         "```",
         "",
         "A comparison folder resumes: the same command with more strengths or seeds reads "
         "the finished runs back and runs only the new ones.  `landing-opt report "
         "DIR/severity-S` draws one strength's fronts, hypervolume curves and knee "
         "trajectories.  The batched simulation and the control encodings of the GA methods "
-        "are measured in `docs/ga_simulation.md`.",
+        "are measured in `docs/reference/ga_simulation.md`.",
         "",
     ]
     return "\n".join(L)

@@ -1,8 +1,8 @@
-"""The key tables of ``docs/scenario.md``, generated from the tunables' declarations.
+"""The key tables of ``docs/reference/scenario.md``, generated from the tunables' declarations.
 
 Every scenario key is declared once, on the dataclass that uses it
 (:func:`ocp.config.tunable`); this module renders those declarations as Markdown tables
-(key, default, unit, range, meaning) and keeps ``docs/scenario.md`` in step with them.
+(key, default, unit, range, meaning) and keeps ``docs/reference/scenario.md`` in step with them.
 The document holds one region per table between marker comments::
 
     <!-- keys: approach -->
@@ -13,8 +13,8 @@ The document holds one region per table between marker comments::
 and everything outside the regions (the prose) is left as written.  Usage::
 
     python -m moo.docs.scenario_tables            # print every table
-    python -m moo.docs.scenario_tables --write    # rewrite the regions of docs/scenario.md
-    python -m moo.docs.scenario_tables --check    # exit status 1 when docs/scenario.md is stale
+    python -m moo.docs.scenario_tables --write    # rewrite the document's regions
+    python -m moo.docs.scenario_tables --check    # exit status 1 when the document is stale
 
 The ``[moo]`` table is declared on :class:`moo.studies.runs.RunSettings`, so this module
 (and only this one in ``ocp``) imports the ``moo`` layer; nothing in ``ocp`` imports it.
@@ -46,7 +46,7 @@ __all__ = [
 ]
 
 #: The document this module maintains (repository checkout).
-DOC_PATH = Path(__file__).resolve().parents[2] / "docs" / "scenario.md"
+DOC_PATH = Path(__file__).resolve().parents[2] / "docs" / "reference" / "scenario.md"
 
 _REGION = re.compile(
     r"(<!-- keys: (?P<name>[\w.]+) -->\n)(?P<body>.*?)(<!-- /keys: (?P=name) -->)", re.S

@@ -13,7 +13,7 @@ both objectives and a genetic algorithm maximizing their expected improvements:
    expected improvements; add ``kriging_infill`` designs spread evenly along the EI front
    (sorted by the EI of J), skipping near-duplicates of existing samples; evaluate them.
 
-Crashed designs (ground contact before the end of the horizon, ``docs/moo.md``) are
+Crashed designs (ground contact before the end of the horizon, ``docs/guides/moo.md``) are
 infeasible, never a large J.  A third Kriging model, of the *crash margin* ``c`` (the
 fraction of the horizon not flown for a crash, ``-h_min / h0`` for a flight that lands its
 horizon: ``c <= 0`` is feasible), is fitted on every sample; each EI is multiplied by the

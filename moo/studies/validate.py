@@ -1,6 +1,6 @@
 """Validation of a ``landing-opt solve`` run folder: replay, deviation table, overlay plots.
 
-Run-folder convention (``docs/validation.md``): ``RUN/scenario.toml`` is the scenario
+Run-folder convention (``docs/results/validation.md``): ``RUN/scenario.toml`` is the scenario
 used, ``RUN/solution.csv`` the chosen solution (a Trajectory CSV); optional
 ``RUN/pareto/*.csv`` are further solutions (e.g. Pareto points) of the same scenario,
 replayed with ``all_points=True``.  Results go to ``RUN/validation/`` by default:

@@ -2,7 +2,7 @@
 
 Each part is ``name=start:stop:count`` (``count`` values from ``start`` to ``stop``
 inclusive, evenly spaced; ``count = 1`` is ``start`` alone), in the SI unit of the wind
-model's key (m/s, m; ``docs/scenario.md``).  Any tunable parameter of the scenario's wind
+model's key (m/s, m; ``docs/reference/scenario.md``).  Any tunable parameter of the scenario's wind
 model may be gridded; values must lie inside the key's range.  The first parameter is
 the continuation axis of the survivability atlas (solved in order, each point warm from
 the previous one).  Bad input raises :class:`~ocp.config.ConfigError` with one line

@@ -39,7 +39,7 @@ class DatabaseSettings:
         ``"auto"`` (default): when the source declares them (``source.breakpoints()``,
         e.g. the table breakpoints of a JSBSim aircraft), one smoothed hinge feature per
         breakpoint strictly inside the sampled box; ``"none"``: the raw inputs only. See
-        ``docs/aero_database.md`` ("Accuracy").
+        ``docs/guides/aero_database.md`` ("Accuracy").
     """
 
     n_initial: int = 30

@@ -1,6 +1,6 @@
 """The Kriging aerodynamic database: exact source -> samples -> Kriging -> CasADi -> aircraft.
 
-Data flow (``docs/aero_database.md``)::
+Data flow (``docs/guides/aero_database.md``)::
 
     exact source (JSBSim, DATCOM, CSV, callable)
       -> Latin hypercube of n_initial points over the source's box (free coordinates)

@@ -474,7 +474,7 @@ class TableSource:
         delta_e: float | None = None,
         dynamic: Mapping[str, float] | None = None,
     ) -> TableSource:
-        """Read a CSV table (see docs/datcom.md, "CSV format").
+        """Read a CSV table (see docs/guides/datcom.md, "CSV format").
 
         Header (case-insensitive, any order, extra columns ignored): ``alpha_deg`` or
         ``alpha_rad``, ``mach``, ``delta_e_deg`` or ``delta_e_rad``, ``CL``, ``CD``, ``Cm``.

@@ -10,7 +10,8 @@ power setting up and the only control is the angle-of-attack rate.  The objectiv
 
 Everything is built from plain ``casadi.Function`` objects and solved with the generic
 :class:`~ocp.solver.problem.OptimalControlProblem` / :class:`~ocp.solver.nlp.CollocationNLP`: this
-module is also the tutorial of how a user poses their own problem (``docs/abort_landing.md``).
+module is also the tutorial of how a user poses their own problem
+(``docs/guides/abort_landing.md``).
 
 States ``[x ft, h ft, V ft/s, gamma rad, alpha rad, t s]``, control ``[alpha_dot rad/s]``,
 parameter ``[k]`` (windshear intensity, 1 = published case)::
@@ -78,7 +79,7 @@ CONTROL_NAMES = ("alpha_dot",)
 class AbortLandingConstants:
     """Published constants of the abort-landing problem (feet, seconds, radians).
 
-    Sources (see ``docs/abort_landing.md``): Bulirsch, Montrone, Pesch (1991), Betts (2010),
+    Sources (see ``docs/guides/abort_landing.md``): Bulirsch, Montrone, Pesch (1991), Betts (2010),
     as implemented in ICLOCS2 ``WindshearGoAround.m``.  ``m`` is ``150000 lb / g``.
     """
 

@@ -1,4 +1,4 @@
-"""Feedback guidance through unknown microbursts (docs/guidance.md):
+"""Feedback guidance through unknown microbursts (docs/guides/guidance.md):
 the wind estimate a law can make from its own measurements (:mod:`.estimator`), how a
 flown approach ended (:mod:`.outcome`), the classic laws (:mod:`.laws`), one law flown
 in JSBSim from the trimmed approach (:mod:`.flight`), the seeded microburst draws

@@ -8,7 +8,7 @@ the project's KW/X1/XL microburst (``KWMicroburst``) and the Oseguera-Bowles dow
   m/s), median 22 m/s (the JAWS Doppler-radar microbursts, Wilson et al., J. Climate
   Appl. Meteor. 23, 1984), log-spread 0.4, truncated to [8, 60] m/s: 6.8 % of the
   draws have ``dV`` above 40 m/s (KW above 20 m/s), where on the default approach every
-  classic law but one already crashes (``docs/guidance.md``).  KW family: ``KW = dV / 2``;
+  classic law but one already crashes (``docs/guides/guidance.md``).  KW family: ``KW = dV / 2``;
   Oseguera-Bowles: ``u_max = dV / 2``.
 * **Size**, KW family: the distance ``D`` between the two outflow peaks, median 3.1 km
   (JAWS), log-spread 0.3, truncated to [1, 4] km (a microburst's outflow is at most 4 km
@@ -26,7 +26,7 @@ the project's KW/X1/XL microburst (``KWMicroburst``) and the Oseguera-Bowles dow
   wide (Oseguera-Bowles).  The JAWS-tied distributions above are broad in size and rarely
   give a strong *and* narrow burst (about 0.1 % of draws), which is what no law survives
   on this approach (a KW burst of dV 50 m/s with peaks 1 km apart crashes every classic
-  law, ``docs/guidance.md``); a comparison of laws needs such draws to tell them
+  law, ``docs/guides/guidance.md``); a comparison of laws needs such draws to tell them
   apart.  The tail is decided by a second generator ``default_rng([seed, index, 1])``,
   so every other draw is exactly that of the JAWS-tied distributions alone
   (``severe_fraction = 0``).

@@ -145,7 +145,7 @@ class PlanThenGlidePath:
     past the plan's horizon, altitude guidance down the glide path to the threshold.
 
     The plan assumes the nominal microburst; flown through another wind the tracking loop
-    holds the plan's altitude and speed (``docs/validation.md``).  ``protected`` (the
+    holds the plan's altitude and speed (``docs/results/validation.md``).  ``protected`` (the
     default) gives the tracking loop the classic laws' stick shaker
     (``LawGains.alpha_shaker_rad``), so that a plan flown through a stronger wind trades
     height for angle of attack as they do; ``protected=False`` is the unprotected loop."""

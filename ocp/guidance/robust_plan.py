@@ -388,7 +388,7 @@ class RobustPlanOCP:
         The law (SI units, rad): pitch command ``theta_0 + clip(0.02 e_h + 0.04 e_vh,
         +-0.1)`` to the reference line of J (never below ``h_floor + 10 m``), elevator
         ``delta_e_0 - 3 (theta_cmd - theta) + 1.5 q``, throttle ``throttle_0 + 0.3
-        (V_0 - V)`` (the tracking loop's gains, ``docs/validation.md``), reached through
+        (V_0 - V)`` (the tracking loop's gains, ``docs/results/validation.md``), reached through
         the rate limits with a 0.5 s lag.  Measured on the default K = 4 draws: 206
         IPOPT iterations (32 s) from this guess against 775 (118 s) from
         :meth:`default_guess`, which also ended in a worse local optimum (objective

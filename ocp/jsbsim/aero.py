@@ -8,7 +8,7 @@ and the dimensional factors (``qbar``, ``S``, ``cbar``) are divided out.  Tables
 smoothed piecewise-linear functions (softplus ramps, :mod:`ocp.jsbsim.tables`); JSBSim
 clamps tables at their ends, so do we.  Aircraft using other building blocks raise
 ``ValueError`` naming the property.  Model equations, smoothing errors and sign
-conventions are in ``docs/aircraft.md``.
+conventions are in ``docs/reference/aircraft.md``.
 """
 
 from __future__ import annotations

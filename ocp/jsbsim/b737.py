@@ -5,7 +5,7 @@ aerodynamic tables (:mod:`ocp.jsbsim.aero`) and the CFM56 turbine
 (:mod:`ocp.jsbsim.engine`) from the XML (``xml.etree``), mass, inertia and centre of
 gravity (with fuel) from a live, quiet JSBSim executive.  Nothing is copied into this
 repository.  Model equations, smoothing errors and sign conventions are in
-``docs/aircraft.md``.
+``docs/reference/aircraft.md``.
 
 :func:`load_jsbsim_737` assembles the :class:`~ocp.model.aircraft.Aircraft`;
 :func:`default_aircraft` is the project's built-in aircraft (the same 737).
@@ -49,7 +49,7 @@ def load_jsbsim_737(root: str | Path | None = None, aircraft: str = "737") -> Ai
 
     Mass, Iyy and the CG (with the fuel of the model's tanks, which JSBSim adds to the
     inertia as point masses) are read from a live JSBSim executive; the tables from
-    the XML.  Limits: see ``docs/aircraft.md``.
+    the XML.  Limits: see ``docs/reference/aircraft.md``.
     """
     fdm = landing_fdm(aircraft, root)
     set_initial_state(fdm, 1000.0, 70.0, 0.05, 0.05, throttle=0.5)

@@ -6,7 +6,7 @@ interfaces) and ``<output>`` sockets or files.  They are created lazily, at the 
 ``run_ic()``.  :func:`make_fdm` loads the model and disables both input and output
 *before* any ``run_ic()``, so landing-opt never opens a socket or writes a file.
 
-Pitfalls handled here (see ``docs/aircraft.md``):
+Pitfalls handled here (see ``docs/reference/aircraft.md``):
 
 * sockets: ``disable_input()`` / ``disable_output()`` right after ``load_model``;
 * console chatter: the start-up banner is printed through JSBSim's logger in the

@@ -2,7 +2,7 @@
 
 JSBSim looks tables up piecewise-linearly and clamps them at their ends.  Here a table
 becomes a sum of softplus ramps (``ocp.model.symbolic.softplus_kink``), smooth for the
-NLP and equal to the clamped table away from its breakpoints (``docs/aircraft.md``):
+NLP and equal to the clamped table away from its breakpoints (``docs/reference/aircraft.md``):
 
 * :func:`smooth_table1d` -- a 1-D table ``y(x)``;
 * :class:`Table2D` -- a 2-D table ``f(r, c)`` as a tensor product of ramp bases

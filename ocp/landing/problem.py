@@ -274,7 +274,7 @@ class LandingOCP:
         when ``eps`` is off.  Lifting them leaves the solve's feasible set and optimum as
         they were (``a_max`` then rests at its lower bound) and removes a direction that
         was flat but for the barrier: on the atlas's continuation lines 22 % fewer IPOPT
-        iterations, cold solves about 20 instead of 40 (docs/design_decisions.md)."""
+        iterations, cold solves about 20 instead of 40 (docs/reference/design_decisions.md)."""
         rows = []
         objective = self.unpack(params).objective
         if objective.w >= 1.0:

@@ -32,7 +32,7 @@ Aircraft defined in TOML
 ------------------------
 :func:`aircraft_from_toml` reads a user aircraft with a stability-derivative
 aerodynamic model (:class:`DerivativeAero`) and a density-lapse thrust model
-(:class:`LapseThrust`).  See ``docs/aircraft.md`` for the keys and units.
+(:class:`LapseThrust`).  See ``docs/reference/aircraft.md`` for the keys and units.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """3-DoF longitudinal rigid-body equations of motion with wind, as a ``casadi.Function``.
 
-Frames and sign conventions (see ``docs/equations.md`` for the derivation):
+Frames and sign conventions (see ``docs/reference/equations.md`` for the derivation):
 
 * Earth frame: ``x`` along track towards the runway (m), ``h`` altitude, up (m).  Flat,
   non-rotating Earth, constant gravity ``g0``.

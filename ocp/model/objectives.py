@@ -11,7 +11,7 @@ elevator term is in deg^2 and ``L`` in m^2 (+ deg^2).  ``a0`` is the reference p
 angle, *descending positive*: the first term is twice the squared perpendicular distance
 from the straight reference line that descends at ``a0`` through the initial point
 ``(x0, h0)``.  The paper writes ``alpha(0)`` for this angle (its printed equation has
-garbled brackets; this reading is ours, see "Objectives" in ``docs/equations.md``), which
+garbled brackets; this reading is ours, see "Objectives" in ``docs/reference/equations.md``), which
 is the default here (``reference_angle=None``); the default scenario passes the 3-degree
 glide slope.  ``phi`` penalizes the final ground flight-path angle ``gamma_g = atan2(dh/dt, dx/dt)``
 (deg) against ``gamma_ref = -a0``; the weight ``w_phi`` (1/deg^2 in units of J) is ours,

@@ -20,7 +20,7 @@ Models: :class:`NoWind`, :class:`KWMicroburst`, :class:`OsegueraBowles` and
 :class:`MieleWindshear`, with the :class:`WindField` base, live in
 :mod:`ocp.model.wind_models` and are re-exported here.  This module adds the model
 registry (:data:`WIND_MODELS`) and :func:`wind_from_config`, which builds a model from a
-TOML table.  Formulas, sources and figures: ``docs/wind.md``.
+TOML table.  Formulas, sources and figures: ``docs/reference/wind.md``.
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ runway, ``h`` up; ``Wx`` tailwind positive, ``Wh`` up positive) and evaluate on 
 NumPy arrays and CasADi symbols.  Their parameters are fields declared with
 :func:`ocp.config.tunable`: default, unit, range and doc, once, for both the ``[wind]``
 table (:func:`ocp.model.wind.wind_from_config`) and the constructors' range checks.
-Formulas and references: ``docs/wind.md``.
+Formulas and references: ``docs/reference/wind.md``.
 """
 
 from __future__ import annotations
@@ -65,7 +65,7 @@ class KWMicroburst(WindField):
     for that description, written in stream-function form so that continuity holds
     exactly (the standard construction of 2-D downburst models), with its downdraft
     checked for scale against the Oseguera-Bowles model and measured microbursts
-    (``docs/wind.md``).
+    (``docs/reference/wind.md``).
 
     Divergence-free in the x-h plane by construction (stream-function form)::
 
@@ -402,7 +402,7 @@ class MieleWindshear(WindField):
     ``A`` and ``B`` are piecewise (joins at 0, 500, 4100 and 4600 ft, constant outside
     [0, 4600] ft); see :func:`miele_A`, :func:`miele_B`.  This class converts to SI.
     The joins are C1 (A exactly by construction, B with ``d, e`` re-derived from the C1
-    conditions, equal to the published constants to 6 digits); see ``docs/wind.md``.
+    conditions, equal to the published constants to 6 digits); see ``docs/reference/wind.md``.
 
     Parameters
     ----------

@@ -147,7 +147,7 @@ def plot_wind_field(
 
 
 def write_doc_figures(out_dir: str | Path) -> list[Path]:
-    """Write the figures of ``docs/wind.md`` (default parameters of each model)."""
+    """Write the figures of ``docs/reference/wind.md`` (default parameters of each model)."""
 
     out = Path(out_dir)
     g3 = math.radians(3.0)

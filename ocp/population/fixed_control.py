@@ -59,7 +59,7 @@ class FixedControlResult:
         The flight, ending at ground contact if there was one.
     objectives
         J and acc_max of the flown part (a crashed flight is short: its J is no measure of
-        a good approach, so the optimizers treat it as infeasible, ``docs/moo.md``).
+        a good approach, so the optimizers treat it as infeasible, ``docs/guides/moo.md``).
     crashed
         Whether the aircraft reached the ground (``h = 0``) before the end of the horizon.
     contact_time_s, contact_x_m

@@ -19,7 +19,7 @@ quadratic control pieces, flown as the ruler flies them (:mod:`ocp.landing.ruler
 The step's own first stage gives the acceleration at its start, so the outputs along the
 flight (acceleration, angle of attack, airspeed, Mach) come with the integration at no
 extra model evaluation.  Accuracy against CVODES at 1e-9 (``landing-opt benchmark
-simulation``): docs/ga_simulation.md.
+simulation``): docs/reference/ga_simulation.md.
 """
 
 from __future__ import annotations

@@ -59,7 +59,7 @@ class SolverOptions:
         parameter steps such as an epsilon sweep (7-30 iterations instead of 50); for
         steps in the initial condition or the weight, (1e-4, "monotone") measured better
         (about 30 instead of 50); large jumps of the weight are new problems and gain
-        little from any warm start (``docs/ocp.md``).
+        little from any warm start (``docs/guides/ocp.md``).
     ipopt_options
         Raw IPOPT options, passed as given (keys without the ``ipopt.`` prefix).
     """

@@ -22,7 +22,7 @@ outer derivatives do not depend on are left out at build time.
 
 Equal to CasADi's own derivatives to rounding (``tests/ocp/solver/test_structured_derivatives.py``);
 a constraint Jacobian call measured 4-5x cheaper, a Hessian call 2x, on the landing OCP
-(``docs/ocp.md``).
+(``docs/guides/ocp.md``).
 """
 
 from __future__ import annotations

@@ -53,7 +53,7 @@ class TrackingGains:
     theta_cmd_max
         Largest pitch correction, rad.
 
-    Defaults measured on the default microburst plan (``docs/validation.md``): the speed
+    Defaults measured on the default microburst plan (``docs/results/validation.md``): the speed
     gains 0.3 / 0.06 give 0.07 m / 0.10 m/s; 0.15 / 0.03 give 0.11 m / 0.17 m/s; 0.5 / 0.1
     make the loop through the engine's rate limit oscillate (0.33 m / 0.31 m/s).
     """

@@ -1,5 +1,5 @@
 """JSBSim's apparent gravity along a north-going flight: the constant the 3-DoF model's
-``g0`` stands for in a replay (``docs/validation.md``)."""
+``g0`` stands for in a replay (``docs/results/validation.md``)."""
 
 from __future__ import annotations
 

@@ -5,7 +5,7 @@ state starts JSBSim, its elevator and throttle histories drive JSBSim (open loop
 a tracking controller added, see :mod:`ocp.validate.closed_loop`), and the wind field that
 the optimizer used is evaluated at JSBSim's *current* position at every step.
 
-Frames (``docs/validation.md``): the aircraft flies due north (heading 0) along a meridian
+Frames (``docs/results/validation.md``): the aircraft flies due north (heading 0) along a meridian
 from ``(lat, lon)``; our along-track ``x`` is north, so ``Wx`` maps onto JSBSim's
 ``atmosphere/wind-north-fps`` and the updraft ``Wh`` onto ``wind-down-fps = -Wh``.  Flying
 north, the Coriolis acceleration of the rotating Earth is purely lateral; at the default
@@ -105,7 +105,7 @@ def check_jsbsim_aircraft(aircraft: Any) -> None:
     raise ValueError(
         f"aircraft {name!r}: the solution was made for another aircraft than JSBSim's 737 "
         f"({JSBSIM_AIRCRAFT!r}); a JSBSim replay would validate a different aircraft "
-        "(see docs/validation.md, 'Validating your own aircraft')"
+        "(see docs/results/validation.md, 'Validating your own aircraft')"
     )
 
 

@@ -1,4 +1,4 @@
-"""docs/guidance.md's results block is rendered from a Monte Carlo run's JSON."""
+"""docs/guides/guidance.md's results block is rendered from a Monte Carlo run's JSON."""
 
 from __future__ import annotations
 

@@ -133,7 +133,7 @@ def test_cli_simulate_json_keys(tmp_path, capsys):
     assert 3.5 < out["trim"]["alpha_deg"] < 5.5
     assert 0.35 < out["trim"]["throttle"] < 0.6
     # The trim controls held through the microburst fly into the ground (x about 2.9 km,
-    # t about 47 s, docs/equations.md): the flight ends there, recorded as a crash.
+    # t about 47 s, docs/reference/equations.md): the flight ends there, recorded as a crash.
     assert out["crashed"] is True and out["h_final_m"] == 0.0
     assert 40.0 < out["t_final_s"] == out["contact_time_s"] < 55.0
     assert 2500.0 < out["contact_x_m"] < 3500.0

@@ -1,4 +1,4 @@
-"""docs/comparison.md is rendered from a comparison's JSON: the numbers and verdicts come
+"""docs/results/comparison.md is rendered from a comparison's JSON: the numbers and verdicts come
 from it, and ``--check`` fails when the page and the JSON disagree (a small generated JSON,
 not a real run)."""
 
@@ -152,11 +152,13 @@ def test_figures_are_copied_under_the_page_names(tmp_path):
 
 
 def test_the_committed_page_is_rendered_from_the_committed_json():
-    """docs/comparison.md is the page of docs/comparison.json (the run it shows)."""
+    """docs/results/comparison.md is the page of docs/results/comparison.json (the run it shows)."""
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[3]
     code, _, err = _run(
-        str(root / "docs" / "comparison.json"), "--check", str(root / "docs" / "comparison.md")
+        str(root / "docs" / "results" / "comparison.json"),
+        "--check",
+        str(root / "docs" / "results" / "comparison.md"),
     )
     assert code == 0, err

@@ -1,4 +1,4 @@
-"""docs/scenario.md's key tables are generated from the tunables' declarations and must
+"""docs/reference/scenario.md's key tables are generated from the tunables' declarations and must
 not drift from them."""
 
 from __future__ import annotations
@@ -20,7 +20,8 @@ from ocp.scenario import _TABLES
 def test_docs_scenario_md_matches_the_declarations():
     text = DOC_PATH.read_text()
     assert render(text) == text, (
-        "docs/scenario.md key tables are stale: run python -m moo.docs.scenario_tables --write"
+        "docs/reference/scenario.md key tables are stale: "
+        "run python -m moo.docs.scenario_tables --write"
     )
 
 

@@ -3,7 +3,7 @@ plain-CasADi twin in benchmarks/bench_windshear.py.
 
 Reference values: our own converged maximin altitude (Hermite-Simpson, N = 400, change
 below 0.01 ft; Radau agrees to 0.01 ft) and the ~502 ft of the published benchmark
-implementations (ICLOCS2 starts its h_min at 502 ft); see docs/abort_landing.md.
+implementations (ICLOCS2 starts its h_min at 502 ft); see docs/guides/abort_landing.md.
 """
 
 from __future__ import annotations

@@ -500,7 +500,7 @@ def test_summary_medians_count_crashes_as_worst() -> None:
 @pytest.mark.slow
 def test_open_loop_optimal_flies_the_plan_then_the_glide_path(start) -> None:
     """The default optimum tracked through its own microburst reproduces its J in JSBSim
-    (docs/validation.md: closed loop 8.90 against 8.93) and lands stabilized after the
+    (docs/results/validation.md: closed loop 8.90 against 8.93) and lands stabilized after the
     hand-over to the glide path at the plan's 60 s."""
     from ocp.guidance.flight import fly_plan, horizon_objectives
     from ocp.landing.recipe import build_landing_ocp

@@ -59,7 +59,7 @@ def _weights(setup) -> dict:
 
 @pytest.mark.parametrize(("weight", "bound"), [(1.0, 0.03), (0.0, 0.20)])
 def test_acceleration_between_collocation_points_is_reported_and_bounded(setups, weight, bound):
-    """The epigraph bound holds at the constraint points only.  Measured (docs/ocp.md):
+    """The epigraph bound holds at the constraint points only.  Measured (docs/guides/ocp.md):
     J-only 0.2 % above the OCP's acc_max here (1.4 % on the default scenario); acc-only,
     where the bound is active over whole arcs, 13 % here (36 % with 2 s intervals, 5 % with
     0.6 s; 7.5 % on the default scenario)."""

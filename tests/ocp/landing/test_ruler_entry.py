@@ -64,7 +64,7 @@ def test_rk4_ruler_matches_cvodes(trimmed):
 
 
 def test_ruler_J_is_the_papers_J_on_the_fine_grid(trimmed, tiny):
-    """J of the re-flown plan, written out from docs/equations.md in the test (not with
+    """J of the re-flown plan, written out from docs/reference/equations.md in the test (not with
     :mod:`ocp.model.objectives`), equals the measurement: the reference line through the
     trajectory's first point descending at the glide slope, the trim elevator as the
     elevator reference, the default weights 2 / 0.04 / 100 and the trapezoid rule on the
