@@ -13,6 +13,7 @@ settings would silently give a run that no single configuration produced."""
 from __future__ import annotations
 
 import importlib.metadata
+import json
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -32,6 +33,21 @@ def project_version() -> str:
     return importlib.metadata.version("landing-opt")
 
 
+#: Settings keys that say where something was read from, not what it holds: the scenario's
+#: content is in the settings (``scenario_doc``), its file's path differs between
+#: checkouts and machines, so two runs of the same scenario compare equal without it.
+LOCATION_KEYS = frozenset({"scenario_source"})
+
+
+def _without_locations(plain: Any) -> Any:
+    """``plain`` (canonical settings) without the :data:`LOCATION_KEYS`, at any depth."""
+    if isinstance(plain, Mapping):
+        return {k: _without_locations(v) for k, v in plain.items() if k not in LOCATION_KEYS}
+    if isinstance(plain, list):
+        return [_without_locations(v) for v in plain]
+    return plain
+
+
 def run_stamp(settings: Any) -> dict[str, Any]:
     """The stamp of a run with ``settings`` (anything :func:`moo.runtime.canonical`
     takes: a spec, a mapping of specs and settings) by this version, with the
@@ -39,7 +55,7 @@ def run_stamp(settings: Any) -> dict[str, Any]:
     plain = canonical(settings)
     return {
         "version": project_version(),
-        "settings_hash": digest(plain),
+        "settings_hash": digest(_without_locations(plain)),
         "settings": plain,
         "provenance": provenance(),
     }
@@ -88,12 +104,15 @@ def check_version(where: str | Path, stored: Mapping[str, Any] | None) -> None:
 
 def check_stamp(where: str | Path, stored: Mapping[str, Any] | None, settings: Any) -> None:
     """Raise :class:`StampError` (one line naming ``where`` and the difference) unless
-    the ``stored`` stamp of a run folder is this version's with ``settings``."""
+    the ``stored`` stamp of a run folder is this version's with ``settings`` (compared
+    without the :data:`LOCATION_KEYS`: a run folder resumes from another checkout)."""
     check_version(where, stored)
     assert stored is not None
     now = run_stamp(settings)
-    if stored.get("settings_hash") != now["settings_hash"]:
-        diff = _difference(stored.get("settings"), now["settings"])
+    before = _without_locations(stored.get("settings"))
+    after = json.loads(json.dumps(_without_locations(now["settings"])))  # as stored: JSON
+    if before != after:
+        diff = _difference(before, after)
         raise StampError(
             f"{where}: the run's settings differ from those it was written with ({diff}); "
             "start a new run"

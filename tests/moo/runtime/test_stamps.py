@@ -43,6 +43,18 @@ def test_a_stamp_names_the_first_setting_that_differs() -> None:
         check_stamp("RUN", None, spec)
 
 
+def test_a_run_resumes_from_another_checkout_of_the_same_scenario() -> None:
+    """Where the scenario file lies is not a setting; what it holds is."""
+    spec = AtlasSpec({"wind": {"KW": 10.0}}, "/old/checkout/default.toml", {"KW": (5.0, 10.0)})
+    stored = json.loads(json.dumps(run_stamp(spec)))  # as a run folder keeps it
+    moved = AtlasSpec({"wind": {"KW": 10.0}}, "/new/clone/default.toml", {"KW": (5.0, 10.0)})
+    check_stamp("RUN", stored, moved)
+    assert run_stamp(moved)["settings_hash"] == stored["settings_hash"]
+    changed = AtlasSpec({"wind": {"KW": 11.0}}, "/new/clone/default.toml", {"KW": (5.0, 10.0)})
+    with pytest.raises(StampError, match=r"scenario_doc\.wind\.KW was 10\.0, now 11\.0"):
+        check_stamp("RUN", stored, changed)
+
+
 def _moo_run(folder: Path, scenario) -> Path:  # noqa: ANN001
     settings = make_settings(scenario, "eps-sweep", points=3)
     text = Path(scenario.source).read_text()
