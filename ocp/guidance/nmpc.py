@@ -13,6 +13,7 @@ after ``reach``).  Cost (per second, scaled)::
     ((h - h_cmd(x)) / 1 m)^2 + 0.5 ((vh - vh_path) / 1 m/s)^2 + ((V - V_cmd) / 2 m/s)^2
       + w_e (rate_delta_e / 0.05 rad/s)^2 + 0.1 (rate_throttle / 0.5 1/s)^2
       + 1e3 (softplus_0.01(alpha - (alpha_stall - margin)) / 0.01 rad)^2
+      + 1e3 (softplus_1(V_ref - 5 kt - V) / 1 m/s)^2
 
 ``h_cmd`` is the glide path (a smooth maximum of width 1 m with ``path_floor_m`` = 0:
 with the classic laws' 15 m floor the 20 s preview flared before the threshold and
@@ -29,7 +30,28 @@ is penalized (:func:`stall_penalty`; a hard bound would make the NLP infeasible 
 measured state already beyond it) from ``alpha_stall - margin``: the *plant's* stall
 angle (the flown JSBSim aircraft's CLmax angle, :func:`plant_stall_alpha_rad`, 13.2 deg
 for the 737) less ``stall_margin_rad``, not the controller model's approach limit; the
-penalty's wall makes the optimizer give up height before the margin to stall.  The
+penalty's wall makes the optimizer give up height before the margin to stall.  Airspeed
+below ``V_ref - speed_floor_mps`` (5 kt, the lower edge of the stabilized approach's
+speed window) is penalized as the stall is (:func:`speed_floor_penalty`): the energy
+reserve against the shear that the held-wind prediction cannot see.  In the core of a
+severe burst (draw 3 of seed 0: a 56 m/s Oseguera-Bowles outflow, 40 m/s of downdraft)
+the prediction holds the downdraft for the whole horizon; against a height weight of 4
+per m^2 and a speed weight of 0.25 per (m/s)^2 the controller pitched to 27 deg to hold
+the glide path, bled the airspeed from 92 to 54 m/s, and stalled in the tailwind that
+followed (alpha 17.7 deg) while its predicted alpha stayed near the penalty's onset
+(the model's alpha, from the filtered wind estimate, lagged the vane's by 4-5 deg in
+the decaying downdraft): the tailwind takes airspeed directly, and the alpha penalty
+sees it only once it has.  A heavier stall penalty (4e3) or a wider margin (0.045 rad)
+did not change that.  With the floor the controller still pitches to 26 deg in the core
+(the floor holds the *predicted* airspeed; the unseen tailwind takes 20 m/s more), but
+it stops pulling as the airspeed falls through the floor (elevator near 0 instead of
+-0.11 to -0.18 rad at t = 38-40 s), lowers the nose about 1 s earlier, and alpha peaks
+at 13.4 deg (under 1 s above the stall): the flight survives, marginally
+(``speed_floor_mps``).  The predicted height and sink rate are not
+bounded below (``descent_bounds`` False): with the measured-start envelope's h >= -50 m
+and vh >= -60 m/s a held 40 m/s downdraft makes the NLP infeasible, and in that burst
+every sample for 4 s hit the iteration cap with its start constraint violated and kept
+a stale plan.  A prediction below the ground only costs.  The
 airspeed in [30, 150] m/s, the elevator and throttle within their ranges and rate
 limits.  The controller's engine model spools with a switch widened to its 1 s mesh
 (:func:`controller_aircraft`, ``spool_width`` 0.1): with the plant's 0.02 switch the
@@ -61,7 +83,7 @@ from typing import Any, ClassVar, Self
 import casadi as ca
 import numpy as np
 
-from ocp.config import tunable
+from ocp.config import UNIT_TO_SI, tunable
 from ocp.guidance.estimator import ESTIMATOR_MODES, WindEstimator
 from ocp.guidance.flight import ApproachStart, Flight, sensed_replay
 from ocp.guidance.laws import ApproachReference
@@ -98,9 +120,12 @@ __all__ = [
     "controller_aircraft",
     "fly_nmpc",
     "plant_stall_alpha_rad",
+    "speed_floor_penalty",
     "stall_penalty",
 ]
 
+#: Metres per second per knot.
+KT = UNIT_TO_SI["kt"][1]
 #: A capped (not converged) solve counts as a plan below this constraint violation.
 USABLE_VIOLATION = 1e-2
 #: How each sample's NLP is solved (``NMPCSettings.solver``).
@@ -130,6 +155,17 @@ def stall_penalty(alpha: Any, limit_rad: float, width_rad: float, weight: float)
     the margin to stall (1 s above stall is a crash)."""
     excess = width_rad * _softplus((alpha - limit_rad) / width_rad)
     return weight * (excess / width_rad) ** 2
+
+
+def speed_floor_penalty(airspeed: Any, floor_mps: float, width_mps: float, weight: float) -> Any:
+    """The NMPC's cost per second of ``airspeed`` (m/s, symbolic or float) below
+    ``floor_mps``: :func:`stall_penalty` mirrored, ``weight (softplus_w(floor - V) /
+    w)^2`` with ``w = width_mps``, about ``weight`` at ``floor - w`` and negligible ``3 w``
+    above the floor.  The angle-of-attack penalty protects the predicted stall only; a
+    tailwind the held-wind prediction does not see converts straight into lost airspeed,
+    so the airspeed below the stabilized window is guarded as the stall margin is (the
+    ground-speed law's energy reserve, made a wall instead of a weak tracking term)."""
+    return stall_penalty(-airspeed, -floor_mps, width_mps, weight)
 
 
 @functools.cache
@@ -284,7 +320,9 @@ class NMPCSettings:
         glide path, so the controller must hold the path tightly.  Under real sensing
         (draws 0 and 1 of seed 0 with their sensors and turbulence) 1 m with
         ``elevator_rate_weight`` 10 gave J 1342 / 726, 0.5 m 1035 / 554, 0.5 m with
-        the weight 1 688 / 412 (the ground-speed law: 568 / 544).
+        the weight 1 688 / 412 (the ground-speed law: 568 / 544).  The cost of a large
+        height error grows without bound, so in a severe downdraft the speed floor
+        (``speed_floor_mps``), not the tracking weights, keeps the energy.
     path_floor_m
         The commanded height follows the glide path down to this height, m (a smooth
         maximum of width 1 m).  At 15 m (the classic laws' floor) the 20 s preview made
@@ -306,6 +344,24 @@ class NMPCSettings:
         ``stall_weight`` (per second, against 1 per m^2 of height error).  The margin is
         the plant's, not the controller model's approach limit: it must cover the gusts
         of the turbulence and the vane's bias, which the controller's prediction lacks.
+    speed_floor_mps, speed_floor_width_mps, speed_floor_weight
+        The airspeed floor's penalty (:func:`speed_floor_penalty`) starts
+        ``speed_floor_mps`` below ``V_ref`` (5 kt: the stabilized approach's lower speed
+        edge; ``None``: no floor), with smoothing width ``speed_floor_width_mps`` and
+        weight ``speed_floor_weight`` (per second).  On draws 0-7 of seed 0 under real
+        sensing: without it the severe burst of draw 3 stalled the controller; with
+        2.57 m/s and the width 1 m/s it flies that draw out (9.9 m above the ground at
+        the lowest).  The outcome of that draw is marginal: the width 0.5 m/s touched
+        the ground in it (and flew it out with a floor 0.0002 m/s lower), 5 m/s below
+        V_ref stalled; the width 1 m/s is felt up to 3 m/s above the floor, so the
+        controller flies a held tailwind about 1.4 m/s above V_ref and crosses the
+        threshold slightly faster (one arrival of draws 0-7 above the window).
+    descent_bounds
+        Keep the measured-start envelope's lower bounds on the predicted height (-50 m)
+        and sink rate (-60 m/s vh).  Off by default: a downdraft held over the horizon
+        drives the prediction through them, and the NLP, infeasible, hit the iteration
+        cap with its start constraint violated on every sample of a severe burst's core
+        (draw 3 of seed 0: 43 fallbacks; without the bounds 5).
     """
 
     horizon_s: float = 20.0
@@ -328,6 +384,10 @@ class NMPCSettings:
     stall_margin_rad: float = 0.03
     stall_width_rad: float = 0.01
     stall_weight: float = 1e3
+    speed_floor_mps: float | None = 5.0 * KT
+    speed_floor_width_mps: float = 1.0
+    speed_floor_weight: float = 1e3
+    descent_bounds: bool = False
 
     def __post_init__(self) -> None:
         if self.wind_mode not in ESTIMATOR_MODES:
@@ -349,6 +409,8 @@ class NMPCSettings:
             "stall_width_rad": self.stall_width_rad,
             "stall_weight": self.stall_weight,
             "elevator_rate_weight": self.elevator_rate_weight,
+            "speed_floor_width_mps": self.speed_floor_width_mps,
+            "speed_floor_weight": self.speed_floor_weight,
         }
         if self.spool_width is not None:
             positive["spool_width"] = self.spool_width
@@ -362,6 +424,8 @@ class NMPCSettings:
                 f"NMPCSettings.stall_margin_rad = {self.stall_margin_rad!r}: allowed [0, 0.2)"
             )
         speeds = {"tailwind_speed_margin_mps": self.tailwind_speed_margin_mps}
+        if self.speed_floor_mps is not None:
+            speeds["speed_floor_mps"] = self.speed_floor_mps
         if self.headwind_speed_cap_mps is not None:
             speeds["headwind_speed_cap_mps"] = self.headwind_speed_cap_mps
         for name, v in speeds.items():
@@ -434,15 +498,25 @@ class NMPC:
             + 0.1 * (r[1] / 0.5) ** 2
             + stall_penalty(alpha, NMPC.alpha_limit_rad(s), s.stall_width_rad, s.stall_weight)
         )
+        if s.speed_floor_mps is not None:  # the energy reserve: airspeed below the floor
+            V_floor = ref.V_ref_mps - s.speed_floor_mps
+            cost = cost + speed_floor_penalty(
+                V, V_floor, s.speed_floor_width_mps, s.speed_floor_weight
+            )
         n_u = len(RATE_NAMES)
         x0, xf = ca.SX.sym("x0", N_AUG), ca.SX.sym("xf", N_AUG)
         u0, uf = ca.SX.sym("u0", n_u), ca.SX.sym("uf", n_u)
         start = [P[f"{n}0"] for n in STATE_NAMES] + [P["delta_e0"], P["throttle0"]]
         path_names = tuple(env.path)  # the airspeed
         p_lo, p_hi = env.path_bounds(path_names)
+        # a prediction below the ground only costs (``descent_bounds``)
+        x_lower = np.array(env.x_lower, dtype=float)
+        if not s.descent_bounds:
+            for name in ("h", "vh"):
+                x_lower[AUG_STATE_NAMES.index(name)] = -np.inf
         return OptimalControlProblem(
             dynamics=f,
-            x_bounds=Bounds.of(env.x_lower, env.x_upper, N_AUG, "x"),
+            x_bounds=Bounds.of(x_lower, env.x_upper, N_AUG, "x"),
             u_bounds=Bounds.of(env.u_lower, env.u_upper, n_u, "rates"),
             x_scale=env.x_scale,
             u_scale=env.u_scale,
