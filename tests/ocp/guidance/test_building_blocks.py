@@ -615,12 +615,16 @@ def test_nmpc_speed_reference_adds_the_estimated_headwind(start) -> None:
 
     st, sc = start
     ac, ref = sc.aircraft(), st.reference
-    # cold solves from a constant guess: more than the real-time 25 iterations
+    # cold solves from a constant guess: more than the real-time 25 iterations; the
+    # variants without the airspeed floor (5 kt below V_ref), which is felt up to 3 m/s
+    # above itself and lifts the tailwind plan of the default
+    nf = {"max_iter": 200, "speed_floor_mps": None}
     variants = {
         "default": NMPCSettings(max_iter=200),
-        "wide": NMPCSettings(max_iter=200, tailwind_speed_margin_mps=5.0 * KT),
-        "capped": NMPCSettings(max_iter=200, headwind_speed_cap_mps=10.0 * KT),
-        "off": NMPCSettings(max_iter=200, ground_speed_reference=False),
+        "no floor": NMPCSettings(**nf),
+        "wide": NMPCSettings(**nf, tailwind_speed_margin_mps=5.0 * KT),
+        "capped": NMPCSettings(**nf, headwind_speed_cap_mps=10.0 * KT),
+        "off": NMPCSettings(**nf, ground_speed_reference=False),
     }
     V_end = {}
     for name, settings in variants.items():
@@ -631,7 +635,9 @@ def test_nmpc_speed_reference_adds_the_estimated_headwind(start) -> None:
             xe = res.x_nodes[-1]  # vx, vh ground speed at the horizon's end, in the held wind
             V_end[name, Wx0] = math.hypot(xe[2] - Wx0, xe[3])
     assert V_end["default", -8.0] == pytest.approx(V_REF + 8.0, abs=1.0)
-    assert V_end["default", 8.0] == pytest.approx(V_REF, abs=1.0)
+    assert V_REF < V_end["default", 8.0] < V_REF + 2.0  # the floor's lift
+    assert V_end["no floor", -8.0] == pytest.approx(V_REF + 8.0, abs=1.0)
+    assert V_end["no floor", 8.0] == pytest.approx(V_REF, abs=1.0)
     assert V_end["capped", -8.0] == pytest.approx(V_REF + 10.0 * KT, abs=1.0)
     assert V_end["capped", 8.0] == pytest.approx(V_REF, abs=1.0)
     assert V_end["wide", -8.0] == pytest.approx(V_REF + 8.0, abs=1.0)

@@ -115,3 +115,103 @@ def test_a_sensed_nmpc_flight_keeps_its_plans(start) -> None:
     assert not f.outcome.crashed and f.outcome.stabilized
     assert law.fallbacks <= 0.02 * len(law.solve_ms)
     assert np.median(law.iterations) <= 5
+
+
+def test_speed_floor_penalty_is_a_wall_below_the_floor() -> None:
+    """The airspeed floor mirrors the stall penalty: its slope is negative everywhere (the
+    cost rises as the airspeed falls), about ``-weight / width`` one width below the floor
+    and negligible a few widths above it; the default floor is 5 kt below V_ref."""
+    from ocp.guidance.nmpc import KT, NMPCSettings, speed_floor_penalty
+
+    s = NMPCSettings()
+    assert s.speed_floor_mps == pytest.approx(5.0 * KT)
+    assert not s.descent_bounds
+    floor, w, weight = 70.0, s.speed_floor_width_mps, s.speed_floor_weight
+    V = ca.SX.sym("V")
+    pen = speed_floor_penalty(V, floor, w, weight)
+    slope = ca.Function("d", [V], [ca.gradient(pen, V)])
+    value = ca.Function("v", [V], [pen])
+    grid = floor + w * np.linspace(-4.0, 8.0, 49)
+    d = np.array([float(slope(v)) for v in grid])
+    assert np.all(d < 0.0) and np.all(np.diff(d) > 0.0)  # one-sided, convex
+    assert float(slope(floor - w)) < -weight / w
+    assert float(value(floor - w)) == pytest.approx(weight * math.log1p(math.e) ** 2)
+    assert float(value(floor + 5.0 * w)) < 1e-3 * weight
+    with pytest.raises(ValueError, match="speed_floor_mps"):
+        NMPCSettings(speed_floor_mps=-1.0)
+    with pytest.raises(ValueError, match="speed_floor_width_mps"):
+        NMPCSettings(speed_floor_width_mps=0.0)
+
+
+def test_the_nmpc_cost_rises_below_the_speed_floor_and_its_descent_is_unbounded(
+    start,
+) -> None:
+    """In the NMPC's own running cost, slowing the trimmed state (the ground speed, so the
+    airspeed, down; the height unchanged) costs little near V_ref and steeply below V_ref
+    less the floor; the predicted height and sink rate are not bounded below unless
+    ``descent_bounds`` asks for the envelope's bounds."""
+    from ocp.guidance.nmpc import (
+        NMPC,
+        WIND_PARAMS,
+        ControllerWind,
+        NMPCParams,
+        NMPCSettings,
+        controller_aircraft,
+    )
+    from ocp.model.dynamics import OUTPUT_NAMES, LongitudinalDynamics
+    from ocp.model.landing_model import AUG_STATE_NAMES
+
+    st, sc = start
+    ref = st.reference
+    x0 = np.array(st.plan.states[0], float)
+    u = np.array([ref.delta_e0_rad, ref.throttle0])
+    p = NMPCParams(x0=tuple(x0), delta_e0=ref.delta_e0_rad, throttle0=ref.throttle0).pack()
+    pd = np.array([1.0, *p[-len(WIND_PARAMS) :]])
+
+    def problem(s: NMPCSettings):
+        ac = controller_aircraft(sc.aircraft(), s.spool_width)
+        dyn = LongitudinalDynamics(ac, ControllerWind(), wind_params=WIND_PARAMS)
+        return dyn, NMPC._problem(dyn, ac, ref, s)
+
+    def speed_and_cost(dyn, ocp, dv: float) -> tuple[float, float]:
+        xs = x0.copy()
+        xs[2:4] *= 1.0 + dv / float(np.hypot(x0[2], x0[3]))  # along the flight path
+        y = np.asarray(dyn.outputs(xs, u, pd), float).ravel()
+        L = float(ocp.lagrange(np.concatenate([xs, u]), np.zeros(2), np.zeros(0), p))
+        return float(y[OUTPUT_NAMES.index("V")]), L
+
+    s = NMPCSettings()
+    dyn, ocp = problem(s)
+    floor = ref.V_ref_mps - s.speed_floor_mps
+    V0, L0 = speed_and_cost(dyn, ocp, 0.0)
+    assert V0 == pytest.approx(ref.V_ref_mps, abs=0.5)
+    below = floor - s.speed_floor_width_mps - V0  # one width below the floor
+    V1, L1 = speed_and_cost(dyn, ocp, below)
+    assert V1 == pytest.approx(floor - s.speed_floor_width_mps, abs=0.05)
+    assert L1 - L0 > 0.9 * s.speed_floor_weight
+    _, off = problem(NMPCSettings(speed_floor_mps=None))
+    assert speed_and_cost(dyn, off, below)[1] - speed_and_cost(dyn, off, 0.0)[1] < 50.0
+    ih, ivh = AUG_STATE_NAMES.index("h"), AUG_STATE_NAMES.index("vh")
+    assert ocp.x_bounds.lower[ih] == -np.inf and ocp.x_bounds.lower[ivh] == -np.inf
+    _, bounded = problem(NMPCSettings(descent_bounds=True))
+    assert bounded.x_bounds.lower[ih] == -50.0 and bounded.x_bounds.lower[ivh] == -60.0
+
+
+@pytest.mark.slow
+def test_the_nmpc_flies_out_a_severe_burst(start) -> None:
+    """Draw 3 of seed 0 (a 56 m/s Oseguera-Bowles outflow) with its sensors, turbulence
+    and the solve time as latency: without the speed floor the controller held the glide
+    path into the downdraft, bled its airspeed and stalled in the tailwind; with it the
+    flight survives, and the unbounded descent keeps most solves usable."""
+    from ocp.guidance.draws import microburst_draw
+    from ocp.guidance.nmpc import NMPC, NMPCSettings, fly_nmpc
+    from ocp.guidance.sensing import SensingModel
+
+    st, sc = start
+    ap = sc.approach
+    draw = microburst_draw(3, 0, ap.x0, st.x_threshold_m)
+    assert draw.dV_mps > 50.0
+    nmpc = NMPC(sc.aircraft(), st.reference, NMPCSettings())
+    f = fly_nmpc(nmpc, st, draw.wind(), sensors=SensingModel().draw(0, 3), latency=True)
+    assert not f.outcome.crashed
+    assert f.law.fallbacks <= 0.1 * len(f.law.solve_ms)
