@@ -74,28 +74,33 @@ reproducible; solves over ``budget_ms`` of wall time are counted (``late``), and
 
 from __future__ import annotations
 
-import functools
 import math
 import time
-from dataclasses import dataclass, field, replace
-from typing import Any, ClassVar, Self
+from dataclasses import dataclass, field
+from typing import Any, Self
 
 import casadi as ca
 import numpy as np
 
-from ocp.config import UNIT_TO_SI, tunable
+from ocp.config import UNIT_TO_SI
 from ocp.guidance.estimator import ESTIMATOR_MODES, WindEstimator
 from ocp.guidance.flight import ApproachStart, Flight, sensed_replay
 from ocp.guidance.laws import ApproachReference
-from ocp.guidance.outcome import stall_alpha_rad
+from ocp.guidance.nmpc_model import (
+    ControllerWind,
+    controller_aircraft,
+    plant_stall_alpha_rad,
+    softplus,
+    speed_floor_penalty,
+    stall_penalty,
+)
 from ocp.guidance.sensing import SensorDraw
-from ocp.jsbsim.b737 import load_jsbsim_737
-from ocp.model import symbolic as sym
 from ocp.model.aircraft import Aircraft
 from ocp.model.dynamics import STATE_NAMES, LongitudinalDynamics
 from ocp.model.landing_model import (
     AUG_STATE_NAMES,
     MEASURED_START,
+    MEASURED_START_FREE_DESCENT,
     N_AUG,
     N_FLIGHT,
     RATE_NAMES,
@@ -103,7 +108,6 @@ from ocp.model.landing_model import (
     landing_envelope,
     path_values,
 )
-from ocp.model.wind_field import WindField
 from ocp.solver.collocation import HermiteSimpson, Trapezoidal
 from ocp.solver.nlp import CollocationNLP, Guess, NLPResult
 from ocp.solver.options import SolverOptions
@@ -136,89 +140,6 @@ WIND_PARAMS = ("Wx0", "Wh0", "dWx_dx", "dWh_dx", "x_ref")
 NMPC_PARAM_NAMES = (*(f"{n}0" for n in STATE_NAMES), "delta_e0", "throttle0", *WIND_PARAMS)
 #: Collocation of the NMPC's horizon (``NMPCSettings.transcription``).
 NMPC_TRANSCRIPTIONS = {"trapezoidal": Trapezoidal, "hermite-simpson": HermiteSimpson}
-
-
-def _softplus(z: Any) -> Any:
-    """``log(1 + exp(z))`` without overflow: ``max(z, 0) + log1p(exp(-|z|))`` (the plain
-    form gives an infinite value and a NaN derivative for z above 709, which a full SQP
-    step can reach)."""
-    return ca.fmax(z, 0.0) + ca.log1p(ca.exp(-ca.fabs(z)))
-
-
-def stall_penalty(alpha: Any, limit_rad: float, width_rad: float, weight: float) -> Any:
-    """The NMPC's cost per second of angle of attack ``alpha`` (rad, symbolic or float)
-    near the plant's stall: ``weight (softplus_w(alpha - limit) / w)^2`` with ``w =
-    width_rad``, a smooth one-sided quadratic that is about ``weight`` at ``limit_rad +
-    w`` and negligible ``3 w`` below the limit (``weight * 2e-3``).  A penalty, not a
-    bound: a measured state already beyond the limit (a gust, a vane bias) must not make
-    the NLP infeasible; its weight makes the optimizer give up height before it gives up
-    the margin to stall (1 s above stall is a crash)."""
-    excess = width_rad * _softplus((alpha - limit_rad) / width_rad)
-    return weight * (excess / width_rad) ** 2
-
-
-def speed_floor_penalty(airspeed: Any, floor_mps: float, width_mps: float, weight: float) -> Any:
-    """The NMPC's cost per second of ``airspeed`` (m/s, symbolic or float) below
-    ``floor_mps``: :func:`stall_penalty` mirrored, ``weight (softplus_w(floor - V) /
-    w)^2`` with ``w = width_mps``, about ``weight`` at ``floor - w`` and negligible ``3 w``
-    above the floor.  The angle-of-attack penalty protects the predicted stall only; a
-    tailwind the held-wind prediction does not see converts straight into lost airspeed,
-    so the airspeed below the stabilized window is guarded as the stall margin is (the
-    ground-speed law's energy reserve, made a wall instead of a weak tracking term)."""
-    return stall_penalty(-airspeed, -floor_mps, width_mps, weight)
-
-
-@functools.cache
-def plant_stall_alpha_rad(jsbsim_aircraft: str = "737") -> float:
-    """Angle of attack of maximum lift (rad) of the flown JSBSim aircraft in its own
-    aerodynamic tables (:func:`~ocp.guidance.outcome.stall_alpha_rad` on
-    :func:`~ocp.jsbsim.b737.load_jsbsim_737`'s aerodynamics): the law's estimate of the
-    plant's stall, as a stick shaker is set from the type's data, not from the
-    controller's fitted model (whose maximum of lift may sit elsewhere)."""
-    return stall_alpha_rad(load_jsbsim_737(aircraft=jsbsim_aircraft).aero)
-
-
-def controller_aircraft(aircraft: Aircraft, spool_width: float | None) -> Aircraft:
-    """``aircraft`` as the NMPC's model flies it: its engine's spool switch widened to
-    ``spool_width`` (-, of ``throttle - power``; ``None``, or an engine model without a
-    rate-limited spool: unchanged).
-
-    JSBSim's turbine spools at a rate limit; the model smooths the sign switch with
-    ``tanh((throttle - power) / spool_width)``, so near its target the spool is a lag of
-    ``spool_width / rate``: with the plant's 0.02 about 0.1 s up and 0.03 s down at
-    approach power.  The NMPC's collocation intervals are 1 s long: a trapezoidal defect
-    cannot follow a lag 10-30 times shorter than its interval (the discrete lag rings,
-    factor ``(1 - h / 2 tau) / (1 + h / 2 tau)`` about -0.9, and the tanh's saturation
-    gives the defect several roots), and every throttle movement the turbulence calls for
-    left IPOPT at its iteration cap with the power defects violated.  A wider switch
-    keeps the plant's rate limit for large throttle steps and slows only the last few
-    percent of a spool, which the 1 s mesh does not resolve anyway."""
-    thrust = aircraft.thrust
-    if spool_width is None or not hasattr(thrust, "spool_width"):
-        return aircraft
-    return replace(aircraft, thrust=replace(thrust, spool_width=float(spool_width)))
-
-
-@dataclass(frozen=True)
-class ControllerWind(WindField):
-    """The wind the controller assumes: the estimate at ``x_ref``, linear along track with
-    a soft reach, ``W(x) = W0 + dW/dx * reach * tanh((x - x_ref) / reach)``."""
-
-    Wx0: float = tunable(0.0, "m/s", -100.0, 100.0, doc="estimated tailwind at x_ref")
-    Wh0: float = tunable(0.0, "m/s", -100.0, 100.0, doc="estimated updraft at x_ref")
-    dWx_dx: float = tunable(0.0, "1/s", -1.0, 1.0, doc="along-track gradient of Wx")
-    dWh_dx: float = tunable(0.0, "1/s", -1.0, 1.0, doc="along-track gradient of Wh")
-    x_ref: float = tunable(0.0, "m", -1e6, 1e6, doc="where the estimate was made")
-    reach: float = tunable(350.0, "m", 1.0, 1e5, doc="extrapolation reach (5 s at 70 m/s)")
-
-    name: ClassVar[str] = "controller"
-
-    def __post_init__(self) -> None:
-        self._check_ranges()
-
-    def _wind(self, x: Any, h: Any) -> tuple[Any, Any]:
-        d = self.reach * sym.tanh((x - self.x_ref) / self.reach)
-        return self.Wx0 + self.dWx_dx * d + 0.0 * h, self.Wh0 + self.dWh_dx * d + 0.0 * h
 
 
 @dataclass(frozen=True)
@@ -465,7 +386,9 @@ class NMPC:
     ) -> OptimalControlProblem:
         lim = ac.limits
         # the measured start may lie beyond the plans' envelope: its named, wider variant
-        env = landing_envelope(lim, None, MEASURED_START)
+        env = landing_envelope(
+            lim, None, MEASURED_START if s.descent_bounds else MEASURED_START_FREE_DESCENT
+        )
         xa, r = ca.SX.sym("xa", N_AUG), ca.SX.sym("rates", len(RATE_NAMES))
         p = ca.SX.sym("p", len(NMPC_PARAM_NAMES))
         P = NMPCParams.symbols(p)
@@ -488,7 +411,7 @@ class NMPC:
                 additive = ca.fmin(additive, s.headwind_speed_cap_mps)
             V_cmd = ref.V_ref_mps + additive
         floor = s.path_floor_m
-        h_cmd = floor + _softplus(h_gp - floor)  # smooth max(h_gp, floor), width 1 m
+        h_cmd = floor + softplus(h_gp - floor)  # smooth max(h_gp, floor), width 1 m
         # alpha near the plant's stall is penalized, not forbidden (stall_penalty)
         cost = (
             ((x[1] - h_cmd) / s.height_scale_m) ** 2
@@ -509,14 +432,9 @@ class NMPC:
         start = [P[f"{n}0"] for n in STATE_NAMES] + [P["delta_e0"], P["throttle0"]]
         path_names = tuple(env.path)  # the airspeed
         p_lo, p_hi = env.path_bounds(path_names)
-        # a prediction below the ground only costs (``descent_bounds``)
-        x_lower = np.array(env.x_lower, dtype=float)
-        if not s.descent_bounds:
-            for name in ("h", "vh"):
-                x_lower[AUG_STATE_NAMES.index(name)] = -np.inf
         return OptimalControlProblem(
             dynamics=f,
-            x_bounds=Bounds.of(x_lower, env.x_upper, N_AUG, "x"),
+            x_bounds=Bounds.of(env.x_lower, env.x_upper, N_AUG, "x"),
             u_bounds=Bounds.of(env.u_lower, env.u_upper, n_u, "rates"),
             x_scale=env.x_scale,
             u_scale=env.u_scale,

@@ -41,6 +41,7 @@ no database boxes, only the airspeed as a path constraint, and scales of its hor
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Protocol
@@ -68,6 +69,7 @@ __all__ = [
     "FLIGHT_STATES",
     "LandingEnvelope",
     "MEASURED_START",
+    "MEASURED_START_FREE_DESCENT",
     "N_AUG",
     "N_FLIGHT",
     "PATH_NAMES",
@@ -295,6 +297,21 @@ MEASURED_START = EnvelopeVariant(
     bounds={"h": (-50.0, 3000.0), "vx": (20.0, 200.0), "vh": (-60.0, 60.0), "theta": (-0.6, 0.7)},
     scales={"x": 1500.0, "h": 100.0, "vx": 70.0},
     path={"airspeed": (30.0, 150.0)},
+)
+#: :data:`MEASURED_START` with the altitude and the vertical speed unbounded below: a
+#: predicted descent below the ground only costs in the NMPC (a held severe downdraft
+#: predicts one, and a bound there makes every solve infeasible exactly when the plan
+#: matters); the measured start itself is never below the ground.
+MEASURED_START_FREE_DESCENT = EnvelopeVariant(
+    "measured_start_free_descent",
+    "a measured initial state, descent unbounded below (NMPC default)",
+    bounds={
+        **MEASURED_START.bounds,
+        "h": (-math.inf, MEASURED_START.bounds["h"][1]),
+        "vh": (-math.inf, MEASURED_START.bounds["vh"][1]),
+    },
+    scales=MEASURED_START.scales,
+    path=MEASURED_START.path,
 )
 
 

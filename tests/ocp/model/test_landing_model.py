@@ -139,7 +139,7 @@ def test_robust_plan_repeats_the_single_copy(scenario, landing, envelope) -> Non
 def test_nmpc_uses_the_measured_start_variant(landing) -> None:
     ac = landing.ocp.dyn.aircraft
     ref = ApproachReference(0.0, 300.0, 0.05, 70.0, 0.02, -0.05, 0.5)
-    nmpc = NMPC(ac, ref, NMPCSettings(jit=False, intervals=2, horizon_s=2.0))
+    nmpc = NMPC(ac, ref, NMPCSettings(jit=False, intervals=2, horizon_s=2.0, descent_bounds=True))
     pr = nmpc.nlp.problem
     env = lm.landing_envelope(ac.limits, None, lm.MEASURED_START)
     _equal(pr.x_bounds, env.x_lower, env.x_upper)
@@ -156,6 +156,12 @@ def test_nmpc_uses_the_measured_start_variant(landing) -> None:
     _equal(pr.x_bounds, np.array(x_lo), np.array(x_hi))
     np.testing.assert_array_equal(pr.x_scale, [1500.0, 100.0, 70.0, 5.0, 0.1, 0.05, 0.5, 0.1, 0.5])
     _equal(pr.path_bounds, np.array([30.0]), np.array([150.0]))
+    # the default: the same envelope with the descent unbounded below
+    free = NMPC(ac, ref, NMPCSettings(jit=False, intervals=2, horizon_s=2.0)).nlp.problem
+    env = lm.landing_envelope(ac.limits, None, lm.MEASURED_START_FREE_DESCENT)
+    _equal(free.x_bounds, env.x_lower, env.x_upper)
+    x_lo[1] = x_lo[3] = -inf
+    _equal(free.x_bounds, np.array(x_lo), np.array(x_hi))
 
 
 def test_batch_check_and_ruler_read_the_declaration(scenario, envelope) -> None:
