@@ -1,5 +1,5 @@
 """Generic surrogate modelling: sampling, ordinary and gradient-enhanced Kriging, LOO,
-infill, input warping, CasADi export.
+the per-output choice between them, infill, input warping, CasADi export.
 
 Knows nothing about aircraft; must not import ``ocp`` or ``moo``.
 """
@@ -19,6 +19,7 @@ from .likelihood import concentrated_nll
 from .persistence import load_function, load_model, save_model
 from .plots import plot_loo
 from .sampling import latin_hypercube, scale_from_unit, scale_to_unit
+from .selection import OutputSelection, select_by_loo
 from .validation import LOOReport, LOOResult, loo_errors, loo_report
 from .warping import HingeWarp
 
@@ -36,6 +37,7 @@ __all__ = [
     "Matern52Kernel",
     "NotSmoothError",
     "OutputFitReport",
+    "OutputSelection",
     "RoundRecord",
     "SmoothnessReport",
     "check_smoothness",
@@ -53,5 +55,6 @@ __all__ = [
     "save_model",
     "scale_from_unit",
     "scale_to_unit",
+    "select_by_loo",
     "to_casadi",
 ]

@@ -1,6 +1,10 @@
 """Export a fitted Kriging model to a CasADi SX Function, and the smoothness check.
 
-The exported mean is ``y_mean + y_scale (mu + r(u)^T gamma)`` with the normalized input
+One export for every model of the package: ordinary Kriging (below), gradient-enhanced
+Kriging (:class:`~surrogate.gek.GradientKriging`) and a per-output choice between models
+fitted on the same samples (:class:`~surrogate.selection.OutputSelection`: each output's
+row is that of the model it chose). The ordinary Kriging mean is
+``y_mean + y_scale (mu + r(u)^T gamma)`` with the normalized input
 ``u = (x - lower) / width`` and the precomputed weights ``gamma = R^-1 (y - 1 mu)``.
 The correlation vector is built with SX matrix operations (one ``repmat`` of ``u``,
 elementwise squares, one matrix-vector product per output), so the expression graph
@@ -14,7 +18,7 @@ smoothly clipped at zero exactly like :meth:`Kriging.predict` (``VAR_SMOOTH_EPS`
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import casadi as ca
 import numpy as np
@@ -22,9 +26,6 @@ from numpy.typing import NDArray
 from scipy.linalg import solve_triangular
 
 from .kernels import VAR_SMOOTH_EPS
-
-if TYPE_CHECKING:
-    from .prediction import KrigingPredictor
 
 __all__ = [
     "to_casadi",
@@ -35,6 +36,23 @@ __all__ = [
 
 #: Default tolerance of the smoothness check (fraction of the output range).
 SMOOTHNESS_TOL = 1e-8
+
+
+class Exportable(Protocol):
+    """What the export and the smoothness check read of a fitted model: ``Kriging``,
+    ``GradientKriging`` or ``OutputSelection`` (this module imports none of them; the
+    kind of model is told by :func:`_output_expressions`)."""
+
+    n_features_in_: int
+    n_outputs_: int
+    X_unit_: NDArray
+    X_raw_unit_: NDArray
+    raw_lower_: NDArray
+    raw_width_: NDArray
+    y_range_: NDArray
+    condition_number_: NDArray
+
+    def _check_fitted(self) -> None: ...
 
 
 class NotSmoothError(ValueError):
@@ -69,9 +87,10 @@ class SmoothnessReport:
         return bool(np.all(self.max_error <= self.tol))
 
 
-def _mean_expressions(
-    model: KrigingPredictor, x: ca.SX, with_std: bool
-) -> tuple[ca.SX, ca.SX | None]:
+def _kriging_expressions(
+    model: Exportable, x: ca.SX, with_std: bool
+) -> tuple[list[ca.SX], list[ca.SX] | None]:
+    """Per-output mean (and std) expressions of an ordinary Kriging model."""
     n = model.X_unit_.shape[0]
     z = x if model.warp is None else model.warp.apply_casadi(x)
     u = (z - ca.DM(model.input_lower_)) / ca.DM(model.input_width_)  # (d_z, 1)
@@ -90,11 +109,56 @@ def _mean_expressions(
             var = 1.0 - ca.sumsqr(v) + t * t / model.one_rinv_one_[k]
             var_c = 0.5 * (var + ca.sqrt(var * var + VAR_SMOOTH_EPS**2))
             stds.append(model.y_scale_[k] * ca.sqrt(model.sigma2_[k] * var_c))
-    return ca.vertcat(*means), (ca.vertcat(*stds) if with_std else None)
+    return means, (stds if with_std else None)
+
+
+def _gek_expressions(model: Exportable, x: ca.SX) -> list[ca.SX]:
+    """Per-output mean expressions of a gradient-enhanced model (``surrogate.gek``):
+    ``trend(u) + sum_i f(s_i) w_i + sum_i f'(s_i) sum_m -2 a_m (u_m - U_im) v_im``, one
+    kernel evaluation per sample (``w``, ``v``: the value and gradient weights)."""
+    n, d = model.X_unit_.shape
+    u = (x - ca.DM(model.input_lower_)) / ca.DM(model.input_width_)
+    diff = ca.repmat(u.T, n, 1) - ca.DM(model.X_unit_)  # (n, d)
+    means = []
+    for k, s in enumerate(model.solutions_):
+        a = 1.0 / s["length_scale"] ** 2
+        sq = ca.mtimes(diff * diff, ca.DM(a))  # (n, 1)
+        kern = s["kernel"]
+        f0, f1 = kern.profile(sq, backend=ca), kern.dprofile(sq, backend=ca)
+        w = s["gamma"][:n]
+        v = s["gamma"][n:].reshape(n, d)  # per sample and input
+        grad_term = ca.sum2(diff * ca.DM(-2.0 * a[None, :] * v))  # (n, 1)
+        beta = s["beta"]
+        trend = beta[0] + (ca.dot(ca.DM(beta[1:]), u) if beta.size > 1 else 0.0)
+        mean = trend + ca.dot(ca.DM(w), f0) + ca.dot(f1, grad_term)
+        means.append(model.y_mean_[k] + model.y_scale_[k] * mean)
+    return means
+
+
+def _output_expressions(
+    model: Exportable, x: ca.SX, with_std: bool
+) -> tuple[list[ca.SX], list[ca.SX] | None]:
+    """Per-output mean (and std) expressions of any exportable model: ordinary Kriging,
+    :class:`~surrogate.gek.GradientKriging` (recognized by its gradient data ``dy_train_``)
+    or :class:`~surrogate.selection.OutputSelection` (per output, the row of the model it
+    chose)."""
+    choice = getattr(model, "choice", None)
+    if choice is not None:
+        parts = {name: _output_expressions(model.models[name], x, with_std) for name in set(choice)}
+        means = [parts[name][0][k] for k, name in enumerate(choice)]
+        stds = [parts[name][1][k] for k, name in enumerate(choice)] if with_std else None
+        return means, stds
+    if hasattr(model, "dy_train_"):
+        if with_std:
+            raise ValueError(
+                "with_std=True: the CasADi export of a gradient-enhanced model has the mean only"
+            )
+        return _gek_expressions(model, x), None
+    return _kriging_expressions(model, x, with_std)
 
 
 def to_casadi(
-    model: KrigingPredictor,
+    model: Exportable,
     with_std: bool = False,
     check_smoothness: bool = True,
     tol: float = SMOOTHNESS_TOL,
@@ -104,10 +168,11 @@ def to_casadi(
 
     Parameters
     ----------
-    model : Kriging
+    model : Kriging, GradientKriging or OutputSelection
         Fitted model with d inputs and m outputs.
     with_std : bool
-        Add a second output, the predictive standard deviation (m,).
+        Add a second output, the predictive standard deviation (m,) (ordinary Kriging
+        outputs only: a ``ValueError`` for a gradient-enhanced one).
     check_smoothness : bool
         Run :func:`check_smoothness` on the exported mean and refuse to export a model
         whose predictions are not smooth to ``tol`` of the output range.
@@ -129,7 +194,9 @@ def to_casadi(
     """
     model._check_fitted()
     x = ca.SX.sym("x", model.n_features_in_)
-    mean, std = _mean_expressions(model, x, with_std)
+    means, stds = _output_expressions(model, x, with_std)
+    mean = ca.vertcat(*means)
+    std = ca.vertcat(*stds) if with_std else None
     if with_std:
         f = ca.Function(name, [x], [mean, std], ["x"], ["mean", "std"])
     else:
@@ -150,7 +217,7 @@ def to_casadi(
 
 
 def check_smoothness_fn(
-    model: KrigingPredictor,
+    model: Exportable,
     f: ca.Function,
     n_points: int = 32,
     step: float = 1e-6,
@@ -194,7 +261,7 @@ def check_smoothness_fn(
 
 
 def check_smoothness(
-    model: KrigingPredictor,
+    model: Exportable,
     n_points: int = 32,
     step: float = 1e-6,
     tol: float = SMOOTHNESS_TOL,

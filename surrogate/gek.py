@@ -20,8 +20,9 @@ concentrated likelihood maximized over the log length scales by L-BFGS-B (numeri
 gradient: d parameters). The leave-one-out residual of sample ``i`` removes its value
 *and* its gradient (the block ``B_i``): ``e_Bi = Q_BiBi^-1 (Q y)_Bi`` with
 ``Q = R^-1 - R^-1 F (F^T R^-1 F)^-1 F^T R^-1`` (``F``: the trend basis).
-The exported CasADi mean is ``sum_i f(s_i) w_i + sum_im -2 a_m (u_m - U_im) f'(s_i) v_im``:
-one kernel evaluation per sample, like ordinary Kriging.
+The exported CasADi mean (:func:`surrogate.export.to_casadi`, the export of every model
+of the package) is ``sum_i f(s_i) w_i + sum_im -2 a_m (u_m - U_im) f'(s_i) v_im``: one
+kernel evaluation per sample, like ordinary Kriging.
 """
 
 from __future__ import annotations
@@ -35,6 +36,8 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.linalg import cho_solve, solve_triangular
 from scipy.optimize import minimize
 
+from .export import to_casadi
+from .fit_report import single_threaded_blas
 from .kernels import GaussianKernel, Kernel, Matern52Kernel, make_kernel
 from .likelihood import raise_nugget, safe_nugget
 from .sampling import as_bounds
@@ -141,6 +144,10 @@ class GradientKriging:
     def fit(self, X: ArrayLike, y: ArrayLike, dy: ArrayLike) -> GradientKriging:
         """Fit on values ``y`` (n,) or (n, m) and gradients ``dy`` (n, d) or (n, m, d)
         (raw units: d output / d raw input)."""
+        with single_threaded_blas():
+            return self._fit(X, y, dy)
+
+    def _fit(self, X: ArrayLike, y: ArrayLike, dy: ArrayLike) -> GradientKriging:
         t0 = time.perf_counter()
         self._check_params()
         x = np.asarray(X, float)
@@ -339,24 +346,36 @@ class GradientKriging:
         rng = np.where(self.y_range_ > 0.0, self.y_range_, 1.0)
         return 100.0 * np.sqrt(np.mean(self.loo_residuals_**2, axis=0)) / rng
 
-    def to_casadi(self, name: str = "gek") -> ca.Function:
-        """The mean as an SX ``casadi.Function`` ``x (d, 1) raw -> mean (m, 1)``."""
+    def loo_max_pct(self) -> NDArray:
+        """Largest absolute block leave-one-out residual, percent of each output's range."""
         self._check_fitted()
-        n, d = self.X_unit_.shape
-        x = ca.SX.sym("x", d)
-        u = (x - ca.DM(self.input_lower_)) / ca.DM(self.input_width_)
-        diff = ca.repmat(u.T, n, 1) - ca.DM(self.X_unit_)  # (n, d)
-        outs = []
-        for k, s in enumerate(self._sols):
-            a = 1.0 / s["length_scale"] ** 2
-            sq = ca.mtimes(diff * diff, ca.DM(a))  # (n, 1)
-            kern = s["kernel"]
-            f0, f1 = kern.profile(sq, backend=ca), kern.dprofile(sq, backend=ca)
-            w = s["gamma"][:n]
-            v = s["gamma"][n:].reshape(n, d)  # per sample and input
-            grad_term = ca.sum2(diff * ca.DM(-2.0 * a[None, :] * v))  # (n, 1)
-            beta = s["beta"]
-            trend = beta[0] + (ca.dot(ca.DM(beta[1:]), u) if beta.size > 1 else 0.0)
-            mean = trend + ca.dot(ca.DM(w), f0) + ca.dot(f1, grad_term)
-            outs.append(self.y_mean_[k] + self.y_scale_[k] * mean)
-        return ca.Function(name, [x], [ca.vertcat(*outs)], ["x"], ["mean"])
+        rng = np.where(self.y_range_ > 0.0, self.y_range_, 1.0)
+        return 100.0 * np.max(np.abs(self.loo_residuals_), axis=0) / rng
+
+    @property
+    def solutions_(self) -> tuple[dict, ...]:
+        """Per output, the fitted state: ``kernel``, ``length_scale``, ``trend``, ``beta``,
+        the weights ``gamma`` (values, then gradients), ``chol``, ``scale``, ..."""
+        self._check_fitted()
+        return tuple(self._sols)
+
+    # the raw input box (no input warping here): what the smoothness check samples
+    @property
+    def raw_lower_(self) -> NDArray:
+        """Lower corner of the input box (raw units)."""
+        return self.input_lower_
+
+    @property
+    def raw_width_(self) -> NDArray:
+        """Widths of the input box (raw units)."""
+        return self.input_width_
+
+    @property
+    def X_raw_unit_(self) -> NDArray:
+        """Training inputs in the unit box."""
+        return self.X_unit_
+
+    def to_casadi(self, check_smoothness: bool = True, name: str = "gek") -> ca.Function:
+        """The mean as an SX ``casadi.Function`` ``x (d, 1) raw -> mean (m, 1)``; see
+        :func:`surrogate.export.to_casadi`."""
+        return to_casadi(self, check_smoothness=check_smoothness, name=name)
