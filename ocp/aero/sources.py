@@ -13,7 +13,8 @@ arrays of shape (n,) and raises ``ValueError`` naming the first point outside th
 
   interpolated with shape-preserving cubic Hermite (PCHIP, C1, exact at the table
   points, no overshoot: every value lies between its two neighbours in each direction).
-* :class:`CallableSource` -- wraps ``fn(alpha, mach, delta_e) -> (CL, CD, Cm)``.
+* :class:`CallableSource` -- wraps ``fn(alpha, mach, delta_e) -> (CL, CD, Cm)``, with its
+  exact derivatives when given (defined in :mod:`ocp.aero.callable_source`).
 * :class:`TableSource` -- interpolates a gridded or scattered table, e.g. from CSV.
 """
 
@@ -28,73 +29,14 @@ from typing import Literal
 import numpy as np
 from scipy.interpolate import LinearNDInterpolator, PchipInterpolator, RegularGridInterpolator
 
+from ocp.aero.base import DYNAMIC_KEYS, check_points, dynamic_dict
+from ocp.aero.callable_source import CallableSource
 from ocp.aero.datcom import DatcomOutput, SymmetricFlap, read_datcom
 from ocp.model.aero_box import COEFFICIENTS, AeroBox
 
 __all__ = ["DatcomSource", "CallableSource", "TableSource", "check_points", "DYNAMIC_KEYS"]
 
-DYNAMIC_KEYS = ("CLq", "Cmq", "CLadot", "Cmadot")
-_BOX_TOL = 1e-9
 _DATCOM_DYNAMIC = {"CLq": "CLQ", "Cmq": "CMQ", "CLadot": "CLAD", "Cmadot": "CMAD"}
-
-
-def _fmt_box(box: AeroBox) -> str:
-    a, m, d = box.alpha, box.mach, box.delta_e
-    return (
-        f"alpha [{math.degrees(a[0]):g}, {math.degrees(a[1]):g}] deg, "
-        f"mach [{m[0]:g}, {m[1]:g}], "
-        f"delta_e [{math.degrees(d[0]):g}, {math.degrees(d[1]):g}] deg"
-    )
-
-
-def check_points(X: np.ndarray, box: AeroBox, name: str) -> np.ndarray:
-    """Validate query points and clip them onto ``box`` (within 1e-9).
-
-    Parameters
-    ----------
-    X : array_like, shape (n, 3) or (3,)
-        Rows (alpha [rad], mach [-], delta_e [rad]).
-    box : AeroBox
-    name : str
-        Source name used in messages.
-
-    Returns
-    -------
-    numpy.ndarray, shape (n, 3)
-
-    Raises
-    ------
-    ValueError
-        Wrong shape, non-finite entries, or a point outside the box; the message names the
-        first offending row with its angles in degrees.
-    """
-    X = np.asarray(X, dtype=float)
-    if X.ndim == 1 and X.size == 3:
-        X = X[None, :]
-    if X.ndim != 2 or X.shape[1] != 3:
-        raise ValueError(
-            f"{name}: X must have shape (n, 3) = (alpha, mach, delta_e), got {X.shape}"
-        )
-    bad = ~np.all(np.isfinite(X), axis=1) | ~box.contains(X, tol=_BOX_TOL)
-    if np.any(bad):
-        i = int(np.argmax(bad))
-        a, m, d = X[i]
-        raise ValueError(
-            f"{name}: point {i} (alpha={math.degrees(a):g} deg, mach={m:g}, "
-            f"delta_e={math.degrees(d):g} deg) is outside the valid box {_fmt_box(box)}"
-        )
-    return np.clip(X, box.lower, box.upper)
-
-
-def _dynamic_dict(dynamic: Mapping[str, float] | None, name: str) -> dict[str, float]:
-    out = dict.fromkeys(DYNAMIC_KEYS, 0.0)
-    for k, v in (dynamic or {}).items():
-        if k not in out:
-            raise ValueError(f"{name}: unknown dynamic derivative {k!r}; allowed {DYNAMIC_KEYS}")
-        if not math.isfinite(float(v)):
-            raise ValueError(f"{name}: dynamic derivative {k}={v} must be finite")
-        out[k] = float(v)
-    return out
 
 
 def _interp1(x: np.ndarray, y: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
@@ -329,54 +271,6 @@ class DatcomSource:
         return dict(self._dynamic)
 
 
-class CallableSource:
-    """Wrap a user function ``fn(alpha, mach, delta_e) -> (CL, CD, Cm)`` as a source.
-
-    Parameters
-    ----------
-    name : str
-    fn : callable
-        Called once per :meth:`evaluate` with three arrays of shape (n,) (rad, -, rad);
-        returns three array-likes broadcastable to (n,).
-    box : AeroBox
-    dynamic : mapping, optional
-        Any of ``CLq, Cmq, CLadot, Cmadot`` (per radian); missing keys are 0.
-    """
-
-    def __init__(
-        self,
-        name: str,
-        fn: Callable[..., Sequence[np.ndarray]],
-        box: AeroBox,
-        dynamic: Mapping[str, float] | None = None,
-    ) -> None:
-        if not callable(fn):
-            raise ValueError(f"{name}: fn must be callable, got {type(fn).__name__}")
-        if not isinstance(box, AeroBox):
-            raise ValueError(f"{name}: box must be an AeroBox, got {type(box).__name__}")
-        self.name, self.fn, self.box = name, fn, box
-        self._dynamic = _dynamic_dict(dynamic, name)
-
-    def evaluate(self, X: np.ndarray) -> dict[str, np.ndarray]:
-        """CL, CD, Cm at rows of ``X`` (n, 3); each (n,)."""
-        X = check_points(X, self.box, self.name)
-        out = self.fn(X[:, 0], X[:, 1], X[:, 2])
-        if not isinstance(out, Sequence | np.ndarray) or len(out) != 3:
-            raise ValueError(f"{self.name}: fn must return (CL, CD, Cm)")
-        res = {}
-        for key, v in zip(COEFFICIENTS, out, strict=True):
-            arr = np.broadcast_to(np.asarray(v, dtype=float), (X.shape[0],)).copy()
-            if not np.all(np.isfinite(arr)):
-                i = int(np.argmax(~np.isfinite(arr)))
-                raise ValueError(f"{self.name}: fn returned non-finite {key} at point {i}")
-            res[key] = arr
-        return res
-
-    def dynamic_derivatives(self) -> dict[str, float]:
-        """CLq, Cmq, CLadot, Cmadot (per radian)."""
-        return dict(self._dynamic)
-
-
 _CSV_ALIASES = {
     "alpha": ("alpha_deg", "alpha_rad"),
     "mach": ("mach",),
@@ -434,7 +328,7 @@ class TableSource:
         self.name = name
         self.box = AeroBox(*(tuple(map(float, (P[:, i].min(), P[:, i].max()))) for i in range(3)))
         self._free = np.flatnonzero(self.box.free)
-        self._dynamic = _dynamic_dict(dynamic, name)
+        self._dynamic = dynamic_dict(dynamic, name)
         Q = P[:, self._free]
         label = (
             (lambda i: f"line {row_lines[i]}") if row_lines is not None else (lambda i: f"row {i}")
