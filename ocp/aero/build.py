@@ -1,8 +1,9 @@
 """Building the Kriging aerodynamic database of an exact source, and finding it again.
 
 * :func:`build_database` samples the source adaptively (Latin hypercube, then
-  ``surrogate.AdaptiveSampler`` infill) and fits the Kriging models
-  (the data flow is in :mod:`ocp.aero.database`);
+  ``surrogate.AdaptiveSampler`` infill) and fits the Kriging models, and, for a source
+  with exact derivatives, gradient-enhanced Kriging on the same samples, kept per output
+  where its leave-one-out error is lower (the data flow is in :mod:`ocp.aero.database`);
 * :func:`get_database` reads it from the user cache (:mod:`ocp.aero.cache`), building and
   writing it when absent;
 * :func:`make_source` makes the exact source and its box from command-line style options
@@ -21,13 +22,21 @@ from typing import Any, Literal
 
 import numpy as np
 
-from ocp.aero.base import KINK_WIDTHS, source_breakpoints
+from ocp.aero.base import KINK_WIDTHS, gradient_use, source_breakpoints, source_gradient
 from ocp.aero.cache import box_list, cache_key, database_path, source_dynamics, source_fingerprint
 from ocp.aero.database import AeroDatabase, DatabaseSettings
 from ocp.aero.jsbsim_source import DEFAULT_BOX, JSBSimAeroSource
 from ocp.aero.sources import DatcomSource, TableSource
 from ocp.model.aero_box import COEFFICIENTS, AeroBox
-from surrogate import AdaptiveSampler, HingeWarp, RoundRecord
+from surrogate import (
+    AdaptiveSampler,
+    GradientKriging,
+    HingeWarp,
+    Kriging,
+    OutputSelection,
+    RoundRecord,
+    select_by_loo,
+)
 from surrogate import to_casadi as _to_casadi
 
 __all__ = [
@@ -100,14 +109,16 @@ def build_database(
     box: AeroBox | None = None,
     fingerprint: str | None = None,
     warp: Literal["auto", "none"] = "auto",
+    gradient: Literal["auto", "on", "off"] = "auto",
 ) -> AeroDatabase:
     """Sample an exact source adaptively and fit the Kriging database.
 
     Parameters
     ----------
     source : AeroSource
-        Exact source (``evaluate``, ``box``, ``name``, ``dynamic_derivatives``).
-    n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp
+        Exact source (``evaluate``, ``box``, ``name``, ``dynamic_derivatives``; optional
+        ``gradient`` for ``gradient="auto"/"on"``).
+    n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp, gradient
         See :class:`DatabaseSettings`.
     progress : callable or None
         Called with each :class:`surrogate.RoundRecord` (e.g. to advance a tqdm bar).
@@ -123,12 +134,44 @@ def build_database(
     Raises
     ------
     ValueError
-        Bad settings, a box outside the source's, no free coordinate.
+        Bad settings, a box outside the source's, no free coordinate, ``gradient="on"``
+        for a source without exact derivatives.
     surrogate.NotSmoothError
         The fitted model cannot be exported smoothly (ill-conditioned).
     """
-    settings = DatabaseSettings(n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp)
+    settings = _settings(
+        source, n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp, gradient
+    )
     return _build(source, settings, box=box, fingerprint=fingerprint, progress=progress)
+
+
+def _settings(source: Any, *args: Any) -> DatabaseSettings:
+    """Validated settings, ``gradient`` resolved for ``source`` (``"auto"`` is ``"off"``
+    for a source without exact derivatives: what the database records)."""
+    settings = DatabaseSettings(*args)
+    return replace(settings, gradient=gradient_use(source, settings.gradient))
+
+
+def _fit_gradient(
+    source: Any,
+    settings: DatabaseSettings,
+    model: Kriging,
+    X: np.ndarray,
+    Y: np.ndarray,
+    free: np.ndarray,
+    bounds: np.ndarray,
+) -> OutputSelection:
+    """Gradient-enhanced Kriging on the samples ``X`` (full (n, 3)) and values ``Y`` with
+    the source's exact derivatives, and the per-output choice against ``model`` (ordinary
+    Kriging on the same samples) by leave-one-out RMSE (``surrogate.select_by_loo``;
+    every output GEK for ``gradient="on"``)."""
+    grad = source_gradient(source)(X)
+    dY = np.stack([np.asarray(grad[c], dtype=float)[:, free] for c in COEFFICIENTS], axis=1)
+    gek = GradientKriging(
+        kernel=settings.kernel, trend="auto", bounds=bounds, seed=settings.seed
+    ).fit(X[:, free], Y, dY)
+    force = "gek" if settings.gradient == "on" else None
+    return select_by_loo({"kriging": model, "gek": gek}, force=force)
 
 
 def _build(
@@ -179,26 +222,37 @@ def _build(
         model_options={"warp": source_warp(source, box) if settings.warp == "auto" else None},
     )
     res = sampler.run(progress=progress)
-    _to_casadi(res.model, check_smoothness=True)  # refuse a non-smooth model now
     last = res.rounds[-1]
     m = res.model
+    X = full(res.X)
+    Y = np.asarray(res.Y, dtype=float)
+    selection = None
+    loo_rmse, loo_max = last.loo_rmse_pct, last.loo_max_pct
+    if settings.gradient != "off":
+        bounds = np.column_stack([lower[free], upper[free]])
+        selection = _fit_gradient(source, settings, m, X, Y, free, bounds)
+        loo_rmse = [selection.loo_rmse_pct[c][k] for k, c in enumerate(selection.choice)]
+        loo_max = [selection.loo_max_pct[c][k] for k, c in enumerate(selection.choice)]
+    final = m if selection is None else selection
+    _to_casadi(final, check_smoothness=True)  # refuse a non-smooth model now
     return AeroDatabase(
         source_name=str(source.name),
         source_description=_describe(source),
         fingerprint=fingerprint if fingerprint is not None else source_fingerprint(source),
         box=box,
-        X=full(res.X),
-        Y=np.asarray(res.Y, dtype=float),
+        X=X,
+        Y=Y,
         model=m,
         dynamic=source_dynamics(source),
         rounds=tuple(res.rounds),
         stop_reason=res.stop_reason,
-        loo_rmse_pct=tuple(float(v) for v in last.loo_rmse_pct),
-        loo_max_pct=tuple(float(v) for v in last.loo_max_pct),
-        condition_number=tuple(float(v) for v in m.condition_number_),
-        nugget=tuple(float(v) for v in m.nugget_),
+        loo_rmse_pct=tuple(float(v) for v in loo_rmse),
+        loo_max_pct=tuple(float(v) for v in loo_max),
+        condition_number=tuple(float(v) for v in final.condition_number_),
+        nugget=tuple(float(v) for v in final.nugget_),
         build_time_s=time.perf_counter() - t0,
         settings=settings,
+        selection=selection,
     )
 
 
@@ -211,6 +265,7 @@ def get_database(
     seed: int = 0,
     kernel: Literal["gaussian", "matern52", "auto"] = "auto",
     warp: Literal["auto", "none"] = "auto",
+    gradient: Literal["auto", "on", "off"] = "auto",
     *,
     box: AeroBox | None = None,
     cache: bool = True,
@@ -223,7 +278,8 @@ def get_database(
 
     Parameters
     ----------
-    source, n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp, box, progress
+    source, n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp, gradient, box,
+    progress
         See :func:`build_database`.
     cache : bool
         Use the cache (read and write). False: always build, never write.
@@ -241,7 +297,9 @@ def get_database(
         With ``key`` set. A cached file that cannot be read, or whose key differs, is
         rebuilt (with a warning).
     """
-    settings = DatabaseSettings(n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp)
+    settings = _settings(
+        source, n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp, gradient
+    )
     fp = fingerprint if fingerprint is not None else source_fingerprint(source)
     key = cache_key(source, settings, box, fp)
     path = database_path(key, directory)

@@ -1,6 +1,6 @@
 """The build settings of a Kriging aerodynamic database: samples, rounds, target error,
-kernel and input warping.  All of them are part of the database's cache key
-(:func:`ocp.aero.cache.cache_key`)."""
+kernel, input warping and the use of the source's exact derivatives.  All of them are
+part of the database's cache key (:func:`ocp.aero.cache.cache_key`)."""
 
 from __future__ import annotations
 
@@ -40,6 +40,15 @@ class DatabaseSettings:
         e.g. the table breakpoints of a JSBSim aircraft), one smoothed hinge feature per
         breakpoint strictly inside the sampled box; ``"none"``: the raw inputs only. See
         ``docs/guides/aero_database.md`` ("Accuracy").
+    gradient : {"auto", "on", "off"}
+        Use of the source's exact input derivatives (:func:`ocp.aero.base.gradient_use`).
+        ``"auto"`` (default): where the source has them (DATCOM, a Python function with
+        its derivatives), fit ordinary and gradient-enhanced Kriging
+        (``surrogate.GradientKriging``) on the final samples and keep, per output, the
+        lower leave-one-out RMSE; for a source without them (JSBSim, CSV) it is ``"off"``.
+        ``"on"``: gradient-enhanced Kriging for every output (an error for a source
+        without derivatives); ``"off"``: ordinary Kriging only. The samples themselves
+        (Latin hypercube and infill) are chosen by ordinary Kriging in every case.
     """
 
     n_initial: int = 30
@@ -49,6 +58,7 @@ class DatabaseSettings:
     seed: int = 0
     kernel: Literal["gaussian", "matern52", "auto"] = "auto"
     warp: Literal["auto", "none"] = "auto"
+    gradient: Literal["auto", "on", "off"] = "auto"
 
     def __post_init__(self) -> None:
         for name, lo in (("n_initial", 2), ("k_per_round", 1), ("seed", 0)):
@@ -70,3 +80,5 @@ class DatabaseSettings:
             raise ValueError(
                 f"warp={self.warp!r}: allowed 'auto' (hinges at the source's breakpoints) or 'none'"
             )
+        if self.gradient not in ("auto", "on", "off"):
+            raise ValueError(f"gradient={self.gradient!r}: allowed 'auto', 'on' or 'off'")

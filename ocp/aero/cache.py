@@ -4,7 +4,9 @@ The cache (never in the repository: the JSBSim 737 data is GPL) is
 ``$LANDING_OPT_CACHE/aero/<key>.npz``, or ``$XDG_CACHE_HOME/landing-opt/aero/<key>.npz``
 (default ``~/.cache``), the key being a hash of the source, its data fingerprint
 (:func:`source_fingerprint`), the box, the build settings and :data:`FORMAT_VERSION`
-(:func:`cache_key`).  The file itself is written and read by
+(:func:`cache_key`; the ``gradient`` setting only when the build uses the source's
+derivatives, so that the key of an ordinary-Kriging database does not depend on it).
+The file itself is written and read by
 :class:`ocp.aero.database.AeroDatabase`.
 """
 
@@ -20,6 +22,7 @@ from typing import Any
 import jsbsim
 import numpy as np
 
+from ocp.aero.base import gradient_use
 from ocp.aero.build_settings import DatabaseSettings
 from ocp.model.aero_box import AeroBox
 
@@ -99,9 +102,9 @@ def source_fingerprint(source: Any) -> str:
       the JSBSim version and the evaluation height;
     * :class:`~ocp.aero.sources.DatcomSource`: the parsed static, flap and dynamic pages;
     * :class:`~ocp.aero.sources.TableSource`: the interpolated table;
-    * :class:`~ocp.aero.sources.CallableSource`: the function's name and byte code
-      (not the values it captures: pass ``fingerprint=`` to
-      :func:`ocp.aero.build.get_database`).
+    * :class:`~ocp.aero.sources.CallableSource`: the function's name and byte code, and
+      those of its gradient function when it has one (not the values they capture: pass
+      ``fingerprint=`` to :func:`ocp.aero.build.get_database`).
 
     Every fingerprint also covers the name, the box and the dynamic derivatives.
     """
@@ -131,18 +134,22 @@ def source_fingerprint(source: Any) -> str:
         elif hasattr(it, "points"):
             _update(h, [np.asarray(it.points), np.asarray(it.values)])
     elif kind == "CallableSource":
-        fn = source.fn
-        code = getattr(fn, "__code__", None)
-        _update(
-            h,
-            [
-                getattr(fn, "__module__", "") or "",
-                getattr(fn, "__qualname__", ""),
-                code.co_code if code is not None else b"",
-                repr(code.co_consts) if code is not None else "",
-            ],
-        )
+        _update(h, _code_identity(source.fn))
+        grad = getattr(source, "gradient_fn", None)
+        if grad is not None:  # absent before sources had derivatives: keys unchanged
+            _update(h, ["gradient", grad if isinstance(grad, str) else _code_identity(grad)])
     return h.hexdigest()
+
+
+def _code_identity(fn: Any) -> list[Any]:
+    """Module, qualified name, byte code and constants of a Python function."""
+    code = getattr(fn, "__code__", None)
+    return [
+        getattr(fn, "__module__", "") or "",
+        getattr(fn, "__qualname__", ""),
+        code.co_code if code is not None else b"",
+        repr(code.co_consts) if code is not None else "",
+    ]
 
 
 def cache_dir() -> Path:
@@ -166,8 +173,21 @@ def cache_key(
     box: AeroBox | None = None,
     fingerprint: str | None = None,
 ) -> str:
-    """Hex key (24 characters) of a database: source, fingerprint, box, settings, format."""
+    """Hex key (24 characters) of a database: source, fingerprint, box, settings, format.
+
+    The ``gradient`` setting enters only when the build uses the source's derivatives
+    (:func:`~ocp.aero.base.gradient_use` is not ``"off"``): an ordinary-Kriging database
+    has the key it had before the setting existed, whatever ``gradient`` says.
+
+    Raises
+    ------
+    ValueError
+        ``gradient="on"`` for a source without exact derivatives.
+    """
     h = hashlib.sha256()
+    hashed = asdict(settings)
+    if gradient_use(source, settings.gradient) == "off":
+        del hashed["gradient"]
     _update(
         h,
         {
@@ -175,7 +195,7 @@ def cache_key(
             "source": str(source.name),
             "fingerprint": fingerprint if fingerprint is not None else source_fingerprint(source),
             "box": box_list(source.box if box is None else box),
-            "settings": asdict(settings),
+            "settings": hashed,
         },
     )
     return h.hexdigest()[:24]

@@ -7,8 +7,12 @@ Data flow (``docs/guides/aero_database.md``)::
       -> ordinary Kriging of CL, CD, Cm (surrogate.Kriging, one model per output)
       -> adaptive infill (surrogate.AdaptiveSampler, "accuracy" criterion) until the LOO
          RMSE of every output is below target_loo_pct % of its range or n_max samples
+      -> with the source's exact derivatives (DATCOM, a Python function with its
+         derivatives; setting ``gradient``): gradient-enhanced Kriging on the same
+         samples (surrogate.GradientKriging), kept per output where its leave-one-out
+         RMSE is lower (surrogate.select_by_loo)
       -> AeroDatabase (samples, hyperparameters, CV figures) saved to a user cache file
-      -> casadi.Function of the Kriging means (exact derivatives by AD)
+      -> casadi.Function of the means (exact derivatives by AD)
       -> KrigingAero, the aircraft's symbolic aerodynamics (database_aircraft)
 
 Coordinates of the box with ``lower == upper`` (a DATCOM case has one Mach) are fixed:
@@ -42,7 +46,7 @@ from ocp.aero.build_settings import DatabaseSettings
 from ocp.aero.cache import FORMAT_VERSION, box_list
 from ocp.aero.kriging_aero import KrigingAero
 from ocp.model.aero_box import COEFFICIENTS, AeroBox
-from surrogate import Kriging, RoundRecord, load_model, save_model
+from surrogate import Kriging, OutputSelection, RoundRecord, load_model, save_model
 
 __all__ = ["DatabaseSettings", "AeroDatabase"]
 
@@ -65,7 +69,8 @@ class AeroDatabase:
     Y : ndarray of shape (n, 3)
         Exact (CL, CD, Cm about the CG) at the samples.
     model : surrogate.Kriging
-        Fitted on the free columns of X (see ``free``); outputs CL, CD, Cm.
+        Ordinary Kriging fitted on the free columns of X (see ``free``); outputs CL, CD,
+        Cm (the adaptive loop's model).
     dynamic : dict
         Source's dynamic derivatives ``CLq, Cmq, CLadot, Cmadot`` (per unit rate hat).
     rounds : tuple of surrogate.RoundRecord
@@ -73,14 +78,21 @@ class AeroDatabase:
     stop_reason : str
         ``"target"``, ``"budget"`` or ``"no_candidates"``.
     loo_rmse_pct, loo_max_pct : tuple of 3 float
-        Final LOO RMSE and max abs error, percent of the sample range of each output.
+        Final LOO RMSE and max abs error, percent of the sample range of each output, of
+        the model that predicts it (see ``selection``).
     condition_number, nugget : tuple of 3 float
-        cond(R) and nugget of each output's model.
+        cond(R) and nugget of each output's model (gradient-enhanced: of its unit-diagonal
+        matrix of values and derivatives).
     build_time_s : float
         Wall time of the build (source calls included), s.
     settings : DatabaseSettings
     key : str
         Cache key ("" when built outside the cache).
+    selection : surrogate.OutputSelection or None
+        With ``settings.gradient`` "auto" or "on": the ordinary (``"kriging"``, the same as
+        ``model``) and the gradient-enhanced (``"gek"``) model, which one predicts each
+        output (``choice``) and both leave-one-out figures (``loo_rmse_pct``,
+        ``loo_max_pct``, percent of range); None: ordinary Kriging only.
     """
 
     source_name: str
@@ -100,6 +112,7 @@ class AeroDatabase:
     build_time_s: float
     settings: DatabaseSettings
     key: str = ""
+    selection: OutputSelection | None = None
 
     @property
     def free(self) -> tuple[bool, bool, bool]:
@@ -111,17 +124,29 @@ class AeroDatabase:
         """Number of samples."""
         return int(self.X.shape[0])
 
+    @property
+    def surrogate(self) -> Kriging | OutputSelection:
+        """The model that predicts: ``selection`` when there is one, else ``model``."""
+        return self.model if self.selection is None else self.selection
+
+    @property
+    def output_models(self) -> tuple[str, str, str]:
+        """Per output (CL, CD, Cm), ``"kriging"`` or ``"gek"`` (gradient-enhanced)."""
+        if self.selection is None:
+            return ("kriging",) * len(COEFFICIENTS)
+        return tuple(self.selection.choice)
+
     def predict(self, X: np.ndarray, return_std: bool = False):
         """Kriging mean (and std) at rows of ``X`` (N, 3); arrays of shape (N, 3)."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
         if X.ndim != 2 or X.shape[1] != 3:
             raise ValueError(f"X must have shape (N, 3) = (alpha, mach, delta_e); got {X.shape}")
-        return self.model.predict(X[:, np.asarray(self.free)], return_std=return_std)
+        return self.surrogate.predict(X[:, np.asarray(self.free)], return_std=return_std)
 
     def aero(self, ground_effect: Any = None) -> KrigingAero:
         """The :class:`KrigingAero` of this database (CLadot dropped, see there)."""
         return KrigingAero(
-            self.model,
+            self.surrogate,
             self.free,
             CLq=self.dynamic.get("CLq", 0.0),
             Cmq=self.dynamic.get("Cmq", 0.0),
@@ -142,6 +167,13 @@ class AeroDatabase:
                 f"{self.loo_max_pct[i]:.3g} % of range, cond(R) "
                 f"{self.condition_number[i]:.2e}, nugget {self.nugget[i]:.1e}"
             )
+            sel = self.selection
+            if sel is not None:
+                lines.append(
+                    f"      model {sel.choice[i]} (gradient={self.settings.gradient}); LOO RMSE "
+                    f"kriging {sel.loo_rmse_pct['kriging'][i]:.3g} %, "
+                    f"gek {sel.loo_rmse_pct['gek'][i]:.3g} %"
+                )
         return "\n".join(lines)
 
     # ------------------------------------------------------------------ persistence
@@ -162,26 +194,36 @@ class AeroDatabase:
             "build_time_s": self.build_time_s,
             "settings": asdict(self.settings),
             "key": self.key,
+            "selection": None
+            if self.selection is None
+            else {
+                "choice": list(self.selection.choice),
+                "loo_rmse_pct": {k: list(v) for k, v in self.selection.loo_rmse_pct.items()},
+                "loo_max_pct": {k: list(v) for k, v in self.selection.loo_max_pct.items()},
+            },
         }
 
     def save(self, path: str | Path) -> Path:
-        """Write ``path`` (``.npz``: samples, Kriging model, JSON metadata), atomically."""
+        """Write ``path`` (``.npz``: samples, Kriging model, the gradient-enhanced one when
+        there is a ``selection``, JSON metadata), atomically."""
         p = Path(path)
         if p.suffix != ".npz":
             p = p.with_suffix(".npz")
         p.parent.mkdir(parents=True, exist_ok=True)
+        models = {"kriging": self.model}
+        if self.selection is not None:
+            models["gek"] = self.selection.models["gek"]
         with tempfile.TemporaryDirectory() as tmp:
-            model_bytes = save_model(self.model, Path(tmp) / "kriging.npz").read_bytes()
+            blobs = {
+                name: np.frombuffer(
+                    save_model(mod, Path(tmp) / f"{name}.npz").read_bytes(), dtype=np.uint8
+                )
+                for name, mod in models.items()
+            }
         fd, tmp_name = tempfile.mkstemp(prefix=p.stem + ".", suffix=".tmp", dir=p.parent)
         try:
             with os.fdopen(fd, "wb") as fh:
-                np.savez(
-                    fh,
-                    X=self.X,
-                    Y=self.Y,
-                    meta=np.array(json.dumps(self._meta())),
-                    kriging=np.frombuffer(model_bytes, dtype=np.uint8),
-                )
+                np.savez(fh, X=self.X, Y=self.Y, meta=np.array(json.dumps(self._meta())), **blobs)
             os.replace(tmp_name, p)
         except BaseException:
             Path(tmp_name).unlink(missing_ok=True)
@@ -202,7 +244,9 @@ class AeroDatabase:
             with np.load(p, allow_pickle=False) as data:
                 meta = json.loads(str(data["meta"]))
                 X, Y = np.array(data["X"]), np.array(data["Y"])
-                model_bytes = data["kriging"].tobytes()
+                blobs = {n: data[n].tobytes() for n in ("kriging", "gek") if n in data.files}
+                if "kriging" not in blobs:
+                    raise KeyError("kriging")
         except (KeyError, OSError, ValueError, json.JSONDecodeError) as exc:
             raise ValueError(f"{p}: not an aero database file ({exc})") from None
         if meta.get("format_version") != FORMAT_VERSION:
@@ -210,10 +254,24 @@ class AeroDatabase:
                 f"{p}: database format {meta.get('format_version')!r}, "
                 f"this landing-opt reads format {FORMAT_VERSION}"
             )
+        models = {}
         with tempfile.TemporaryDirectory() as tmp:
-            mp = Path(tmp) / "kriging.npz"
-            mp.write_bytes(model_bytes)
-            model = load_model(mp)
+            for name, raw in blobs.items():
+                mp = Path(tmp) / f"{name}.npz"
+                mp.write_bytes(raw)
+                models[name] = load_model(mp)
+        model = models["kriging"]
+        sel = meta.get("selection")
+        selection = None
+        if sel is not None:
+            selection = OutputSelection(
+                models=models,
+                choice=tuple(sel["choice"]),
+                loo_rmse_pct={k: tuple(v) for k, v in sel["loo_rmse_pct"].items()},
+                loo_max_pct={k: tuple(v) for k, v in sel["loo_max_pct"].items()},
+            )
+        # files written before the gradient setting existed: ordinary Kriging only
+        settings = {"gradient": "off", **meta["settings"]}
         return cls(
             source_name=meta["source_name"],
             source_description=meta["source_description"],
@@ -233,6 +291,7 @@ class AeroDatabase:
             condition_number=tuple(meta["condition_number"]),
             nugget=tuple(meta["nugget"]),
             build_time_s=float(meta["build_time_s"]),
-            settings=DatabaseSettings(**meta["settings"]),
+            settings=DatabaseSettings(**settings),
             key=meta["key"],
+            selection=selection,
         )

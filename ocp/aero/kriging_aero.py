@@ -18,7 +18,7 @@ import numpy as np
 from ocp.jsbsim.aero import JSBSimAero
 from ocp.model.aero_box import COEFFICIENTS, AeroBox
 from ocp.model.aircraft import Aircraft
-from surrogate import Kriging
+from surrogate import Kriging, OutputSelection
 from surrogate import to_casadi as _to_casadi
 
 __all__ = ["JSBSimGroundEffect", "KrigingAero", "database_aircraft"]
@@ -59,12 +59,14 @@ class KrigingAero:
 
     Works on floats, NumPy arrays (broadcast) and CasADi SX/MX: symbols call the
     exported :attr:`function` (inlined for SX, a call node for MX), numbers evaluate
-    it.  Picklable: the CasADi Function is rebuilt lazily from the Kriging model.
+    it.  Picklable: the CasADi Function is rebuilt lazily from the fitted model.
 
     Parameters
     ----------
-    model : surrogate.Kriging
-        Fitted on the free coordinates of ``(alpha, mach, delta_e)``, outputs (CL, CD, Cm).
+    model : surrogate.Kriging or surrogate.OutputSelection
+        Fitted on the free coordinates of ``(alpha, mach, delta_e)``, outputs (CL, CD, Cm):
+        ordinary Kriging, or per output ordinary or gradient-enhanced Kriging (any model
+        ``surrogate.to_casadi`` exports).
     free : tuple of 3 bool
         Which of (alpha, mach, delta_e) the model takes.
     CLq, Cmq, Cmadot : float
@@ -76,7 +78,7 @@ class KrigingAero:
         Name of the exported function.
     """
 
-    model: Kriging
+    model: Kriging | OutputSelection
     free: tuple[bool, bool, bool]
     CLq: float = 0.0
     Cmq: float = 0.0

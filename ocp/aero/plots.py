@@ -33,9 +33,13 @@ def _save(fig: Figure, path: str | Path | None) -> Figure:
 
 
 def plot_database_loo(db: AeroDatabase, path: str | Path | None = None) -> Figure:
-    """Leave-one-out predicted vs exact CL, CD, Cm (:func:`surrogate.plot_loo`)."""
+    """Leave-one-out predicted vs exact CL, CD, Cm (:func:`surrogate.plot_loo`) of the
+    ordinary Kriging model; the title names the outputs a gradient-enhanced model predicts
+    instead (their LOO figures: ``db.summary()``)."""
     fig = plot_loo(db.model, output_names=list(COEFFICIENTS))
-    fig.suptitle(f"{db.source_name}: {db.n_samples} samples", fontsize=9)
+    gek = [c for c, m in zip(COEFFICIENTS, db.output_models, strict=True) if m == "gek"]
+    note = f"; ordinary Kriging shown, gradient-enhanced for {', '.join(gek)}" if gek else ""
+    fig.suptitle(f"{db.source_name}: {db.n_samples} samples{note}", fontsize=9)
     return _save(fig, path)
 
 

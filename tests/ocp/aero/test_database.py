@@ -426,10 +426,10 @@ def test_datcom_database():
     assert np.degrees(box.alpha) == pytest.approx((-16.0, 19.0))
     assert np.degrees(box.delta_e) == pytest.approx((-30.0, 30.0))
     assert box.mach == (0.2, 0.2)
-    db = build_database(src, box=box, **SMALL)
+    db = build_database(src, box=box, gradient="off", **SMALL)
     assert db.free == (True, False, True) and db.model.n_features_in_ == 2
     rep = validate_database(db, src, n_grid=40)
-    # measured with 25 samples: grid RMSE CL 0.11 %, CD 1.1 %, Cm 0.29 %
+    # measured with 25 samples, ordinary Kriging: grid RMSE CL 0.11 %, CD 1.1 %, Cm 0.29 %
     assert rep["outputs"]["CL"]["grid_rmse_pct"] < 0.3
     assert rep["outputs"]["CD"]["grid_rmse_pct"] < 2.0
     assert rep["outputs"]["Cm"]["grid_rmse_pct"] < 0.6
