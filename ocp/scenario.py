@@ -103,6 +103,12 @@ class AeroSpec:
     warp
         ``"auto"``: warp the inputs at the source's table breakpoints (where the source
         declares them, e.g. a JSBSim aircraft); ``"none"``: raw inputs.
+    gradient
+        Use of the source's exact derivatives (DATCOM): ``"auto"`` fits ordinary and
+        gradient-enhanced Kriging and keeps, per output, the lower leave-one-out error
+        (ordinary Kriging for JSBSim and CSV, which have none); ``"on"``: gradient-enhanced
+        for every output (DATCOM only); ``"off"``: ordinary Kriging
+        (:class:`ocp.aero.database.DatabaseSettings`).
     cache
         Reuse the user cache of built databases.
     """
@@ -126,7 +132,18 @@ class AeroSpec:
         doc="'auto': inputs warped at the source's table breakpoints "
         "(docs/guides/aero_database.md, Accuracy); 'none': raw inputs",
     )
+    gradient: str = tunable(
+        "auto",
+        choices=("auto", "on", "off"),
+        doc="'auto': where the source has exact derivatives (datcom), gradient-enhanced "
+        "Kriging for the outputs whose leave-one-out error it lowers; 'on': for every "
+        "output; 'off': ordinary Kriging (docs/guides/aero_database.md, Gradients)",
+    )
     cache: bool = tunable(True, doc="reuse the user cache of built databases")
+
+
+#: ``[aero] source`` values whose exact source gives exact derivatives.
+_GRADIENT_SOURCES = ("datcom",)
 
 
 @dataclass(frozen=True)
@@ -248,6 +265,7 @@ class Scenario:
             n_max=a.n_max,
             seed=a.seed,
             warp=a.warp,
+            gradient=a.gradient,
             box=box,
             cache=a.cache,
             progress=progress,
@@ -321,6 +339,12 @@ def scenario_from_dict(doc: Mapping[str, Any], source: str = "") -> Scenario:
         raise ConfigError(
             f"aero.n_max: must be at least aero.n_initial (n_max = {aero.n_max}, "
             f"n_initial = {aero.n_initial})"
+        )
+    if aero.gradient == "on" and aero.source not in _GRADIENT_SOURCES:
+        raise ConfigError(
+            f"aero.gradient: value 'on' needs a source with exact derivatives "
+            f"({', '.join(repr(v) for v in _GRADIENT_SOURCES)}); aero.source is {aero.source!r} "
+            "(use 'auto' or 'off')"
         )
     wind_table = dict(doc.get("wind", {"model": "none"}))
     scenario = Scenario(

@@ -87,6 +87,13 @@ def _add_source_options(sp: argparse.ArgumentParser) -> None:
         default="auto",
         help="hinge features at the source's table breakpoints (auto) or raw inputs (none)",
     )
+    b.add_argument(
+        "--gradient",
+        choices=("auto", "on", "off"),
+        default="auto",
+        help="gradient-enhanced Kriging on the source's exact derivatives (DATCOM): per "
+        "output where its LOO error is lower (auto), for every output (on), never (off)",
+    )
     b.add_argument("--rebuild", action="store_true", help="build even if cached")
     b.add_argument("--no-cache", action="store_true", help="neither read nor write the cache")
     b.add_argument(
@@ -124,14 +131,23 @@ def _database(args: argparse.Namespace, source: Any, box: Any) -> Any:
     """The database of the options, built or read from the cache, progress on stderr."""
     from tqdm import tqdm  # lazy (see moo.cli)
 
+    from ocp.aero.base import gradient_use
     from ocp.aero.build import get_database
     from ocp.aero.database import DatabaseSettings
 
     _check_folders(args)
     # the build settings' own checks, before the (long) build
     DatabaseSettings(
-        args.n_initial, args.n_max, args.k, args.target, args.seed, args.kernel, args.warp
+        args.n_initial,
+        args.n_max,
+        args.k,
+        args.target,
+        args.seed,
+        args.kernel,
+        args.warp,
+        args.gradient,
     )
+    gradient_use(source, args.gradient)  # "on" needs a source with exact derivatives
 
     rounds = 1 + math.ceil(max(args.n_max - args.n_initial, 0) / max(args.k, 1))
     with tqdm(
@@ -151,6 +167,7 @@ def _database(args: argparse.Namespace, source: Any, box: Any) -> Any:
             args.seed,
             args.kernel,
             args.warp,
+            args.gradient,
             box=box,
             cache=not args.no_cache,
             rebuild=args.rebuild,
@@ -169,6 +186,21 @@ def _run(fn: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespac
             return fail("landing-opt aero: error", exc)
 
     return wrapped
+
+
+def _output_json(db: Any, i: int) -> dict:
+    """``aero build --json`` figures of output ``i``: LOO, cond(R), nugget, the model that
+    predicts it, and, when both were fitted, each model's LOO RMSE."""
+    out = {
+        "loo_rmse_pct": db.loo_rmse_pct[i],
+        "loo_max_pct": db.loo_max_pct[i],
+        "cond": db.condition_number[i],
+        "nugget": db.nugget[i],
+        "model": db.output_models[i],
+    }
+    if db.selection is not None:
+        out["loo_rmse_pct_by_model"] = {n: v[i] for n, v in db.selection.loo_rmse_pct.items()}
+    return out
 
 
 def cmd_build(args: argparse.Namespace) -> int:
@@ -190,15 +222,7 @@ def cmd_build(args: argparse.Namespace) -> int:
                 "path": None if path is None else str(path),
                 "build_time_s": db.build_time_s,
                 "stop_reason": db.stop_reason,
-                "outputs": {
-                    c: {
-                        "loo_rmse_pct": db.loo_rmse_pct[i],
-                        "loo_max_pct": db.loo_max_pct[i],
-                        "cond": db.condition_number[i],
-                        "nugget": db.nugget[i],
-                    }
-                    for i, c in enumerate(_COEFFS)
-                },
+                "outputs": {c: _output_json(db, i) for i, c in enumerate(_COEFFS)},
             }
         )
     return 0

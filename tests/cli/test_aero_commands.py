@@ -170,6 +170,8 @@ def test_validate_datcom(capsys, envelope_csv):
         "-v",
         "--n-grid",
         "20",
+        "--gradient",
+        "off",  # MEASURED_PCT is ordinary Kriging's
         *SMALL,
     )
     assert rc == 0
@@ -177,3 +179,23 @@ def test_validate_datcom(capsys, envelope_csv):
     obj = json.loads(out.strip().splitlines()[-1])
     assert obj["source"] == "datcom:B-737.out@M0.2" and obj["n_samples"] == 17
     _check_accuracy(obj["outputs"], MEASURED_PCT["datcom"])
+
+
+def test_gradient_option(capsys):
+    rc, _, err = _run(capsys, "aero", "build", "--gradient", "on", *SMALL)
+    assert rc == 2 and len(err.strip().splitlines()) == 1 and "gives no exact derivatives" in err
+    rc, out, _ = _run(capsys, "aero", "build", "--json", "--gradient", "off", *SMALL)
+    assert rc == 0
+    outputs = json.loads(out.strip().splitlines()[-1])["outputs"]
+    assert {o["model"] for o in outputs.values()} == {"kriging"}
+    assert all("loo_rmse_pct_by_model" not in o for o in outputs.values())
+    if not DATCOM.is_file():
+        return
+    datcom = ["--source", "datcom", "--file", str(DATCOM)]
+    rc, out, _ = _run(capsys, "aero", "build", "--json", *datcom, *SMALL)
+    assert rc == 0
+    outputs = json.loads(out.strip().splitlines()[-1])["outputs"]
+    for o in outputs.values():
+        figs = o["loo_rmse_pct_by_model"]
+        assert set(figs) == {"kriging", "gek"} and o["loo_rmse_pct"] == figs[o["model"]]
+        assert figs[o["model"]] == min(figs.values())
