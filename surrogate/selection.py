@@ -53,12 +53,15 @@ class OutputSelection:
     loo_rmse_pct, loo_max_pct : mapping of str to tuple of float
         Per model, per output: leave-one-out RMSE and max absolute residual, percent of
         the output's sample range (the figures the choice was made on).
+    notes : tuple of str
+        Why a model was not a candidate for an output (``select_by_loo(excluded=...)``).
     """
 
     models: Mapping[str, Any]
     choice: tuple[str, ...]
     loo_rmse_pct: Mapping[str, tuple[float, ...]] = field(default_factory=dict)
     loo_max_pct: Mapping[str, tuple[float, ...]] = field(default_factory=dict)
+    notes: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         unknown = sorted(set(self.choice) - set(self.models))
@@ -155,7 +158,11 @@ class OutputSelection:
         return tuple(lines)
 
 
-def select_by_loo(models: Mapping[str, Any], force: str | None = None) -> OutputSelection:
+def select_by_loo(
+    models: Mapping[str, Any],
+    force: str | None = None,
+    excluded: Mapping[str, Mapping[int, str]] | None = None,
+) -> OutputSelection:
     """Per output, the model with the lower leave-one-out RMSE (ties: the first model).
 
     Parameters
@@ -165,6 +172,10 @@ def select_by_loo(models: Mapping[str, Any], force: str | None = None) -> Output
         reference (and wins ties).
     force : str or None
         Use this model for every output (the LOO figures are still recorded).
+    excluded : mapping or None
+        ``{model name: {output: reason}}``: outputs a model may not predict (e.g. its
+        export is not smooth there); the reasons become the selection's ``notes``. The
+        reference model cannot be excluded.
 
     Returns
     -------
@@ -172,20 +183,35 @@ def select_by_loo(models: Mapping[str, Any], force: str | None = None) -> Output
     """
     if not models:
         raise ValueError("select_by_loo needs at least one model")
-    if force is not None and force not in models:
-        raise ValueError(f"force={force!r}: not one of the models {list(models)}")
-    figs = {name: loo_figures(mod) for name, mod in models.items()}
     names = list(models)
+    if force is not None and force not in models:
+        raise ValueError(f"force={force!r}: not one of the models {names}")
+    excluded = {n: dict(v) for n, v in (excluded or {}).items() if v}
+    if names[0] in excluded:
+        raise ValueError(f"the reference model {names[0]!r} cannot be excluded")
+    if force is not None and force in excluded:
+        raise ValueError(f"force={force!r}: excluded for output(s) {sorted(excluded[force])}")
+    figs = {name: loo_figures(mod) for name, mod in models.items()}
     m = len(figs[names[0]][0])
     if force is not None:
         choice = (force,) * m
     else:
         choice = tuple(
-            names[int(np.argmin([figs[name][0][k] for name in names]))] for k in range(m)
+            min(
+                (n for n in names if k not in excluded.get(n, {})),
+                key=lambda n: (figs[n][0][k], names.index(n)),
+            )
+            for k in range(m)
         )
+    notes = tuple(
+        f"output {k}: {n} not a candidate ({why})"
+        for n, outs in excluded.items()
+        for k, why in sorted(outs.items())
+    )
     return OutputSelection(
         models=dict(models),
         choice=choice,
         loo_rmse_pct={n: tuple(float(v) for v in f[0]) for n, f in figs.items()},
         loo_max_pct={n: tuple(float(v) for v in f[1]) for n, f in figs.items()},
+        notes=notes,
     )

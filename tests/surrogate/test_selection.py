@@ -118,3 +118,15 @@ def test_gek_save_load_round_trip(fitted, tmp_path) -> None:
     np.testing.assert_array_equal(
         np.asarray(back.to_casadi()(Xt.T)), np.asarray(gek.to_casadi()(Xt.T))
     )
+
+
+def test_excluded_outputs_are_left_to_the_others(fitted) -> None:
+    _, ok, gek = fitted
+    sel = select_by_loo({"kriging": ok, "gek": gek}, excluded={"gek": {0: "not smooth"}})
+    assert sel.choice[0] == "kriging"  # although GEK's LOO is lower there
+    assert sel.loo_rmse_pct["gek"][0] < sel.loo_rmse_pct["kriging"][0]
+    assert sel.notes == ("output 0: gek not a candidate (not smooth)",)
+    with pytest.raises(ValueError, match="reference model 'kriging' cannot be excluded"):
+        select_by_loo({"kriging": ok, "gek": gek}, excluded={"kriging": {1: "why"}})
+    with pytest.raises(ValueError, match=r"force='gek': excluded for output\(s\) \[0\]"):
+        select_by_loo({"kriging": ok, "gek": gek}, force="gek", excluded={"gek": {0: "x"}})
