@@ -33,13 +33,16 @@ from surrogate import (
     GradientKriging,
     HingeWarp,
     Kriging,
+    NotSmoothError,
     OutputSelection,
     RoundRecord,
+    check_smoothness,
     select_by_loo,
 )
 from surrogate import to_casadi as _to_casadi
 
 __all__ = [
+    "GEK_MAX_CONDITION",
     "SOURCE_DECIMALS",
     "DATCOM_ALPHA_RANGE_DEG",
     "DATCOM_DELTA_RANGE_DEG",
@@ -51,6 +54,10 @@ __all__ = [
 
 #: Source values are rounded to this many decimals (1e-10 absolute) before fitting.
 SOURCE_DECIMALS = 10
+#: cond() target of the gradient-enhanced models (``n (d + 1)`` rows, unit diagonal):
+#: lower than ordinary Kriging's 1e10, whose rounding noise in a GEK mean reached the
+#: export's smoothness tolerance on the 60-sample DATCOM database.
+GEK_MAX_CONDITION = 1e8
 
 _Progress = Callable[[RoundRecord], None]
 
@@ -164,14 +171,32 @@ def _fit_gradient(
     """Gradient-enhanced Kriging on the samples ``X`` (full (n, 3)) and values ``Y`` with
     the source's exact derivatives, and the per-output choice against ``model`` (ordinary
     Kriging on the same samples) by leave-one-out RMSE (``surrogate.select_by_loo``;
-    every output GEK for ``gradient="on"``)."""
+    every output GEK for ``gradient="on"``).
+
+    The GEK model's trend (constant or linear) and kernel are chosen per output by its
+    block leave-one-out error; its condition target is :data:`GEK_MAX_CONDITION`. An
+    output whose exported GEK mean fails the smoothness check is left to ordinary
+    Kriging (a note in the selection); with ``gradient="on"`` that is an error."""
     grad = source_gradient(source)(X)
     dY = np.stack([np.asarray(grad[c], dtype=float)[:, free] for c in COEFFICIENTS], axis=1)
     gek = GradientKriging(
-        kernel=settings.kernel, trend="auto", bounds=bounds, seed=settings.seed
+        kernel=settings.kernel,
+        trend="auto",
+        bounds=bounds,
+        seed=settings.seed,
+        max_condition=GEK_MAX_CONDITION,
     ).fit(X[:, free], Y, dY)
+    rep = check_smoothness(gek)
+    rough = {
+        k: f"its CasADi mean is not smooth: {rep.max_error[k]:.1e} of the range > {rep.tol:.0e}"
+        for k in range(len(COEFFICIENTS))
+        if rep.max_error[k] > rep.tol
+    }
+    if rough and settings.gradient == "on":
+        k = next(iter(rough))
+        raise NotSmoothError(f"gradient='on': {COEFFICIENTS[k]}: {rough[k]}; use 'auto'")
     force = "gek" if settings.gradient == "on" else None
-    return select_by_loo({"kriging": model, "gek": gek}, force=force)
+    return select_by_loo({"kriging": model, "gek": gek}, force=force, excluded={"gek": rough})
 
 
 def _build(

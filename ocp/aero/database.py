@@ -174,6 +174,8 @@ class AeroDatabase:
                     f"kriging {sel.loo_rmse_pct['kriging'][i]:.3g} %, "
                     f"gek {sel.loo_rmse_pct['gek'][i]:.3g} %"
                 )
+        if self.selection is not None:
+            lines.extend(f"  note: {n}" for n in self.selection.notes)
         return "\n".join(lines)
 
     # ------------------------------------------------------------------ persistence
@@ -200,6 +202,7 @@ class AeroDatabase:
                 "choice": list(self.selection.choice),
                 "loo_rmse_pct": {k: list(v) for k, v in self.selection.loo_rmse_pct.items()},
                 "loo_max_pct": {k: list(v) for k, v in self.selection.loo_max_pct.items()},
+                "notes": list(self.selection.notes),
             },
         }
 
@@ -269,6 +272,7 @@ class AeroDatabase:
                 choice=tuple(sel["choice"]),
                 loo_rmse_pct={k: tuple(v) for k, v in sel["loo_rmse_pct"].items()},
                 loo_max_pct={k: tuple(v) for k, v in sel["loo_max_pct"].items()},
+                notes=tuple(sel["notes"]),
             )
         # files written before the gradient setting existed: ordinary Kriging only
         settings = {"gradient": "off", **meta["settings"]}

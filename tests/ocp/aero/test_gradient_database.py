@@ -162,6 +162,25 @@ def test_off_is_ordinary_kriging(built, analytic):
     np.testing.assert_array_equal(a.predict(X), o.predict(X))
 
 
+def test_a_rough_gek_output_is_left_to_kriging(analytic, monkeypatch):
+    import ocp.aero.build as build
+    from surrogate import NotSmoothError, SmoothnessReport
+
+    def rough_cd(model):  # the smoothness check of the GEK model fails for CD only
+        return SmoothnessReport(
+            max_error=np.array([0.0, 1e-6, 0.0]), step=1e-6, n_points=32, tol=1e-8
+        )
+
+    monkeypatch.setattr(build, "check_smoothness", rough_cd)
+    db = build_database(analytic, **N)
+    assert db.output_models == ("gek", "kriging", "gek")
+    assert db.selection.loo_rmse_pct["gek"][1] < db.selection.loo_rmse_pct["kriging"][1]
+    assert db.loo_rmse_pct[1] == db.selection.loo_rmse_pct["kriging"][1]
+    assert "output 1: gek not a candidate (its CasADi mean is not smooth" in db.summary()
+    with pytest.raises(NotSmoothError, match="gradient='on': CD: its CasADi mean is not smooth"):
+        build_database(analytic, gradient="on", **N)
+
+
 def test_cache_key_and_round_trip(analytic):
     base = DatabaseSettings()
     jsb = JSBSimAeroSource()
@@ -175,6 +194,7 @@ def test_cache_key_and_round_trip(analytic):
     assert again.build_time_s == db.build_time_s  # loaded, not rebuilt
     assert again.output_models == db.output_models and again.settings == db.settings
     assert again.selection.loo_rmse_pct == db.selection.loo_rmse_pct
+    assert again.selection.notes == db.selection.notes
     X = np.random.default_rng(2).uniform(BOX.lower, BOX.upper, size=(30, 3))
     m1, s1 = db.predict(X, return_std=True)
     m2, s2 = again.predict(X, return_std=True)
