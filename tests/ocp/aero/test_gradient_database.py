@@ -248,3 +248,18 @@ def test_datcom_database_with_gradients():
         else:
             assert r_auto[c]["grid_rmse_pct"] == r_off[c]["grid_rmse_pct"], c
     assert "gek" in sel.choice
+
+
+@pytest.mark.skipif(not DATCOM.is_file(), reason="shared DATCOM data absent")
+@pytest.mark.parametrize("gradient", ["auto", "off"])
+def test_scenario_gradient_reaches_the_database(tmp_path, gradient):
+    from ocp.scenario import load_scenario
+
+    toml = tmp_path / "s.toml"
+    toml.write_text(
+        f'[aero]\nsource = "datcom"\nfile = "{DATCOM}"\nn_initial = 12\nn_max = 12\n'
+        f'gradient = "{gradient}"\ncache = false\n'
+    )
+    db = load_scenario(toml).database()
+    assert db.settings.gradient == gradient
+    assert (db.selection is None) == (gradient == "off")
