@@ -22,9 +22,15 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _results import BlockError, markers, replace_block  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "guides" / "guidance.md"
-BEGIN, END = "<!-- guidance-results:begin -->", "<!-- guidance-results:end -->"
+NAME = "guidance-results"
+#: The committed run the page reports (``render_results.py`` renders it too).
+SOURCE = "benchmarks/results/guidance_seed2027.json"
+BEGIN, END = markers(NAME)
 #: The classic laws (the NMPC's J median is compared with theirs).
 CLASSIC = ("constant-pitch", "max-alpha", "altitude-guidance", "ground-speed", "no-reaction")
 #: The NMPC's solve-time target at the 95th percentile, ms.
@@ -146,12 +152,6 @@ def verdict(summary: Mapping[str, Any]) -> list[str]:
     return out
 
 
-def replace_block(page: str, block: str) -> str:
-    """``page`` with its marked block replaced by ``block``."""
-    a, b = page.index(BEGIN), page.index(END)
-    return page[: a + len(BEGIN)] + "\n" + block + "\n" + page[b:]
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("summary", type=Path, help="a Monte Carlo run's summary.json")
@@ -169,10 +169,11 @@ def main(argv: list[str] | None = None) -> int:
         source = str(args.summary)
     block = render(summary, source)
     page = args.doc.read_text()
-    if BEGIN not in page or END not in page:
-        print(f"{args.doc}: no {BEGIN} ... {END} block", file=sys.stderr)
+    try:
+        new = replace_block(page, NAME, block, str(args.doc))
+    except BlockError as e:
+        print(e, file=sys.stderr)
         return 2
-    new = replace_block(page, block)
     if args.write:
         args.doc.write_text(new)
     elif args.check:

@@ -49,9 +49,11 @@ def test_the_verdict_says_where_the_nmpc_loses() -> None:
     assert "`landing-opt guidance montecarlo --draws 20 --seed 5 --workers 2`" in won
 
 
-def test_the_page_block_is_replaced_between_its_markers(tmp_path) -> None:
-    page = f"intro\n{gr.BEGIN}\nold\n{gr.END}\nafter\n"
-    assert gr.replace_block(page, "new") == f"intro\n{gr.BEGIN}\nnew\n{gr.END}\nafter\n"
+def test_a_page_without_the_block_exits_2(tmp_path, capsys) -> None:
+    doc = tmp_path / "guidance.md"
+    doc.write_text("no block here\n")
+    assert gr.main([str(RESULTS), "--doc", str(doc), "--check"]) == 2
+    assert capsys.readouterr().err == f"{doc}: no {gr.BEGIN} ... {gr.END} block\n"
 
 
 def test_docs_guidance_results_match_the_committed_run() -> None:
