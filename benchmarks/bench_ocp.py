@@ -7,6 +7,7 @@ derivatives not), and warm re-solves for a changed weight and
 for an epsilon step.  Default scenario: JSBSim 737 through the KW/X1/XL microburst, 60 s.
 
     python benchmarks/bench_ocp.py [--runs 3] [--sizes 25 50 100 200] [--quick] [--anchor-only]
+        [--json-out FILE]
 
 First an anchor block, timed in the same run: the windshear abort landing written as one
 plain CasADi script (``anchor_windshear.py``, Radau degree 3, N = 200), the project's
@@ -24,6 +25,11 @@ Lagrangian Hessian and of the constraint Jacobian (IPOPT's own timers, median ov
 cold solves): the per-iteration ratio also carries the linear algebra and a different
 mix of iterations when the two models converge in different numbers of iterations.
 
+``--json-out FILE`` writes every printed figure (anchor block, profiles, warm steps, sweep
+rows with the status of every solve, the Kriging / analytic ratios) with the run's
+provenance (``_results.provenance``); ``render_results.py`` renders it into
+``docs/results/benchmarks_ocp.md``.
+
 The JIT rows reuse the on-disk object cache (``ocp.solver.jit_cache``): their build time is the
 cached build; the first build of a new model compiles for 10-30 s more.
 """
@@ -31,14 +37,12 @@ cached build; the first build of a new model compiles for 10-30 s more.
 from __future__ import annotations
 
 import argparse
-import platform
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
-import casadi as ca
 import numpy as np
 
 from ocp.examples.abort_landing import build_nlp, initial_guess, solver_options
@@ -54,7 +58,11 @@ from ocp.solver.nlp import SolveProfile, SolverOptions
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import anchor_windshear  # noqa: E402
-from _machine import cpu_model  # noqa: E402
+import ocp_tables  # noqa: E402
+from _results import provenance, provenance_line, write_result  # noqa: E402
+
+#: Package versions recorded with the figures (besides casadi, numpy, scipy).
+PACKAGES = ("jsbsim",)
 
 GRAPHS = {
     # IPOPT's Jacobian and Hessian assembled from the compiled point derivatives
@@ -68,27 +76,6 @@ GRAPHS = {
     "SX": SolverOptions(symbolic="SX"),
     "MX": SolverOptions(symbolic="MX", jit=False),
 }
-
-
-def commit() -> str:
-    """The checked-out commit of this tree (short hash, ``+`` when it has local changes)."""
-    here = Path(__file__).resolve().parent
-    try:
-        h = subprocess.run(
-            ["git", "-C", str(here), "rev-parse", "--short", "HEAD"],
-            capture_output=True,
-            text=True,
-            check=True,
-        ).stdout.strip()
-        dirty = subprocess.run(
-            ["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
-            capture_output=True,
-            text=True,
-            check=True,
-        ).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-    return h + ("+" if dirty else "")
 
 
 def bench(dyn, sc, trim, opts, tr, graph, runs):
@@ -117,8 +104,9 @@ def bench(dyn, sc, trim, opts, tr, graph, runs):
         "n_w": ocp.nlp.n_z,
         "build_s": build,
         "solve_s": statistics.median(times),
+        "solve_times_s": times,
         "iters": res.iterations,
-        "status": statuses([first, *cold, *warm_w, *warm_e]),
+        "statuses": [r.status for r in (first, *cold, *warm_w, *warm_e)],
         "hess_ms": statistics.median(hess_ms),
         "jac_ms": statistics.median(jac_ms),
         "warm_w_s": statistics.median(r.solve_s for r in warm_w),
@@ -135,32 +123,24 @@ def eps_step(ocp: LandingOCP, res) -> float:
     return 0.9 * make_solution(ocp, res).acc_max
 
 
-def statuses(results) -> str:
-    """Every solve's IPOPT status, counted (``"Solve_Succeeded x10"``)."""
-    counts: dict[str, int] = {}
-    for r in results:
-        counts[r.status] = counts.get(r.status, 0) + 1
-    return ", ".join(f"{k} x{n}" for k, n in counts.items())
-
-
-def profile_line(prof: SolveProfile) -> str:
-    """The per-iteration split of one solve (IPOPT's wall timers), ms an iteration."""
-    per = prof.per_iteration()
-    names = {
-        "objective": "f",
-        "constraints": "g",
-        "gradient": "grad f",
-        "jacobian": "jac g",
-        "hessian": "hess L",
-        "rest": "linear solver + rest",
+def profile(prof: SolveProfile) -> dict[str, Any]:
+    """The per-iteration split of one solve (IPOPT's wall timers): ``{"ms_per_iter",
+    "split_ms"}``, ms an iteration in total and by item."""
+    return {
+        "ms_per_iter": 1e3 * prof.wall.total / max(prof.iterations, 1),
+        "split_ms": {k: 1e3 * v for k, v in prof.per_iteration().items()},
     }
-    parts = ", ".join(f"{names[k]} {1e3 * v:.2f}" for k, v in per.items())
-    return f"{1e3 * prof.wall.total / max(prof.iterations, 1):.2f} ms/iter = {parts}"
 
 
-def anchor_block(runs: int) -> None:
+def _solves(times: list[float], median_anchor: float) -> dict[str, Any]:
+    med = statistics.median(times)
+    return {"solve_s": med, "solve_times_s": times, "ratio": med / median_anchor}
+
+
+def anchor_block(runs: int) -> dict[str, Any]:
     """Anchor, the project's solve of the same NLP and the default landing OCP, timed
-    alternately in this run; ratios of medians to the anchor."""
+    alternately in this run; medians of ``runs`` solves and their ratios to the anchor's,
+    the per-iteration profiles, warm epsilon steps (see :func:`ocp_tables.anchor_lines`)."""
     a = anchor_windshear.build(200)
     projects = {g: build_nlp(200, "radau", options=solver_options(g)) for g in ("SX", "MX")}
     setup = build_landing_ocp(load_scenario())
@@ -178,36 +158,86 @@ def anchor_block(runs: int) -> None:
             t_proj[g].append(nlp.solve(k, guess))
         cold.append(ocp.solve(p))
     med_a = statistics.median(t_anchor)
-    r0 = status_a[0]
-    print(
-        f"anchor: windshear radau3(N=200) plain CasADi, n_w {a['n_w']}: "
-        f"{med_a:.4f} s, {r0['iterations']} it, h_min {r0['h_min_ft']:.5f} ft; "
-        + ", ".join(f"{s['status']}" for s in status_a)
-    )
-    for g, res in t_proj.items():
-        med = statistics.median(x.solve_s for x in res)
-        print(
-            f"  project, same NLP, {g:<3}: {med:.4f} s = {med / med_a:.2f}x anchor, "
-            f"{res[0].iterations} it, h_min {res[0].v[0]:.5f} ft; {statuses(res)}"
-        )
-    med = statistics.median(x.solve_s for x in cold)
-    print(
-        f"  default landing OCP cold ({ocp.transcription.describe()}, n_w {ocp.nlp.n_z}): "
-        f"{med:.4f} s = {med / med_a:.2f}x anchor, {cold[0].iterations} it; {statuses(cold)}"
-    )
+    out: dict[str, Any] = {
+        "runs": runs,
+        "anchor": {
+            "label": "windshear radau3(N=200) plain CasADi",
+            "n_w": a["n_w"],
+            "solve_s": med_a,
+            "solve_times_s": t_anchor,
+            "iterations": status_a[0]["iterations"],
+            "h_min_ft": status_a[0]["h_min_ft"],
+            "statuses": [s["status"] for s in status_a],
+        },
+        "project": [
+            {
+                "graph": g,
+                **_solves([x.solve_s for x in res], med_a),
+                "iterations": res[0].iterations,
+                "h_min_ft": float(res[0].v[0]),
+                "statuses": [x.status for x in res],
+            }
+            for g, res in t_proj.items()
+        ],
+        "default_cold": {
+            "method": ocp.transcription.describe(),
+            "n_w": ocp.nlp.n_z,
+            **_solves([x.solve_s for x in cold], med_a),
+            "iterations": cold[0].iterations,
+            "statuses": [x.status for x in cold],
+        },
+    }
     mid = sorted(cold, key=lambda x: x.solve_s)[len(cold) // 2]
-    print(f"  default OCP cold profile: {profile_line(mid.profile)}")
-    a_prof = SolveProfile.from_stats(a["solver"].stats())  # its last solve
-    print(f"  anchor profile:           {profile_line(a_prof)}")
+    out["profile"] = {
+        "default_cold": profile(mid.profile),
+        "anchor": profile(SolveProfile.from_stats(a["solver"].stats())),  # its last solve
+    }
+    out["warm"] = []
     for frac in (0.99, 0.9):
         eps = frac / 0.9 * eps_step(ocp, mid)
         pe = setup.params(objective=Objective.bound(eps))
         warm = [ocp.solve(pe, warm=mid) for _ in range(runs)]
-        med_w = statistics.median(x.solve_s for x in warm)
-        print(
-            f"  warm from it, eps = {frac} acc_max = {eps:.3f} m/s^2: {med_w:.4f} s = "
-            f"{med_w / med_a:.2f}x anchor, {warm[0].iterations} it; {statuses(warm)}"
+        out["warm"].append(
+            {
+                "fraction": frac,
+                "eps_m_s2": eps,
+                **_solves([x.solve_s for x in warm], med_a),
+                "iterations": warm[0].iterations,
+                "statuses": [x.status for x in warm],
+            }
         )
+    return out
+
+
+def sweep(args: argparse.Namespace) -> dict[str, Any]:
+    """Every configuration of the sweep (sizes, transcriptions, graphs, both aerodynamic
+    models), each row printed as it is measured."""
+    sc = load_scenario()
+    trims = {}
+    models = {}
+    for aero in ("kriging", "analytic"):
+        ac = sc.aircraft() if aero == "kriging" else sc.base_aircraft()
+        dyn = LongitudinalDynamics(ac, wind=sc.wind())
+        models[aero] = (dyn, with_aero_box(LandingOptions(), ac))
+        trims[aero] = trim_scenario(sc, dyn)
+    out: dict[str, Any] = {"runs": args.runs, "rows": []}
+    print(ocp_tables.sweep_lines(out)[0])
+    print(ocp_tables.SWEEP_HEAD)
+    sizes = args.sizes or ([100] if args.quick else [25, 50, 100, 200])
+    for N in sizes:
+        for name in ("hs",) if args.quick else ("hs", "radau"):
+            tr = HermiteSimpson(N) if name == "hs" else Radau(max(N // 2, 2), degree=3)
+            graphs = ["MX+JIT", "MX+JITad", "MX+JIT0"] + (["SX", "MX"] if N == 50 else [])
+            for graph in graphs:
+                for aero in ("kriging", "analytic"):
+                    dyn, opts = models[aero]
+                    r = {"aero": aero, **bench(dyn, sc, trims[aero], opts, tr, graph, args.runs)}
+                    out["rows"].append(r)
+                    print(ocp_tables.sweep_row(r), flush=True)
+    out["kriging_ratios"] = ocp_tables.kriging_ratios(out["rows"])
+    print()
+    print("\n".join(ocp_tables.ratio_lines(out["rows"])))
+    return out
 
 
 def main() -> None:
@@ -220,63 +250,20 @@ def main() -> None:
     ap.add_argument(
         "--anchor-only", action="store_true", help="only the anchor block (and the profile)"
     )
+    ap.add_argument(
+        "--json-out", type=Path, default=None, help="write every figure and the provenance as JSON"
+    )
     args = ap.parse_args()
-    print(
-        f"machine: {cpu_model()}, {platform.python_version()}, casadi {ca.__version__}; "
-        f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, commit {commit()}"
-    )
-    anchor_block(args.runs)
-    if args.anchor_only:
-        return
-    sc = load_scenario()
-    trims = {}
-    models = {}
-    for aero in ("kriging", "analytic"):
-        ac = sc.aircraft() if aero == "kriging" else sc.base_aircraft()
-        dyn = LongitudinalDynamics(ac, wind=sc.wind())
-        models[aero] = (dyn, with_aero_box(LandingOptions(), ac))
-        trims[aero] = trim_scenario(sc, dyn)
-    print(
-        "scenario: default (JSBSim 737, microburst KW = 15 m/s), 60 s horizon; "
-        f"median of {args.runs} solves; warm: w 1 -> 0.9 and eps = 0.9 acc_max of the J optimum"
-    )
-    head = (
-        f"{'aero':<9}{'method':<24}{'graph':<10}{'n_w':>6}{'build_s':>8}{'solve_s':>8}"
-        f"{'iters':>6}{'warm_w_s':>9}{'it':>5}{'warm_e_s':>9}{'it':>5}  status"
-    )
-    print(head)
-    sizes = args.sizes or ([100] if args.quick else [25, 50, 100, 200])
-    rows = []
-    for N in sizes:
-        for name in ("hs",) if args.quick else ("hs", "radau"):
-            tr = HermiteSimpson(N) if name == "hs" else Radau(max(N // 2, 2), degree=3)
-            graphs = ["MX+JIT", "MX+JITad", "MX+JIT0"] + (["SX", "MX"] if N == 50 else [])
-            for graph in graphs:
-                for aero in ("kriging", "analytic"):
-                    dyn, opts = models[aero]
-                    r = bench(dyn, sc, trims[aero], opts, tr, graph, args.runs)
-                    rows.append((aero, r))
-                    print(
-                        f"{aero:<9}{r['method']:<24}{r['graph']:<10}{r['n_w']:>6}"
-                        f"{r['build_s']:>8.2f}{r['solve_s']:>8.2f}{r['iters']:>6}"
-                        f"{r['warm_w_s']:>9.2f}{r['warm_w_it']:>5}{r['warm_eps_s']:>9.2f}"
-                        f"{r['warm_eps_it']:>5}  {r['status']}",
-                        flush=True,
-                    )
-    # Kriging / analytic cost ratio per iteration, same method and graph.
-    by = {(r["method"], r["graph"], a): r for a, r in rows}
-    print("\nKriging / analytic, time per iteration:")
-    for (method, graph, aero), r in by.items():
-        if aero != "kriging" or (method, graph, "analytic") not in by:
-            continue
-        a = by[(method, graph, "analytic")]
-        ratio = (r["solve_s"] / r["iters"]) / (a["solve_s"] / a["iters"])
-        print(
-            f"  {method:<24}{graph:<10} {ratio:5.2f}x   (Lagrangian Hessian per call "
-            f"{r['hess_ms']:.2f} / {a['hess_ms']:.2f} ms = {r['hess_ms'] / a['hess_ms']:.2f}x; "
-            f"constraint Jacobian {r['jac_ms']:.2f} / {a['jac_ms']:.2f} ms = "
-            f"{r['jac_ms'] / a['jac_ms']:.2f}x)"
-        )
+    if args.runs < 1:
+        ap.error(f"--runs must be at least 1, not {args.runs}")
+    prov = provenance(PACKAGES)
+    print(f"machine: {provenance_line(prov)}")
+    result: dict[str, Any] = {"benchmark": "bench_ocp", "provenance": prov}
+    result["anchor"] = anchor_block(args.runs)
+    print("\n".join(ocp_tables.anchor_lines(result["anchor"])), flush=True)
+    result["sweep"] = None if args.anchor_only else sweep(args)
+    if args.json_out is not None:
+        print(f"wrote {write_result(args.json_out, result)}")
 
 
 if __name__ == "__main__":

@@ -21,16 +21,18 @@ of the power ramp) in the stage layout that FATROP accepts:
 The same stage NLP is also solved by IPOPT (settings of the anchor), and the anchor in its
 own layout, all in the same run, alternating; medians of ``--runs``.
 
-    python benchmarks/fatrop_windshear.py [--N 200] [--runs 3]
+    python benchmarks/fatrop_windshear.py [--N 200] [--runs 3] [--json-out FILE]
+
+``--json-out FILE`` writes the printed figures with the run's provenance
+(``_results.provenance``); ``render_results.py`` renders them into
+``docs/results/benchmarks_ocp.md``.
 """
 
 from __future__ import annotations
 
 import argparse
-import platform
 import statistics
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
@@ -39,7 +41,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import anchor_windshear as aw  # noqa: E402
-from _machine import cpu_model  # noqa: E402
+import ocp_tables  # noqa: E402
+from _results import provenance, provenance_line, write_result  # noqa: E402
 
 
 def stage_nlp(n: int) -> dict[str, Any]:
@@ -140,57 +143,71 @@ def solvers(st: dict[str, Any]) -> dict[str, ca.Function]:
     }
 
 
-def per_iteration(stats: dict[str, Any]) -> str:
-    """``evaluations + rest`` ms per iteration of one solve (the solver's wall timers)."""
+def per_iteration(stats: dict[str, Any]) -> tuple[float, float]:
+    """``(evaluations, rest)`` ms per iteration of one solve (the solver's wall timers)."""
     names = ("f", "g", "grad_f", "jac_g", "hess_l")
     ev = sum(float(stats.get(f"t_wall_nlp_{k}", 0.0)) for k in names)
     n = max(int(stats.get("iter_count", 1)), 1)
     rest = max(float(stats["t_wall_total"]) - ev, 0.0)
-    return f"{1e3 * ev / n:.2f} + {1e3 * rest / n:.2f} ms/it"
+    return 1e3 * ev / n, 1e3 * rest / n
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--N", type=int, default=200, help="Radau intervals (default 200)")
     ap.add_argument("--runs", type=int, default=3, help="solves of each (default 3)")
+    ap.add_argument("--json-out", type=Path, default=None, help="write the figures as JSON")
     args = ap.parse_args()
-    print(
-        f"machine: {cpu_model()}, {platform.python_version()}, casadi {ca.__version__}; "
-        f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}"
-    )
+    if args.runs < 1:
+        ap.error(f"--runs must be at least 1, not {args.runs}")
+    prov = provenance()
+    print(f"machine: {provenance_line(prov)}")
     anchor = aw.build(args.N)
     st = stage_nlp(args.N)
     sv = solvers(st)
     times: dict[str, list[float]] = {"anchor": [], **{name: [] for name in sv}}
-    last: dict[str, Any] = {}
-    split: dict[str, str] = {}
+    last: dict[str, dict[str, Any]] = {}
     for _ in range(args.runs):
         r = aw.solve(anchor)
         times["anchor"].append(r["solve_s"])
         st_a = anchor["solver"].stats()
-        last["anchor"] = (r["h_min_ft"], str(st_a["unified_return_status"]), r["iterations"])
-        split["anchor"] = per_iteration(st_a)
+        last["anchor"] = _last(r["h_min_ft"], st_a)
         for name, s in sv.items():
             sol = s(**st["args"])
             stats = s.stats()
             times[name].append(float(stats["t_wall_total"]))
-            h = float(sol["x"][-1]) * aw.V_SCALE
-            status = str(stats.get("unified_return_status", stats.get("return_status")))
-            last[name] = (h, status, int(stats.get("iter_count", -1)))
-            split[name] = per_iteration(stats)
+            last[name] = _last(float(sol["x"][-1]) * aw.V_SCALE, stats)
     med_a = statistics.median(times["anchor"])
-    print(
-        f"windshear radau3(N={args.N}), median of {args.runs} solves, ratio to the anchor "
-        "(anchor layout: IPOPT; stage layout: FATROP and IPOPT); ms per iteration split as "
-        "evaluations + solver's rest (linear algebra, line search)"
-    )
-    for name, ts in times.items():
-        h, status, it = last[name]
-        med = statistics.median(ts)
-        print(
-            f"  {name:<7} {med:8.4f} s = {med / med_a:5.2f}x  {it:4d} it  "
-            f"h_min {h:.5f} ft  {status}  {split[name]}"
-        )
+    result: dict[str, Any] = {
+        "benchmark": "fatrop_windshear",
+        "provenance": prov,
+        "N": args.N,
+        "runs": args.runs,
+        "solvers": {
+            name: {
+                "solve_s": statistics.median(ts),
+                "solve_times_s": ts,
+                "ratio": statistics.median(ts) / med_a,
+                **last[name],
+            }
+            for name, ts in times.items()
+        },
+    }
+    print("\n".join(ocp_tables.fatrop_lines(result)))
+    if args.json_out is not None:
+        print(f"wrote {write_result(args.json_out, result)}")
+
+
+def _last(h_min_ft: float, stats: dict[str, Any]) -> dict[str, Any]:
+    """What the last solve of one solver reports: h_min, status, iterations, split."""
+    ev, rest = per_iteration(stats)
+    return {
+        "h_min_ft": h_min_ft,
+        "status": str(stats.get("unified_return_status", stats.get("return_status"))),
+        "iterations": int(stats.get("iter_count", -1)),
+        "eval_ms_per_it": ev,
+        "rest_ms_per_it": rest,
+    }
 
 
 if __name__ == "__main__":

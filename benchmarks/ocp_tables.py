@@ -1,0 +1,215 @@
+"""The text of the landing-OCP benchmarks, from their result dictionaries.
+
+``bench_ocp.py`` and ``fatrop_windshear.py`` print these lines while they run and write
+the dictionaries they come from as JSON; ``render_results.py`` renders the same lines into
+``docs/results/benchmarks_ocp.md`` from the JSON, with :func:`targets_table` beside them.
+Times are seconds unless a name says otherwise; ratios are to the anchor solve of the
+same run.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+#: Per-iteration profile items (``SolveProfile.per_iteration``) and their short names.
+PROFILE_NAMES = {
+    "objective": "f",
+    "constraints": "g",
+    "gradient": "grad f",
+    "jacobian": "jac g",
+    "hessian": "hess L",
+    "rest": "linear solver + rest",
+}
+#: The cost target of the Kriging aerodynamics: time per IPOPT iteration against the
+#: analytic model's, same method and graph.
+KRIGING_RATIO_TARGET = 1.5
+
+
+def statuses(status: Iterable[str]) -> str:
+    """Every solve's status, counted (``"Solve_Succeeded x10"``)."""
+    counts: dict[str, int] = {}
+    for s in status:
+        counts[s] = counts.get(s, 0) + 1
+    return ", ".join(f"{k} x{n}" for k, n in counts.items())
+
+
+def profile_line(prof: Mapping[str, Any]) -> str:
+    """``{"ms_per_iter", "split_ms"}`` of one solve as ``"18.49 ms/iter = f 0.21, ..."``."""
+    parts = ", ".join(f"{PROFILE_NAMES[k]} {v:.2f}" for k, v in prof["split_ms"].items())
+    return f"{prof['ms_per_iter']:.2f} ms/iter = {parts}"
+
+
+def anchor_lines(a: Mapping[str, Any]) -> list[str]:
+    """The anchor block of ``bench_ocp.py``: the plain-CasADi anchor, the project's solve
+    of the same NLP per graph, the default OCP's cold solve, both per-iteration profiles
+    and the warm epsilon steps, each with the status of every solve."""
+    an = a["anchor"]
+    lines = [
+        f"anchor: {an['label']}, n_w {an['n_w']}: {an['solve_s']:.4f} s, "
+        f"{an['iterations']} it, h_min {an['h_min_ft']:.5f} ft; {statuses(an['statuses'])}"
+    ]
+    for p in a["project"]:
+        lines.append(
+            f"  project, same NLP, {p['graph']:<3}: {p['solve_s']:.4f} s = {p['ratio']:.2f}x "
+            f"anchor, {p['iterations']} it, h_min {p['h_min_ft']:.5f} ft; "
+            f"{statuses(p['statuses'])}"
+        )
+    c = a["default_cold"]
+    lines.append(
+        f"  default landing OCP cold ({c['method']}, n_w {c['n_w']}): {c['solve_s']:.4f} s = "
+        f"{c['ratio']:.2f}x anchor, {c['iterations']} it; {statuses(c['statuses'])}"
+    )
+    lines.append(f"  default OCP cold profile: {profile_line(a['profile']['default_cold'])}")
+    lines.append(f"  anchor profile:           {profile_line(a['profile']['anchor'])}")
+    for w in a["warm"]:
+        lines.append(
+            f"  warm from it, eps = {w['fraction']} acc_max = {w['eps_m_s2']:.3f} m/s^2: "
+            f"{w['solve_s']:.4f} s = {w['ratio']:.2f}x anchor, {w['iterations']} it; "
+            f"{statuses(w['statuses'])}"
+        )
+    return lines
+
+
+SWEEP_HEAD = (
+    f"{'aero':<9}{'method':<24}{'graph':<10}{'n_w':>6}{'build_s':>8}{'solve_s':>8}"
+    f"{'iters':>6}{'warm_w_s':>9}{'it':>5}{'warm_e_s':>9}{'it':>5}  status"
+)
+
+
+def sweep_row(r: Mapping[str, Any]) -> str:
+    """One row of the sweep: build, cold solve (median), warm steps, every status."""
+    return (
+        f"{r['aero']:<9}{r['method']:<24}{r['graph']:<10}{r['n_w']:>6}"
+        f"{r['build_s']:>8.2f}{r['solve_s']:>8.2f}{r['iters']:>6}"
+        f"{r['warm_w_s']:>9.2f}{r['warm_w_it']:>5}{r['warm_eps_s']:>9.2f}"
+        f"{r['warm_eps_it']:>5}  {statuses(r['statuses'])}"
+    )
+
+
+def kriging_ratios(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Kriging over analytic aerodynamics per (method, graph) measured with both: time per
+    IPOPT iteration, and per call of the Lagrangian Hessian and the constraint Jacobian."""
+    by = {(r["method"], r["graph"], r["aero"]): r for r in rows}
+    out = []
+    for (method, graph, aero), k in by.items():
+        a = by.get((method, graph, "analytic"))
+        if aero != "kriging" or a is None:
+            continue
+        out.append(
+            {
+                "method": method,
+                "graph": graph,
+                "per_iteration": (k["solve_s"] / k["iters"]) / (a["solve_s"] / a["iters"]),
+                "hess_ms": (k["hess_ms"], a["hess_ms"]),
+                "jac_ms": (k["jac_ms"], a["jac_ms"]),
+            }
+        )
+    return out
+
+
+def ratio_lines(rows: Sequence[Mapping[str, Any]]) -> list[str]:
+    """The Kriging / analytic lines of :func:`kriging_ratios`."""
+    lines = ["Kriging / analytic, time per iteration:"]
+    for q in kriging_ratios(rows):
+        (hk, ha), (jk, ja) = q["hess_ms"], q["jac_ms"]
+        lines.append(
+            f"  {q['method']:<24}{q['graph']:<10} {q['per_iteration']:5.2f}x   (Lagrangian "
+            f"Hessian per call {hk:.2f} / {ha:.2f} ms = {hk / ha:.2f}x; constraint Jacobian "
+            f"{jk:.2f} / {ja:.2f} ms = {jk / ja:.2f}x)"
+        )
+    return lines
+
+
+def sweep_lines(s: Mapping[str, Any]) -> list[str]:
+    """The sweep of ``bench_ocp.py``: scenario line, one row per configuration, ratios."""
+    return [
+        "scenario: default (JSBSim 737, microburst KW = 15 m/s), 60 s horizon; "
+        f"median of {s['runs']} solves; warm: w 1 -> 0.9 and eps = 0.9 acc_max of the J optimum",
+        SWEEP_HEAD,
+        *(sweep_row(r) for r in s["rows"]),
+        "",
+        *ratio_lines(s["rows"]),
+    ]
+
+
+def fatrop_lines(f: Mapping[str, Any]) -> list[str]:
+    """``fatrop_windshear.py``: anchor, FATROP and IPOPT on the stage layout."""
+    lines = [
+        f"windshear radau3(N={f['N']}), median of {f['runs']} solves, ratio to the anchor "
+        "(anchor layout: IPOPT; stage layout: FATROP and IPOPT); ms per iteration split as "
+        "evaluations + solver's rest (linear algebra, line search)"
+    ]
+    for name, r in f["solvers"].items():
+        lines.append(
+            f"  {name:<7} {r['solve_s']:8.4f} s = {r['ratio']:5.2f}x  {r['iterations']:4d} it  "
+            f"h_min {r['h_min_ft']:.5f} ft  {r['status']}  {r['eval_ms_per_it']:.2f} + "
+            f"{r['rest_ms_per_it']:.2f} ms/it"
+        )
+    return lines
+
+
+def _row(rows: Sequence[Mapping[str, Any]], **key: Any) -> Mapping[str, Any] | None:
+    for r in rows:
+        if all(r[k] == v for k, v in key.items()):
+            return r
+    return None
+
+
+def _verdict(ok: bool) -> str:
+    return "met" if ok else "**not met**"
+
+
+def targets_table(anchor: Mapping[str, Any], sweep: Mapping[str, Any] | None) -> str:
+    """The landing OCP against its targets, as a Markdown table computed from the anchor
+    block and (when given) the sweep: the default scenario's cold solve at N = 50 under 1 s,
+    warm re-solves under 0.3 s, Kriging at most 1.5x the analytic model per iteration at
+    the default mesh, NLP construction under 2 s, the project's transcription at most
+    1.5x the plain-CasADi anchor."""
+    lines = ["| target | measured | verdict |", "| --- | --- | --- |"]
+    rows = sweep["rows"] if sweep else []
+    n50 = _row(rows, aero="kriging", method="hermite-simpson(N=50)", graph="MX+JIT")
+    if n50:
+        lines.append(
+            f"| default scenario at N = 50 under 1 s | {n50['solve_s']:.2f} s, {n50['iters']} "
+            f"iterations (Kriging, MX+JIT) | {_verdict(n50['solve_s'] < 1.0)} |"
+        )
+    default = anchor["default_cold"]
+    cold = _row(rows, aero="kriging", method=default["method"], graph="MX+JIT")
+    warm = [w for w in anchor["warm"] if w["fraction"] == 0.9]
+    if cold:
+        e, w = cold["warm_eps_s"], cold["warm_w_s"]
+        lines.append(
+            f"| warm re-solve under 0.3 s | epsilon step {e:.2f} s ({cold['warm_eps_it']} it); "
+            f"weight step {w:.2f} s ({cold['warm_w_it']} it), {default['method']} | "
+            f"epsilon step {_verdict(e < 0.3)}, weight step {_verdict(w < 0.3)} |"
+        )
+    elif warm:
+        lines.append(
+            f"| warm re-solve under 0.3 s | epsilon step {warm[0]['solve_s']:.2f} s "
+            f"({warm[0]['iterations']} it), {default['method']} | "
+            f"{_verdict(warm[0]['solve_s'] < 0.3)} |"
+        )
+    ratio = [
+        q
+        for q in kriging_ratios(rows)
+        if (q["method"], q["graph"]) == (default["method"], "MX+JIT")
+    ]
+    if ratio:
+        r = ratio[0]["per_iteration"]
+        lines.append(
+            f"| Kriging at most {KRIGING_RATIO_TARGET}x the analytic model | {r:.2f}x per "
+            f"iteration, {default['method']}, MX+JIT | {_verdict(r <= KRIGING_RATIO_TARGET)} |"
+        )
+    if cold:
+        lines.append(
+            f"| NLP construction under 2 s | {cold['build_s']:.2f} s (Kriging, MX+JIT, cached "
+            f"JIT) | {_verdict(cold['build_s'] < 2.0)} |"
+        )
+    worst = max(anchor["project"], key=lambda p: p["ratio"])
+    ratios = " and ".join(f"{p['ratio']:.2f}x ({p['graph']})" for p in anchor["project"])
+    lines.append(
+        f"| landing-opt overhead at most 1.5x direct CasADi (windshear) | {ratios} | "
+        f"{_verdict(worst['ratio'] <= 1.5)} |"
+    )
+    return "\n".join(lines)
