@@ -44,9 +44,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse  # noqa: E402
 import io  # noqa: E402
-import json  # noqa: E402
 import math  # noqa: E402
-import platform  # noqa: E402
 import sys  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
@@ -59,17 +57,30 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _results import provenance, provenance_line, write_result  # noqa: E402
+from kriging_tables import (  # noqa: E402
+    ANCHOR_RMSE,
+    OUTPUTS,
+    Row,
+    all_gek_verdicts,
+    format_casadi,
+    format_spread,
+    format_summary,
+    format_table,
+    verdicts,
+)
+
 __all__ = ["DataSet", "Row", "bspline_on_table", "load_datasets", "run_fits", "run_casadi", "main"]
 
 REPO = Path(__file__).resolve().parents[1]
+#: The B-737 DATCOM output beside the repository (``--datcom`` names another).
 DATCOM_FILE = REPO.parent / "shared" / "data" / "datcom" / "B-737.out"
-OUTPUTS = ("CL", "CD", "Cm")
 SAMPLE_SIZES = (15, 30, 60)
 N_PREDICT = 10_000
 REPEATS = 3
-#: Measured anchors on the DATCOM data: best RMSE (% of range) per n and output.
-ANCHOR_RMSE = {30: {"CL": 0.085, "CD": 0.58, "Cm": 0.26}, 60: {"CL": 0.089, "CD": 0.34, "Cm": 0.12}}
-COND_TARGET = 1e10
+#: Package versions recorded with the figures (besides casadi, numpy, scipy).
+PACKAGES = ("jsbsim", "smt", "scikit-learn")
 
 
 # ----------------------------------------------------------------------------- data sets
@@ -112,12 +123,12 @@ class DataSet:
         return np.column_stack([g.ravel() for g in mesh])
 
 
-def _datcom() -> DataSet | None:
-    if not DATCOM_FILE.is_file():
+def _datcom(path: Path = DATCOM_FILE) -> DataSet | None:
+    if not path.is_file():
         return None
     from ocp.aero.sources import DatcomSource
 
-    src = DatcomSource.from_file(DATCOM_FILE, alpha_range_deg=(-8.0, 16.0))
+    src = DatcomSource.from_file(path, alpha_range_deg=(-8.0, 16.0))
     mach = src.mach
     lo = np.array([math.radians(-8.0), math.radians(-30.0)])
     hi = np.array([math.radians(16.0), math.radians(30.0)])
@@ -165,12 +176,14 @@ def _jsbsim(mach_free: bool) -> DataSet:
     return DataSet("jsbsim", ("alpha", "delta_e"), lo, hi, fn2)
 
 
-def load_datasets(quick: bool, mach_3d: bool, datcom_only: bool = False) -> list[DataSet]:
+def load_datasets(
+    quick: bool, mach_3d: bool, datcom_only: bool = False, datcom: Path = DATCOM_FILE
+) -> list[DataSet]:
     """The data sets to run (DATCOM is skipped, with a note, when its file is absent)."""
     out = []
-    dat = _datcom()
+    dat = _datcom(datcom)
     if dat is None:
-        print(f"note: {DATCOM_FILE} not found; DATCOM data set skipped")
+        print(f"note: {datcom} not found; DATCOM data set skipped")
     else:
         out.append(dat)
     if not (quick or datcom_only):
@@ -351,24 +364,11 @@ METHODS: list[tuple[str, Callable[..., Fitted], dict]] = [
 ]
 
 
+#: The gradient-enhanced methods (they need the source's derivatives).
+GRADIENT_METHODS = [m for m, fit, _ in METHODS if getattr(fit, "needs_gradient", False)]
+
+
 # ----------------------------------------------------------------------------- fits
-@dataclass
-class Row:
-    """One (data set, n, method, output) result."""
-
-    dataset: str
-    n: int
-    method: str
-    output: str
-    fit_s: float
-    predict_10k_s: float
-    rmse_pct: float
-    max_pct: float
-    cond: float
-    info: str
-    seed: int = 0
-
-
 def _median_time(fn: Callable[[], object], repeats: int) -> tuple[float, object]:
     times, out = [], None
     for _ in range(repeats):
@@ -552,240 +552,7 @@ def run_casadi(ds: DataSet, sizes: tuple[int, ...], jit: bool = True) -> tuple[l
     return out, extra
 
 
-# ----------------------------------------------------------------------------- report
-def machine_info() -> dict:
-    """Platform, CPU model and library versions."""
-    import casadi
-    import scipy
-    import sklearn
-    import smt
-
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from _machine import cpu_model
-
-    return {
-        "platform": platform.platform(),
-        "python": platform.python_version(),
-        "cpu": cpu_model(),
-        "cores": os.cpu_count(),
-        "numpy": np.__version__,
-        "scipy": scipy.__version__,
-        "casadi": casadi.__version__,
-        "smt": smt.__version__,
-        "sklearn": sklearn.__version__,
-    }
-
-
-def best_of(rows: list[Row], prefix: str, ds: str, n: int, out: str, seed: int = 0) -> Row | None:
-    """The row of the setting of one library with the lowest RMSE (one replicate)."""
-    cand = [
-        r
-        for r in rows
-        if r.dataset == ds
-        and r.n == n
-        and r.output == out
-        and r.method.startswith(prefix)
-        and r.seed == seed
-    ]
-    return min(cand, key=lambda r: r.rmse_pct) if cand else None
-
-
-def format_table(rows: list[Row]) -> str:
-    """Plain-text table of replicate 0, with ratios vs scikit-learn and the anchors.
-
-    ``fit/skl``: fit time over that of the most accurate scikit-learn setting;
-    ``RMSE/anc``: grid RMSE over the best anchor RMSE at that n (DATCOM only).
-    """
-    head = (
-        f"{'data':8s} {'n':>3s} {'method':14s} {'out':3s} {'fit_s':>8s} {'pred10k_s':>9s} "
-        f"{'RMSE%':>8s} {'max%':>8s} {'cond':>8s} {'fit/skl':>7s} {'RMSE/anc':>8s}"
-    )
-    lines = [head, "-" * len(head)]
-    for r in (r for r in rows if r.seed == 0):
-        skl = best_of(rows, "sklearn", r.dataset, r.n, r.output)
-        ours = r.method.startswith("ours")
-        ratio = f"{r.fit_s / skl.fit_s:7.2f}" if (skl and ours) else " " * 7
-        anc = ANCHOR_RMSE.get(r.n, {}).get(r.output) if r.dataset == "datcom" else None
-        ar = f"{r.rmse_pct / anc:8.2f}" if (anc and ours) else " " * 8
-        lines.append(
-            f"{r.dataset:8s} {r.n:3d} {r.method:14s} {r.output:3s} {r.fit_s:8.3f} "
-            f"{r.predict_10k_s:9.4f} {r.rmse_pct:8.4f} {r.max_pct:8.3f} "
-            f"{r.cond:8.1e} {ratio} {ar}"
-        )
-    return "\n".join(lines)
-
-
-def format_summary(rows: list[Row]) -> str:
-    """Per (data set, n, output): ours vs the best setting of each library."""
-    head = (
-        f"{'data':8s} {'n':>3s} {'out':3s} | {'ours RMSE%':>10s} {'skl best':>9s} "
-        f"{'smt best':>9s} {'anchor':>7s} | {'ours fit':>8s} {'skl fit':>8s} "
-        f"{'smt fit':>8s} | {'ours cond':>9s}"
-    )
-    lines = [head, "-" * len(head)]
-    for ds, n, out in _keys(rows):
-        o = best_of(rows, "ours", ds, n, out)
-        s = best_of(rows, "sklearn", ds, n, out)
-        m = best_of(rows, "smt", ds, n, out)
-        anc = ANCHOR_RMSE.get(n, {}).get(out) if ds == "datcom" else None
-        lines.append(
-            f"{ds:8s} {n:3d} {out:3s} | {o.rmse_pct:10.4f} {s.rmse_pct:9.4f} {m.rmse_pct:9.4f} "
-            f"{(f'{anc:7.3f}' if anc else '      -')} | {o.fit_s:8.3f} {s.fit_s:8.3f} "
-            f"{m.fit_s:8.3f} | {o.cond:9.1e}"
-        )
-    return "\n".join(lines)
-
-
-def _keys(rows: list[Row]) -> list[tuple[str, int, str]]:
-    order = {"datcom": 0, "jsbsim": 1, "jsbsim3d": 2}
-    return sorted(
-        {(r.dataset, r.n, r.output) for r in rows},
-        key=lambda t: (order.get(t[0], 9), t[1], OUTPUTS.index(t[2])),
-    )
-
-
-def _method_names(rows: list[Row]) -> list[str]:
-    return list(dict.fromkeys(r.method for r in rows))
-
-
-def format_spread(rows: list[Row]) -> str:
-    """Median (and max) grid RMSE % over the Latin-hypercube replicates, per method."""
-    methods = _method_names(rows)
-    n_rep = len({r.seed for r in rows})
-    head = f"{'data':8s} {'n':>3s} {'out':3s} " + " ".join(f"{m:>14s}" for m in methods)
-    lines = [f"median [max] grid RMSE % over {n_rep} Latin hypercubes", head, "-" * len(head)]
-    for ds, n, out in _keys(rows):
-        cells = []
-        for m in methods:
-            v = [r.rmse_pct for r in _select(rows, ds, n, out, m)]
-            cells.append(f"{np.median(v):.3f} [{max(v):.2f}]".rjust(14))
-        lines.append(f"{ds:8s} {n:3d} {out:3s} " + " ".join(cells))
-    bad = {m: sum(r.cond >= COND_TARGET for r in rows if r.method == m) for m in methods}
-    tot = {m: sum(r.method == m for r in rows) for m in methods}
-    lines.append(
-        "fits with cond(R) >= 1e10: " + ", ".join(f"{m} {bad[m]}/{tot[m]}" for m in methods)
-    )
-    return "\n".join(lines)
-
-
-def _select(
-    rows: list[Row], ds: str, n: int, out: str, method: str | None = None, seed: int | None = None
-) -> list[Row]:
-    return [
-        r
-        for r in rows
-        if (r.dataset, r.n, r.output) == (ds, n, out)
-        and (method is None or r.method == method)
-        and (seed is None or r.seed == seed)
-    ]
-
-
-def verdicts(rows: list[Row]) -> list[str]:
-    """Target checks: RMSE vs the best anchor, fit time vs scikit-learn, cond < 1e10."""
-    out = []
-    for label in ("ours", "ours-loo", "ours-auto"):
-        for n, anchors in ANCHOR_RMSE.items():
-            for o, anc in anchors.items():
-                r = _select(rows, "datcom", n, o, label)
-                if not r:
-                    continue
-                r0 = [x for x in r if x.seed == 0][0].rmse_pct
-                med = float(np.median([x.rmse_pct for x in r]))
-                out.append(
-                    f"RMSE {label:8s} datcom n={n} {o:2s}: {r0:.3f} % (median over "
-                    f"replicates {med:.3f} %) vs anchor {anc:.3f} % -> "
-                    f"{'MET' if r0 <= anc else 'NOT MET'}"
-                )
-        slower = []
-        for ds, n, o in _keys(rows):
-            mine = _select(rows, ds, n, o, label, 0)
-            skl = best_of(rows, "sklearn", ds, n, o)
-            if mine and skl and mine[0].fit_s > skl.fit_s:
-                slower.append(f"{ds} n={n} {o} ({mine[0].fit_s:.3f} s vs {skl.fit_s:.3f} s)")
-        out.append(
-            f"fit time {label} vs the most accurate sklearn setting: "
-            + ("never slower -> MET" if not slower else "slower in " + "; ".join(slower))
-        )
-        worst = max((x for x in rows if x.method == label), key=lambda x: x.cond)
-        out.append(
-            f"cond {label}: max {worst.cond:.2e} over all fits and replicates -> "
-            f"{'MET' if worst.cond < COND_TARGET else 'NOT MET'} (target < 1e10)"
-        )
-    return out
-
-
-#: The gradient-enhanced target: at least this much below the best library's median.
-GEK_MARGIN = 0.20
-#: Best SMT / scikit-learn median grid RMSE (%) over 5 Latin hypercubes on DATCOM, as
-#: quoted from an earlier run (this run's own library medians are the fair ruler).
-QUOTED_LIBRARY_MEDIAN = {
-    15: {"CL": 0.278, "CD": 1.289, "Cm": 0.334},
-    30: {"CL": 0.123, "CD": 0.673, "Cm": 0.258},
-    60: {"CL": 0.087, "CD": 0.354, "Cm": 0.116},
-}
-LIBRARIES = ("sklearn", "smt")
-
-
-def gek_verdicts(rows: list[Row], label: str = "ours-gek") -> list[str]:
-    """Median grid RMSE of ``label`` over the replicates against (1 - GEK_MARGIN) x the
-    lowest median of any scikit-learn or SMT setting, same data and samples (DATCOM)."""
-    out = []
-    for ds, n, o in _keys(rows):
-        mine = [r.rmse_pct for r in _select(rows, ds, n, o, label)]
-        if not mine:
-            continue
-        lib = {
-            m: float(np.median([r.rmse_pct for r in _select(rows, ds, n, o, m)]))
-            for m in _method_names(rows)
-            if m.startswith(LIBRARIES) and _select(rows, ds, n, o, m)
-        }
-        best_m = min(lib, key=lib.get)
-        target = (1.0 - GEK_MARGIN) * lib[best_m]
-        med = float(np.median(mine))
-        out.append(
-            f"GEK {label} {ds} n={n} {o:2s}: median {med:.3f} % [{min(mine):.3f}, "
-            f"{max(mine):.3f}] vs best library median {lib[best_m]:.3f} % ({best_m}); "
-            f"target <= {target:.3f} % -> {'MET' if med <= target else 'NOT MET'} "
-            f"({100.0 * (1.0 - med / lib[best_m]):+.0f} % below)"
-        )
-        quoted = QUOTED_LIBRARY_MEDIAN.get(n, {}).get(o) if ds == "datcom" else None
-        if quoted is not None:
-            ok = med <= (1.0 - GEK_MARGIN) * quoted
-            out.append(
-                f"    vs the quoted library median {quoted:.3f} %: "
-                f"{100.0 * (1.0 - med / quoted):+.0f} % below -> {'MET' if ok else 'NOT MET'}"
-            )
-    return out
-
-
-def all_gek_verdicts(rows: list[Row]) -> list[str]:
-    """:func:`gek_verdicts` of every gradient-enhanced method that ran."""
-    labels = [m for m, fit, _ in METHODS if getattr(fit, "needs_gradient", False)]
-    return [line for m in labels for line in gek_verdicts(rows, m)]
-
-
-def format_casadi(rows: list[dict], extra: dict) -> str:
-    """Plain-text table of the CasADi evaluation costs."""
-    head = (
-        f"{'function':22s} {'mode':11s} {'build_s':>8s} {'value_s':>8s} {'jac_s':>8s} "
-        f"{'hess_s':>8s}"
-    )
-    lines = [head, "-" * len(head)]
-    for r in rows:
-        lines.append(
-            f"{r['function']:22s} {r['mode']:11s} {r['build_s']:8.2f} "
-            f"{r['value_s']:8.4f} {r['jacobian_s']:8.4f} {r['hessian_s']:8.4f}"
-        )
-    if extra:
-        rm = ", ".join(f"{k} {v:.3f}" for k, v in extra["bspline_rmse_pct"].items())
-        mx = ", ".join(f"{k} {v:.3f}" for k, v in extra["bspline_max_pct"].items())
-        lines.append(
-            f"bspline on the {extra['bspline_grid_points']}-point table grid vs the "
-            f"PCHIP source, 50x50 grid: RMSE % {rm}; max % {mx}"
-        )
-    return "\n".join(lines)
-
-
+# ----------------------------------------------------------------------------- main
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point."""
     p = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
@@ -799,12 +566,24 @@ def main(argv: list[str] | None = None) -> int:
         default=None,
         help="Latin hypercubes per n for the error spread (default 5, quick 1)",
     )
-    p.add_argument("--json-out", type=Path, default=None, help="write all results as JSON")
+    p.add_argument(
+        "--datcom",
+        type=Path,
+        default=None,
+        help=f"the B-737 DATCOM output (default {DATCOM_FILE}, skipped when absent)",
+    )
+    p.add_argument(
+        "--json-out", type=Path, default=None, help="write all results and the provenance as JSON"
+    )
     a = p.parse_args(argv)
+    if a.datcom is not None and not a.datcom.is_file():
+        p.error(f"--datcom {a.datcom}: no such file")
+    if a.replicates is not None and a.replicates < 1:
+        p.error(f"--replicates must be at least 1, not {a.replicates}")
     from threadpoolctl import threadpool_limits
 
-    info = machine_info()
-    print("machine:", ", ".join(f"{k} {v}" for k, v in info.items()))
+    prov = provenance(PACKAGES, None if argv is None else ["benchmarks/bench_kriging.py", *argv])
+    print(f"machine: {provenance_line(prov)}")
     sizes = (15, 30) if a.quick else SAMPLE_SIZES
     t_start = time.perf_counter()
     rows: list[Row] = []
@@ -814,12 +593,13 @@ def main(argv: list[str] | None = None) -> int:
     cwd = Path.cwd()
     with threadpool_limits(limits=1), tempfile.TemporaryDirectory() as tmp:
         os.chdir(tmp)  # CasADi JIT writes its temporary sources to the working directory
-        datasets = load_datasets(a.quick, a.mach_3d, a.datcom_only)
+        datcom = DATCOM_FILE if a.datcom is None else a.datcom.resolve()
+        datasets = load_datasets(a.quick, a.mach_3d, a.datcom_only, datcom)
         for ds in datasets:
             print(f"fits on {ds.name} ({', '.join(ds.input_names)}):", flush=True)
             reps = a.replicates if a.replicates is not None else (1 if a.quick else 5)
             t_ds = time.perf_counter()
-            rows += run_fits(ds, sizes, replicates=max(1, reps))
+            rows += run_fits(ds, sizes, replicates=reps)
             print(f"  {ds.name}: {time.perf_counter() - t_ds:.1f} s", flush=True)
         dat = [ds for ds in datasets if ds.name == "datcom"]
         if dat:
@@ -833,7 +613,7 @@ def main(argv: list[str] | None = None) -> int:
     print()
     print(format_spread(rows))
     print("\nTargets:")
-    for line in verdicts(rows) + all_gek_verdicts(rows):
+    for line in verdicts(rows) + all_gek_verdicts(rows, GRADIENT_METHODS):
         print("  " + line)
     if cas:
         print("\nCasADi evaluation of 10,000 points (f.map(10000)); Hessian = d2(lam^T y)/dx2:")
@@ -841,22 +621,19 @@ def main(argv: list[str] | None = None) -> int:
     total = time.perf_counter() - t_start
     print(f"\ntotal wall time {total:.1f} s")
     if json_out is not None:
-        json_out.write_text(
-            json.dumps(
-                {
-                    "machine": info,
-                    "argv": sys.argv[1:],
-                    "total_s": total,
-                    "anchors_rmse_pct": ANCHOR_RMSE,
-                    "methods": {m: s for m, _, s in METHODS},
-                    "fits": [asdict(r) for r in rows],
-                    "casadi": cas,
-                    "bspline": extra,
-                    "verdicts": verdicts(rows) + all_gek_verdicts(rows),
-                },
-                indent=1,
-            )
-        )
+        result = {
+            "benchmark": "bench_kriging",
+            "provenance": prov,
+            "total_s": total,
+            "anchors_rmse_pct": ANCHOR_RMSE,
+            "methods": {m: s for m, _, s in METHODS},
+            "gradient_methods": GRADIENT_METHODS,
+            "fits": [asdict(r) for r in rows],
+            "casadi": cas,
+            "bspline": extra,
+            "verdicts": verdicts(rows) + all_gek_verdicts(rows, GRADIENT_METHODS),
+        }
+        print(f"wrote {write_result(json_out, result)}")
     return 0
 
 
