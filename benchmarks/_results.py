@@ -248,5 +248,5 @@ def header(result: Mapping[str, Any], source: str) -> str:
 
 
 def fenced(lines: Iterable[str]) -> str:
-    """Lines as a Markdown code block."""
-    return "```\n" + "\n".join(lines) + "\n```"
+    """Lines as a Markdown code block (trailing blanks stripped)."""
+    return "```\n" + "\n".join(line.rstrip() for line in lines) + "\n```"

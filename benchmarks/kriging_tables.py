@@ -262,7 +262,7 @@ def gek_table(rows: list[Row], labels: Sequence[str], compare: str = "ours-auto"
     gradient-enhanced method's median [max] over the Latin hypercubes; the lowest
     gradient-enhanced median in bold."""
     labels = [m for m in labels if any(r.method == m for r in rows)]
-    head = ["n", "out", "best library (median)", "quoted library median", "target", compare]
+    head = ["n", "out", "best library (median)", "quoted library median", "target", f"`{compare}`"]
     lines = [
         "| " + " | ".join(head + [f"`{m}`" for m in labels]) + " |",
         "|" + "---|" * (len(head) + len(labels)),

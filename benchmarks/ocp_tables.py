@@ -162,54 +162,57 @@ def _verdict(ok: bool) -> str:
 
 def targets_table(anchor: Mapping[str, Any], sweep: Mapping[str, Any] | None) -> str:
     """The landing OCP against its targets, as a Markdown table computed from the anchor
-    block and (when given) the sweep: the default scenario's cold solve at N = 50 under 1 s,
-    warm re-solves under 0.3 s, Kriging at most 1.5x the analytic model per iteration at
-    the default mesh, NLP construction under 2 s, the project's transcription at most
-    1.5x the plain-CasADi anchor."""
+    block and (when given) the sweep of the same run: the default scenario's cold solve at
+    N = 50 under 1 s, warm re-solves under 0.3 s, Kriging at most 1.5x the analytic model
+    per iteration at the default mesh, NLP construction under 2 s, the project's
+    transcription at most 1.5x the plain-CasADi anchor.  Times also as multiples of the
+    run's anchor solve."""
+    t_a = anchor["anchor"]["solve_s"]
+
+    def t(x: float) -> str:
+        return f"{x:.2f} s ({x / t_a:.2f}x the anchor)"
+
     lines = ["| target | measured | verdict |", "| --- | --- | --- |"]
     rows = sweep["rows"] if sweep else []
     n50 = _row(rows, aero="kriging", method="hermite-simpson(N=50)", graph="MX+JIT")
     if n50:
         lines.append(
-            f"| default scenario at N = 50 under 1 s | {n50['solve_s']:.2f} s, {n50['iters']} "
+            f"| default scenario at N = 50 under 1 s | {t(n50['solve_s'])}, {n50['iters']} "
             f"iterations (Kriging, MX+JIT) | {_verdict(n50['solve_s'] < 1.0)} |"
         )
     default = anchor["default_cold"]
-    cold = _row(rows, aero="kriging", method=default["method"], graph="MX+JIT")
-    warm = [w for w in anchor["warm"] if w["fraction"] == 0.9]
+    method = default["method"]
+    cold = _row(rows, aero="kriging", method=method, graph="MX+JIT")
     if cold:
         e, w = cold["warm_eps_s"], cold["warm_w_s"]
         lines.append(
-            f"| warm re-solve under 0.3 s | epsilon step {e:.2f} s ({cold['warm_eps_it']} it); "
-            f"weight step {w:.2f} s ({cold['warm_w_it']} it), {default['method']} | "
+            f"| warm re-solve under 0.3 s | epsilon step {t(e)}, {cold['warm_eps_it']} it; "
+            f"weight step {t(w)}, {cold['warm_w_it']} it ({method}) | "
             f"epsilon step {_verdict(e < 0.3)}, weight step {_verdict(w < 0.3)} |"
         )
-    elif warm:
-        lines.append(
-            f"| warm re-solve under 0.3 s | epsilon step {warm[0]['solve_s']:.2f} s "
-            f"({warm[0]['iterations']} it), {default['method']} | "
-            f"{_verdict(warm[0]['solve_s'] < 0.3)} |"
-        )
-    ratio = [
-        q
-        for q in kriging_ratios(rows)
-        if (q["method"], q["graph"]) == (default["method"], "MX+JIT")
-    ]
+    else:
+        for wm in anchor["warm"]:
+            lines.append(
+                f"| warm re-solve under 0.3 s | epsilon step to {wm['fraction']} acc_max "
+                f"{t(wm['solve_s'])}, {wm['iterations']} it ({method}) | "
+                f"{_verdict(wm['solve_s'] < 0.3)} |"
+            )
+    ratio = [q for q in kriging_ratios(rows) if (q["method"], q["graph"]) == (method, "MX+JIT")]
     if ratio:
         r = ratio[0]["per_iteration"]
         lines.append(
             f"| Kriging at most {KRIGING_RATIO_TARGET}x the analytic model | {r:.2f}x per "
-            f"iteration, {default['method']}, MX+JIT | {_verdict(r <= KRIGING_RATIO_TARGET)} |"
+            f"iteration ({method}, MX+JIT) | {_verdict(r <= KRIGING_RATIO_TARGET)} |"
         )
     if cold:
         lines.append(
-            f"| NLP construction under 2 s | {cold['build_s']:.2f} s (Kriging, MX+JIT, cached "
-            f"JIT) | {_verdict(cold['build_s'] < 2.0)} |"
+            f"| NLP construction under 2 s | {cold['build_s']:.2f} s (Kriging, {method}, "
+            f"MX+JIT, JIT cache warm) | {_verdict(cold['build_s'] < 2.0)} |"
         )
-    worst = max(anchor["project"], key=lambda p: p["ratio"])
+    worst = max(p["ratio"] for p in anchor["project"])
     ratios = " and ".join(f"{p['ratio']:.2f}x ({p['graph']})" for p in anchor["project"])
     lines.append(
         f"| landing-opt overhead at most 1.5x direct CasADi (windshear) | {ratios} | "
-        f"{_verdict(worst['ratio'] <= 1.5)} |"
+        f"{_verdict(worst <= 1.5)} |"
     )
     return "\n".join(lines)
