@@ -49,7 +49,7 @@ def _version(dist: str) -> str | None:
 
 def command(argv: Sequence[str] | None = None) -> str:
     """The command line of this process as run from the repository root
-    (``python benchmarks/x.py --opt``)."""
+    (``python benchmarks/bench_ocp.py --runs 3``)."""
     argv = list(sys.argv if argv is None else argv)
     script = Path(argv[0])
     try:
@@ -172,9 +172,9 @@ class Registry:
 
         blocks = Registry()
 
-        @blocks.add("ocp-anchor", "docs/results/benchmarks_ocp.md", "benchmarks/results/x.json")
-        def ocp_anchor(result, source):
-            return header(result, source) + "\n\n" + fenced(lines(result))
+        @blocks.add("ocp-fatrop", "docs/results/benchmarks_ocp.md", FATROP_JSON)
+        def ocp_fatrop(result, source):
+            return header(result, source) + "\n\n" + fenced(fatrop_lines(result))
 
     Paths are relative to the repository root.
     """

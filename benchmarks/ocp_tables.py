@@ -24,6 +24,9 @@ PROFILE_NAMES = {
 #: The cost target of the Kriging aerodynamics: time per IPOPT iteration against the
 #: analytic model's, same method and graph.
 KRIGING_RATIO_TARGET = 1.5
+#: The mesh of the time targets (solve, warm re-solve, construction); the Kriging cost
+#: target is taken at the default mesh.
+TARGET_MESH = "hermite-simpson(N=50)"
 
 
 def statuses(status: Iterable[str]) -> str:
@@ -162,11 +165,11 @@ def _verdict(ok: bool) -> str:
 
 def targets_table(anchor: Mapping[str, Any], sweep: Mapping[str, Any] | None) -> str:
     """The landing OCP against its targets, as a Markdown table computed from the anchor
-    block and (when given) the sweep of the same run: the default scenario's cold solve at
-    N = 50 under 1 s, warm re-solves under 0.3 s, Kriging at most 1.5x the analytic model
-    per iteration at the default mesh, NLP construction under 2 s, the project's
-    transcription at most 1.5x the plain-CasADi anchor.  Times also as multiples of the
-    run's anchor solve."""
+    block and (when given) the sweep of the same run: at :data:`TARGET_MESH` (else the
+    default mesh) the cold solve under 1 s, warm re-solves under 0.3 s and NLP construction
+    under 2 s; Kriging at most 1.5x the analytic model per iteration at the default mesh;
+    the project's transcription at most 1.5x the plain-CasADi anchor.  Times also as
+    multiples of the run's anchor solve."""
     t_a = anchor["anchor"]["solve_s"]
 
     def t(x: float) -> str:
@@ -174,20 +177,21 @@ def targets_table(anchor: Mapping[str, Any], sweep: Mapping[str, Any] | None) ->
 
     lines = ["| target | measured | verdict |", "| --- | --- | --- |"]
     rows = sweep["rows"] if sweep else []
-    n50 = _row(rows, aero="kriging", method="hermite-simpson(N=50)", graph="MX+JIT")
-    if n50:
-        lines.append(
-            f"| default scenario at N = 50 under 1 s | {t(n50['solve_s'])}, {n50['iters']} "
-            f"iterations (Kriging, MX+JIT) | {_verdict(n50['solve_s'] < 1.0)} |"
-        )
     default = anchor["default_cold"]
     method = default["method"]
-    cold = _row(rows, aero="kriging", method=method, graph="MX+JIT")
-    if cold:
-        e, w = cold["warm_eps_s"], cold["warm_w_s"]
+    row = _row(rows, aero="kriging", method=TARGET_MESH, graph="MX+JIT") or _row(
+        rows, aero="kriging", method=method, graph="MX+JIT"
+    )
+    if row and row["method"] == TARGET_MESH:
         lines.append(
-            f"| warm re-solve under 0.3 s | epsilon step {t(e)}, {cold['warm_eps_it']} it; "
-            f"weight step {t(w)}, {cold['warm_w_it']} it ({method}) | "
+            f"| default scenario at N = 50 under 1 s | {t(row['solve_s'])}, {row['iters']} "
+            f"iterations (Kriging, MX+JIT) | {_verdict(row['solve_s'] < 1.0)} |"
+        )
+    if row:
+        e, w = row["warm_eps_s"], row["warm_w_s"]
+        lines.append(
+            f"| warm re-solve under 0.3 s | epsilon step {t(e)}, {row['warm_eps_it']} it; "
+            f"weight step {t(w)}, {row['warm_w_it']} it ({row['method']}) | "
             f"epsilon step {_verdict(e < 0.3)}, weight step {_verdict(w < 0.3)} |"
         )
     else:
@@ -204,10 +208,10 @@ def targets_table(anchor: Mapping[str, Any], sweep: Mapping[str, Any] | None) ->
             f"| Kriging at most {KRIGING_RATIO_TARGET}x the analytic model | {r:.2f}x per "
             f"iteration ({method}, MX+JIT) | {_verdict(r <= KRIGING_RATIO_TARGET)} |"
         )
-    if cold:
+    if row:
         lines.append(
-            f"| NLP construction under 2 s | {cold['build_s']:.2f} s (Kriging, {method}, "
-            f"MX+JIT, JIT cache warm) | {_verdict(cold['build_s'] < 2.0)} |"
+            f"| NLP construction under 2 s | {row['build_s']:.2f} s (Kriging, {row['method']}, "
+            f"MX+JIT, JIT cache warm) | {_verdict(row['build_s'] < 2.0)} |"
         )
     worst = max(p["ratio"] for p in anchor["project"])
     ratios = " and ".join(f"{p['ratio']:.2f}x ({p['graph']})" for p in anchor["project"])

@@ -1,0 +1,164 @@
+"""The measured blocks of the result pages, rendered from the result files.
+
+Every block below is one function: its marker name, its page, the result file under
+``benchmarks/results/`` it reads, and the text it makes of it (``_results.Registry``).
+The prose around the blocks is written by hand and holds no measured number::
+
+    python benchmarks/render_results.py --write    # rewrite every page's blocks
+    python benchmarks/render_results.py --check    # exit 1 when a page differs
+    python benchmarks/render_results.py --page docs/results/benchmarks_ocp.md --check
+
+Without ``--write`` or ``--check`` it prints the rendered blocks.  Bad input (a page
+without a block's markers, a block no function renders, a missing or broken result
+file) exits 2 with one line naming it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import guidance_results  # noqa: E402
+import kriging_tables as kt  # noqa: E402
+import ocp_tables  # noqa: E402
+from _results import ROOT, BlockError, Registry, fenced, header, relative, sync_page  # noqa: E402
+
+OCP_PAGE = "docs/results/benchmarks_ocp.md"
+KRIGING_PAGE = "docs/results/benchmarks_kriging.md"
+OCP_ANCHOR = "benchmarks/results/bench_ocp_anchor.json"
+OCP_QUICK = "benchmarks/results/bench_ocp_quick.json"
+FATROP = "benchmarks/results/fatrop_windshear.json"
+KRIGING = "benchmarks/results/bench_kriging_datcom.json"
+
+BLOCKS = Registry()
+
+
+def _with_header(result: dict[str, Any], source: str, body: str) -> str:
+    return header(result, source) + "\n\n" + body
+
+
+# ------------------------------------------------------------------ the landing OCP
+@BLOCKS.add("ocp-anchor", OCP_PAGE, OCP_ANCHOR)
+def ocp_anchor(result: dict[str, Any], source: str) -> str:
+    """The anchor block: anchor, project, default OCP cold, profiles, warm steps."""
+    return _with_header(result, source, fenced(ocp_tables.anchor_lines(result["anchor"])))
+
+
+@BLOCKS.add("ocp-fatrop", OCP_PAGE, FATROP)
+def ocp_fatrop(result: dict[str, Any], source: str) -> str:
+    """FATROP and IPOPT on the stage-ordered anchor NLP."""
+    return _with_header(result, source, fenced(ocp_tables.fatrop_lines(result)))
+
+
+@BLOCKS.add("ocp-sweep", OCP_PAGE, OCP_QUICK)
+def ocp_sweep(result: dict[str, Any], source: str) -> str:
+    """The sweep over meshes and graphs, with the anchor solve of the same run."""
+    an = result["anchor"]["anchor"]
+    lines = [
+        f"anchor of the same run: {an['label']}, {an['solve_s']:.4f} s",
+        *ocp_tables.sweep_lines(result["sweep"]),
+    ]
+    return _with_header(result, source, fenced(lines))
+
+
+@BLOCKS.add("ocp-targets", OCP_PAGE, OCP_QUICK)
+def ocp_targets(result: dict[str, Any], source: str) -> str:
+    """The landing OCP against its targets, computed from the sweep's run."""
+    table = ocp_tables.targets_table(result["anchor"], result["sweep"])
+    return _with_header(result, source, table)
+
+
+# ------------------------------------------------------------------ Kriging
+def _rows(result: dict[str, Any]) -> list[kt.Row]:
+    return kt.rows_from(result["fits"])
+
+
+@BLOCKS.add("kriging-fits", KRIGING_PAGE, KRIGING)
+def kriging_fits(result: dict[str, Any], source: str) -> str:
+    """Every fit of the timed Latin hypercube."""
+    text = kt.format_table(_rows(result))
+    return _with_header(result, source, fenced(text.splitlines()))
+
+
+@BLOCKS.add("kriging-summary", KRIGING_PAGE, KRIGING)
+def kriging_summary(result: dict[str, Any], source: str) -> str:
+    """The best setting per library, and the error spread over the hypercubes."""
+    rows = _rows(result)
+    text = kt.format_summary(rows) + "\n\n" + kt.format_spread(rows)
+    return _with_header(result, source, fenced(text.splitlines()))
+
+
+@BLOCKS.add("kriging-targets", KRIGING_PAGE, KRIGING)
+def kriging_targets(result: dict[str, Any], source: str) -> str:
+    """The target checks, recomputed from the rows."""
+    rows = _rows(result)
+    lines = kt.verdicts(rows) + kt.all_gek_verdicts(rows, result["gradient_methods"])
+    return _with_header(result, source, fenced(lines))
+
+
+@BLOCKS.add("kriging-gek", KRIGING_PAGE, KRIGING)
+def kriging_gek(result: dict[str, Any], source: str) -> str:
+    """Gradient-enhanced Kriging against the libraries on DATCOM."""
+    table = kt.gek_table(_rows(result), result["gradient_methods"])
+    return _with_header(result, source, table)
+
+
+@BLOCKS.add("kriging-casadi", KRIGING_PAGE, KRIGING)
+def kriging_casadi(result: dict[str, Any], source: str) -> str:
+    """The exported Function's CasADi cost against the B-spline table."""
+    text = kt.format_casadi(result["casadi"], result["bspline"])
+    return _with_header(result, source, fenced(text.splitlines()))
+
+
+# ------------------------------------------------------------------ guidance
+@BLOCKS.add("guidance-results", "docs/guides/guidance.md", guidance_results.SOURCE)
+def guidance(result: dict[str, Any], source: str) -> str:
+    """The guidance Monte Carlo (``guidance_results.py``, its own format)."""
+    return guidance_results.render(result, source)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument(
+        "--page", type=Path, action="append", help="only this page (repeatable; default all)"
+    )
+    mode = ap.add_mutually_exclusive_group()
+    mode.add_argument("--write", action="store_true", help="rewrite the pages' blocks")
+    mode.add_argument("--check", action="store_true", help="exit 1 when a page differs")
+    args = ap.parse_args(argv)
+    pages = BLOCKS.pages()
+    if args.page:
+        chosen = {(p if p.is_absolute() else ROOT / p).resolve() for p in args.page}
+        unknown = chosen - set(pages)
+        if unknown:
+            print(f"{sorted(map(str, unknown))[0]}: no generated blocks", file=sys.stderr)
+            return 2
+        pages = {p: b for p, b in pages.items() if p in chosen}
+    stale_pages = 0
+    try:
+        for page, blocks in pages.items():
+            if not (args.write or args.check):
+                for b in blocks:
+                    print(f"<!-- {b.name} ({relative(page)}) -->\n{b.text()}\n")
+                continue
+            stale = sync_page(page, blocks, write=args.write)
+            if stale and args.check:
+                stale_pages += 1
+                print(
+                    f"{relative(page)}: block(s) {', '.join(stale)} differ from their result "
+                    "files; run `python benchmarks/render_results.py --write`",
+                    file=sys.stderr,
+                )
+            elif stale:
+                print(f"{relative(page)}: rewrote {', '.join(stale)}")
+    except (BlockError, FileNotFoundError, ValueError) as e:
+        print(e, file=sys.stderr)
+        return 2
+    return 1 if stale_pages else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
