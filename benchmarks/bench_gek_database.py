@@ -17,9 +17,11 @@ alone is what ``gradient="on"`` gives (reported as ``gek``). Errors are measured
 maximum absolute error in percent of each output's range over those points, for CL, CD
 and Cm; the table prints the medians over the replicates.
 
-Writes the per-build figures, the medians and a provenance block (date UTC, git commit,
-Python and package versions, CPU model, ``benchmarks/_machine.py``'s machine anchor) to
-``--json-out``. Needs ``../shared/data/datcom/B-737.out`` (relative to the repository).
+Writes the per-build figures, the medians and the run's provenance
+(``_results.provenance``: date, commit, command, versions, CPU, machine anchor) to
+``--json-out``; ``render_results.py`` renders the medians into
+``docs/results/benchmarks_kriging.md`` with the same :func:`kriging_tables.format_gek_database`
+the script prints. Needs ``../shared/data/datcom/B-737.out`` (relative to the repository).
 """
 
 from __future__ import annotations
@@ -30,13 +32,8 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[_var] = "1"  # before numpy is imported: one BLAS thread everywhere
 
 import argparse  # noqa: E402
-import json  # noqa: E402
-import platform  # noqa: E402
 import statistics  # noqa: E402
-import subprocess  # noqa: E402
 import sys  # noqa: E402
-from datetime import UTC, datetime  # noqa: E402
-from importlib import metadata  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -45,39 +42,16 @@ from ocp.aero.build import build_database, make_source  # noqa: E402
 from ocp.model.aero_box import COEFFICIENTS  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _machine import cpu_model, machine_anchor_ms  # noqa: E402
+from _results import RESULTS, ROOT, provenance, provenance_line, write_result  # noqa: E402
+from kriging_tables import DATABASE_MODES as MODES  # noqa: E402
+from kriging_tables import format_gek_database  # noqa: E402
 
-REPO = Path(__file__).resolve().parents[1]
-DATCOM_FILE = REPO.parent / "shared" / "data" / "datcom" / "B-737.out"
-DEFAULT_JSON = REPO / "benchmarks" / "results" / "gek_database.json"
+DATCOM_FILE = ROOT.parent / "shared" / "data" / "datcom" / "B-737.out"
+DEFAULT_JSON = RESULTS / "gek_database.json"
 #: Seed of the independent test points (not one of the design seeds).
 TEST_SEED = 20_000
-MODES = ("off", "auto", "gek")
-PACKAGES = ("numpy", "scipy", "casadi", "threadpoolctl")
-
-
-def provenance() -> dict:
-    """Date (UTC), git commit, Python and package versions, CPU and machine anchor."""
-
-    def git(*args: str) -> str:
-        out = subprocess.run(["git", *args], cwd=REPO, capture_output=True, text=True)
-        return out.stdout.strip()
-
-    versions = {}
-    for name in PACKAGES:
-        try:
-            versions[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            versions[name] = None
-    return {
-        "date_utc": datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
-        "git_commit": git("rev-parse", "HEAD"),
-        "git_dirty": bool(git("status", "--porcelain", "--untracked-files=no")),
-        "python": platform.python_version(),
-        "packages": versions,
-        "cpu": cpu_model(),
-        "machine_anchor_ms": machine_anchor_ms(),
-    }
+#: Packages recorded beside ``_results.BASE_PACKAGES``.
+PACKAGES = ("threadpoolctl",)
 
 
 def _errors(pred: np.ndarray, exact: np.ndarray) -> dict[str, dict[str, float]]:
@@ -167,23 +141,6 @@ def _medians(builds: list[dict], sizes: list[int]) -> dict:
     return out
 
 
-def print_table(doc: dict) -> None:
-    """Medians over the replicates, percent of each output's range on the test points."""
-    print(
-        f"\n{doc['source']}: {doc['n_test']} independent test points, medians over "
-        f"{doc['replicates']} Latin hypercubes (RMSE / max, % of range)"
-    )
-    head = "".join(f"{m:>17s}" for m in ("off (Kriging)", "auto (LOO)", "gek (on)"))
-    print(f"{'n':>4} {'out':4}{head}{'auto/off':>10}{'GEK chosen':>12}")
-    for n, per in doc["medians"].items():
-        for c, e in per.items():
-            cells = "".join(f"{e[m]['rmse_pct']:>9.3f} /{e[m]['max_pct']:>6.2f}" for m in MODES)
-            print(
-                f"{n:>4} {c:4}{cells}{e['rmse_ratio_auto_off']:>10.2f}"
-                f"{e['gek_chosen']:>8d} of {doc['replicates']}"
-            )
-
-
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[15, 30, 60])
@@ -200,18 +157,13 @@ def main() -> int:
             file=sys.stderr,
         )
         return 2
-    doc = run(args.sizes, args.replicates, args.n_test)
-    doc = {"provenance": provenance(), **doc}
-    print_table(doc)
-    p = doc["provenance"]
-    print(
-        f"\nmachine: {p['cpu']}; anchor {p['machine_anchor_ms']:.1f} ms "
-        f"(benchmarks/_machine.py); commit {p['git_commit'][:10]}"
-        f"{' (dirty)' if p['git_dirty'] else ''}"
-    )
-    args.json_out.parent.mkdir(parents=True, exist_ok=True)
-    args.json_out.write_text(json.dumps(doc, indent=2) + "\n")
-    print(f"wrote {args.json_out}")
+    prov = provenance(PACKAGES)
+    print(f"machine: {provenance_line(prov)}", flush=True)
+    doc = {"benchmark": "bench_gek_database", "provenance": prov}
+    doc.update(run(args.sizes, args.replicates, args.n_test))
+    print()
+    print(format_gek_database(doc))
+    print(f"wrote {write_result(args.json_out, doc)}")
     return 0
 
 

@@ -1,6 +1,7 @@
 """The text of the Kriging benchmark, from its rows: tables, summaries and verdicts.
 
-``bench_kriging.py`` prints these while it runs and writes its rows as JSON;
+``bench_kriging.py`` prints these while it runs and writes its rows as JSON
+(``bench_gek_database.py`` likewise its medians, :func:`format_gek_database`);
 ``render_results.py`` renders the same text into ``docs/results/benchmarks_kriging.md``
 from the JSON (:func:`rows_from`), with :func:`gek_table` beside it.  Errors are grid
 RMSE and max error in percent of the output's range, times in seconds.
@@ -293,4 +294,35 @@ def gek_table(rows: list[Row], labels: Sequence[str], compare: str = "ours-auto"
             txt = f"{med:.3f}"
             cells.append((f"**{txt}**" if med == low else txt) + f" [{max(v):.2f}]")
         lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+#: The builds of ``bench_gek_database.py``: ordinary Kriging (``gradient="off"``), the
+#: per-output leave-one-out choice (``"auto"``) and its gradient-enhanced model alone
+#: (what ``"on"`` gives), with their column labels.
+DATABASE_MODES = ("off", "auto", "gek")
+_DATABASE_LABELS = {"off": "off (Kriging)", "auto": "auto (LOO)", "gek": "gek (on)"}
+
+
+def format_gek_database(doc: Mapping[str, Any]) -> str:
+    """Plain-text table of a ``bench_gek_database.py`` result: per n and output the median
+    over the replicates of the RMSE / max error (percent of the output's range on the
+    independent test points) of each of :data:`DATABASE_MODES`, the median ratio of the
+    ``auto`` to the ``off`` RMSE, and in how many replicates the LOO choice was GEK."""
+    reps = doc["replicates"]
+    head = "".join(f"{_DATABASE_LABELS[m]:>17s}" for m in DATABASE_MODES)
+    lines = [
+        f"{doc['source']}: {doc['n_test']} independent test points, medians over "
+        f"{reps} Latin hypercubes (RMSE / max, % of range)",
+        f"{'n':>4} {'out':4}{head}{'auto/off':>10}{'GEK chosen':>12}",
+    ]
+    for n, per in doc["medians"].items():
+        for c, e in per.items():
+            cells = "".join(
+                f"{e[m]['rmse_pct']:>9.3f} /{e[m]['max_pct']:>6.2f}" for m in DATABASE_MODES
+            )
+            lines.append(
+                f"{n:>4} {c:4}{cells}{e['rmse_ratio_auto_off']:>10.2f}"
+                f"{e['gek_chosen']:>8d} of {reps}"
+            )
     return "\n".join(lines)
