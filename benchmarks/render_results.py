@@ -32,6 +32,7 @@ OCP_ANCHOR = "benchmarks/results/bench_ocp_anchor.json"
 OCP_QUICK = "benchmarks/results/bench_ocp_quick.json"
 FATROP = "benchmarks/results/fatrop_windshear.json"
 KRIGING = "benchmarks/results/bench_kriging_datcom.json"
+GEK_DATABASE = "benchmarks/results/gek_database.json"
 
 BLOCKS = Registry()
 
@@ -111,6 +112,12 @@ def kriging_casadi(result: dict[str, Any], source: str) -> str:
     """The exported Function's CasADi cost against the B-spline table."""
     text = kt.format_casadi(result["casadi"], result["bspline"])
     return _with_header(result, source, fenced(text.splitlines()))
+
+
+@BLOCKS.add("kriging-gek-database", KRIGING_PAGE, GEK_DATABASE)
+def kriging_gek_database(result: dict[str, Any], source: str) -> str:
+    """The DATCOM aero database with ordinary Kriging, the LOO choice and GEK alone."""
+    return _with_header(result, source, fenced(kt.format_gek_database(result).splitlines()))
 
 
 # ------------------------------------------------------------------ guidance
