@@ -67,7 +67,8 @@ def render(summary: Mapping[str, Any], source: str) -> str:
     flag = " --ideal-sensors" if summary.get("ideal_sensors") else ""
     lines = [
         f"**The run.** `landing-opt guidance montecarlo --draws {summary['draws']} --seed "
-        f"{summary['seed']}{flag} --workers 2`: {summary['draws']} draws of seed "
+        f"{summary['seed']}{flag} --workers {summary.get('workers', 2)}`: "
+        f"{summary['draws']} draws of seed "
         f"{summary['seed']}, {sensing}; {summary['failed']} flights failed to fly. "
         f"Rendered from `{source}` by `python benchmarks/guidance_results.py {source} --write`.",
         "",
@@ -149,7 +150,51 @@ def verdict(summary: Mapping[str, Any]) -> list[str]:
         f"* solve time p95: {'met' if met else '**not met**'}, {_num(p95, '.1f')} ms against "
         f"{P95_TARGET_MS:.0f} ms."
     )
+    out += ["", "**Where the NMPC loses** (computed from the table):", ""]
+    out += losses(summary)
     return out
+
+
+def losses(summary: Mapping[str, Any]) -> list[str]:
+    """The columns in which another method does better than the NMPC (a higher
+    stabilized fraction, a lower acc_max median, a higher lowest-wheel p5), and whether
+    another method survived a draw the NMPC crashed."""
+    methods = summary["methods"]
+    nmpc = methods["nmpc"]
+    flown = {m: v for m, v in methods.items() if m != "nmpc" and v.get("flights")}
+    columns = (
+        ("p_stabilized", "stabilized fraction", 1.0, ".3f"),
+        ("acc_max_median", "acc_max median (m/s^2)", -1.0, ".3f"),
+        ("h_margin_p5_m", "lowest wheel p5 (m)", 1.0, ".1f"),
+    )
+    out = []
+    for key, label, sign, fmt in columns:
+        own = nmpc.get(key)
+        if own is None or not math.isfinite(own):
+            continue
+        better = [
+            m
+            for m, v in flown.items()
+            if v.get(key) is not None and math.isfinite(v[key]) and sign * (v[key] - own) > 0
+        ]
+        if better:
+            vals = ", ".join(f"{m} {_num(flown[m][key], fmt)}" for m in better)
+            out.append(f"* {label}: the NMPC's {_num(own, fmt)} against {vals}.")
+    worse = [m for m, v in flown.items() if (v.get("paired_vs_nmpc") or {}).get("nmpc_worse")]
+    crashes = round(nmpc["p_crash"] * nmpc["flights"])
+    lethal = summary.get("lethal_draws") or []
+    if worse:
+        out.append(
+            "* crashes on shared draws: another method survived a draw the NMPC crashed "
+            f"({', '.join(worse)})."
+        )
+    elif crashes:
+        which = "its one crash is" if crashes == 1 else f"each of its {crashes} crashes is"
+        out.append(
+            f"* crashes on shared draws: no method survived a draw the NMPC crashed; {which} "
+            f"a draw that crashed every method ({len(lethal)} such draws)."
+        )
+    return out or ["* nowhere in this table."]
 
 
 def main(argv: list[str] | None = None) -> int:

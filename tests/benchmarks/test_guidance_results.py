@@ -49,6 +49,23 @@ def test_the_verdict_says_where_the_nmpc_loses() -> None:
     assert "`landing-opt guidance montecarlo --draws 20 --seed 5 --workers 2`" in won
 
 
+def test_the_losses_name_the_better_method_and_the_shared_crashes() -> None:
+    lost = gr.render(_summary({1, 2, 3}, {4}, 90.0), "x.json")
+    assert "**Where the NMPC loses**" in lost
+    assert "another method survived a draw the NMPC crashed (ground-speed)" in lost
+    # ground-speed crashes on draws 1, 4, 5: the NMPC's one crash (draw 1) is shared, and
+    # ground-speed's stabilized fraction is lower, so only the crash line is written.
+    won = gr.render(_summary({1}, {1, 4, 5}, 150.0), "x.json")
+    assert "stabilized fraction" not in won
+    assert "its one crash is a draw that crashed every method (1 such draws)" in won
+    s = _summary(set(), {4}, 150.0)
+    s["methods"]["ground-speed"]["acc_max_median"] = 0.5
+    assert "acc_max median (m/s^2): the NMPC's 1.000 against ground-speed 0.500." in gr.render(
+        s, "x.json"
+    )
+    assert "* nowhere in this table." in gr.render(_summary(set(), {4}, 150.0), "x.json")
+
+
 def test_a_page_without_the_block_exits_2(tmp_path, capsys) -> None:
     doc = tmp_path / "guidance.md"
     doc.write_text("no block here\n")
