@@ -39,6 +39,7 @@ from ocp.model.integrator import LandingRK4
 from ocp.model.landing_model import declared_bounds, landing_envelope
 from ocp.model.objectives import running_cost, terminal_cost
 from ocp.model.trajectory import Trajectory
+from ocp.solver.jit_cache import JitFunctions, build_compiled
 from ocp.solver.nlp import NLPResult
 
 __all__ = [
@@ -184,9 +185,23 @@ class FineGrid:
         if not 0.0 < dt <= 1.0:
             raise ValueError(f"ruler step dt = {dt!r} s outside (0, 1]")
         self.ocp, self.dt = ocp, float(dt)
-        # Compiled to C when the NLP's per-point model is.
+        # Compiled to C when the NLP's per-point model is (in the background, like it,
+        # when the NLP's options say so).
         opts = ocp.nlp.options.jit_function_options(derivatives=0)
-        self.rk4 = LandingRK4(ocp.dyn, OUTPUT_NAMES, opts or None)
+
+        def build(jit: JitFunctions) -> LandingRK4:
+            return LandingRK4(ocp.dyn, OUTPUT_NAMES, opts or None, make_function=jit.function)
+
+        self._build = build
+        self._rk4, self._compiling = build_compiled(build, ocp.nlp.options.jit_background)
+
+    @property
+    def rk4(self) -> LandingRK4:
+        """The integrator (compiled once its background compilation has finished)."""
+        if self._compiling is not None and self._compiling.done():
+            self._compiling = None
+            self._rk4 = self._build(JitFunctions(background=False))
+        return self._rk4
 
     def grid(self, result: NLPResult) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Fine times (n+1,), the plan's rates at the step starts and ends ((n, 2) each:

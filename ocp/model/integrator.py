@@ -131,6 +131,10 @@ class LandingRK4:
         :func:`ocp.solver.jit_cache.jit_options`); ``None``: the SX virtual machine.
     threads
         Threads of the population map (default: up to 2).
+    make_function
+        ``(name, inputs, outputs, name_in, name_out, options) -> Function`` making the step
+        (default ``casadi.Function``; a JIT cache may make it uncompiled while it compiles,
+        :class:`ocp.solver.jit_cache.JitFunctions`).
 
     The step is the Function ``(x (9), ra (2), rb (2), h, p (n_p)) -> (x_next (9), y)``
     with ``y`` the outputs at the step's start (its first stage's model evaluation), ``h``
@@ -144,6 +148,7 @@ class LandingRK4:
         outputs: Sequence[str] = OUTPUT_NAMES,
         options: Mapping[str, Any] | None = None,
         threads: int | None = None,
+        make_function: Callable[..., ca.Function] | None = None,
     ) -> None:
         bad = [n for n in outputs if n not in OUTPUT_NAMES]
         if bad:
@@ -152,6 +157,7 @@ class LandingRK4:
         self.threads = int(threads or min(2, os.cpu_count() or 1))
         opts = dict(options or {})
         self.compiled = bool(opts.get("jit", False))
+        self._make = make_function or ca.Function
         self.step, self.out = self._build(opts)
         self._runs: dict[tuple[int, int], ca.Function] = {}
         self._finals: dict[int, ca.Function] = {}
@@ -192,7 +198,7 @@ class LandingRK4:
         y = dyn.outputs(x[:7], x[7:9], p)
         sel = ca.vertcat(*(y[OUTPUT_NAMES.index(n)] for n in self.output_names))
         names_in = ["x", "ra", "rb", "h", "p"]
-        step = ca.Function(
+        step = self._make(
             "landing_rk4", [x, ra, rb, h, p], ca.cse([xn, sel]), names_in, ["x_next", "y"], opts
         )
         out = ca.Function("landing_out", [x, p], [ca.cse(sel)])

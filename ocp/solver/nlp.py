@@ -26,6 +26,7 @@ import casadi as ca
 import numpy as np
 
 from ocp.solver.collocation import Transcription
+from ocp.solver.jit_cache import JitFunctions, build_compiled
 from ocp.solver.nlp_assembly import assemble_nlp
 from ocp.solver.options import SolverOptions
 from ocp.solver.problem import OptimalControlProblem
@@ -94,13 +95,32 @@ class CollocationNLP:
         self.problem = problem
         self.transcription = transcription
         self.options = options or SolverOptions()
-        self._build()
+        _, self._compiling = build_compiled(self._build, self.options.jit_background)
+        self._make_solvers()
+        self.build_s = time.perf_counter() - t0
+
+    def _make_solvers(self) -> None:
+        """The cold IPOPT solver; the others are made (and kept) when first asked for."""
         self._solver_cold = ca.nlpsol("cold", "ipopt", self._nlp, self._ipopt_options(False))
         limit_solver_blas_threads()  # loaded with the first IPOPT solver
         self._solver_warm: dict[tuple[float, str, int], ca.Function] = {}
         self._solver_capped: dict[int, ca.Function] = {}  # cold settings, another max_iter
         self._solver_sqp: dict[tuple[str, int], ca.Function] = {}
-        self.build_s = time.perf_counter() - t0
+
+    @property
+    def compiling(self) -> bool:
+        """The per-point model still runs in CasADi's virtual machine while its compiled
+        code is built (``SolverOptions.jit_background``)."""
+        return self._compiling is not None and not self._compiling.done()
+
+    def _use_compiled(self) -> None:
+        """Once the background compilation has finished, build the NLP again with the
+        compiled functions (their objects now cached; the same values, faster calls)."""
+        if self._compiling is None or not self._compiling.done():
+            return
+        self._compiling = None
+        self._build(JitFunctions(background=False))
+        self._make_solvers()
 
     def _ipopt_options(self, warm: bool, options: SolverOptions | None = None) -> dict[str, Any]:
         """nlpsol options for IPOPT: the solver options and, when built, the assembled
@@ -160,7 +180,7 @@ class CollocationNLP:
     def _sym(self, name: str, n: int, m: int = 1):
         return (ca.MX if self.options.symbolic == "MX" else ca.SX).sym(name, n, m)
 
-    def _point_function(self) -> ca.Function:
+    def _point_function(self, jit: JitFunctions) -> ca.Function:
         """Dynamics, path constraints and running costs of one point, in one SX function.
 
         Evaluated exactly once at every mesh point (nodes and interior points), so shared
@@ -189,9 +209,9 @@ class CollocationNLP:
         self._point_model = PointModel(x, u, v, p, flat)
         parts = ca.vertsplit(flat, np.cumsum([0, *sizes]).tolist())
         opts = self.options.jit_function_options()
-        return ca.Function("point", [x, u, v, p], parts, ["x", "u", "v", "p"], names, opts)
+        return jit.function("point", [x, u, v, p], parts, ["x", "u", "v", "p"], names, opts)
 
-    def _build(self) -> None:
+    def _build(self, jit: JitFunctions) -> None:
         pr, tr = self.problem, self.transcription
         N = tr.n_intervals
         nx, nu, nv, n_p = pr.n_x, pr.n_u, pr.n_v, pr.n_p
@@ -232,7 +252,7 @@ class CollocationNLP:
             XP, UP = X, U
             frac_inner = np.zeros(0)
         M = N + 1 + N * ni
-        point = self._point_function()
+        point = self._point_function(jit)
         self._point = point
         self._c_frac = np.concatenate([t_frac_nodes, frac_inner])
         res = point.map(M)(XP, UP, ca.repmat(V, 1, M), ca.repmat(P, 1, M))
@@ -257,7 +277,9 @@ class CollocationNLP:
 
             W = ca.vertcat(XP, UP, ca.repmat(V, 1, M))
             opts = self.options.jit_function_options(0)
-            self._structured = build_structured_derivatives(self._point_model, z, P, W, outer, opts)
+            self._structured = build_structured_derivatives(
+                self._point_model, z, P, W, outer, opts, jit.function
+            )
         self._nlp = {"x": z, "p": P, "f": J / pr.objective_scale, "g": g}
         self._lbg = np.concatenate(lbg)
         self._ubg = np.concatenate(ubg)
@@ -343,6 +365,7 @@ class CollocationNLP:
         p = np.asarray(params, dtype=float).ravel()
         if p.size != self.problem.n_p:
             raise ValueError(f"params has {p.size} entries, expected {self.problem.n_p}")
+        self._use_compiled()
         args: dict[str, Any] = {"p": p, "lbx": self._lbz, "ubx": self._ubz}
         args["lbg"], args["ubg"] = self.g_bounds(p)
         if isinstance(guess, NLPResult):
@@ -397,6 +420,7 @@ class CollocationNLP:
             raise ValueError(f"params has {p.size} entries, expected {self.problem.n_p}")
         if not isinstance(guess, NLPResult) or guess.z.size != self.n_z:
             raise ValueError("solve_sqp needs a previous result of this NLP as its start")
+        self._use_compiled()
         key = (qpsol, int(iterations))
         solver = self._solver_sqp.get(key)
         if solver is None:

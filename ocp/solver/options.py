@@ -40,6 +40,14 @@ class SolverOptions:
     jit
         Compile the per-point model to C, cached on disk (``ocp.solver.jit_cache``); ``None``
         compiles when ``symbolic == "MX"`` and gcc is available.
+    jit_background
+        When the compiled code of the per-point model is not cached yet: start solving at
+        once with the model in CasADi's virtual machine (equal values, about 3x the time
+        per IPOPT iteration) while ``gcc`` compiles it in the background, and switch to
+        the compiled code at the first solve after it is ready (``False``: wait for the
+        compilation, its functions compiled side by side).  Measured on the default
+        scenario, compiling takes 10-15 s of CPU; the first solve in the virtual machine
+        about 4 s.
     jit_derivatives
         Levels of the per-point model's derivative Functions compiled with it (1: the
         first derivatives IPOPT's constraint Jacobian and gradient call; 2: also the
@@ -82,6 +90,12 @@ class SolverOptions:
         "auto",
         choices={"auto": None, "on": True, "off": False},
         doc="compile the per-point model to C (MX; cached on disk)",
+    )
+    jit_background: bool = tunable(
+        "on",
+        choices={"on": True, "off": False},
+        field_default=False,
+        doc="solve in CasADi's virtual machine while the model compiles (first run)",
     )
     jit_derivatives: int = 2
     structured_derivatives: bool = tunable(

@@ -87,6 +87,7 @@ def build_structured_derivatives(
     W: ca.MX,
     outer: Callable[[ca.MX], tuple[ca.MX, ca.MX]],
     function_options: dict[str, Any],
+    make_function: Callable[..., ca.Function] | None = None,
 ) -> StructuredDerivatives:
     """Assemble the NLP's ``jac_g`` and ``hess_lag``.
 
@@ -104,7 +105,13 @@ def build_structured_derivatives(
         as the ``n_F x M`` matrix ``F`` (no model evaluations inside).
     function_options
         Options of the compiled point-derivative functions (JIT).
+    make_function
+        ``(name, inputs, outputs, options) -> Function`` making those functions (default
+        ``casadi.Function``; the NLP's :meth:`ocp.solver.jit_cache.JitFunctions.function`).
     """
+    if make_function is None:
+        make_function = ca.Function
+
     n_f, n_w = int(point.outputs.size1()), int(point.w.size1())
     M = int(W.size2())
     # A = d vec(W) / dz, constant: the points' inputs are linear in z.
@@ -119,8 +126,8 @@ def build_structured_derivatives(
     jac_pt = ca.jacobian(point.outputs, point.w)
     hess_pt = ca.hessian(ca.dot(mu, point.outputs), point.w)[0]
     args_sx = [point.x, point.u, point.v, point.p]
-    fj_pt = ca.Function("point_fjac", args_sx, [point.outputs, jac_pt], function_options).map(M)
-    h_pt = ca.Function("point_hess", [*args_sx, mu], [hess_pt], function_options).map(M)
+    fj_pt = make_function("point_fjac", args_sx, [point.outputs, jac_pt], function_options).map(M)
+    h_pt = make_function("point_hess", [*args_sx, mu], [hess_pt], function_options).map(M)
 
     # The outer graph with the point outputs as a symbol, and its derivatives (SX).
     Fs = ca.MX.sym("F", n_f, M)
@@ -159,7 +166,7 @@ def build_structured_derivatives(
     if cross:
         Fh, Jh = fj_pt(*Wsplit, Pm)
     elif needs_F:  # compiled only when used
-        point_f = ca.Function("point_f", args_sx, [point.outputs], function_options)
+        point_f = make_function("point_f", args_sx, [point.outputs], function_options)
         Fh, Jh = point_f.map(M)(*Wsplit, Pm), None
     else:
         Fh, Jh = ca.DM.zeros(n_f, M), None

@@ -173,6 +173,40 @@ def test_jit_compiled_model_matches_sx_and_is_cached(setup, tmp_path, monkeypatc
     assert [o.stat().st_mtime_ns for o in objects] == stamps
 
 
+def test_jit_background_solves_uncompiled_then_switches_to_the_compiled_code(
+    setup, tmp_path, monkeypatch
+):
+    """On an empty cache, ``jit_background`` builds the NLP with the model in CasADi's
+    virtual machine and compiles it meanwhile; the first solve gives the compiled code's
+    numbers bit for bit, and the first solve after the compilation uses the compiled
+    functions (their objects in the cache, nothing compiled again)."""
+    from dataclasses import replace
+
+    from ocp.solver.jit_cache import compiler_available, jit_cache_dir
+
+    if not compiler_available():
+        pytest.skip("no C compiler")
+    sc, _, trim, _, params, _ = setup
+    monkeypatch.setenv("LANDING_OPT_CACHE", str(tmp_path))
+    dyn = LongitudinalDynamics(sc.base_aircraft(), wind=sc.wind())
+    opts = LandingOptions(duration=40.0)
+    jit = SolverOptions(symbolic="MX", jit=True)
+    bg = LandingOCP(dyn, sc.objective, opts, HermiteSimpson(20), replace(jit, jit_background=True))
+    assert bg.nlp._compiling is not None  # started uncompiled
+    first = bg.solve(params)
+    bg.nlp._compiling.wait()
+    pattern = "[0-9a-f]" * 64 + ".o"
+    objects = sorted(jit_cache_dir().glob(pattern))
+    assert len(objects) >= 3  # the model, its point Jacobian and Hessian
+    second = bg.solve(params)
+    assert bg.nlp._compiling is None and not bg.nlp.compiling
+    compiled = LandingOCP(dyn, sc.objective, opts, HermiteSimpson(20), jit).solve(params)
+    assert sorted(jit_cache_dir().glob(pattern)) == objects  # all hits
+    for res in (first, second):
+        assert res.iterations == compiled.iterations
+        np.testing.assert_array_equal(res.z, compiled.z)
+
+
 def test_robustness_command_json(tmp_path, capsys):
     import json
 

@@ -1,0 +1,60 @@
+"""The JIT object cache's compiler command: one compilation per object, however many
+processes ask for it at once, and the cache key of a Function known before compiling."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import casadi as ca
+import pytest
+
+from ocp.solver import jit_compiler
+from ocp.solver.jit_cache import Compilation, compiler_available, is_cached, jit_cache_dir
+
+
+def _function() -> ca.Function:
+    x = ca.SX.sym("x", 3)
+    return ca.Function("cached_f", [x], [ca.sin(x) * x[0] + ca.exp(x[1])])
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    if not compiler_available():
+        pytest.skip("no C compiler")
+    monkeypatch.setenv("LANDING_OPT_CACHE", str(tmp_path))
+    return jit_cache_dir()
+
+
+def test_processes_asking_together_compile_an_object_once(cache, tmp_path):
+    src = tmp_path / "f.c"
+    gen = ca.CodeGenerator("f.c", {"prefix": "jit"})
+    gen.add(_function())
+    src.write_text((tmp_path / gen.generate(str(tmp_path) + "/")).read_text())
+    cmd = [sys.executable, jit_compiler.__file__, "--cache", str(cache)]
+    procs = [
+        subprocess.Popen([*cmd, "-O1", "-fPIC", "-c", str(src), "-o", str(tmp_path / f"o{i}.o")])
+        for i in range(3)
+    ]
+    assert [p.wait() for p in procs] == [0, 0, 0]
+    assert len(list(cache.glob("*.o"))) == 1  # one object, shared
+    assert not list(cache.glob("*.lock")) and not list(cache.glob("*.tmp"))
+    blobs = {(tmp_path / f"o{i}.o").read_bytes() for i in range(3)}
+    assert len(blobs) == 1
+
+
+def test_a_compilation_fills_the_cache_that_the_jit_then_hits(cache):
+    f = _function()
+    assert not is_cached(f, ["-O1"])
+    job = Compilation([(f, ["-O1"])])
+    assert job.names == ["cached_f"]
+    job.wait()
+    assert is_cached(f, ["-O1"]) and not is_cached(f, ["-O2"])
+    objects = sorted(cache.glob("*.o"))
+    from ocp.solver.jit_cache import jit_options
+
+    x = f.sx_in(0)
+    g = ca.Function("cached_f", [x], [ca.sin(x) * x[0] + ca.exp(x[1])], jit_options())
+    assert float(g([0.1, 0.2, 0.3])[0]) == float(f([0.1, 0.2, 0.3])[0])
+    assert sorted(cache.glob("*.o")) == objects  # CasADi's JIT found the same object
+    assert Compilation([(f, ["-O1"])]).names == []  # nothing left to compile
