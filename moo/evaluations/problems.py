@@ -63,18 +63,24 @@ __all__ = [
 
 
 def encode_warm(result: NLPResult) -> bytes:
-    """Primal and dual solution of an :class:`ocp.solver.nlp.NLPResult` as bytes."""
-    z, lx, lg = (
-        np.asarray(a, dtype=np.float64).ravel() for a in (result.z, result.lam_x, result.lam_g)
+    """Primal and dual solution of an :class:`ocp.solver.nlp.NLPResult` and the NLP
+    parameters it was solved with, as bytes."""
+    z, lx, lg, p = (
+        np.asarray(a, dtype=np.float64).ravel()
+        for a in (result.z, result.lam_x, result.lam_g, result.params)
     )
-    return np.concatenate([[z.size, lg.size], z, lx, lg]).astype(np.float64).tobytes()
+    return np.concatenate([[z.size, lg.size], z, lx, lg, p]).astype(np.float64).tobytes()
 
 
 def decode_warm(blob: bytes, params: np.ndarray) -> NLPResult:
-    """An :class:`ocp.solver.nlp.NLPResult` carrying only what a warm start needs."""
+    """An :class:`ocp.solver.nlp.NLPResult` carrying only what a warm start needs: the
+    stored solution and the parameters it was solved with (``params`` for a blob stored
+    without them)."""
     a = np.frombuffer(blob, dtype=np.float64)
     n_z, n_g = int(a[0]), int(a[1])
-    z, lx, lg = a[2 : 2 + n_z], a[2 + n_z : 2 + 2 * n_z], a[2 + 2 * n_z : 2 + 2 * n_z + n_g]
+    end = 2 + 2 * n_z + n_g
+    z, lx, lg = a[2 : 2 + n_z], a[2 + n_z : 2 + 2 * n_z], a[2 + 2 * n_z : end]
+    stored = a[end:]
     e = np.zeros(0)
     return NLPResult(
         status="warm",
@@ -94,7 +100,7 @@ def decode_warm(blob: bytes, params: np.ndarray) -> NLPResult:
         z=z.copy(),
         lam_x=lx.copy(),
         lam_g=lg.copy(),
-        params=np.asarray(params, dtype=float),
+        params=stored.copy() if stored.size else np.asarray(params, dtype=float),
     )
 
 
@@ -132,17 +138,33 @@ class OCPEvaluator(EvaluatorBase):
             acc_ref=acc_ref,
         )
 
+    def _warm_start(self, blob: bytes, params: np.ndarray) -> NLPResult | None:
+        """The stored solution ``blob`` as the start of a solve with ``params``: the whole
+        result at the parameters it was solved with, so that the OCP's warm-start rules
+        (:meth:`ocp.landing.problem.LandingOCP.solve`: another weight keeps only the primal
+        point) see the step from the source to this solve (``None``: a solution of
+        another NLP size)."""
+        w = decode_warm(blob, params)
+        if w.z.size != self.ocp.nlp.n_z or w.params.size != params.size:
+            return None
+        return self.ocp.nlp.result_of(w.z, w.params, w.lam_x, w.lam_g, w.status)
+
     def solve(self, task: EvalTask) -> EvalResult:
         """Solve the OCP for ``task`` (its objective, or its design's fifth variable's)."""
         t0 = time.perf_counter()
         try:
             x = np.asarray(task.x, float)
             p = self.params(x, task.objective, task.J_ref, task.acc_ref)
-            warm = decode_warm(task.warm, p) if task.warm is not None else None
-            if warm is not None and warm.z.size != self.ocp.nlp.n_z:
-                warm = None
+            warm = self._warm_start(task.warm, p) if task.warm is not None else None
             with self.lock:
-                rs = solve_on_ruler(self.ocp, p, self.ruler, warm=warm)
+                path_its = 0
+                for eps in task.eps_path:  # the continuation towards the task's bound
+                    pe = self.params(x, Objective.bound(eps), task.J_ref, task.acc_ref)
+                    step = self.ocp.solve(pe, warm=warm)
+                    path_its += step.iterations
+                    if step.success:
+                        warm = step
+                rs = solve_on_ruler(self.ocp, p, self.ruler, warm=warm, acc_floor=task.acc_floor)
         except (ValueError, RuntimeError, ArithmeticError) as exc:
             return self._fail(task, f"error: {exc}".splitlines()[0][:200], t0)
         sol, m = rs.solution, rs.measurement
@@ -162,7 +184,7 @@ class OCPEvaluator(EvaluatorBase):
             float(m.acc_max),
             status,
             ok,
-            int(rs.iterations),
+            int(rs.iterations) + path_its,
             time.perf_counter() - t0,
             task.warm_key if warm is not None else None,
             {
@@ -184,6 +206,8 @@ class OCPEvaluator(EvaluatorBase):
                 "backoff_rounds": rs.rounds,
                 "warm_retried": rs.warm_retried,
                 "warm_abandoned": rs.warm_abandoned,
+                "eps_path": list(task.eps_path),
+                "eps_path_iterations": path_its,
                 "design": list(rs.design),
                 "params": [float(v) for v in rs.solution.result.params],
             },

@@ -161,7 +161,11 @@ class EvalTask:
     ``objective`` overrides the design's fifth variable (``None``: the design's,
     :meth:`ProblemSpec.objective_of`); ``J_ref`` and ``acc_ref`` are the normalizations
     of the weighted objective (the anchors' ranges; ``None``: the scenario's ``[ocp]``
-    values)."""
+    values).  ``eps_path``: acceleration bounds (m/s^2) solved in turn before the task's
+    own objective, each warm from the one before (a continuation along eps from the warm
+    start towards a bound far from it; their solves are not stored).  ``acc_floor``: the
+    least acceleration (m/s^2) the OCP reaches, below which the ruler backs no bound off
+    (:func:`ocp.landing.ruler.solve_on_ruler`)."""
 
     key: str
     generation: int
@@ -172,6 +176,8 @@ class EvalTask:
     objective: Objective | None = None
     J_ref: float | None = None
     acc_ref: float | None = None
+    eps_path: tuple[float, ...] = ()
+    acc_floor: float | None = None
 
     def failed(self, reason: str, time_s: float, extra: Mapping[str, Any]) -> EvalResult:
         """The failed evaluation of this task (:func:`moo.runtime.failed_result`): no

@@ -15,9 +15,11 @@ epsilon-constraint continuation from the J-only end to the acc-only end.
    warm-started along the chain; the chains' steps run in pairs, one per worker.
 
 3. ``nadir``: the nadir of J, solved: minimize J subject to ``acc(t) <= 1.02 acc_min``
-   (:data:`moo.methods.anchors.NADIR_EPS_FACTOR`, the anchors' rule), warm from the acc end.  The
-   acc end's own J is arbitrary (J has no weight there), so the front's extent in J is
-   the nadir's J, not the acc end's (:func:`exact_reference`).
+   (:data:`moo.methods.anchors.NADIR_EPS_FACTOR`, the anchors' rule), warm from the acc
+   chain's first point (the grid's lowest bound) along halvings of the bound
+   (:func:`nadir_path`), beside the chains' second steps.  The acc end's own J is
+   arbitrary (J has no weight there), so the front's extent in J is the nadir's J, not
+   the acc end's (:func:`exact_reference`).
 
 Every point is measured on the ruler (:mod:`ocp.landing.ruler`), the epsilon bound backed
 off where the fine grid exceeds it.  Every eps point is Pareto-optimal for the problem
@@ -28,12 +30,12 @@ continuation (:func:`front_gap`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from moo.evaluations.problems import chained_task
+from moo.evaluations.problems import EvalTask, chained_task
 from moo.evaluations.run_store import EvalRecord
 from moo.methods.anchors import NADIR_EPS_FACTOR
 from moo.metrics.fronts import pareto_mask
@@ -51,6 +53,7 @@ __all__ = [
     "ExactReference",
     "exact_reference",
     "NADIR_KEY",
+    "nadir_path",
 ]
 
 #: The key of the exact front's nadir solve.
@@ -112,21 +115,14 @@ def run_exact(session: Session) -> None:
     if end_J is None or end_acc is None:
         return  # recorded as failed; nothing to continue between
     eps_nadir = float(end_acc.acc_max * NADIR_EPS_FACTOR)
-    x_nadir = np.append(starts[0], eps_nadir)
-    session.evaluate(
-        [
-            chained_task(
-                NADIR_KEY, 0, 200, x_nadir, end_acc, store, objective=Objective.bound(eps_nadir)
-            )
-        ]
-    )
     eps = exact_eps_grid(end_J.acc_max, end_acc.acc_max, s.exact_points - 2)
     half = (eps.size + 1) // 2
     chain_J = list(range(half))  # from the J end down
     chain_acc = list(range(eps.size - 1, half - 1, -1))  # from the acc end up
     guess = np.append(starts[0], 1.0)
     prev = {"J": end_J, "acc": end_acc}
-    for step in range(max(len(chain_J), len(chain_acc))):
+    nadir_done = False
+    for step in range(max(len(chain_J), len(chain_acc)) + 1):
         batch, sides = [], []
         for side, chain in (("J", chain_J), ("acc", chain_acc)):
             if step < len(chain):
@@ -140,9 +136,55 @@ def run_exact(session: Session) -> None:
                     )
                 )
                 sides.append(side)
+        if not nadir_done and (step >= 1 or not chain_acc):
+            # beside the chains' second steps: from the acc chain's first point, the
+            # lowest bound of the grid (the acc end itself when there is none)
+            batch.append(_nadir_task(starts[0], eps_nadir, prev["acc"], end_acc, store))
+            sides.append("nadir")
+            nadir_done = True
+        if not batch:
+            break
         for side, rec in zip(sides, session.evaluate(batch), strict=True):
-            if rec.success:
+            if rec.success and side != "nadir":
                 prev[side] = rec
+
+
+#: The ratio of the bounds of the nadir's continuation (:func:`nadir_path`).
+NADIR_PATH_RATIO = 0.5
+
+
+def nadir_path(eps_from: float | None, eps_nadir: float) -> tuple[float, ...]:
+    """The bounds (m/s^2) solved in turn between a start at the bound ``eps_from`` and the
+    nadir's ``eps_nadir``: halving from ``eps_from``, down to and without ``eps_nadir``
+    (none without a start bound).  Straight from the lowest grid point, 25 times the
+    nadir's bound on the default scenario, the nadir took 600-1000 IPOPT iterations; along
+    the halvings about 140."""
+    if eps_from is None or not eps_from > eps_nadir > 0.0:
+        return ()
+    n = int(np.ceil(np.log(eps_from / eps_nadir) / np.log(1.0 / NADIR_PATH_RATIO))) - 1
+    return tuple(float(eps_from * NADIR_PATH_RATIO ** (i + 1)) for i in range(max(n, 0)))
+
+
+def _nadir_task(
+    design: np.ndarray,
+    eps_nadir: float,
+    prev: EvalRecord,
+    end_acc: EvalRecord,
+    store,  # noqa: ANN001
+) -> EvalTask:
+    """The nadir solve, warm from ``prev`` along :func:`nadir_path`; no back-off of its
+    bound below the acc end's acceleration at the constraint points."""
+    x_nadir = np.append(design, eps_nadir)
+    src_eps = (prev.extra or {}).get("eps") if prev.success else None
+    floor = (end_acc.extra or {}).get("acc_max_ocp")
+    task = chained_task(
+        NADIR_KEY, 0, 200, x_nadir, prev, store, objective=Objective.bound(eps_nadir)
+    )
+    return replace(
+        task,
+        eps_path=nadir_path(src_eps, eps_nadir),
+        acc_floor=None if floor is None else float(floor),
+    )
 
 
 @dataclass(frozen=True)

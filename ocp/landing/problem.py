@@ -70,6 +70,7 @@ from ocp.config import tunable
 from ocp.landing.design import DESIGN_NAMES
 from ocp.landing.objective import EPS_OFF, Objective
 from ocp.landing.params import DESIGN_PARAMS, PARAM_NAMES, LandingParams
+from ocp.landing.warm_start import WARM_WEIGHT_STEP
 from ocp.model import atmosphere
 from ocp.model.dynamics import STATE_NAMES, LongitudinalDynamics
 from ocp.model.landing_model import (
@@ -582,16 +583,17 @@ class LandingOCP:
         solver options'; abandoning a warm start is
         :func:`ocp.landing.warm_start.solve_warm_or_cold`).
 
-        A warm start whose weight ``w`` differs from the previous solve's is a new
-        problem for the interior-point method (the acceleration epigraph changes from
-        inactive to active on whole arcs): it keeps only the previous primal point and
-        IPOPT's cold barrier, which measured 51-55 iterations against 101-290 with the
-        previous multipliers (and 45-82 from the default guess).  Epsilon and initial-
-        condition steps reuse primal and dual values with a small barrier (8-20).
+        A warm start whose weight ``w`` differs by more than
+        :data:`ocp.landing.warm_start.WARM_WEIGHT_STEP` is a new problem for the interior
+        point method (the epigraph turns active on whole arcs): it keeps only the primal
+        point and IPOPT's cold barrier, which measured 51-55 iterations against 101-290
+        with the previous multipliers (45-82 from the default guess).  Smaller steps, and
+        those of eps and the initial condition, reuse primal and dual values (8-20).
         """
         if warm is None:
             return self.nlp.solve(params, self.default_guess(params))
         warm = self.epigraph_start(warm, params)
-        if abs(self.unpack(params).objective.w - self.unpack(warm.params).objective.w) > 1e-12:
+        dw = abs(self.unpack(params).objective.w - self.unpack(warm.params).objective.w)
+        if dw > WARM_WEIGHT_STEP:
             warm_start = False
         return self.nlp.solve(params, warm, warm_start=warm_start, max_iter=warm_max_iter)

@@ -332,6 +332,7 @@ def solve_on_ruler(
     tol: float = 0.02,
     max_rounds: int = 4,
     warm_max_iter: int | None = WARM_MAX_ITER,
+    acc_floor: float | None = None,
 ) -> RulerSolution:
     """Solve, measure on the ruler, and back the acceleration bound off while the fine-grid
     acceleration exceeds it by more than ``tol`` (only where a bound is active), at most
@@ -343,7 +344,12 @@ def solve_on_ruler(
     it is (measured from its last iterate); a failed or useless back-off round keeps the
     previous solve (its ``bound_excess`` tells by how much the bound is exceeded on the
     ruler: near the least acceleration, where the acceleration between the collocation
-    points is of the size of the bound)."""
+    points is of the size of the bound).
+
+    ``acc_floor`` (m/s^2): the least acceleration the OCP reaches at its constraint points
+    (the acc-only optimum's); a back-off round whose bound ``acc_scale eps`` would fall
+    below it cannot be met and is not tried (such a round ran 580 IPOPT iterations into a
+    failed restoration on the exact front's nadir)."""
     p = np.array(params, dtype=float)
     ws = solve_warm_or_cold(ocp, p, warm, warm_max_iter)
     sol = make_solution(ocp, ws.result)
@@ -352,7 +358,11 @@ def solve_on_ruler(
     lp = ocp.unpack(p)
     active = lp.objective.bounds_acceleration
     while sol.success and active and m.bound_excess > tol and rounds < max_rounds:
-        lp = replace(lp, acc_scale=lp.acc_scale / (1.0 + m.bound_excess))
+        scale = lp.acc_scale / (1.0 + m.bound_excess)
+        eps = lp.objective.eps
+        if acc_floor is not None and eps is not None and eps * scale < acc_floor:
+            break
+        lp = replace(lp, acc_scale=scale)
         p = ocp.pack(lp)
         res2 = ocp.solve(p, warm=sol.result)
         rounds += 1

@@ -15,19 +15,37 @@ previous solve on a failure (``ocp.landing.ruler``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
-from ocp.landing.problem import LandingOCP
 from ocp.solver.nlp import NLPResult
 
-__all__ = ["WARM_MAX_ITER", "WarmReport", "WarmSolve", "solve_warm_or_cold"]
+__all__ = ["WARM_MAX_ITER", "WARM_WEIGHT_STEP", "WarmReport", "WarmSolve", "solve_warm_or_cold"]
+
+
+class LandingSolver(Protocol):
+    """What the policy asks of the OCP (:class:`ocp.landing.problem.LandingOCP`, which
+    reads :data:`WARM_WEIGHT_STEP` from here)."""
+
+    def solve(
+        self, params: np.ndarray, warm: NLPResult | None = None, *, warm_max_iter: int | None = None
+    ) -> NLPResult: ...
+
 
 # IPOPT iterations after which a warm start is abandoned for a solve from the default
 # guess (the atlas's continuation, the Pareto evaluations' neighbour starts): converged
 # warm steps took 3-137 iterations on the atlas grid, the ones that lost their way ran to
 # IPOPT's 1000 (50-70 s) where the solve from the guess takes 90-220.
 WARM_MAX_ITER = 200
+
+#: The largest step of the weight ``w`` at which a warm start keeps the previous
+#: multipliers (``ocp.landing.problem.LandingOCP.solve``; beyond it only the primal point,
+#: with IPOPT's cold barrier).  Measured on 77 NSGA-II evaluations of the default scenario
+#: warm-started from their nearest earlier design: 5893 IPOPT iterations with 0.02, 6418
+#: with the multipliers dropped at any step of ``w``, 7215 with them always kept (5 of
+#: those starts ran to the iteration limit).
+WARM_WEIGHT_STEP = 0.02
 
 # IPOPT's status of a solve stopped by its iteration limit.
 _ITERATION_LIMIT = "Maximum_Iterations_Exceeded"
@@ -95,7 +113,7 @@ class WarmSolve:
 
 
 def solve_warm_or_cold(
-    ocp: LandingOCP,
+    ocp: LandingSolver,
     params: np.ndarray,
     warm: NLPResult | None,
     max_iter: int | None = WARM_MAX_ITER,

@@ -12,7 +12,12 @@ from hypothesis import strategies as st
 
 from moo.evaluations.run_store import EvalRecord, RunStore
 from moo.methods.anchors import ANCHOR_KEYS, Anchors
-from moo.methods.exact_front import exact_eps_grid, front_gap, start_designs
+from moo.methods.exact_front import (
+    exact_eps_grid,
+    front_gap,
+    nadir_path,
+    start_designs,
+)
 from moo.metrics.fronts import pareto_mask
 from moo.studies.runs import run_study
 from ocp.landing.weights import nlp_refs
@@ -73,6 +78,14 @@ def test_eps_grid_and_start_designs():
 
 def _rec(key, J, acc):
     return EvalRecord(key, 0, 0, np.zeros(5), J, acc, "ok", True, 0, 0.0, 0.0, None, {}, None)
+
+
+def test_nadir_path_halves_the_bound_down_to_the_nadir():
+    path = nadir_path(0.041, 0.00165)
+    assert path == pytest.approx([0.0205, 0.01025, 0.005125, 0.0025625])
+    assert 0.5 * path[-1] <= 0.00165 < path[-1]  # the last step at most a halving
+    assert nadir_path(0.003, 0.00165) == ()  # one halving away: straight to the nadir
+    assert nadir_path(None, 0.00165) == () and nadir_path(0.001, 0.00165) == ()
 
 
 def test_front_gap_finds_dominating_designs_and_zero_on_itself():
