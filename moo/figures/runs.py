@@ -191,10 +191,13 @@ def plot_run(
     names: Sequence[str],
     norm: Normalization = DEFAULT_NORMALIZATION,  # noqa: ANN001
     exact: Sequence | None = None,
+    front: bool = True,
+    rest: bool = True,
 ) -> list[Path]:
     """The figures of one run folder: front (with the exact front's evaluations
     ``exact`` beside it), parallel coordinates, hypervolume history, and (with enough
-    samples) the Sobol indices."""
+    samples) the Sobol indices; ``front`` and ``rest`` choose the front figure and the
+    others (drawn apart when the exact front comes later)."""
     s = store.settings
     recs = store.records()
     ok = [r for r in recs if r.success]
@@ -210,7 +213,9 @@ def plot_run(
     if exact is not None:
         fronts["exact"] = np.array([r.objectives for r in exact if r.success])
     title = f"{method} and the exact front" if exact is not None else method
-    paths = [plot_fronts(fronts, folder / "front.png", title, {method: F})]
+    paths = [plot_fronts(fronts, folder / "front.png", title, {method: F})] if front else []
+    if not rest:
+        return paths
     lo, hi = np.array(s["box_lower"], float), np.array(s["box_upper"], float)
     if len(names) == 5:
         if names[4] == "w":

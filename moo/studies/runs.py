@@ -14,6 +14,7 @@ store instead of being evaluated again.
 from __future__ import annotations
 
 import json
+import threading
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
@@ -21,10 +22,11 @@ from typing import Any
 import numpy as np
 
 from moo.evaluations.run_store import EvalRecord, RunStore, StoreError
+from moo.evaluations.tasks import ProblemSpec
 from moo.figures.runs import plot_run
 from moo.methods.anchors import ANCHOR_KEYS, Anchors
 from moo.methods.exact_front import front_gap
-from moo.methods.registry import METHODS, method_of
+from moo.methods.registry import METHODS, Method, method_of
 from moo.metrics.fronts import hypervolume, pareto_mask
 from moo.runtime import run_stamp
 from moo.runtime.executors import Executor, SerialExecutor, make_executor
@@ -91,43 +93,113 @@ def _execute(
     plots: bool,
     executor: Executor | None = None,
 ) -> StudyResult:
+    """Run the method of ``settings`` in ``store`` (and its exact front in ``RUN/exact``
+    when it has one), then write its solutions, figures and summary.
+
+    The exact front's evaluations use the same executor (its workers already started);
+    with workers in other processes this process meanwhile writes the run's own solutions
+    and figures, all but the front drawn with the exact front (:class:`_Background`)."""
     method = method_of(settings.method)
     if executor is None:
         executor = SerialExecutor() if method.in_process else make_executor(workers, scheduler)
+    try:
+        spec, new = _evaluate(store, settings, executor, progress)
+        exact = None
+        if method.exact_front and settings.exact_front:
+            # Solutions and figures of this run beside the exact front's evaluations when
+            # those run in other processes (CasADi is kept to one thread of this one).
+            later = None
+            if isinstance(executor, SerialExecutor):
+                _solutions(store, method, spec)
+            else:
+                later = _Background(_solutions_and_figures, store.folder, settings, spec, plots)
+            try:
+                exact = _exact_front(store, settings, executor, progress, plots)
+            finally:
+                if later is not None:
+                    later.join()
+            if plots and later is None:
+                plot_run(store, spec.names, settings.normalization, front=False)
+            if plots:
+                plot_run(store, spec.names, settings.normalization, exact=exact, rest=False)
+        else:
+            _solutions(store, method, spec)
+            if plots:
+                plot_run(store, spec.names, settings.normalization)
+    finally:
+        executor.close()
+    # run_summary measures the run against RUN/exact when it is there
+    summary = replace(run_summary(store), evaluations_new=new).to_json()
+    (store.folder / "summary.json").write_text(json.dumps(summary, indent=2))
+    return study_result(store, settings.method, spec.names, summary)
+
+
+def _evaluate(
+    store: RunStore, settings: RunSettings, executor: Executor, progress: bool
+) -> tuple[ProblemSpec, int]:
+    """Run the method's evaluations in ``store`` (marked finished); its problem (refined
+    by the anchors) and the number of new evaluations."""
+    method = method_of(settings.method)
     session = Session(store, settings, executor, progress, method.evaluations(settings))
     try:
         method.run(session)
         store.mark_finished()
         store.write_pareto_csv(session.spec.names)
-        if method.simulated:
-            write_ga_solutions(store, session.spec)
-        else:
-            # Optimal trajectories of the Pareto designs, for `landing-opt validate RUN`.
-            write_pareto_solutions(store, session.spec)
     finally:
         session.close()
-        executor.close()
-    exact = None
-    if method.exact_front and settings.exact_front:
-        exact = _exact_front(store, settings, workers, scheduler, progress, plots)
-    if plots:
-        plot_run(store, session.spec.names, settings.normalization, exact=exact)
-    # run_summary measures the run against RUN/exact when it is there
-    summary = replace(run_summary(store), evaluations_new=session.new).to_json()
-    (store.folder / "summary.json").write_text(json.dumps(summary, indent=2))
-    return study_result(store, settings.method, session.spec.names, summary)
+    return session.spec, session.new
+
+
+def _solutions(store: RunStore, method: Method, spec: ProblemSpec) -> None:
+    """The trajectories of the Pareto designs (for ``landing-opt validate RUN``)."""
+    if method.simulated:
+        write_ga_solutions(store, spec)
+    else:
+        write_pareto_solutions(store, spec)
+
+
+def _solutions_and_figures(
+    folder: Path, settings: RunSettings, spec: ProblemSpec, plots: bool
+) -> None:
+    """:func:`_solutions` and the figures but the front, from the finished run's own
+    read-only connection (a thread's)."""
+    with RunStore.open(folder, read_only=True) as ro:
+        _solutions(ro, method_of(settings.method), spec)
+        if plots:
+            plot_run(ro, spec.names, settings.normalization, front=False)
+
+
+class _Background:
+    """``fn(*args)`` in a thread, started at once; :meth:`join` re-raises its error."""
+
+    def __init__(self, fn: Any, *args: Any) -> None:
+        self._error: BaseException | None = None
+
+        def target() -> None:
+            try:
+                fn(*args)
+            except BaseException as exc:  # noqa: BLE001 - re-raised by join
+                self._error = exc
+
+        self._thread = threading.Thread(target=target, name="run-solutions", daemon=True)
+        self._thread.start()
+
+    def join(self) -> None:
+        self._thread.join()
+        if self._error is not None:
+            raise self._error
 
 
 def _exact_front(
     store: RunStore,
     settings: RunSettings,
-    workers: int | None,
-    scheduler: str | None,
+    executor: Executor,
     progress: bool,
     plots: bool,
 ) -> list[EvalRecord]:
-    """Compute (or finish) the exact front of the run's problem in ``RUN/exact``; its
-    evaluations (drawn beside the run's front)."""
+    """Compute (or finish) the exact front of the run's problem in ``RUN/exact`` on
+    ``executor``, with its solutions, figures and summary; its evaluations (drawn beside
+    the run's front)."""
     folder = store.folder / "exact"
     exact_settings = replace(settings, method="exact")
     if (folder / "settings.json").exists():
@@ -137,7 +209,12 @@ def _exact_front(
             folder, exact_settings.to_dict(), "", run_stamp(stamped_settings(exact_settings))
         )
     try:
-        _execute(ex_store, exact_settings, workers, scheduler, progress, plots)
+        spec, new = _evaluate(ex_store, exact_settings, executor, progress)
+        _solutions(ex_store, method_of("exact"), spec)
+        if plots:
+            plot_run(ex_store, spec.names, exact_settings.normalization)
+        summary = replace(run_summary(ex_store), evaluations_new=new).to_json()
+        (folder / "summary.json").write_text(json.dumps(summary, indent=2))
         return ex_store.records()
     finally:
         ex_store.close()

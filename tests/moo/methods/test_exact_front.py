@@ -230,3 +230,24 @@ def test_pareto_measures_itself_against_the_exact_front(tiny, tmp_path):
     assert front_gap(shifted, exact_recs).igd == pytest.approx(0.01, rel=1e-9)
     assert (out / "front.png").stat().st_size > 0
     assert json.loads((out / "summary.json").read_text()) == s
+
+
+def _objectives(folder) -> dict[str, tuple[float, float]]:
+    with RunStore.open(folder, read_only=True) as st_:
+        return {r.key: (r.J, r.acc_max) for r in st_.records()}
+
+
+def test_pareto_on_workers_shares_them_with_its_exact_front(tiny, tmp_path):
+    """With two workers the exact front runs on the NSGA-II run's own pool while the main
+    process writes that run's solutions and figures: the same evaluations as in one
+    process, every file written, the front drawn beside the exact front."""
+    kw = {"pop": 4, "generations": 1, "points": 4, "exact_front": True}
+    run_study(tiny, "ocp-nsga2", tmp_path / "one", workers=1, plots=False, **kw)
+    s = run_study(tiny, "ocp-nsga2", tmp_path / "two", workers=2, **kw)
+    for sub in ("", "exact"):
+        assert _objectives(tmp_path / "two" / sub) == _objectives(tmp_path / "one" / sub)
+    two = tmp_path / "two"
+    for name in ("front.png", "parallel.png", "hypervolume.png", "solution.csv", "pareto"):
+        assert (two / name).exists(), name
+    assert (two / "exact" / "front.png").exists() and (two / "exact" / "summary.json").exists()
+    assert s["exact_run_dir"] == str(two / "exact") and s["igd_to_exact"] > 0.0
