@@ -47,7 +47,12 @@ def cmd_solve(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     try:
         s = run_solve_study(
-            scenario, args.out, compare=args.compare, plots=not args.no_plots, warm=args.warm
+            scenario,
+            args.out,
+            compare=args.compare,
+            plots=not args.no_plots,
+            warm=args.warm,
+            progress=not args.no_progress,
         )
     except WarmStartError as exc:
         return fail("landing-opt", f"--warm {exc}")
@@ -86,6 +91,11 @@ def register(subparsers: Any, common: Common) -> None:
         help="also solve in still air and fly the paper's fixed control",
     )
     sp.add_argument("--no-plots", action="store_true", help="skip figures")
+    sp.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="no progress lines (drawn on stderr only when it is a terminal)",
+    )
     sp.add_argument(
         "--warm",
         metavar="RUN",

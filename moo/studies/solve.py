@@ -12,7 +12,8 @@ from pathlib import Path
 from typing import Any
 
 from moo.runtime import write_run_file
-from ocp.landing.recipe import build_landing_ocp
+from moo.studies.phases import Phases
+from ocp.landing.recipe import build_landing_ocp, flight_setup
 from ocp.landing.refine import solve_with_refinement
 from ocp.landing.saved import warm_on_saved_mesh
 from ocp.landing.solution import make_solution, resimulate, save_solution
@@ -145,6 +146,7 @@ def run_solve_study(
     compare: bool = False,
     plots: bool = True,
     warm: str | Path | None = None,
+    progress: bool = False,
 ) -> SolveSummary:
     """Solve the scenario's landing OCP and write the run folder; returns the summary.
 
@@ -159,23 +161,46 @@ def run_solve_study(
     then refined as usual.  A missing or foreign path, another transcription or another
     problem size is a :class:`~ocp.landing.saved.WarmStartError`, raised before the run
     folder is made.
+
+    ``progress``: the phases that last (database build, NLP build, the model's compilation,
+    solves, re-simulation, figures) on stderr when it is a terminal
+    (:class:`moo.studies.phases.Phases`).
     """
     out = Path(out_dir)
-    setup = build_landing_ocp(scenario)
+    phases = Phases(progress)
+    with phases.phase("aerodynamic database") as bar:
+        flight = flight_setup(
+            scenario,
+            progress=lambda r: bar.set_description_str(
+                f"aerodynamic database: sampling, fitting Kriging ({r.n_samples} samples)"
+            ),
+        )
+    with phases.phase("building the NLP"):
+        setup = build_landing_ocp(scenario, flight=flight)
     cfg, ocp = setup.config, setup.ocp
+    how = "solving (IPOPT)"
+    if ocp.nlp.compiling:
+        how += ", the model in CasADi's virtual machine while gcc compiles it"
     dyn, wind, trim = setup.flight.dyn, setup.flight.wind, setup.flight.trim
     params = setup.params()
     start = None
     if warm is not None:
         ocp, start = warm_on_saved_mesh(ocp, warm)
     out.mkdir(parents=True, exist_ok=True)
-    refined = solve_with_refinement(
-        ocp, params, cfg.resim_tol_h, cfg.resim_tol_V, max_rounds=cfg.max_refinements, warm=start
-    )
+    with phases.phase(how):
+        refined = solve_with_refinement(
+            ocp,
+            params,
+            cfg.resim_tol_h,
+            cfg.resim_tol_V,
+            max_rounds=cfg.max_refinements,
+            warm=start,
+        )
     sol, ocp = refined.solution, refined.ocp
     tr = ocp.transcription
     sim = Simulator(dyn)
-    rs = resimulate(ocp, sol, sim)
+    with phases.phase("re-simulating the plan"):
+        rs = resimulate(ocp, sol, sim)
     (out / "scenario.toml").write_bytes(
         Path(scenario.source).read_bytes() if scenario.source else b""
     )
@@ -184,9 +209,10 @@ def run_solve_study(
     rs.trajectory.to_csv(out / "resimulated.csv")
     ap = scenario.approach
     design = PaperDesign(trim.alpha, trim.mach, trim.theta, trim.delta_e)
-    fixed = fixed_control_run(
-        dyn, sim, design, trim.throttle, ap.h0, ap.time_grid, scenario.objective, x0=ap.x0
-    )
+    with phases.phase("flying the fixed control"):
+        fixed = fixed_control_run(
+            dyn, sim, design, trim.throttle, ap.h0, ap.time_grid, scenario.objective, x0=ap.x0
+        )
     summary = SolveSummary(
         status=sol.status,
         J=sol.J,
@@ -212,22 +238,27 @@ def run_solve_study(
     trajs = [sol.trajectory]
     if compare:
         calm_p = setup.params(wind_scale=0.0)
-        calm = make_solution(ocp, ocp.solve(calm_p))
+        with phases.phase("solving in still air"):
+            calm = make_solution(ocp, ocp.solve(calm_p))
         calm.trajectory.to_csv(out / "solution_still_air.csv")
         still_air = StillAirSummary(status=calm.status, J=calm.J, acc_max=calm.acc_max)
         summary = replace(summary, still_air=still_air)
         trajs.append(_relabel(calm.trajectory, "optimal, still air"))
         trajs.append(_relabel(fixed.trajectory, "fixed control (paper)"))
     if plots:
-        plot_trajectories(
-            trajs,
-            out / "solution.png",
-            glide_path=(ap.x0, ap.h0, ap.glide_slope),
-            wind_region=wind.region(),
-            title=f"{scenario.name}: optimal approach ({tr.describe()})",
-        )
+        with phases.phase("figures"):
+            plot_trajectories(
+                trajs,
+                out / "solution.png",
+                glide_path=(ap.x0, ap.h0, ap.glide_slope),
+                wind_region=wind.region(),
+                title=f"{scenario.name}: optimal approach ({tr.describe()})",
+            )
     (out / "summary.json").write_text(json.dumps(summary.to_json(), indent=2, default=float))
     write_run_file(out, "solve")
+    if setup.ocp.nlp.compiling:  # for the next run: the compiled model in the cache
+        with phases.phase("finishing the model's compilation for later runs"):
+            setup.ocp.nlp.finish_compilation()
     return summary
 
 

@@ -113,6 +113,12 @@ class CollocationNLP:
         code is built (``SolverOptions.jit_background``)."""
         return self._compiling is not None and not self._compiling.done()
 
+    def finish_compilation(self) -> None:
+        """Wait for the background compilation of the model, if one runs (its objects are
+        then in the cache for later processes; this NLP switches at its next solve)."""
+        if self._compiling is not None:
+            self._compiling.wait()
+
     def _use_compiled(self) -> None:
         """Once the background compilation has finished, build the NLP again with the
         compiled functions (their objects now cached; the same values, faster calls)."""
