@@ -195,7 +195,7 @@ def main() -> None:
                 str(out / "warmup"),
                 "--no-progress",
                 "--pop",
-                "2",
+                "4",
                 "--generations",
                 "1",
                 "--points",
