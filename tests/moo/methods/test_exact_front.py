@@ -12,7 +12,12 @@ from hypothesis import strategies as st
 
 from moo.evaluations.run_store import EvalRecord, RunStore
 from moo.methods.anchors import ANCHOR_KEYS, Anchors
-from moo.methods.exact_front import exact_eps_grid, front_gap, start_designs
+from moo.methods.exact_front import (
+    exact_eps_grid,
+    front_gap,
+    nadir_path,
+    start_designs,
+)
 from moo.metrics.fronts import pareto_mask
 from moo.studies.runs import run_study
 from ocp.landing.weights import nlp_refs
@@ -73,6 +78,14 @@ def test_eps_grid_and_start_designs():
 
 def _rec(key, J, acc):
     return EvalRecord(key, 0, 0, np.zeros(5), J, acc, "ok", True, 0, 0.0, 0.0, None, {}, None)
+
+
+def test_nadir_path_halves_the_bound_down_to_the_nadir():
+    path = nadir_path(0.041, 0.00165)
+    assert path == pytest.approx([0.0205, 0.01025, 0.005125, 0.0025625])
+    assert 0.5 * path[-1] <= 0.00165 < path[-1]  # the last step at most a halving
+    assert nadir_path(0.003, 0.00165) == ()  # one halving away: straight to the nadir
+    assert nadir_path(None, 0.00165) == () and nadir_path(0.001, 0.00165) == ()
 
 
 def test_front_gap_finds_dominating_designs_and_zero_on_itself():
@@ -217,3 +230,24 @@ def test_pareto_measures_itself_against_the_exact_front(tiny, tmp_path):
     assert front_gap(shifted, exact_recs).igd == pytest.approx(0.01, rel=1e-9)
     assert (out / "front.png").stat().st_size > 0
     assert json.loads((out / "summary.json").read_text()) == s
+
+
+def _objectives(folder) -> dict[str, tuple[float, float]]:
+    with RunStore.open(folder, read_only=True) as st_:
+        return {r.key: (r.J, r.acc_max) for r in st_.records()}
+
+
+def test_pareto_on_workers_shares_them_with_its_exact_front(tiny, tmp_path):
+    """With two workers the exact front runs on the NSGA-II run's own pool while the main
+    process writes that run's solutions and figures: the same evaluations as in one
+    process, every file written, the front drawn beside the exact front."""
+    kw = {"pop": 4, "generations": 1, "points": 4, "exact_front": True}
+    run_study(tiny, "ocp-nsga2", tmp_path / "one", workers=1, plots=False, **kw)
+    s = run_study(tiny, "ocp-nsga2", tmp_path / "two", workers=2, **kw)
+    for sub in ("", "exact"):
+        assert _objectives(tmp_path / "two" / sub) == _objectives(tmp_path / "one" / sub)
+    two = tmp_path / "two"
+    for name in ("front.png", "parallel.png", "hypervolume.png", "solution.csv", "pareto"):
+        assert (two / name).exists(), name
+    assert (two / "exact" / "front.png").exists() and (two / "exact" / "summary.json").exists()
+    assert s["exact_run_dir"] == str(two / "exact") and s["igd_to_exact"] > 0.0
