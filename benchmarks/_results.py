@@ -2,10 +2,11 @@
 result files under ``benchmarks/results/``, and the generated blocks of the pages that
 report them.
 
-A benchmark writes ``{"benchmark", "provenance", ...figures}`` with :func:`write_result`;
-:func:`provenance` says when, from which commit, with which Python and package versions,
-on which CPU and at which machine anchor (``_machine.machine_anchor_ms``, so that figures
-of different runs compare as ratios) the figures were measured, and by which command.
+Every benchmark takes ``--json-out FILE`` (:func:`add_json_out`) and writes
+``{"benchmark", "provenance", ...figures}`` there with :func:`save`; :func:`provenance`
+says when, from which commit, with which Python and package versions, on which CPU and
+at which machine anchor (``_machine.machine_anchor_ms``, so that figures of different runs
+compare as ratios) the figures were measured, and by which command.
 
 A page keeps each generated block between ``<!-- name:begin -->`` and
 ``<!-- name:end -->``; :func:`replace_block` puts a rendered block there and refuses a
@@ -16,12 +17,14 @@ or rewrites the pages.
 
 from __future__ import annotations
 
+import argparse
 import importlib.metadata
 import json
 import os
 import re
 import shlex
 import sys
+from collections import Counter
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -97,12 +100,55 @@ def provenance_line(prov: Mapping[str, Any]) -> str:
     )
 
 
+def _plain(value: Any) -> Any:
+    """A NumPy scalar or array as the Python number or list JSON writes."""
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    raise TypeError(f"{type(value).__name__} is not JSON serializable")
+
+
 def write_result(path: str | Path, payload: Mapping[str, Any]) -> Path:
-    """Write one result file (JSON, indented, newline-terminated); returns its path."""
+    """Write one result file (JSON, indented, newline-terminated; NumPy scalars and arrays
+    as numbers and lists); returns its path."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(payload, indent=1) + "\n")
+    path.write_text(json.dumps(payload, indent=1, default=_plain) + "\n")
     return path
+
+
+def add_json_out(ap: argparse.ArgumentParser, default: Path | None = None) -> None:
+    """Give a benchmark's parser the ``--json-out FILE`` option every benchmark takes:
+    the file :func:`save` writes (``default`` without the option; ``None``: no file)."""
+    where = "" if default is None else f" (default {relative(default)})"
+    ap.add_argument(
+        "--json-out",
+        type=Path,
+        default=default,
+        metavar="FILE",
+        help=f"write every printed figure and the run's provenance as JSON{where}",
+    )
+
+
+def save(
+    path: str | Path | None,
+    name: str,
+    prov: Mapping[str, Any],
+    figures: Mapping[str, Any],
+) -> Path | None:
+    """Write the result ``{"benchmark": name, "provenance": prov, **figures}`` of one run
+    to ``path`` (:func:`write_result`) and print ``wrote PATH``; nothing when ``path`` is
+    ``None`` (no ``--json-out``).  Returns the path written."""
+    if path is None:
+        return None
+    out = write_result(path, {"benchmark": name, "provenance": prov, **figures})
+    print(f"wrote {out}", flush=True)
+    return out
+
+
+def status_counts(solves: Iterable[Any]) -> dict[str, int]:
+    """How many of ``solves`` (anything with a ``status``: solver results, evaluation
+    records, atlas points) ended with each status, in order of first appearance."""
+    return dict(Counter(str(x.status) for x in solves))
 
 
 def read_result(path: str | Path) -> dict[str, Any]:

@@ -42,7 +42,7 @@ from ocp.aero.build import build_database, make_source  # noqa: E402
 from ocp.model.aero_box import COEFFICIENTS  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import RESULTS, ROOT, provenance, provenance_line, write_result  # noqa: E402
+from _results import RESULTS, ROOT, add_json_out, provenance, provenance_line, save  # noqa: E402
 from kriging_tables import DATABASE_MODES as MODES  # noqa: E402
 from kriging_tables import format_gek_database  # noqa: E402
 
@@ -141,13 +141,18 @@ def _medians(builds: list[dict], sizes: list[int]) -> dict:
     return out
 
 
-def main() -> int:
+def parser() -> argparse.ArgumentParser:
+    """The command line of the benchmark."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[15, 30, 60])
     ap.add_argument("--replicates", type=int, default=5)
     ap.add_argument("--n-test", type=int, default=2000)
-    ap.add_argument("--json-out", type=Path, default=DEFAULT_JSON)
-    args = ap.parse_args()
+    add_json_out(ap, DEFAULT_JSON)
+    return ap
+
+
+def main() -> int:
+    args = parser().parse_args()
     if not DATCOM_FILE.is_file():
         print(f"bench_gek_database: {DATCOM_FILE} not found", file=sys.stderr)
         return 2
@@ -159,11 +164,10 @@ def main() -> int:
         return 2
     prov = provenance(PACKAGES)
     print(f"machine: {provenance_line(prov)}", flush=True)
-    doc = {"benchmark": "bench_gek_database", "provenance": prov}
-    doc.update(run(args.sizes, args.replicates, args.n_test))
+    doc = run(args.sizes, args.replicates, args.n_test)
     print()
     print(format_gek_database(doc))
-    print(f"wrote {write_result(args.json_out, doc)}")
+    save(args.json_out, "bench_gek_database", prov, doc)
     return 0
 
 

@@ -58,7 +58,7 @@ import numpy as np  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import provenance, provenance_line, write_result  # noqa: E402
+from _results import add_json_out, provenance, provenance_line, save  # noqa: E402
 from kriging_tables import (  # noqa: E402
     ANCHOR_RMSE,
     OUTPUTS,
@@ -553,8 +553,8 @@ def run_casadi(ds: DataSet, sizes: tuple[int, ...], jit: bool = True) -> tuple[l
 
 
 # ----------------------------------------------------------------------------- main
-def main(argv: list[str] | None = None) -> int:
-    """Command-line entry point."""
+def parser() -> argparse.ArgumentParser:
+    """The command line of the benchmark."""
     p = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     p.add_argument("--quick", action="store_true", help="DATCOM only, n = 15, 30 (smoke test)")
     p.add_argument("--mach-3d", action="store_true", help="also the JSBSim 3-D case (Mach free)")
@@ -572,9 +572,13 @@ def main(argv: list[str] | None = None) -> int:
         default=None,
         help=f"the B-737 DATCOM output (default {DATCOM_FILE}, skipped when absent)",
     )
-    p.add_argument(
-        "--json-out", type=Path, default=None, help="write all results and the provenance as JSON"
-    )
+    add_json_out(p)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command-line entry point."""
+    p = parser()
     a = p.parse_args(argv)
     if a.datcom is not None and not a.datcom.is_file():
         p.error(f"--datcom {a.datcom}: no such file")
@@ -620,20 +624,17 @@ def main(argv: list[str] | None = None) -> int:
         print(format_casadi(cas, extra))
     total = time.perf_counter() - t_start
     print(f"\ntotal wall time {total:.1f} s")
-    if json_out is not None:
-        result = {
-            "benchmark": "bench_kriging",
-            "provenance": prov,
-            "total_s": total,
-            "anchors_rmse_pct": ANCHOR_RMSE,
-            "methods": {m: s for m, _, s in METHODS},
-            "gradient_methods": GRADIENT_METHODS,
-            "fits": [asdict(r) for r in rows],
-            "casadi": cas,
-            "bspline": extra,
-            "verdicts": verdicts(rows) + all_gek_verdicts(rows, GRADIENT_METHODS),
-        }
-        print(f"wrote {write_result(json_out, result)}")
+    figures = {
+        "total_s": total,
+        "anchors_rmse_pct": ANCHOR_RMSE,
+        "methods": {m: s for m, _, s in METHODS},
+        "gradient_methods": GRADIENT_METHODS,
+        "fits": [asdict(r) for r in rows],
+        "casadi": cas,
+        "bspline": extra,
+        "verdicts": verdicts(rows) + all_gek_verdicts(rows, GRADIENT_METHODS),
+    }
+    save(json_out, "bench_kriging", prov, figures)
     return 0
 
 

@@ -59,7 +59,7 @@ from ocp.solver.nlp import SolveProfile, SolverOptions
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import anchor_windshear  # noqa: E402
 import ocp_tables  # noqa: E402
-from _results import provenance, provenance_line, write_result  # noqa: E402
+from _results import add_json_out, provenance, provenance_line, save  # noqa: E402
 
 #: Package versions recorded with the figures (besides casadi, numpy, scipy).
 PACKAGES = ("jsbsim",)
@@ -240,7 +240,8 @@ def sweep(args: argparse.Namespace) -> dict[str, Any]:
     return out
 
 
-def main() -> None:
+def parser() -> argparse.ArgumentParser:
+    """The command line of the benchmark."""
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--sizes", type=int, nargs="+", default=None, help="(25 50 100 200)")
@@ -250,20 +251,21 @@ def main() -> None:
     ap.add_argument(
         "--anchor-only", action="store_true", help="only the anchor block (and the profile)"
     )
-    ap.add_argument(
-        "--json-out", type=Path, default=None, help="write every figure and the provenance as JSON"
-    )
+    add_json_out(ap)
+    return ap
+
+
+def main() -> None:
+    ap = parser()
     args = ap.parse_args()
     if args.runs < 1:
         ap.error(f"--runs must be at least 1, not {args.runs}")
     prov = provenance(PACKAGES)
     print(f"machine: {provenance_line(prov)}")
-    result: dict[str, Any] = {"benchmark": "bench_ocp", "provenance": prov}
-    result["anchor"] = anchor_block(args.runs)
-    print("\n".join(ocp_tables.anchor_lines(result["anchor"])), flush=True)
-    result["sweep"] = None if args.anchor_only else sweep(args)
-    if args.json_out is not None:
-        print(f"wrote {write_result(args.json_out, result)}")
+    anchor = anchor_block(args.runs)
+    print("\n".join(ocp_tables.anchor_lines(anchor)), flush=True)
+    figures = {"anchor": anchor, "sweep": None if args.anchor_only else sweep(args)}
+    save(args.json_out, "bench_ocp", prov, figures)
 
 
 if __name__ == "__main__":

@@ -42,7 +42,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import anchor_windshear as aw  # noqa: E402
 import ocp_tables  # noqa: E402
-from _results import provenance, provenance_line, write_result  # noqa: E402
+from _results import add_json_out, provenance, provenance_line, save  # noqa: E402
 
 
 def stage_nlp(n: int) -> dict[str, Any]:
@@ -152,11 +152,17 @@ def per_iteration(stats: dict[str, Any]) -> tuple[float, float]:
     return 1e3 * ev / n, 1e3 * rest / n
 
 
-def main() -> None:
+def parser() -> argparse.ArgumentParser:
+    """The command line of the benchmark."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--N", type=int, default=200, help="Radau intervals (default 200)")
     ap.add_argument("--runs", type=int, default=3, help="solves of each (default 3)")
-    ap.add_argument("--json-out", type=Path, default=None, help="write the figures as JSON")
+    add_json_out(ap)
+    return ap
+
+
+def main() -> None:
+    ap = parser()
     args = ap.parse_args()
     if args.runs < 1:
         ap.error(f"--runs must be at least 1, not {args.runs}")
@@ -167,20 +173,21 @@ def main() -> None:
     sv = solvers(st)
     times: dict[str, list[float]] = {"anchor": [], **{name: [] for name in sv}}
     last: dict[str, dict[str, Any]] = {}
+    statuses: dict[str, list[str]] = {name: [] for name in times}
     for _ in range(args.runs):
         r = aw.solve(anchor)
         times["anchor"].append(r["solve_s"])
         st_a = anchor["solver"].stats()
         last["anchor"] = _last(r["h_min_ft"], st_a)
+        statuses["anchor"].append(last["anchor"]["status"])
         for name, s in sv.items():
             sol = s(**st["args"])
             stats = s.stats()
             times[name].append(float(stats["t_wall_total"]))
             last[name] = _last(float(sol["x"][-1]) * aw.V_SCALE, stats)
+            statuses[name].append(last[name]["status"])
     med_a = statistics.median(times["anchor"])
     result: dict[str, Any] = {
-        "benchmark": "fatrop_windshear",
-        "provenance": prov,
         "N": args.N,
         "runs": args.runs,
         "solvers": {
@@ -189,13 +196,13 @@ def main() -> None:
                 "solve_times_s": ts,
                 "ratio": statistics.median(ts) / med_a,
                 **last[name],
+                "statuses": statuses[name],
             }
             for name, ts in times.items()
         },
     }
     print("\n".join(ocp_tables.fatrop_lines(result)))
-    if args.json_out is not None:
-        print(f"wrote {write_result(args.json_out, result)}")
+    save(args.json_out, "fatrop_windshear", prov, result)
 
 
 def _last(h_min_ft: float, stats: dict[str, Any]) -> dict[str, Any]:
