@@ -5,24 +5,29 @@ first, untimed run).  Prints wall time, points solved, IPOPT iterations per poin
 as the named anchor measured in the same run, one cold solve of the fixed-design OCP.
 
     python benchmarks/bench_exact.py [--points 50] [--repeat 1] [--starts 1] [--out DIR]
+        [--json-out FILE]
 
-Target: 50 points, at least 45 solved, under 10 s on 2 cores.
+Target: 50 points, at least 45 solved, under 10 s on 2 cores.  ``--json-out FILE``: every
+printed figure, the statuses of every run's solves and the run's provenance
+(``_results.save``).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
 import shutil
 import statistics
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _machine import cpu_model  # noqa: E402
+from _results import add_json_out, provenance, save, status_counts  # noqa: E402
+
+#: Package versions recorded with the figures (besides casadi, numpy, scipy).
+PACKAGES = ("jsbsim",)
 
 
 def _one(scenario, out: Path, workers: int, points: int, starts: int) -> dict:
@@ -48,7 +53,19 @@ def _one(scenario, out: Path, workers: int, points: int, starts: int) -> dict:
         "median_iterations": statistics.median(its) if its else None,
         "median_eps_point_s": statistics.median(eps_t) if eps_t else None,
         "ends_s": sum(r.time_s for r in recs if r.key.startswith("end-")),
+        "statuses": status_counts(recs),
     }
+
+
+def parser() -> argparse.ArgumentParser:
+    """The command line of the benchmark."""
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--points", type=int, default=50)
+    ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--starts", type=int, default=1)
+    ap.add_argument("--out", default="runs/bench_exact")
+    add_json_out(ap)
+    return ap
 
 
 def main() -> None:
@@ -56,12 +73,7 @@ def main() -> None:
     from ocp.landing.recipe import build_landing_ocp
     from ocp.scenario import load_scenario
 
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--points", type=int, default=50)
-    ap.add_argument("--repeat", type=int, default=1)
-    ap.add_argument("--starts", type=int, default=1)
-    ap.add_argument("--out", default="runs/bench_exact")
-    a = ap.parse_args()
+    a = parser().parse_args()
     scenario = load_scenario(None)
     out = Path(a.out)
     setup = build_landing_ocp(scenario)  # warms the database and the compiled model
@@ -73,7 +85,8 @@ def main() -> None:
     for workers in (1, 2):
         for k in range(a.repeat):
             rows.append(_one(scenario, out / f"w{workers}-{k}", workers, a.points, a.starts))
-    print(f"machine: {cpu_model()}, {os.cpu_count()} cores, Python {platform.python_version()}")
+    prov = provenance(PACKAGES)
+    print(f"machine: {prov['cpu']}, {prov['cores']} cores, Python {prov['python']}")
     print(
         f"problem: default scenario, {a.points} points, {a.starts} start(s) per end, "
         f"N = {setup.ocp.transcription.n_intervals}, {setup.ocp.nlp.n_z} NLP variables"
@@ -83,10 +96,28 @@ def main() -> None:
         f"{anchor.iterations} iterations ({anchor_s / max(anchor.iterations, 1) * 1e3:.1f} "
         "ms/iteration)"
     )
+    figures: dict[str, Any] = {
+        "points": a.points,
+        "starts": a.starts,
+        "repeat": a.repeat,
+        "intervals": setup.ocp.transcription.n_intervals,
+        "n_variables": setup.ocp.nlp.n_z,
+        "anchor": {
+            "solve_s": anchor_s,
+            "iterations": anchor.iterations,
+            "ms_per_iteration": anchor_s / max(anchor.iterations, 1) * 1e3,
+            "status": anchor.status,
+        },
+        "workers": [],
+        "runs": rows,
+    }
     for workers in (1, 2):
         rs = [r for r in rows if r["workers"] == workers]
         wall = statistics.median(r["wall_s"] for r in rs)
         r0 = rs[0]
+        figures["workers"].append(
+            {"workers": workers, "median_wall_s": wall, "anchor_solves": wall / anchor_s}
+        )
         print(
             f"{workers} worker(s): median wall {wall:.1f} s over {len(rs)} run(s) "
             f"({wall / anchor_s:.1f} anchor solves); solved {r0['solved']}/{r0['points']}, "
@@ -94,6 +125,7 @@ def main() -> None:
             f"and {r0['median_eps_point_s']:.2f} s per eps point, ends {r0['ends_s']:.1f} s"
         )
     print(json.dumps({"anchor_solve_s": anchor_s, "runs": rows}))
+    save(a.json_out, "bench_exact", prov, figures)
 
 
 if __name__ == "__main__":

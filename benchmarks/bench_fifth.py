@@ -3,19 +3,20 @@ acceleration bound ``eps``?  Hypervolume against model evaluations of ``ocp-nsga
 ``[moo] fifth = "w"`` and ``"eps"``, same scenario, seeds and budget.
 
     python benchmarks/bench_fifth.py [--seeds 3] [--pop 12] [--generations 4] [--out DIR]
+        [--json-out FILE]
 
 Hypervolume in the anchors' linear normalization: ``((J - J_utopia) / J_range,
 (acc - acc_utopia) / acc_range)`` with the reference point (1.1, 1.1), so both variants
 are measured in the same box (the anchors are the same solves in both).  Prints the
-median and range over seeds at a quarter, half and all of the budget.
+median and range over seeds at a quarter, half and all of the budget.  ``--json-out
+FILE``: those figures, every run's hypervolume curve, wall time and evaluation statuses,
+with the run's provenance (``_results.save``).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
 import shutil
 import statistics
 import sys
@@ -25,7 +26,10 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _machine import cpu_model  # noqa: E402
+from _results import add_json_out, provenance, save, status_counts  # noqa: E402
+
+#: Package versions recorded with the figures (besides casadi, numpy, scipy).
+PACKAGES = ("jsbsim", "pymoo")
 
 
 def _hv_curve(recs, anchors) -> tuple[list[int], list[float]]:
@@ -48,11 +52,8 @@ def _hv_curve(recs, anchors) -> tuple[list[int], list[float]]:
     return counts, hv
 
 
-def main() -> None:
-    from moo.evaluations.run_store import RunStore
-    from moo.studies.runs import run_study
-    from ocp.scenario import load_scenario, scenario_from_dict
-
+def parser() -> argparse.ArgumentParser:
+    """The command line of the benchmark."""
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--first-seed", type=int, default=0)
@@ -60,11 +61,21 @@ def main() -> None:
     ap.add_argument("--generations", type=int, default=4)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", default="runs/bench_fifth")
-    a = ap.parse_args()
+    add_json_out(ap)
+    return ap
+
+
+def main() -> None:
+    from moo.evaluations.run_store import RunStore
+    from moo.studies.runs import run_study
+    from ocp.scenario import load_scenario, scenario_from_dict
+
+    a = parser().parse_args()
     base = load_scenario(None)
     out = Path(a.out)
     curves: dict[str, list[list[float]]] = {"w": [], "eps": []}
     walls: dict[str, list[float]] = {"w": [], "eps": []}
+    statuses: dict[str, list[dict[str, int]]] = {"w": [], "eps": []}
     for seed in range(a.first_seed, a.first_seed + a.seeds):
         for fifth in ("w", "eps"):
             doc = dict(base.raw)
@@ -87,8 +98,10 @@ def main() -> None:
             with RunStore.open(folder) as st:
                 _, hv = _hv_curve(st.records(), s["anchors"])
             curves[fifth].append(hv)
+            statuses[fifth].append(status_counts(s.records))
     n = a.pop * a.generations
-    print(f"machine: {cpu_model()}, {os.cpu_count()} cores, Python {platform.python_version()}")
+    prov = provenance(PACKAGES)
+    print(f"machine: {prov['cpu']}, {prov['cores']} cores, Python {prov['python']}")
     print(
         f"problem: default scenario, ocp-nsga2 pop {a.pop} x {a.generations} generations "
         f"({n} evaluations + 3 anchors), {a.seeds} seeds, {a.workers} workers"
@@ -108,6 +121,19 @@ def main() -> None:
             f"median wall {statistics.median(walls[fifth]):.0f} s"
         )
     print(json.dumps({"hypervolume": result, "wall_s": walls}))
+    figures = {
+        "seeds": list(range(a.first_seed, a.first_seed + a.seeds)),
+        "pop": a.pop,
+        "generations": a.generations,
+        "workers": a.workers,
+        "evaluations": n,
+        "hypervolume": result,
+        "median_wall_s": {f: statistics.median(ws) for f, ws in walls.items()},
+        "wall_s": walls,
+        "hypervolume_curves": curves,
+        "statuses": statuses,
+    }
+    save(a.json_out, "bench_fifth", prov, figures)
 
 
 if __name__ == "__main__":

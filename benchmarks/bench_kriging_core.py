@@ -1,20 +1,34 @@
 """Quick fit-time / accuracy comparison of surrogate.Kriging with scikit-learn's GPR.
 
-Run: ``python benchmarks/bench_kriging_core.py``. Prints one line per (n, library):
-median fit time per output over a few repeats and RMSE on 2000 test points in percent
-of the output range. (The full benchmark against SMT and scikit-learn lives elsewhere.)
+Run: ``python benchmarks/bench_kriging_core.py [--json-out FILE]``. Prints one line per
+n: for ``surrogate.Kriging`` and scikit-learn's GPR the median fit time of 5 repeats
+and the RMSE on 2000 test points in percent of the output range, and the condition number
+of our correlation matrix. (The full benchmark against SMT and scikit-learn:
+``bench_kriging.py``.)  ``--json-out FILE``: those figures with the run's provenance
+(``_results.save``).
 """
 
 from __future__ import annotations
 
+import argparse
+import sys
 import time
 import warnings
+from pathlib import Path
 
 import numpy as np
 
 from surrogate import Kriging, latin_hypercube
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _results import add_json_out, provenance, save  # noqa: E402
+
+#: Package versions recorded with the figures (besides casadi, numpy, scipy).
+PACKAGES = ("scikit-learn",)
+
 BOX = np.array([[0.0, 1.0]] * 3)
+#: Fits timed per median.
+REPEATS = 5
 
 
 def func(X: np.ndarray) -> np.ndarray:
@@ -22,7 +36,7 @@ def func(X: np.ndarray) -> np.ndarray:
     return np.sin(3 * X[:, 0]) * np.cos(2 * X[:, 1]) + X[:, 2] ** 2 + 0.5 * X[:, 0] * X[:, 2]
 
 
-def _time(fit, repeats: int = 5) -> float:
+def _time(fit, repeats: int = REPEATS) -> float:
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -31,10 +45,20 @@ def _time(fit, repeats: int = 5) -> float:
     return float(np.median(times))
 
 
+def parser() -> argparse.ArgumentParser:
+    """The command line of the benchmark."""
+    ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    add_json_out(ap)
+    return ap
+
+
 def main() -> None:
     from sklearn.gaussian_process import GaussianProcessRegressor
     from sklearn.gaussian_process.kernels import RBF, ConstantKernel
 
+    args = parser().parse_args()
+    prov = provenance(PACKAGES)
+    rows = []
     Xt = latin_hypercube(2000, BOX, seed=99)
     yt = func(Xt)
     for n in (30, 60, 100):
@@ -54,6 +78,22 @@ def main() -> None:
             f"cond {ours.condition_number_[0]:.1e} | sklearn GPR {t_sk * 1e3:7.1f} ms  "
             f"RMSE {e_sk:.2e} %"
         )
+        rows.append(
+            {
+                "n": n,
+                "kriging_fit_s": t_ours,
+                "kriging_rmse_pct": e_ours,
+                "kriging_condition_number": float(ours.condition_number_[0]),
+                "sklearn_fit_s": t_sk,
+                "sklearn_rmse_pct": e_sk,
+            }
+        )
+    save(
+        args.json_out,
+        "bench_kriging_core",
+        prov,
+        {"repeats": REPEATS, "test_points": len(Xt), "fits": rows},
+    )
 
 
 if __name__ == "__main__":

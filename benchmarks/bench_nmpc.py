@@ -4,7 +4,7 @@ Run::
 
     python benchmarks/bench_nmpc.py [--winds 0 1] [--mode hold|extrapolate]
         [--solvers ipopt rti] [--intervals 10 20]
-        [--transcriptions trapezoidal hermite-simpson] [--repeats 3]
+        [--transcriptions trapezoidal hermite-simpson] [--repeats 3] [--json-out FILE]
 
 For each wind scale, one JSBSim flight from the trimmed approach to 15 s past the
 threshold with the NMPC law (``ocp.guidance.nmpc``, default settings: 20 s horizon, 20
@@ -14,6 +14,8 @@ solve time median, 95th percentile and maximum over the flight's solves (about 9
 the median iterations, the samples that kept the previous plan, the solves over the
 100 ms budget, and the outcome.  Anchor of the same run: one cold solve of the same NLP
 from the trimmed state (median of 5).  Targets: median <= 20 ms, p95 <= 100 ms.
+``--json-out FILE``: every printed figure, the statuses of the cold solves and of the
+fallbacks, and the run's provenance (``_results.save``).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ import statistics
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -32,10 +35,14 @@ from ocp.model.dynamics import LongitudinalDynamics
 from ocp.scenario import load_scenario
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _machine import cpu_model, machine_anchor_ms  # noqa: E402
+from _results import add_json_out, provenance, save, status_counts  # noqa: E402
+
+#: Package versions recorded with the figures (besides casadi, numpy, scipy).
+PACKAGES = ("jsbsim",)
 
 
-def main() -> None:
+def parser() -> argparse.ArgumentParser:
+    """The command line of the benchmark."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     ap.add_argument("--winds", type=float, nargs="+", default=[0.0, 1.0])
     ap.add_argument("--mode", choices=("hold", "extrapolate"), default="hold")
@@ -67,7 +74,12 @@ def main() -> None:
         help="fly each configuration this many times: median of the flights' medians and "
         "95th percentiles, maximum of their maxima (late/fallbacks of the last flight)",
     )
-    args = ap.parse_args()
+    add_json_out(ap)
+    return ap
+
+
+def main() -> None:
+    args = parser().parse_args()
     sc = load_scenario()
     ac = sc.aircraft()
     start = approach_start(sc.approach, LongitudinalDynamics(ac))
@@ -82,20 +94,33 @@ def main() -> None:
         for t in args.transcriptions
     }
     nmpc = next(iter(nmpcs.values()))
-    print(f"machine: {cpu_model()}; NLP build {nmpc.build_s:.1f} s (JIT cached after the first)")
+    prov = provenance(PACKAGES)
+    print(f"machine: {prov['cpu']}; NLP build {nmpc.build_s:.1f} s (JIT cached after the first)")
     ref = start.reference
     p0 = np.concatenate([start.plan.states[0], [ref.delta_e0_rad, ref.throttle0], [0.0] * 4])
     p0 = np.append(p0, start.plan.states[0][0])  # x_ref
-    cold = []
+    cold, cold_res = [], []
     for _ in range(5):
         t0 = time.perf_counter()
-        nmpc.solve(p0, None)
+        cold_res.append(nmpc.solve(p0, None))
         cold.append(1e3 * (time.perf_counter() - t0))
     print(
         f"anchors: cold solve of the first NLP from the trim, median of 5: "
         f"{statistics.median(cold):.1f} ms; machine (fixed CasADi workload, "
-        f"benchmarks/_machine.py): {machine_anchor_ms():.1f} ms"
+        f"benchmarks/_machine.py): {prov['machine_anchor_ms']:.1f} ms"
     )
+    figures: dict[str, Any] = {
+        "mode": args.mode,
+        "repeats": args.repeats,
+        "build_s": nmpc.build_s,
+        "cold_solve": {
+            "median_ms": statistics.median(cold),
+            "times_ms": cold,
+            "iterations": [r.iterations for r in cold_res],
+            "statuses": status_counts(cold_res),
+        },
+        "flights": [],
+    }
     print(
         f"{'wind':>5} {'solver':7}{'collocation':16}{'N':>4} {'mode':12}{'solves':>7}"
         f"{'median_ms':>10}{'p95_ms':>8}"
@@ -121,6 +146,26 @@ def main() -> None:
             f"{np.median(law.iterations):6.0f}{law.fallbacks:10d}{law.late:6d}  {what}",
             flush=True,
         )
+        figures["flights"].append(
+            {
+                "wind_scale": ws,
+                "solver": solver,
+                "transcription": tr,
+                "intervals": n,
+                "solves": int(ms.size),
+                "median_ms": statistics.median(medians),
+                "p95_ms": statistics.median(p95s),
+                "max_ms": peak,
+                "flight_medians_ms": medians,
+                "flight_p95s_ms": p95s,
+                "median_iterations": float(np.median(law.iterations)),
+                "fallbacks": law.fallbacks,
+                "fallback_statuses": dict(law.statuses),
+                "late": law.late,
+                "outcome": what,
+            }
+        )
+    save(args.json_out, "bench_nmpc", prov, figures)
 
 
 if __name__ == "__main__":

@@ -20,31 +20,33 @@ Three measurements, each the median of ``--runs`` repetitions after a warm-up:
 
 Run from the repository root::
 
-    python benchmarks/bench_surrogate_timing.py [--runs 5]
+    python benchmarks/bench_surrogate_timing.py [--runs 5] [--json-out FILE]
 
 Prints the machine, the problem sizes, every median and PASS/FAIL against the targets;
-exit status 0 whatever the verdicts (a benchmark, not a test).
+exit status 0 whatever the verdicts (a benchmark, not a test).  ``--json-out FILE``: the
+medians, targets and verdicts with the run's provenance (``_results.save``).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
-import platform
 import statistics
 import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
 
-import jsbsim
 import numpy as np
 
 from ocp.aero.jsbsim_source import DEFAULT_BOX, JSBSimAeroSource
 from surrogate import Kriging, latin_hypercube
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _machine import cpu_model  # noqa: E402
+from _results import add_json_out, provenance, save  # noqa: E402
+
+#: Package versions recorded with the figures (besides casadi, numpy, scipy).
+PACKAGES = ("jsbsim",)
 
 BOX = np.array([[-1.0, 1.0], [0.0, 2.0]])
 N_FIT = 60
@@ -97,16 +99,24 @@ def _verdict(ok: bool) -> str:
     return "PASS" if ok else "FAIL"
 
 
-def main() -> None:
+def parser() -> argparse.ArgumentParser:
+    """The command line of the benchmark."""
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     ap.add_argument("--runs", type=int, default=5, help="repetitions per median (default 5)")
-    args = ap.parse_args()
+    add_json_out(ap)
+    return ap
+
+
+def main() -> None:
+    args = parser().parse_args()
     threads = os.environ.get("OMP_NUM_THREADS", "unset")
+    prov = provenance(PACKAGES)
+    pk = prov["packages"]
     print(
-        f"machine: {cpu_model()}, {os.cpu_count()} cores, Python "
-        f"{platform.python_version()}, numpy {np.__version__}, jsbsim {jsbsim.__version__}, "
+        f"machine: {prov['cpu']}, {prov['cores']} cores, Python "
+        f"{prov['python']}, numpy {pk['numpy']}, jsbsim {pk['jsbsim']}, "
         f"OMP_NUM_THREADS={threads}"
     )
     print(f"medians of {args.runs} runs after one warm-up")
@@ -146,6 +156,39 @@ def main() -> None:
         f"JSBSimAeroSource.evaluate, {N_POINTS} points: {per_point * 1e6:.1f} us per point; "
         f"target < {PER_POINT_MAX_S * 1e6:.0f} us: {_verdict(per_point < PER_POINT_MAX_S)}"
     )
+    figures = {
+        "runs": args.runs,
+        "omp_num_threads": threads,
+        "kriging_3d": {
+            "n_fit": N_FIT3,
+            "inputs": 3,
+            "fit_s": t_fit3,
+            "fit_target_s": FIT3_MAX_S,
+            "fit_verdict": _verdict(t_fit3 < FIT3_MAX_S),
+            "n_predict": N_PREDICT,
+            "predict_s": t_pred,
+            "predict_target_s": PREDICT_MAX_S,
+            "predict_verdict": _verdict(t_pred < PREDICT_MAX_S),
+        },
+        "auto_kernel": {
+            "n_fit": N_FIT,
+            "inputs": 2,
+            "outputs": 2,
+            "one_fit_s": t_one,
+            "auto_fit_s": t_auto,
+            "ratio": t_auto / t_one,
+            "target_s": limit,
+            "verdict": _verdict(t_auto < limit),
+        },
+        "jsbsim_source": {
+            "points": N_POINTS,
+            "evaluate_s": t_src,
+            "per_point_s": per_point,
+            "target_s": PER_POINT_MAX_S,
+            "verdict": _verdict(per_point < PER_POINT_MAX_S),
+        },
+    }
+    save(args.json_out, "bench_surrogate_timing", prov, figures)
 
 
 if __name__ == "__main__":

@@ -16,6 +16,10 @@ NLP with the one-second forward difference of the wind used by some published
 implementations, to show what the exact wind rate changes.
 
     python benchmarks/bench_windshear.py [--N 100] [--runs 5] [--transcription trapezoidal]
+        [--json-out FILE]
+
+``--json-out FILE``: the printed figures, with the status of every solve, and the run's
+provenance (``_results.save``).
 """
 
 from __future__ import annotations
@@ -44,6 +48,7 @@ from ocp.model.wind_models import miele_A, miele_B, miele_dA, miele_dB
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _machine import cpu_model  # noqa: E402
+from _results import add_json_out, provenance, save  # noqa: E402
 
 SCALE_X = np.array([1e3, 1e2, 1e2, 0.1, 0.1])
 SCALE_U = 0.05
@@ -228,6 +233,7 @@ def run(
     landing = {
         "h_min_ft": float(r0.v[0]),
         "status": r0.status,
+        "statuses": [r.status for r, _ in lo_runs],
         "iterations": r0.iterations,
         "solve_s_median": statistics.median(r.solve_s for r, _ in lo_runs),
         "call_s_median": statistics.median(w for _, w in lo_runs),
@@ -239,6 +245,7 @@ def run(
     direct = {
         "h_min_ft": dr[0]["h_min_ft"],
         "status": dr[0]["status"],
+        "statuses": [x["status"] for x in dr],
         "iterations": dr[0]["iterations"],
         "solve_s_median": statistics.median(x["solve_s"] for x in dr),
         "call_s_median": statistics.median(x["call_s"] for x in dr),
@@ -268,7 +275,8 @@ def run(
     return out
 
 
-def main() -> None:
+def parser() -> argparse.ArgumentParser:
+    """The command line of the benchmark."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--N", type=int, default=100, help="mesh intervals (default 100)")
     ap.add_argument("--runs", type=int, default=5, help="solves per variant (default 5)")
@@ -286,10 +294,16 @@ def main() -> None:
         action="store_true",
         help="also solve with the 1-s forward-difference wind rate",
     )
-    ap.add_argument("--out", default=None, help="also write the JSON here")
+    add_json_out(ap)
+    return ap
+
+
+def main() -> None:
+    ap = parser()
     args = ap.parse_args()
     if args.N < 2 or args.runs < 1:
         ap.error(f"--N {args.N} must be >= 2 and --runs {args.runs} >= 1")
+    prov = provenance()
     res = run(args.N, args.transcription, args.runs, args.forward_difference, args.symbolic)
     lo, di = res["landing_opt"], res["direct_casadi"]
     print(
@@ -312,10 +326,8 @@ def main() -> None:
             f"1-s forward-difference wind rate: h_min {fd['h_min_ft']:.3f} ft "
             f"({fd['shift_ft']:+.3f} ft)"
         )
-    if args.out:
-        with open(args.out, "w") as fh:
-            json.dump(res, fh, indent=2)
     print(json.dumps(res))
+    save(args.json_out, "bench_windshear", prov, {k: v for k, v in res.items() if k != "machine"})
 
 
 if __name__ == "__main__":
