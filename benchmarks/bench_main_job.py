@@ -40,6 +40,7 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _machine import cpu_model, machine_anchor_ms  # noqa: E402
+from _results import add_json_out, provenance, save  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGETS = {"main_job_s": 60.0, "exact_front_s": 10.0, "before_ipopt_s": 10.0}
@@ -167,18 +168,19 @@ def _medians(rows: list[dict[str, Any]]) -> dict[str, Any]:
     return out
 
 
-def main() -> None:
-    from moo.runtime.provenance import provenance
-
+def parser() -> argparse.ArgumentParser:
+    """The command line of the benchmark."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--runs", type=int, default=2, help="repetitions of each measurement")
     ap.add_argument("--out", default="runs/bench_main_job", help="scratch folder")
-    ap.add_argument(
-        "--json-out", default=str(ROOT / "benchmarks" / "results" / "bench_main_job.json")
-    )
+    add_json_out(ap)
     ap.add_argument("--skip-main-job", action="store_true")
     ap.add_argument("--skip-first-solve", action="store_true")
-    a = ap.parse_args()
+    return ap
+
+
+def main() -> None:
+    a = parser().parse_args()
     if a.runs < 1:
         raise SystemExit(f"--runs {a.runs}: need at least 1")
     landing_opt = shutil.which("landing-opt") or str(Path(sys.executable).with_name("landing-opt"))
@@ -214,8 +216,8 @@ def main() -> None:
                 file=sys.stderr,
             )
     anchors.append(machine_anchor_ms())
+    prov = provenance()
     result: dict[str, Any] = {
-        "provenance": provenance(),
         "cpu_model": cpu_model(),
         "cores": os.cpu_count(),
         "machine_anchor_ms": anchors,
@@ -253,10 +255,7 @@ def main() -> None:
             f"landing-opt solve {f['solve_command']['wall_s']:.1f} s, "
             f"J = {first_rows[0]['solve_command']['J']!r}"
         )
-    path = Path(a.json_out)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(result, indent=2) + "\n")
-    print(f"wrote {path}")
+    save(a.json_out, "bench_main_job", prov, result)
 
 
 if __name__ == "__main__":
