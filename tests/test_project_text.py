@@ -5,7 +5,9 @@ which work step it was made, nor on which computer someone once timed it.  This 
 README.md, docs/**/*.md and every .py file under the packages, tests and benchmarks for
 the phrases such diaries are made of (work-step and ticket numbers, "this machine",
 "under load", dated measurements) and fails naming each file:line.  Dates are allowed only
-in benchmark result files (docs/results/benchmarks_*.md), whose runs are stamped.
+in benchmark result files (docs/results/benchmarks_*.md) and in the generated blocks of a
+page (between ``<!-- name:begin -->`` and ``<!-- name:end -->``, rendered by
+``benchmarks/render_results.py``), whose runs are stamped.
 """
 
 from __future__ import annotations
@@ -37,6 +39,9 @@ KNOWN: tuple[tuple[str, str], ...] = ()
 _COMPILED = [(n, re.compile(p, re.IGNORECASE)) for n, p in BANNED]
 _COMPILED_MD = [(n, re.compile(p, re.IGNORECASE)) for n, p in BANNED_MD]
 _DATE = (DATE[0], re.compile(DATE[1]))
+#: The markers of a page's generated block (``benchmarks/_results.py``).
+_BEGIN = re.compile(r"<!-- [\w.-]+:begin -->")
+_END = re.compile(r"<!-- [\w.-]+:end -->")
 
 
 def project_text_files(root: Path = ROOT) -> list[Path]:
@@ -66,10 +71,17 @@ def violations(path: Path, root: Path = ROOT) -> list[str]:
     text = path.read_text(encoding="utf-8", errors="replace")
     rel = path.relative_to(root).as_posix()
     known = [frag for f, frag in KNOWN if f == rel]
+    in_block = False
     for i, line in enumerate(text.splitlines(), 1):
+        if path.suffix == ".md" and _BEGIN.search(line):
+            in_block = True
+        elif path.suffix == ".md" and _END.search(line):
+            in_block = False
         if any(frag in line for frag in known):
             continue
         for name, rx in rules:
+            if in_block and name == DATE[0]:
+                continue  # a generated block carries the date of its run
             if rx.search(line):
                 out.append(f"{rel}:{i}: [{name}] {line.strip()[:120]}")
     return out
@@ -110,3 +122,16 @@ def test_a_planted_violation_is_found(tmp_path, name, line, expect):
     assert bool(found) is expect, found
     if expect:
         assert found[0].startswith(f"{name}:2: ")
+
+
+def test_a_generated_block_may_carry_its_run_date(tmp_path):
+    path = tmp_path / "docs" / "x.md"
+    path.parent.mkdir(parents=True)
+    stamp = "Run: AMD EPYC, 2 cores; 2026-12-24 05:12:02 UTC, commit d6607eb."
+    path.write_text(f"# Page\n<!-- r:begin -->\n{stamp}\n<!-- r:end -->\nmeasured 2026-12-24\n")
+    found = violations(path, tmp_path)
+    assert found == ["docs/x.md:5: [dated note] measured 2026-12-24"]
+    path.write_text("<!-- r:begin -->\nrun 2026-12-24 of stop 3\n<!-- r:end -->\n")
+    assert violations(path, tmp_path) == [
+        "docs/x.md:2: [work-step number] run 2026-12-24 of stop 3"
+    ]
