@@ -24,10 +24,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import guidance_results  # noqa: E402
 import kriging_tables as kt  # noqa: E402
 import ocp_tables  # noqa: E402
+import validation_replays as vr  # noqa: E402
 from _results import ROOT, BlockError, Registry, fenced, header, relative, sync_page  # noqa: E402
 
 OCP_PAGE = "docs/results/benchmarks_ocp.md"
 KRIGING_PAGE = "docs/results/benchmarks_kriging.md"
+VALIDATION_PAGE = "docs/results/validation.md"
 OCP_ANCHOR = "benchmarks/results/bench_ocp_anchor.json"
 OCP_QUICK = "benchmarks/results/bench_ocp_quick.json"
 FATROP = "benchmarks/results/fatrop_windshear.json"
@@ -125,6 +127,43 @@ def kriging_gek_database(result: dict[str, Any], source: str) -> str:
 def guidance(result: dict[str, Any], source: str) -> str:
     """The guidance Monte Carlo (``guidance_results.py``, its own format)."""
     return guidance_results.render(result, source)
+
+
+# ------------------------------------------------------------------ JSBSim validation
+@BLOCKS.add("validation-runs", VALIDATION_PAGE, vr.SOURCE)
+def validation_runs(result: dict[str, Any], source: str) -> str:
+    """The solves the replays fly: one per aero database."""
+    return _with_header(result, source, "\n".join(vr.run_lines(result)))
+
+
+@BLOCKS.add("validation-replays", VALIDATION_PAGE, vr.SOURCE)
+def validation_replays(result: dict[str, Any], source: str) -> str:
+    """Every replay: open and closed loop, each engine command and database."""
+    return _with_header(result, source, "\n".join(vr.replay_table(result)))
+
+
+@BLOCKS.add("validation-verdicts", VALIDATION_PAGE, vr.SOURCE)
+def validation_verdicts(result: dict[str, Any], source: str) -> str:
+    """The replays against the targets, computed from the same figures."""
+    return _with_header(result, source, fenced(vr.verdict_lines(result)))
+
+
+@BLOCKS.add("validation-breakdown", VALIDATION_PAGE, vr.SOURCE)
+def validation_breakdown(result: dict[str, Any], source: str) -> str:
+    """The open-loop error, one model difference per row."""
+    return _with_header(result, source, "\n".join(vr.breakdown_table(result)))
+
+
+@BLOCKS.add("validation-gains", VALIDATION_PAGE, vr.SOURCE)
+def validation_gains(result: dict[str, Any], source: str) -> str:
+    """The closed loop per gain set."""
+    return _with_header(result, source, "\n".join(vr.gains_table(result)))
+
+
+@BLOCKS.add("validation-latitude", VALIDATION_PAGE, vr.SOURCE)
+def validation_latitude(result: dict[str, Any], source: str) -> str:
+    """Apparent gravity and the still-air glide per replay latitude."""
+    return _with_header(result, source, "\n".join(vr.latitude_table(result)))
 
 
 def main(argv: list[str] | None = None) -> int:

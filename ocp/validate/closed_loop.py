@@ -18,9 +18,10 @@ The throttle feed-forward ``throttle_ff`` is what :func:`~ocp.validate.replay.re
 by default (``engine_command = "n2"``) the plan's N2norm history, which JSBSim's
 rate-limited turbine reproduces (an inversion of the engine model); the speed loop then
 only corrects the aerodynamic model error.  With the plan's throttle as feed-forward the
-smoothed spool model's lag (up to 0.057 N2norm in the idle-to-full spool-up of the default
-plan) must be fought by the loop, which the rate limit makes slow (0.42 m/s instead of
-0.10 m/s on the default plan).  Gains: see :class:`TrackingGains`.
+smoothed spool model's lag (in the idle-to-full spool-up of the default plan) must be
+fought by the loop, which the rate limit makes slow: a larger speed error than with the
+N2 feed-forward (the closed-loop rows of ``docs/results/validation.md``).  Gains: see
+:class:`TrackingGains`.
 """
 
 from __future__ import annotations
@@ -53,9 +54,8 @@ class TrackingGains:
     theta_cmd_max
         Largest pitch correction, rad.
 
-    Defaults measured on the default microburst plan (``docs/results/validation.md``): the speed
-    gains 0.3 / 0.06 give 0.07 m / 0.10 m/s; 0.15 / 0.03 give 0.11 m / 0.17 m/s; 0.5 / 0.1
-    make the loop through the engine's rate limit oscillate (0.33 m / 0.31 m/s).
+    The defaults and other speed and altitude gains flown around the default microburst
+    plan: ``docs/results/validation.md``, "Closed-loop controller".
     """
 
     k_theta: float = 3.0
