@@ -1,9 +1,9 @@
 """Every benchmark takes ``--json-out FILE`` and writes its result with the run's provenance.
 
-Each ``benchmarks/bench_*.py``, ``fatrop_windshear.py`` and ``validation_replays.py``
-builds its command line in ``parser()`` with ``_results.add_json_out``; one child process
-imports them all (their imports and ``sys.path`` changes stay out of the test process) and
-reports each parser's ``--json-out`` option, so a new benchmark without it fails here.
+Each ``benchmarks/bench_*.py`` and each script of :data:`MEASURING` builds its command
+line in ``parser()`` with ``_results.add_json_out``; one child process imports them all
+(their imports and ``sys.path`` changes stay out of the test process) and reports each
+parser's ``--json-out`` option, so a new benchmark without it fails here.
 The shared writer ``_results.save`` is checked on a planted result.  No benchmark runs.
 """
 
@@ -22,9 +22,9 @@ BENCH = ROOT / "benchmarks"
 sys.path.insert(0, str(BENCH))
 import _results as res  # noqa: E402
 
-SCRIPTS = sorted(
-    [*BENCH.glob("bench_*.py"), BENCH / "fatrop_windshear.py", BENCH / "validation_replays.py"]
-)
+#: The scripts besides ``bench_*.py`` that measure what a page reports.
+MEASURING = ("fatrop_windshear.py", "validation_replays.py", "aero_validation.py")
+SCRIPTS = sorted([*BENCH.glob("bench_*.py"), *(BENCH / name for name in MEASURING)])
 
 #: Imports every script given on the command line and prints, per script, its parser's
 #: ``--json-out`` option (help text, default, parsed value) or the error that stopped it.
