@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import aero_validation as av  # noqa: E402
 import guidance_results  # noqa: E402
 import kriging_tables as kt  # noqa: E402
 import ocp_tables  # noqa: E402
@@ -30,6 +31,7 @@ from _results import ROOT, BlockError, Registry, fenced, header, relative, sync_
 OCP_PAGE = "docs/results/benchmarks_ocp.md"
 KRIGING_PAGE = "docs/results/benchmarks_kriging.md"
 VALIDATION_PAGE = "docs/results/validation.md"
+AERO_PAGE = "docs/guides/aero_database.md"
 OCP_ANCHOR = "benchmarks/results/bench_ocp_anchor.json"
 OCP_QUICK = "benchmarks/results/bench_ocp_quick.json"
 FATROP = "benchmarks/results/fatrop_windshear.json"
@@ -120,6 +122,26 @@ def kriging_casadi(result: dict[str, Any], source: str) -> str:
 def kriging_gek_database(result: dict[str, Any], source: str) -> str:
     """The DATCOM aero database with ordinary Kriging, the LOO choice and GEK alone."""
     return _with_header(result, source, fenced(kt.format_gek_database(result).splitlines()))
+
+
+# ------------------------------------------------------------------ the aero database
+@BLOCKS.add("aero-accuracy", AERO_PAGE, av.SOURCE)
+def aero_accuracy(result: dict[str, Any], source: str) -> str:
+    """The default database and the same without warping against the exact source."""
+    return _with_header(result, source, "\n".join(av.accuracy_table(result)))
+
+
+@BLOCKS.add("aero-runs", AERO_PAGE, av.SOURCE)
+def aero_runs(result: dict[str, Any], source: str) -> str:
+    """Every ``aero validate`` run against the targets, and the spread over the seeds."""
+    body = "\n".join(av.runs_table(result)) + "\n\n" + fenced(av.target_lines(result))
+    return _with_header(result, source, body)
+
+
+@BLOCKS.add("aero-trim", AERO_PAGE, av.SOURCE)
+def aero_trim(result: dict[str, Any], source: str) -> str:
+    """The trim on each database against the symbolic model."""
+    return _with_header(result, source, "\n".join(av.trim_table(result)))
 
 
 # ------------------------------------------------------------------ guidance
