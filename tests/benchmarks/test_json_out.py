@@ -23,7 +23,12 @@ sys.path.insert(0, str(BENCH))
 import _results as res  # noqa: E402
 
 #: The scripts besides ``bench_*.py`` that measure what a page reports.
-MEASURING = ("fatrop_windshear.py", "validation_replays.py", "aero_validation.py")
+MEASURING = (
+    "fatrop_windshear.py",
+    "validation_replays.py",
+    "aero_validation.py",
+    "abort_landing_tables.py",
+)
 SCRIPTS = sorted([*BENCH.glob("bench_*.py"), *(BENCH / name for name in MEASURING)])
 
 #: Imports every script given on the command line and prints, per script, its parser's
