@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import abort_landing_tables as alt  # noqa: E402
 import aero_validation as av  # noqa: E402
 import guidance_results  # noqa: E402
 import kriging_tables as kt  # noqa: E402
@@ -32,6 +33,7 @@ OCP_PAGE = "docs/results/benchmarks_ocp.md"
 KRIGING_PAGE = "docs/results/benchmarks_kriging.md"
 VALIDATION_PAGE = "docs/results/validation.md"
 AERO_PAGE = "docs/guides/aero_database.md"
+ABORT_PAGE = "docs/guides/abort_landing.md"
 OCP_ANCHOR = "benchmarks/results/bench_ocp_anchor.json"
 OCP_QUICK = "benchmarks/results/bench_ocp_quick.json"
 FATROP = "benchmarks/results/fatrop_windshear.json"
@@ -142,6 +144,25 @@ def aero_runs(result: dict[str, Any], source: str) -> str:
 def aero_trim(result: dict[str, Any], source: str) -> str:
     """The trim on each database against the symbolic model."""
     return _with_header(result, source, "\n".join(av.trim_table(result)))
+
+
+# ------------------------------------------------------------------ the abort landing
+@BLOCKS.add("windshear-ramp", ABORT_PAGE, alt.SOURCE)
+def windshear_ramp(result: dict[str, Any], source: str) -> str:
+    """h_min per power-ramp width, and with the terminal path angle freed."""
+    return _with_header(result, source, "\n".join(alt.ramp_table(result)))
+
+
+@BLOCKS.add("windshear-mesh", ABORT_PAGE, alt.SOURCE)
+def windshear_mesh(result: dict[str, Any], source: str) -> str:
+    """The mesh convergence of each transcription and the cold solve."""
+    return _with_header(result, source, "\n".join(alt.mesh_table(result)))
+
+
+@BLOCKS.add("windshear-direct", ABORT_PAGE, alt.SOURCE)
+def windshear_direct(result: dict[str, Any], source: str) -> str:
+    """landing-opt against the same NLP written directly in CasADi."""
+    return _with_header(result, source, "\n".join(alt.direct_table(result)))
 
 
 # ------------------------------------------------------------------ guidance
