@@ -24,6 +24,9 @@ PAGES = sorted(p.relative_to(ROOT).as_posix() for p in rr.BLOCKS.pages())
 def test_the_result_pages_are_covered() -> None:
     assert "docs/results/benchmarks_ocp.md" in PAGES
     assert "docs/results/benchmarks_kriging.md" in PAGES
+    assert "docs/results/validation.md" in PAGES
+    assert "docs/guides/aero_database.md" in PAGES
+    assert "docs/guides/abort_landing.md" in PAGES
 
 
 @pytest.mark.parametrize("page", PAGES)
