@@ -21,13 +21,19 @@ from pathlib import Path
 from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import abort_landing_tables as alt  # noqa: E402
+import aero_validation as av  # noqa: E402
 import guidance_results  # noqa: E402
 import kriging_tables as kt  # noqa: E402
 import ocp_tables  # noqa: E402
+import validation_replays as vr  # noqa: E402
 from _results import ROOT, BlockError, Registry, fenced, header, relative, sync_page  # noqa: E402
 
 OCP_PAGE = "docs/results/benchmarks_ocp.md"
 KRIGING_PAGE = "docs/results/benchmarks_kriging.md"
+VALIDATION_PAGE = "docs/results/validation.md"
+AERO_PAGE = "docs/guides/aero_database.md"
+ABORT_PAGE = "docs/guides/abort_landing.md"
 OCP_ANCHOR = "benchmarks/results/bench_ocp_anchor.json"
 OCP_QUICK = "benchmarks/results/bench_ocp_quick.json"
 FATROP = "benchmarks/results/fatrop_windshear.json"
@@ -120,11 +126,87 @@ def kriging_gek_database(result: dict[str, Any], source: str) -> str:
     return _with_header(result, source, fenced(kt.format_gek_database(result).splitlines()))
 
 
+# ------------------------------------------------------------------ the aero database
+@BLOCKS.add("aero-accuracy", AERO_PAGE, av.SOURCE)
+def aero_accuracy(result: dict[str, Any], source: str) -> str:
+    """The default database and the same without warping against the exact source."""
+    return _with_header(result, source, "\n".join(av.accuracy_table(result)))
+
+
+@BLOCKS.add("aero-runs", AERO_PAGE, av.SOURCE)
+def aero_runs(result: dict[str, Any], source: str) -> str:
+    """Every ``aero validate`` run against the targets, and the spread over the seeds."""
+    body = "\n".join(av.runs_table(result)) + "\n\n" + fenced(av.target_lines(result))
+    return _with_header(result, source, body)
+
+
+@BLOCKS.add("aero-trim", AERO_PAGE, av.SOURCE)
+def aero_trim(result: dict[str, Any], source: str) -> str:
+    """The trim on each database against the symbolic model."""
+    return _with_header(result, source, "\n".join(av.trim_table(result)))
+
+
+# ------------------------------------------------------------------ the abort landing
+@BLOCKS.add("windshear-ramp", ABORT_PAGE, alt.SOURCE)
+def windshear_ramp(result: dict[str, Any], source: str) -> str:
+    """h_min per power-ramp width, and with the terminal path angle freed."""
+    return _with_header(result, source, "\n".join(alt.ramp_table(result)))
+
+
+@BLOCKS.add("windshear-mesh", ABORT_PAGE, alt.SOURCE)
+def windshear_mesh(result: dict[str, Any], source: str) -> str:
+    """The mesh convergence of each transcription and the cold solve."""
+    return _with_header(result, source, "\n".join(alt.mesh_table(result)))
+
+
+@BLOCKS.add("windshear-direct", ABORT_PAGE, alt.SOURCE)
+def windshear_direct(result: dict[str, Any], source: str) -> str:
+    """landing-opt against the same NLP written directly in CasADi."""
+    return _with_header(result, source, "\n".join(alt.direct_table(result)))
+
+
 # ------------------------------------------------------------------ guidance
 @BLOCKS.add("guidance-results", "docs/guides/guidance.md", guidance_results.SOURCE)
 def guidance(result: dict[str, Any], source: str) -> str:
     """The guidance Monte Carlo (``guidance_results.py``, its own format)."""
     return guidance_results.render(result, source)
+
+
+# ------------------------------------------------------------------ JSBSim validation
+@BLOCKS.add("validation-runs", VALIDATION_PAGE, vr.SOURCE)
+def validation_runs(result: dict[str, Any], source: str) -> str:
+    """The solves the replays fly: one per aero database."""
+    return _with_header(result, source, "\n".join(vr.run_lines(result)))
+
+
+@BLOCKS.add("validation-replays", VALIDATION_PAGE, vr.SOURCE)
+def validation_replays(result: dict[str, Any], source: str) -> str:
+    """Every replay: open and closed loop, each engine command and database."""
+    return _with_header(result, source, "\n".join(vr.replay_table(result)))
+
+
+@BLOCKS.add("validation-verdicts", VALIDATION_PAGE, vr.SOURCE)
+def validation_verdicts(result: dict[str, Any], source: str) -> str:
+    """The replays against the targets, computed from the same figures."""
+    return _with_header(result, source, fenced(vr.verdict_lines(result)))
+
+
+@BLOCKS.add("validation-breakdown", VALIDATION_PAGE, vr.SOURCE)
+def validation_breakdown(result: dict[str, Any], source: str) -> str:
+    """The open-loop error, one model difference per row."""
+    return _with_header(result, source, "\n".join(vr.breakdown_table(result)))
+
+
+@BLOCKS.add("validation-gains", VALIDATION_PAGE, vr.SOURCE)
+def validation_gains(result: dict[str, Any], source: str) -> str:
+    """The closed loop per gain set."""
+    return _with_header(result, source, "\n".join(vr.gains_table(result)))
+
+
+@BLOCKS.add("validation-latitude", VALIDATION_PAGE, vr.SOURCE)
+def validation_latitude(result: dict[str, Any], source: str) -> str:
+    """Apparent gravity and the still-air glide per replay latitude."""
+    return _with_header(result, source, "\n".join(vr.latitude_table(result)))
 
 
 def main(argv: list[str] | None = None) -> int:
