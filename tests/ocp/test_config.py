@@ -161,7 +161,7 @@ def test_tunable_default_is_si_and_declared_once():
         (AeroSpec, {}),
         (ObjectiveSpec, {"reference_angle": None}),
         (LandingOptions, {}),
-        (SolverOptions, {}),
+        (SolverOptions, {"jit_background": True}),
         (OCPConfig, {}),
         (DesignBox, {}),
         (RunSettings, {"method": "ocp-nsga2"}),
@@ -172,6 +172,13 @@ def test_tunable_default_is_si_and_declared_once():
 )
 def test_empty_table_gives_the_dataclass_defaults(cls, fixed):
     assert parse_dataclass(cls, {}, "t", **fixed) == cls(**fixed)
+
+
+def test_a_scenario_compiles_in_the_background_the_dataclass_does_not():
+    assert parse_dataclass(SolverOptions, {}, "solver").jit_background is True
+    assert SolverOptions().jit_background is False
+    off = parse_dataclass(SolverOptions, {"jit_background": "off"}, "solver")
+    assert off.jit_background is False
 
 
 def test_choices_map_to_values_and_open_lower_bound():
