@@ -4,8 +4,8 @@ bounds and IPOPT settings, parsed into :class:`OCPConfig`.
 The keys are declared on the dataclasses that use them: ``[ocp]`` is the union of the
 tunables of :class:`OCPConfig` (transcription, mesh, objective mode, re-simulation) and of
 :class:`~ocp.landing.problem.LandingOptions` (horizon, bounds, normalizations);
-``[solver]`` is :class:`~ocp.solver.nlp.SolverOptions` plus the raw ``[solver.ipopt]``
-sub-table.
+``[solver]`` is :class:`~ocp.solver.nlp.SolverOptions` plus the raw ``[solver.ipopt]`` and
+``[solver.fatrop]`` sub-tables.
 """
 
 from __future__ import annotations
@@ -87,7 +87,8 @@ def ocp_schema() -> dict[str, Key]:
 
 
 def solver_schema() -> dict[str, Key]:
-    """Keys of the ``[solver]`` table (besides the raw ``[solver.ipopt]`` sub-table)."""
+    """Keys of the ``[solver]`` table (besides the raw ``[solver.ipopt]`` and
+    ``[solver.fatrop]`` sub-tables)."""
     return schema_of(SolverOptions)
 
 
@@ -99,12 +100,15 @@ def ocp_config(scenario: Scenario) -> OCPConfig:
     if not isinstance(solver_t, Mapping):
         raise ConfigError(f"solver: expected a table ([solver]), got {show_value(solver_t)}")
     solver_t = dict(solver_t)
-    ipopt = solver_t.pop("ipopt", {})
-    if not isinstance(ipopt, Mapping):
-        raise ConfigError(
-            f"solver.ipopt: must be a table of raw IPOPT options, got {show_value(ipopt)}"
-        )
-    solver = parse_dataclass(SolverOptions, solver_t, "solver", ipopt_options=dict(ipopt))
+    passthrough = {}
+    for name, label in (("ipopt", "IPOPT"), ("fatrop", "FATROP")):
+        table = solver_t.pop(name, {})
+        if not isinstance(table, Mapping):
+            raise ConfigError(
+                f"solver.{name}: must be a table of raw {label} options, got {show_value(table)}"
+            )
+        passthrough[f"{name}_options"] = dict(table)
+    solver = parse_dataclass(SolverOptions, solver_t, "solver", **passthrough)
     if o["V_min"] >= o["V_max"]:
         raise ConfigError(
             f"ocp.V_min: must be below ocp.V_max (V_min = {o['V_min']:g} m/s, "

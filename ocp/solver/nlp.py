@@ -1,5 +1,5 @@
 """Transcribe an :class:`~ocp.solver.problem.OptimalControlProblem` into one NLP and solve it
-with IPOPT, rebuilding nothing between solves.
+with IPOPT (or FATROP, ``SolverOptions.nlp``), rebuilding nothing between solves.
 
 The NLP is built once.  One per-point function (dynamics, path constraints and running
 costs, with common subexpressions eliminated) is mapped over every mesh point; by default
@@ -12,7 +12,9 @@ re-solves, optionally warm-started (primal and dual) from a previous result.
 Layout of the (scaled) decision vector: node states ``X`` (n_x, N+1), node controls ``U``
 (n_u, N+1), interior collocation states ``XI`` (n_x, N * n_interior) (Hermite-Simpson
 midpoints, Radau interior points), static variables ``V`` (n_v); each matrix stored
-column-major.
+column-major.  With FATROP the NLP is solved in its stage layout
+(``ocp.solver.stage_nlp``), whose vectors map to and from these exactly: results are the
+same objects whichever solver made them.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ from ocp.solver.nlp_assembly import assemble_nlp
 from ocp.solver.options import SolverOptions
 from ocp.solver.problem import OptimalControlProblem
 from ocp.solver.result import Guess, NLPResult, SolveProfile, SolveTimes, Violation
+from ocp.solver.stage_nlp import StageNLP
 from ocp.solver.structured import PointModel, build_structured_derivatives
 from ocp.solver.threads import limit_solver_blas_threads
 
@@ -64,7 +67,9 @@ class CollocationNLP:
     transcription
         A transcription object (``HermiteSimpson(50)``, ``Radau(30, degree=3)``, ...).
     options
-        Solver options.
+        Solver options (``options.nlp``: IPOPT, or FATROP on the stage layout; a problem
+        the stage layout cannot hold is a
+        :class:`~ocp.solver.stage_layout.StageError`).
     integrals
         Integrands reported with each result (``NLPResult.integrals``).
     lifted_rows
@@ -76,9 +81,13 @@ class CollocationNLP:
     Attributes
     ----------
     build_s
-        Wall time to build the NLP and create the IPOPT solver, s.
+        Wall time to build the NLP and create the IPOPT solver, s (FATROP's solvers are
+        made at the first solve of each row pattern, ``ocp.solver.stage_nlp``).
     n_z, n_g
         Numbers of decision variables (length of z) and constraints.
+    stage
+        The stage-ordered NLP FATROP solves (:class:`~ocp.solver.stage_nlp.StageNLP`),
+        ``None`` with IPOPT.
     """
 
     def __init__(
@@ -100,9 +109,13 @@ class CollocationNLP:
         self.build_s = time.perf_counter() - t0
 
     def _make_solvers(self) -> None:
-        """The cold IPOPT solver; the others are made (and kept) when first asked for."""
-        self._solver_cold = ca.nlpsol("cold", "ipopt", self._nlp, self._ipopt_options(False))
-        limit_solver_blas_threads()  # loaded with the first IPOPT solver
+        """The cold solver (IPOPT, or FATROP on the stage layout); the others are made
+        (and kept) when first asked for."""
+        if self.stage is not None:  # FATROP: made per row pattern at the first solve
+            self._solver_cold = None
+        else:
+            self._solver_cold = ca.nlpsol("cold", "ipopt", self._nlp, self._ipopt_options(False))
+            limit_solver_blas_threads()  # loaded with the first IPOPT solver
         self._solver_warm: dict[tuple[float, str, int], ca.Function] = {}
         self._solver_capped: dict[int, ca.Function] = {}  # cold settings, another max_iter
         self._solver_sqp: dict[tuple[str, int], ca.Function] = {}
@@ -273,7 +286,8 @@ class CollocationNLP:
             J = assemble_nlp(pr, tr, self.interior_node, variables, {**out, "L": cost})[0]
         z = ca.vertcat(ca.vec(Xz), ca.vec(Uz), ca.vec(XIz), Vz)
         self._structured = None
-        if self.options.structured_derivatives and self.options.symbolic == "MX":
+        fatrop = self.options.nlp == "fatrop"
+        if self.options.structured_derivatives and self.options.symbolic == "MX" and not fatrop:
             offsets = np.cumsum([0, *(point.size1_out(i) for i in range(point.n_out()))])
 
             def outer(Fs: ca.MX) -> tuple[ca.MX, ca.MX]:  # the NLP from given point outputs
@@ -290,6 +304,20 @@ class CollocationNLP:
         self._lbg = np.concatenate(lbg)
         self._ubg = np.concatenate(ubg)
         self._labels = labels
+        self.stage = None
+        if fatrop:
+            equality = self._lbg == self._ubg
+            self.stage = StageNLP(
+                pr,
+                tr,
+                point,
+                self.interior_node,
+                labels,
+                equality,
+                self.options,
+                self._point_model,
+                jit.function,
+            )
         self._points_fn = ca.Function("points", [z, P], [XP, UP, tf])
         self._g_fn = ca.Function("g", [z, P], [g])
         self._integrals_fn = ca.Function(
@@ -360,12 +388,13 @@ class CollocationNLP:
             A :class:`Guess`, or a previous :class:`NLPResult` (primal start; with
             ``warm_start`` also its multipliers and IPOPT's warm-start settings).
         warm_start
-            Use the multipliers of a previous result.
+            Use the multipliers of a previous result (FATROP takes none: its barrier
+            starts at ``mu_init`` of ``warm_barrier`` instead).
         warm_barrier
             ``(mu_init, mu_strategy)`` of this warm solve; default the options'
-            ``(warm_mu_init, warm_mu_strategy)``.  One IPOPT instance is kept per setting.
+            ``(warm_mu_init, warm_mu_strategy)``.  One solver instance is kept per setting.
         max_iter
-            IPOPT's iteration limit of a start from a previous result (default the
+            The iteration limit of a start from a previous result (default the
             options'; a :class:`Guess` keeps theirs): a continuation gives up on it.
         """
         p = np.asarray(params, dtype=float).ravel()
@@ -374,9 +403,11 @@ class CollocationNLP:
         self._use_compiled()
         args: dict[str, Any] = {"p": p, "lbx": self._lbz, "ubx": self._ubz}
         args["lbg"], args["ubg"] = self.g_bounds(p)
+        if isinstance(guess, NLPResult) and guess.z.size != self.n_z:
+            raise ValueError("previous result comes from an NLP of another size")
+        if self.stage is not None:
+            return self._solve_stage(args, guess, warm_start, warm_barrier, max_iter)
         if isinstance(guess, NLPResult):
-            if guess.z.size != self.n_z:
-                raise ValueError("previous result comes from an NLP of another size")
             args["x0"] = guess.z
             if warm_start:
                 args["lam_x0"], args["lam_g0"] = guess.lam_x, guess.lam_g
@@ -403,6 +434,31 @@ class CollocationNLP:
             return self._failed(p, args["x0"], f"Error: {exc}".splitlines()[0], t0)
         wall = time.perf_counter() - t0
         return self._result(sol, stats, p, wall)
+
+    def _solve_stage(
+        self,
+        args: dict[str, Any],
+        guess: Guess | NLPResult,
+        warm_start: bool,
+        warm_barrier: tuple[float, str] | None,
+        max_iter: int | None,
+    ) -> NLPResult:
+        """:meth:`solve` by FATROP on the stage layout: from a previous result a primal
+        start (FATROP takes no multipliers) with the warm barrier start ``mu_init``."""
+        mu, limit = None, None
+        if isinstance(guess, NLPResult):
+            args["x0"] = guess.z
+            limit = max_iter
+            if warm_start:
+                mu = (warm_barrier or (self.options.warm_mu_init,))[0]
+        else:
+            args["x0"] = self.pack_guess(guess)
+        t0 = time.perf_counter()
+        try:
+            sol, stats = self.stage.solve(args, limit, mu)
+        except RuntimeError as exc:  # NaN in the model, evaluation errors
+            return self._failed(args["p"], args["x0"], f"Error: {exc}".splitlines()[0], t0)
+        return self._result(sol, stats, args["p"], time.perf_counter() - t0)
 
     def solve_sqp(
         self,

@@ -1,5 +1,5 @@
-"""Solver options of the collocation NLP: what the toolkit relies on, plus raw IPOPT
-options passed through untouched."""
+"""Solver options of the collocation NLP: which NLP solver (IPOPT or FATROP), what the
+toolkit relies on, plus raw IPOPT options passed through untouched."""
 
 from __future__ import annotations
 
@@ -9,7 +9,10 @@ from typing import Any
 from ocp.config import tunable
 from ocp.solver.jit_cache import compiler_available, jit_options
 
-__all__ = ["SolverOptions"]
+__all__ = ["NLP_SOLVERS", "SolverOptions"]
+
+#: The NLP solvers a collocation NLP can be solved with (``SolverOptions.nlp``).
+NLP_SOLVERS = ("ipopt", "fatrop")
 
 
 @dataclass(frozen=True)
@@ -18,10 +21,18 @@ class SolverOptions:
 
     Attributes
     ----------
+    nlp
+        The NLP solver: ``"ipopt"`` (the collocation NLP in its own layout, IPOPT with
+        MUMPS) or ``"fatrop"`` (the same NLP ordered stage by stage,
+        ``ocp.solver.stage_layout``, solved by FATROP's structure-exploiting Riccati
+        recursion).  ``max_iter``, ``tol``, ``constr_viol_tol``, ``print_level``, the graph
+        and derivative settings apply to either; FATROP ignores the IPOPT-only ones
+        (``linear_solver``, ``warm_mu_strategy``, ``ipopt_options``) and takes its own raw
+        options from ``fatrop_options``.
     max_iter
-        IPOPT iteration limit.
+        Iteration limit.
     tol
-        IPOPT convergence tolerance (scaled NLP).  1e-7: with the Kriging aerodynamics
+        Convergence tolerance (scaled NLP).  1e-7: with the Kriging aerodynamics
         the pitch-moment evaluation noise (cond(R) up to 1e10) leaves defects of about
         1e-8, so a tighter tolerance ends "acceptable" after 3x the iterations.
     constr_viol_tol
@@ -57,7 +68,7 @@ class SolverOptions:
         Jacobian (53 against 15 us a point) and made the constraint Jacobian most of an
         IPOPT iteration.
     structured_derivatives
-        MX graph: IPOPT's constraint Jacobian and Lagrangian Hessian are assembled from
+        MX graph: the solver's constraint Jacobian and Lagrangian Hessian are assembled from
         the per-point model's own Jacobian and Hessian, compiled and mapped over the
         points, by the chain rule (``ocp.solver.structured``) instead of CasADi's
         colouring of the whole graph; the same values to rounding, 3-4x cheaper a
@@ -67,18 +78,27 @@ class SolverOptions:
         parameter steps such as an epsilon sweep (7-30 iterations instead of 50); for
         steps in the initial condition or the weight, (1e-4, "monotone") measured better
         (about 30 instead of 50); large jumps of the weight are new problems and gain
-        little from any warm start (``docs/guides/ocp.md``).
+        little from any warm start (``docs/guides/ocp.md``).  FATROP takes no
+        multipliers: ``warm_mu_init`` is its barrier start from a previous result's
+        primal point.
     ipopt_options
         Raw IPOPT options, passed as given (keys without the ``ipopt.`` prefix).
+    fatrop_options
+        Raw FATROP options, passed as given (keys without the ``fatrop.`` prefix).
     """
 
     # Tunables are keys of the scenario's [solver] table (ocp.landing.config).
-    max_iter: int = tunable(1000, "-", 1, 100000, doc="IPOPT iteration limit")
+    nlp: str = tunable(
+        "ipopt",
+        choices=NLP_SOLVERS,
+        doc="NLP solver: IPOPT, or FATROP on the stage-ordered NLP",
+    )
+    max_iter: int = tunable(1000, "-", 1, 100000, doc="iteration limit (IPOPT or FATROP)")
     tol: float = tunable(
-        1e-7, "-", 1e-14, 1e-2, doc="IPOPT tolerance (constraint violation tolerance 1e-6)"
+        1e-7, "-", 1e-14, 1e-2, doc="solver tolerance (constraint violation tolerance 1e-6)"
     )
     constr_viol_tol: float = 1e-6
-    print_level: int = tunable(0, "-", 0, 12, doc="IPOPT verbosity")
+    print_level: int = tunable(0, "-", 0, 12, doc="solver verbosity (0 silent)")
     linear_solver: str = "mumps"
     symbolic: str = tunable(
         "MX",
@@ -101,11 +121,12 @@ class SolverOptions:
     structured_derivatives: bool = tunable(
         "on",
         choices={"on": True, "off": False},
-        doc="assemble IPOPT's Jacobian and Hessian from the point model's derivatives (MX)",
+        doc="assemble the solver's Jacobian and Hessian from the point model's derivatives (MX)",
     )
     warm_mu_init: float = 1e-6
     warm_mu_strategy: str = "adaptive"
     ipopt_options: dict[str, Any] = field(default_factory=dict)
+    fatrop_options: dict[str, Any] = field(default_factory=dict)
 
     def jit_function_options(self, derivatives: int | None = None) -> dict[str, Any]:
         """Function options of the per-point model: JIT-compiled (cached) when ``jit``,
@@ -148,6 +169,29 @@ class SolverOptions:
             "ipopt": ip,
             "print_time": False,
             "record_time": True,  # the solver's timers in stats() (NLPResult.profile)
+            "error_on_fail": False,
+            "expand": bool(self.expand),
+        }
+
+    def fatrop_casadi(
+        self, max_iter: int | None = None, mu_init: float | None = None
+    ) -> dict[str, Any]:
+        """The option dict for ``casadi.nlpsol(..., "fatrop", ...)`` without the structure
+        keys (``ocp.solver.stage_layout`` adds them): iteration limit ``max_iter``
+        (default the options'), barrier start ``mu_init`` (default FATROP's)."""
+        fat: dict[str, Any] = {
+            "max_iter": int(self.max_iter if max_iter is None else max_iter),
+            "tol": float(self.tol),
+            "constr_viol_tol": float(self.constr_viol_tol),
+            "print_level": int(self.print_level),
+        }
+        if mu_init is not None:
+            fat["mu_init"] = float(mu_init)
+        fat.update(self.fatrop_options)
+        return {
+            "fatrop": fat,
+            "print_time": False,
+            "record_time": True,
             "error_on_fail": False,
             "expand": bool(self.expand),
         }

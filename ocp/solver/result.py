@@ -154,16 +154,18 @@ class SolveProfile:
 
 @dataclass(frozen=True)
 class NLPResult:
-    """IPOPT's answer, unpacked into named arrays (problem units, not scaled).
+    """The NLP solver's answer, unpacked into named arrays (problem units, not scaled).
 
     Attributes
     ----------
     status
-        IPOPT return status (e.g. ``"Solve_Succeeded"``, ``"Infeasible_Problem_Detected"``).
+        IPOPT return status (e.g. ``"Solve_Succeeded"``, ``"Infeasible_Problem_Detected"``;
+        FATROP's return flag as the IPOPT status of the same meaning,
+        ``ocp.solver.stage_nlp.FATROP_STATUS``).
     success
-        Whether IPOPT reports success (including ``Solved_To_Acceptable_Level``).
+        Whether the solver reports success (including ``Solved_To_Acceptable_Level``).
     iterations
-        IPOPT iterations.
+        Solver iterations.
     solve_s
         Wall time of the solver call, s.
     objective

@@ -55,13 +55,19 @@ class PointModel:
 
 @dataclass(frozen=True)
 class StructuredDerivatives:
-    """``jac_g: (z, p) -> (g, dg/dz)`` and ``hess_lag: (z, p, lam_f, lam_g) -> triu(H)``
-    in the signatures IPOPT's CasADi interface takes as options."""
+    """``jac_g: (z, p) -> (g, dg/dz)`` and ``hess_lag``, for IPOPT ``(z, p, lam_f, lam_g)
+    -> triu(H)`` in the signatures its CasADi interface takes as options, for FATROP
+    ``(z, p, lam_f, lam_g) -> (grad_z L, H)`` (the full symmetric ``H``), the functions
+    its interface would otherwise derive, handed over through the solver's function
+    cache (``nlpsol`` option ``cache``, by their names ``nlp_jac_g`` and ``nlp_hess_l``)."""
 
     jac_g: ca.Function
     hess_lag: ca.Function
+    solver: str = "ipopt"
 
     def nlpsol_options(self) -> dict[str, Any]:
+        if self.solver == "fatrop":
+            return {"cache": {"nlp_jac_g": self.jac_g, "nlp_hess_l": self.hess_lag}}
         return {"jac_g": self.jac_g, "hess_lag": self.hess_lag}
 
 
@@ -88,6 +94,7 @@ def build_structured_derivatives(
     outer: Callable[[ca.MX], tuple[ca.MX, ca.MX]],
     function_options: dict[str, Any],
     make_function: Callable[..., ca.Function] | None = None,
+    solver: str = "ipopt",
 ) -> StructuredDerivatives:
     """Assemble the NLP's ``jac_g`` and ``hess_lag``.
 
@@ -108,6 +115,11 @@ def build_structured_derivatives(
     make_function
         ``(name, inputs, outputs, options) -> Function`` making those functions (default
         ``casadi.Function``; the NLP's :meth:`ocp.solver.jit_cache.JitFunctions.function`).
+    solver
+        ``"ipopt"`` or ``"fatrop"``: the signature of ``hess_lag``
+        (:class:`StructuredDerivatives`).  FATROP's also returns the Lagrangian's gradient,
+        ``grad_z L = L_z + A^T vec(J_m^T mu_m)``, the points' parts a by-product of their
+        Hessians (one compiled function ``point_hess_grad``).
     """
     if make_function is None:
         make_function = ca.Function
@@ -122,12 +134,18 @@ def build_structured_derivatives(
     Pm = ca.repmat(params, 1, M)
     Wsplit = ca.vertsplit(W, [0, point.x.size1(), point.x.size1() + point.u.size1(), n_w])
 
+    gradient = solver == "fatrop"
     mu = ca.SX.sym("mu", n_f)
     jac_pt = ca.jacobian(point.outputs, point.w)
-    hess_pt = ca.hessian(ca.dot(mu, point.outputs), point.w)[0]
+    hess_pt, grad_pt = ca.hessian(ca.dot(mu, point.outputs), point.w)
     args_sx = [point.x, point.u, point.v, point.p]
     fj_pt = make_function("point_fjac", args_sx, [point.outputs, jac_pt], function_options).map(M)
-    h_pt = make_function("point_hess", [*args_sx, mu], [hess_pt], function_options).map(M)
+    if gradient:  # the Hessian of mu^T F and its gradient J^T mu, per point
+        h_pt = make_function(
+            "point_hess_grad", [*args_sx, mu], [hess_pt, grad_pt], function_options
+        ).map(M)
+    else:
+        h_pt = make_function("point_hess", [*args_sx, mu], [hess_pt], function_options).map(M)
 
     # The outer graph with the point outputs as a symbol, and its derivatives (SX).
     Fs = ca.MX.sym("F", n_f, M)
@@ -145,12 +163,13 @@ def build_structured_derivatives(
     y = ca.vertcat(z, vF)
     H_y, grad_y = ca.hessian(lag, y)
     nz = int(z.size1())
+    outs = [H_y[:nz, :nz], H_y[:nz, nz:], H_y[nz:, nz:], grad_y[nz:]]
+    names = ["L_zz", "L_zF", "L_FF", "mu"]
+    if gradient:
+        outs.append(grad_y[:nz])
+        names.append("L_z")
     outer_hess = ca.Function(
-        "outer_hess",
-        [z, Fs, params, lam_f, lam_g],
-        [H_y[:nz, :nz], H_y[:nz, nz:], H_y[nz:, nz:], grad_y[nz:]],
-        ["z", "F", "p", "lam_f", "lam_g"],
-        ["L_zz", "L_zF", "L_FF", "mu"],
+        "outer_hess", [z, Fs, params, lam_f, lam_g], outs, ["z", "F", "p", "lam_f", "lam_g"], names
     ).expand()
 
     # jac_g(z, p) = (g, G_z + G_F BD(J) A); the outer always needs F for g itself.
@@ -170,18 +189,27 @@ def build_structured_derivatives(
         Fh, Jh = point_f.map(M)(*Wsplit, Pm), None
     else:
         Fh, Jh = ca.DM.zeros(n_f, M), None
-    L_zz, L_zF, L_FF, mu_v = outer_hess(z, Fh, params, lam_f, lam_g)
-    Hv = h_pt(*Wsplit, Pm, ca.reshape(mu_v, n_f, M))
+    L_zz, L_zF, L_FF, mu_v, *L_z = outer_hess(z, Fh, params, lam_f, lam_g)
+    Hv, *Gv = h_pt.call([*Wsplit, Pm, ca.reshape(mu_v, n_f, M)])
     H = L_zz + ca.mtimes(A.T, ca.mtimes(_block_diagonal(Hv, hess_pt.sparsity(), M), A))
     if cross:
         D = ca.mtimes(_block_diagonal(Jh, jac_pt.sparsity(), M), A)
         C = ca.mtimes(L_zF, D)
         H = H + C + C.T + ca.mtimes(D.T, ca.mtimes(L_FF, D))
-    hess_lag = ca.Function(
-        "nlp_hess_l",
-        [z, params, lam_f, lam_g],
-        [ca.triu(H)],
-        ["x", "p", "lam_f", "lam_g"],
-        ["triu_hess_gamma_x_x"],
-    )
-    return StructuredDerivatives(jac_g, hess_lag)
+    if gradient:  # grad_z L = L_z + A^T vec(J_m^T mu_m)
+        hess_lag = ca.Function(
+            "nlp_hess_l",
+            [z, params, lam_f, lam_g],
+            [L_z[0] + ca.mtimes(A.T, ca.vec(Gv[0])), H],
+            ["x", "p", "lam_f", "lam_g"],
+            ["grad_gamma_x", "hess_gamma_x_x"],
+        )
+    else:
+        hess_lag = ca.Function(
+            "nlp_hess_l",
+            [z, params, lam_f, lam_g],
+            [ca.triu(H)],
+            ["x", "p", "lam_f", "lam_g"],
+            ["triu_hess_gamma_x_x"],
+        )
+    return StructuredDerivatives(jac_g, hess_lag, solver)

@@ -408,6 +408,18 @@ def test_unreadable_or_bad_scenarios(world, command, scenario):
         assert str(world[scenario]) in line and line.endswith(f"(line {text.index(key) + 1})")
 
 
+def test_an_unknown_nlp_solver_is_one_line(world, tmp_path):
+    """``[solver] nlp`` names IPOPT or FATROP; anything else stops before any build."""
+    bad = tmp_path / "nlp.toml"
+    bad.write_text(TINY + "[solver]\nnlp = 'knitro'\n")
+    with unchanged(world):
+        code, _, err = run_cli("solve", bad, "--out", tmp_path / "run")
+    line = assert_one_line_error(code, err, "solver.nlp", "'knitro'", "'ipopt', 'fatrop'")
+    number = bad.read_text().splitlines().index("nlp = 'knitro'") + 1
+    assert line.endswith(f"(line {number})")
+    assert not (tmp_path / "run").exists()
+
+
 BAD_OPTIONS = [
     # the multiobjective runs: values argparse takes and the settings refuse, one line
     ("pareto", "@tiny", "--pop", "1"),

@@ -239,9 +239,10 @@ def test_unknown_tables_are_named(name):
     assert msg.startswith(f"{key_text(name)}: unknown table"), msg
 
 
-def test_solver_ipopt_must_be_a_table():
-    msg = _config_error({"solver": {"ipopt": 3}})
-    assert msg.startswith("solver.ipopt:") and "3" in msg
+@pytest.mark.parametrize("name", ["ipopt", "fatrop"])
+def test_solver_raw_options_must_be_a_table(name):
+    msg = _config_error({"solver": {name: 3}})
+    assert msg.startswith(f"solver.{name}:") and "3" in msg
 
 
 _PAIRS = [

@@ -233,3 +233,13 @@ def test_ocp_config_values(tmp_path):
     assert cfg.options.duration == 60.0
     assert cfg.solver.jit is False and cfg.solver.max_iter == 7
     assert cfg.solver.ipopt_options == {"mu_init": 0.1}
+    assert cfg.solver.nlp == "ipopt" and cfg.solver.fatrop_options == {}
+
+
+def test_fatrop_and_its_raw_options(tmp_path):
+    text = "[solver]\nnlp = 'fatrop'\nmax_iter = 9\n[solver.fatrop]\nbound_push = 0.001\n"
+    cfg = ocp_config(load_scenario(_write(tmp_path, text)))
+    assert cfg.solver.nlp == "fatrop" and cfg.solver.fatrop_options == {"bound_push": 0.001}
+    opts = cfg.solver.fatrop_casadi(mu_init=1e-3)["fatrop"]
+    assert opts["max_iter"] == 9 and opts["bound_push"] == 0.001 and opts["mu_init"] == 1e-3
+    assert opts["tol"] == cfg.solver.tol

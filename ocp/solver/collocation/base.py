@@ -82,28 +82,31 @@ class Transcription(ABC):
     #: every interval's defects at once (:meth:`all_defects`).
     elementwise_defects: bool = False
 
-    def all_defects(self, X, XI, FN, FI, h_row):
+    def all_defects(self, X, XI, FN, FI, h_row, ends=None):
         """Defects of every interval, column k that of interval k, (rows of ``defects``, N).
 
         ``X``, ``FN``: node states and derivatives (n_x, N + 1); ``XI``, ``FI``: interior
-        ones, interval-major (n_x, N * n_interior); ``h_row``: interval lengths (1, N), s.
-        With ``elementwise_defects`` one vectorized call (a few large operations in an MX
-        graph instead of a few small ones per interval: its constraint Jacobian measured
-        N times fewer graph instructions); else one ``defects`` call per interval.
-        The values are the same either way.
+        ones, interval-major (n_x, N * n_interior); ``h_row``: interval lengths (1, N), s;
+        ``ends``: ``(XE, FE)``, the states and derivatives at the intervals' ends (n_x, N)
+        when they are not the next nodes' (the stage layout's copies,
+        ``ocp.solver.stage_layout``).  With ``elementwise_defects`` one vectorized call (a
+        few large operations in an MX graph instead of a few small ones per interval: its
+        constraint Jacobian measured N times fewer graph instructions); else one
+        ``defects`` call per interval.  The values are the same either way.
         """
         N, ni = self.n_intervals, self.n_interior_states
         nx = X.shape[0]
+        XE, FE = (X[:, 1:], FN[:, 1:]) if ends is None else ends
         if self.elementwise_defects:
             H = ca.repmat(h_row, nx, 1)
-            return self.defects(X[:, :N], X[:, 1:], XI, FN[:, :N], FN[:, 1:], FI, H)
+            return self.defects(X[:, :N], XE, XI, FN[:, :N], FE, FI, H)
         cols = [
             self.defects(
                 X[:, k],
-                X[:, k + 1],
+                XE[:, k],
                 XI[:, k * ni : (k + 1) * ni],
                 FN[:, k],
-                FN[:, k + 1],
+                FE[:, k],
                 FI[:, k * ni : (k + 1) * ni],
                 h_row[0, k],
             )
