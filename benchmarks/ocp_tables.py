@@ -1,6 +1,7 @@
 """The text of the landing-OCP benchmarks, from their result dictionaries.
 
-``bench_ocp.py`` and ``fatrop_windshear.py`` print these lines while they run and write
+``bench_ocp.py``, ``fatrop_windshear.py`` and ``bench_fatrop.py`` print these lines while
+they run and write
 the dictionaries they come from as JSON; ``render_results.py`` renders the same lines into
 ``docs/results/benchmarks_ocp.md`` from the JSON, with :func:`targets_table` beside them.
 Times are seconds unless a name says otherwise; ratios are to the anchor solve of the
@@ -149,6 +150,64 @@ def fatrop_lines(f: Mapping[str, Any]) -> list[str]:
             f"h_min {r['h_min_ft']:.5f} ft  {r['status']}  {r['eval_ms_per_it']:.2f} + "
             f"{r['rest_ms_per_it']:.2f} ms/it"
         )
+    return lines
+
+
+def _split(r: Mapping[str, Any]) -> str:
+    return f"{r['eval_ms_per_it']:.2f} + {r['rest_ms_per_it']:.2f} ms/it"
+
+
+def landing_fatrop_lines(f: Mapping[str, Any]) -> list[str]:
+    """``bench_fatrop.py``: FATROP and IPOPT on the default OCP, its other modes, the
+    exact front and the NMPC's NLP, ratios to IPOPT of the same run."""
+    d = f["default"]
+    ip = d["cold"]["ipopt"]
+    lines = [
+        f"default OCP {ip['method']}, J only, cold; median of {f['runs']} solves, ratio to "
+        "IPOPT; ms per iteration split as evaluations + solver's rest",
+    ]
+    for name, r in d["cold"].items():
+        size = f"n_z {r['n_z']}, n_g {r['n_g']}"
+        if "n_w" in r:
+            size = (
+                f"stage layout n_w {r['n_w']}, n_g {r['n_gs']}: {r['stages']} stages of "
+                f"{r['stage_state']} states + {r['stage_control']} controls"
+            )
+        lines.append(
+            f"  {name:<7}{r['solve_s']:7.3f} s = {r['ratio']:4.2f}x {r['iterations']:4d} it  "
+            f"J {r['J']:.4f}  acc_max {r['acc_max']:.4f}  {_split(r)}  {statuses(r['statuses'])}"
+        )
+        lines.append(f"           {size}; build {r['build_s']:.2f} s")
+    lines.append("same NLPs, other modes (warm: from each solver's J optimum)")
+    for mode in d["modes"]["ipopt"]:
+        for name, m in d["modes"].items():
+            r = m[mode]
+            lines.append(
+                f"  {mode:<21}{name:<7}{r['solve_s']:7.3f} s = {r['ratio']:4.2f}x "
+                f"{r['iterations']:4d} it  objective {r['objective']:.7g}  {_split(r)}  "
+                f"{statuses(r['statuses'])}"
+            )
+    if "exact" in f:
+        e = f["exact"]
+        lines.append(f"exact front, {e['points']} points, one worker")
+        for name, r in e["solvers"].items():
+            failed = f"; failed: {', '.join(r['failed'])}" if r["failed"] else ""
+            lines.append(
+                f"  {name:<7}{r['wall_s']:7.1f} s = {r['ratio']:4.2f}x  solved {r['solved']}/"
+                f"{r['solves']}, {r['iterations']} it in all{failed}"
+            )
+    if "nmpc" in f:
+        n = f["nmpc"]
+        lines.append(
+            f"NMPC NLP {n['method']} (n_z {n['n_z']}): cold from the trim, then warm samples"
+        )
+        for name, r in n["solvers"].items():
+            lines.append(
+                f"  {name:<7}cold {r['cold_ms']:6.1f} ms = {r['cold_ratio']:4.2f}x "
+                f"{r['cold_iterations']:3d} it; warm median {r['warm_median_ms']:6.1f} ms = "
+                f"{r['warm_ratio']:4.2f}x, max {r['warm_max_ms']:6.1f} ms, "
+                f"{r['warm_median_iterations']:g} it  {statuses(r['statuses'])}"
+            )
     return lines
 
 
