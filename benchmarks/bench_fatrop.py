@@ -30,6 +30,7 @@
 from __future__ import annotations
 
 import argparse
+import atexit
 import shutil
 import statistics
 import sys
@@ -41,13 +42,12 @@ from typing import Any
 
 import numpy as np
 
-from ocp.config import load_toml
 from ocp.landing.config import ocp_config
 from ocp.landing.design import design_box_from_config
 from ocp.landing.objective import Objective
 from ocp.landing.recipe import LandingSetup, build_landing_ocp
 from ocp.landing.solution import make_solution
-from ocp.scenario import default_scenario_path, load_scenario, scenario_from_dict
+from ocp.scenario import default_scenario_path, load_scenario
 from ocp.solver.nlp import CollocationNLP, Guess, NLPResult
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -59,11 +59,20 @@ PACKAGES = ("jsbsim",)
 SOLVERS = ("ipopt", "fatrop")
 
 
+#: Where the scenario files of the run go (a temporary folder, removed at exit).
+_FILES = Path(tempfile.mkdtemp(prefix="bench_fatrop_"))
+atexit.register(shutil.rmtree, _FILES, True)
+
+
 def _scenario(nlp: str):
-    """The built-in default scenario with ``[solver] nlp``."""
-    doc = load_toml(default_scenario_path())
-    doc.setdefault("solver", {})["nlp"] = nlp
-    return scenario_from_dict(doc, source=f"default scenario, nlp = {nlp}")
+    """The built-in default scenario with ``[solver] nlp`` (as a file: a run folder keeps
+    its scenario's text)."""
+    text = default_scenario_path().read_text()
+    if "[solver]" in text:
+        raise SystemExit("bench_fatrop: the default scenario has a [solver] table already")
+    path = _FILES / f"default_{nlp}.toml"
+    path.write_text(f"{text}\n[solver]\nnlp = {nlp!r}\n")
+    return load_scenario(path)
 
 
 def _setup(nlp: str, free_design: bool = False) -> LandingSetup:
@@ -159,13 +168,12 @@ def exact_front(points: int) -> dict[str, Any]:
         _setup(s, free_design=True).ocp.nlp.finish_compilation()
     out: dict[str, Any] = {"points": points, "solvers": {}}
     for s in SOLVERS:
-        folder = Path(tempfile.mkdtemp(prefix=f"bench_fatrop_{s}_")) / "run"
+        folder = _FILES / f"exact_{s}"
         t0 = time.perf_counter()
         run_study(_scenario(s), "exact", folder, workers=1, plots=False, points=points)
         wall = time.perf_counter() - t0
         with RunStore.open(folder) as store:
             recs = store.records()
-        shutil.rmtree(folder.parent, ignore_errors=True)
         failed = [r for r in recs if not r.success]
         out["solvers"][s] = {
             "wall_s": wall,

@@ -128,6 +128,10 @@ class SolverOptions:
     ipopt_options: dict[str, Any] = field(default_factory=dict)
     fatrop_options: dict[str, Any] = field(default_factory=dict)
 
+    def __post_init__(self) -> None:
+        if self.nlp not in NLP_SOLVERS:
+            raise ValueError(f"SolverOptions.nlp = {self.nlp!r}: allowed {', '.join(NLP_SOLVERS)}")
+
     def jit_function_options(self, derivatives: int | None = None) -> dict[str, Any]:
         """Function options of the per-point model: JIT-compiled (cached) when ``jit``,
         with ``derivatives`` levels of derivative Functions (default ``jit_derivatives``).

@@ -184,6 +184,11 @@ def test_rows_coupling_both_ends_are_refused():
     assert res.objective == pytest.approx(1.0, rel=1e-6)  # u = -1 for 1 s
 
 
+def test_an_unknown_solver_is_refused():
+    with pytest.raises(ValueError, match=r"^SolverOptions.nlp = 'snopt': allowed ipopt, fatrop$"):
+        SolverOptions(nlp="snopt")
+
+
 def test_layout_shapes():
     stages = np.array([0, 0, 1, 1, 2])
     lay = StageLayout.build((2, 2, 1, 1, 1), stages)
