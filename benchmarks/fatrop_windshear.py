@@ -6,9 +6,10 @@ ordered ``s_0, q_0, s_1, q_1, ..., s_N`` and every constraint row couples at mos
 and the state of the next one, that state entering only through a gap-closing row
 ``s_{k+1} - F(s_k, q_k) = 0``.  landing-opt's collocation NLP is ordered by kind (all node
 states, all node controls, all interior states, the static variables) and its defects
-involve the next node's state nonlinearly, so FATROP rejects it.  This script writes the
-anchor problem (``anchor_windshear.py``: Radau IIA degree 3, N = 200, node at the end
-of the power ramp) in the stage layout that FATROP accepts:
+involve the next node's state nonlinearly, so FATROP rejects it; ``ocp.solver.stage_layout``
+reorders it for ``[solver] nlp = "fatrop"`` (``bench_fatrop.py`` measures that).  This
+script writes the anchor problem (``anchor_windshear.py``: Radau IIA degree 3, N = 200,
+node at the end of the power ramp) in the same stage layout by hand, without the project:
 
 * stage state ``s_k = [x_k (6), u_k (1), h_min (1)]``: the node state and control, and
   the static variable carried from stage to stage;

@@ -37,6 +37,7 @@ ABORT_PAGE = "docs/guides/abort_landing.md"
 OCP_ANCHOR = "benchmarks/results/bench_ocp_anchor.json"
 OCP_QUICK = "benchmarks/results/bench_ocp_quick.json"
 FATROP = "benchmarks/results/fatrop_windshear.json"
+FATROP_LANDING = "benchmarks/results/bench_fatrop.json"
 KRIGING = "benchmarks/results/bench_kriging_datcom.json"
 GEK_DATABASE = "benchmarks/results/gek_database.json"
 
@@ -58,6 +59,12 @@ def ocp_anchor(result: dict[str, Any], source: str) -> str:
 def ocp_fatrop(result: dict[str, Any], source: str) -> str:
     """FATROP and IPOPT on the stage-ordered anchor NLP."""
     return _with_header(result, source, fenced(ocp_tables.fatrop_lines(result)))
+
+
+@BLOCKS.add("ocp-fatrop-landing", OCP_PAGE, FATROP_LANDING)
+def ocp_fatrop_landing(result: dict[str, Any], source: str) -> str:
+    """FATROP against IPOPT on the landing OCP, the exact front and the NMPC's NLP."""
+    return _with_header(result, source, fenced(ocp_tables.landing_fatrop_lines(result)))
 
 
 @BLOCKS.add("ocp-sweep", OCP_PAGE, OCP_QUICK)
