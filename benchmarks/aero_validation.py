@@ -43,7 +43,7 @@ COEFFS = ("CL", "CD", "Cm")
 N_GRID = 50
 #: The runs: ``aero validate`` options (the label) -> keyword arguments.  ``source``,
 #: ``file``, ``alpha_range_deg``, ``delta_range_deg`` go to ``make_source``, ``machs`` to
-#: the validation, the rest to ``get_database``.
+#: the validation, the rest to the ``DatabaseSettings`` of ``get_database``.
 RUNS: dict[str, dict[str, Any]] = {
     "(default)": {},
     "--warp none": {"warp": "none"},
@@ -81,6 +81,7 @@ TRIM = {"V_mps": 72.0, "gamma_deg": -3.0, "h_m": 300.0}
 def _database(opts: Mapping[str, Any], cache: bool) -> tuple[Any, Any]:
     """``(database, source)`` of one run's options."""
     from ocp.aero.build import get_database, make_source
+    from ocp.aero.database import DatabaseSettings
 
     file = str(DATCOM_FILE) if opts.get("file") == "datcom" else None
     source, box = make_source(
@@ -90,7 +91,8 @@ def _database(opts: Mapping[str, Any], cache: bool) -> tuple[Any, Any]:
         delta_range_deg=opts.get("delta_range_deg"),
     )
     keys = ("n_initial", "n_max", "target_loo_pct", "seed", "kernel", "warp")
-    db = get_database(source, box=box, cache=cache, **{k: opts[k] for k in keys if k in opts})
+    settings = DatabaseSettings(**{k: opts[k] for k in keys if k in opts})
+    db = get_database(source, settings, box=box, cache=cache)
     return db, source
 
 

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from ocp.aero.build import get_database, make_source
+from ocp.aero.database import DatabaseSettings
 from ocp.aero.kriging_aero import database_aircraft
 from ocp.config import (
     ConfigError,
@@ -259,13 +260,12 @@ class Scenario:
             source, box = make_source(a.source, file)
         except ValueError as exc:
             raise ConfigError(f"aero.file: {exc}") from None
+        settings = DatabaseSettings(
+            n_initial=a.n_initial, n_max=a.n_max, seed=a.seed, warp=a.warp, gradient=a.gradient
+        )
         return get_database(
             source,
-            n_initial=a.n_initial,
-            n_max=a.n_max,
-            seed=a.seed,
-            warp=a.warp,
-            gradient=a.gradient,
+            settings,
             box=box,
             cache=a.cache,
             progress=progress,

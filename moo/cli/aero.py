@@ -137,7 +137,7 @@ def _database(args: argparse.Namespace, source: Any, box: Any) -> Any:
 
     _check_folders(args)
     # the build settings' own checks, before the (long) build
-    DatabaseSettings(
+    settings = DatabaseSettings(
         args.n_initial,
         args.n_max,
         args.k,
@@ -160,14 +160,7 @@ def _database(args: argparse.Namespace, source: Any, box: Any) -> Any:
 
         return get_database(
             source,
-            args.n_initial,
-            args.n_max,
-            args.k,
-            args.target,
-            args.seed,
-            args.kernel,
-            args.warp,
-            args.gradient,
+            settings,
             box=box,
             cache=not args.no_cache,
             rebuild=args.rebuild,

@@ -146,16 +146,17 @@ def build_database(
     surrogate.NotSmoothError
         The fitted model cannot be exported smoothly (ill-conditioned).
     """
-    settings = _settings(
-        source, n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp, gradient
+    settings = DatabaseSettings(
+        n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp, gradient
     )
-    return _build(source, settings, box=box, fingerprint=fingerprint, progress=progress)
+    return _build(
+        source, _resolved(source, settings), box=box, fingerprint=fingerprint, progress=progress
+    )
 
 
-def _settings(source: Any, *args: Any) -> DatabaseSettings:
-    """Validated settings, ``gradient`` resolved for ``source`` (``"auto"`` is ``"off"``
-    for a source without exact derivatives: what the database records)."""
-    settings = DatabaseSettings(*args)
+def _resolved(source: Any, settings: DatabaseSettings) -> DatabaseSettings:
+    """``settings`` with ``gradient`` resolved for ``source`` (``"auto"`` is ``"off"`` for
+    a source without exact derivatives: what the database records)."""
     return replace(settings, gradient=gradient_use(source, settings.gradient))
 
 
@@ -283,14 +284,7 @@ def _build(
 
 def get_database(
     source: Any,
-    n_initial: int = 30,
-    n_max: int = 60,
-    k_per_round: int = 5,
-    target_loo_pct: float = 0.5,
-    seed: int = 0,
-    kernel: Literal["gaussian", "matern52", "auto"] = "auto",
-    warp: Literal["auto", "none"] = "auto",
-    gradient: Literal["auto", "on", "off"] = "auto",
+    settings: DatabaseSettings | None = None,
     *,
     box: AeroBox | None = None,
     cache: bool = True,
@@ -303,8 +297,11 @@ def get_database(
 
     Parameters
     ----------
-    source, n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp, gradient, box,
-    progress
+    source : AeroSource
+        See :func:`build_database`.
+    settings : DatabaseSettings or None
+        The build settings (default ``DatabaseSettings()``); part of the cache key.
+    box, progress
         See :func:`build_database`.
     cache : bool
         Use the cache (read and write). False: always build, never write.
@@ -322,9 +319,11 @@ def get_database(
         With ``key`` set. A cached file that cannot be read, or whose key differs, is
         rebuilt (with a warning).
     """
-    settings = _settings(
-        source, n_initial, n_max, k_per_round, target_loo_pct, seed, kernel, warp, gradient
-    )
+    if settings is None:
+        settings = DatabaseSettings()
+    elif not isinstance(settings, DatabaseSettings):
+        raise TypeError(f"settings must be a DatabaseSettings, got {type(settings).__name__}")
+    settings = _resolved(source, settings)
     fp = fingerprint if fingerprint is not None else source_fingerprint(source)
     key = cache_key(source, settings, box, fp)
     path = database_path(key, directory)

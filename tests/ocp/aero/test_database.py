@@ -168,7 +168,7 @@ def test_grid_error_of_default_jsbsim_database(db60, src):
 def test_without_warp_the_kinks_cost_accuracy(src, tmp_path):
     """The knob: the same budget without the hinge features misses the CD target by 3x
     (measured CD grid RMSE 0.90 %, max 4.5 %; 0.093 % / 0.53 % with the warp)."""
-    db = get_database(src, warp="none", directory=tmp_path)
+    db = get_database(src, DatabaseSettings(warp="none"), directory=tmp_path)
     assert db.model.warp is None and db.n_samples == 60
     out = validate_database(db, src, n_grid=50)["outputs"]
     assert out["CD"]["grid_rmse_pct"] > 0.6 and out["CD"]["grid_max_err_pct"] > 3.0
@@ -237,11 +237,11 @@ def test_error_map_shapes(small_db, src):
 # ------------------------------------------------------------------------------ cache
 def test_cache_round_trip_does_not_call_the_source(src, tmp_path):
     counting = CountingSource(src)
-    db = get_database(counting, **SMALL)
+    db = get_database(counting, DatabaseSettings(**SMALL))
     assert counting.calls == 25
     path = cache_dir() / f"{db.key}.npz"
     assert path.is_file() and path.is_relative_to(tmp_path)
-    again = get_database(counting, **SMALL)
+    again = get_database(counting, DatabaseSettings(**SMALL))
     assert counting.calls == 25  # loaded, not rebuilt
     X = np.random.default_rng(1).uniform(src.box.lower, src.box.upper, size=(40, 3))
     m1, s1 = db.predict(X, return_std=True)
@@ -253,19 +253,24 @@ def test_cache_round_trip_does_not_call_the_source(src, tmp_path):
     assert again.loo_rmse_pct == db.loo_rmse_pct and again.box == db.box
     a1, a2 = db.aero(), again.aero()
     assert a1(0.05, 0.2, -0.1, 0.01, 0.0, None) == a2(0.05, 0.2, -0.1, 0.01, 0.0, None)
-    get_database(counting, rebuild=True, **SMALL)
+    get_database(counting, DatabaseSettings(**SMALL), rebuild=True)
     assert counting.calls == 50
-    get_database(counting, cache=False, **SMALL)
+    get_database(counting, DatabaseSettings(**SMALL), cache=False)
     assert counting.calls == 75
+
+
+def test_get_database_takes_the_settings_object(src, tmp_path):
+    with pytest.raises(TypeError, match=r"^settings must be a DatabaseSettings, got int$"):
+        get_database(src, 30, directory=tmp_path)
 
 
 def test_corrupt_cache_file_is_rebuilt(src):
     counting = CountingSource(src)
-    db = get_database(counting, **SMALL)
+    db = get_database(counting, DatabaseSettings(**SMALL))
     path = cache_dir() / f"{db.key}.npz"
     path.write_bytes(b"not a database")
     with pytest.warns(UserWarning, match="rebuilding"):
-        get_database(counting, **SMALL)
+        get_database(counting, DatabaseSettings(**SMALL))
     assert counting.calls == 50
     assert AeroDatabase.load(path).key == db.key
     with pytest.raises(ValueError, match="not an aero database"):

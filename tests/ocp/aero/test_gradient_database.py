@@ -188,9 +188,9 @@ def test_cache_key_and_round_trip(analytic):
     assert cache_key(jsb, base) == cache_key(jsb, DatabaseSettings(gradient="off"))
     keys = {cache_key(analytic, DatabaseSettings(gradient=g)) for g in ("auto", "on", "off")}
     assert len(keys) == 3
-    db = get_database(analytic, **N)
+    db = get_database(analytic, DatabaseSettings(**N))
     assert db.selection is not None and (cache_dir() / f"{db.key}.npz").is_file()
-    again = get_database(analytic, **N)
+    again = get_database(analytic, DatabaseSettings(**N))
     assert again.build_time_s == db.build_time_s  # loaded, not rebuilt
     assert again.output_models == db.output_models and again.settings == db.settings
     assert again.selection.loo_rmse_pct == db.selection.loo_rmse_pct
