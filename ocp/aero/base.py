@@ -40,6 +40,7 @@ __all__ = [
     "check_points",
     "dynamic_dict",
     "gradient_use",
+    "refuse_points",
     "source_breakpoints",
     "source_gradient",
 ]
@@ -96,14 +97,21 @@ def check_points(X: np.ndarray, box: AeroBox, name: str) -> np.ndarray:
             f"{name}: X must have shape (n, 3) = (alpha, mach, delta_e), got {X.shape}"
         )
     bad = ~np.all(np.isfinite(X), axis=1) | ~box.contains(X, tol=_BOX_TOL)
+    refuse_points(X, bad, name, f"outside the valid box {_fmt_box(box)}")
+    return np.clip(X, box.lower, box.upper)
+
+
+def refuse_points(X: np.ndarray, bad: np.ndarray, name: str, what: str) -> None:
+    """Raise ``ValueError`` naming the first row of ``X`` (n, 3) = (alpha rad, mach,
+    delta_e rad) where ``bad`` (n,) holds, its angles in degrees: ``"<name>: point i
+    (alpha=... deg, mach=..., delta_e=... deg) is <what>"``; nothing when none is bad."""
     if np.any(bad):
         i = int(np.argmax(bad))
         a, m, d = X[i]
         raise ValueError(
             f"{name}: point {i} (alpha={math.degrees(a):g} deg, mach={m:g}, "
-            f"delta_e={math.degrees(d):g} deg) is outside the valid box {_fmt_box(box)}"
+            f"delta_e={math.degrees(d):g} deg) is {what}"
         )
-    return np.clip(X, box.lower, box.upper)
 
 
 def dynamic_dict(dynamic: Mapping[str, float] | None, name: str) -> dict[str, float]:

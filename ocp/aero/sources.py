@@ -29,7 +29,7 @@ from typing import Literal
 import numpy as np
 from scipy.interpolate import LinearNDInterpolator, PchipInterpolator, RegularGridInterpolator
 
-from ocp.aero.base import DYNAMIC_KEYS, check_points, dynamic_dict
+from ocp.aero.base import DYNAMIC_KEYS, check_points, dynamic_dict, refuse_points
 from ocp.aero.callable_source import CallableSource
 from ocp.aero.datcom import DatcomOutput, SymmetricFlap, read_datcom
 from ocp.model.aero_box import COEFFICIENTS, AeroBox
@@ -468,14 +468,9 @@ class TableSource:
         X = check_points(X, self.box, self.name)
         Y = np.asarray(self._interp(X[:, self._free]), dtype=float).reshape(X.shape[0], 3)
         nan = ~np.all(np.isfinite(Y), axis=1)
-        if np.any(nan):
-            i = int(np.argmax(nan))
-            a, m, d = X[i]
-            raise ValueError(
-                f"{self.name}: point {i} (alpha={math.degrees(a):g} deg, mach={m:g}, "
-                f"delta_e={math.degrees(d):g} deg) is inside the box but outside the convex "
-                f"hull of the scattered data"
-            )
+        refuse_points(
+            X, nan, self.name, "inside the box but outside the convex hull of the scattered data"
+        )
         return {k: Y[:, i].copy() for i, k in enumerate(COEFFICIENTS)}
 
     def dynamic_derivatives(self) -> dict[str, float]:
