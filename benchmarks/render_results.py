@@ -1,7 +1,9 @@
 """The measured blocks of the result pages, rendered from the result files.
 
-Every block below is one function: its marker name, its page, the result file under
-``benchmarks/results/`` it reads, and the text it makes of it (``_results.Registry``).
+Every block below is registered once (``_results.Registry``): its marker name, its page,
+the result file under ``benchmarks/results/`` it reads, and the text it makes of it, a
+function of its own or, for the header of its run over one table of a measuring script,
+that table's function (:func:`_table`).
 The prose around the blocks is written by hand and holds no measured number::
 
     python benchmarks/render_results.py --write    # rewrite every page's blocks
@@ -17,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -47,6 +50,24 @@ def _with_header(result: dict[str, Any], source: str, body: str) -> str:
     return header(result, source) + "\n\n" + body
 
 
+def _table(
+    name: str,
+    page: str,
+    source: str,
+    lines: Callable[[Mapping[str, Any]], list[str]],
+    *,
+    fence: bool = False,
+) -> None:
+    """Register the block ``name``: the header of its run over ``lines(result)``, the
+    Markdown table a measuring script prints (``fence``: plain lines, as a code block)."""
+
+    def render(result: dict[str, Any], src: str) -> str:
+        body = lines(result)
+        return _with_header(result, src, fenced(body) if fence else "\n".join(body))
+
+    BLOCKS.add(name, page, source)(render)
+
+
 # ------------------------------------------------------------------ the landing OCP
 @BLOCKS.add("ocp-anchor", OCP_PAGE, OCP_ANCHOR)
 def ocp_anchor(result: dict[str, Any], source: str) -> str:
@@ -54,10 +75,7 @@ def ocp_anchor(result: dict[str, Any], source: str) -> str:
     return _with_header(result, source, fenced(ocp_tables.anchor_lines(result["anchor"])))
 
 
-@BLOCKS.add("ocp-fatrop", OCP_PAGE, FATROP)
-def ocp_fatrop(result: dict[str, Any], source: str) -> str:
-    """FATROP and IPOPT on the stage-ordered anchor NLP."""
-    return _with_header(result, source, fenced(ocp_tables.fatrop_lines(result)))
+_table("ocp-fatrop", OCP_PAGE, FATROP, ocp_tables.fatrop_lines, fence=True)
 
 
 @BLOCKS.add("ocp-sweep", OCP_PAGE, OCP_QUICK)
@@ -127,10 +145,7 @@ def kriging_gek_database(result: dict[str, Any], source: str) -> str:
 
 
 # ------------------------------------------------------------------ the aero database
-@BLOCKS.add("aero-accuracy", AERO_PAGE, av.SOURCE)
-def aero_accuracy(result: dict[str, Any], source: str) -> str:
-    """The default database and the same without warping against the exact source."""
-    return _with_header(result, source, "\n".join(av.accuracy_table(result)))
+_table("aero-accuracy", AERO_PAGE, av.SOURCE, av.accuracy_table)
 
 
 @BLOCKS.add("aero-runs", AERO_PAGE, av.SOURCE)
@@ -140,29 +155,13 @@ def aero_runs(result: dict[str, Any], source: str) -> str:
     return _with_header(result, source, body)
 
 
-@BLOCKS.add("aero-trim", AERO_PAGE, av.SOURCE)
-def aero_trim(result: dict[str, Any], source: str) -> str:
-    """The trim on each database against the symbolic model."""
-    return _with_header(result, source, "\n".join(av.trim_table(result)))
+_table("aero-trim", AERO_PAGE, av.SOURCE, av.trim_table)
 
 
 # ------------------------------------------------------------------ the abort landing
-@BLOCKS.add("windshear-ramp", ABORT_PAGE, alt.SOURCE)
-def windshear_ramp(result: dict[str, Any], source: str) -> str:
-    """h_min per power-ramp width, and with the terminal path angle freed."""
-    return _with_header(result, source, "\n".join(alt.ramp_table(result)))
-
-
-@BLOCKS.add("windshear-mesh", ABORT_PAGE, alt.SOURCE)
-def windshear_mesh(result: dict[str, Any], source: str) -> str:
-    """The mesh convergence of each transcription and the cold solve."""
-    return _with_header(result, source, "\n".join(alt.mesh_table(result)))
-
-
-@BLOCKS.add("windshear-direct", ABORT_PAGE, alt.SOURCE)
-def windshear_direct(result: dict[str, Any], source: str) -> str:
-    """landing-opt against the same NLP written directly in CasADi."""
-    return _with_header(result, source, "\n".join(alt.direct_table(result)))
+_table("windshear-ramp", ABORT_PAGE, alt.SOURCE, alt.ramp_table)
+_table("windshear-mesh", ABORT_PAGE, alt.SOURCE, alt.mesh_table)
+_table("windshear-direct", ABORT_PAGE, alt.SOURCE, alt.direct_table)
 
 
 # ------------------------------------------------------------------ guidance
@@ -173,40 +172,12 @@ def guidance(result: dict[str, Any], source: str) -> str:
 
 
 # ------------------------------------------------------------------ JSBSim validation
-@BLOCKS.add("validation-runs", VALIDATION_PAGE, vr.SOURCE)
-def validation_runs(result: dict[str, Any], source: str) -> str:
-    """The solves the replays fly: one per aero database."""
-    return _with_header(result, source, "\n".join(vr.run_lines(result)))
-
-
-@BLOCKS.add("validation-replays", VALIDATION_PAGE, vr.SOURCE)
-def validation_replays(result: dict[str, Any], source: str) -> str:
-    """Every replay: open and closed loop, each engine command and database."""
-    return _with_header(result, source, "\n".join(vr.replay_table(result)))
-
-
-@BLOCKS.add("validation-verdicts", VALIDATION_PAGE, vr.SOURCE)
-def validation_verdicts(result: dict[str, Any], source: str) -> str:
-    """The replays against the targets, computed from the same figures."""
-    return _with_header(result, source, fenced(vr.verdict_lines(result)))
-
-
-@BLOCKS.add("validation-breakdown", VALIDATION_PAGE, vr.SOURCE)
-def validation_breakdown(result: dict[str, Any], source: str) -> str:
-    """The open-loop error, one model difference per row."""
-    return _with_header(result, source, "\n".join(vr.breakdown_table(result)))
-
-
-@BLOCKS.add("validation-gains", VALIDATION_PAGE, vr.SOURCE)
-def validation_gains(result: dict[str, Any], source: str) -> str:
-    """The closed loop per gain set."""
-    return _with_header(result, source, "\n".join(vr.gains_table(result)))
-
-
-@BLOCKS.add("validation-latitude", VALIDATION_PAGE, vr.SOURCE)
-def validation_latitude(result: dict[str, Any], source: str) -> str:
-    """Apparent gravity and the still-air glide per replay latitude."""
-    return _with_header(result, source, "\n".join(vr.latitude_table(result)))
+_table("validation-runs", VALIDATION_PAGE, vr.SOURCE, vr.run_lines)
+_table("validation-replays", VALIDATION_PAGE, vr.SOURCE, vr.replay_table)
+_table("validation-verdicts", VALIDATION_PAGE, vr.SOURCE, vr.verdict_lines, fence=True)
+_table("validation-breakdown", VALIDATION_PAGE, vr.SOURCE, vr.breakdown_table)
+_table("validation-gains", VALIDATION_PAGE, vr.SOURCE, vr.gains_table)
+_table("validation-latitude", VALIDATION_PAGE, vr.SOURCE, vr.latitude_table)
 
 
 def main(argv: list[str] | None = None) -> int:
