@@ -6,7 +6,8 @@ Every benchmark takes ``--json-out FILE`` (:func:`add_json_out`) and writes
 ``{"benchmark", "provenance", ...figures}`` there with :func:`save`; :func:`provenance`
 says when, from which commit, with which Python and package versions, on which CPU and
 at which machine anchor (``_machine.machine_anchor_ms``, so that figures of different runs
-compare as ratios) the figures were measured, and by which command.
+compare as ratios) the figures were measured, and by which command; :func:`start` takes
+it and prints its line first.
 
 A page keeps each generated block between ``<!-- name:begin -->`` and
 ``<!-- name:end -->``; :func:`replace_block` puts a rendered block there and refuses a
@@ -98,6 +99,16 @@ def provenance_line(prov: Mapping[str, Any]) -> str:
         f"{prov['cpu']}, {prov['cores']} cores; Python {prov['python']}, {pk}; "
         f"machine anchor {prov['machine_anchor_ms']:.1f} ms; {date}, commit {short}"
     )
+
+
+def start(packages: Iterable[str] = (), argv: Sequence[str] | None = None) -> dict[str, Any]:
+    """The :func:`provenance` of a benchmark's run, taken now (after its options are
+    checked: the machine anchor is a workload of about a second), with its
+    :func:`provenance_line` printed as ``machine: ...``, so that the output names where
+    its figures come from before the first of them."""
+    prov = provenance(packages, argv)
+    print(f"machine: {provenance_line(prov)}", flush=True)
+    return prov
 
 
 def _plain(value: Any) -> Any:

@@ -42,7 +42,7 @@ from ocp.aero.build import build_database, make_source  # noqa: E402
 from ocp.model.aero_box import COEFFICIENTS  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import RESULTS, ROOT, add_json_out, provenance, provenance_line, save  # noqa: E402
+from _results import RESULTS, ROOT, add_json_out, save, start  # noqa: E402
 from kriging_tables import DATABASE_MODES as MODES  # noqa: E402
 from kriging_tables import format_gek_database  # noqa: E402
 
@@ -162,8 +162,7 @@ def main() -> int:
             file=sys.stderr,
         )
         return 2
-    prov = provenance(PACKAGES)
-    print(f"machine: {provenance_line(prov)}", flush=True)
+    prov = start(PACKAGES)
     doc = run(args.sizes, args.replicates, args.n_test)
     print()
     print(format_gek_database(doc))

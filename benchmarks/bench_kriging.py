@@ -58,7 +58,7 @@ import numpy as np  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import add_json_out, provenance, provenance_line, save  # noqa: E402
+from _results import add_json_out, save, start  # noqa: E402
 from kriging_tables import (  # noqa: E402
     ANCHOR_RMSE,
     OUTPUTS,
@@ -586,8 +586,7 @@ def main(argv: list[str] | None = None) -> int:
         p.error(f"--replicates must be at least 1, not {a.replicates}")
     from threadpoolctl import threadpool_limits
 
-    prov = provenance(PACKAGES, None if argv is None else ["benchmarks/bench_kriging.py", *argv])
-    print(f"machine: {provenance_line(prov)}")
+    prov = start(PACKAGES, None if argv is None else ["benchmarks/bench_kriging.py", *argv])
     sizes = (15, 30) if a.quick else SAMPLE_SIZES
     t_start = time.perf_counter()
     rows: list[Row] = []

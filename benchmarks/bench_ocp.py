@@ -59,7 +59,7 @@ from ocp.solver.nlp import SolveProfile, SolverOptions
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import anchor_windshear  # noqa: E402
 import ocp_tables  # noqa: E402
-from _results import add_json_out, provenance, provenance_line, save  # noqa: E402
+from _results import add_json_out, save, start  # noqa: E402
 
 #: Package versions recorded with the figures (besides casadi, numpy, scipy).
 PACKAGES = ("jsbsim",)
@@ -260,8 +260,7 @@ def main() -> None:
     args = ap.parse_args()
     if args.runs < 1:
         ap.error(f"--runs must be at least 1, not {args.runs}")
-    prov = provenance(PACKAGES)
-    print(f"machine: {provenance_line(prov)}")
+    prov = start(PACKAGES)
     anchor = anchor_block(args.runs)
     print("\n".join(ocp_tables.anchor_lines(anchor)), flush=True)
     figures = {"anchor": anchor, "sweep": None if args.anchor_only else sweep(args)}

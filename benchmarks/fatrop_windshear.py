@@ -42,7 +42,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import anchor_windshear as aw  # noqa: E402
 import ocp_tables  # noqa: E402
-from _results import add_json_out, provenance, provenance_line, save  # noqa: E402
+from _results import add_json_out, save, start  # noqa: E402
 
 
 def stage_nlp(n: int) -> dict[str, Any]:
@@ -166,8 +166,7 @@ def main() -> None:
     args = ap.parse_args()
     if args.runs < 1:
         ap.error(f"--runs must be at least 1, not {args.runs}")
-    prov = provenance()
-    print(f"machine: {provenance_line(prov)}")
+    prov = start()
     anchor = aw.build(args.N)
     st = stage_nlp(args.N)
     sv = solvers(st)

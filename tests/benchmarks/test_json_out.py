@@ -122,6 +122,13 @@ def test_save_writes_the_provenance_and_every_figure(tmp_path, monkeypatch, caps
     assert got["runs"] == 2 and got["rows"] == [{"solve_s": 0.25, "iters": 7}]
 
 
+def test_start_prints_the_machine_line_of_its_provenance(monkeypatch, capsys) -> None:
+    monkeypatch.setattr(res, "machine_anchor_ms", lambda: 1.25)  # the workload takes ~1 s
+    prov = res.start(["jsbsim"], argv=[str(BENCH / "bench_x.py")])
+    assert prov["command"] == "python benchmarks/bench_x.py" and "jsbsim" in prov["packages"]
+    assert capsys.readouterr().out == f"machine: {res.provenance_line(prov)}\n"
+
+
 def test_save_without_json_out_writes_nothing(tmp_path, capsys) -> None:
     assert res.save(None, "bench_x", {"date": "d"}, {"runs": 1}) is None
     assert capsys.readouterr().out == "" and not any(tmp_path.iterdir())
