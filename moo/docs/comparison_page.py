@@ -23,11 +23,11 @@ import json
 import re
 import shutil
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from moo.studies.compare import BUDGET_RULE
+from moo.studies.compare import ACC_LIMIT_BEST_J, BUDGET_RULE
 from ocp.landing.ruler import PATH_TERMS, RULER_DT_S, RULER_FEASIBILITY_TOL
 
 __all__ = ["load_comparison", "render", "verdicts", "main", "PAPER_METHODS"]
@@ -201,6 +201,27 @@ def verdicts(c: Mapping[str, Any]) -> list[str]:
                 + " over all seeds: the OCP holds its bounds at the collocation points, "
                 "and between them the flight leaves them by more than the tolerance."
             )
+    gentle = {k: v.get("J_best_acc1") for k, v in ms.items() if "J_best_acc1_per_seed" in v}
+    if gentle:
+        found = {k: j for k, j in gentle.items() if j is not None}
+        none = [k for k, j in gentle.items() if j is None]
+        if found:
+            lead = min(found, key=lambda k: (found[k], k))
+            out.append(
+                f"**Best gentle landing (acc_max <= {ACC_LIMIT_BEST_J:g} m/s^2): {lead}**, "
+                f"median J {found[lead]:.3g}"
+                + "".join(
+                    f"; {k} {found[k]:.3g} ({found[k] / found[lead]:.3g}x)"
+                    for k in sorted(found, key=lambda k: (found[k], k))
+                    if k != lead
+                )
+                + (f"; none in most seeds: {', '.join(none)}" if none else "")
+                + "."
+            )
+        else:
+            out.append(
+                f"**No method lands with acc_max <= {ACC_LIMIT_BEST_J:g} m/s^2** in most seeds."
+            )
     if "exact" in hv:
         above = [k for k in hv if k != "exact" and hv[k] > hv["exact"]]
         if above:
@@ -211,7 +232,8 @@ def verdicts(c: Mapping[str, Any]) -> list[str]:
     return out
 
 
-def _summary(data: Mapping[str, Any]) -> list[str]:
+def _summary(data: Mapping[str, Any], cell: Callable[[Mapping[str, Any]], str]) -> list[str]:
+    """One row per method, one column per strength, each cell ``cell(method object)``."""
     keys = list(data["by_severity"])
     methods: list[str] = []
     for c in data["by_severity"].values():
@@ -222,9 +244,34 @@ def _summary(data: Mapping[str, Any]) -> list[str]:
         cells = []
         for k in keys:
             d = data["by_severity"][k]["methods"].get(m)
-            cells.append("-" if d is None else _f(d["hypervolume"]))
+            cells.append("-" if d is None else cell(d))
         rows.append(f"| {m} | " + " | ".join(cells) + " |")
     return rows
+
+
+def _hv_cell(d: Mapping[str, Any]) -> str:
+    return _f(d["hypervolume"])
+
+
+def _best_J_cell(d: Mapping[str, Any]) -> str:
+    per = d.get("J_best_acc1_per_seed")
+    if per is None:
+        return "-"
+    found = sum(v is not None for v in per)
+    return f"{_g(d.get('J_best_acc1'))} ({found}/{len(per)})"
+
+
+def _g(v: Any) -> str:
+    """A J for the tables: three significant digits (``none`` for no value)."""
+    return "none" if v is None else f"{v:.3g}"
+
+
+def _has_best_J(data: Mapping[str, Any]) -> bool:
+    return any(
+        "J_best_acc1_per_seed" in m
+        for c in data["by_severity"].values()
+        for m in c["methods"].values()
+    )
 
 
 def render(data: Mapping[str, Any], source: str, command: str) -> str:
@@ -297,10 +344,26 @@ def render(data: Mapping[str, Any], source: str, command: str) -> str:
         "",
         "Median normalized hypervolume per strength:",
         "",
-        *_summary(data),
+        *_summary(data, _hv_cell),
         "",
         "![hypervolume against the strength](../figures/compare_hv_severity.png)",
         "",
+        *(
+            [
+                "The best J of a gentle landing: the smallest ruler-measured J among each "
+                f"seed's feasible flights with acc_max <= {ACC_LIMIT_BEST_J:g} m/s^2, median over "
+                "the seeds (a seed without such a flight counts as worst; `none` when that is "
+                "the median), and in brackets the number of seeds that found one:",
+                "",
+                *_summary(data, _best_J_cell),
+                "",
+                "![best J at acc_max <= 1 m/s^2 against the strength]"
+                "(../figures/compare_best_J_severity.png)",
+                "",
+            ]
+            if _has_best_J(data)
+            else []
+        ),
         "Per strength below: the table, the verdict, and the fronts of the median-hypervolume "
         "seed of each method over the exact front (faint: every feasible evaluation).",
         "",
@@ -325,22 +388,19 @@ def render(data: Mapping[str, Any], source: str, command: str) -> str:
             "",
         ]
     L += [
-        "## The full run",
+        "## Regenerating this page",
         "",
-        "The run above is small: it checks the machinery and shows the trends, not the "
-        "default scenario's numbers.  The full comparison (the default 737 scenario, the "
-        "budget of `benchmarks/compare_budget.toml`, five seeds, four strengths) and its page:",
+        "The run, then the page from its JSON (the page's figures are copied from the run folder):",
         "",
         "```",
-        "landing-opt compare benchmarks/compare_budget.toml --seeds 5 --out runs/compare_budget",
-        "python -m moo.docs.comparison_page runs/compare_budget/compare.json --command "
-        '"landing-opt compare benchmarks/compare_budget.toml --seeds 5 '
-        '--out runs/compare_budget" > docs/results/comparison.md',
+        command,
+        f'python -m moo.docs.comparison_page RUN/compare.json --command "{command}" '
+        "> docs/results/comparison.md",
         "```",
         "",
         "A comparison folder resumes: the same command with more strengths or seeds reads "
         "the finished runs back and runs only the new ones.  `landing-opt report "
-        "DIR/severity-S` draws one strength's fronts, hypervolume curves and knee "
+        "RUN/severity-S` draws one strength's fronts, hypervolume curves and knee "
         "trajectories.  The batched simulation and the control encodings of the GA methods "
         "are measured in `docs/reference/ga_simulation.md`.",
         "",
@@ -357,7 +417,10 @@ def copy_figures(run: Path, data: Mapping[str, Any], dest: Path) -> list[Path]:
     """Copy the figures of the comparison folder ``run`` that the page shows into
     ``dest`` (the across-strength hypervolume and each strength's fronts)."""
     dest.mkdir(parents=True, exist_ok=True)
-    pairs = [(run / "hv_severity.png", dest / "compare_hv_severity.png")]
+    pairs = [
+        (run / "hv_severity.png", dest / "compare_hv_severity.png"),
+        (run / "best_J_severity.png", dest / "compare_best_J_severity.png"),
+    ]
     one = len(data["by_severity"]) == 1 and not (run / "hv_severity.png").exists()
     for key in data["by_severity"]:
         src = run / "fronts.png" if one else run / f"severity-{key}" / "fronts.png"

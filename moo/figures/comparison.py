@@ -115,3 +115,48 @@ def plot_hv_by_severity(data: Mapping[str, object], path: str | Path, title: str
     ax.legend(fontsize=8)
     ax.set_title(title, fontsize=9)
     return save_figure(fig, path, dpi=90)
+
+
+def plot_best_J_by_severity(
+    data: Mapping[str, object], path: str | Path, acc_limit: float, title: str = ""
+) -> Path:
+    """The best J (log scale, m^2 s + deg^2 s) of a landing with acc_max <= ``acc_limit``
+    (m/s^2) against the microburst strength (the wind scale, -), one line per method:
+    the median over the seeds (``J_best_acc1``) and each seed's value (dots); a strength at
+    which a method has no such design in most seeds is a gap in its line, marked at the
+    bottom of the axes."""
+    by = data["by_severity"]  # type: ignore[index]
+    keys = list(by)  # type: ignore[arg-type]
+    x = np.array([float(k) for k in keys])
+    methods: list[str] = []
+    for c in by.values():  # type: ignore[union-attr]
+        methods += [m for m in c["methods"] if m not in methods]
+    fig = new_figure(7.0, 4.2)
+    ax = fig.subplots()
+    missing: list[tuple[float, str]] = []
+    for i, m in enumerate(methods):
+        rows = [by[k]["methods"].get(m) for k in keys]  # type: ignore[index]
+        med = np.array(
+            [
+                np.nan if r is None or r.get("J_best_acc1") is None else r["J_best_acc1"]
+                for r in rows
+            ],
+            float,
+        )
+        color = "k" if m == "exact" else f"C{i}"
+        ax.plot(x, med, "o-", ms=4, color=color, label=m)
+        for xs, r in zip(x, rows, strict=True):
+            per = (
+                [] if r is None else [v for v in r.get("J_best_acc1_per_seed", []) if v is not None]
+            )
+            ax.plot([xs] * len(per), per, ".", ms=3, color=color, alpha=0.4)
+        missing += [(float(xs), color) for xs, v in zip(x, med, strict=True) if not np.isfinite(v)]
+    ax.set_yscale("log")
+    for xs, color in missing:
+        ax.plot([xs], [0.02], "x", color=color, transform=ax.get_xaxis_transform(), clip_on=False)
+    ax.set_xlabel("microburst strength (wind scale)")
+    ax.set_ylabel(f"best J at acc_max <= {acc_limit:g} m/s^2 (m^2 s + deg^2 s)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(title + ("  (x: no such landing in most seeds)" if missing else ""), fontsize=9)
+    return save_figure(fig, path, dpi=90)

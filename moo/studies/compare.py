@@ -27,6 +27,9 @@ every front is measured the same way:
 * ``evaluations``, ``wall_s``, ``n_pareto``: medians over the seeds;
 * ``J_best``: the smallest J of the method's feasible evaluations (J against the
   scenario's ``[objective] elevator_reference``, the common ruler), median over the seeds;
+* ``J_best_acc1``: the smallest J of the method's feasible evaluations whose acc_max is at
+  most :data:`ACC_LIMIT_BEST_J` (1 m/s^2), median over the seeds, a seed without one
+  counting as worst (``None`` when that is the median); ``J_best_acc1_per_seed`` per seed;
 * ``J_paper_best``: the fixed-control methods (``ga-baseline``, ``ga-kriging``): the
   smallest paper's J (against each flight's held elevator ``delta_e(0)``, no elevator term;
   ``extra["J_held"]``) of their feasible designs re-flown on the ruler, median over the
@@ -105,6 +108,8 @@ METHOD_KEYS = (
     "cpu_s_search",
     "J_best",
     "J_paper_best",
+    "J_best_acc1",
+    "J_best_acc1_per_seed",
 )
 #: The keys of :data:`METHOD_KEYS` holding lists (not columns of comparison.csv).
 LIST_KEYS = (
@@ -113,7 +118,10 @@ LIST_KEYS = (
     "cpu_s_per_seed",
     "evaluations_per_seed",
     "failure_reasons",
+    "J_best_acc1_per_seed",
 )
+#: The acceleration bound (m/s^2) of ``J_best_acc1``: the best J of a gentle landing.
+ACC_LIMIT_BEST_J = 1.0
 NADIR_FACTOR = 1.1
 #: Generations of ga-control in a comparison: its wall-time budget ends it first.
 GA_CONTROL_MAX_GENERATIONS = 10000
@@ -196,6 +204,24 @@ def _J_best(recs: list[EvalRecord]) -> float | None:
     return float(F[:, 0].min()) if F.size else None
 
 
+def _J_best_within(recs: list[EvalRecord], acc_limit: float) -> float | None:
+    """The smallest J (m^2 s + deg^2 s) of the feasible evaluations ``recs`` with acc_max
+    <= ``acc_limit`` (m/s^2); ``None`` without any."""
+    F = _feasible(recs)
+    F = F[F[:, 1] <= acc_limit] if F.size else F
+    return float(F[:, 0].min()) if F.size else None
+
+
+def _median_worst_none(v: list[float | None]) -> float | None:
+    """Median over the seeds with ``None`` (no such design) counted as the worst value;
+    ``None`` when the median falls on a missing one."""
+    a = np.array([np.inf if x is None else x for x in v], float)
+    if not a.size:
+        return None
+    m = float(np.median(a))
+    return m if np.isfinite(m) else None
+
+
 def _J_paper_best(recs: list[EvalRecord]) -> float | None:
     """The smallest paper's J (``extra["J_held"]``, m^2 s + deg^2 s) of the feasible
     evaluations ``recs`` measured on the ruler (``None`` without any)."""
@@ -272,6 +298,7 @@ def comparison_metrics(
     walls_ocp = [w for m, d in data.items() if method_of(m).sets_equal_wall for _, w in d]
     equal_wall = float(np.median(walls_ocp)) if walls_ocp else None
     cpu = {m: [_run_cpu(p) for p in paths] for m, paths in runs.items()}
+    acc1 = {m: [_J_best_within(r, ACC_LIMIT_BEST_J) for r, _ in d] for m, d in data.items()}
     budget = _read_budget(folder)
     cpus_ocp = [c for m in runs if method_of(m).sets_equal_wall for c in cpu[m]]
     equal_cpu = budget if budget is not None else (float(np.median(cpus_ocp)) if cpus_ocp else None)
@@ -309,6 +336,8 @@ def comparison_metrics(
                 np.median([max((_cpu_at(q) for q in r), default=0.0) for r, _ in d])
             ),
             "J_best": _median_or_none([_J_best(r) for r, _ in d]),
+            "J_best_acc1": _median_worst_none(acc1[m]),
+            "J_best_acc1_per_seed": acc1[m],
             "J_paper_best": (
                 _median_or_none([_J_paper_best(r) for r, _ in d])
                 if method_of(m).kind == "fixed-control"

@@ -4,7 +4,8 @@ wind), the same seeds, the same budget rule and the same ruler at each.
 
 One comparison folder per strength, ``OUT/severity-S/`` (:func:`severity_folder`);
 ``OUT/hv_severity.png``, the median hypervolume and its IQR against the strength per
-method; ``OUT/compare.json`` = ``{"severities": [...], "by_severity": {"S": object}}``,
+method; ``OUT/best_J_severity.png``, the best J at acc_max <= 1 m/s^2 against the strength
+per method; ``OUT/compare.json`` = ``{"severities": [...], "by_severity": {"S": object}}``,
 each object the one-strength comparison's.  One strength alone keeps the one-strength
 layout and object.
 """
@@ -19,8 +20,14 @@ from typing import Any
 import numpy as np
 
 from moo.evaluations.run_store import FOREIGN_FILES, StoreError
-from moo.figures.comparison import plot_hv_by_severity
-from moo.studies.compare import COMPARED, _check_comparison, _run_checked, run_comparison
+from moo.figures.comparison import plot_best_J_by_severity, plot_hv_by_severity
+from moo.studies.compare import (
+    ACC_LIMIT_BEST_J,
+    COMPARED,
+    _check_comparison,
+    _run_checked,
+    run_comparison,
+)
 
 __all__ = [
     "run_severities",
@@ -38,6 +45,8 @@ DEFAULT_SEVERITIES = (0.0, 0.25, 0.5, 1.0)
 SEVERITY_FILE = "compare.json"
 #: The figure of the hypervolume against the strength (median and IQR per method).
 HV_SEVERITY_FIGURE = "hv_severity.png"
+#: The figure of the best J at acc_max <= 1 m/s^2 against the strength per method.
+BEST_J_SEVERITY_FIGURE = "best_J_severity.png"
 
 
 def parse_severities(text: str) -> list[float]:
@@ -143,4 +152,10 @@ def run_severities(
     (out / SEVERITY_FILE).write_text(json.dumps(result, indent=2))
     title = f"{scenario.name}: hypervolume against the microburst strength"
     plot_hv_by_severity(result, out / HV_SEVERITY_FIGURE, title)
+    plot_best_J_by_severity(
+        result,
+        out / BEST_J_SEVERITY_FIGURE,
+        ACC_LIMIT_BEST_J,
+        f"{scenario.name}: the best gentle landing against the microburst strength",
+    )
     return result

@@ -162,3 +162,21 @@ def test_the_committed_page_is_rendered_from_the_committed_json():
         str(root / "docs" / "results" / "comparison.md"),
     )
     assert code == 0, err
+
+
+def test_the_best_gentle_landing_has_a_table_and_a_verdict():
+    data = json.loads(json.dumps(DATA))
+    for key, vals in (("0", (10.0, 20.0, None)), ("1", (None, 40.0, None))):
+        ms = data["by_severity"][key]["methods"]
+        for name, j in zip(("exact", "ocp-nsga2", "ga-baseline"), vals, strict=True):
+            ms[name]["J_best_acc1"] = j
+            ms[name]["J_best_acc1_per_seed"] = [j, None] if j is None else [j, j]
+    page = render(data, "c/compare.json", "landing-opt compare x")
+    assert "| ocp-nsga2 | 20 (2/2) | 40 (2/2) |" in page
+    assert "| ga-baseline | none (0/2) | none (0/2) |" in page
+    assert "compare_best_J_severity.png" in page
+    calm = verdicts(data["by_severity"]["0"])
+    gentle = [v for v in calm if v.startswith("**Best gentle landing")]
+    assert gentle and "exact**" in gentle[0] and "ocp-nsga2 20 (2x)" in gentle[0]
+    assert "none in most seeds: ga-baseline" in gentle[0]
+    assert not any("Best gentle" in v for v in verdicts(DATA["by_severity"]["0"]))
