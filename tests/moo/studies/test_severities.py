@@ -115,6 +115,7 @@ def test_strengths_and_their_resume(scenario, tmp_path):
     assert c["severities"] == [0.0, 1.0] and list(c["by_severity"]) == ["0", "1"]
     assert json.loads((out / "compare.json").read_text()) == c
     assert (out / "hv_severity.png").stat().st_size > 1000  # the figure across strengths
+    assert (out / "best_J_severity.png").stat().st_size > 1000  # best gentle J across strengths
     for key, one in c["by_severity"].items():
         assert one["wind_scale"] == float(key) and one["seeds"] == [0]
         assert set(one["methods"]) == set(METHODS)
