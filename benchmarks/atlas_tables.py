@@ -3,7 +3,8 @@
 Runs :func:`moo.studies.atlas.run_atlas` (what ``landing-opt atlas`` runs) on one worker,
 with the boundary NLP, and writes what it gives as one result file per atlas::
 
-    python benchmarks/atlas_tables.py --atlas tiny|default [--work DIR] [--json-out FILE]
+    python benchmarks/atlas_tables.py --atlas tiny|default [--work DIR] [--figure PNG]
+        [--json-out FILE]
 
 * ``tiny``: the tests' tiny scenario (``tests/conftest.py``, ``TINY``: analytic aero,
   30 s, 12 intervals) over the grid of ``tests/moo/studies/test_atlas.py`` (``GRID``);
@@ -12,15 +13,18 @@ with the boundary NLP, and writes what it gives as one result file per atlas::
   --grid ...``; the page's figure of the default scenario is this run's ``atlas.png``).
 
 An atlas is recorded as its summary (the ``--json`` object without the run folder's
-paths) and its points.  Run folders go to ``--work`` (default: a temporary folder,
-removed afterwards).  The tables (:func:`tiny_lines`, :func:`default_table`) are printed
-at the end and rendered into the page from the result files by ``render_results.py``.
+paths), each line's boundary NLP as its worker recorded it (the maxima from both starts,
+iterations) and its points.  Run folders go to ``--work`` (default: a temporary folder,
+removed afterwards); ``--figure`` copies the run's contour maps.  The tables
+(:func:`tiny_lines`, :func:`default_table`) are printed at the end and rendered into the
+page from the result files by ``render_results.py``.
 KW m/s, X1 and XL m, acc_max m/s^2.
 """
 
 from __future__ import annotations
 
 import argparse
+import shutil
 import sys
 import tempfile
 from collections.abc import Mapping, Sequence
@@ -190,6 +194,9 @@ def parser() -> argparse.ArgumentParser:
         default=None,
         help="folder for the run folder (default: a temporary folder, removed)",
     )
+    ap.add_argument(
+        "--figure", type=Path, default=None, help="copy the run's atlas.png to this file"
+    )
     add_json_out(ap)
     return ap
 
@@ -200,11 +207,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"--work {args.work}: not a folder", file=sys.stderr)
         return 2
     prov = provenance(PACKAGES)
-    if args.work is None:
-        with tempfile.TemporaryDirectory(prefix="atlas_tables_") as tmp:
-            result = measure(args.atlas, Path(tmp))
-    else:
-        result = measure(args.atlas, args.work)
+    with tempfile.TemporaryDirectory(prefix="atlas_tables_") as tmp:
+        work = Path(tmp) if args.work is None else args.work
+        result = measure(args.atlas, work)
+        if args.figure is not None:
+            args.figure.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(work / args.atlas / "atlas.png", args.figure)
+            print(f"wrote {args.figure}", flush=True)
     print("\n" + "\n".join(TABLES[args.atlas](result)))
     save(args.json_out, "atlas_tables", prov, result)
     return 0
