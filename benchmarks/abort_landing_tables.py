@@ -110,7 +110,8 @@ def measure(runs: int) -> dict[str, Any]:
 # ------------------------------------------------------------------ the tables
 def mesh_table(result: Mapping[str, Any]) -> list[str]:
     """Every mesh of the convergence runs (the converged one in bold), then the converged
-    values and the cold solve of the finest Hermite-Simpson mesh."""
+    values, the cold solve of the finest Hermite-Simpson mesh and the Hermite-Simpson
+    solve time per iteration on each mesh."""
     lines = [
         "| transcription | N | h_min ft | change ft | iterations | solve s | build s | variables |",
         "|---|---|---|---|---|---|---|---|",
@@ -143,6 +144,11 @@ def mesh_table(result: Mapping[str, Any]) -> list[str]:
         f"{cold['iterations']} iterations ({cold['status']}), against {warm['iterations']} "
         f"warm-started; h_min {cold['h_min_ft']:.4f} ft.",
     ]
+    per_it = ", ".join(
+        f"N = {r['N']} {1e3 * r['solve_s'] / r['iterations']:.1f} ms"
+        for r in result["mesh"]["hermite-simpson"]["runs"]
+    )
+    lines.append(f"Hermite-Simpson solve time per iteration (warm-started): {per_it}.")
     missing = [NAMES[t] for t, m in result["mesh"].items() if m["converged_N"] is None]
     if missing:
         lines.append(f"Not converged up to N = {MAX_N}: {', '.join(missing)}.")
