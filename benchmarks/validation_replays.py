@@ -12,6 +12,13 @@ writes what they give as one result file::
   (:func:`moo.studies.validate.validate_run`, as ``landing-opt validate RUN --closed-loop
   --breakdown --engine-command CMD``): open and closed loop against the plan, and the
   breakdown of the open-loop error into one model difference per row.
+* What JSBSim's engine and elevator made of each open-loop replay's inputs (its N2norm
+  and elevator position against the plan's), and the plan re-simulated in the
+  optimizer's model with its control samples interpolated linearly instead of by
+  :func:`ocp.validate.replay.plan_controls`.
+* Which aerodynamic coefficient makes the database's error: the plan's controls flown by
+  the symbolic model with one coefficient from the database (:class:`OneCoefficient`),
+  and the database's coefficient errors along the plan.
 * The closed loop (``n2`` feed-forward) around each database's solution with the gain
   sets of :data:`GAIN_SETS`.
 * A trimmed still-air glide (:data:`GLIDE`) flown by the optimizer's symbolic model and by
@@ -30,6 +37,7 @@ import argparse
 import sys
 import tempfile
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -94,7 +102,8 @@ def spans(t: Sequence[float], mask: Sequence[bool]) -> list[list[float]]:
 
 
 def solve(scenario_path: Path, run: Path) -> dict[str, Any]:
-    """Solve the scenario into the run folder ``run``; its figures, database and throttle."""
+    """Solve the scenario into the run folder ``run``; its figures, lowest height, database
+    and throttle."""
     from moo.studies.solve import run_solve_study
     from ocp.model.trajectory import Trajectory
     from ocp.scenario import load_scenario
@@ -112,6 +121,7 @@ def solve(scenario_path: Path, run: Path) -> dict[str, Any]:
         "transcription": s.transcription,
         "resim_max_dh_m": s.resim_max_dh_m,
         "resim_max_dV_mps": s.resim_max_dV_mps,
+        "h_min_m": float(plan["h"].min()),
         "database": {"n_samples": db.n_samples, "warp": scenario.aero.warp},
         "idle_spans_s": spans(plan.t, th < IDLE),
         "full_spans_s": spans(plan.t, th > FULL),
@@ -134,6 +144,113 @@ def validate(run: Path, engine_command: str) -> dict[str, Any]:
     out = res.to_json()
     del out["files"]
     return out
+
+
+def engine_inputs(run: Path, engine_command: str) -> dict[str, Any]:
+    """What JSBSim's engine and elevator made of the open-loop replay's inputs
+    (``RUN/validation_CMD/jsbsim_solution.csv`` against the plan): the largest
+    ``|N2norm_JSBSim - N2norm_plan|`` with its sign and time, and the largest
+    ``|elevator position - plan's elevator|``, rad."""
+    import numpy as np
+
+    from ocp.model.trajectory import Trajectory
+    from ocp.validate.replay import plan_controls
+
+    plan = Trajectory.from_csv(run / "solution.csv")
+    flown = Trajectory.from_csv(run / f"validation_{engine_command}" / "jsbsim_solution.csv")
+    t = np.asarray(flown.t, float)
+    t_plan = np.asarray(plan.t, float) - float(plan.t[0])
+    dp = np.asarray(flown["power"], float) - np.interp(t, t_plan, np.asarray(plan["power"]))
+    k = int(np.argmax(np.abs(dp)))
+    de = np.asarray(flown["delta_e"], float) - plan_controls(plan)(t)[:, 0]
+    return {
+        "max_dpower": float(abs(dp[k])),
+        "dpower_at_max": float(dp[k]),
+        "t_max_dpower_s": float(t[k]),
+        "max_delta_e_error_rad": float(np.max(np.abs(de))),
+    }
+
+
+def linear_controls(run: Path) -> dict[str, float]:
+    """The plan re-simulated in the optimizer's own model (CVODES, the scenario's wind,
+    every 0.1 s) with the solution CSV's control samples interpolated linearly, against
+    the plan: what :func:`ocp.validate.replay.plan_controls`'s parabolas avoid (the
+    breakdown's ``transcription`` row is the same with them)."""
+    import numpy as np
+
+    from ocp.model.dynamics import LongitudinalDynamics
+    from ocp.model.simulate import ControlHistory, Simulator
+    from ocp.model.trajectory import Trajectory
+    from ocp.scenario import load_scenario
+    from ocp.validate.compare import deviation
+
+    plan = Trajectory.from_csv(run / "solution.csv")
+    scenario = load_scenario(run / "scenario.toml")
+    t = np.asarray(plan.t, float) - float(plan.t[0])
+    keep = np.concatenate([[True], np.diff(t) > 1e-12])
+    u = ControlHistory(t[keep], np.asarray(plan.controls, float)[keep], kind="linear")
+    tg = np.linspace(0.0, t[-1], int(round(t[-1] / 0.1)) + 1)
+    sim = Simulator(LongitudinalDynamics(scenario.aircraft(), wind=scenario.wind()))
+    d = deviation(plan, sim.run(plan.states[0], tg, u))
+    return {"max_dh_m": d.max_dh_m, "max_dV_mps": d.max_dV_mps}
+
+
+#: The aerodynamic coefficients in the order an ``AeroModel`` returns them.
+COEFFICIENTS = ("CL", "CD", "Cm")
+
+
+@dataclass(frozen=True)
+class OneCoefficient:
+    """Aerodynamics with the coefficient ``COEFFICIENTS[index]`` from ``source`` and the
+    others from ``base`` (an ``ocp.model.aircraft.AeroModel``; numbers and CasADi)."""
+
+    base: Any
+    source: Any
+    index: int
+
+    def __call__(self, alpha, mach, delta_e, q_hat, alpha_dot_hat, h_agl):  # noqa: ANN001, ANN204, D102
+        a = self.base(alpha, mach, delta_e, q_hat, alpha_dot_hat, h_agl)
+        b = self.source(alpha, mach, delta_e, q_hat, alpha_dot_hat, h_agl)
+        return tuple(b[i] if i == self.index else a[i] for i in range(3))
+
+
+def aero_coefficients(run: Path) -> dict[str, Any]:
+    """Which coefficient of the aero database makes its error (the breakdown's
+    ``aero_database`` row): the plan's controls (:func:`~ocp.validate.replay.plan_controls`)
+    flown in the scenario's wind (CVODES, every 0.1 s) by the symbolic model with one
+    coefficient from the database, against the symbolic model: max |dh|, |dV| and final dh
+    per coefficient; and the database's coefficients minus the symbolic ones at the plan's
+    states and controls (mean, and mean relative for CL and CD)."""
+    import numpy as np
+
+    from ocp.model.dynamics import LongitudinalDynamics
+    from ocp.model.simulate import Simulator
+    from ocp.model.trajectory import Trajectory
+    from ocp.scenario import load_scenario
+    from ocp.validate.compare import deviation
+    from ocp.validate.replay import plan_controls
+
+    plan = Trajectory.from_csv(run / "solution.csv")
+    scenario = load_scenario(run / "scenario.toml")
+    wind, db, exact = scenario.wind(), scenario.aircraft(), scenario.base_aircraft()
+    t = np.asarray(plan.t, float) - float(plan.t[0])
+    tg = np.linspace(0.0, t[-1], int(round(t[-1] / 0.1)) + 1)
+    u, x0 = plan_controls(plan), plan.states[0]
+    ref = Simulator(LongitudinalDynamics(exact, wind=wind)).run(x0, tg, u)
+    flights = {}
+    for i, name in enumerate(COEFFICIENTS):
+        ac = exact.with_aero(OneCoefficient(exact.aero, db.aero, i))
+        d = deviation(ref, Simulator(LongitudinalDynamics(ac, wind=wind)).run(x0, tg, u))
+        flights[name] = {k: getattr(d, k) for k in ("max_dh_m", "max_dV_mps", "final_dh_m")}
+    _, y_db = LongitudinalDynamics(db, wind=wind).evaluate(plan.states, plan.controls)
+    _, y_ex = LongitudinalDynamics(exact, wind=wind).evaluate(plan.states, plan.controls)
+    errors = {}
+    for name in COEFFICIENTS:
+        diff = np.asarray(y_db[name]) - np.asarray(y_ex[name])
+        errors[name] = {"mean": float(np.mean(diff))}
+        if name != "Cm":  # Cm crosses zero: no relative error
+            errors[name]["mean_relative"] = float(np.mean(diff / np.asarray(y_ex[name])))
+    return {"one_from_database": flights, "database_minus_symbolic": errors}
 
 
 def gain_sweep(run: Path) -> list[dict[str, Any]]:
@@ -218,6 +335,9 @@ def measure(work: Path) -> dict[str, Any]:
         for cmd in ENGINE_COMMANDS:
             print(f"{name}: validating with engine command {cmd}", flush=True)
             entry["replays"][cmd] = validate(run, cmd)
+            entry["replays"][cmd]["inputs"] = engine_inputs(run, cmd)
+        entry["linear_controls"] = linear_controls(run)
+        entry["coefficients"] = aero_coefficients(run)
         print(f"{name}: closed loop with each gain set", flush=True)
         entry["gain_sets"] = gain_sweep(run)
         databases[name] = entry
@@ -261,8 +381,9 @@ def run_lines(result: Mapping[str, Any]) -> list[str]:
             f"- {_db(result, name)}: {s['transcription']}, {s['status']} in "
             f"{s['iterations']} iterations; J = {s['J']:.4g}, acc_max = {s['acc_max']:.3f} "
             f"m/s^2; re-simulation {_g(s['resim_max_dh_m'])} m / "
-            f"{_g(s['resim_max_dV_mps'])} m/s; throttle below {IDLE:g} at t = "
-            f"{_spans(s['idle_spans_s'])}, above {FULL:g} at t = {_spans(s['full_spans_s'])}."
+            f"{_g(s['resim_max_dV_mps'])} m/s; lowest height {s['h_min_m']:.1f} m; throttle "
+            f"below {IDLE:g} at t = {_spans(s['idle_spans_s'])}, above {FULL:g} at t = "
+            f"{_spans(s['full_spans_s'])}."
         )
     return out
 
@@ -291,6 +412,57 @@ def replay_table(result: Mapping[str, Any]) -> list[str]:
                     else f"closed loop, `{cmd}` feed-forward"
                 )
                 lines.append(f"| {how} | {_db(result, name)} | {_figures(r)} |")
+    return lines
+
+
+def inputs_table(result: Mapping[str, Any]) -> list[str]:
+    """Per database and engine command (open loop): JSBSim's N2norm against the plan's
+    and its elevator position against the plan's elevator; then the re-simulation with
+    the control samples interpolated linearly against the breakdown's transcription row."""
+    lines = [
+        "| database | engine command | max \\|N2norm JSBSim - plan\\| | at t | JSBSim minus "
+        "plan there | max \\|elevator - plan\\| |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for name, entry in result["databases"].items():
+        for cmd in ENGINE_COMMANDS:
+            r = entry["replays"][cmd]["inputs"]
+            lines.append(
+                f"| {_db(result, name)} | `{cmd}` | {_g(r['max_dpower'], 2)} | "
+                f"{r['t_max_dpower_s']:.1f} s | {r['dpower_at_max']:+.2g} | "
+                f"{_g(r['max_delta_e_error_rad'], 2)} rad |"
+            )
+    lines.append("")
+    for name, entry in result["databases"].items():
+        lin = entry["linear_controls"]
+        hs = entry["replays"][ENGINE_COMMANDS[0]]["breakdown"]["transcription"]
+        lines.append(
+            f"Re-simulated in the optimizer's model, {_db(result, name)}: max |dh| "
+            f"{_g(lin['max_dh_m'])} m with the control samples interpolated linearly, "
+            f"{_g(hs['max_dh_m'])} m with the parabola of each interval (transcription row)."
+        )
+    return lines
+
+
+def coefficients_table(result: Mapping[str, Any]) -> list[str]:
+    """Per database and coefficient: the symbolic model with that coefficient from the
+    database against the symbolic model (the plan's controls), and the database's mean
+    error of it along the plan."""
+    lines = [
+        "| database | coefficient | flown from the database: max \\|dh\\| / max \\|dV\\| "
+        "(final dh) | database minus symbolic along the plan: mean |",
+        "| --- | --- | --- | --- |",
+    ]
+    for name, entry in result["databases"].items():
+        c = entry["coefficients"]
+        for coef in COEFFICIENTS:
+            f, e = c["one_from_database"][coef], c["database_minus_symbolic"][coef]
+            rel = f" ({100 * e['mean_relative']:+.2g} %)" if "mean_relative" in e else ""
+            lines.append(
+                f"| {_db(result, name)} | {coef} | {_g(f['max_dh_m'])} m / "
+                f"{_g(f['max_dV_mps'])} m/s (final {f['final_dh_m']:+.2f} m) | "
+                f"{e['mean']:+.2g}{rel} |"
+            )
     return lines
 
 
@@ -419,8 +591,10 @@ def main(argv: list[str] | None = None) -> int:
     for lines in (
         run_lines(result),
         replay_table(result),
+        inputs_table(result),
         verdict_lines(result),
         breakdown_table(result),
+        coefficients_table(result),
         gains_table(result),
         latitude_table(result),
     ):
