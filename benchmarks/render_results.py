@@ -185,6 +185,12 @@ def validation_replays(result: dict[str, Any], source: str) -> str:
     return _with_header(result, source, "\n".join(vr.replay_table(result)))
 
 
+@BLOCKS.add("validation-inputs", VALIDATION_PAGE, vr.SOURCE)
+def validation_inputs(result: dict[str, Any], source: str) -> str:
+    """JSBSim's N2norm and elevator against the plan's; the controls interpolated linearly."""
+    return _with_header(result, source, "\n".join(vr.inputs_table(result)))
+
+
 @BLOCKS.add("validation-verdicts", VALIDATION_PAGE, vr.SOURCE)
 def validation_verdicts(result: dict[str, Any], source: str) -> str:
     """The replays against the targets, computed from the same figures."""
@@ -195,6 +201,12 @@ def validation_verdicts(result: dict[str, Any], source: str) -> str:
 def validation_breakdown(result: dict[str, Any], source: str) -> str:
     """The open-loop error, one model difference per row."""
     return _with_header(result, source, "\n".join(vr.breakdown_table(result)))
+
+
+@BLOCKS.add("validation-coefficients", VALIDATION_PAGE, vr.SOURCE)
+def validation_coefficients(result: dict[str, Any], source: str) -> str:
+    """The aero database's error per coefficient."""
+    return _with_header(result, source, "\n".join(vr.coefficients_table(result)))
 
 
 @BLOCKS.add("validation-gains", VALIDATION_PAGE, vr.SOURCE)
