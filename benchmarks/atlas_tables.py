@@ -153,8 +153,10 @@ def tiny_lines(result: Mapping[str, Any]) -> list[str]:
 
 def default_table(result: Mapping[str, Any]) -> list[str]:
     """The default atlas per line (X1): J, acc_max and the airspeed margin at the weakest
-    and the strongest KW, and the boundary NLP against the grid."""
+    and the strongest KW, and the boundary NLP against the grid (its iterations: both
+    starts')."""
     rows = {b["X1_m"]: b for b in result["summary"]["boundary"]}
+    nlps = {r["at"]["X1"]: r["nlp"] for r in result["boundary_nlp"]}
     lines = _lines_of(result)
     first = next(iter(lines.values()))
     weak, strong = first[0]["values"]["KW"], first[-1]["values"]["KW"]
@@ -162,8 +164,9 @@ def default_table(result: Mapping[str, Any]) -> list[str]:
         _overview(result),
         "",
         f"| X1 m | J at KW {weak:g} / {strong:g} | acc_max at KW {weak:g} / {strong:g} | "
-        f"airspeed margin at KW {strong:g} | KW_max, grid | KW_max, boundary NLP | NLP status |",
-        "|---|---|---|---|---|---|---|",
+        f"airspeed margin at KW {strong:g} | KW_max, grid | KW_max, boundary NLP | NLP status | "
+        "NLP iterations |",
+        "|---|---|---|---|---|---|---|---|",
     ]
 
     def fig(p: Mapping[str, Any], key: str, fmt: str) -> str:
@@ -176,7 +179,7 @@ def default_table(result: Mapping[str, Any]) -> list[str]:
             f"| {x1:g} | {fig(lo, 'J', '{:.3g}')} / {fig(hi, 'J', '{:.3g}')} | "
             f"{fig(lo, 'acc_max', '{:.2f}')} / {fig(hi, 'acc_max', '{:.2f}')} m/s^2 | "
             f"{fig(hi, 'V_margin_mps', '{:.1f}')} m/s | {grid_max} | {_nlp(b)} | "
-            f"{b['status']} |"
+            f"{b['status']} | {(nlps.get(x1) or {}).get('iterations', '-')} |"
         )
     return out
 
@@ -187,7 +190,7 @@ TABLES = {"tiny": tiny_lines, "default": default_table}
 def parser() -> argparse.ArgumentParser:
     """The command line of the script."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--atlas", choices=tuple(SOURCES), required=True, help="which atlas")
+    ap.add_argument("--atlas", choices=tuple(SOURCES), help="which atlas (required)")
     ap.add_argument(
         "--work",
         type=Path,
@@ -202,7 +205,10 @@ def parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = parser().parse_args(argv)
+    ap = parser()
+    args = ap.parse_args(argv)
+    if args.atlas is None:
+        ap.error(f"--atlas: give one of {', '.join(SOURCES)}")
     if args.work is not None and args.work.exists() and not args.work.is_dir():
         print(f"--work {args.work}: not a folder", file=sys.stderr)
         return 2

@@ -23,6 +23,7 @@ from typing import Any
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import abort_landing_tables as alt  # noqa: E402
 import aero_validation as av  # noqa: E402
+import atlas_tables as at  # noqa: E402
 import guidance_results  # noqa: E402
 import kriging_tables as kt  # noqa: E402
 import ocp_tables  # noqa: E402
@@ -34,6 +35,7 @@ KRIGING_PAGE = "docs/results/benchmarks_kriging.md"
 VALIDATION_PAGE = "docs/results/validation.md"
 AERO_PAGE = "docs/guides/aero_database.md"
 ABORT_PAGE = "docs/guides/abort_landing.md"
+ATLAS_PAGE = "docs/guides/atlas.md"
 OCP_ANCHOR = "benchmarks/results/bench_ocp_anchor.json"
 OCP_QUICK = "benchmarks/results/bench_ocp_quick.json"
 FATROP = "benchmarks/results/fatrop_windshear.json"
@@ -219,6 +221,19 @@ def validation_gains(result: dict[str, Any], source: str) -> str:
 def validation_latitude(result: dict[str, Any], source: str) -> str:
     """Apparent gravity and the still-air glide per replay latitude."""
     return _with_header(result, source, "\n".join(vr.latitude_table(result)))
+
+
+# ------------------------------------------------------------------ the survivability atlas
+@BLOCKS.add("atlas-tiny", ATLAS_PAGE, at.SOURCES["tiny"])
+def atlas_tiny(result: dict[str, Any], source: str) -> str:
+    """The tiny scenario's atlas of the tests: the boundary per line."""
+    return _with_header(result, source, "\n".join(at.tiny_lines(result)))
+
+
+@BLOCKS.add("atlas-default", ATLAS_PAGE, at.SOURCES["default"])
+def atlas_default(result: dict[str, Any], source: str) -> str:
+    """The default scenario's atlas: J, acc_max, margins and the boundary per line."""
+    return _with_header(result, source, "\n".join(at.default_table(result)))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -28,6 +28,7 @@ MEASURING = (
     "validation_replays.py",
     "aero_validation.py",
     "abort_landing_tables.py",
+    "atlas_tables.py",
 )
 SCRIPTS = sorted([*BENCH.glob("bench_*.py"), *(BENCH / name for name in MEASURING)])
 

@@ -27,6 +27,7 @@ def test_the_result_pages_are_covered() -> None:
     assert "docs/results/validation.md" in PAGES
     assert "docs/guides/aero_database.md" in PAGES
     assert "docs/guides/abort_landing.md" in PAGES
+    assert "docs/guides/atlas.md" in PAGES
 
 
 @pytest.mark.parametrize("page", PAGES)
