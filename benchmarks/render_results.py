@@ -26,6 +26,7 @@ from typing import Any
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import abort_landing_tables as alt  # noqa: E402
 import aero_validation as av  # noqa: E402
+import atlas_tables as at  # noqa: E402
 import guidance_results  # noqa: E402
 import kriging_tables as kt  # noqa: E402
 import ocp_tables  # noqa: E402
@@ -37,6 +38,7 @@ KRIGING_PAGE = "docs/results/benchmarks_kriging.md"
 VALIDATION_PAGE = "docs/results/validation.md"
 AERO_PAGE = "docs/guides/aero_database.md"
 ABORT_PAGE = "docs/guides/abort_landing.md"
+ATLAS_PAGE = "docs/guides/atlas.md"
 OCP_ANCHOR = "benchmarks/results/bench_ocp_anchor.json"
 OCP_QUICK = "benchmarks/results/bench_ocp_quick.json"
 FATROP = "benchmarks/results/fatrop_windshear.json"
@@ -174,10 +176,17 @@ def guidance(result: dict[str, Any], source: str) -> str:
 # ------------------------------------------------------------------ JSBSim validation
 _table("validation-runs", VALIDATION_PAGE, vr.SOURCE, vr.run_lines)
 _table("validation-replays", VALIDATION_PAGE, vr.SOURCE, vr.replay_table)
+_table("validation-inputs", VALIDATION_PAGE, vr.SOURCE, vr.inputs_table)
 _table("validation-verdicts", VALIDATION_PAGE, vr.SOURCE, vr.verdict_lines, fence=True)
 _table("validation-breakdown", VALIDATION_PAGE, vr.SOURCE, vr.breakdown_table)
+_table("validation-coefficients", VALIDATION_PAGE, vr.SOURCE, vr.coefficients_table)
 _table("validation-gains", VALIDATION_PAGE, vr.SOURCE, vr.gains_table)
 _table("validation-latitude", VALIDATION_PAGE, vr.SOURCE, vr.latitude_table)
+
+
+# ------------------------------------------------------------------ the survivability atlas
+_table("atlas-tiny", ATLAS_PAGE, at.SOURCES["tiny"], at.tiny_lines)
+_table("atlas-default", ATLAS_PAGE, at.SOURCES["default"], at.default_table)
 
 
 def main(argv: list[str] | None = None) -> int:
