@@ -190,7 +190,7 @@ def flights_table(result: Mapping[str, Any]) -> list[str]:
     ]
     for name, f in result["flights"].items():
         if f["crashed"]:
-            outcome = f"crashed at t = {f['crash_t_s']:.1f} s: {f['crash_reason']}"
+            outcome = f"crashed: {f['crash_reason']}"
         else:
             outcome = "stabilized" if f["stabilized"] else "no crash, not stabilized"
         th = f["threshold"]
