@@ -35,6 +35,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -44,6 +45,46 @@ from _results import add_json_out, provenance, save  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGETS = {"main_job_s": 60.0, "exact_front_s": 10.0, "before_ipopt_s": 10.0}
+#: The result file ``docs/guides/moo.md`` is rendered from (``--json-out`` it to renew it).
+SOURCE = "benchmarks/results/bench_main_job.json"
+
+
+def main_job_lines(result: Mapping[str, Any]) -> list[str]:
+    """The main job's medians as the page reports them: NSGA-II's evaluations, IPOPT
+    iterations, abandoned warm starts, front and hypervolume; the exact front's points,
+    iterations and the IGD to it; the wall time and its phases against the targets."""
+    m, t = result["main_job"]["median"], result["targets"]
+    ph = m["phases_s"]
+    return [
+        f"Median of {result['runs']} run(s) of `landing-opt pareto` on the default scenario "
+        f"({result['cores']} cores, warm caches): NSGA-II {m['evaluations']:.0f} evaluations "
+        f"(the anchors included), {m['ipopt_iterations']:.0f} IPOPT iterations, "
+        f"{m['warm_abandoned']:.0f} warm starts abandoned and solved from the guess, "
+        f"{m['n_pareto']:.0f} non-dominated, hypervolume {m['hypervolume']:.4f}; the exact "
+        f"front {m['exact_points']:.0f} evaluations, {m['exact_iterations']:.0f} IPOPT "
+        f"iterations, IGD of NSGA-II to it {m['igd_to_exact']:.3f}.",
+        f"Wall time {m['wall_s']:.0f} s (target {t['main_job_s']:.0f} s): start-up "
+        f"{ph['start_up']:.1f} s, NSGA-II's evaluations {ph['nsga2_evaluations']:.0f} s, the "
+        f"exact front {ph['exact_front']:.0f} s (target {t['exact_front_s']:.0f} s), "
+        f"solutions and figures {ph['solutions_figures_rest']:.1f} s.",
+    ]
+
+
+def legacy_header(result: Mapping[str, Any], source: str) -> str:
+    """The header of a result written before the script recorded its command line: the
+    script, and the provenance it recorded (CPU, cores, versions, the machine anchor
+    before and after, date and commit)."""
+    prov = result["provenance"]
+    pk = ", ".join(f"{k} {v}" for k, v in prov["packages"].items() if v is not None)
+    anchors = " / ".join(f"{a:.1f}" for a in result["machine_anchor_ms"])
+    date = prov["date"].replace("T", " ").replace("+00:00", " UTC")
+    return (
+        f"Rendered from `{source}`, written by `python benchmarks/bench_main_job.py` before "
+        f"the script recorded its command line.\nRun: {result['cpu_model']}, "
+        f"{result['cores']} cores; Python {prov['python']}, {pk}; machine anchor {anchors} ms "
+        f"(before / after); {date}, commit {prov['commit'][:7]}."
+    )
+
 
 #: Run in a fresh interpreter on an empty cache: the steps of ``landing-opt solve`` up to
 #: and through its first IPOPT solve, each timed from the interpreter's start.

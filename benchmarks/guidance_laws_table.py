@@ -98,7 +98,8 @@ def _num(v: float | None) -> str:
 
 def laws_table(result: Mapping[str, Any]) -> list[str]:
     """One row per flight: crash (stall or ground), stabilized arrival, height and
-    airspeed at the threshold, lowest wheel and CG, time of the windshear detection."""
+    airspeed at the threshold, lowest wheel and CG, time of the windshear detection; then
+    each crash's reason (where and when)."""
     lines = [
         "| wind scale | law | crashed | stabilized | h at threshold m | V at threshold m/s "
         "| lowest wheel m | lowest CG m | detection s |",
@@ -115,6 +116,12 @@ def laws_table(result: Mapping[str, Any]) -> list[str]:
             f"| {_num(f['h_contact_min_m'])} | {_num(f['h_cg_min_m'])} "
             f"| {'-' if trig is None else f'{trig:.1f}'} |"
         )
+    crashes = [f for f in result["flights"] if f["crashed"]]
+    if crashes:
+        lines += ["", "Crashes:", ""]
+        lines += [
+            f"* {f['law']}, wind scale {f['wind_scale']:g}: {f['crash_reason']}." for f in crashes
+        ]
     return lines
 
 

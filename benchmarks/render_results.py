@@ -27,9 +27,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import abort_landing_tables as alt  # noqa: E402
 import aero_validation as av  # noqa: E402
 import atlas_tables as at  # noqa: E402
+import bench_main_job as bmj  # noqa: E402
+import guidance_laws_table as glt  # noqa: E402
 import guidance_results  # noqa: E402
 import kriging_tables as kt  # noqa: E402
 import ocp_tables  # noqa: E402
+import robust_plan_tables as rpt  # noqa: E402
+import ruler_mesh as rm  # noqa: E402
 import validation_replays as vr  # noqa: E402
 from _results import ROOT, BlockError, Registry, fenced, header, relative, sync_page  # noqa: E402
 
@@ -39,6 +43,8 @@ VALIDATION_PAGE = "docs/results/validation.md"
 AERO_PAGE = "docs/guides/aero_database.md"
 ABORT_PAGE = "docs/guides/abort_landing.md"
 ATLAS_PAGE = "docs/guides/atlas.md"
+GUIDANCE_PAGE = "docs/guides/guidance.md"
+MOO_PAGE = "docs/guides/moo.md"
 OCP_ANCHOR = "benchmarks/results/bench_ocp_anchor.json"
 OCP_QUICK = "benchmarks/results/bench_ocp_quick.json"
 FATROP = "benchmarks/results/fatrop_windshear.json"
@@ -167,10 +173,31 @@ _table("windshear-direct", ABORT_PAGE, alt.SOURCE, alt.direct_table)
 
 
 # ------------------------------------------------------------------ guidance
-@BLOCKS.add("guidance-results", "docs/guides/guidance.md", guidance_results.SOURCE)
+_table("guidance-laws", GUIDANCE_PAGE, glt.SOURCE, glt.laws_table)
+_table("guidance-optimum", GUIDANCE_PAGE, glt.SOURCE, glt.optimum_lines)
+_table("robust-plan", GUIDANCE_PAGE, rpt.SOURCE, rpt.plan_table)
+_table("robust-plan-flights", GUIDANCE_PAGE, rpt.SOURCE, rpt.flights_table)
+
+
+@BLOCKS.add("guidance-results", GUIDANCE_PAGE, guidance_results.SOURCE)
 def guidance(result: dict[str, Any], source: str) -> str:
     """The guidance Monte Carlo (``guidance_results.py``, its own format)."""
     return guidance_results.render(result, source)
+
+
+# ------------------------------------------------------------------ the multiobjective layer
+_table("moo-sweep", MOO_PAGE, rm.SOURCE, rm.sweep_lines, fence=True)
+_table("moo-backoff", MOO_PAGE, rm.SOURCE, rm.backoff_lines, fence=True)
+_table("moo-mesh", MOO_PAGE, rm.SOURCE, rm.mesh_table)
+
+
+@BLOCKS.add("moo-main-job", MOO_PAGE, bmj.SOURCE)
+def moo_main_job(result: dict[str, Any], source: str) -> str:
+    """The main job's medians (``bench_main_job.py``); a result written before the script
+    recorded its command line names the script and its provenance as it recorded them."""
+    if "command" in result["provenance"]:
+        return _with_header(result, source, "\n".join(bmj.main_job_lines(result)))
+    return bmj.legacy_header(result, source) + "\n\n" + "\n".join(bmj.main_job_lines(result))
 
 
 # ------------------------------------------------------------------ JSBSim validation

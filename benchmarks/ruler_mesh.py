@@ -113,35 +113,35 @@ def _nearest(points: Sequence[Mapping[str, Any]], w: float) -> Mapping[str, Any]
     return min(points, key=lambda e: abs(e["w"] - w))
 
 
-def _mesh(result: Mapping[str, Any], n: int) -> Mapping[str, Any]:
-    return next(m for m in result["meshes"] if m["intervals"] == n)
-
-
 def _monotone(v: np.ndarray, rising: bool) -> bool:
     d = np.diff(v)
     return bool(np.all(d >= 0) if rising else np.all(d <= 0))
 
 
-def sweep_lines(result: Mapping[str, Any], n: int = 100) -> list[str]:
-    """The sweep on the default mesh: solved and non-dominated points, J and acc_max from
-    the first weight to the last and whether each is monotone in w, the middle point."""
+def sweep_lines(result: Mapping[str, Any]) -> list[str]:
+    """The sweep on each mesh: solved and non-dominated points, J and acc_max from the
+    first weight to the last and whether each is monotone in w, the middle point."""
     from moo.metrics.fronts import pareto_mask
 
-    pts = _points(_mesh(result, n))
-    ok = [e for e in pts if e["success"]]
-    F = np.array([[e["J"], e["acc_max"]] for e in ok], float)
-    front = F[pareto_mask(F)] if len(F) else F
-    distinct = len(np.unique(np.round(front, 4), axis=0))
-    J, acc = F[:, 0], F[:, 1]  # w falling
-    mid = _nearest(ok, MIDDLE_WEIGHT)
     yes = {True: "yes", False: "no"}
-    return [
-        f"N = {n}, {len(pts)} weights from {pts[0]['w']:g} to {pts[-1]['w']:g}: {len(ok)} "
-        f"solved, {len(front)} non-dominated ({distinct} distinct); J from {J[0]:.4g} to "
-        f"{J[-1]:.4g} (rising as w falls: {yes[_monotone(J, True)]}), acc_max from "
-        f"{acc[0]:.4g} to {acc[-1]:.4g} m/s^2 (falling: {yes[_monotone(acc, False)]}); "
-        f"w = {mid['w']:.3g}: J {mid['J']:.3g}, acc_max {mid['acc_max']:.2f} m/s^2."
-    ]
+    lines = []
+    for m in result["meshes"]:
+        pts = _points(m)
+        ok = [e for e in pts if e["success"]]
+        F = np.array([[e["J"], e["acc_max"]] for e in ok], float)
+        front = F[pareto_mask(F)]
+        distinct = len(np.unique(np.round(front, 4), axis=0))
+        J, acc = F[:, 0], F[:, 1]  # w falling
+        mid = _nearest(ok, MIDDLE_WEIGHT)
+        lines.append(
+            f"N = {m['intervals']}, {len(pts)} weights from {pts[0]['w']:g} to "
+            f"{pts[-1]['w']:g}: {len(ok)} solved, {len(front)} non-dominated ({distinct} "
+            f"distinct); J from {J[0]:.2f} to {J[-1]:.2f} (rising as w falls: "
+            f"{yes[_monotone(J, True)]}), acc_max from {acc[0]:.3f} to {acc[-1]:.3f} m/s^2 "
+            f"(falling: {yes[_monotone(acc, False)]}); w = {mid['w']:.3g}: J {mid['J']:.1f}, "
+            f"acc_max {mid['acc_max']:.2f} m/s^2."
+        )
+    return lines
 
 
 def backoff_lines(result: Mapping[str, Any]) -> list[str]:

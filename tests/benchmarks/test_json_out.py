@@ -29,6 +29,9 @@ MEASURING = (
     "aero_validation.py",
     "abort_landing_tables.py",
     "atlas_tables.py",
+    "guidance_laws_table.py",
+    "robust_plan_tables.py",
+    "ruler_mesh.py",
 )
 SCRIPTS = sorted([*BENCH.glob("bench_*.py"), *(BENCH / name for name in MEASURING)])
 

@@ -140,11 +140,11 @@ def test_default_robust_plan(setup, nominal, robust) -> None:
     assert np.allclose(robust.trajectory.controls[0], st.plan.controls[0], atol=1e-8)
     mean = np.mean([tr.states for tr in robust.scenario_trajectories], axis=0)
     assert np.allclose(robust.trajectory.states, mean)
-    # Re-flown open loop by CVODES, each copy matches its collocated flight to 0.8 m over
-    # the first 30 s (measured 0.80 m max); later the controls ride the elevator stops
-    # and rate limits (bang-bang on 1 s intervals) and the open-loop flight drifts:
-    # 19-23 m by 52 s with 60 intervals, 7-7.7 m with 120 (docs/guides/guidance.md).  The
-    # plan is a tracking reference, flown closed loop; these bounds guard regressions.
+    # Re-flown open loop by CVODES, each copy matches its collocated flight closely over
+    # the first 30 s; later the controls ride the elevator stops and rate limits
+    # (bang-bang on 1 s intervals) and the open-loop flight drifts (measured:
+    # benchmarks/robust_plan_tables.py, docs/guides/guidance.md).  The plan is a
+    # tracking reference, flown closed loop; these bounds guard regressions.
     for k, d in enumerate(plan_draws(sc, RobustPlanSettings())):
         dh, dV = _resimulated_error(robust, k, ac, d.wind(), t_max=30.0)
         assert dh < 1.0 and dV < 0.3, (k, dh, dV)
