@@ -29,6 +29,7 @@ MEASURING = (
     "aero_validation.py",
     "abort_landing_tables.py",
     "atlas_tables.py",
+    "ocp_guide_tables.py",
 )
 SCRIPTS = sorted([*BENCH.glob("bench_*.py"), *(BENCH / name for name in MEASURING)])
 
