@@ -8,7 +8,8 @@ same scenario, seeds and budget (simulations, not wall time).
 Prints, per variant, the median and range over the seeds of the normalized hypervolume
 (the runs' own, on the ruler), the feasible fraction of the evaluations and the wall time.
 ``--json-out FILE``: those figures per seed, with each run's evaluation statuses and the
-run's provenance (``_results.save``).
+run's provenance (``_results.save``); ``render_results.py`` renders its table
+(:func:`encoding_table`) into ``docs/reference/ga_simulation.md``.
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ from _results import add_json_out, provenance, save, status_counts  # noqa: E402
 
 #: Package versions recorded with the figures (besides casadi, numpy, scipy).
 PACKAGES = ("jsbsim", "pymoo")
+#: The result file the page is rendered from (``--json-out`` it to renew the page).
+SOURCE = "benchmarks/results/bench_ga_encoding.json"
 
 
 def parser() -> argparse.ArgumentParser:
@@ -108,6 +111,25 @@ def main() -> None:
                 }
             )
     save(args.json_out, "bench_ga_encoding", prov, figures)
+
+
+def encoding_table(result: dict[str, Any]) -> list[str]:
+    """Per encoding and knot count: the normalized hypervolume (median [range] over the
+    seeds) and the median feasible fraction of the evaluations (a Markdown table)."""
+    lines = [
+        f"Population {result['pop']} x {result['generations']} generations, "
+        f"{result['seeds']} seeds, scenario {result['scenario']}:",
+        "",
+        "| encoding | knots | hypervolume | feasible evaluations |",
+        "| --- | --- | --- | --- |",
+    ]
+    for v in result["variants"]:
+        lo, hi = v["hypervolume_range"]
+        lines.append(
+            f"| {v['encoding']} | {v['knots']} | {v['hypervolume_median']:.3f} "
+            f"[{lo:.3f}, {hi:.3f}] | {100 * v['feasible_median']:.0f} % |"
+        )
+    return lines
 
 
 def _with_moo(scenario, keys: dict):  # noqa: ANN001, ANN202

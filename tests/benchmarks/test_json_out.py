@@ -30,6 +30,7 @@ MEASURING = (
     "abort_landing_tables.py",
     "atlas_tables.py",
     "ocp_guide_tables.py",
+    "aircraft_tables.py",
 )
 SCRIPTS = sorted([*BENCH.glob("bench_*.py"), *(BENCH / name for name in MEASURING)])
 
