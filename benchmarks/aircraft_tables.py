@@ -6,6 +6,10 @@ Runs JSBSim 1.x on the 737 in the landing configuration and the symbolic model o
 
     python benchmarks/aircraft_tables.py [--json-out FILE]
 
+* The symbolic aerodynamics against JSBSim's own coefficients along the dense sweeps of
+  :data:`SWEEPS` at Mach :data:`SWEEP_MACH` (each across a smoothed kink of the tables),
+  and the symbolic thrust against JSBSim's along :data:`THRUST_SWEEP` (the Mach-0.2 row of
+  the thrust tables): the largest differences, the smoothing error.
 * JSBSim's full trim of the reference glide (:data:`GLIDE`: true airspeed, path angle,
   height above ground), and at that state the symbolic model's pitch balance
   (``Cm + T z_offset / (qbar S cbar)``) and its thrust against JSBSim's.
@@ -16,8 +20,9 @@ Runs JSBSim 1.x on the 737 in the landing configuration and the symbolic model o
   and of the first-order lag of ``TAU_UP_S`` / ``TAU_DOWN_S``, both integrated at the
   trim's height (:func:`ocp.model.integrator.spool_history`).
 
-The tables (:func:`trim_table`, :func:`spool_table`) are printed at the end and rendered
-into the page from the result file by ``render_results.py``.  Angles deg, times s.
+The tables (:func:`smoothing_table`, :func:`trim_table`, :func:`spool_table`) are printed
+at the end and rendered into the page from the result file by ``render_results.py``.
+Angles deg, times s.
 """
 
 from __future__ import annotations
@@ -43,6 +48,81 @@ GLIDE = {"V_kt": 140.0, "gamma_deg": -3.0, "h_agl_ft": 1500.0}
 STEPS = (0.3, -0.3, 0.5)
 #: N2norm within this of its final value counts as at the target.
 AT_TARGET = 1e-6
+#: Mach number of the aerodynamic sweeps.
+SWEEP_MACH = 0.2
+#: Elevator (rad) and angle of attack (rad) held while another input is swept, and the
+#: height above ground (ft) out of ground effect.
+HELD = {"delta_e_rad": -0.1, "alpha_rad": 0.08, "h_agl_ft": 1500.0}
+#: Aerodynamic sweeps: name -> (what the page calls it, swept input, first, last, points);
+#: inputs alpha and delta_e in rad, h_rp (height of the aerodynamic reference point above
+#: ground, theta = 0: JSBSim's ``aero/h_b-mac-ft`` times the span) in ft.
+SWEEPS: dict[str, tuple[str, str, float, float, int]] = {
+    "clmax": ("CLmax break (above `alpha_max`)", "alpha", 0.2, 0.26, 601),
+    "alpha": ("CD0 kink at alpha = 0, and all angles up to `alpha_max`", "alpha", -0.1, 0.2, 1201),
+    "delta_e": ("abs smoothing at `delta_e` = 0", "delta_e", -0.02, 0.02, 401),
+    "ground": ("ground-effect table knots", "h_rp", 0.0, 60.0, 601),
+}
+#: What the page calls each swept input, and its unit.
+INPUTS = {"alpha": ("alpha", "rad"), "delta_e": ("delta_e", "rad"), "h_rp": ("height", "ft")}
+#: The thrust sweep: Mach, altitudes (ft, first, last, points), powers (idle, full).
+THRUST_SWEEP = {"mach": 0.2, "h_ft": (0.0, 3000.0, 121), "powers": (0.0, 1.0)}
+
+
+def aero_sweep(fdm: Any, ac: Any, swept: str, values: Any) -> dict[str, float]:
+    """The largest ``|model - JSBSim|`` of CL, CD and Cm over ``values`` of the input
+    ``swept``, the others held at :data:`HELD` (``h_agl`` below the aerodynamic reference
+    point is skipped)."""
+    import numpy as np
+
+    from ocp.jsbsim.aero import fdm_coefficients, model_at_fdm_state
+    from ocp.jsbsim.fdm import FT, set_initial_state
+
+    err = np.zeros(3)
+    for v in values:
+        alpha, de, h = HELD["alpha_rad"], HELD["delta_e_rad"], HELD["h_agl_ft"] * FT
+        theta = alpha
+        if swept == "alpha":
+            alpha = theta = float(v)
+        elif swept == "delta_e":
+            de = float(v)
+        else:
+            h, theta = float(v) * FT + ac.aero.rp_dz_m, 0.0
+        set_initial_state(fdm, h, 0.0, alpha, theta, 0.0, mach=SWEEP_MACH, delta_e_rad=de)
+        model = np.array(model_at_fdm_state(ac.aero, fdm), float)
+        err = np.maximum(err, np.abs(model - np.array(fdm_coefficients(fdm))))
+    return dict(zip(("CL", "CD", "Cm"), map(float, err), strict=True))
+
+
+def smoothing() -> dict[str, Any]:
+    """The aerodynamic sweeps of :data:`SWEEPS` and the thrust sweep of :data:`THRUST_SWEEP`."""
+    import numpy as np
+
+    from ocp.jsbsim.b737 import load_jsbsim_737
+    from ocp.jsbsim.engine import jsbsim_thrust
+    from ocp.jsbsim.fdm import FT, landing_fdm
+
+    ac, fdm = load_jsbsim_737(), landing_fdm("737", None)
+    aero = {}
+    for name, (label, swept, lo, hi, n) in SWEEPS.items():
+        print(f"aerodynamic sweep: {label}", flush=True)
+        err = aero_sweep(fdm, ac, swept, np.linspace(lo, hi, n))
+        aero[name] = {"label": label, "swept": swept, "range": [lo, hi], "points": n, **err}
+    m, (lo, hi, n) = THRUST_SWEEP["mach"], THRUST_SWEEP["h_ft"]
+    thrust = []
+    for p in THRUST_SWEEP["powers"]:
+        print(f"thrust sweep at power {p:g}", flush=True)
+        rel = [
+            abs(float(ac.thrust(p, m, h * FT)) / jsbsim_thrust(p, m, h * FT, fdm=fdm) - 1.0)
+            for h in np.linspace(lo, hi, n)
+        ]
+        thrust.append({"power": p, "max_relative_error": max(rel)})
+    return {
+        "mach": SWEEP_MACH,
+        "held": HELD,
+        "aero": aero,
+        "thrust_sweep": THRUST_SWEEP,
+        "thrust": thrust,
+    }
 
 
 def glide_trim() -> dict[str, Any]:
@@ -113,11 +193,36 @@ def spool_step(step: float) -> dict[str, Any]:
 def measure() -> dict[str, Any]:
     """Every figure of the page (see the module docstring)."""
     print("JSBSim trim of the reference glide", flush=True)
-    out: dict[str, Any] = {"glide": GLIDE, "trim": glide_trim(), "steps": []}
+    out: dict[str, Any] = {"smoothing": smoothing(), "glide": GLIDE, "trim": glide_trim()}
+    out["steps"] = []
     for s in STEPS:
         print(f"throttle step {s:+g}", flush=True)
         out["steps"].append(spool_step(s))
     return out
+
+
+def smoothing_table(result: Mapping[str, Any]) -> list[str]:
+    """The largest model - JSBSim difference of each coefficient per sweep, then the
+    thrust's largest relative error per power."""
+    sm = result["smoothing"]
+    held = sm["held"]
+    lines = [
+        f"Mach {sm['mach']:g}; held: elevator {held['delta_e_rad']:g} rad, alpha "
+        f"{held['alpha_rad']:g} rad, {held['h_agl_ft']:g} ft above ground.",
+        "",
+        "| where | CL | CD | Cm |",
+        "| --- | --- | --- | --- |",
+    ]
+    for r in sm["aero"].values():
+        lo, hi = r["range"]
+        name, unit = INPUTS[r["swept"]]
+        where = f"{r['label']}: {name} {lo:g} to {hi:g} {unit}"
+        lines.append(f"| {where} | {r['CL']:.2g} | {r['CD']:.2g} | {r['Cm']:.2g} |")
+    ts = sm["thrust_sweep"]
+    lo, hi, _ = ts["h_ft"]
+    per = ", ".join(f"{t['max_relative_error']:.2g} at power {t['power']:g}" for t in sm["thrust"])
+    lines += ["", f"Thrust at Mach {ts['mach']:g}, {lo:g}-{hi:g} ft: largest relative error {per}."]
+    return lines
 
 
 def trim_table(result: Mapping[str, Any]) -> list[str]:
@@ -174,7 +279,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     prov = provenance(PACKAGES)
     result = measure()
-    for lines in (trim_table(result), spool_table(result)):
+    for lines in (smoothing_table(result), trim_table(result), spool_table(result)):
         print("\n" + "\n".join(lines))
     save(args.json_out, "aircraft_tables", prov, result)
     return 0

@@ -31,6 +31,7 @@ speeds m/s, accelerations m/s^2, times s.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import tempfile
 from collections.abc import Mapping
@@ -315,7 +316,7 @@ def robustness_lines(result: Mapping[str, Any]) -> list[str]:
     """The robustness run: its box, the solved count, median iterations, failures."""
     r = result["robustness"]
     lo, hi = r["box"]["lower"], r["box"]["upper"]
-    deg = 57.29577951308232
+    deg = math.degrees(1.0)
     failures = ", ".join(f"{k} x{v}" for k, v in r["failures"].items()) or "none"
     return [
         f"{r['attempted']} initial conditions drawn with seed {r['seed']} from alpha(0) "

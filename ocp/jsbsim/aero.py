@@ -26,7 +26,14 @@ from ocp.jsbsim.fdm import FT, IN
 from ocp.jsbsim.tables import model_xml, smooth_table1d, xml_table_1d
 from ocp.model import symbolic as sym
 
-__all__ = ["LANDING_CONFIG", "Factor", "JSBSimAero", "read_aero"]
+__all__ = [
+    "LANDING_CONFIG",
+    "Factor",
+    "JSBSimAero",
+    "fdm_coefficients",
+    "model_at_fdm_state",
+    "read_aero",
+]
 
 #: Configuration positions of the landing configuration (flaps full, gear down, clean).
 LANDING_CONFIG: Mapping[str, float] = {
@@ -162,6 +169,33 @@ class JSBSimAero:
                         v += gain
                 out[f"{c}{key}"] = v
         return out
+
+
+def fdm_coefficients(fdm: jsbsim.FGFDMExec) -> tuple[float, float, float]:
+    """JSBSim's own ``(CL, CD, Cm)`` at the executive's current state: its aerodynamic
+    forces (wind axes) and pitching moment about the CG divided by ``qbar S`` (and
+    ``cbar``)."""
+    qs = fdm["aero/qbar-psf"] * fdm["metrics/Sw-sqft"]
+    return (
+        fdm["forces/fwz-aero-lbs"] / qs,
+        fdm["forces/fwx-aero-lbs"] / qs,
+        fdm["moments/m-aero-lbsft"] / (qs * fdm["metrics/cbarw-ft"]),
+    )
+
+
+def model_at_fdm_state(aero: Any, fdm: jsbsim.FGFDMExec) -> tuple[Any, Any, Any]:
+    """The aerodynamic model ``aero`` (``(alpha, mach, delta_e, q_hat, alpha_dot_hat,
+    h_agl) -> (CL, CD, Cm)``) at the executive's current state, to set against
+    :func:`fdm_coefficients`."""
+    ci2vel = fdm["aero/ci2vel"]
+    return aero(
+        fdm["aero/alpha-rad"],
+        fdm["velocities/mach"],
+        fdm["fcs/elevator-pos-rad"],
+        fdm["velocities/q-aero-rad_sec"] * ci2vel,
+        fdm["aero/alphadot-rad_sec"] * ci2vel,
+        fdm["position/h-agl-ft"] * FT,
+    )
 
 
 def _factors(elem: ET.Element, functions: dict[str, ET.Element], config: Mapping[str, float]):

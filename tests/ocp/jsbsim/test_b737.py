@@ -10,6 +10,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from ocp.jsbsim.aero import fdm_coefficients, model_at_fdm_state
 from ocp.jsbsim.b737 import load_jsbsim_737
 from ocp.jsbsim.engine import TAU_DOWN_S, TAU_UP_S, jsbsim_thrust, measure_spool_lag
 from ocp.jsbsim.fdm import (
@@ -37,27 +38,6 @@ def ac() -> Aircraft:
 @pytest.fixture(scope="module")
 def fdm():
     return landing_fdm("737", None)
-
-
-def _jsbsim_coefficients(fdm):
-    qs = fdm["aero/qbar-psf"] * fdm["metrics/Sw-sqft"]
-    return (
-        fdm["forces/fwz-aero-lbs"] / qs,
-        fdm["forces/fwx-aero-lbs"] / qs,
-        fdm["moments/m-aero-lbsft"] / (qs * fdm["metrics/cbarw-ft"]),
-    )
-
-
-def _model_at_jsbsim_state(ac, fdm):
-    ci2vel = fdm["aero/ci2vel"]
-    return ac.aero(
-        fdm["aero/alpha-rad"],
-        fdm["velocities/mach"],
-        fdm["fcs/elevator-pos-rad"],
-        fdm["velocities/q-aero-rad_sec"] * ci2vel,
-        fdm["aero/alphadot-rad_sec"] * ci2vel,
-        fdm["position/h-agl-ft"] * FT,
-    )
 
 
 def _far_from_kinks(alpha: float, de: float) -> bool:
@@ -129,8 +109,8 @@ def test_aero_matches_jsbsim_at_random_points(ac, fdm):
         q = rng.uniform(-0.1, 0.1)
         set_initial_state(fdm, 1500 * FT, 0.0, alpha, alpha, q, mach=mach, delta_e_rad=de)
         assert fdm["velocities/q-aero-rad_sec"] == pytest.approx(q, abs=1e-12)
-        got = _model_at_jsbsim_state(ac, fdm)
-        np.testing.assert_allclose(got, _jsbsim_coefficients(fdm), rtol=0, atol=1e-6)
+        got = model_at_fdm_state(ac.aero, fdm)
+        np.testing.assert_allclose(got, fdm_coefficients(fdm), rtol=0, atol=1e-6)
         n += 1
 
 
@@ -141,9 +121,7 @@ def test_pitch_rate_term_is_checked(ac, fdm):
     qs_c = fdm["aero/qbar-psf"] * fdm["metrics/Sw-sqft"] * fdm["metrics/cbarw-ft"]
     dcm = (fdm["moments/m-aero-lbsft"] - cm0) / qs_c
     assert abs(dcm) > 1e-3  # the rate matters (alphadot also differs slightly: compared below)
-    np.testing.assert_allclose(
-        _model_at_jsbsim_state(ac, fdm), _jsbsim_coefficients(fdm), atol=1e-6
-    )
+    np.testing.assert_allclose(model_at_fdm_state(ac.aero, fdm), fdm_coefficients(fdm), atol=1e-6)
 
 
 def test_ground_effect_at_low_height(ac, fdm):
@@ -154,7 +132,7 @@ def test_ground_effect_at_low_height(ac, fdm):
         assert fdm["aero/h_b-mac-ft"] == pytest.approx(hb, abs=1e-9)
         assert fdm["aero/function/kCLge"] > 1.0
         np.testing.assert_allclose(
-            _model_at_jsbsim_state(ac, fdm), _jsbsim_coefficients(fdm), atol=1e-6
+            model_at_fdm_state(ac.aero, fdm), fdm_coefficients(fdm), atol=1e-6
         )
 
 
@@ -163,9 +141,9 @@ def test_cm_is_about_the_cg(ac, fdm):
     qs_c = fdm["aero/qbar-psf"] * fdm["metrics/Sw-sqft"] * fdm["metrics/cbarw-ft"]
     names = ("Cmalpha", "Cmde", "Cmq", "Cmadot")
     cm_rp = sum(fdm[f"aero/coefficient/{n}"] for n in names) / qs_c
-    _, _, cm_cg = _jsbsim_coefficients(fdm)
+    _, _, cm_cg = fdm_coefficients(fdm)
     assert abs(cm_cg - cm_rp) > 0.05  # the transfer is large for this model
-    assert _model_at_jsbsim_state(ac, fdm)[2] == pytest.approx(cm_cg, abs=1e-6)
+    assert model_at_fdm_state(ac.aero, fdm)[2] == pytest.approx(cm_cg, abs=1e-6)
     cg = np.array([fdm["inertia/cg-x-in"], fdm["inertia/cg-z-in"]])
     rp = np.array([fdm["metrics/aero-rp-x-in"], fdm["metrics/aero-rp-z-in"]])
     np.testing.assert_allclose([ac.aero.rp_dx_m, ac.aero.rp_dz_m], (cg - rp) * IN)
