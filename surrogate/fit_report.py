@@ -18,7 +18,8 @@ def single_threaded_blas() -> AbstractContextManager:
     """Context limiting BLAS to one thread (if threadpoolctl is installed).
 
     Matrices of a few hundred rows are factorized several times faster this way; with
-    multi-threaded OpenBLAS on a busy machine a fit can otherwise be 10-100x slower.
+    multi-threaded OpenBLAS on cores shared with other work a fit can otherwise be
+    slower by orders of magnitude.
     """
     if _threadpool_limits is None:  # pragma: no cover
         return nullcontext()

@@ -47,9 +47,10 @@ KernelName = Literal["gaussian", "matern52"]
 
 #: Added under the square root of the Matern distance, ``a = sqrt(5 s + tiny)``: it keeps
 #: CasADi derivatives finite and accurate at zero distance (the AD Hessian of a fitted
-#: mean is within ~1e-8 of its largest entry at the samples, measured 7e-9; it grows like
-#: eps / sqrt(tiny)) and changes the correlation by at most tiny / 6 ~ 1.7e-11 (numpy and
-#: CasADi use the same formula, so fit, prediction and export agree exactly).
+#: mean is within ~1e-8 of its largest entry at the samples, as
+#: ``tests/surrogate/test_export.py`` checks; it grows like eps / sqrt(tiny)) and changes
+#: the correlation by at most tiny / 6 ~ 1.7e-11 (numpy and CasADi use the same formula,
+#: so fit, prediction and export agree exactly).
 MATERN_SQRT_TINY = 1e-10
 
 
@@ -149,13 +150,13 @@ class Matern52Kernel(Kernel):
     The distance is regularized, :math:`a = \\sqrt{5 s + \\tau}` with
     :math:`\\tau` = ``MATERN_SQRT_TINY`` = 1e-10, in the closed form only (no branch).
     Plain :math:`\\sqrt{5s}` would make the AD derivatives at a sample a difference of
-    O(1) terms divided by :math:`a \\to 0` (the exported Hessian was off by 3-9 %; with
-    :math:`\\tau = 10^{-30}` still 0.2 % for one kernel term); with :math:`\\tau = 10^{-10}`
-    the AD Hessian of a fitted mean is within ~1e-8 of its largest entry at the samples
-    (measured 7e-9; 1e-11 at distances >= 1e-3), and the kernel differs from the exact
+    O(1) terms divided by :math:`a \\to 0` (the exported Hessian off by percents, still
+    off for a much smaller :math:`\\tau`); with :math:`\\tau = 10^{-10}` the AD Hessian of
+    a fitted mean is within ~1e-8 of its largest entry at the samples
+    (``tests/surrogate/test_export.py``), and the kernel differs from the exact
     Matern-5/2 by at most :math:`\\tau/6`. It replaced a Taylor-series branch
     (``if_else``) that CasADi SX evaluated and differentiated along with the closed form
-    (2.7-4.1x the Gaussian export cost). ``f'(s)`` and ``f''(s) = (25/12) e^{-a}`` of the
+    (several times the Gaussian export's cost). ``f'(s)`` and ``f''(s) = (25/12) e^{-a}`` of the
     regularized profile are exact closed forms.
     """
 

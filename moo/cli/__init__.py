@@ -21,12 +21,10 @@ modules (``_EXTENSIONS``) and dispatches.
 Lazy entry point (the only place in the project where imports are deferred on purpose):
 the handlers import their study (and ``ocp``, ``tqdm``) inside the function, and
 :func:`.app.main` imports ``ocp.config.ConfigError`` only after parsing; at the top, the
-CLI modules import only the standard library and :mod:`.common`.  Measured on the 2-core
-development machine: importing all the studies (CasADi, SciPy, pymoo, matplotlib) takes
-about 4 s and ``import ocp`` alone about 0.4 s, while
-``python -X importtime -c "import moo.cli"`` gives about 30 ms for ``moo.cli``, and
-``landing-opt --help`` (or a bad option) returns in 0.1-0.15 s of wall time (0.6-0.9 s
-when ``main`` imported ``ocp.config`` before parsing).
+CLI modules import only the standard library and :mod:`.common`.  Importing all the
+studies (CasADi, SciPy, pymoo, matplotlib) takes seconds and ``import ocp`` alone a
+fraction of that, while ``moo.cli`` imports in milliseconds (``python -X importtime -c
+"import moo.cli"``), so ``landing-opt --help`` (or a bad option) answers at once.
 """
 
 from moo.cli.app import build_parser, main

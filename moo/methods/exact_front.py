@@ -8,9 +8,9 @@ epsilon-constraint continuation from the J-only end to the acc-only end.
    the controls (``w = 1``), ``end-acc`` minimizes acc_max (``w = 0``);
 2. ``N - 2`` epsilon points, ``eps`` spaced evenly from the J-end's acc_max down to
    ``acc_min + 2 %`` of the range: minimize J subject to ``acc(t) <= eps``.  The last
-   2 % are left to the acc end: at 1.02 acc_min (0.0015 m/s^2 on the default scenario)
-   one point took 1014 iterations and 94 s, and the bound still held only to 90 % on the
-   ruler (the acceleration between the collocation points is of the bound's size).
+   2 % are left to the acc end: at 1.02 acc_min one point ran into IPOPT's iteration
+   limit, and the bound still held only in part on the ruler (the acceleration between
+   the collocation points is of the bound's size).
    The list is cut in two continuation chains, one from each end towards the middle,
    warm-started along the chain; the chains' steps run in pairs, one per worker.
 
@@ -156,9 +156,9 @@ NADIR_PATH_RATIO = 0.5
 def nadir_path(eps_from: float | None, eps_nadir: float) -> tuple[float, ...]:
     """The bounds (m/s^2) solved in turn between a start at the bound ``eps_from`` and the
     nadir's ``eps_nadir``: halving from ``eps_from``, down to and without ``eps_nadir``
-    (none without a start bound).  Straight from the lowest grid point, 25 times the
-    nadir's bound on the default scenario, the nadir took 600-1000 IPOPT iterations; along
-    the halvings about 140."""
+    (none without a start bound).  Straight from the lowest grid point, far above the
+    nadir's bound on the default scenario, the nadir took many times the IPOPT
+    iterations it takes along the halvings."""
     if eps_from is None or not eps_from > eps_nadir > 0.0:
         return ()
     n = int(np.ceil(np.log(eps_from / eps_nadir) / np.log(1.0 / NADIR_PATH_RATIO))) - 1

@@ -17,12 +17,12 @@ after ``reach``).  Cost (per second, scaled)::
 
 ``h_cmd`` is the glide path (a smooth maximum of width 1 m with ``path_floor_m`` = 0:
 with the classic laws' 15 m floor the 20 s preview flared before the threshold and
-crossed it 6.6 m high in still air). ``V_cmd = V_ref + max(-Wx0, 0)``: the approach
+crossed it high in still air). ``V_cmd = V_ref + max(-Wx0, 0)``: the approach
 speed plus the estimated headwind, the energy reserve the ground-speed law keeps (Zhao
 and Bryson; ``ground_speed_reference``: with ``V_cmd = V_ref`` the controller bled the
 headwind's airspeed and stalled in the tailwind of the 1.5x default microburst), never
-below V_ref in a tailwind (``tailwind_speed_margin_mps`` = 0: a 5 kt allowance put 18 of
-19 unstabilized Monte Carlo arrivals just under the stabilized window's V_ref - 5 kt).
+below V_ref in a tailwind (``tailwind_speed_margin_mps`` = 0: a 5 kt allowance put most
+unstabilized Monte Carlo arrivals just under the stabilized window's V_ref - 5 kt).
 The headwind additive is not capped by default: airline practice caps it (about 15 kt),
 but a 10 kt cap (``headwind_speed_cap_mps``) stalled the controller in the 1.5x default
 microburst, with Hermite-Simpson and trapezoidal collocation alike. Alpha near stall
@@ -34,34 +34,31 @@ penalty's wall makes the optimizer give up height before the margin to stall.  A
 below ``V_ref - speed_floor_mps`` (5 kt, the lower edge of the stabilized approach's
 speed window) is penalized as the stall is (:func:`speed_floor_penalty`): the energy
 reserve against the shear that the held-wind prediction cannot see.  In the core of a
-severe burst (draw 3 of seed 0: a 56 m/s Oseguera-Bowles outflow, 40 m/s of downdraft)
-the prediction holds the downdraft for the whole horizon; against a height weight of 4
-per m^2 and a speed weight of 0.25 per (m/s)^2 the controller pitched to 27 deg to hold
-the glide path, bled the airspeed from 92 to 54 m/s, and stalled in the tailwind that
-followed (alpha 17.7 deg) while its predicted alpha stayed near the penalty's onset
-(the model's alpha, from the filtered wind estimate, lagged the vane's by 4-5 deg in
-the decaying downdraft): the tailwind takes airspeed directly, and the alpha penalty
-sees it only once it has.  A heavier stall penalty (4e3) or a wider margin (0.045 rad)
-did not change that.  With the floor the controller still pitches to 26 deg in the core
-(the floor holds the *predicted* airspeed; the unseen tailwind takes 20 m/s more), but
-it stops pulling as the airspeed falls through the floor (elevator near 0 instead of
--0.11 to -0.18 rad at t = 38-40 s), lowers the nose about 1 s earlier, and alpha peaks
-at 13.4 deg (under 1 s above the stall): the flight survives, marginally
-(``speed_floor_mps``).  The predicted height and sink rate are not
-bounded below (``descent_bounds`` False): with the measured-start envelope's h >= -50 m
-and vh >= -60 m/s a held 40 m/s downdraft makes the NLP infeasible, and in that burst
-every sample for 4 s hit the iteration cap with its start constraint violated and kept
-a stale plan.  A prediction below the ground only costs.  The
+severe burst the prediction holds the downdraft for the whole horizon; without the floor
+the controller pitched up steeply to hold the glide path, bled its airspeed, and stalled
+in the tailwind that followed while its predicted alpha stayed near the penalty's onset
+(the model's alpha, from the filtered wind estimate, lagged the vane's in the decaying
+downdraft): the tailwind takes airspeed directly, and the alpha penalty sees it only
+once it has.  A heavier stall penalty or a wider margin did not change that.  With the
+floor the controller still pitches up in the core (the floor holds the *predicted*
+airspeed; the unseen tailwind takes more), but it stops pulling as the airspeed falls
+through the floor, lowers the nose earlier, and alpha peaks just past the stall for
+less than a second: the flight survives, marginally (``speed_floor_mps``).  The
+predicted height and sink rate are not bounded below (``descent_bounds`` False): with
+the measured-start envelope's h >= -50 m and vh >= -60 m/s a downdraft held over the
+horizon makes the NLP infeasible, and in that burst sample after sample hit the
+iteration cap with its start constraint violated and kept a stale plan.  A prediction
+below the ground only costs.  The
 airspeed in [30, 150] m/s, the elevator and throttle within their ranges and rate
 limits.  The controller's engine model spools with a switch widened to its 1 s mesh
 (:func:`controller_aircraft`, ``spool_width`` 0.1): with the plant's 0.02 switch the
 spool is a 0.03-0.1 s lag that the trapezoidal defects cannot follow, and under
 turbulence and noisy air data every throttle movement left IPOPT at the iteration cap
-with violated power defects (a third of the samples kept the previous plan).  Solved
+with violated power defects (many samples kept the previous plan).  Solved
 by IPOPT (trapezoidal collocation,
 ``intervals`` = 20 of 1 s, at most ``max_iter`` = 25 iterations: Hermite-Simpson on the
-same mesh evaluates the model at twice the points and took twice the time per solve; on
-10 intervals of 2 s it was as fast but hit the iteration cap 50 times in the 1.5x
+same mesh evaluates the model at twice the points and took about twice the time per
+solve; on 10 intervals of 2 s it was as fast but hit the iteration cap often in the 1.5x
 microburst and stalled; a capped result with constraint violation below 1e-2 counts as a
 plan), warm-started (primal and dual) from the latest iterate, converged or not
 (warm-starting from the last converged solution, made from an older measured state, let
@@ -234,25 +231,22 @@ class NMPCSettings:
         tailwind_speed_margin_mps`` (0) and, with a cap, never above ``V_ref +
         headwind_speed_cap_mps`` (``None``: no cap); ``False``: ``V_ref``.
     height_scale_m
-        Height error that costs as much as 2 m/s of airspeed error, m.  Measured on two
-        Monte Carlo draws (0 and 1 of seed 0) and 1.5x the default microburst (J of
-        the JSBSim flight): 5 m gave J 1365 / 231 on the draws, 2 m 555 / 123 / 16477,
-        1 m 325 / 79 / 9414 (all stabilized): J is mostly the squared distance to the
-        glide path, so the controller must hold the path tightly.  Under real sensing
-        (draws 0 and 1 of seed 0 with their sensors and turbulence) 1 m with
-        ``elevator_rate_weight`` 10 gave J 1342 / 726, 0.5 m 1035 / 554, 0.5 m with
-        the weight 1 688 / 412 (the ground-speed law: 568 / 544).  The cost of a large
+        Height error that costs as much as 2 m/s of airspeed error, m.  J of the JSBSim
+        flight is mostly the squared distance to the glide path, so the controller must
+        hold the path tightly: on Monte Carlo draws and the 1.5x default microburst a
+        smaller scale gave a smaller J, in smooth air and under real sensing (there with
+        a lighter ``elevator_rate_weight``).  The cost of a large
         height error grows without bound, so in a severe downdraft the speed floor
         (``speed_floor_mps``), not the tracking weights, keeps the energy.
     path_floor_m
         The commanded height follows the glide path down to this height, m (a smooth
         maximum of width 1 m).  At 15 m (the classic laws' floor) the 20 s preview made
-        the controller flare before the threshold and cross it 6.6 m high in still air.
+        the controller flare before the threshold and cross it high in still air.
     elevator_rate_weight
         Weight of the elevator rate's cost ``(rate_delta_e / 0.05 rad/s)^2``, per second.
-        At 10 (the smooth-air setting) the controller let turbulence push it 3 m rms off
-        the glide path on draw 0 of seed 0 (the ground-speed law: 1.9 m); at 1 it moves
-        the elevator as much as that law does and holds the path to 2.1 m.
+        At 10 (the smooth-air setting) the controller let turbulence push it further off
+        the glide path than the ground-speed law; at 1 it moves the elevator as much as
+        that law does and holds the path about as well.
     spool_width
         Width of the controller model's engine spool switch (:func:`controller_aircraft`;
         ``None``: the plant model's 0.02).
@@ -269,20 +263,18 @@ class NMPCSettings:
         The airspeed floor's penalty (:func:`speed_floor_penalty`) starts
         ``speed_floor_mps`` below ``V_ref`` (5 kt: the stabilized approach's lower speed
         edge; ``None``: no floor), with smoothing width ``speed_floor_width_mps`` and
-        weight ``speed_floor_weight`` (per second).  On draws 0-7 of seed 0 under real
-        sensing: without it the severe burst of draw 3 stalled the controller; with
-        2.57 m/s and the width 1 m/s it flies that draw out (9.9 m above the ground at
-        the lowest).  The outcome of that draw is marginal: the width 0.5 m/s touched
-        the ground in it (and flew it out with a floor 0.0002 m/s lower), 5 m/s below
-        V_ref stalled; the width 1 m/s is felt up to 3 m/s above the floor, so the
-        controller flies a held tailwind about 1.4 m/s above V_ref and crosses the
-        threshold slightly faster (one arrival of draws 0-7 above the window).
+        weight ``speed_floor_weight`` (per second).  On Monte Carlo draws under real
+        sensing a severe burst stalled the controller without it; with the default floor
+        and width it flies that burst out.  The outcome is marginal: a narrower width
+        touched the ground, a floor further below V_ref stalled; the width is felt a few
+        m/s above the floor, so the controller flies a held tailwind a little above V_ref
+        and crosses the threshold slightly faster.
     descent_bounds
         Keep the measured-start envelope's lower bounds on the predicted height (-50 m)
         and sink rate (-60 m/s vh).  Off by default: a downdraft held over the horizon
         drives the prediction through them, and the NLP, infeasible, hit the iteration
         cap with its start constraint violated on every sample of a severe burst's core
-        (draw 3 of seed 0: 43 fallbacks; without the bounds 5).
+        (far more fallbacks than without the bounds).
     """
 
     horizon_s: float = 20.0

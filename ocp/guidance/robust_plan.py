@@ -389,10 +389,9 @@ class RobustPlanOCP:
         +-0.1)`` to the reference line of J (never below ``h_floor + 10 m``), elevator
         ``delta_e_0 - 3 (theta_cmd - theta) + 1.5 q``, throttle ``throttle_0 + 0.3
         (V_0 - V)`` (the tracking loop's gains, ``docs/results/validation.md``), reached through
-        the rate limits with a 0.5 s lag.  Measured on the default K = 4 draws: 206
-        IPOPT iterations (32 s) from this guess against 775 (118 s) from
-        :meth:`default_guess`, which also ended in a worse local optimum (objective
-        10.38 against 10.19).
+        the rate limits with a 0.5 s lag.  On the default draws the solve from this
+        guess needs a fraction of the IPOPT iterations of one from
+        :meth:`default_guess`, which also ended in a worse local optimum.
         """
         p = RobustParams.unpack(params)
         K, opt = self.K, self.options

@@ -47,7 +47,8 @@ __all__ = [
 
 #: First-order fit of the CFM56 spool (N2norm) after +0.3 / -0.3 throttle steps from the
 #: trimmed 3-deg glide at 140 kt, 1500 ft, measured with :func:`measure_spool_lag`
-#: (least-squares fit over 4 s, JSBSim 1.3.3; 63 % times: 0.88 s up, 0.38 s down).
+#: (least-squares fit over 4 s; re-measured by ``benchmarks/aircraft_tables.py``, the
+#: spool block of ``docs/reference/aircraft.md``).
 TAU_UP_S = 0.74
 TAU_DOWN_S = 0.32
 

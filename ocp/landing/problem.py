@@ -586,9 +586,9 @@ class LandingOCP:
         A warm start whose weight ``w`` differs by more than
         :data:`ocp.landing.warm_start.WARM_WEIGHT_STEP` is a new problem for the interior
         point method (the epigraph turns active on whole arcs): it keeps only the primal
-        point and IPOPT's cold barrier, which measured 51-55 iterations against 101-290
-        with the previous multipliers (45-82 from the default guess).  Smaller steps, and
-        those of eps and the initial condition, reuse primal and dual values (8-20).
+        point and IPOPT's cold barrier, which takes fewer iterations than a start with the
+        previous multipliers (the weight-step block of ``docs/guides/ocp.md``).  Smaller
+        steps, and those of eps and the initial condition, reuse primal and dual values.
         """
         if warm is None:
             return self.nlp.solve(params, self.default_guess(params))

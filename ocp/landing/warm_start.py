@@ -34,17 +34,17 @@ class LandingSolver(Protocol):
 
 
 # IPOPT iterations after which a warm start is abandoned for a solve from the default
-# guess (the atlas's continuation, the Pareto evaluations' neighbour starts): converged
-# warm steps took 3-137 iterations on the atlas grid, the ones that lost their way ran to
-# IPOPT's 1000 (50-70 s) where the solve from the guess takes 90-220.
+# guess (the atlas's continuation, the Pareto evaluations' neighbour starts): on the atlas
+# grid the converged warm steps stayed below it, the ones that lost their way ran to
+# IPOPT's limit, far beyond what a solve from the guess takes.
 WARM_MAX_ITER = 200
 
 #: The largest step of the weight ``w`` at which a warm start keeps the previous
 #: multipliers (``ocp.landing.problem.LandingOCP.solve``; beyond it only the primal point,
-#: with IPOPT's cold barrier).  Measured on 77 NSGA-II evaluations of the default scenario
-#: warm-started from their nearest earlier design: 5893 IPOPT iterations with 0.02, 6418
-#: with the multipliers dropped at any step of ``w``, 7215 with them always kept (5 of
-#: those starts ran to the iteration limit).
+#: with IPOPT's cold barrier).  On NSGA-II evaluations of the default scenario
+#: warm-started from their nearest earlier design it needed fewer IPOPT iterations in all
+#: than dropping the multipliers at any step of ``w`` or always keeping them (with which
+#: some starts ran to the iteration limit).
 WARM_WEIGHT_STEP = 0.02
 
 # IPOPT's status of a solve stopped by its iteration limit.

@@ -418,9 +418,8 @@ class CollocationNLP:
         (``qrqp``, ``qpoases``, ``osqp``, ...), with no line search.  The result's status
         is the SQP's (``"Maximum_Iterations_Exceeded"`` after the steps unless it
         converged); its ``max_violation`` says how good the point is.  One solver is kept
-        per ``(qpsol, iterations)``.  Measured on the NMPC's NLP (411 variables): qrqp
-        returned the start unchanged (its QP failed silently), qpOASES took 0.55-0.7 s
-        per step, OSQP 22 ms."""
+        per ``(qpsol, iterations)``.  On the NMPC's NLP qrqp returned the start unchanged
+        (its QP failed silently) and qpOASES took far longer a step than OSQP."""
         p = np.asarray(params, dtype=float).ravel()
         if p.size != self.problem.n_p:
             raise ValueError(f"params has {p.size} entries, expected {self.problem.n_p}")

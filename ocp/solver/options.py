@@ -21,9 +21,8 @@ class SolverOptions:
     max_iter
         IPOPT iteration limit.
     tol
-        IPOPT convergence tolerance (scaled NLP).  1e-7: with the Kriging aerodynamics
-        the pitch-moment evaluation noise (cond(R) up to 1e10) leaves defects of about
-        1e-8, so a tighter tolerance ends "acceptable" after 3x the iterations.
+        IPOPT convergence tolerance (scaled NLP).  The default solve with it and with a
+        tighter one: the settings block of ``docs/guides/ocp.md``.
     constr_viol_tol
         Absolute constraint violation tolerance (scaled NLP; states are divided by their
         nominal magnitudes, so 1e-6 is 0.3 mm of altitude and 5e-8 rad/s of pitch rate).
@@ -34,7 +33,8 @@ class SolverOptions:
     symbolic
         ``"MX"``: the per-point model is one mapped function call (fast to build; with
         ``jit`` compiled to C, the fastest per iteration); ``"SX"``: everything inlined
-        (no compiler needed, slower build, 3x the MX+JIT time per iteration here).
+        (no compiler needed, slower build, dearer iterations than MX+JIT: the ``SX`` rows
+        of the sweep in ``docs/results/benchmarks_ocp.md``).
     expand
         Expand an MX graph to SX inside ``nlpsol``.
     jit
@@ -45,29 +45,26 @@ class SolverOptions:
         once with the model in CasADi's virtual machine (equal values, about 3x the time
         per IPOPT iteration) while ``gcc`` compiles it in the background, and switch to
         the compiled code at the first solve after it is ready (``False``: wait for the
-        compilation, its functions compiled side by side).  Measured on the default
-        scenario, compiling takes 10-15 s of CPU; the first solve in the virtual machine
-        about 4 s.
+        compilation, its functions compiled side by side).
     jit_derivatives
         Levels of the per-point model's derivative Functions compiled with it (1: the
         first derivatives IPOPT's constraint Jacobian and gradient call; 2: also the
         second derivatives of its Lagrangian Hessian).  CasADi does not compile the
         derivatives of a compiled Function on its own: at 0 they run in its SX virtual
-        machine, which measured 3.6x slower than the compiled code for the NMPC's model
-        Jacobian (53 against 15 us a point) and made the constraint Jacobian most of an
-        IPOPT iteration.
+        machine, several times slower than the compiled code (the ``MX+JIT0`` rows of the
+        sweep in ``docs/results/benchmarks_ocp.md``).
     structured_derivatives
         MX graph: IPOPT's constraint Jacobian and Lagrangian Hessian are assembled from
         the per-point model's own Jacobian and Hessian, compiled and mapped over the
         points, by the chain rule (``ocp.solver.structured``) instead of CasADi's
-        colouring of the whole graph; the same values to rounding, 3-4x cheaper a
-        Jacobian call on the landing OCP.  The objective gradient stays CasADi's.
+        colouring of the whole graph; the same values to rounding, cheaper calls
+        (``ocp.solver.structured``).  The objective gradient stays CasADi's.
     warm_mu_init, warm_mu_strategy
         IPOPT barrier start of warm solves.  The default (1e-6, adaptive) suits small
-        parameter steps such as an epsilon sweep (7-30 iterations instead of 50); for
-        steps in the initial condition or the weight, (1e-4, "monotone") measured better
-        (about 30 instead of 50); large jumps of the weight are new problems and gain
-        little from any warm start (``docs/guides/ocp.md``).
+        parameter steps such as an epsilon sweep; for steps in the initial condition or
+        the weight, (1e-4, "monotone") did better; large jumps of the weight are new
+        problems and gain little from any warm start (the weight-step block of
+        ``docs/guides/ocp.md``).
     ipopt_options
         Raw IPOPT options, passed as given (keys without the ``ipopt.`` prefix).
     """

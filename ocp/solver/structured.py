@@ -21,8 +21,8 @@ function linear in ``F``, ``L_zF`` with a fixed final time) and point evaluation
 outer derivatives do not depend on are left out at build time.
 
 Equal to CasADi's own derivatives to rounding (``tests/ocp/solver/test_structured_derivatives.py``);
-a constraint Jacobian call measured 4-5x cheaper, a Hessian call 2x, on the landing OCP
-(``docs/guides/ocp.md``).
+cheaper calls of both on the landing OCP (the per-call times of the ``MX+JIT`` and
+``MX+JITad`` rows in ``docs/results/benchmarks_ocp.md``).
 """
 
 from __future__ import annotations

@@ -2,10 +2,9 @@
 
 CasADi's IPOPT factorizes its KKT systems with MUMPS on CasADi's bundled OpenBLAS
 (``libcasadi-tp-openblas``), which starts one thread per core.  On the landing OCP's KKT
-systems (about 6000 rows, fronts of a few dozen) the threads gain no wall time and
-spin in ``sched_yield`` between BLAS calls: measured on one atlas line (5 warm solves,
-2-core machine), 16.1 s of CPU against 10.9 s with one thread for the same wall time;
-two workers, each with its threads, then compete for the same two cores.  This module
+systems (thousands of rows, fronts of a few dozen) the threads gain no wall time and
+spin in ``sched_yield`` between BLAS calls: more CPU time than with one thread for the
+same wall time, and two workers, each with its threads, compete for the same cores.  This module
 sets that OpenBLAS to one thread once it is loaded (the first IPOPT solver loads it),
 unless ``OPENBLAS_NUM_THREADS`` is set, which OpenBLAS itself obeys.  NumPy's own BLAS
 is not touched.

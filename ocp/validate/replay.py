@@ -70,9 +70,9 @@ LB = 0.45359237  # kg per pound mass
 PSF = 47.88025898  # Pa per pound per square foot
 
 #: Replay latitude (deg, geodetic) at which JSBSim's apparent gravity at 190 m and 72 m/s
-#: (the middle of the default approach) equals ``g0`` (measured with
-#: :func:`ocp.validate.gravity.apparent_gravity`, JSBSim 1.3.3: 9.806651 m/s^2; 9.804845
-#: at 45 deg; it varies by -3.4e-4 / +3.5e-4 m/s^2 at 300 m / 75 m).
+#: (the middle of the default approach) equals ``g0``, as
+#: :func:`ocp.validate.gravity.apparent_gravity` measures it (per latitude and along the
+#: approach's heights: ``docs/results/validation.md``, block ``validation-latitude``).
 DEFAULT_LAT_DEG = 47.0
 
 #: Values of ``ReplayOptions.engine_command``.
@@ -286,8 +286,9 @@ def n2_command(
     or the first-order lag of ``tau_up_s``/``tau_down_s``) driven by the plan's throttle
     along the plan's altitude.  Commanded as throttle in JSBSim (N2 target = idleN2 + command *
     range), it makes FGTurbine's rate-limited ``Seek`` reproduce that N2 history: the
-    smoothed rate never exceeds the exact one.  Measured on the default microburst plan:
-    JSBSim's N2norm within 7e-4 of the command, against 0.057 with the plan's throttle.
+    smoothed rate never exceeds the exact one.  How closely JSBSim's N2norm follows the
+    plan's with this command and with the plan's throttle flown literally, on the default
+    plan: ``docs/results/validation.md``, block ``validation-inputs``.
 
     Parameters
     ----------

@@ -202,7 +202,7 @@ def test_matern_hessian_exact_at_and_near_samples():
     ]
     for p in pts:
         H, Ha = np.asarray(hess(p)), _analytic_hessian(model, p)
-        np.testing.assert_allclose(H, Ha, rtol=0, atol=3e-8 * np.abs(Ha).max())  # measured 7e-9
+        np.testing.assert_allclose(H, Ha, rtol=0, atol=3e-8 * np.abs(Ha).max())
 
 
 def test_matern_export_has_no_branch():

@@ -88,7 +88,7 @@ class Transcription(ABC):
         ``X``, ``FN``: node states and derivatives (n_x, N + 1); ``XI``, ``FI``: interior
         ones, interval-major (n_x, N * n_interior); ``h_row``: interval lengths (1, N), s.
         With ``elementwise_defects`` one vectorized call (a few large operations in an MX
-        graph instead of a few small ones per interval: its constraint Jacobian measured
+        graph instead of a few small ones per interval: its constraint Jacobian has about
         N times fewer graph instructions); else one ``defects`` call per interval.
         The values are the same either way.
         """

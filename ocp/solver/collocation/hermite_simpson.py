@@ -10,7 +10,7 @@ state ``x_m`` as a decision variable::
 The *separated* form (midpoint states are variables) is mathematically the same as the
 compressed one but keeps every evaluation of ``f`` on decision variables directly, so the
 Hessian of the Lagrangian is a sum of small per-point blocks: on the landing problem it
-builds 3x faster and iterates 3x faster than the compressed form, where ``f(x_m)`` nests
+builds and iterates several times faster than the compressed form, where ``f(x_m)`` nests
 ``f(x_k)`` and ``f(x_{k+1})``.
 
 The midpoint control is *not* a free variable: classic Hermite-Simpson with free midpoint

@@ -56,8 +56,9 @@ def trimmed_plan(dyn737):
 
 
 def test_still_air_trimmed_approach_matches_model(trimmed_plan):
-    """Measured (JSBSim 1.3.3) over 20 s: 0.005 m, 0.003 m/s, 0.001 deg at the default
-    latitude (47 deg); 0.11 m, 0.013 m/s at 45 deg; 1.74 m at the equator."""
+    """JSBSim flies the model's trimmed still-air glide at the default latitude, where its
+    apparent gravity equals g0, and strays further at the equator (the figures per
+    latitude: docs/results/validation.md, block validation-latitude)."""
     jsb = replay(trimmed_plan, None).trajectory
     d = deviation(trimmed_plan, jsb)
     assert d.max_dh_m < 0.05
@@ -66,7 +67,7 @@ def test_still_air_trimmed_approach_matches_model(trimmed_plan):
     assert d.max_dalpha_deg < 0.02
     assert abs(jsb["x"][-1] - trimmed_plan["x"][-1]) < 0.5
     assert np.max(jsb["acc"]) < 0.05  # a steady glide: no start-up spike either
-    # At the equator the apparent gravity is 0.29 % lower than g0: a larger error.
+    # At the equator the apparent gravity is lower than g0: a larger error.
     d0 = deviation(trimmed_plan, replay(trimmed_plan, None, ReplayOptions(lat_deg=0.0)).trajectory)
     assert d0.max_dh_m > 3 * d.max_dh_m
 
