@@ -26,9 +26,13 @@ from typing import Any
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import abort_landing_tables as alt  # noqa: E402
 import aero_validation as av  # noqa: E402
+import aircraft_tables as act  # noqa: E402
 import atlas_tables as at  # noqa: E402
+import bench_ga_encoding as bge  # noqa: E402
+import bench_simulation as bs  # noqa: E402
 import guidance_results  # noqa: E402
 import kriging_tables as kt  # noqa: E402
+import ocp_guide_tables as og  # noqa: E402
 import ocp_tables  # noqa: E402
 import validation_replays as vr  # noqa: E402
 from _results import ROOT, BlockError, Registry, fenced, header, relative, sync_page  # noqa: E402
@@ -39,6 +43,9 @@ VALIDATION_PAGE = "docs/results/validation.md"
 AERO_PAGE = "docs/guides/aero_database.md"
 ABORT_PAGE = "docs/guides/abort_landing.md"
 ATLAS_PAGE = "docs/guides/atlas.md"
+OCP_GUIDE_PAGE = "docs/guides/ocp.md"
+GA_SIMULATION_PAGE = "docs/reference/ga_simulation.md"
+AIRCRAFT_PAGE = "docs/reference/aircraft.md"
 OCP_ANCHOR = "benchmarks/results/bench_ocp_anchor.json"
 OCP_QUICK = "benchmarks/results/bench_ocp_quick.json"
 FATROP = "benchmarks/results/fatrop_windshear.json"
@@ -187,6 +194,27 @@ _table("validation-latitude", VALIDATION_PAGE, vr.SOURCE, vr.latitude_table)
 # ------------------------------------------------------------------ the survivability atlas
 _table("atlas-tiny", ATLAS_PAGE, at.SOURCES["tiny"], at.tiny_lines)
 _table("atlas-default", ATLAS_PAGE, at.SOURCES["default"], at.default_table)
+
+
+# ------------------------------------------------------------------ the landing OCP guide
+_table("ocp-guide-solve", OCP_GUIDE_PAGE, og.SOURCE, og.solve_lines)
+_table("ocp-guide-settings", OCP_GUIDE_PAGE, og.SOURCE, og.settings_table)
+_table("ocp-guide-weights", OCP_GUIDE_PAGE, og.SOURCE, og.weight_table)
+_table("ocp-guide-front", OCP_GUIDE_PAGE, og.SOURCE, og.front_table)
+_table("ocp-guide-refinement", OCP_GUIDE_PAGE, og.SOURCE, og.refinement_lines, fence=True)
+_table("ocp-guide-robustness", OCP_GUIDE_PAGE, og.SOURCE, og.robustness_lines, fence=True)
+
+
+# ------------------------------------------------------------------ the GA methods' simulation
+_table("simulation-accuracy", GA_SIMULATION_PAGE, bs.SOURCE, bs.accuracy_table)
+_table("simulation-throughput", GA_SIMULATION_PAGE, bs.SOURCE, bs.throughput_lines)
+_table("ga-encoding", GA_SIMULATION_PAGE, bge.SOURCE, bge.encoding_table)
+
+
+# ------------------------------------------------------------------ the JSBSim 737
+_table("aircraft-smoothing", AIRCRAFT_PAGE, act.SOURCE, act.smoothing_table)
+_table("aircraft-spool", AIRCRAFT_PAGE, act.SOURCE, act.spool_table)
+_table("aircraft-trim", AIRCRAFT_PAGE, act.SOURCE, act.trim_table)
 
 
 def main(argv: list[str] | None = None) -> int:
