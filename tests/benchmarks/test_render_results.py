@@ -28,6 +28,9 @@ def test_the_result_pages_are_covered() -> None:
     assert "docs/guides/aero_database.md" in PAGES
     assert "docs/guides/abort_landing.md" in PAGES
     assert "docs/guides/atlas.md" in PAGES
+    assert "docs/guides/ocp.md" in PAGES
+    assert "docs/reference/ga_simulation.md" in PAGES
+    assert "docs/reference/aircraft.md" in PAGES
 
 
 @pytest.mark.parametrize("page", PAGES)
