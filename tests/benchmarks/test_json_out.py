@@ -32,6 +32,8 @@ MEASURING = (
     "guidance_laws_table.py",
     "robust_plan_tables.py",
     "ruler_mesh.py",
+    "ocp_guide_tables.py",
+    "aircraft_tables.py",
 )
 SCRIPTS = sorted([*BENCH.glob("bench_*.py"), *(BENCH / name for name in MEASURING)])
 
