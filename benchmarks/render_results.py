@@ -1,7 +1,9 @@
 """The measured blocks of the result pages, rendered from the result files.
 
-Every block below is one function: its marker name, its page, the result file under
-``benchmarks/results/`` it reads, and the text it makes of it (``_results.Registry``).
+Every block below is registered once (``_results.Registry``): its marker name, its page,
+the result file under ``benchmarks/results/`` it reads, and the text it makes of it, a
+function of its own or, for the header of its run over one table of a measuring script,
+that table's function (:func:`_table`).
 The prose around the blocks is written by hand and holds no measured number::
 
     python benchmarks/render_results.py --write    # rewrite every page's blocks
@@ -17,15 +19,25 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import abort_landing_tables as alt  # noqa: E402
 import aero_validation as av  # noqa: E402
+import aircraft_tables as act  # noqa: E402
+import atlas_tables as at  # noqa: E402
+import bench_ga_encoding as bge  # noqa: E402
+import bench_main_job as bmj  # noqa: E402
+import bench_simulation as bs  # noqa: E402
+import guidance_laws_table as glt  # noqa: E402
 import guidance_results  # noqa: E402
 import kriging_tables as kt  # noqa: E402
+import ocp_guide_tables as og  # noqa: E402
 import ocp_tables  # noqa: E402
+import robust_plan_tables as rpt  # noqa: E402
+import ruler_mesh as rm  # noqa: E402
 import validation_replays as vr  # noqa: E402
 from _results import ROOT, BlockError, Registry, fenced, header, relative, sync_page  # noqa: E402
 
@@ -34,6 +46,12 @@ KRIGING_PAGE = "docs/results/benchmarks_kriging.md"
 VALIDATION_PAGE = "docs/results/validation.md"
 AERO_PAGE = "docs/guides/aero_database.md"
 ABORT_PAGE = "docs/guides/abort_landing.md"
+ATLAS_PAGE = "docs/guides/atlas.md"
+GUIDANCE_PAGE = "docs/guides/guidance.md"
+MOO_PAGE = "docs/guides/moo.md"
+OCP_GUIDE_PAGE = "docs/guides/ocp.md"
+GA_SIMULATION_PAGE = "docs/reference/ga_simulation.md"
+AIRCRAFT_PAGE = "docs/reference/aircraft.md"
 OCP_ANCHOR = "benchmarks/results/bench_ocp_anchor.json"
 OCP_QUICK = "benchmarks/results/bench_ocp_quick.json"
 FATROP = "benchmarks/results/fatrop_windshear.json"
@@ -48,6 +66,24 @@ def _with_header(result: dict[str, Any], source: str, body: str) -> str:
     return header(result, source) + "\n\n" + body
 
 
+def _table(
+    name: str,
+    page: str,
+    source: str,
+    lines: Callable[[Mapping[str, Any]], list[str]],
+    *,
+    fence: bool = False,
+) -> None:
+    """Register the block ``name``: the header of its run over ``lines(result)``, the
+    Markdown table a measuring script prints (``fence``: plain lines, as a code block)."""
+
+    def render(result: dict[str, Any], src: str) -> str:
+        body = lines(result)
+        return _with_header(result, src, fenced(body) if fence else "\n".join(body))
+
+    BLOCKS.add(name, page, source)(render)
+
+
 # ------------------------------------------------------------------ the landing OCP
 @BLOCKS.add("ocp-anchor", OCP_PAGE, OCP_ANCHOR)
 def ocp_anchor(result: dict[str, Any], source: str) -> str:
@@ -55,10 +91,7 @@ def ocp_anchor(result: dict[str, Any], source: str) -> str:
     return _with_header(result, source, fenced(ocp_tables.anchor_lines(result["anchor"])))
 
 
-@BLOCKS.add("ocp-fatrop", OCP_PAGE, FATROP)
-def ocp_fatrop(result: dict[str, Any], source: str) -> str:
-    """FATROP and IPOPT on the stage-ordered anchor NLP."""
-    return _with_header(result, source, fenced(ocp_tables.fatrop_lines(result)))
+_table("ocp-fatrop", OCP_PAGE, FATROP, ocp_tables.fatrop_lines, fence=True)
 
 
 @BLOCKS.add("ocp-fatrop-landing", OCP_PAGE, FATROP_LANDING)
@@ -134,10 +167,7 @@ def kriging_gek_database(result: dict[str, Any], source: str) -> str:
 
 
 # ------------------------------------------------------------------ the aero database
-@BLOCKS.add("aero-accuracy", AERO_PAGE, av.SOURCE)
-def aero_accuracy(result: dict[str, Any], source: str) -> str:
-    """The default database and the same without warping against the exact source."""
-    return _with_header(result, source, "\n".join(av.accuracy_table(result)))
+_table("aero-accuracy", AERO_PAGE, av.SOURCE, av.accuracy_table)
 
 
 @BLOCKS.add("aero-runs", AERO_PAGE, av.SOURCE)
@@ -147,73 +177,78 @@ def aero_runs(result: dict[str, Any], source: str) -> str:
     return _with_header(result, source, body)
 
 
-@BLOCKS.add("aero-trim", AERO_PAGE, av.SOURCE)
-def aero_trim(result: dict[str, Any], source: str) -> str:
-    """The trim on each database against the symbolic model."""
-    return _with_header(result, source, "\n".join(av.trim_table(result)))
+_table("aero-trim", AERO_PAGE, av.SOURCE, av.trim_table)
 
 
 # ------------------------------------------------------------------ the abort landing
-@BLOCKS.add("windshear-ramp", ABORT_PAGE, alt.SOURCE)
-def windshear_ramp(result: dict[str, Any], source: str) -> str:
-    """h_min per power-ramp width, and with the terminal path angle freed."""
-    return _with_header(result, source, "\n".join(alt.ramp_table(result)))
-
-
-@BLOCKS.add("windshear-mesh", ABORT_PAGE, alt.SOURCE)
-def windshear_mesh(result: dict[str, Any], source: str) -> str:
-    """The mesh convergence of each transcription and the cold solve."""
-    return _with_header(result, source, "\n".join(alt.mesh_table(result)))
-
-
-@BLOCKS.add("windshear-direct", ABORT_PAGE, alt.SOURCE)
-def windshear_direct(result: dict[str, Any], source: str) -> str:
-    """landing-opt against the same NLP written directly in CasADi."""
-    return _with_header(result, source, "\n".join(alt.direct_table(result)))
+_table("windshear-ramp", ABORT_PAGE, alt.SOURCE, alt.ramp_table)
+_table("windshear-mesh", ABORT_PAGE, alt.SOURCE, alt.mesh_table)
+_table("windshear-direct", ABORT_PAGE, alt.SOURCE, alt.direct_table)
 
 
 # ------------------------------------------------------------------ guidance
-@BLOCKS.add("guidance-results", "docs/guides/guidance.md", guidance_results.SOURCE)
+_table("guidance-laws", GUIDANCE_PAGE, glt.SOURCE, glt.laws_table)
+_table("guidance-optimum", GUIDANCE_PAGE, glt.SOURCE, glt.optimum_lines)
+_table("robust-plan", GUIDANCE_PAGE, rpt.SOURCE, rpt.plan_table)
+_table("robust-plan-flights", GUIDANCE_PAGE, rpt.SOURCE, rpt.flights_table)
+
+
+@BLOCKS.add("guidance-results", GUIDANCE_PAGE, guidance_results.SOURCE)
 def guidance(result: dict[str, Any], source: str) -> str:
     """The guidance Monte Carlo (``guidance_results.py``, its own format)."""
     return guidance_results.render(result, source)
 
 
+# ------------------------------------------------------------------ the multiobjective layer
+_table("moo-sweep", MOO_PAGE, rm.SOURCE, rm.sweep_lines, fence=True)
+_table("moo-backoff", MOO_PAGE, rm.SOURCE, rm.backoff_lines, fence=True)
+_table("moo-mesh", MOO_PAGE, rm.SOURCE, rm.mesh_table)
+
+
+@BLOCKS.add("moo-main-job", MOO_PAGE, bmj.SOURCE)
+def moo_main_job(result: dict[str, Any], source: str) -> str:
+    """The main job's medians (``bench_main_job.py``); a result written before the script
+    recorded its command line names the script and its provenance as it recorded them."""
+    if "command" in result["provenance"]:
+        return _with_header(result, source, "\n".join(bmj.main_job_lines(result)))
+    return bmj.legacy_header(result, source) + "\n\n" + "\n".join(bmj.main_job_lines(result))
+
+
 # ------------------------------------------------------------------ JSBSim validation
-@BLOCKS.add("validation-runs", VALIDATION_PAGE, vr.SOURCE)
-def validation_runs(result: dict[str, Any], source: str) -> str:
-    """The solves the replays fly: one per aero database."""
-    return _with_header(result, source, "\n".join(vr.run_lines(result)))
+_table("validation-runs", VALIDATION_PAGE, vr.SOURCE, vr.run_lines)
+_table("validation-replays", VALIDATION_PAGE, vr.SOURCE, vr.replay_table)
+_table("validation-inputs", VALIDATION_PAGE, vr.SOURCE, vr.inputs_table)
+_table("validation-verdicts", VALIDATION_PAGE, vr.SOURCE, vr.verdict_lines, fence=True)
+_table("validation-breakdown", VALIDATION_PAGE, vr.SOURCE, vr.breakdown_table)
+_table("validation-coefficients", VALIDATION_PAGE, vr.SOURCE, vr.coefficients_table)
+_table("validation-gains", VALIDATION_PAGE, vr.SOURCE, vr.gains_table)
+_table("validation-latitude", VALIDATION_PAGE, vr.SOURCE, vr.latitude_table)
 
 
-@BLOCKS.add("validation-replays", VALIDATION_PAGE, vr.SOURCE)
-def validation_replays(result: dict[str, Any], source: str) -> str:
-    """Every replay: open and closed loop, each engine command and database."""
-    return _with_header(result, source, "\n".join(vr.replay_table(result)))
+# ------------------------------------------------------------------ the survivability atlas
+_table("atlas-tiny", ATLAS_PAGE, at.SOURCES["tiny"], at.tiny_lines)
+_table("atlas-default", ATLAS_PAGE, at.SOURCES["default"], at.default_table)
 
 
-@BLOCKS.add("validation-verdicts", VALIDATION_PAGE, vr.SOURCE)
-def validation_verdicts(result: dict[str, Any], source: str) -> str:
-    """The replays against the targets, computed from the same figures."""
-    return _with_header(result, source, fenced(vr.verdict_lines(result)))
+# ------------------------------------------------------------------ the landing OCP guide
+_table("ocp-guide-solve", OCP_GUIDE_PAGE, og.SOURCE, og.solve_lines)
+_table("ocp-guide-settings", OCP_GUIDE_PAGE, og.SOURCE, og.settings_table)
+_table("ocp-guide-weights", OCP_GUIDE_PAGE, og.SOURCE, og.weight_table)
+_table("ocp-guide-front", OCP_GUIDE_PAGE, og.SOURCE, og.front_table)
+_table("ocp-guide-refinement", OCP_GUIDE_PAGE, og.SOURCE, og.refinement_lines, fence=True)
+_table("ocp-guide-robustness", OCP_GUIDE_PAGE, og.SOURCE, og.robustness_lines, fence=True)
 
 
-@BLOCKS.add("validation-breakdown", VALIDATION_PAGE, vr.SOURCE)
-def validation_breakdown(result: dict[str, Any], source: str) -> str:
-    """The open-loop error, one model difference per row."""
-    return _with_header(result, source, "\n".join(vr.breakdown_table(result)))
+# ------------------------------------------------------------------ the GA methods' simulation
+_table("simulation-accuracy", GA_SIMULATION_PAGE, bs.SOURCE, bs.accuracy_table)
+_table("simulation-throughput", GA_SIMULATION_PAGE, bs.SOURCE, bs.throughput_lines)
+_table("ga-encoding", GA_SIMULATION_PAGE, bge.SOURCE, bge.encoding_table)
 
 
-@BLOCKS.add("validation-gains", VALIDATION_PAGE, vr.SOURCE)
-def validation_gains(result: dict[str, Any], source: str) -> str:
-    """The closed loop per gain set."""
-    return _with_header(result, source, "\n".join(vr.gains_table(result)))
-
-
-@BLOCKS.add("validation-latitude", VALIDATION_PAGE, vr.SOURCE)
-def validation_latitude(result: dict[str, Any], source: str) -> str:
-    """Apparent gravity and the still-air glide per replay latitude."""
-    return _with_header(result, source, "\n".join(vr.latitude_table(result)))
+# ------------------------------------------------------------------ the JSBSim 737
+_table("aircraft-smoothing", AIRCRAFT_PAGE, act.SOURCE, act.smoothing_table)
+_table("aircraft-spool", AIRCRAFT_PAGE, act.SOURCE, act.spool_table)
+_table("aircraft-trim", AIRCRAFT_PAGE, act.SOURCE, act.trim_table)
 
 
 def main(argv: list[str] | None = None) -> int:

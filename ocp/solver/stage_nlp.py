@@ -167,9 +167,10 @@ class StageNLP:
 
         One instance per pattern: CasADi's FATROP interface rebuilds its solver when the
         rows' split into equalities, inequalities and free rows changes between solves,
-        and the rebuilt solver runs with FATROP's default options, not the given ones
-        (measured: a weighted solve after a J-only one, whose lifted rows differ, took
-        157 iterations at FATROP's default tolerance instead of 69)."""
+        and the rebuilt solver runs with FATROP's default options, not the given ones (a
+        weighted solve after a J-only one, whose lifted rows differ, ran at FATROP's
+        default tolerance and took more than twice the iterations of the same solve on
+        a fresh instance; ``tests/ocp/solver/test_fatrop.py``)."""
         key = (int(self.options.max_iter if max_iter is None else max_iter), mu_init, pattern)
         if key not in self._solvers:
             opts = self.options.fatrop_casadi(key[0], key[1])

@@ -91,7 +91,7 @@ class Transcription(ABC):
         when they are not the next nodes' (the stage layout's copies,
         ``ocp.solver.stage_layout``).  With ``elementwise_defects`` one vectorized call (a
         few large operations in an MX graph instead of a few small ones per interval: its
-        constraint Jacobian measured N times fewer graph instructions); else one
+        constraint Jacobian has about N times fewer graph instructions); else one
         ``defects`` call per interval.  The values are the same either way.
         """
         N, ni = self.n_intervals, self.n_interior_states
