@@ -5,7 +5,9 @@ epsilon-constraint continuation from the J-only end to the acc-only end.
 
 1. the two ends, each from ``exact_starts`` starting designs (the design box's centre,
    then seeded uniform draws), keeping the best: ``end-J`` minimizes J over the design and
-   the controls (``w = 1``), ``end-acc`` minimizes acc_max (``w = 0``);
+   the controls (``w = 1``), ``end-acc`` minimizes acc_max (``w = 0``); an acc end that
+   IPOPT declares infeasible at a feasible point still sets where the eps grid ends
+   (:func:`_feasible_stop`), without being a point of the front;
 2. ``N - 2`` epsilon points, ``eps`` spaced evenly from the J-end's acc_max down to
    ``acc_min + 2 %`` of the range: minimize J subject to ``acc(t) <= eps``.  The last
    2 % are left to the acc end: at 1.02 acc_min one point ran into IPOPT's iteration
@@ -86,6 +88,32 @@ def _best(recs: list[EvalRecord], objective: int) -> EvalRecord | None:
     return min(ok, key=lambda r: (r.objectives[objective], r.key)) if ok else None
 
 
+#: The largest constraint violation of the NLP (its scaled rows) at which a solve that
+#: IPOPT ends as locally infeasible still stands at a flyable point.
+FEASIBLE_STOP_VIOLATION = 1e-6
+
+
+def _feasible_stop(recs: list[EvalRecord]) -> EvalRecord | None:
+    """The acc end that bounds the continuation when no acc-only solve succeeded: the one
+    (least acc_max) that IPOPT ended as ``Infeasible_Problem_Detected`` at a point that is
+    feasible, on the NLP (violation at most :data:`FEASIBLE_STOP_VIOLATION`) and on the
+    ruler.  Where the least acceleration is small (still air, a weak burst) the rows
+    ``acc^2 - a_max^2 <= 0`` lose their gradient in ``a_max`` as it tends to 0, and IPOPT
+    stops there, declaring the problem infeasible.  The point stays a failed evaluation
+    (no point of the front); only its acc_max sets the eps grid's lower end and the
+    nadir's bound."""
+    ok = [
+        r
+        for r in recs
+        if not r.success
+        and r.status == "Infeasible_Problem_Detected"
+        and np.isfinite(r.acc_max)
+        and float((r.extra or {}).get("max_violation", np.inf)) <= FEASIBLE_STOP_VIOLATION
+        and bool((r.extra or {}).get("ruler_feasible", False))
+    ]
+    return min(ok, key=lambda r: (r.acc_max, r.key)) if ok else None
+
+
 def run_exact(session: Session) -> None:
     """Run (or read back) the exact front in ``session`` (see the module docstring)."""
     s, store = session.settings, session.store
@@ -111,7 +139,7 @@ def run_exact(session: Session) -> None:
         )
     recs = session.evaluate(ends)
     end_J = _best(recs[0::2], 0)
-    end_acc = _best(recs[1::2], 1)
+    end_acc = _best(recs[1::2], 1) or _feasible_stop(recs[1::2])
     if end_J is None or end_acc is None:
         return  # recorded as failed; nothing to continue between
     eps_nadir = float(end_acc.acc_max * NADIR_EPS_FACTOR)

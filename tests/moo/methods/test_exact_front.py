@@ -13,6 +13,8 @@ from hypothesis import strategies as st
 from moo.evaluations.run_store import EvalRecord, RunStore
 from moo.methods.anchors import ANCHOR_KEYS, Anchors
 from moo.methods.exact_front import (
+    FEASIBLE_STOP_VIOLATION,
+    _feasible_stop,
     exact_eps_grid,
     front_gap,
     nadir_path,
@@ -78,6 +80,27 @@ def test_eps_grid_and_start_designs():
 
 def _rec(key, J, acc):
     return EvalRecord(key, 0, 0, np.zeros(5), J, acc, "ok", True, 0, 0.0, 0.0, None, {}, None)
+
+
+def _acc_end(key, acc, status, ok=False, violation=1e-10, ruler=True):
+    extra = {"max_violation": violation, "ruler_feasible": ruler}
+    return EvalRecord(key, 0, 100, np.zeros(5), 20.0, acc, status, ok, extra=extra)
+
+
+def test_an_acc_end_declared_infeasible_at_a_feasible_point_bounds_the_grid():
+    infeasible = "Infeasible_Problem_Detected"
+    recs = [
+        _acc_end("a", 0.007, infeasible),
+        _acc_end("b", 0.005, infeasible, violation=10 * FEASIBLE_STOP_VIOLATION),
+        _acc_end("c", 0.004, infeasible, ruler=False),
+        _acc_end("d", 0.003, "Maximum_Iterations_Exceeded"),
+        _acc_end("e", 0.006, infeasible),
+    ]
+    stop = _feasible_stop(recs)
+    assert stop is not None and stop.key == "e"  # least acc_max among the flyable ones
+    assert not stop.success  # it bounds the grid; it is no point of the front
+    assert _feasible_stop(recs[1:4]) is None
+    assert _feasible_stop([_acc_end("s", 0.001, "Solve_Succeeded", ok=True)]) is None
 
 
 def test_nadir_path_halves_the_bound_down_to_the_nadir():
