@@ -40,7 +40,7 @@ import numpy as np
 from moo.evaluations.problems import EvalTask, chained_task
 from moo.evaluations.run_store import EvalRecord
 from moo.methods.anchors import NADIR_EPS_FACTOR
-from moo.metrics.fronts import pareto_mask
+from moo.metrics.fronts import igd_points, pareto_mask
 from ocp.landing.objective import Objective
 
 if TYPE_CHECKING:
@@ -235,8 +235,6 @@ class FrontGap:
 
 def front_gap(records: list[EvalRecord], exact: list[EvalRecord]) -> FrontGap:
     """IGD of ``records`` to the exact front of ``exact``, and the designs dominating it."""
-    from pymoo.indicators.igd import IGD
-
     ok = [r for r in records if r.success]
     F = np.array([r.objectives for r in ok]).reshape(-1, 2)
     E = np.array([r.objectives for r in exact if r.success]).reshape(-1, 2)
@@ -249,7 +247,7 @@ def front_gap(records: list[EvalRecord], exact: list[EvalRecord]) -> FrontGap:
         if np.any(np.all(f <= E, axis=1) & np.any(f < E, axis=1))
     )
     lo, span = E.min(axis=0), np.maximum(np.ptp(E, axis=0), 1e-12)
-    value = float(IGD((E - lo) / span)((F - lo) / span)) if F.size else float("inf")
+    value = igd_points((F - lo) / span, (E - lo) / span) if F.size else float("inf")
     return FrontGap(value, dominating)
 
 

@@ -32,6 +32,7 @@ __all__ = [
     "hypervolume",
     "hypervolume_2d",
     "igd",
+    "igd_points",
     "hypervolume_history",
     "dominates_front",
 ]
@@ -156,17 +157,15 @@ def igd(
     """Inverted generational distance of ``F`` to ``reference_front`` (normalized space).
 
     The mean distance from each reference point to the nearest point of ``F``
-    (``pymoo.indicators.igd.IGD``); ``inf`` when ``F`` is empty.
+    (:func:`igd_points`); ``inf`` when ``F`` is empty.
     """
-    from pymoo.indicators.igd import IGD
-
     Z = norm(F)
     Z = Z[np.all(np.isfinite(Z), axis=1)]
     R = norm(reference_front)
     R = R[np.all(np.isfinite(R), axis=1)]
     if Z.shape[0] == 0 or R.shape[0] == 0:
         return float("inf")
-    return float(IGD(R)(Z))
+    return igd_points(Z, R)
 
 
 def igd_scaled(
@@ -177,14 +176,23 @@ def igd_scaled(
     0, nadir at 1, so each objective weighs by the front's own extent); ``inf`` when ``F`` has no
     finite point.  Dominated points of ``F`` are left out: a method is measured by its
     front, not by the points it rejected."""
-    from pymoo.indicators.igd import IGD
-
     F = np.asarray(F, float).reshape(-1, 2)
     F = F[np.all(np.isfinite(F), axis=1)]
     R = np.asarray(reference_front, float).reshape(-1, 2)
     if F.shape[0] == 0 or R.shape[0] == 0:
         return float("inf")
-    return float(IGD(scale(R))(scale(F[pareto_mask(F)])))
+    return igd_points(scale(F[pareto_mask(F)]), scale(R))
+
+
+def igd_points(Z: np.ndarray, R: np.ndarray) -> float:
+    """The mean Euclidean distance from each reference point ``R`` (m, k) to its nearest
+    point of ``Z`` (n, k): pymoo's ``IGD(R)(Z)``, by a k-d tree of ``Z`` in O((n + m)
+    log n) time and O(n + m) memory, where pymoo's distance matrix takes O(n m) (a GA's
+    45 000 evaluations against a front of thousands is gigabytes)."""
+    from scipy.spatial import cKDTree
+
+    dist, _ = cKDTree(np.asarray(Z, float)).query(np.asarray(R, float))
+    return float(np.mean(dist))
 
 
 def hypervolume_history(

@@ -1,7 +1,8 @@
 """Variance-based sensitivity of J and acc_max to the design variables.
 
 Sobol indices are computed by :func:`scipy.stats.sobol_indices` on cheap Kriging models of
-``log10 J`` and ``acc_max`` fitted to a run's successful evaluations (the models stand in
+``log10 J`` and ``acc_max`` fitted to a run's successful evaluations (a seeded draw of at
+most :data:`SENSITIVITY_MAX_SAMPLES` of them; the models stand in
 for the OCP or the simulation), each design variable uniform over its range of the design
 box.  scipy draws two matrices ``A`` and ``B`` (``n`` points each) from a scrambled Sobol
 sequence, forms ``AB_i`` (``A`` with variable ``i`` from ``B``) and applies Saltelli's 2010
@@ -37,6 +38,8 @@ __all__ = [
     "ObjectiveRecord",
     "SobolIndices",
     "design_sensitivity",
+    "fit_sample",
+    "SENSITIVITY_MAX_SAMPLES",
     "fit_objective_models",
     "sobol_analysis",
     "sobol_indices",
@@ -219,6 +222,24 @@ def sobol_indices(
     return sobol_analysis(f, lower, upper, (output,), n, seed, names, level, n_resamples)[0]
 
 
+#: The most evaluations a run's sensitivity models are fitted to: a Kriging model's fit
+#: costs O(n^2) memory and O(n^3) time, and a batched-simulation GA evaluates tens of
+#: thousands of designs (a fit to 40 000 would need about 13 GB per matrix).
+SENSITIVITY_MAX_SAMPLES = 400
+
+
+def fit_sample(records: Sequence[ObjectiveRecord], max_samples: int, seed: int) -> list:
+    """At most ``max_samples`` of ``records``: all of them, or a seeded uniform draw
+    without replacement (in the records' order)."""
+    recs = list(records)
+    if max_samples < 1:
+        raise ValueError(f"max_samples: {max_samples} out of range; allowed an integer >= 1")
+    if len(recs) <= max_samples:
+        return recs
+    keep = np.sort(np.random.default_rng(seed).choice(len(recs), max_samples, replace=False))
+    return [recs[i] for i in keep]
+
+
 def design_sensitivity(
     records: Sequence[ObjectiveRecord],
     names: Sequence[str],
@@ -228,12 +249,15 @@ def design_sensitivity(
     seed: int = 0,
     level: float = 0.95,
     n_resamples: int = 999,
+    max_samples: int = SENSITIVITY_MAX_SAMPLES,
 ) -> tuple[SobolIndices, SobolIndices]:
     """Sobol indices of ``log10 J`` and ``acc_max`` (m/s^2) from Kriging models of
-    ``records`` over the design box ``[lower, upper]`` (the design variables' units), both
-    outputs from the same ``n (d + 2)`` model evaluations (``n`` a power of 2)."""
+    ``records`` (at most ``max_samples`` of them, :func:`fit_sample`) over the design box
+    ``[lower, upper]`` (the design variables' units), both outputs from the same
+    ``n (d + 2)`` model evaluations (``n`` a power of 2)."""
     lower, upper = np.asarray(lower, float), np.asarray(upper, float)
-    model, _ = fit_objective_models(list(records), lower, upper, log_J=True, seed=seed)
+    sample = fit_sample(records, max_samples, seed)
+    model, _ = fit_objective_models(sample, lower, upper, log_J=True, seed=seed)
     sJ, sa = sobol_analysis(
         model.predict, lower, upper, ("log10 J", "acc_max"), n, seed, names, level, n_resamples
     )

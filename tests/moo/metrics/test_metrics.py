@@ -69,3 +69,16 @@ def test_normalization_rejects_bad_values():
 def test_hypervolume_is_at_most_one_for_tiny_J():
     # J below J_min counts as J_min: the best possible point scores (1 - 0)(1 - 0) = 1.
     assert hypervolume(np.array([[1e-12, 0.0]])) == pytest.approx(1.0)
+
+
+def test_igd_points_is_pymoos_igd_without_its_distance_matrix():
+    from pymoo.indicators.igd import IGD
+
+    from moo.metrics.fronts import igd_points
+
+    rng = np.random.default_rng(7)
+    Z, R = rng.random((300, 2)), rng.random((40, 2))
+    assert igd_points(Z, R) == pytest.approx(float(IGD(R)(Z)), rel=1e-12)
+    assert igd_points(R, R) == 0.0
+    Z3, R3 = rng.random((50, 3)), rng.random((20, 3))
+    assert igd_points(Z3, R3) == pytest.approx(float(IGD(R3)(Z3)), rel=1e-12)

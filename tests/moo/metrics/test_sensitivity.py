@@ -119,3 +119,19 @@ def test_n_must_be_a_power_of_two():
         sobol_indices(ishigami, *BOX, n=1000)
     with pytest.raises(ValueError, match="names"):
         sobol_indices(ishigami, *BOX, n=64, names=("a", "b"))
+
+
+def test_a_large_run_is_fitted_on_a_seeded_subset():
+    from moo.metrics.sensitivity import SENSITIVITY_MAX_SAMPLES, fit_sample
+
+    recs = list(range(5 * SENSITIVITY_MAX_SAMPLES))
+    a, b = (
+        fit_sample(recs, SENSITIVITY_MAX_SAMPLES, 3),
+        fit_sample(recs, SENSITIVITY_MAX_SAMPLES, 3),
+    )
+    assert a == b and len(a) == SENSITIVITY_MAX_SAMPLES == len(set(a))
+    assert a == sorted(a)  # in the records' order
+    assert fit_sample(recs, SENSITIVITY_MAX_SAMPLES, 4) != a
+    assert fit_sample(recs[:10], SENSITIVITY_MAX_SAMPLES, 3) == recs[:10]
+    with pytest.raises(ValueError, match="max_samples"):
+        fit_sample(recs, 0, 3)
