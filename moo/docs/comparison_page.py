@@ -137,7 +137,7 @@ def _table(c: Mapping[str, Any]) -> list[str]:
             f"| {m['evaluations']:.0f} | {_f(m.get('cpu_s'), 1)} ({_f(m.get('cpu_s_search'), 1)}) "
             f"| {_f(m['wall_s'], 1)} "
             f"| {m['n_pareto']:.0f} | {m['failed']:.0f} | {_reasons(m)} |"
-            + (f" {_f(m.get('J_best'))} | {_f(m.get('J_paper_best'))} |" if paper else "")
+            + (f" {_j(m.get('J_best'))} | {_j(m.get('J_paper_best'))} |" if paper else "")
         )
     return rows
 
@@ -259,6 +259,12 @@ def _best_J_cell(d: Mapping[str, Any]) -> str:
         return "-"
     found = sum(v is not None for v in per)
     return f"{_g(d.get('J_best_acc1'))} ({found}/{len(per)})"
+
+
+def _j(v: Any) -> str:
+    """A J for the strength tables: three significant digits (``-`` for none); J spans
+    from 1e-5 in still air to 1e7 for a crash-bound flight."""
+    return "-" if v is None else f"{v:.3g}"
 
 
 def _g(v: Any) -> str:

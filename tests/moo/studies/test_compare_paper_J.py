@@ -47,7 +47,5 @@ def test_page_has_the_paper_J_column_only_with_the_key() -> None:
     assert "| J best | J best, paper's J |" in page
     assert "The paper's J." in page
     rows = [line for line in page.splitlines() if line.count("|") == 14]  # strength tables
-    assert any(
-        r.startswith("| ga-baseline |") and r.endswith("| 456.2500 | 123.5000 |") for r in rows
-    )
-    assert any(r.startswith("| exact |") and r.endswith("| 456.2500 | - |") for r in rows)
+    assert any(r.startswith("| ga-baseline |") and r.endswith("| 456 | 124 |") for r in rows)
+    assert any(r.startswith("| exact |") and r.endswith("| 456 | - |") for r in rows)
