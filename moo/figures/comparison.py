@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -89,6 +90,15 @@ def plot_hv_bands(
     return save_figure(fig, path, dpi=90)
 
 
+def methods_in_order(by_severity: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    """The methods of a comparison across strengths (``{"S": object}``), in order of first
+    appearance."""
+    methods: list[str] = []
+    for c in by_severity.values():
+        methods += [m for m in c["methods"] if m not in methods]
+    return methods
+
+
 def plot_hv_by_severity(data: Mapping[str, object], path: str | Path, title: str = "") -> Path:
     """Median normalized hypervolume (line, markers) and its interquartile range (error
     bars) against the microburst strength (the wind scale, -), one line per method, from
@@ -96,9 +106,7 @@ def plot_hv_by_severity(data: Mapping[str, object], path: str | Path, title: str
     by = data["by_severity"]  # type: ignore[index]
     keys = list(by)  # type: ignore[arg-type]
     x = np.array([float(k) for k in keys])
-    methods: list[str] = []
-    for c in by.values():  # type: ignore[union-attr]
-        methods += [m for m in c["methods"] if m not in methods]
+    methods = methods_in_order(by)  # type: ignore[arg-type]
     fig = new_figure(7.0, 4.2)
     ax = fig.subplots()
     for i, m in enumerate(methods):
@@ -128,9 +136,7 @@ def plot_best_J_by_severity(
     by = data["by_severity"]  # type: ignore[index]
     keys = list(by)  # type: ignore[arg-type]
     x = np.array([float(k) for k in keys])
-    methods: list[str] = []
-    for c in by.values():  # type: ignore[union-attr]
-        methods += [m for m in c["methods"] if m not in methods]
+    methods = methods_in_order(by)  # type: ignore[arg-type]
     fig = new_figure(7.0, 4.2)
     ax = fig.subplots()
     missing: list[tuple[float, str]] = []
