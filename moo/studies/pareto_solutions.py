@@ -8,6 +8,11 @@ were measured on.  Written as ``RUN/pareto/<key>.csv`` (Trajectory
 CSVs); ``RUN/solution.csv`` is the knee of the front (the design closest to the ideal
 point in rank-normalized objectives).  ``landing-opt validate RUN [--all]`` replays them
 in JSBSim.
+
+A front of more than :data:`MAX_PARETO_TRAJECTORIES` designs (a fixed-control GA's front
+can hold thousands: its designs crowd one curve of the objective plane) gets trajectories
+for that many of them, spread evenly along the front by J rank, both ends and the knee
+always among them; ``RUN/pareto.csv`` still lists the whole front.
 """
 
 from __future__ import annotations
@@ -24,7 +29,17 @@ from moo.metrics.fronts import pareto_mask
 from ocp.landing.objective import Objective
 from ocp.landing.solution import make_solution
 
-__all__ = ["write_pareto_solutions", "write_ga_solutions", "knee_index"]
+__all__ = [
+    "MAX_PARETO_TRAJECTORIES",
+    "front_sample",
+    "knee_index",
+    "write_ga_solutions",
+    "write_pareto_solutions",
+]
+
+#: The most Pareto designs of one run that get a trajectory file (about 0.4 MB each on the
+#: ruler's 0.05 s grid): enough to draw and replay a front, bounded in memory and disk.
+MAX_PARETO_TRAJECTORIES = 101
 
 
 def knee_index(F: np.ndarray) -> int:
@@ -34,14 +49,41 @@ def knee_index(F: np.ndarray) -> int:
     return int(np.argmin(np.hypot(ranks[:, 0], ranks[:, 1])))
 
 
+def front_sample(F: np.ndarray, limit: int = MAX_PARETO_TRAJECTORIES) -> np.ndarray:
+    """Indices (ascending) of at most ``limit`` rows of the front ``F`` (n, 2): all of them
+    when there are no more than ``limit``, else ``limit`` spread evenly over the J ranks,
+    the lowest and highest J and the knee (:func:`knee_index`) always included."""
+    F = np.asarray(F, dtype=float).reshape(-1, 2)
+    n = len(F)
+    if limit < 3:
+        raise ValueError(f"limit: {limit} (allowed: 3 or more: both ends and the knee)")
+    if n <= limit:
+        return np.arange(n)
+    by_J = np.argsort(F[:, 0], kind="stable")
+    picked = set(by_J[np.round(np.linspace(0, n - 1, limit - 1)).astype(int)].tolist())
+    picked.add(knee_index(F))
+    return np.array(sorted(picked), dtype=int)
+
+
+def _front(recs: list) -> tuple[list, int]:  # noqa: ANN001
+    """The non-dominated records of ``recs`` that get a trajectory (:func:`front_sample`)
+    and the position among them of the whole front's knee (-1 without records)."""
+    if not recs:
+        return [], -1
+    F = np.array([r.objectives for r in recs]).reshape(-1, 2)
+    front = [r for r, m in zip(recs, pareto_mask(F), strict=True) if m]
+    Ff = np.array([r.objectives for r in front])
+    keep = front_sample(Ff, MAX_PARETO_TRAJECTORIES)
+    return [front[i] for i in keep], int(np.flatnonzero(keep == knee_index(Ff))[0])
+
+
 def write_pareto_solutions(store: RunStore, spec: ProblemSpec) -> list[Path]:
     """Re-solve the Pareto designs of an OCP run warm and write their trajectories."""
 
     recs = [r for r in store.records(with_warm=True) if r.success and r.warm is not None]
-    if not recs:
+    front, _ = _front(recs)
+    if not front:
         return []
-    F = np.array([r.objectives for r in recs]).reshape(-1, 2)
-    front = [r for r, m in zip(recs, pareto_mask(F), strict=True) if m]
     ev = evaluator_class(spec)(spec)
     out_dir = store.folder / "pareto"
     out_dir.mkdir(exist_ok=True)
@@ -81,16 +123,13 @@ def write_pareto_solutions(store: RunStore, spec: ProblemSpec) -> list[Path]:
 def write_ga_solutions(store: RunStore, spec: ProblemSpec) -> list[Path]:
     """Fly the Pareto designs of a GA run on the ruler and write their trajectories (the
     flights their stored J and acc_max were measured on), the knee as ``solution.csv``."""
-    recs = [r for r in store.records() if r.success]
-    if not recs:
+    front, knee = _front([r for r in store.records() if r.success])
+    if not front:
         return []
-    F = np.array([r.objectives for r in recs]).reshape(-1, 2)
-    front = [r for r, m in zip(recs, pareto_mask(F), strict=True) if m]
     ev = get_evaluator(spec)
     out_dir = store.folder / "pareto"
     out_dir.mkdir(exist_ok=True)
     trajs = ev.trajectories(np.array([r.x for r in front]), [r.key for r in front])
     paths = [t.to_csv(out_dir / f"{r.key}.csv") for r, t in zip(front, trajs, strict=True)]
-    k = knee_index(np.array([r.objectives for r in front]))
-    shutil.copyfile(paths[k], store.folder / "solution.csv")
+    shutil.copyfile(paths[knee], store.folder / "solution.csv")
     return paths

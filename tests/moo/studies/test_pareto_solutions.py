@@ -7,7 +7,7 @@ import csv
 import numpy as np
 import pytest
 
-from moo.studies.pareto_solutions import knee_index
+from moo.studies.pareto_solutions import front_sample, knee_index
 from moo.studies.runs import run_study
 from ocp.model.trajectory import Trajectory
 from ocp.scenario import load_scenario
@@ -56,3 +56,41 @@ def test_pareto_run_writes_front_trajectories_and_validates(tmp_path):
     result = validate_run(out, all_points=True, plots=False)
     assert len(result.rows) == len(files) + 1
     assert result.chosen.max_dV_mps < 2.0
+
+
+def test_front_sample_keeps_the_ends_and_the_knee():
+    # A convex front of 1000 points, J from 1e-3 to 1e3, shuffled.
+    rng = np.random.default_rng(0)
+    J = np.logspace(-3, 3, 1000)
+    F = np.column_stack([J, 1.0 / (1.0 + np.log10(J) + 3.0)])[rng.permutation(1000)]
+    idx = front_sample(F, 21)
+    assert len(idx) in (21, 22) and np.all(np.diff(idx) > 0)
+    chosen = set(idx.tolist())
+    assert {int(np.argmin(F[:, 0])), int(np.argmax(F[:, 0])), knee_index(F)} <= chosen
+    # spread along the front: no gap in J rank wider than two steps of the even spacing
+    ranks = np.sort(np.argsort(np.argsort(F[:, 0]))[idx])
+    assert np.max(np.diff(ranks)) <= 2 * 999 / 20 + 1
+    np.testing.assert_array_equal(front_sample(F[:21], 21), np.arange(21))
+    with pytest.raises(ValueError, match="limit: 2"):
+        front_sample(F, 2)
+
+
+def test_a_ga_front_gets_a_bounded_number_of_trajectories(tmp_path, monkeypatch):
+    """Past the limit only a spread of the front gets trajectory files; the knee of the
+    whole front is still ``solution.csv``; ``pareto.csv`` lists the whole front."""
+    import moo.studies.pareto_solutions as ps
+
+    monkeypatch.setattr(ps, "MAX_PARETO_TRAJECTORIES", 3)
+    path = tmp_path / "tiny.toml"
+    path.write_text(TINY.replace('KW = "15 m/s"', 'KW = "0 m/s"'))  # still air: feasible
+    out = tmp_path / "run"
+    s = run_study(
+        load_scenario(path), "ga-baseline", out, workers=1, plots=False, pop=40, generations=10
+    )
+    rows = list(csv.DictReader((out / "pareto.csv").open()))
+    assert len(rows) == s["n_pareto"] > 3
+    files = sorted((out / "pareto").glob("*.csv"))
+    assert len(files) in (3, 4)
+    F = np.array([[float(r["J"]), float(r["acc_max"])] for r in rows])
+    knee = rows[knee_index(F)]["key"]
+    assert (out / "solution.csv").read_bytes() == (out / "pareto" / f"{knee}.csv").read_bytes()
