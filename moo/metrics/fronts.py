@@ -19,6 +19,7 @@ measured with the same ones).
 
 from __future__ import annotations
 
+import bisect
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -213,20 +214,45 @@ def hypervolume_history(
     if F.shape[0] and (not counts or counts[-1] != F.shape[0]):
         counts.append(F.shape[0])
     # Incremental: the hypervolume changes only when a point enters the running
-    # non-dominated set, so each point costs a dominance check against that set (not a
-    # hypervolume of everything so far: 36 000 GA evaluations took hours that way).
-    front = np.zeros((0, 2))
+    # non-dominated set, by the area it adds, computed from its neighbours on the front
+    # (kept sorted by the first objective) and the points it removes.  Each point costs a
+    # bisection and amortized O(1) work: 45 000 GA evaluations with a front of 11 000
+    # took minutes when every entry re-summed the whole front.
+    f1: list[float] = []  # the running front inside the reference box, z1 ascending
+    f2: list[float] = []  # ... and z2 descending
     value = 0.0
     at = {}
     wanted = set(counts)
-    for k, z in enumerate(Z, start=1):
-        if np.all(np.isfinite(z)) and not np.any(np.all(front <= z, axis=1)):
-            front = np.vstack([front[~np.all(z <= front, axis=1)], z])
-            value = hypervolume_2d(front, (1.0, 1.0))
+    for k, (z1, z2) in enumerate(Z.tolist(), start=1):
+        if z1 < 1.0 and z2 < 1.0:  # False for NaN too: outside the box adds nothing
+            value += _enter(f1, f2, z1, z2)
         if k in wanted:
             at[k] = value
     hv = [at[k] for k in counts]
     return np.asarray(counts, dtype=int), np.asarray(hv, dtype=float)
+
+
+def _enter(f1: list[float], f2: list[float], z1: float, z2: float) -> float:
+    """Add ``(z1, z2)`` to the non-dominated staircase ``(f1, f2)`` (sorted, ``z1`` up and
+    ``z2`` down; changed in place) unless a point of it weakly dominates it; the area it
+    adds to the hypervolume with reference ``(1, 1)``."""
+    n = len(f1)
+    i = bisect.bisect_left(f1, z1)  # f1[:i] < z1
+    if (i > 0 and f2[i - 1] <= z2) or (i < n and f1[i] == z1 and f2[i] <= z2):
+        return 0.0
+    j = i
+    while j < n and f2[j] >= z2:  # f1 >= z1 and f2 >= z2: dominated by the new point
+        j += 1
+    # The old front's cover of the box [z1, 1] x [z2, 1] is the staircase of the left
+    # neighbour (projected onto x = z1), the removed points and the right neighbour
+    # (projected onto y = z2); the new point adds the rest of the box.
+    xs = [z1, *f1[i:j], f1[j] if j < n else 1.0]
+    ys = [f2[i - 1] if i > 0 else 1.0, *f2[i:j], z2]
+    covered = sum((xs[m + 1] - xs[m]) * (1.0 - ys[m]) for m in range(len(xs) - 1))
+    covered += (1.0 - xs[-1]) * (1.0 - ys[-1])
+    f1[i:j] = [z1]
+    f2[i:j] = [z2]
+    return (1.0 - z1) * (1.0 - z2) - covered
 
 
 def dominates_front(A: np.ndarray, B: np.ndarray) -> float:

@@ -45,6 +45,24 @@ def test_hypervolume_history_is_monotone_and_skips_failures():
     assert hv[0] == hv[1] and hv[2] > hv[1] and hv[3] == hv[2]
 
 
+def test_hypervolume_history_equals_the_hypervolume_of_every_prefix():
+    """The incremental areas against the sweep of each prefix, on points that tie in
+    one objective, repeat, fall outside the box or fail."""
+    rng = np.random.default_rng(1)
+    Z = np.round(rng.uniform(0.0, 1.1, size=(400, 2)), 2)  # ties and repeats on a 0.01 grid
+    Z[rng.integers(0, 400, 20)] = np.nan
+    ident = Normalization(J_min=1.0, J_max=10.0, acc_hi=1.0)
+    F = np.column_stack([10.0 ** Z[:, 0], Z[:, 1]])  # ident(F) == Z
+    Zn = ident(F)  # equal inputs give equal outputs: the ties survive
+    np.testing.assert_allclose(Zn, Z, atol=1e-12)
+    counts, hv = hypervolume_history(F, ident)
+    want = [hypervolume_2d(Zn[:k], (1.0, 1.0)) for k in counts]
+    np.testing.assert_allclose(hv, want, rtol=0, atol=1e-12)
+    sub, hv7 = hypervolume_history(F, ident, every=7)
+    assert sub[-1] == 400 and np.all(sub[:-1] % 7 == 0)
+    np.testing.assert_allclose(hv7, np.asarray(want)[sub - 1], atol=1e-12)
+
+
 def test_igd_zero_on_reference_and_positive_otherwise():
     R = np.array([[10.0, 2.0], [100.0, 1.0]])
     assert igd(R, R) == pytest.approx(0.0)
