@@ -33,7 +33,7 @@ import hashlib
 import json
 import sqlite3
 import time
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -442,18 +442,28 @@ class RunStore:
     ) -> None:
         """Replace the objectives, feasibility, status and facts of the finished evaluation
         ``key`` (a re-measurement; its design, times and warm start stay)."""
+        self.update_many([(key, J, acc_max, success, status, extra)])
+
+    def update_many(
+        self, rows: Sequence[tuple[str, float, float, bool, str, Mapping[str, Any]]]
+    ) -> None:
+        """:meth:`update` for each ``(key, J, acc_max, success, status, extra)`` of
+        ``rows``, in one transaction (a GA's re-measurement rewrites thousands)."""
         self._writable()
-        self._con.execute(
+        self._con.executemany(
             "UPDATE evaluations SET J = ?, acc_max = ?, success = ?, status = ?, extra = ? "
             "WHERE key = ?",
-            (
-                _num(J),
-                _num(acc_max),
-                int(bool(success)),
-                status,
-                json.dumps(dict(extra), default=str),
-                key,
-            ),
+            [
+                (
+                    _num(J),
+                    _num(acc_max),
+                    int(bool(success)),
+                    status,
+                    json.dumps(dict(extra), default=str),
+                    key,
+                )
+                for key, J, acc_max, success, status, extra in rows
+            ],
         )
         self._con.commit()
 

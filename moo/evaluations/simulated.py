@@ -311,8 +311,9 @@ def remeasure(store: RunStore, ev: BatchEvaluator) -> int:
     the GA's step may become non-dominated once others are re-measured).  A design found
     infeasible on the ruler is marked failed.  Returns the number of designs re-flown."""
     n = 0
+    live = {r.key: r for r in store.records() if r.success}  # read once, kept in step
     while True:
-        ok = [r for r in store.records() if r.success]
+        ok = list(live.values())
         if not ok:
             return n
         mask = pareto_mask(np.array([r.objectives for r in ok]))
@@ -320,6 +321,7 @@ def remeasure(store: RunStore, ev: BatchEvaluator) -> int:
         if not todo:
             return n
         tasks = [EvalTask(r.key, r.generation, r.index, r.x) for r in todo]
+        rows = []
         for r, q in zip(todo, ev.evaluate_batch(tasks, ruler=True), strict=True):
             extra = {
                 **dict(r.extra or {}),
@@ -331,5 +333,10 @@ def remeasure(store: RunStore, ev: BatchEvaluator) -> int:
                 "dt_s": ev.landing(True).sim.dt,
             }
             status = q.status if q.success else f"infeasible on the ruler ({q.status})"
-            store.update(r.key, q.J, q.acc_max, q.success, status, extra)
+            rows.append((r.key, q.J, q.acc_max, q.success, status, extra))
+            if q.success:
+                live[r.key] = replace(r, J=q.J, acc_max=q.acc_max, status=status, extra=extra)
+            else:
+                del live[r.key]
+        store.update_many(rows)
         n += len(todo)

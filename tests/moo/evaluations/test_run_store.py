@@ -106,3 +106,23 @@ def test_wall_time_of_a_killed_session_is_not_lost(tmp_path):
     again = RunStore.open(tmp_path / "r")
     assert again.wall_s() >= rec.wall_at
     again.close()
+
+
+def test_update_many_rewrites_the_measurements_and_keeps_the_rest(tmp_path):
+    run = tmp_path / "run"
+    with RunStore.create(run, {"method": "ga-baseline"}) as st:
+        for i in range(3):
+            st.put(_rec(f"g0000-i000{i}", [0.1 * i, 0.2, 0.3, -0.1], 10.0 + i, 2.0))
+        st.update_many(
+            [
+                ("g0000-i0000", 11.0, 2.5, True, "simulated", {"ruler": True}),
+                ("g0000-i0002", np.nan, np.nan, False, "infeasible on the ruler", {"ruler": True}),
+            ]
+        )
+    st = RunStore.open(run, read_only=True)
+    a, b, c = (st.get(f"g0000-i000{i}", with_warm=True) for i in range(3))
+    assert (a.J, a.acc_max, a.success, a.extra) == (11.0, 2.5, True, {"ruler": True})
+    assert a.iterations == 7 and a.warm == b"\x00\x01"  # design, times, warm start stay
+    assert (b.J, b.success, b.extra) == (11.0, True, {"pid": 1})
+    assert np.isnan(c.J) and not c.success and c.status == "infeasible on the ruler"
+    assert st.count() == (3, 1)
