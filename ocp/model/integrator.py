@@ -51,6 +51,12 @@ __all__ = [
 #: RK4 substeps of the engine spool inside one step (even: the half step is a substep end).
 SPOOL_SUBSTEPS = 8
 
+#: The most flights :meth:`LandingRK4.fly` sends to CasADi in one call; more are flown in
+#: chunks of this many.  The memory of a call grows with its flights (the re-measurement of
+#: a GA front of 11 000 designs on the 0.05 s ruler took 14 GB in one call), its speed per
+#: flight does not past a few hundred.
+MAX_FLIGHTS_PER_CALL = 512
+
 Stage = Callable[[float, Any], Any]
 
 
@@ -249,6 +255,18 @@ class LandingRK4:
         p = np.asarray(p, float).ravel()
         if p.size != self.dyn.n_p:
             raise ValueError(f"p has {p.size} entries, expected {self.dyn.n_p}")
+        if N > MAX_FLIGHTS_PER_CALL:  # in chunks: bounded memory, the same flights
+            parts = [
+                self.fly(
+                    x0[k : k + MAX_FLIGHTS_PER_CALL],
+                    ra[k : k + MAX_FLIGHTS_PER_CALL],
+                    rb[k : k + MAX_FLIGHTS_PER_CALL],
+                    h,
+                    p,
+                )
+                for k in range(0, N, MAX_FLIGHTS_PER_CALL)
+            ]
+            return (np.concatenate([a for a, _ in parts]), np.concatenate([b for _, b in parts]))
         run, final = self._population(n, N)
 
         def cols(r: np.ndarray) -> np.ndarray:

@@ -62,6 +62,26 @@ def test_halving_the_step_divides_the_error_by_16(example_dyn):
         assert 14.0 < a / b < 18.0
 
 
+def test_many_flights_are_flown_in_chunks_with_the_same_result(example_dyn, monkeypatch):
+    """Past MAX_FLIGHTS_PER_CALL the flights go to CasADi in chunks (bounded memory):
+    seven different flights in chunks of three equal the seven in one call, bit for bit."""
+    import ocp.model.integrator as integrator
+
+    tr = trim_glide(example_dyn, 70.0, -np.radians(3.0), 300.0)
+    rk = LandingRK4(example_dyn, ("acc", "alpha"))
+    t = np.linspace(0.0, 4.0, 41)
+    k = np.arange(7)[:, None, None]
+    rates = np.stack([-0.004 * (1 + k[:, :, 0]) * t / 4.0, 0.01 * k[:, :, 0] + 0 * t], axis=2)
+    x0 = np.repeat(np.concatenate([tr.state, tr.control])[None], 7, axis=0)
+    args = (x0, rates[:, :-1], rates[:, 1:], np.diff(t), np.zeros(example_dyn.n_p))
+    whole = rk.fly(*args)
+    monkeypatch.setattr(integrator, "MAX_FLIGHTS_PER_CALL", 3)
+    chunked = rk.fly(*args)
+    for a, b in zip(whole, chunked, strict=True):
+        assert a.shape == b.shape and np.array_equal(a, b)
+    assert not np.array_equal(whole[0][0], whole[0][6])  # the flights differ
+
+
 def test_stiff_spool_stable_on_large_steps(example_dyn):
     """Plain RK4 on the whole state diverges beyond about 0.14 s (the spool's eigenvalue
     near -20 1/s); on its substeps the spool settles at the commanded throttle on 0.5 s
