@@ -237,6 +237,8 @@ class RunStore:
         except sqlite3.Error:  # no JSON functions in this SQLite
             cpu_last = None
         self._cpu_before = max(float(self.get_meta("cpu_s", "0")), float(cpu_last or 0.0))
+        # A run finished in an earlier session keeps its times (:meth:`mark_finished`).
+        self._finished_before = self.finished
 
     # ------------------------------------------------------------------ lifecycle
     @classmethod
@@ -334,8 +336,9 @@ class RunStore:
         return json.loads((self.folder / "settings.json").read_text())
 
     def close(self) -> None:
-        """Save the accumulated wall time (unless read-only) and close the database."""
-        if not self.read_only:
+        """Save the accumulated wall and CPU time (unless read-only, or finished in an
+        earlier session: :meth:`mark_finished`) and close the database."""
+        if not self.read_only and not self._finished_before:
             self.set_meta("wall_s", repr(self.wall_s()))
             self.set_meta("cpu_s", repr(self.cpu_s()))
         self._con.close()
@@ -393,6 +396,12 @@ class RunStore:
         return self.get_meta("finished", "0") == "1"
 
     def mark_finished(self) -> None:
+        """Mark the run's evaluations done.  The session that finishes it counts on to its
+        close (the run's solutions and figures are the run's time); a later session, one
+        that only completes those outputs, does not: a finished run keeps its times (a
+        comparison's budget per seed is the OCP study's CPU time)."""
+        if self.finished:
+            return
         self.set_meta("finished", "1")
         self.set_meta("wall_s", repr(self.wall_s()))
         self.set_meta("cpu_s", repr(self.cpu_s()))

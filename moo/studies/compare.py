@@ -70,7 +70,6 @@ from moo.studies.runs import (
     make_settings,
     resume_study,
     run_study,
-    run_summary,
 )
 
 __all__ = [
@@ -441,12 +440,15 @@ def _check_comparison_folder(out: Path, methods: Sequence[str], seeds: Sequence[
                 RunStore.check_new(d)
 
 
-def _finished_summary(folder: Path) -> dict[str, Any] | None:
-    """The summary of a finished sub-run (read, not resumed: a resume would add its
-    session's time to the run's wall time), ``None`` if it has not finished."""
+def _complete(folder: Path) -> bool:
+    """Whether the sub-run in ``folder`` has finished its evaluations and written its
+    outputs (``summary.json``, written last).  One killed while writing them (its
+    evaluations done) is resumed: that writes them, without a new evaluation and without
+    changing its times (a finished run keeps them:
+    :meth:`~moo.evaluations.run_store.RunStore.mark_finished`)."""
     store = RunStore.open(folder, read_only=True)
     try:
-        return run_summary(store).to_json() if store.finished else None
+        return store.finished and (folder / "summary.json").exists()
     finally:
         store.close()
 
@@ -557,7 +559,7 @@ def _run_checked(
                     if o.get("evaluations") is None and o.get("generations") is None:
                         o["generations"] = GA_CONTROL_MAX_GENERATIONS
             if (d / "evaluations.sqlite").exists():
-                if _finished_summary(d) is None:
+                if not _complete(d):
                     resume_study(d, workers, scheduler, progress)
             else:
                 run_study(scenario, m, d, workers, scheduler, progress, **o)

@@ -50,6 +50,32 @@ def test_store_counts_its_cpu_and_the_workers(tmp_path):
         again.close()
 
 
+def test_a_finished_run_keeps_its_times_in_later_sessions(tmp_path):
+    """The session that finishes a run counts to its close (the run's outputs are its
+    time); a later session (one that only completes them) adds nothing: a comparison's
+    budget is the OCP study's CPU time per seed."""
+    store = RunStore.create(tmp_path / "r", {"method": "ocp-nsga2"})
+    _busy(0.1)
+    store.mark_finished()
+    _busy(0.2)  # the outputs
+    store.mark_finished()  # again: no change
+    done = store.cpu_s()
+    store.close()
+    saved = RunStore.open(tmp_path / "r", read_only=True)
+    wall = float(saved.get_meta("wall_s"))
+    saved.close()
+    later = RunStore.open(tmp_path / "r")
+    _busy(0.3)
+    later.mark_finished()
+    later.close()
+    ro = RunStore.open(tmp_path / "r", read_only=True)
+    try:
+        assert ro.finished and ro.cpu_s() == pytest.approx(done, abs=0.02) and done > 0.3
+        assert float(ro.get_meta("wall_s")) == wall
+    finally:
+        ro.close()
+
+
 @pytest.mark.parametrize("method", ["ga-baseline", "ga-kriging"])
 def test_cpu_budget_stops_the_loop(scenario, tmp_path, method):
     """A budget passed by the first generation (round): nothing after it is evaluated,
@@ -80,3 +106,31 @@ def test_comparison_gives_every_method_the_ocp_cpu_time(scenario, tmp_path):
         assert d["evaluations_per_seed"][0] == d["evaluations"] > 4
         assert d["cpu_s_per_seed"] == [d["cpu_s"]]
     assert load_settings(tmp_path / "c" / "ocp-nsga2" / "seed-0").max_cpu_s == 0.0
+
+
+def test_a_run_killed_while_writing_its_outputs_is_completed(tmp_path):
+    """A sub-run whose evaluations finished but whose outputs were cut short (killed while
+    writing them) is resumed by the comparison: the outputs come back, with no new
+    evaluation and the run's CPU time unchanged."""
+    import shutil
+
+    from moo.studies.compare import _complete
+    from moo.studies.runs import resume_study, run_study
+    from ocp.scenario import load_scenario
+    from tests.conftest import TINY
+
+    path = tmp_path / "tiny.toml"
+    path.write_text(TINY.replace('KW = "15 m/s"', 'KW = "0 m/s"'))
+    d = tmp_path / "run"
+    run_study(load_scenario(path), "ga-baseline", d, workers=1, plots=False, pop=10, generations=2)
+    assert _complete(d)
+    with RunStore.open(d, read_only=True) as st:
+        count, cpu = st.count(), st.cpu_s()
+    for name in ("summary.json", "solution.csv"):
+        (d / name).unlink()
+    shutil.rmtree(d / "pareto")
+    assert not _complete(d)
+    resume_study(d, workers=1, plots=False)
+    assert _complete(d) and (d / "solution.csv").exists() and any((d / "pareto").iterdir())
+    with RunStore.open(d, read_only=True) as st:
+        assert st.count() == count and st.cpu_s() == cpu
