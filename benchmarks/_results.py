@@ -127,6 +127,18 @@ def write_result(path: str | Path, payload: Mapping[str, Any]) -> Path:
     return path
 
 
+def at_least_one(text: str) -> int:
+    """The argparse ``type`` of a benchmark's count option (``--runs``, ``--repeats``): an
+    integer of at least 1 (argparse names the option in its one-line error, exit 2)."""
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, not {n}")
+    return n
+
+
 def add_json_out(ap: argparse.ArgumentParser, default: Path | None = None) -> None:
     """Give a benchmark's parser the ``--json-out FILE`` option every benchmark takes:
     the file :func:`save` writes (``default`` without the option; ``None``: no file)."""

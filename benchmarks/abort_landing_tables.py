@@ -32,7 +32,7 @@ from pathlib import Path
 from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import add_json_out, provenance, save  # noqa: E402
+from _results import add_json_out, at_least_one, provenance, save  # noqa: E402
 
 #: The result file the page is rendered from (``--json-out`` it to renew the page).
 SOURCE = "benchmarks/results/abort_landing_tables.json"
@@ -223,7 +223,7 @@ def parser() -> argparse.ArgumentParser:
     """The command line of the script."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(
-        "--runs", type=int, default=5, help="cold solves per variant and case (default 5)"
+        "--runs", type=at_least_one, default=5, help="cold solves per variant and case (default 5)"
     )
     add_json_out(ap)
     return ap

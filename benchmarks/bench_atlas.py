@@ -41,7 +41,7 @@ from ocp.landing.recipe import build_landing_ocp
 from ocp.scenario import load_scenario
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import add_json_out, provenance, save, status_counts  # noqa: E402
+from _results import add_json_out, at_least_one, provenance, save, status_counts  # noqa: E402
 
 #: Package versions recorded with the figures (besides casadi, numpy, scipy).
 PACKAGES = ("jsbsim",)
@@ -63,7 +63,7 @@ def parser() -> argparse.ArgumentParser:
     """The command line of the benchmark."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     ap.add_argument("--grid", default="KW=5:25:9,X1=0:3000:4,XL=1000:6000:2")
-    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--runs", type=at_least_one, default=3)
     ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--boundary", action="store_true", help="include the boundary NLP")
     ap.add_argument("--pareto", action="store_true", help="also the default Pareto study")

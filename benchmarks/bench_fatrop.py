@@ -52,7 +52,7 @@ from ocp.solver.nlp import CollocationNLP, Guess, NLPResult
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import ocp_tables  # noqa: E402
-from _results import add_json_out, provenance, provenance_line, save  # noqa: E402
+from _results import add_json_out, at_least_one, provenance, provenance_line, save  # noqa: E402
 
 #: Package versions recorded with the figures (besides casadi, numpy, scipy).
 PACKAGES = ("jsbsim",)
@@ -234,7 +234,7 @@ def _nmpc_cold(nlp: CollocationNLP, p0: np.ndarray) -> NLPResult:
 def parser() -> argparse.ArgumentParser:
     """The command line of the benchmark."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=int, default=3, help="solves of each (default 3)")
+    ap.add_argument("--runs", type=at_least_one, default=3, help="solves of each (default 3)")
     ap.add_argument(
         "--exact-points", type=int, default=10, help="points of the exact front (0: skip it)"
     )
@@ -248,8 +248,6 @@ def parser() -> argparse.ArgumentParser:
 def main() -> None:
     ap = parser()
     args = ap.parse_args()
-    if args.runs < 1:
-        ap.error(f"--runs must be at least 1, not {args.runs}")
     if args.exact_points != 0 and args.exact_points < 3:
         ap.error(f"--exact-points must be 0 or at least 3, not {args.exact_points}")
     if args.nmpc_samples < 0:

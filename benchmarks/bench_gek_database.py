@@ -42,7 +42,7 @@ from ocp.aero.build import build_database, make_source  # noqa: E402
 from ocp.model.aero_box import COEFFICIENTS  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import RESULTS, ROOT, add_json_out, save, start  # noqa: E402
+from _results import RESULTS, ROOT, add_json_out, at_least_one, save, start  # noqa: E402
 from kriging_tables import DATABASE_MODES as MODES  # noqa: E402
 from kriging_tables import format_gek_database  # noqa: E402
 
@@ -145,7 +145,7 @@ def parser() -> argparse.ArgumentParser:
     """The command line of the benchmark."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[15, 30, 60])
-    ap.add_argument("--replicates", type=int, default=5)
+    ap.add_argument("--replicates", type=at_least_one, default=5)
     ap.add_argument("--n-test", type=int, default=2000)
     add_json_out(ap, DEFAULT_JSON)
     return ap

@@ -58,7 +58,7 @@ import numpy as np  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import add_json_out, save, start  # noqa: E402
+from _results import add_json_out, at_least_one, save, start  # noqa: E402
 from kriging_tables import (  # noqa: E402
     ANCHOR_RMSE,
     OUTPUTS,
@@ -562,7 +562,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--datcom-only", action="store_true", help="the DATCOM data set only")
     p.add_argument(
         "--replicates",
-        type=int,
+        type=at_least_one,
         default=None,
         help="Latin hypercubes per n for the error spread (default 5, quick 1)",
     )
@@ -582,8 +582,6 @@ def main(argv: list[str] | None = None) -> int:
     a = p.parse_args(argv)
     if a.datcom is not None and not a.datcom.is_file():
         p.error(f"--datcom {a.datcom}: no such file")
-    if a.replicates is not None and a.replicates < 1:
-        p.error(f"--replicates must be at least 1, not {a.replicates}")
     from threadpoolctl import threadpool_limits
 
     prov = start(PACKAGES, None if argv is None else ["benchmarks/bench_kriging.py", *argv])

@@ -41,7 +41,7 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _machine import cpu_model, machine_anchor_ms  # noqa: E402
-from _results import add_json_out, provenance, save  # noqa: E402
+from _results import add_json_out, at_least_one, provenance, save  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGETS = {"main_job_s": 60.0, "exact_front_s": 10.0, "before_ipopt_s": 10.0}
@@ -212,7 +212,7 @@ def _medians(rows: list[dict[str, Any]]) -> dict[str, Any]:
 def parser() -> argparse.ArgumentParser:
     """The command line of the benchmark."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--runs", type=int, default=2, help="repetitions of each measurement")
+    ap.add_argument("--runs", type=at_least_one, default=2, help="repetitions of each measurement")
     ap.add_argument("--out", default="runs/bench_main_job", help="scratch folder")
     add_json_out(ap)
     ap.add_argument("--skip-main-job", action="store_true")

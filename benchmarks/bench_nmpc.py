@@ -35,7 +35,7 @@ from ocp.model.dynamics import LongitudinalDynamics
 from ocp.scenario import load_scenario
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import add_json_out, provenance, save, status_counts  # noqa: E402
+from _results import add_json_out, at_least_one, provenance, save, status_counts  # noqa: E402
 
 #: Package versions recorded with the figures (besides casadi, numpy, scipy).
 PACKAGES = ("jsbsim",)
@@ -69,7 +69,7 @@ def parser() -> argparse.ArgumentParser:
     )
     ap.add_argument(
         "--repeats",
-        type=int,
+        type=at_least_one,
         default=1,
         help="fly each configuration this many times: median of the flights' medians and "
         "95th percentiles, maximum of their maxima (late/fallbacks of the last flight)",

@@ -59,7 +59,7 @@ from ocp.solver.nlp import SolveProfile, SolverOptions
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import anchor_windshear  # noqa: E402
 import ocp_tables  # noqa: E402
-from _results import add_json_out, save, start  # noqa: E402
+from _results import add_json_out, at_least_one, save, start  # noqa: E402
 
 #: Package versions recorded with the figures (besides casadi, numpy, scipy).
 PACKAGES = ("jsbsim",)
@@ -243,7 +243,7 @@ def sweep(args: argparse.Namespace) -> dict[str, Any]:
 def parser() -> argparse.ArgumentParser:
     """The command line of the benchmark."""
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--runs", type=at_least_one, default=3)
     ap.add_argument("--sizes", type=int, nargs="+", default=None, help="(25 50 100 200)")
     ap.add_argument(
         "--quick", action="store_true", help="Hermite-Simpson only, N = 100 unless --sizes"
@@ -258,8 +258,6 @@ def parser() -> argparse.ArgumentParser:
 def main() -> None:
     ap = parser()
     args = ap.parse_args()
-    if args.runs < 1:
-        ap.error(f"--runs must be at least 1, not {args.runs}")
     prov = start(PACKAGES)
     anchor = anchor_block(args.runs)
     print("\n".join(ocp_tables.anchor_lines(anchor)), flush=True)

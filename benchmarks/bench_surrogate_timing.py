@@ -43,7 +43,7 @@ from ocp.aero.jsbsim_source import DEFAULT_BOX, JSBSimAeroSource
 from surrogate import Kriging, latin_hypercube
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import add_json_out, provenance, save  # noqa: E402
+from _results import add_json_out, at_least_one, provenance, save  # noqa: E402
 
 #: Package versions recorded with the figures (besides casadi, numpy, scipy).
 PACKAGES = ("jsbsim",)
@@ -104,7 +104,9 @@ def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    ap.add_argument("--runs", type=int, default=5, help="repetitions per median (default 5)")
+    ap.add_argument(
+        "--runs", type=at_least_one, default=5, help="repetitions per median (default 5)"
+    )
     add_json_out(ap)
     return ap
 

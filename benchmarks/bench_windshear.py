@@ -48,7 +48,7 @@ from ocp.model.wind_models import miele_A, miele_B, miele_dA, miele_dB
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _machine import cpu_model  # noqa: E402
-from _results import add_json_out, provenance, save  # noqa: E402
+from _results import add_json_out, at_least_one, provenance, save  # noqa: E402
 
 SCALE_X = np.array([1e3, 1e2, 1e2, 0.1, 0.1])
 SCALE_U = 0.05
@@ -279,7 +279,7 @@ def parser() -> argparse.ArgumentParser:
     """The command line of the benchmark."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--N", type=int, default=100, help="mesh intervals (default 100)")
-    ap.add_argument("--runs", type=int, default=5, help="solves per variant (default 5)")
+    ap.add_argument("--runs", type=at_least_one, default=5, help="solves per variant (default 5)")
     ap.add_argument(
         "--transcription", choices=("hermite-simpson", "trapezoidal"), default="hermite-simpson"
     )

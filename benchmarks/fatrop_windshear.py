@@ -43,7 +43,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import anchor_windshear as aw  # noqa: E402
 import ocp_tables  # noqa: E402
-from _results import add_json_out, save, start  # noqa: E402
+from _results import add_json_out, at_least_one, save, start  # noqa: E402
 
 
 def stage_nlp(n: int) -> dict[str, Any]:
@@ -157,7 +157,7 @@ def parser() -> argparse.ArgumentParser:
     """The command line of the benchmark."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--N", type=int, default=200, help="Radau intervals (default 200)")
-    ap.add_argument("--runs", type=int, default=3, help="solves of each (default 3)")
+    ap.add_argument("--runs", type=at_least_one, default=3, help="solves of each (default 3)")
     add_json_out(ap)
     return ap
 
@@ -165,8 +165,6 @@ def parser() -> argparse.ArgumentParser:
 def main() -> None:
     ap = parser()
     args = ap.parse_args()
-    if args.runs < 1:
-        ap.error(f"--runs must be at least 1, not {args.runs}")
     prov = start()
     anchor = aw.build(args.N)
     st = stage_nlp(args.N)

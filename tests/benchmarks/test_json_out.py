@@ -60,6 +60,11 @@ for path in map(Path, sys.argv[1:]):
             "default": None if action.default is None else str(action.default),
             "parsed": [type(parsed).__name__, str(parsed)],
             "in_help": "--json-out" in ap.format_help(),
+            "counts": {
+                name: getattr(ap._option_string_actions[name].type, "__name__", None)
+                for name in ("--runs", "--repeats", "--replicates")
+                if name in ap._option_string_actions
+            },
         }
     except Exception as e:  # reported per script
         out[path.name] = {"error": f"{type(e).__name__}: {e}"}
@@ -95,6 +100,18 @@ def test_every_benchmark_takes_json_out(options: dict[str, dict], script: str) -
     assert kind.endswith("Path") and Path(value) == Path("x/result.json")
     # the shared option (_results.add_json_out), not a copy with its own wording
     assert opt["help"].startswith("write every printed figure and the run's provenance as JSON")
+
+
+def test_every_count_option_refuses_zero(options: dict[str, dict]) -> None:
+    """``--runs``, ``--repeats`` and ``--replicates`` take ``_results.at_least_one``: 0 is
+    one line naming the option and exit status 2, not a median of nothing."""
+    counts = {f"{s} {k}": t for s, o in options.items() for k, t in o.get("counts", {}).items()}
+    assert len(counts) >= 9
+    assert {k for k, t in counts.items() if t != "at_least_one"} == set()
+    assert res.at_least_one("3") == 3
+    for bad, why in (("0", "must be at least 1, not 0"), ("x", "'x' is not an integer")):
+        with pytest.raises(res.argparse.ArgumentTypeError, match=why):
+            res.at_least_one(bad)
 
 
 def test_only_the_database_benchmark_writes_by_default(options: dict[str, dict]) -> None:
