@@ -27,6 +27,7 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from moo.methods.registry import methods_in_order
 from moo.studies.compare import ACC_LIMIT_BEST_J, BUDGET_RULE
 from ocp.landing.ruler import PATH_TERMS, RULER_DT_S, RULER_FEASIBILITY_TOL
 
@@ -235,9 +236,7 @@ def verdicts(c: Mapping[str, Any]) -> list[str]:
 def _summary(data: Mapping[str, Any], cell: Callable[[Mapping[str, Any]], str]) -> list[str]:
     """One row per method, one column per strength, each cell ``cell(method object)``."""
     keys = list(data["by_severity"])
-    methods: list[str] = []
-    for c in data["by_severity"].values():
-        methods += [m for m in c["methods"] if m not in methods]
+    methods = methods_in_order(data["by_severity"])
     rows = ["| method | " + " | ".join(f"severity {k}" for k in keys) + " |"]
     rows.append("| " + " | ".join(["---"] * (len(keys) + 1)) + " |")
     for m in methods:

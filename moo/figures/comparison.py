@@ -5,10 +5,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
+from moo.methods.registry import methods_in_order
 from moo.metrics.fronts import pareto_mask
 from ocp.plots.trajectories import new_figure, save_figure
 
@@ -88,15 +88,6 @@ def plot_hv_bands(
     ax.legend(fontsize=8)
     ax.set_title(title, fontsize=9)
     return save_figure(fig, path, dpi=90)
-
-
-def methods_in_order(by_severity: Mapping[str, Mapping[str, Any]]) -> list[str]:
-    """The methods of a comparison across strengths (``{"S": object}``), in order of first
-    appearance."""
-    methods: list[str] = []
-    for c in by_severity.values():
-        methods += [m for m in c["methods"] if m not in methods]
-    return methods
 
 
 def plot_hv_by_severity(data: Mapping[str, object], path: str | Path, title: str = "") -> Path:

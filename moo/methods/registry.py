@@ -20,9 +20,9 @@ Methods (the ``method`` of a run)::
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, Protocol
 
 from moo.evaluations.evaluators import get_evaluator
 from moo.evaluations.simulated import remeasure
@@ -46,7 +46,7 @@ class Session(DriverSession, Protocol):
         ...
 
 
-__all__ = ["Method", "METHOD_REGISTRY", "METHODS", "method_of"]
+__all__ = ["Method", "METHOD_REGISTRY", "METHODS", "method_of", "methods_in_order"]
 
 
 @dataclass(frozen=True)
@@ -222,3 +222,12 @@ def method_of(name: str) -> Method:
         return METHOD_REGISTRY[name]
     except (KeyError, TypeError):
         raise ConfigError(f"method {name!r} unknown; allowed {', '.join(METHODS)}") from None
+
+
+def methods_in_order(by_severity: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    """The methods of a comparison across strengths (``{"S": object}``), in order of first
+    appearance."""
+    methods: list[str] = []
+    for c in by_severity.values():
+        methods += [m for m in c["methods"] if m not in methods]
+    return methods
