@@ -98,27 +98,21 @@ def pareto_mask(F: np.ndarray) -> np.ndarray:
 
 
 def _pareto_mask_2d(F: np.ndarray, ok: np.ndarray) -> np.ndarray:
-    """:func:`pareto_mask` for two objectives by one sweep in ``f1`` order, O(n log n):
-    a point is non-dominated iff its ``f2`` is the least among the points of its ``f1`` and
+    """:func:`pareto_mask` for two objectives by one sort, O(n log n) and vectorized: a
+    point is non-dominated iff its ``f2`` is the least among the points of its ``f1`` and
     below every ``f2`` of smaller ``f1`` (so exact duplicates are all kept)."""
     idx = np.flatnonzero(ok)
     mask = np.zeros(F.shape[0], bool)
     if idx.size == 0:
         return mask
     order = idx[np.lexsort((F[idx, 1], F[idx, 0]))]
-    best = np.inf  # least f2 among the points of smaller f1
-    k = 0
-    while k < order.size:
-        a = F[order[k], 0]
-        j = k
-        while j < order.size and F[order[j], 0] == a:
-            j += 1
-        group = order[k:j]  # equal f1, sorted by f2
-        low = F[group[0], 1]
-        if low < best:
-            mask[group[F[group, 1] == low]] = True
-            best = low
-        k = j
+    f1, f2 = F[order, 0], F[order, 1]
+    start = np.concatenate([[True], f1[1:] != f1[:-1]])  # first point of each f1 group
+    group = np.cumsum(start) - 1
+    low = f2[start][group]  # the least f2 of each point's f1 group (sorted by f2 in it)
+    best = np.minimum.accumulate(f2[start])  # least f2 up to each group, inclusive
+    before = np.concatenate([[np.inf], best[:-1]])[group]  # ... of the smaller f1 only
+    mask[order[(f2 == low) & (low < before)]] = True
     return mask
 
 
