@@ -311,18 +311,22 @@ def remeasure(store: RunStore, ev: BatchEvaluator) -> int:
     the GA's step may become non-dominated once others are re-measured).  A design found
     infeasible on the ruler is marked failed.  Returns the number of designs re-flown."""
     n = 0
-    live = {r.key: r for r in store.records() if r.success}  # read once, kept in step
-    while True:
-        ok = list(live.values())
-        if not ok:
+    # The records are read once and kept in step with what is written: their objectives
+    # as an array, which of them are ruler-measured and which still feasible.
+    live = [r for r in store.records() if r.success]
+    F = np.array([r.objectives for r in live], dtype=float).reshape(-1, 2)
+    measured = np.array([bool((r.extra or {}).get("ruler")) for r in live], dtype=bool)
+    alive = np.ones(len(live), dtype=bool)
+    while alive.any():
+        front = np.zeros(len(live), dtype=bool)
+        front[alive] = pareto_mask(F[alive])
+        idx = np.flatnonzero(front & ~measured)
+        if idx.size == 0:
             return n
-        mask = pareto_mask(np.array([r.objectives for r in ok]))
-        todo = [r for r, m in zip(ok, mask, strict=True) if m and not (r.extra or {}).get("ruler")]
-        if not todo:
-            return n
+        todo = [live[i] for i in idx]
         tasks = [EvalTask(r.key, r.generation, r.index, r.x) for r in todo]
         rows = []
-        for r, q in zip(todo, ev.evaluate_batch(tasks, ruler=True), strict=True):
+        for i, r, q in zip(idx, todo, ev.evaluate_batch(tasks, ruler=True), strict=True):
             extra = {
                 **dict(r.extra or {}),
                 **{k: v for k, v in q.extra.items() if k != "pid"},
@@ -334,9 +338,9 @@ def remeasure(store: RunStore, ev: BatchEvaluator) -> int:
             }
             status = q.status if q.success else f"infeasible on the ruler ({q.status})"
             rows.append((r.key, q.J, q.acc_max, q.success, status, extra))
-            if q.success:
-                live[r.key] = replace(r, J=q.J, acc_max=q.acc_max, status=status, extra=extra)
-            else:
-                del live[r.key]
+            live[i] = replace(r, J=q.J, acc_max=q.acc_max, status=status, extra=extra)
+            F[i] = (q.J, q.acc_max)
+            measured[i], alive[i] = True, bool(q.success)
         store.update_many(rows)
         n += len(todo)
+    return n
