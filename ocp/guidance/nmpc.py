@@ -118,6 +118,7 @@ __all__ = [
     "NMPCParams",
     "NMPCSettings",
     "NMPC_SOLVERS",
+    "RTI_QP_SOLVERS",
     "controller_aircraft",
     "fly_nmpc",
     "plant_stall_alpha_rad",
@@ -131,6 +132,9 @@ KT = UNIT_TO_SI["kt"][1]
 USABLE_VIOLATION = 1e-2
 #: How each sample's NLP is solved (``NMPCSettings.solver``).
 NMPC_SOLVERS = ("ipopt", "rti")
+#: The QP solvers of the real-time iteration: OSQP (ADMM, on the NLP as transcribed) and
+#: HPIPM (a Riccati-based interior point, on the stage layout of the same NLP).
+RTI_QP_SOLVERS = ("osqp", "hpipm")
 #: The controller wind's parameters, in the order of the NLP parameter vector.
 WIND_PARAMS = ("Wx0", "Wh0", "dWx_dx", "dWh_dx", "x_ref")
 #: Names of the NLP parameters (the landing OCP's names for the start, then the wind's).
@@ -223,8 +227,11 @@ class NMPCSettings:
     solver
         ``"ipopt"``: a full solve per sample, capped at ``max_iter`` IPOPT iterations;
         ``"rti"``: a real-time iteration, one SQP step (CasADi ``sqpmethod``, QP by
-        OSQP) per sample from the latest iterate (the first sample is solved by IPOPT
-        from the trim).
+        ``rti_qp``) per sample from the latest iterate (the first sample is solved by
+        IPOPT from the trim).
+    rti_qp
+        The real-time iteration's QP solver (:data:`RTI_QP_SOLVERS`): ``"osqp"`` or
+        ``"hpipm"`` (structure-exploiting, on the stage layout of the NLP).
     ground_speed_reference
         Airspeed reference ``V_ref - Wx0`` (the approach speed plus the estimated
         headwind, as the ground-speed law holds), never below ``V_ref -
@@ -286,6 +293,7 @@ class NMPCSettings:
     max_iter: int = 25
     jit: bool = True
     solver: str = "ipopt"
+    rti_qp: str = "osqp"
     path_floor_m: float = 0.0
     height_scale_m: float = 0.5
     ground_speed_reference: bool = True
@@ -307,6 +315,8 @@ class NMPCSettings:
             raise ValueError(f"wind_mode = {self.wind_mode!r}: allowed {ESTIMATOR_MODES}")
         if self.solver not in NMPC_SOLVERS:
             raise ValueError(f"NMPCSettings.solver = {self.solver!r}: allowed {NMPC_SOLVERS}")
+        if self.rti_qp not in RTI_QP_SOLVERS:
+            raise ValueError(f"NMPCSettings.rti_qp = {self.rti_qp!r}: allowed {RTI_QP_SOLVERS}")
         for name, lo in (("horizon_s", 1.0), ("sample_s", 0.01), ("budget_ms", 1.0)):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= lo):
@@ -362,6 +372,7 @@ class NMPC:
             self._problem(dyn, aircraft, ref, settings),
             NMPC_TRANSCRIPTIONS[settings.transcription](settings.intervals),
             SolverOptions(symbolic="MX", jit=settings.jit, max_iter=settings.max_iter, tol=1e-6),
+            stage_layout=settings.solver == "rti" and settings.rti_qp == "hpipm",
         )
         self.build_s = time.perf_counter() - t0
 
@@ -451,7 +462,7 @@ class NMPC:
             g = Guess(np.array([0.0]), x0[None, :], np.zeros((1, 2)), np.zeros(0))
             return self.nlp.solve(params, g)
         if self.settings.solver == "rti":
-            return self.nlp.solve_sqp(params, guess, 1, qpsol="osqp")
+            return self.nlp.solve_sqp(params, guess, 1, qpsol=self.settings.rti_qp)
         return self.nlp.solve(params, guess, warm_start=True)
 
 

@@ -30,10 +30,10 @@ import numpy as np
 from ocp.solver.collocation import Transcription
 from ocp.solver.jit_cache import JitFunctions, build_compiled
 from ocp.solver.nlp_assembly import assemble_nlp
-from ocp.solver.options import SolverOptions
+from ocp.solver.options import SolverOptions, sqpmethod_options
 from ocp.solver.problem import OptimalControlProblem
 from ocp.solver.result import Guess, NLPResult, SolveProfile, SolveTimes, Violation
-from ocp.solver.stage_nlp import StageNLP
+from ocp.solver.stage_nlp import STAGE_QP_SOLVERS, StageNLP
 from ocp.solver.structured import PointModel, build_structured_derivatives
 from ocp.solver.threads import limit_solver_blas_threads
 
@@ -49,14 +49,9 @@ __all__ = [
 
 
 _SUCCESS = {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
+
+
 #: Options that silence CasADi's QP solvers inside ``sqpmethod``.
-_QUIET_QP: dict[str, dict[str, Any]] = {
-    "qrqp": {"print_iter": False, "print_header": False, "print_info": False},
-    "qpoases": {"printLevel": "none", "sparse": True},
-    "osqp": {"osqp": {"verbose": False}},
-}
-
-
 class CollocationNLP:
     """The NLP of ``problem`` transcribed by ``transcription``; build once, solve often.
 
@@ -77,6 +72,10 @@ class CollocationNLP:
         those parameters: constraints that cannot matter to that solve (the landing OCP's
         acceleration epigraph when its objective ignores it).  Violations are measured
         against the bounds of the solve (:meth:`g_bounds`).
+    stage_layout
+        Also build the stage-ordered NLP (:attr:`stage`) with IPOPT as the NLP solver:
+        the structure-exploiting QPs of :meth:`solve_sqp` solve in it (FATROP always
+        builds it).
 
     Attributes
     ----------
@@ -86,8 +85,9 @@ class CollocationNLP:
     n_z, n_g
         Numbers of decision variables (length of z) and constraints.
     stage
-        The stage-ordered NLP FATROP solves (:class:`~ocp.solver.stage_nlp.StageNLP`),
-        ``None`` with IPOPT.
+        The stage-ordered NLP FATROP and the structure-exploiting QPs solve
+        (:class:`~ocp.solver.stage_nlp.StageNLP`), ``None`` with IPOPT unless
+        ``stage_layout``.
     """
 
     def __init__(
@@ -97,8 +97,10 @@ class CollocationNLP:
         options: SolverOptions | None = None,
         integrals: dict[str, ca.Function] | None = None,
         lifted_rows: Callable[[np.ndarray], np.ndarray] | None = None,
+        stage_layout: bool = False,
     ) -> None:
         t0 = time.perf_counter()
+        self._stage_layout = bool(stage_layout)
         self._integrand_fns = dict(integrals or {})
         self._lifted_rows = lifted_rows
         self.problem = problem
@@ -111,7 +113,7 @@ class CollocationNLP:
     def _make_solvers(self) -> None:
         """The cold solver (IPOPT, or FATROP on the stage layout); the others are made
         (and kept) when first asked for."""
-        if self.stage is not None:  # FATROP: made per row pattern at the first solve
+        if self.options.nlp == "fatrop":  # made per row pattern at the first solve
             self._solver_cold = None
         else:
             self._solver_cold = ca.nlpsol("cold", "ipopt", self._nlp, self._ipopt_options(False))
@@ -305,7 +307,7 @@ class CollocationNLP:
         self._ubg = np.concatenate(ubg)
         self._labels = labels
         self.stage = None
-        if fatrop:
+        if fatrop or self._stage_layout:
             equality = self._lbg == self._ubg
             self.stage = StageNLP(
                 pr,
@@ -317,6 +319,7 @@ class CollocationNLP:
                 self.options,
                 self._point_model,
                 jit.function,
+                fatrop=fatrop,
             )
         self._points_fn = ca.Function("points", [z, P], [XP, UP, tf])
         self._g_fn = ca.Function("g", [z, P], [g])
@@ -405,7 +408,7 @@ class CollocationNLP:
         args["lbg"], args["ubg"] = self.g_bounds(p)
         if isinstance(guess, NLPResult) and guess.z.size != self.n_z:
             raise ValueError("previous result comes from an NLP of another size")
-        if self.stage is not None:
+        if self.options.nlp == "fatrop":
             return self._solve_stage(args, guess, warm_start, warm_barrier, max_iter)
         if isinstance(guess, NLPResult):
             args["x0"] = guess.z
@@ -467,6 +470,7 @@ class CollocationNLP:
         iterations: int = 1,
         qpsol: str = "qrqp",
         qpsol_options: dict[str, Any] | None = None,
+        stage: bool | None = None,
     ) -> NLPResult:
         """``iterations`` steps of CasADi's ``sqpmethod`` from the primal-dual point
         ``guess`` (a real-time iteration for ``iterations = 1``): each step one QP of the
@@ -475,42 +479,44 @@ class CollocationNLP:
         is the SQP's (``"Maximum_Iterations_Exceeded"`` after the steps unless it
         converged); its ``max_violation`` says how good the point is.  One solver is kept
         per ``(qpsol, iterations)``.  On the NMPC's NLP qrqp returned the start unchanged
-        (its QP failed silently) and qpOASES took far longer a step than OSQP."""
+        (its QP failed silently) and qpOASES took far longer a step than OSQP.
+
+        A structure-exploiting QP solver (:data:`STAGE_QP_SOLVERS`: ``hpipm``, a
+        Riccati-based interior point for stage-wise QPs) needs the stage layout, whose
+        rows and variables it reads stage by stage (``stage_layout=True``); start,
+        solution and multipliers stay in this NLP's own layout.  ``stage``: solve in the
+        stage layout (``None``: exactly for those QP solvers).  The two layouts' steps
+        differ by the Hessian's regularization to convexity (the stage layout's copies
+        change it), not by the QP solver."""
         p = np.asarray(params, dtype=float).ravel()
         if p.size != self.problem.n_p:
             raise ValueError(f"params has {p.size} entries, expected {self.problem.n_p}")
         if not isinstance(guess, NLPResult) or guess.z.size != self.n_z:
             raise ValueError("solve_sqp needs a previous result of this NLP as its start")
         self._use_compiled()
-        key = (qpsol, int(iterations))
-        solver = self._solver_sqp.get(key)
-        if solver is None:
-            quiet = _QUIET_QP.get(qpsol, {}) if qpsol_options is None else qpsol_options
-            solver = self._solver_sqp[key] = ca.nlpsol(
-                "sqp",
-                "sqpmethod",
-                self._nlp,
-                {
-                    "qpsol": qpsol,
-                    "qpsol_options": {"error_on_fail": False} | quiet,
-                    "max_iter": int(iterations),
-                    "max_iter_ls": 0,
-                    "convexify_strategy": "regularize",
-                    "print_header": False,
-                    "print_iteration": False,
-                    "print_status": False,
-                    "print_time": False,
-                    "error_on_fail": False,
-                    "show_eval_warnings": False,
-                    "tol_pr": 1e-6,
-                    "tol_du": 1e-6,
-                    "record_time": True,
-                },
-            )
         args: dict[str, Any] = {"p": p, "lbx": self._lbz, "ubx": self._ubz}
         lbg, ubg = self.g_bounds(p)
         args.update(lbg=lbg, ubg=ubg, x0=guess.z)
         args.update(lam_x0=guess.lam_x, lam_g0=guess.lam_g)
+        if stage is None:
+            stage = qpsol in STAGE_QP_SOLVERS
+        if stage:  # structure-exploiting solvers read the QP stage by stage
+            if self.stage is None:
+                raise ValueError(
+                    f"qpsol {qpsol!r} solves the NLP in its stage layout: build it with "
+                    "CollocationNLP(..., stage_layout=True) or SolverOptions(nlp='fatrop')"
+                )
+            t0 = time.perf_counter()
+            try:
+                sol, stats = self.stage.solve_sqp(args, qpsol, iterations, qpsol_options)
+            except RuntimeError as exc:
+                return self._failed(p, args["x0"], f"Error: {exc}".splitlines()[0], t0)
+            return self._result(sol, stats, p, time.perf_counter() - t0)
+        key = (qpsol, int(iterations))
+        solver = self._solver_sqp.get(key)
+        if solver is None:
+            opts = sqpmethod_options(qpsol, iterations, qpsol_options)
+            solver = self._solver_sqp[key] = ca.nlpsol("sqp", "sqpmethod", self._nlp, opts)
         t0 = time.perf_counter()
         try:
             sol = solver(**args)

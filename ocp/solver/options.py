@@ -195,3 +195,37 @@ class SolverOptions:
             "error_on_fail": False,
             "expand": bool(self.expand),
         }
+
+
+#: Options that silence each QP solver of CasADi's ``sqpmethod``.
+QUIET_QP: dict[str, dict[str, Any]] = {
+    "qrqp": {"print_iter": False, "print_header": False, "print_info": False},
+    "qpoases": {"printLevel": "none", "sparse": True},
+    "osqp": {"osqp": {"verbose": False}},
+    "hpipm": {},
+}
+
+
+def sqpmethod_options(
+    qpsol: str, iterations: int, qpsol_options: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    """CasADi ``sqpmethod`` options of ``iterations`` full steps (no line search) of the
+    exact-Hessian Lagrangian, regularized to convexity, each QP solved by ``qpsol`` (with
+    ``qpsol_options``, default :data:`QUIET_QP`'s), silent, tolerances 1e-6."""
+    quiet = QUIET_QP.get(qpsol, {}) if qpsol_options is None else qpsol_options
+    return {
+        "qpsol": qpsol,
+        "qpsol_options": {"error_on_fail": False} | quiet,
+        "max_iter": int(iterations),
+        "max_iter_ls": 0,
+        "convexify_strategy": "regularize",
+        "print_header": False,
+        "print_iteration": False,
+        "print_status": False,
+        "print_time": False,
+        "error_on_fail": False,
+        "show_eval_warnings": False,
+        "tol_pr": 1e-6,
+        "tol_du": 1e-6,
+        "record_time": True,
+    }

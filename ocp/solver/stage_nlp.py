@@ -1,4 +1,5 @@
-"""The collocation NLP in the stage layout (``ocp.solver.stage_layout``), solved by FATROP.
+"""The collocation NLP in the stage layout (``ocp.solver.stage_layout``), solved by FATROP
+or by CasADi's SQP with a structure-exploiting QP solver (HPIPM).
 
 :class:`~ocp.solver.nlp.CollocationNLP` builds this next to its own NLP when
 ``SolverOptions.nlp = "fatrop"``: the same per-point model mapped over the stages'
@@ -25,12 +26,16 @@ import numpy as np
 
 from ocp.solver.collocation import Transcription
 from ocp.solver.nlp_assembly import Staged, assemble_nlp
-from ocp.solver.options import SolverOptions
+from ocp.solver.options import SolverOptions, sqpmethod_options
 from ocp.solver.problem import OptimalControlProblem
 from ocp.solver.stage_layout import StageLayout, final_boundary_rows, row_stages
 from ocp.solver.structured import PointModel, build_structured_derivatives
 
-__all__ = ["FATROP_STATUS", "StageNLP", "fatrop_status"]
+__all__ = ["FATROP_STATUS", "STAGE_QP_SOLVERS", "StageNLP", "fatrop_status"]
+
+#: The QP solvers of ``sqpmethod`` that read the QP stage by stage (CasADi detects the
+#: stages from the sparsity of the stage layout's constraint Jacobian).
+STAGE_QP_SOLVERS = ("hpipm",)
 
 #: FATROP's return flags (``stats()["fatrop"]["return_flag"]``) as IPOPT's statuses.
 FATROP_STATUS = {
@@ -73,6 +78,9 @@ class StageNLP:
         (``ocp.solver.structured``: with ``structured_derivatives`` and an MX graph,
         FATROP gets the constraint Jacobian and the Lagrangian's gradient and Hessian
         assembled from the point derivatives instead of CasADi's AD of the stage graph).
+    fatrop
+        Whether FATROP solves it (else only the SQP of :meth:`solve_sqp`: no structured
+        derivatives are built).
 
     Attributes
     ----------
@@ -93,6 +101,7 @@ class StageNLP:
         options: SolverOptions,
         point_model: PointModel,
         make_function: Callable[..., ca.Function],
+        fatrop: bool = True,
     ) -> None:
         pr, tr = problem, transcription
         N, ni = tr.n_intervals, tr.n_interior_states
@@ -136,8 +145,9 @@ class StageNLP:
         self._equality = [bool(e) for e in lay.rows(equality, True)]
         self.n_w, self.n_gs = lay.n_w, int(gs.size1())
         self._solvers: dict[tuple[int, float | None, bytes], ca.Function] = {}
+        self._sqp: dict[tuple[str, int], ca.Function] = {}
         self._structured = None
-        if options.structured_derivatives and options.symbolic == "MX":
+        if fatrop and options.structured_derivatives and options.symbolic == "MX":
             offsets = np.cumsum([0, *(point.size1_out(i) for i in range(point.n_out()))])
 
             def outer(Fs: ca.MX) -> tuple[ca.MX, ca.MX]:  # the stage NLP from point outputs
@@ -197,22 +207,55 @@ class StageNLP:
         ``lbg``, ``ubg``), iteration limit ``max_iter`` and barrier start ``mu_init``
         (:meth:`solver`); returns the solution (``x``, ``f``, ``lam_x``, ``lam_g``) in that
         layout and the solver's statistics with the IPOPT-named ``return_status``."""
-        lay = self.layout
         solver = self.solver(self.pattern(args["lbg"], args["ubg"]), max_iter, mu_init)
-        sol = solver(
-            x0=lay.from_z(args["x0"]),
-            p=args["p"],
-            lbx=lay.from_z(args["lbx"]),
-            ubx=lay.from_z(args["ubx"]),
-            lbg=lay.rows(args["lbg"], 0.0),
-            ubg=lay.rows(args["ubg"], 0.0),
-        )
+        sol = solver(**self._stage_args(args))
         stats = dict(solver.stats())
         stats["return_status"] = fatrop_status(stats)
-        out = {
+        return self._nlp_solution(sol), stats
+
+    def _stage_args(self, args: dict[str, Any]) -> dict[str, Any]:
+        """The solver arguments in the stage layout of ``args`` in the NLP's layout."""
+        lay = self.layout
+        return {
+            "x0": lay.from_z(args["x0"]),
+            "p": args["p"],
+            "lbx": lay.from_z(args["lbx"]),
+            "ubx": lay.from_z(args["ubx"]),
+            "lbg": lay.rows(args["lbg"], 0.0),
+            "ubg": lay.rows(args["ubg"], 0.0),
+        }
+
+    def _nlp_solution(self, sol: dict[str, Any]) -> dict[str, Any]:
+        """A stage solution (``x``, ``f``, ``lam_x``, ``lam_g``) in the NLP's layout."""
+        lay = self.layout
+        return {
             "x": ca.DM(lay.to_z(np.asarray(sol["x"]))),
             "f": sol["f"],
             "lam_x": ca.DM(lay.lam_x_to_z(np.asarray(sol["lam_x"]))),
             "lam_g": ca.DM(lay.lam_g_to_nlp(np.asarray(sol["lam_g"]))),
         }
-        return out, stats
+
+    def solve_sqp(
+        self,
+        args: dict[str, Any],
+        qpsol: str,
+        iterations: int,
+        qpsol_options: dict[str, Any] | None = None,
+    ) -> tuple[dict[str, Any], dict[str, Any]]:
+        """``iterations`` steps of CasADi's ``sqpmethod`` on the stage NLP, each QP solved
+        by ``qpsol`` (``ocp.solver.options.sqpmethod_options``), from ``args`` in the
+        NLP's own layout (``x0``, ``lam_x0``, ``lam_g0``, ``p``, bounds); the solution and
+        statistics as :meth:`solve` gives them.  The start's multipliers go to the
+        originals (each copy and gap row starts at 0: :meth:`StageLayout.lam_x_to_z` sums
+        the copies, and the gap rows are linear)."""
+        lay = self.layout
+        key = (qpsol, int(iterations))
+        if key not in self._sqp:
+            opts = sqpmethod_options(qpsol, iterations, qpsol_options)
+            self._sqp[key] = ca.nlpsol("sqp_stage", "sqpmethod", self._nlp, opts)
+        solver = self._sqp[key]
+        lam_w = np.zeros(lay.n_w)
+        lam_w[lay.z_from_w] = np.asarray(args["lam_x0"], float).ravel()
+        lam_g = lay.rows(np.asarray(args["lam_g0"], float).ravel(), 0.0)
+        sol = solver(**self._stage_args(args), lam_x0=lam_w, lam_g0=lam_g)
+        return self._nlp_solution(sol), dict(solver.stats())

@@ -652,14 +652,15 @@ def test_nmpc_speed_reference_adds_the_estimated_headwind(start) -> None:
         NMPCSettings(transcription="radau")
 
 
-def test_one_sqp_step_moves_the_plan_to_the_new_measured_state(start) -> None:
-    """The real-time iteration (one SQP step, OSQP): from the converged plan of one state,
-    one step for a state 5 m higher is a usable plan from the new state (the old plan
-    starts 5 m off)."""
+@pytest.mark.parametrize("qp", ["osqp", "hpipm"])
+def test_one_sqp_step_moves_the_plan_to_the_new_measured_state(start, qp) -> None:
+    """The real-time iteration (one SQP step; its QP by OSQP, or by HPIPM on the stage
+    layout): from the converged plan of one state, one step for a state 5 m higher is a
+    usable plan from the new state (the old plan starts 5 m off)."""
     from ocp.guidance.nmpc import NMPC, USABLE_VIOLATION, NMPCSettings
 
     st, sc = start
-    nmpc = NMPC(sc.aircraft(), st.reference, NMPCSettings(solver="rti"))
+    nmpc = NMPC(sc.aircraft(), st.reference, NMPCSettings(solver="rti", rti_qp=qp))
     p0 = _nmpc_params(st)
     base = nmpc.solve(p0, None)
     p1 = _nmpc_params(st, climb_m=5.0)
@@ -668,3 +669,32 @@ def test_one_sqp_step_moves_the_plan_to_the_new_measured_state(start) -> None:
     step = nmpc.solve(p1, base)  # solver "rti": one SQP step
     assert step.iterations == 1 and step.max_violation < USABLE_VIOLATION
     assert step.x_nodes[0, 1] == pytest.approx(st.plan.states[0][1] + 5.0, abs=0.05)
+
+
+def test_hpipm_solves_the_stage_qp_that_osqp_solves(start) -> None:
+    """HPIPM's real-time iteration is the SQP step of the stage layout: the same step as
+    OSQP solving that QP to 1e-10 (the multipliers mapped to and from the NLP's layout
+    included); the NLP's own layout regularizes its Hessian differently, so its step
+    differs by more.  Without the stage layout HPIPM is one clear error."""
+    from ocp.guidance.nmpc import NMPC, NMPCSettings
+
+    st, sc = start
+    nmpc = NMPC(sc.aircraft(), st.reference, NMPCSettings(solver="rti", rti_qp="hpipm", jit=False))
+    nlp = nmpc.nlp
+    base = nmpc.solve(_nmpc_params(st), None)
+    p1 = _nmpc_params(st, climb_m=5.0)
+    tight = {"osqp": {"verbose": False, "eps_abs": 1e-10, "eps_rel": 1e-10, "max_iter": 200000}}
+    hp = nlp.solve_sqp(p1, base, 1, qpsol="hpipm")
+    os_stage = nlp.solve_sqp(p1, base, 1, qpsol="osqp", qpsol_options=tight, stage=True)
+    step = float(np.max(np.abs(hp.z - base.z)))
+    assert step > 1e-2  # a real step
+    assert np.max(np.abs(hp.z - os_stage.z)) < 1e-5 * max(step, 1.0)
+    scale = float(np.max(np.abs(os_stage.lam_g)))
+    assert np.max(np.abs(hp.lam_g - os_stage.lam_g)) < 1e-4 * scale
+    assert hp.lam_x.shape == base.lam_x.shape and hp.lam_g.shape == base.lam_g.shape
+    plain = NMPC(sc.aircraft(), st.reference, NMPCSettings(solver="rti", jit=False))
+    assert plain.nlp.stage is None
+    with pytest.raises(ValueError, match="stage layout"):
+        plain.nlp.solve_sqp(p1, plain.solve(_nmpc_params(st), None), 1, qpsol="hpipm")
+    with pytest.raises(ValueError, match="rti_qp"):
+        NMPCSettings(rti_qp="qpoases")
