@@ -30,6 +30,7 @@ import aircraft_tables as act  # noqa: E402
 import atlas_tables as at  # noqa: E402
 import bench_ga_encoding as bge  # noqa: E402
 import bench_main_job as bmj  # noqa: E402
+import bench_nmpc as bn  # noqa: E402
 import bench_simulation as bs  # noqa: E402
 import guidance_laws_table as glt  # noqa: E402
 import guidance_results  # noqa: E402
@@ -58,6 +59,7 @@ FATROP = "benchmarks/results/fatrop_windshear.json"
 FATROP_LANDING = "benchmarks/results/bench_fatrop.json"
 KRIGING = "benchmarks/results/bench_kriging_datcom.json"
 GEK_DATABASE = "benchmarks/results/gek_database.json"
+NMPC_RTI_QP = "benchmarks/results/bench_nmpc_rti_qp.json"
 
 BLOCKS = Registry()
 
@@ -191,6 +193,7 @@ _table("guidance-laws", GUIDANCE_PAGE, glt.SOURCE, glt.laws_table)
 _table("guidance-optimum", GUIDANCE_PAGE, glt.SOURCE, glt.optimum_lines)
 _table("robust-plan", GUIDANCE_PAGE, rpt.SOURCE, rpt.plan_table)
 _table("robust-plan-flights", GUIDANCE_PAGE, rpt.SOURCE, rpt.flights_table)
+_table("nmpc-rti-qp", GUIDANCE_PAGE, NMPC_RTI_QP, bn.flights_table)
 
 
 @BLOCKS.add("guidance-results", GUIDANCE_PAGE, guidance_results.SOURCE)
