@@ -147,6 +147,31 @@ def summarize(rows: list[dict[str, Any]]) -> dict[str, Any]:
     return out
 
 
+def table(result: dict[str, Any]) -> list[str]:
+    """The Markdown table of a run's two policies (the same solves, warm and cold)."""
+    cold = result["cold"]
+    lines = [
+        "| start | IPOPT iterations | / cold | converged | warm starts abandoned "
+        "| median solve s | total time / cold |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for policy in ("warm", "cold"):
+        s = result[policy]
+        lines.append(
+            f"| {policy} | {s['iterations']} | {s['iterations'] / cold['iterations']:.2f}x "
+            f"| {s['converged']} of {result['solves']} | {s.get('abandoned', '-')} "
+            f"| {s['wall_s_median']:.2f} | {s['wall_s_total'] / cold['wall_s_total']:.2f}x |"
+        )
+    lines += [
+        "",
+        f"Both converged in {result['both_converged']}: the same optimum (objectives within "
+        f"{SAME_OPTIMUM_RTOL:g} relative) in {result['same_optimum']}, the warm start lower "
+        f"in {result['warm_lower_objective']}, the cold start lower in "
+        f"{result['cold_lower_objective']}.",
+    ]
+    return lines
+
+
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point."""
     args = parser().parse_args(argv)

@@ -32,6 +32,7 @@ import bench_ga_encoding as bge  # noqa: E402
 import bench_main_job as bmj  # noqa: E402
 import bench_nmpc as bn  # noqa: E402
 import bench_simulation as bs  # noqa: E402
+import bench_warm_policy as bwp  # noqa: E402
 import guidance_laws_table as glt  # noqa: E402
 import guidance_results  # noqa: E402
 import kriging_tables as kt  # noqa: E402
@@ -60,6 +61,7 @@ FATROP_LANDING = "benchmarks/results/bench_fatrop.json"
 KRIGING = "benchmarks/results/bench_kriging_datcom.json"
 GEK_DATABASE = "benchmarks/results/gek_database.json"
 NMPC_RTI_QP = "benchmarks/results/bench_nmpc_rti_qp.json"
+WARM_POLICY = "benchmarks/results/bench_warm_policy.json"
 
 BLOCKS = Registry()
 
@@ -206,6 +208,7 @@ def guidance(result: dict[str, Any], source: str) -> str:
 _table("moo-sweep", MOO_PAGE, rm.SOURCE, rm.sweep_lines, fence=True)
 _table("moo-backoff", MOO_PAGE, rm.SOURCE, rm.backoff_lines, fence=True)
 _table("moo-mesh", MOO_PAGE, rm.SOURCE, rm.mesh_table)
+_table("moo-warm-policy", MOO_PAGE, WARM_POLICY, bwp.table)
 
 
 @BLOCKS.add("moo-main-job", MOO_PAGE, bmj.SOURCE)
