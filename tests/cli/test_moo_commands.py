@@ -9,22 +9,9 @@ import pytest
 import moo.cli.app
 from tests.conftest import TINY
 from tests.moo.studies.test_report import check_page
+from tests.moo.studies.test_runs import SUMMARY_KEYS
 
-RUN_KEYS = {
-    "run_dir",
-    "method",
-    "evaluations_total",
-    "evaluations_new",
-    "failed",
-    "n_pareto",
-    "hypervolume",
-    "wall_s",
-    "front_acc_max_at_start",
-    "anchors",
-    "exact_run_dir",
-    "igd_to_exact",
-    "dominating_exact",
-}
+RUN_KEYS = set(SUMMARY_KEYS)  # the keys of summary.json and of --json
 
 
 @pytest.fixture
