@@ -479,15 +479,10 @@ class CollocationNLP:
         is the SQP's (``"Maximum_Iterations_Exceeded"`` after the steps unless it
         converged); its ``max_violation`` says how good the point is.  One solver is kept
         per ``(qpsol, iterations)``.  On the NMPC's NLP qrqp returned the start unchanged
-        (its QP failed silently) and qpOASES took far longer a step than OSQP.
-
-        A structure-exploiting QP solver (:data:`STAGE_QP_SOLVERS`: ``hpipm``, a
-        Riccati-based interior point for stage-wise QPs) needs the stage layout, whose
-        rows and variables it reads stage by stage (``stage_layout=True``); start,
-        solution and multipliers stay in this NLP's own layout.  ``stage``: solve in the
-        stage layout (``None``: exactly for those QP solvers).  The two layouts' steps
-        differ by the Hessian's regularization to convexity (the stage layout's copies
-        change it), not by the QP solver."""
+        (its QP failed silently) and qpOASES took far longer a step than OSQP.  ``stage``:
+        solve in the stage layout (``stage_layout=True``; ``None``: for the QP solvers
+        that read stage by stage, :data:`STAGE_QP_SOLVERS`), start, solution and
+        multipliers in this NLP's layout; the layouts regularize the Hessian differently."""
         p = np.asarray(params, dtype=float).ravel()
         if p.size != self.problem.n_p:
             raise ValueError(f"params has {p.size} entries, expected {self.problem.n_p}")
