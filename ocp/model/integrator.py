@@ -29,6 +29,7 @@ step for the airframe.
 from __future__ import annotations
 
 import os
+from collections import OrderedDict
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
@@ -56,6 +57,9 @@ SPOOL_SUBSTEPS = 8
 #: a GA front of 11 000 designs on the 0.05 s ruler took 14 GB in one call), its speed per
 #: flight does not past a few hundred.
 MAX_FLIGHTS_PER_CALL = 512
+
+#: The mapped flight functions :class:`LandingRK4` keeps, the most recently used sizes.
+MAPPED_KEPT = 8
 
 Stage = Callable[[float, Any], Any]
 
@@ -165,8 +169,8 @@ class LandingRK4:
         self.compiled = bool(opts.get("jit", False))
         self._make = make_function or ca.Function
         self.step, self.out = self._build(opts)
-        self._runs: dict[tuple[int, int], ca.Function] = {}
-        self._finals: dict[int, ca.Function] = {}
+        self._runs: OrderedDict[tuple[int, int], ca.Function] = OrderedDict()
+        self._finals: OrderedDict[int, ca.Function] = OrderedDict()
 
     def _build(self, opts: dict[str, Any]) -> tuple[ca.Function, ca.Function]:
         dyn = self.dyn
@@ -211,15 +215,28 @@ class LandingRK4:
         return step, out
 
     def _population(self, n: int, N: int) -> tuple[ca.Function, ca.Function]:
-        if (n, N) not in self._runs:
+        """The mapped flight of ``N`` flights of ``n`` steps and the mapped output at their
+        ends, kept for the last :data:`MAPPED_KEPT` sizes: CasADi keeps a mapped
+        function's work memory (about ``N n`` steps' values) as long as the function, and
+        a GA's re-measurement asks for hundreds of sizes, which held gigabytes."""
+        key = (n, N)
+        if key in self._runs:
+            self._runs.move_to_end(key)
+        else:
             run = self.step.mapaccum("fly", n, [0], [0])
             if N > 1:
                 par = self.threads > 1
                 run = run.map(N, "thread", self.threads) if par else run.map(N)
-            self._runs[(n, N)] = run
-        if N not in self._finals:
+            self._runs[key] = run
+            while len(self._runs) > MAPPED_KEPT:
+                self._runs.popitem(last=False)
+        if N in self._finals:
+            self._finals.move_to_end(N)
+        else:
             self._finals[N] = self.out.map(N)
-        return self._runs[(n, N)], self._finals[N]
+            while len(self._finals) > MAPPED_KEPT:
+                self._finals.popitem(last=False)
+        return self._runs[key], self._finals[N]
 
     def fly(
         self, x0: np.ndarray, ra: np.ndarray, rb: np.ndarray, h: np.ndarray, p: np.ndarray
