@@ -82,6 +82,29 @@ def test_many_flights_are_flown_in_chunks_with_the_same_result(example_dyn, monk
     assert not np.array_equal(whole[0][0], whole[0][6])  # the flights differ
 
 
+def test_the_mapped_flights_of_few_sizes_are_kept(example_dyn):
+    """The mapped functions per batch size are an LRU of MAPPED_KEPT (CasADi keeps their
+    work memory with them); a size flown again after its eviction flies the same."""
+    from ocp.model.integrator import MAPPED_KEPT
+
+    tr = trim_glide(example_dyn, 70.0, -np.radians(3.0), 300.0)
+    rk = LandingRK4(example_dyn, ("acc",))
+    h, p = np.full(10, 0.1), np.zeros(example_dyn.n_p)
+
+    def fly(N: int):
+        x0 = np.repeat(np.concatenate([tr.state, tr.control])[None], N, axis=0)
+        r = np.full((N, 10, 2), 0.01)
+        return rk.fly(x0, r, r, h, p)
+
+    first = fly(2)
+    for N in range(3, 3 + 2 * MAPPED_KEPT):
+        fly(N)
+    assert len(rk._runs) == MAPPED_KEPT and len(rk._finals) == MAPPED_KEPT
+    assert (10, 2) not in rk._runs  # evicted
+    again = fly(2)
+    assert all(np.array_equal(a, b) for a, b in zip(first, again, strict=True))
+
+
 def test_stiff_spool_stable_on_large_steps(example_dyn):
     """Plain RK4 on the whole state diverges beyond about 0.14 s (the spool's eigenvalue
     near -20 1/s); on its substeps the spool settles at the commanded throttle on 0.5 s
