@@ -68,7 +68,12 @@ SPECS: list[tuple[Spec, dict[str, Any]]] = [
 ]
 
 #: Other values of the nested settings' text fields (any other text is refused).
-_TEXT = {"transcription": "hermite-simpson", "wind_mode": "extrapolate", "solver": "rti"}
+_TEXT = {
+    "transcription": "hermite-simpson",
+    "wind_mode": "extrapolate",
+    "solver": "rti",
+    "rti_qp": "hpipm",
+}
 
 
 def _other(name: str, v: Any) -> Any:
