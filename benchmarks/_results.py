@@ -24,7 +24,9 @@ import json
 import os
 import re
 import shlex
+import statistics
 import sys
+import time
 from collections import Counter
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -125,6 +127,19 @@ def write_result(path: str | Path, payload: Mapping[str, Any]) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(payload, indent=1, default=_plain) + "\n")
     return path
+
+
+def median_time(fn: Callable[[], object], runs: int, warm_up: bool = True) -> float:
+    """Median wall time (s) of ``runs`` calls of ``fn``, after one untimed call unless
+    ``warm_up`` is false."""
+    if warm_up:
+        fn()
+    times = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
 
 
 def at_least_one(text: str) -> int:

@@ -20,10 +20,7 @@ starts with); each figure is also printed as a ratio to it.
 from __future__ import annotations
 
 import argparse
-import statistics
 import sys
-import time
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -32,7 +29,7 @@ import numpy as np
 from moo.metrics.fronts import Normalization, hypervolume_history, igd_points, pareto_mask
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import add_json_out, at_least_one, save, start  # noqa: E402
+from _results import add_json_out, at_least_one, median_time, save, start  # noqa: E402
 
 
 def parser() -> argparse.ArgumentParser:
@@ -57,15 +54,6 @@ def ga_like_set(n: int, front: int, seed: int = 0) -> np.ndarray:
     return np.column_stack([J, acc * worse])[rng.permutation(n)]
 
 
-def _median_s(fn: Callable[[], Any], runs: int) -> float:
-    times = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
-
-
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point."""
     args = parser().parse_args(argv)
@@ -74,15 +62,19 @@ def main(argv: list[str] | None = None) -> int:
     norm = Normalization(J_min=1e-3, J_max=1e5, acc_hi=10.0)
     mask = pareto_mask(F)
     ref = F[mask][np.linspace(0, int(mask.sum()) - 1, 50).astype(int)]
-    anchor = _median_s(lambda: np.lexsort((F[:, 1], F[:, 0])), args.runs)
+    anchor = median_time(lambda: np.lexsort((F[:, 1], F[:, 0])), args.runs, warm_up=False)
     figures: dict[str, Any] = {
         "n": args.n,
         "front": int(mask.sum()),
         "runs": args.runs,
         "anchor_lexsort_s": anchor,
-        "pareto_mask_s": _median_s(lambda: pareto_mask(F), args.runs),
-        "hypervolume_history_s": _median_s(lambda: hypervolume_history(F, norm), args.runs),
-        "igd_points_s": _median_s(lambda: igd_points(norm(F[mask]), norm(ref)), args.runs),
+        "pareto_mask_s": median_time(lambda: pareto_mask(F), args.runs, warm_up=False),
+        "hypervolume_history_s": median_time(
+            lambda: hypervolume_history(F, norm), args.runs, warm_up=False
+        ),
+        "igd_points_s": median_time(
+            lambda: igd_points(norm(F[mask]), norm(ref)), args.runs, warm_up=False
+        ),
     }
     print(f"{args.n} evaluations, {figures['front']} non-dominated; median of {args.runs}")
     print(f"{'item':24}{'s':>10}{'/ anchor':>10}")

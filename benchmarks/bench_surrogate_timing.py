@@ -31,10 +31,7 @@ from __future__ import annotations
 
 import argparse
 import os
-import statistics
 import sys
-import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -43,7 +40,7 @@ from ocp.aero.jsbsim_source import DEFAULT_BOX, JSBSimAeroSource
 from surrogate import Kriging, latin_hypercube
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import add_json_out, at_least_one, provenance, save  # noqa: E402
+from _results import add_json_out, at_least_one, median_time, provenance, save  # noqa: E402
 
 #: Package versions recorded with the figures (besides casadi, numpy, scipy).
 PACKAGES = ("jsbsim",)
@@ -82,17 +79,6 @@ def source_points(n: int, seed: int) -> np.ndarray:
         if all(abs(x[0] - k) > 0.04 for k in (0.0, 0.23, 0.26)) and abs(x[2]) > 0.02:
             out.append(x)
     return np.array(out)
-
-
-def median_time(fn: Callable[[], object], runs: int) -> float:
-    """Median wall time (s) of ``runs`` calls of ``fn`` after one warm-up call."""
-    fn()
-    times = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def _verdict(ok: bool) -> str:
