@@ -127,6 +127,18 @@ def spool_history(
     return np.concatenate([[float(power0)], np.asarray(P).ravel()])
 
 
+def _kept(cache: OrderedDict, key: Any, make: Callable[[], ca.Function]) -> ca.Function:
+    """``cache[key]``, made by ``make`` when missing, the most recently used of at most
+    :data:`MAPPED_KEPT` entries."""
+    if key in cache:
+        cache.move_to_end(key)
+    else:
+        cache[key] = make()
+        while len(cache) > MAPPED_KEPT:
+            cache.popitem(last=False)
+    return cache[key]
+
+
 class LandingRK4:
     """Fixed-step RK4 of the augmented landing state (build once, fly many).
 
@@ -220,23 +232,15 @@ class LandingRK4:
         function's work memory (about ``N n`` steps' values) as long as the function, and
         a GA's re-measurement asks for hundreds of sizes, which held gigabytes."""
         key = (n, N)
-        if key in self._runs:
-            self._runs.move_to_end(key)
-        else:
+
+        def fly() -> ca.Function:
             run = self.step.mapaccum("fly", n, [0], [0])
             if N > 1:
                 par = self.threads > 1
                 run = run.map(N, "thread", self.threads) if par else run.map(N)
-            self._runs[key] = run
-            while len(self._runs) > MAPPED_KEPT:
-                self._runs.popitem(last=False)
-        if N in self._finals:
-            self._finals.move_to_end(N)
-        else:
-            self._finals[N] = self.out.map(N)
-            while len(self._finals) > MAPPED_KEPT:
-                self._finals.popitem(last=False)
-        return self._runs[key], self._finals[N]
+            return run
+
+        return _kept(self._runs, key, fly), _kept(self._finals, N, lambda: self.out.map(N))
 
     def fly(
         self, x0: np.ndarray, ra: np.ndarray, rb: np.ndarray, h: np.ndarray, p: np.ndarray
