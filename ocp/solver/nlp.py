@@ -30,7 +30,7 @@ import numpy as np
 from ocp.solver.collocation import Transcription
 from ocp.solver.jit_cache import JitFunctions, build_compiled
 from ocp.solver.nlp_assembly import assemble_nlp
-from ocp.solver.options import SolverOptions, sqpmethod_options
+from ocp.solver.options import SolverOptions, sqpmethod_key, sqpmethod_options
 from ocp.solver.problem import OptimalControlProblem
 from ocp.solver.result import Guess, NLPResult, SolveProfile, SolveTimes, Violation
 from ocp.solver.stage_nlp import STAGE_QP_SOLVERS, StageNLP
@@ -120,7 +120,7 @@ class CollocationNLP:
             limit_solver_blas_threads()  # loaded with the first IPOPT solver
         self._solver_warm: dict[tuple[float, str, int], ca.Function] = {}
         self._solver_capped: dict[int, ca.Function] = {}  # cold settings, another max_iter
-        self._solver_sqp: dict[tuple[str, int], ca.Function] = {}
+        self._solver_sqp: dict[tuple[str, int, str], ca.Function] = {}
 
     @property
     def compiling(self) -> bool:
@@ -478,8 +478,9 @@ class CollocationNLP:
         (``qrqp``, ``qpoases``, ``osqp``, ...), with no line search.  The result's status
         is the SQP's (``"Maximum_Iterations_Exceeded"`` after the steps unless it
         converged); its ``max_violation`` says how good the point is.  One solver is kept
-        per ``(qpsol, iterations)``.  On the NMPC's NLP qrqp returned the start unchanged
-        (its QP failed silently) and qpOASES took far longer a step than OSQP.  ``stage``:
+        per ``(qpsol, iterations, qpsol_options)``.  On the NMPC's NLP qrqp returned the
+        start unchanged (its QP failed silently) and qpOASES took far longer a step than
+        OSQP.  ``stage``:
         solve in the stage layout (``stage_layout=True``; ``None``: for the QP solvers
         that read stage by stage, :data:`STAGE_QP_SOLVERS`), start, solution and
         multipliers in this NLP's layout; the layouts regularize the Hessian differently."""
@@ -507,7 +508,7 @@ class CollocationNLP:
             except RuntimeError as exc:
                 return self._failed(p, args["x0"], f"Error: {exc}".splitlines()[0], t0)
             return self._result(sol, stats, p, time.perf_counter() - t0)
-        key = (qpsol, int(iterations))
+        key = sqpmethod_key(qpsol, iterations, qpsol_options)
         solver = self._solver_sqp.get(key)
         if solver is None:
             opts = sqpmethod_options(qpsol, iterations, qpsol_options)

@@ -229,3 +229,10 @@ def sqpmethod_options(
         "tol_du": 1e-6,
         "record_time": True,
     }
+
+
+def sqpmethod_key(
+    qpsol: str, iterations: int, qpsol_options: dict[str, Any] | None = None
+) -> tuple[str, int, str]:
+    """The key of a kept ``sqpmethod`` solver: its QP solver, steps and QP options."""
+    return (qpsol, int(iterations), repr(sorted((qpsol_options or {}).items())))

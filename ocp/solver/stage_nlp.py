@@ -26,7 +26,7 @@ import numpy as np
 
 from ocp.solver.collocation import Transcription
 from ocp.solver.nlp_assembly import Staged, assemble_nlp
-from ocp.solver.options import SolverOptions, sqpmethod_options
+from ocp.solver.options import SolverOptions, sqpmethod_key, sqpmethod_options
 from ocp.solver.problem import OptimalControlProblem
 from ocp.solver.stage_layout import StageLayout, final_boundary_rows, row_stages
 from ocp.solver.structured import PointModel, build_structured_derivatives
@@ -145,7 +145,7 @@ class StageNLP:
         self._equality = [bool(e) for e in lay.rows(equality, True)]
         self.n_w, self.n_gs = lay.n_w, int(gs.size1())
         self._solvers: dict[tuple[int, float | None, bytes], ca.Function] = {}
-        self._sqp: dict[tuple[str, int], ca.Function] = {}
+        self._sqp: dict[tuple[str, int, str], ca.Function] = {}
         self._structured = None
         if fatrop and options.structured_derivatives and options.symbolic == "MX":
             offsets = np.cumsum([0, *(point.size1_out(i) for i in range(point.n_out()))])
@@ -249,7 +249,7 @@ class StageNLP:
         originals (each copy and gap row starts at 0: :meth:`StageLayout.lam_x_to_z` sums
         the copies, and the gap rows are linear)."""
         lay = self.layout
-        key = (qpsol, int(iterations))
+        key = sqpmethod_key(qpsol, iterations, qpsol_options)
         if key not in self._sqp:
             opts = sqpmethod_options(qpsol, iterations, qpsol_options)
             self._sqp[key] = ca.nlpsol("sqp_stage", "sqpmethod", self._nlp, opts)

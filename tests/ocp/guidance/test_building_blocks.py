@@ -685,7 +685,9 @@ def test_hpipm_solves_the_stage_qp_that_osqp_solves(start) -> None:
     p1 = _nmpc_params(st, climb_m=5.0)
     tight = {"osqp": {"verbose": False, "eps_abs": 1e-10, "eps_rel": 1e-10, "max_iter": 200000}}
     hp = nlp.solve_sqp(p1, base, 1, qpsol="hpipm")
+    loose = nlp.solve_sqp(p1, base, 1, qpsol="osqp", stage=True)  # OSQP's own tolerances
     os_stage = nlp.solve_sqp(p1, base, 1, qpsol="osqp", qpsol_options=tight, stage=True)
+    assert not np.array_equal(loose.z, os_stage.z)  # a solver per set of QP options
     step = float(np.max(np.abs(hp.z - base.z)))
     assert step > 1e-2  # a real step
     assert np.max(np.abs(hp.z - os_stage.z)) < 1e-5 * max(step, 1.0)
