@@ -48,11 +48,19 @@ class UniformWind:
 
 @pytest.fixture(scope="session", autouse=True)
 def _private_cache(tmp_path_factory):
-    """Built aerodynamic databases go to a per-session folder, not the user's cache."""
+    """Built aerodynamic databases and compiled models go to a folder of this test run,
+    not the user's cache.  The workers of one run (pytest-xdist) share it, so that each
+    database and model is built once: both caches write atomically and compile an object
+    in one process at a time."""
     import os
 
     old = os.environ.get("LANDING_OPT_CACHE")
-    os.environ["LANDING_OPT_CACHE"] = str(tmp_path_factory.mktemp("landing-opt-cache"))
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        folder = tmp_path_factory.getbasetemp().parent / "landing-opt-cache"
+        folder.mkdir(exist_ok=True)
+    else:
+        folder = tmp_path_factory.mktemp("landing-opt-cache")
+    os.environ["LANDING_OPT_CACHE"] = str(folder)
     yield
     if old is None:
         os.environ.pop("LANDING_OPT_CACHE", None)
