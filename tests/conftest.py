@@ -51,10 +51,16 @@ def _private_cache(tmp_path_factory):
     """Built aerodynamic databases and compiled models go to a folder of this test run,
     not the user's cache.  The workers of one run (pytest-xdist) share it, so that each
     database and model is built once: both caches write atomically and compile an object
-    in one process at a time."""
+    in one process at a time.  The models are compiled at ``-O0`` (the same arithmetic;
+    several times faster to compile, slower to run: each compiled model of the suite runs
+    a few solves), unless ``LANDING_OPT_JIT_FLAGS`` is set."""
     import os
 
+    from ocp.solver.jit_cache import JIT_FLAGS_ENV
+
     old = os.environ.get("LANDING_OPT_CACHE")
+    old_flags = os.environ.get(JIT_FLAGS_ENV)
+    os.environ.setdefault(JIT_FLAGS_ENV, "-O0")
     if os.environ.get("PYTEST_XDIST_WORKER"):
         folder = tmp_path_factory.getbasetemp().parent / "landing-opt-cache"
         folder.mkdir(exist_ok=True)
@@ -62,10 +68,11 @@ def _private_cache(tmp_path_factory):
         folder = tmp_path_factory.mktemp("landing-opt-cache")
     os.environ["LANDING_OPT_CACHE"] = str(folder)
     yield
-    if old is None:
-        os.environ.pop("LANDING_OPT_CACHE", None)
-    else:
-        os.environ["LANDING_OPT_CACHE"] = old
+    for name, value in (("LANDING_OPT_CACHE", old), (JIT_FLAGS_ENV, old_flags)):
+        if value is None:
+            os.environ.pop(name, None)
+        else:
+            os.environ[name] = value
 
 
 @pytest.fixture(scope="session")

@@ -78,8 +78,24 @@ def _compiler_command() -> list[str]:
     return [sys.executable, str(Path(jit_compiler.__file__)), "--cache", str(jit_cache_dir())]
 
 
-def jit_options(flags: tuple[str, ...] = ("-O1",), derivatives: int = 0) -> dict[str, Any]:
-    """CasADi Function options: JIT with the caching compiler command.
+#: The compiler flags of the compiled model when :data:`JIT_FLAGS_ENV` is not set.
+DEFAULT_JIT_FLAGS = ("-O1",)
+
+#: Environment variable with the compiler flags (space-separated) of the compiled model:
+#: ``-O0`` compiles the large models several times faster and runs them slower (the test
+#: suite, which compiles each model once, sets it).
+JIT_FLAGS_ENV = "LANDING_OPT_JIT_FLAGS"
+
+
+def jit_flags() -> tuple[str, ...]:
+    """The compiler flags of the compiled model: ``$LANDING_OPT_JIT_FLAGS`` or ``-O1``."""
+    flags = tuple(shlex.split(os.environ.get(JIT_FLAGS_ENV, "")))
+    return flags or DEFAULT_JIT_FLAGS
+
+
+def jit_options(flags: Sequence[str] | None = None, derivatives: int = 0) -> dict[str, Any]:
+    """CasADi Function options: JIT with the caching compiler command (``flags``: the
+    compiler flags, default :func:`jit_flags`).
 
     ``derivatives``: how many levels of derivative Functions (forward, reverse,
     Jacobian; a Hessian is a derivative of a derivative, level 2) are compiled too
@@ -93,6 +109,7 @@ def jit_options(flags: tuple[str, ...] = ("-O1",), derivatives: int = 0) -> dict
     """
     if not compiler_available():
         raise RuntimeError("JIT compilation requested but gcc is not on the PATH")
+    flags = jit_flags() if flags is None else tuple(flags)
     opts: dict[str, Any] = {
         "jit": True,
         "compiler": "shell",
@@ -135,9 +152,11 @@ def _key(source: Path, flags: Sequence[str]) -> str:
     return object_key([*flags, *_COMPILE_ARGS, "-o"], source.read_bytes())
 
 
-def is_cached(fn: ca.Function, flags: Sequence[str] = ("-O1",)) -> bool:
-    """Whether the object CasADi's JIT would compile for ``fn`` with ``flags`` is in the
-    cache (``fn`` itself uncompiled: its generated code is the key)."""
+def is_cached(fn: ca.Function, flags: Sequence[str] | None = None) -> bool:
+    """Whether the object CasADi's JIT would compile for ``fn`` with ``flags`` (default
+    :func:`jit_flags`) is in the cache (``fn`` itself uncompiled: its generated code is
+    the key)."""
+    flags = jit_flags() if flags is None else flags
     with tempfile.TemporaryDirectory() as folder:
         return object_path(jit_cache_dir(), _key(_source(fn, folder), flags)).exists()
 
