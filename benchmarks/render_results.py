@@ -29,6 +29,7 @@ import aero_validation as av  # noqa: E402
 import aircraft_tables as act  # noqa: E402
 import atlas_tables as at  # noqa: E402
 import bench_ga_encoding as bge  # noqa: E402
+import bench_linear_solver as bls  # noqa: E402
 import bench_main_job as bmj  # noqa: E402
 import bench_nmpc as bn  # noqa: E402
 import bench_simulation as bs  # noqa: E402
@@ -96,6 +97,7 @@ def ocp_anchor(result: dict[str, Any], source: str) -> str:
 
 
 _table("ocp-fatrop", OCP_PAGE, FATROP, ocp_tables.fatrop_lines, fence=True)
+_table("ocp-linear-solver", OCP_PAGE, bls.SOURCE, bls.lines, fence=True)
 
 
 @BLOCKS.add("ocp-fatrop-landing", OCP_PAGE, FATROP_LANDING)
