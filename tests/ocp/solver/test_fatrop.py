@@ -5,6 +5,8 @@ change of lifted rows; problems the layout cannot hold are refused with one line
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import casadi as ca
 import numpy as np
 import pytest
@@ -26,9 +28,10 @@ QUICK = SolverOptions(symbolic="MX", jit=False)
 def small():
     sc, dyn, trim, _ = small_landing_ocp()
 
-    def build(nlp: str, tr=None, **options) -> LandingOCP:
+    def build(nlp: str, tr=None, max_iter: int = QUICK.max_iter, **options) -> LandingOCP:
+        """The small OCP (``options``: LandingOptions fields) solved by ``nlp``."""
         opts = LandingOptions(duration=40.0, **options)
-        solver = SolverOptions(symbolic="MX", jit=False, nlp=nlp)
+        solver = replace(QUICK, nlp=nlp, max_iter=max_iter)
         return LandingOCP(dyn, sc.objective, opts, tr or HermiteSimpson(12), solver)
 
     def params(ocp: LandingOCP, objective=None):
@@ -136,14 +139,7 @@ def test_options_survive_a_change_of_lifted_rows(small):
 
 def test_iteration_limit_reads_as_ipopt_status(small):
     build, params = small
-    sc, dyn, trim, _ = small_landing_ocp()
-    ocp = LandingOCP(
-        dyn,
-        sc.objective,
-        LandingOptions(duration=40.0),
-        HermiteSimpson(12),
-        SolverOptions(symbolic="MX", jit=False, nlp="fatrop", max_iter=3),
-    )
+    ocp = build("fatrop", max_iter=3)
     res = ocp.solve(params(ocp))
     assert res.status == "Maximum_Iterations_Exceeded" and not res.success
     assert res.iterations >= 3
