@@ -1,8 +1,8 @@
 """The robust multi-scenario plan (``ocp.guidance.robust_plan``, ``ocp.guidance.robust``).
 
-The solves build JIT-compiled NLPs, compiled afresh in every test session (the session
-uses a private cache, tests/conftest.py): the K = 4 build takes minutes on 2 cores,
-hence ``slow``.
+The solves build JIT-compiled NLPs, compiled afresh in every test run (the run's own
+cache, tests/conftest.py): the K = 4 plan is among the suite's longest setups, hence
+``slow``.
 """
 
 from __future__ import annotations
@@ -31,11 +31,17 @@ def test_settings_are_validated() -> None:
 
 @pytest.fixture(scope="module")
 def setup():
+    """The default scenario, its plans solved once their model is compiled
+    (``[solver] jit_background = "off"``; the same numbers either way, docs/guides/ocp.md):
+    the four-wind NLP's 200 iterations take longer in CasADi's virtual machine than its
+    compilation and the compiled solve together, and use more CPU."""
     from ocp.guidance.flight import approach_start
     from ocp.model.dynamics import LongitudinalDynamics
-    from ocp.scenario import load_scenario
+    from ocp.scenario import load_scenario, scenario_from_dict
 
-    sc = load_scenario()
+    default = load_scenario()
+    solver = {**default.raw.get("solver", {}), "jit_background": "off"}
+    sc = scenario_from_dict({**default.raw, "solver": solver}, default.source)
     ac = sc.aircraft()
     return sc, ac, approach_start(sc.approach, LongitudinalDynamics(ac))
 
