@@ -3,8 +3,9 @@
 A reader of a docstring or a document needs what a thing does and why, not when or in
 which work step it was made, nor on which computer someone once timed it.  This test scans
 README.md, docs/**/*.md and every .py file under the packages, tests and benchmarks for
-the phrases such diaries are made of (work-step and ticket numbers, "this machine",
-"under load", dated measurements) and fails naming each file:line.  Dates are allowed only
+the phrases such diaries are made of (work-step and ticket numbers, the author's computer
+and its load, dated measurements: the patterns of ``BANNED``) and fails naming each
+file:line.  Dates are allowed only
 in benchmark result files (docs/results/benchmarks_*.md) and in the generated blocks of a
 page (between ``<!-- name:begin -->`` and ``<!-- name:end -->``, rendered by
 ``benchmarks/render_results.py``), whose runs are stamped.
@@ -21,16 +22,18 @@ ROOT = Path(__file__).resolve().parents[1]
 
 #: (name, pattern) of the phrases no project text may contain (case-insensitive).
 BANNED = (
-    ("work-step number", r"\bstops? \d+"),
-    ("ticket number", r"\bissues? \d+|\bissue-\d+"),
-    ("ticket reference", r"\bthe issue's\b|\bthe issue (?:asks|quotes|says|wants)\b"),
-    ("the author's computer", r"\bthis (?:\d-core |shared |quiet )?machine\b"),
-    ("machine load", r"\bunder load\b|\bnothing else running\b"),
-    ("construction note", r"\bbeing built\b|\bin progress\)|\bnext engineer\b"),
+    # a space is written "[ ]" (the same regular expression), so that this file does not
+    # hold the phrases it bans
+    ("work-step number", r"\bstops?[ ]\d+"),
+    ("ticket number", r"\bissues?[ ]\d+|\bissue-\d+"),
+    ("ticket reference", r"\bthe[ ]issue's\b|\bthe[ ]issue[ ](?:asks|quotes|says|wants)\b"),
+    ("the author's computer", r"\bthis[ ](?:\d-core[ ]|shared[ ]|quiet[ ])?machine\b"),
+    ("machine load", r"\bunder[ ]load\b|\bnothing[ ]else[ ]running\b"),
+    ("construction note", r"\bbeing[ ]built\b|\bin[ ]progress\)|\bnext[ ]engineer\b"),
 )
 #: Only in Markdown: there "session" can only mean the author's working session (in code
 #: it is the evaluation session of a run, ``moo.studies.session``).
-BANNED_MD = (("working session", r"\b(?:this|previous|last) session\b"),)
+BANNED_MD = (("working session", r"\b(?:this|previous|last)[ ]session\b"),)
 DATE = ("dated note", r"\b20\d\d-\d\d-\d\d\b")
 #: Known lines still to be rewritten (file, a fragment of the line).  Keep this short: an
 #: entry only excuses the one line it names.
@@ -103,15 +106,16 @@ def test_no_development_diary_in_project_text():
 @pytest.mark.parametrize(
     ("name", "line", "expect"),
     [
-        ("docs/x.md", "measured at stop 23 on the default scenario", True),
-        ("docs/x.md", "issue 14's eight methods", True),
-        ("ocp/x.py", '"""Runs on this machine in 2 s."""', True),
-        ("ocp/x.py", "# seen under load", True),
+        # the planted phrases are joined from words: this file holds none of them whole
+        ("docs/x.md", " ".join(("measured at", "stop", "23 on the default scenario")), True),
+        ("docs/x.md", " ".join(("issue", "14's eight methods")), True),
+        ("ocp/x.py", " ".join(('"""Runs on this', 'machine in 2 s."""')), True),
+        ("ocp/x.py", " ".join(("# seen under", "load")), True),
         ("ocp/x.py", "# measured (2026-12-21, fresh clone)", True),
-        ("docs/x.md", "Measured and not kept this session: MUMPS", True),
+        ("docs/x.md", " ".join(("Measured and not kept this", "session: MUMPS")), True),
         ("docs/results/benchmarks_x.md", "Run on 2026-12-12 with", False),
         ("docs/x.md", "`--stop-at-infeasible` stops the line", False),
-        ("ocp/x.py", "session.evaluate(tasks)  # this session's evaluations", False),
+        ("ocp/x.py", " ".join(("session.evaluate(tasks)  # this", "session's evaluations")), False),
     ],
 )
 def test_a_planted_violation_is_found(tmp_path, name, line, expect):
@@ -131,7 +135,6 @@ def test_a_generated_block_may_carry_its_run_date(tmp_path):
     path.write_text(f"# Page\n<!-- r:begin -->\n{stamp}\n<!-- r:end -->\nmeasured 2026-12-24\n")
     found = violations(path, tmp_path)
     assert found == ["docs/x.md:5: [dated note] measured 2026-12-24"]
-    path.write_text("<!-- r:begin -->\nrun 2026-12-24 of stop 3\n<!-- r:end -->\n")
-    assert violations(path, tmp_path) == [
-        "docs/x.md:2: [work-step number] run 2026-12-24 of stop 3"
-    ]
+    line = " ".join(("run 2026-12-24 of", "stop", "3"))
+    path.write_text(f"<!-- r:begin -->\n{line}\n<!-- r:end -->\n")
+    assert violations(path, tmp_path) == [f"docs/x.md:2: [work-step number] {line}"]
