@@ -18,21 +18,29 @@ always among them; ``RUN/pareto.csv`` still lists the whole front.
 from __future__ import annotations
 
 import shutil
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from moo.evaluations.evaluators import evaluator_class, get_evaluator
-from moo.evaluations.problems import EvalTask, ProblemSpec, decode_warm
-from moo.evaluations.run_store import RunStore
+from moo.evaluations.evaluators import get_evaluator
+from moo.evaluations.problems import ProblemSpec, decode_warm
+from moo.evaluations.run_store import EvalRecord, RunStore
 from moo.metrics.fronts import pareto_mask
+from moo.runtime import unit_of_work
+from moo.runtime.executors import Executor, SerialExecutor
 from ocp.landing.objective import Objective
 from ocp.landing.solution import make_solution
 
 __all__ = [
     "MAX_PARETO_TRAJECTORIES",
+    "SolutionFile",
+    "SolutionTask",
     "front_sample",
     "knee_index",
+    "solution_task",
     "write_ga_solutions",
     "write_pareto_solutions",
 ]
@@ -77,44 +85,108 @@ def _front(recs: list) -> tuple[list, int]:  # noqa: ANN001
     return [front[i] for i in keep], int(np.flatnonzero(keep == knee_index(Ff))[0])
 
 
-def write_pareto_solutions(store: RunStore, spec: ProblemSpec) -> list[Path]:
-    """Re-solve the Pareto designs of an OCP run warm and write their trajectories."""
+@dataclass(frozen=True)
+class SolutionTask:
+    """The trajectory of one finished OCP evaluation (a work unit of the runtime):
+    its stored solution unpacked and flown on the ruler.
 
+    Attributes
+    ----------
+    key
+        The evaluation's key (the file is ``RUN/pareto/<key>.csv``).
+    x, objective
+        Its design and objective (``None``: the evaluator's weighted one of ``x``).
+    warm
+        Its stored primal/dual solution (:func:`moo.evaluations.problems.decode_warm`).
+    params
+        The NLP parameters of its final solve, or ``None`` to rebuild them from ``x``.
+    status
+        IPOPT's status of that solve.
+    """
+
+    key: str
+    x: np.ndarray
+    objective: Objective | None
+    warm: bytes
+    params: np.ndarray | None
+    status: str
+
+    def failed(self, reason: str, time_s: float, extra: Mapping[str, Any]) -> SolutionFile:
+        """No trajectory, for ``reason``."""
+        return SolutionFile(self.key, None, float("nan"), float("nan"), reason)
+
+
+@dataclass(frozen=True)
+class SolutionFile:
+    """A :class:`SolutionTask`'s result: the trajectory's CSV text (``None`` when there
+    is none: a stored solution of another NLP size, a failed unpacking) and its J and
+    acc_max (m/s^2) on the ruler; the writing process saves the text, so workers on
+    other machines need no access to the run folder."""
+
+    key: str
+    csv: str | None
+    J: float
+    acc_max: float
+    reason: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.csv is not None
+
+
+@unit_of_work
+def solution_task(spec: ProblemSpec, task: SolutionTask) -> SolutionFile:
+    """Fly ``task``'s stored solution on the ruler, in this process's evaluator of
+    ``spec`` (built on first use: on a run's workers, the one that solved it)."""
+    ev = get_evaluator(spec)
+    p = ev.params(task.x, task.objective) if task.params is None else task.params
+    stored = decode_warm(task.warm, p)
+    if stored.z.size != ev.ocp.nlp.n_z:
+        return task.failed(f"stored solution of {stored.z.size} variables", 0.0, {})
+    res = ev.ocp.nlp.result_of(stored.z, p, stored.lam_x, stored.lam_g, task.status)
+    sol = make_solution(ev.ocp, res)
+    if not sol.success:
+        return task.failed(f"solution unpacked as failed: {res.status}", 0.0, {})
+    m = ev.ruler.measure(sol)
+    return SolutionFile(task.key, m.trajectory.csv_text(), float(m.J), float(m.acc_max))
+
+
+def _solution_task(r: EvalRecord) -> SolutionTask:
+    extra = r.extra or {}
+    objective = Objective(extra["w"], extra.get("eps")) if extra.get("w") is not None else None
+    # the NLP parameters of the final solve (refs, back-off), when the record keeps them
+    params = np.asarray(extra["params"], dtype=float) if "params" in extra else None
+    return SolutionTask(r.key, np.asarray(r.x, float), objective, r.warm, params, r.status)
+
+
+def write_pareto_solutions(
+    store: RunStore, spec: ProblemSpec, executor: Executor | None = None
+) -> list[Path]:
+    """Write the trajectories of the Pareto designs of an OCP run (their stored solutions
+    flown on the ruler, :func:`solution_task`), on ``executor``'s workers (default: this
+    process), the knee as ``solution.csv``."""
     recs = [r for r in store.records(with_warm=True) if r.success and r.warm is not None]
     front, _ = _front(recs)
     if not front:
         return []
-    ev = evaluator_class(spec)(spec)
     out_dir = store.folder / "pareto"
     out_dir.mkdir(exist_ok=True)
-    paths, objs = [], []
-    for r in front:
-        extra = r.extra or {}
-        task = EvalTask(
-            r.key,
-            r.generation,
-            r.index,
-            np.asarray(r.x, float),
-            r.key,
-            r.warm,
-            Objective(extra["w"], extra.get("eps")) if extra.get("w") is not None else None,
+    done = {
+        f.key: f
+        for f in (executor or SerialExecutor()).run(
+            spec, [_solution_task(r) for r in front], solution_task
         )
-        if "params" in extra:  # the NLP parameters of the final solve (refs, back-off)
-            p = np.asarray(extra["params"], dtype=float)
-        else:
-            p = ev.params(task.x, task.objective)
-
-        stored = decode_warm(task.warm, p)
-        if stored.z.size != ev.ocp.nlp.n_z:
+    }
+    paths, objs = [], []
+    for r in front:  # the front's order, whatever order the workers finished in
+        f = done.get(r.key)
+        if f is None or not f.ok:
             continue
-        res = ev.ocp.nlp.result_of(stored.z, p, stored.lam_x, stored.lam_g, r.status)
-        sol = make_solution(ev.ocp, res)
-        if not sol.success:
-            continue
-        m = ev.ruler.measure(sol)
-        path = m.trajectory.to_csv(out_dir / f"{r.key}.csv")
+        path = out_dir / f"{r.key}.csv"
+        with path.open("w", newline="") as fh:
+            fh.write(f.csv)
         paths.append(path)
-        objs.append((m.J, m.acc_max))
+        objs.append((f.J, f.acc_max))
     if paths:
         shutil.copyfile(paths[knee_index(np.array(objs))], store.folder / "solution.csv")
     return paths

@@ -110,7 +110,7 @@ def _execute(
             # those run in other processes (CasADi is kept to one thread of this one).
             later = None
             if isinstance(executor, SerialExecutor):
-                _solutions(store, method, spec)
+                _solutions(store, method, spec, executor)
             else:
                 later = _Background(_solutions_and_figures, store.folder, settings, spec, plots)
             try:
@@ -123,7 +123,7 @@ def _execute(
             if plots:
                 plot_run(store, spec.names, settings.normalization, exact=exact, rest=False)
         else:
-            _solutions(store, method, spec)
+            _solutions(store, method, spec, executor)
             if plots:
                 plot_run(store, spec.names, settings.normalization)
     finally:
@@ -150,12 +150,15 @@ def _evaluate(
     return session.spec, session.new
 
 
-def _solutions(store: RunStore, method: Method, spec: ProblemSpec) -> None:
-    """The trajectories of the Pareto designs (for ``landing-opt validate RUN``)."""
+def _solutions(
+    store: RunStore, method: Method, spec: ProblemSpec, executor: Executor | None = None
+) -> None:
+    """The trajectories of the Pareto designs (for ``landing-opt validate RUN``); an OCP
+    run's on ``executor``'s workers (default: this process), which hold its evaluator."""
     if method.simulated:
         write_ga_solutions(store, spec)
     else:
-        write_pareto_solutions(store, spec)
+        write_pareto_solutions(store, spec, executor)
 
 
 def _solutions_and_figures(
@@ -210,7 +213,7 @@ def _exact_front(
         )
     try:
         spec, new = _evaluate(ex_store, exact_settings, executor, progress)
-        _solutions(ex_store, method_of("exact"), spec)
+        _solutions(ex_store, method_of("exact"), spec, executor)
         if plots:
             plot_run(ex_store, spec.names, exact_settings.normalization)
         summary = replace(run_summary(ex_store), evaluations_new=new).to_json()

@@ -10,6 +10,7 @@ simulation or from a collocation solution.
 from __future__ import annotations
 
 import csv
+import io
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -101,17 +102,23 @@ class Trajectory:
         return self.states[-1]
 
     def to_csv(self, path: str | Path) -> Path:
-        """Write all series to CSV, header ``name [unit]``; returns the path."""
+        """Write all series to CSV (:meth:`csv_text`); returns the path."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
+        with path.open("w", newline="") as fh:
+            fh.write(self.csv_text())
+        return path
+
+    def csv_text(self) -> str:
+        """All series as CSV text, header ``name [unit]``, CRLF line ends (what
+        :meth:`to_csv` writes)."""
         data = np.column_stack([self[n] for n in self.names])
         # one %-format a row: the bytes csv.writer wrote value by value ("%.10g", CRLF)
         # in a third of the time (a run writes hundreds of these files)
         fmt = ",".join(["%.10g"] * data.shape[1]) + "\r\n"
-        with path.open("w", newline="") as fh:
-            csv.writer(fh).writerow([f"{n} [{SERIES_UNITS[n]}]" for n in self.names])
-            fh.write("".join(fmt % tuple(row) for row in data.tolist()))
-        return path
+        head = io.StringIO(newline="")
+        csv.writer(head).writerow([f"{n} [{SERIES_UNITS[n]}]" for n in self.names])
+        return head.getvalue() + "".join(fmt % tuple(row) for row in data.tolist())
 
     @classmethod
     def from_csv(cls, path: str | Path, label: str = "") -> Trajectory:

@@ -21,7 +21,7 @@ from moo.methods.exact_front import (
     start_designs,
 )
 from moo.metrics.fronts import pareto_mask
-from moo.studies.runs import run_study
+from moo.studies.runs import resume_study, run_study
 from ocp.landing.weights import nlp_refs
 from ocp.scenario import load_scenario
 from tests.conftest import TINY
@@ -185,6 +185,28 @@ def test_exact_front_is_solved_in_the_box_and_non_dominated(exact, tiny):
     assert s["front_acc_max_at_start"] <= 1
 
 
+def test_a_killed_exact_run_resumes_its_chains_to_the_same_front(exact, tmp_path):
+    """A run killed mid-continuation keeps the records that completed (each committed as
+    it came); on resume the chains go on from the stored steps, as warm as before: the
+    same records, and only the lost ones solved again."""
+    import shutil
+    import sqlite3
+
+    out, _, recs = exact
+    cut = tmp_path / "killed"
+    shutil.copytree(out, cut)
+    lost = 3  # the last records to complete: what a kill at that moment leaves undone
+    with sqlite3.connect(cut / "evaluations.sqlite") as db:
+        keys = [k for (k,) in db.execute("SELECT key FROM evaluations ORDER BY wall_at")]
+        db.executemany("DELETE FROM evaluations WHERE key = ?", [(k,) for k in keys[-lost:]])
+        db.execute("UPDATE meta SET value = '0' WHERE name = 'finished'")
+    s = resume_study(cut, workers=1, plots=False)
+    assert s["evaluations_new"] == lost and s["evaluations_total"] == len(recs)
+    with RunStore.open(cut) as st_:
+        again = {r.key: (r.J, r.acc_max, r.iterations, r.warm_key) for r in st_.records()}
+    assert again == {r.key: (r.J, r.acc_max, r.iterations, r.warm_key) for r in recs}
+
+
 def test_exact_ends_beat_the_fixed_design_ends(exact, weighted):
     """The exact front optimizes the design too: its least J and least acc_max are at
     most those of the trimmed approach's anchors (single-objective optima over a subset
@@ -269,6 +291,11 @@ def test_pareto_on_workers_shares_them_with_its_exact_front(tiny, tmp_path):
     s = run_study(tiny, "ocp-nsga2", tmp_path / "two", workers=2, **kw)
     for sub in ("", "exact"):
         assert _objectives(tmp_path / "two" / sub) == _objectives(tmp_path / "one" / sub)
+    # the exact front's trajectories, written on the workers, are the one process's
+    one_files = sorted((tmp_path / "one" / "exact" / "pareto").iterdir())
+    assert len(one_files) >= 4
+    for f in one_files:
+        assert (tmp_path / "two" / "exact" / "pareto" / f.name).read_bytes() == f.read_bytes()
     two = tmp_path / "two"
     for name in ("front.png", "parallel.png", "hypervolume.png", "solution.csv", "pareto"):
         assert (two / name).exists(), name
