@@ -14,14 +14,16 @@ epsilon-constraint continuation from the J-only end to the acc-only end.
    limit, and the bound still held only in part on the ruler (the acceleration between
    the collocation points is of the bound's size).
    The list is cut in two continuation chains, one from each end towards the middle,
-   warm-started along the chain; the chains' steps run in pairs, one per worker.
+   warm-started along the chain; each step is queued as soon as the one it starts from
+   is done (:meth:`moo.studies.session.Session.evaluate_chained`), so the chains and the
+   nadir share the workers without waiting for one another.
 
 3. ``nadir``: the nadir of J, solved: minimize J subject to ``acc(t) <= 1.02 acc_min``
    (:data:`moo.methods.anchors.NADIR_EPS_FACTOR`, the anchors' rule), warm from the acc
    chain's first point (the grid's lowest bound) along halvings of the bound
-   (:func:`nadir_path`), beside the chains' second steps.  The acc end's own J is
-   arbitrary (J has no weight there), so the front's extent in J is the nadir's J, not
-   the acc end's (:func:`exact_reference`).
+   (:func:`nadir_path`), queued beside the chains once that point is done.  The acc
+   end's own J is arbitrary (J has no weight there), so the front's extent in J is the
+   nadir's J, not the acc end's (:func:`exact_reference`).
 
 Every point is measured on the ruler (:mod:`ocp.landing.ruler`), the epsilon bound backed
 off where the fine grid exceeds it.  Every eps point is Pareto-optimal for the problem
@@ -145,36 +147,40 @@ def run_exact(session: Session) -> None:
     eps_nadir = float(end_acc.acc_max * NADIR_EPS_FACTOR)
     eps = exact_eps_grid(end_J.acc_max, end_acc.acc_max, s.exact_points - 2)
     half = (eps.size + 1) // 2
-    chain_J = list(range(half))  # from the J end down
-    chain_acc = list(range(eps.size - 1, half - 1, -1))  # from the acc end up
+    chains = {
+        "J": list(range(half)),  # from the J end down
+        "acc": list(range(eps.size - 1, half - 1, -1)),  # from the acc end up
+    }
     guess = np.append(starts[0], 1.0)
     prev = {"J": end_J, "acc": end_acc}
-    nadir_done = False
-    for step in range(max(len(chain_J), len(chain_acc)) + 1):
-        batch, sides = [], []
-        for side, chain in (("J", chain_J), ("acc", chain_acc)):
-            if step < len(chain):
-                k = chain[step]
-                x = guess.copy()
-                x[4] = eps[k]
-                key = f"eps-{k:04d}"
-                batch.append(
-                    chained_task(
-                        key, 1 + step, k, x, prev[side], store, objective=Objective.bound(eps[k])
-                    )
-                )
-                sides.append(side)
-        if not nadir_done and (step >= 1 or not chain_acc):
-            # beside the chains' second steps: from the acc chain's first point, the
-            # lowest bound of the grid (the acc end itself when there is none)
-            batch.append(_nadir_task(starts[0], eps_nadir, prev["acc"], end_acc, store))
-            sides.append("nadir")
-            nadir_done = True
-        if not batch:
-            break
-        for side, rec in zip(sides, session.evaluate(batch), strict=True):
-            if rec.success and side != "nadir":
-                prev[side] = rec
+    place: dict[str, tuple[str, int]] = {}  # key -> (chain, position in it)
+
+    def step(side: str, i: int) -> EvalTask:
+        k = chains[side][i]
+        x = guess.copy()
+        x[4] = eps[k]
+        key = f"eps-{k:04d}"
+        place[key] = (side, i)
+        return chained_task(key, 1 + i, k, x, prev[side], store, objective=Objective.bound(eps[k]))
+
+    def nadir() -> EvalTask:
+        # from the acc chain's first point, the lowest bound of the grid (the acc end
+        # itself when there is none)
+        return _nadir_task(starts[0], eps_nadir, prev["acc"], end_acc, store)
+
+    def then(rec: EvalRecord) -> list[EvalTask]:
+        if rec.key not in place:  # the nadir: nothing follows it
+            return []
+        side, i = place[rec.key]
+        if rec.success:
+            prev[side] = rec
+        new = [step(side, i + 1)] if i + 1 < len(chains[side]) else []
+        if side == "acc" and i == 0:
+            new.append(nadir())
+        return new
+
+    first = [step(side, 0) for side in ("J", "acc") if chains[side]]
+    session.evaluate_chained(first if chains["acc"] else [*first, nadir()], then)
 
 
 #: The ratio of the bounds of the nadir's continuation (:func:`nadir_path`).

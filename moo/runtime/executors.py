@@ -17,6 +17,12 @@ caches it per process), never per task.  A task that cannot run is recorded by
   (each evaluator also serializes its solves with a lock).
 
 Results never depend on which worker ran what: every task carries its own warm start.
+
+``tasks`` may be a queue (:class:`collections.deque`) that the caller keeps appending to
+while it reads the records (a chain of warm starts: the next task needs the last
+record): every executor takes the new tasks from it between records and runs them too,
+until the queue is empty and nothing is in flight
+(:meth:`moo.studies.session.Session.evaluate_chained`).
 """
 
 from __future__ import annotations
@@ -37,9 +43,16 @@ from moo.runtime import Record, Spec, Task, TaskFunction, failed_result
 __all__ = ["Executor", "SerialExecutor", "PoolExecutor", "DaskExecutor", "make_executor"]
 
 
+def _queue(tasks: Iterable[Task]) -> deque[Task]:
+    """``tasks`` as the queue an executor takes its tasks from: the caller's own deque
+    (tasks it appends while reading the records are run too), else a new one."""
+    return tasks if isinstance(tasks, deque) else deque(tasks)
+
+
 class Executor(Protocol):
     """Runs ``fn(spec, task)`` for each task and yields the records in completion order
-    (a task that cannot run: its :func:`~moo.runtime.failed_result`)."""
+    (a task that cannot run: its :func:`~moo.runtime.failed_result`); a deque of tasks is
+    read as a live queue (the module docstring)."""
 
     n_workers: int
 
@@ -67,9 +80,10 @@ class SerialExecutor:
 
         main = threading.current_thread() is threading.main_thread()
         old = signal.signal(signal.SIGINT, handler) if main else None
+        queue = _queue(tasks)
         try:
-            for task in tasks:
-                res = fn(spec, task)
+            while queue:
+                res = fn(spec, queue.popleft())
                 if interrupted:
                     raise KeyboardInterrupt
                 yield res
@@ -181,7 +195,7 @@ class PoolExecutor:
             self._pool = None
 
     def run(self, spec: Spec, tasks: Iterable[Task], fn: TaskFunction) -> Iterator[Record]:
-        fresh = deque(tasks)
+        fresh = _queue(tasks)
         suspects: deque[Task] = deque()
         attempts: Counter[str] = Counter()
         inflight: dict[Future, Task] = {}
@@ -263,20 +277,33 @@ class DaskExecutor:
         from distributed import as_completed
         from distributed.scheduler import KilledWorker
 
-        tasks = list(tasks)
-        if not tasks:
+        queue = _queue(tasks)
+        if not queue:
             return
-        futs = {self.client.submit(fn, spec, t, pure=False): t for t in tasks}
+        futs: dict = {}
+
+        def submit_queued() -> list:
+            new = []
+            while queue:
+                t = queue.popleft()
+                f = self.client.submit(fn, spec, t, pure=False)
+                futs[f] = t
+                new.append(f)
+            return new
+
         suspects: list[Task] = []
         try:
-            for f in as_completed(list(futs)):
+            running = as_completed(submit_queued())
+            for f in running:
                 try:
                     yield f.result()
                 except KilledWorker:
                     suspects.append(futs[f])
                 except Exception as exc:  # noqa: BLE001 - recorded, not fatal
                     yield failed_result(futs[f], f"error: {type(exc).__name__}: {exc}")
-            for t in suspects:  # alone, one after another
+                running.update(submit_queued())  # what the caller queued meanwhile
+            while suspects:  # alone, one after another (with what they queue)
+                t = suspects.pop(0)
                 f = self.client.submit(fn, spec, t, pure=False)
                 futs[f] = t
                 try:
@@ -285,6 +312,8 @@ class DaskExecutor:
                     yield failed_result(t, f"worker lost twice: {exc}")
                 except Exception as exc:  # noqa: BLE001 - recorded, not fatal
                     yield failed_result(t, f"error: {type(exc).__name__}: {exc}")
+                suspects.extend(queue)
+                queue.clear()
         finally:
             self.client.cancel([f for f in futs if not f.done()])
 

@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Iterable, Sequence
+from collections import deque
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -95,6 +96,54 @@ class Session:
         Z = self.norm(np.array(self._F).reshape(-1, 2))
         return hypervolume_2d(Z, (1.0, 1.0))
 
+    def _with_refs(self, t: EvalTask) -> EvalTask:
+        """``t`` normalized by the run's anchors (when set and ``t`` has no refs)."""
+        a = self.anchors
+        if a is None or t.J_ref is not None:
+            return t
+        return replace(t, J_ref=a.J_range, acc_ref=a.acc_range)
+
+    def _stored(self, t: EvalTask) -> EvalRecord | None:
+        """The stored record of ``t`` (the exact front: by key, the stored design is the
+        optimum, not the task's guess; else by key and design)."""
+        if self.method.optimizes_design:
+            return self.store.get(t.key)
+        return self.store.check_design(t.key, t.x)
+
+    def _put(self, res: EvalResult, commit: bool) -> EvalRecord:
+        """Store the result ``res`` (a worker's CPU time counted) and draw it."""
+        extra = dict(res.extra)
+        if extra.get("pid", os.getpid()) != os.getpid():  # a worker's (in-process: counted)
+            self.store.add_worker_cpu(float(extra.get("cpu_s", 0.0)))
+        extra["cpu_at"] = self.store.cpu_s()
+        rec = self.store.put(
+            EvalRecord(
+                res.key,
+                res.generation,
+                res.index,
+                res.x,
+                res.J,
+                res.acc_max,
+                res.status,
+                res.success,
+                res.iterations,
+                res.time_s,
+                0.0,
+                res.warm_key,
+                extra,
+                res.warm,
+            ),
+            commit=commit,
+        )
+        self.new += 1
+        if rec.success:
+            self._F.append(rec.objectives)
+        if self._bar is not None:
+            self._bar.update(1)
+            if commit:
+                self._postfix()
+        return rec
+
     def evaluate(
         self, tasks: Sequence[EvalTask], executor: Executor | None = None
     ) -> list[EvalRecord]:
@@ -102,16 +151,9 @@ class Session:
         (each stored as soon as it completes)."""
         out: dict[str, EvalRecord] = {}
         todo = []
-        a = self.anchors
-        if a is not None:
-            tasks = [
-                t if t.J_ref is not None else replace(t, J_ref=a.J_range, acc_ref=a.acc_range)
-                for t in tasks
-            ]
-        # the exact front: the stored design is the optimum, not the task's guess
-        optimum = self.method.optimizes_design
+        tasks = [self._with_refs(t) for t in tasks]
         for t in tasks:
-            rec = self.store.get(t.key) if optimum else self.store.check_design(t.key, t.x)
+            rec = self._stored(t)
             if rec is None:
                 todo.append(t)
             else:
@@ -123,44 +165,49 @@ class Session:
             results = get_evaluator(self.spec).evaluate_batch(todo) if todo else []
         else:
             results = (executor or self.executor).run(self.spec, todo, run_task)
-        me = os.getpid()
         for res in results:
-            extra = dict(res.extra)
-            if extra.get("pid", me) != me:  # a worker's CPU time (in-process: counted)
-                self.store.add_worker_cpu(float(extra.get("cpu_s", 0.0)))
-            extra["cpu_at"] = self.store.cpu_s()
-            rec = self.store.put(
-                EvalRecord(
-                    res.key,
-                    res.generation,
-                    res.index,
-                    res.x,
-                    res.J,
-                    res.acc_max,
-                    res.status,
-                    res.success,
-                    res.iterations,
-                    res.time_s,
-                    0.0,
-                    res.warm_key,
-                    extra,
-                    res.warm,
-                ),
-                commit=not batch,
-            )
+            rec = self._put(res, commit=not batch)
             out[rec.key] = rec
-            self.new += 1
-            if rec.success:
-                self._F.append(rec.objectives)
-            if self._bar is not None:
-                self._bar.update(1)
-                if not batch:
-                    self._postfix()
         if batch:
             self.store.commit()
         if self._bar is not None and batch:
             self._postfix()  # once per batch: the hypervolume of thousands is not free
         return [out[t.key] for t in tasks]
+
+    def evaluate_chained(
+        self,
+        tasks: Sequence[EvalTask],
+        then: Callable[[EvalRecord], Sequence[EvalTask]],
+    ) -> list[EvalRecord]:
+        """Evaluate ``tasks`` and, as each record comes (stored ones read back, the rest as
+        each completes, stored at once), the tasks ``then(record)`` returns: chains of warm
+        starts run side by side, each task queued as soon as the one it starts from is
+        done, so no worker waits for a batch.  The records, in the order they came.
+
+        The executor reads the queue live (:mod:`moo.runtime.executors`); results do not
+        depend on the order (each task carries its own warm start)."""
+        if self.method.simulated:
+            raise ValueError("evaluate_chained runs OCP evaluations, not simulations")
+        queue: deque[EvalTask] = deque()
+        out: list[EvalRecord] = []
+
+        def admit(new: Sequence[EvalTask]) -> None:
+            pending = deque(self._with_refs(t) for t in new)
+            while pending:  # stored records read back, and what they lead to
+                t = pending.popleft()
+                rec = self._stored(t)
+                if rec is None:
+                    queue.append(t)
+                else:
+                    out.append(rec)
+                    pending.extend(self._with_refs(n) for n in then(rec))
+
+        admit(tasks)
+        for res in self.executor.run(self.spec, queue, run_task):
+            rec = self._put(res, commit=True)
+            out.append(rec)
+            admit(then(rec))
+        return out
 
     def close(self) -> None:
         if self._bar is not None:

@@ -134,3 +134,41 @@ def test_dask_stopping_the_run_cancels_what_is_left(tmp_path, dask_client):
     assert not any(dask_client.processing().values()), "tasks still running after the stop"
     started = list(tmp_path.glob("g0-i*.started"))
     assert 1 <= len(started) <= 6, sorted(p.name for p in started)
+
+
+def _chain_run(executor, folder) -> list[str]:
+    """Two chains of three tasks fed to ``executor`` through a live queue: each task is
+    queued only when the one before it in its chain has come back (as a chain of warm
+    starts does).  The keys in the order they came."""
+    from collections import deque
+
+    queue = deque(
+        EvalTask(f"{c}-0", 0, 0, np.array([OK, float(i), 0.0])) for i, c in enumerate("ab")
+    )
+    came = []
+    for rec in executor.run(_spec(folder), queue, fn=faulty):
+        came.append(rec.key)
+        chain, step = rec.key.split("-")
+        if int(step) < 2:
+            queue.append(EvalTask(f"{chain}-{int(step) + 1}", 0, 0, np.array([OK, 0.0, 0.0])))
+    return came
+
+
+def _in_chain_order(came: list[str]) -> None:
+    assert sorted(came) == ["a-0", "a-1", "a-2", "b-0", "b-1", "b-2"]
+    for chain in "ab":
+        assert [k for k in came if k.startswith(chain)] == [f"{chain}-{i}" for i in range(3)]
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_tasks_queued_while_the_records_come_are_run(tmp_path, workers):
+    ex = SerialExecutor() if workers == 1 else PoolExecutor(workers)
+    try:
+        _in_chain_order(_chain_run(ex, tmp_path))
+    finally:
+        ex.close()
+
+
+@pytest.mark.slow
+def test_dask_runs_the_tasks_queued_while_the_records_come(tmp_path, dask_client):
+    _in_chain_order(_chain_run(DaskExecutor(client=dask_client), tmp_path))
