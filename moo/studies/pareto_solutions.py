@@ -178,6 +178,9 @@ def write_pareto_solutions(
         )
     }
     paths, objs = [], []
+    broken = [f for f in done.values() if f.reason.startswith("error:")]
+    if broken:  # a defect, not a design without a trajectory: say which and why
+        raise RuntimeError(f"trajectory of {broken[0].key}: {broken[0].reason}")
     for r in front:  # the front's order, whatever order the workers finished in
         f = done.get(r.key)
         if f is None or not f.ok:

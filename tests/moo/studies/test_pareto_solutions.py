@@ -57,6 +57,20 @@ def test_pareto_run_writes_front_trajectories_and_validates(tmp_path):
     assert len(result.rows) == len(files) + 1
     assert result.chosen.max_dV_mps < 2.0
 
+    # A stored solution that cannot be read is a defect to report, not a design quietly
+    # left without its trajectory.
+    import sqlite3
+
+    from moo.evaluations.run_store import RunStore
+    from moo.studies.pareto_solutions import write_pareto_solutions
+    from moo.studies.settings import load_settings, problem_spec
+
+    with sqlite3.connect(out / "evaluations.sqlite") as db:
+        db.execute("UPDATE evaluations SET warm = ? WHERE key = ?", (b"not a solution", keys[0]))
+    with RunStore.open(out, read_only=True) as st:
+        with pytest.raises(RuntimeError, match=f"trajectory of {keys[0]}: error: "):
+            write_pareto_solutions(st, problem_spec(load_settings(out)))
+
 
 def test_front_sample_keeps_the_ends_and_the_knee():
     # A convex front of 1000 points, J from 1e-3 to 1e3, shuffled.
