@@ -233,7 +233,17 @@ def _igd(F: np.ndarray, E: np.ndarray) -> float:
     return float(np.mean([np.min(np.hypot(*(f - x).T)) for x in e]))
 
 
-def test_pareto_measures_itself_against_the_exact_front(tiny, tmp_path):
+@pytest.fixture(scope="module")
+def nsga2_exact(tiny, tmp_path_factory):
+    """``ocp-nsga2`` with its exact front, in one process: its folder and summary."""
+    out = tmp_path_factory.mktemp("runs") / "nsga2"
+    s = run_study(
+        tiny, "ocp-nsga2", out, workers=1, pop=4, generations=1, points=4, exact_front=True
+    )
+    return out, s
+
+
+def test_pareto_measures_itself_against_the_exact_front(nsga2_exact):
     """``ocp-nsga2`` with ``exact_front``: RUN/exact is a finished exact run, the summary
     gives the gap to it, and the front figure is drawn.  The gap is the IGD written out
     from both stores; on known fronts :func:`front_gap` gives 0 (the exact front itself)
@@ -241,10 +251,7 @@ def test_pareto_measures_itself_against_the_exact_front(tiny, tmp_path):
     (one generation of 4 designs plus the fixed-design anchors does not reach a front
     that optimizes the design too; measured 0.27) and at most that of its anchors alone
     (more evaluations never move the nearest point away)."""
-    out = tmp_path / "nsga2"
-    s = run_study(
-        tiny, "ocp-nsga2", out, workers=1, pop=4, generations=1, points=4, exact_front=True
-    )
+    out, s = nsga2_exact
     assert s["exact_run_dir"] == str(out / "exact")
     with RunStore.open(out / "exact") as ex:
         assert ex.finished and len(ex.records()) == 4 + 1  # the nadir solve beside
@@ -282,17 +289,17 @@ def _objectives(folder) -> dict[str, tuple[float, float]]:
         return {r.key: (r.J, r.acc_max) for r in st_.records()}
 
 
-def test_pareto_on_workers_shares_them_with_its_exact_front(tiny, tmp_path):
+def test_pareto_on_workers_shares_them_with_its_exact_front(tiny, nsga2_exact, tmp_path):
     """With two workers the exact front runs on the NSGA-II run's own pool while the main
     process writes that run's solutions and figures: the same evaluations as in one
     process, every file written, the front drawn beside the exact front."""
+    one, _ = nsga2_exact
     kw = {"pop": 4, "generations": 1, "points": 4, "exact_front": True}
-    run_study(tiny, "ocp-nsga2", tmp_path / "one", workers=1, plots=False, **kw)
     s = run_study(tiny, "ocp-nsga2", tmp_path / "two", workers=2, **kw)
     for sub in ("", "exact"):
-        assert _objectives(tmp_path / "two" / sub) == _objectives(tmp_path / "one" / sub)
+        assert _objectives(tmp_path / "two" / sub) == _objectives(one / sub)
     # the exact front's trajectories, written on the workers, are the one process's
-    one_files = sorted((tmp_path / "one" / "exact" / "pareto").iterdir())
+    one_files = sorted((one / "exact" / "pareto").iterdir())
     assert len(one_files) >= 4
     for f in one_files:
         assert (tmp_path / "two" / "exact" / "pareto" / f.name).read_bytes() == f.read_bytes()
