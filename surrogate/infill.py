@@ -13,7 +13,6 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
-from scipy.stats import norm
 
 from .kriging import Kriging
 from .validation import loo_errors
@@ -46,6 +45,10 @@ def expected_improvement(mean: ArrayLike, std: ArrayLike, f_min: float) -> NDArr
     -------
     ndarray, shape of ``mean``
     """
+    # imported here: scipy.stats takes about 0.4 s to import, and a process that only
+    # evaluates fitted models (which imports this module with the sampler) never needs it
+    from scipy.stats import norm
+
     mu = np.asarray(mean, dtype=float)
     s = np.asarray(std, dtype=float)
     if np.any(s < 0.0):

@@ -1,14 +1,20 @@
-"""Figures of surrogate quality (matplotlib object API, no pyplot state)."""
+"""Figures of surrogate quality (matplotlib object API, no pyplot state).
+
+Matplotlib is imported when a figure is drawn, not with the package: a process that only
+evaluates fitted models (an optimizer's worker) never draws one, and the import costs it
+about half a second.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
-
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
+from typing import TYPE_CHECKING
 
 from .kriging import Kriging
 from .validation import loo_errors, loo_report
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["plot_loo", "save_figure"]
 
@@ -17,6 +23,8 @@ _SUFFIXES = (".png", ".svg")
 
 def save_figure(fig: Figure, path: str | Path, dpi: int = 150) -> Path:
     """Write ``fig`` as PNG or SVG, chosen by the suffix of ``path``."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
     p = Path(path)
     if p.suffix.lower() not in _SUFFIXES:
         raise ValueError(f"figure path {str(p)!r} must end in one of {_SUFFIXES}")
@@ -45,6 +53,9 @@ def plot_loo(
     -------
     matplotlib.figure.Figure
     """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
     loo = loo_errors(model)
     rep = loo_report(model, loo)
     m = model.n_outputs_

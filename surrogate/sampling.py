@@ -6,7 +6,6 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.stats import qmc
 
 __all__ = ["as_bounds", "latin_hypercube", "scale_to_unit", "scale_from_unit"]
 
@@ -77,6 +76,10 @@ def latin_hypercube(
         raise ValueError(f"n={n!r} must be an integer >= 1")
     if optimization not in (None, "random-cd"):
         raise ValueError(f"optimization={optimization!r} must be None or 'random-cd'")
+    # imported here: scipy.stats takes about 0.4 s to import, and a process that only
+    # evaluates fitted models never samples
+    from scipy.stats import qmc
+
     sampler = qmc.LatinHypercube(
         d=b.shape[0], scramble=scramble, optimization=optimization, rng=seed
     )

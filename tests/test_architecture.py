@@ -386,3 +386,22 @@ def test_the_diagram_check_names_missing_and_extra_arrows() -> None:
         "missing arrow moo.studies --> ocp.model (moo.studies.solve line 6 imports ocp.model.trim)",
         "extra arrow moo.cli --> ocp.model (no module of moo.cli imports ocp.model)",
     ]
+
+
+def test_a_worker_imports_no_figure_or_fitting_library() -> None:
+    """A pool or Dask worker imports the evaluators' module before its first task; it
+    evaluates fitted models and solves NLPs, so Matplotlib, ``scipy.stats`` and
+    ``scipy.interpolate`` (about 1.2 s of imports together) stay out of it: they are
+    imported where a figure is drawn, a sample drawn or a table source built."""
+    import subprocess
+    import sys
+
+    heavy = ("matplotlib", "scipy.stats", "scipy.interpolate")
+    code = (
+        "import sys, moo.evaluations.evaluators\n"
+        f"print(' '.join(m for m in {heavy!r} if m in sys.modules))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True
+    )
+    assert out.stdout.strip() == "", f"a worker imports {out.stdout.strip()}"

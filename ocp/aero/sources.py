@@ -27,7 +27,6 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from scipy.interpolate import LinearNDInterpolator, PchipInterpolator, RegularGridInterpolator
 
 from ocp.aero.base import DYNAMIC_KEYS, check_points, dynamic_dict, refuse_points
 from ocp.aero.callable_source import CallableSource
@@ -39,8 +38,18 @@ __all__ = ["DatcomSource", "CallableSource", "TableSource", "check_points", "DYN
 _DATCOM_DYNAMIC = {"CLq": "CLQ", "Cmq": "CMQ", "CLadot": "CLAD", "Cmadot": "CMAD"}
 
 
+def _interpolate():  # noqa: ANN202 - the scipy.interpolate module
+    """:mod:`scipy.interpolate`, imported on first use: it takes about 0.4 s to import,
+    and only DATCOM and table sources need it (not a process that evaluates a built
+    database)."""
+    import scipy.interpolate
+
+    return scipy.interpolate
+
+
 def _interp1(x: np.ndarray, y: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
     """PCHIP through (x, y) (constant for one point); x strictly increasing."""
+    PchipInterpolator = _interpolate().PchipInterpolator  # noqa: N806 - scipy's name
     if x.size == 1:
         c = float(y[0])
         return lambda q: np.full(np.shape(q), c)
@@ -49,7 +58,7 @@ def _interp1(x: np.ndarray, y: np.ndarray) -> Callable[[np.ndarray], np.ndarray]
 
 def _derivative(f: Callable[[np.ndarray], np.ndarray]) -> Callable[[np.ndarray], np.ndarray]:
     """d f / d x of an :func:`_interp1` interpolant (exact: the PCHIP's own derivative)."""
-    if isinstance(f, PchipInterpolator):
+    if isinstance(f, _interpolate().PchipInterpolator):
         return f.derivative()
     return lambda q: np.zeros(np.shape(q))
 
@@ -202,6 +211,7 @@ class DatcomSource:
         if a.size == 1 or d.size == 1:
             g = _interp1(d, z[0]) if a.size == 1 else _interp1(a, z[:, 0])
             return (lambda aa, dd: g(dd)) if a.size == 1 else (lambda aa, dd: g(aa))
+        PchipInterpolator = _interpolate().PchipInterpolator  # noqa: N806 - scipy's name
         along_alpha = PchipInterpolator(a, z, axis=0)
 
         def cdi(aa: np.ndarray, dd: np.ndarray) -> np.ndarray:
@@ -351,11 +361,11 @@ class TableSource:
             idx = tuple(np.searchsorted(ax, Q[:, j]) for j, ax in enumerate(axes))
             grid = np.empty([ax.size for ax in axes] + [3])
             grid[idx] = Y
-            self._interp = RegularGridInterpolator(tuple(axes), grid, method=method)
+            self._interp = _interpolate().RegularGridInterpolator(tuple(axes), grid, method=method)
         else:
             if method != "linear":
                 raise ValueError(f"{name}: scattered data support method='linear' only")
-            self._interp = LinearNDInterpolator(Q, Y, rescale=True)
+            self._interp = _interpolate().LinearNDInterpolator(Q, Y, rescale=True)
 
     @classmethod
     def from_csv(
