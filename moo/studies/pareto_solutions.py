@@ -112,22 +112,28 @@ class SolutionTask:
     status: str
 
     def failed(self, reason: str, time_s: float, extra: Mapping[str, Any]) -> SolutionFile:
-        """No trajectory, for ``reason``."""
+        """No trajectory: the task raised or lost its worker (``reason``), a defect."""
+        return SolutionFile(self.key, None, float("nan"), float("nan"), reason, error=True)
+
+    def skipped(self, reason: str) -> SolutionFile:
+        """No trajectory, for ``reason``: the stored solution has none to give."""
         return SolutionFile(self.key, None, float("nan"), float("nan"), reason)
 
 
 @dataclass(frozen=True)
 class SolutionFile:
     """A :class:`SolutionTask`'s result: the trajectory's CSV text (``None`` when there
-    is none: a stored solution of another NLP size, a failed unpacking) and its J and
-    acc_max (m/s^2) on the ruler; the writing process saves the text, so workers on
-    other machines need no access to the run folder."""
+    is none: a stored solution of another NLP size, a failed unpacking, or ``error``) and
+    its J and acc_max (m/s^2) on the ruler; the writing process saves the text, so
+    workers on other machines need no access to the run folder.  ``error``: the task
+    raised or its worker was lost (``reason`` says which)."""
 
     key: str
     csv: str | None
     J: float
     acc_max: float
     reason: str = ""
+    error: bool = False
 
     @property
     def ok(self) -> bool:
@@ -142,11 +148,11 @@ def solution_task(spec: ProblemSpec, task: SolutionTask) -> SolutionFile:
     p = ev.params(task.x, task.objective) if task.params is None else task.params
     stored = decode_warm(task.warm, p)
     if stored.z.size != ev.ocp.nlp.n_z:
-        return task.failed(f"stored solution of {stored.z.size} variables", 0.0, {})
+        return task.skipped(f"stored solution of {stored.z.size} variables")
     res = ev.ocp.nlp.result_of(stored.z, p, stored.lam_x, stored.lam_g, task.status)
     sol = make_solution(ev.ocp, res)
     if not sol.success:
-        return task.failed(f"solution unpacked as failed: {res.status}", 0.0, {})
+        return task.skipped(f"solution unpacked as failed: {res.status}")
     m = ev.ruler.measure(sol)
     return SolutionFile(task.key, m.trajectory.csv_text(), float(m.J), float(m.acc_max))
 
@@ -178,7 +184,7 @@ def write_pareto_solutions(
         )
     }
     paths, objs = [], []
-    broken = [f for f in done.values() if f.reason.startswith("error:")]
+    broken = [f for f in done.values() if f.error]
     if broken:  # a defect, not a design without a trajectory: say which and why
         raise RuntimeError(f"trajectory of {broken[0].key}: {broken[0].reason}")
     for r in front:  # the front's order, whatever order the workers finished in
