@@ -24,6 +24,7 @@ import csv
 import math
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from types import ModuleType
 from typing import Literal
 
 import numpy as np
@@ -38,7 +39,7 @@ __all__ = ["DatcomSource", "CallableSource", "TableSource", "check_points", "DYN
 _DATCOM_DYNAMIC = {"CLq": "CLQ", "Cmq": "CMQ", "CLadot": "CLAD", "Cmadot": "CMAD"}
 
 
-def _interpolate():  # noqa: ANN202 - the scipy.interpolate module
+def _interpolate() -> ModuleType:
     """:mod:`scipy.interpolate`, imported on first use: it takes about 0.4 s to import,
     and only DATCOM and table sources need it (not a process that evaluates a built
     database)."""
