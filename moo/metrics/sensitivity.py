@@ -9,9 +9,14 @@ sequence, forms ``AB_i`` (``A`` with variable ``i`` from ``B``) and applies Salt
 estimators of the first-order index ``S_i`` and the total index ``ST_i``: ``n (d + 2)``
 model evaluations for ``d`` variables; ``n`` must be a power of 2.
 
-Each index comes with a BCa bootstrap interval (:meth:`SobolResult.bootstrap
-<scipy.stats._sensitivity_analysis.SobolResult.bootstrap>`, resampling the ``n`` rows of
-``A``, ``B``, ``AB_i``).  The interval covers the Monte Carlo error of the estimator on the
+Each index comes with a BCa bootstrap interval, resampling the ``n`` rows of ``A``, ``B``,
+``AB_i``: the interval of :meth:`SobolResult.bootstrap
+<scipy.stats._sensitivity_analysis.SobolResult.bootstrap>` on the same resamples (to
+rounding), drawn from a generator seeded by ``seed`` rather than NumPy's global one.
+scipy's method calls the estimator once per resample and once per leave-one-out sample of
+the BCa correction (``n`` calls, most of a run's sensitivity figure); here each sample is
+a weighting of the rows, so all of them are a few matrix products
+(:func:`moo.metrics.bootstrap.bca_interval` forms the interval).  The interval covers the Monte Carlo error of the estimator on the
 model only, not the Kriging model's own error against the OCP or the simulation: two
 indices whose intervals do not overlap are told apart on the model.  The resampling
 treats the rows as independent draws; on scipy's scrambled Sobol rows the error is
@@ -23,15 +28,15 @@ figure); seeded, equal arguments give equal indices and intervals.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
-from scipy.stats import DegenerateDataWarning, uniform
 from scipy.stats import sobol_indices as scipy_sobol_indices
+from scipy.stats import uniform
 
+from moo.metrics.bootstrap import bca_interval
 from surrogate import Kriging
 
 __all__ = [
@@ -170,30 +175,25 @@ def sobol_analysis(
 
     dists = [uniform(loc=lo, scale=hi - lo) for lo, hi in zip(lower, upper, strict=True)]
     res = scipy_sobol_indices(func=func, n=n, dists=dists, rng=seed)
-    # scipy's bootstrap takes no generator and draws from NumPy's global one: seed that
-    # for reproducible intervals, then restore the caller's state (not thread-safe).
-    state = np.random.get_state()  # noqa: NPY002
-    np.random.seed(seed)  # noqa: NPY002
-    try:
-        with np.errstate(divide="ignore", invalid="ignore"), warnings.catch_warnings():
-            # an index equal in every resample (e.g. an output constant in a variable)
-            # has no BCa interval: scipy warns and returns NaN, replaced by the point below
-            warnings.simplefilter("ignore", DegenerateDataWarning)
-            boot = res.bootstrap(confidence_level=level, n_resamples=n_resamples)
-    finally:
-        np.random.set_state(state)  # noqa: NPY002
     variance = np.var(np.concatenate(seen, axis=1), axis=1)
     first = np.reshape(res.first_order, (s, d))
     total = np.reshape(res.total_order, (s, d))
+    # The intervals, from the model's values at A, B and the AB_i that scipy's estimate
+    # used; a constant output (no variance) has none (NaN, the point interval below).
+    f_A, f_B = res._f_A.reshape(s, -1), res._f_B.reshape(s, -1)
+    f_AB = res._f_AB.reshape(d, s, -1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        counts = _resample_counts(f_A.shape[-1], n_resamples, np.random.default_rng(seed))
+        boot = _weighted_indices(f_A, f_B, f_AB, counts)
+        jack = _weighted_indices(f_A, f_B, f_AB, 1.0 - np.eye(f_A.shape[-1]))
+        low, high = bca_interval(np.stack([first, total]), boot, jack, level)  # (2, s, d)
 
-    def ci(est: np.ndarray, b) -> np.ndarray:  # noqa: ANN001
-        lo = np.reshape(b.confidence_interval.low, (s, d))
-        hi = np.reshape(b.confidence_interval.high, (s, d))
-        out = np.stack([lo, hi], axis=-1)
+    def ci(est: np.ndarray, order: int) -> np.ndarray:
+        out = np.stack([low[order], high[order]], axis=-1)
         # no spread (a constant output, or one constant in a variable): the point interval
         return np.where(np.isfinite(out), out, est[..., None])
 
-    fci, tci = ci(first, boot.first_order), ci(total, boot.total_order)
+    fci, tci = ci(first, 0), ci(total, 1)
     names = tuple(names) if names is not None else tuple(f"x{i}" for i in range(d))
     if len(names) != d:
         raise ValueError(f"{len(names)} names for {d} variables")
@@ -203,6 +203,47 @@ def sobol_analysis(
         )
         for k in range(s)
     )
+
+
+def _saltelli_2010(
+    f_A: np.ndarray, f_B: np.ndarray, f_AB: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Saltelli's 2010 estimators (Table 2 (b) and (f)), as scipy applies them, on values
+    ``f_A``, ``f_B`` (s, ..., k) and ``f_AB`` (d, s, ..., k) of ``k`` rows: the first-order
+    and total indices, each (s, d, ...)."""
+    var = np.var(np.stack([f_A, f_B]), axis=(0, -1))
+    first = np.mean(f_B * (f_AB - f_A), axis=-1) / var
+    total = 0.5 * np.mean((f_A - f_AB) ** 2, axis=-1) / var
+    return np.swapaxes(first, 0, 1), np.swapaxes(total, 0, 1)
+
+
+def _weighted_indices(
+    f_A: np.ndarray, f_B: np.ndarray, f_AB: np.ndarray, weights: np.ndarray
+) -> np.ndarray:
+    """:func:`_saltelli_2010` on ``k`` weighted samples of the ``n`` rows at once: each
+    sample's means are its rows' values weighted by ``weights`` (k, n), the times a row is
+    drawn (a bootstrap resample) or 0 for a row left out and 1 for the rest (a jackknife
+    sample), which makes every mean one matrix product.  Returns the first-order and
+    total indices (2, s, d, k)."""
+    w = np.asarray(weights, float)
+
+    def mean(values: np.ndarray) -> np.ndarray:  # (..., n) -> (..., k)
+        return (values @ w.T) / w.sum(axis=-1)
+
+    # the variance of A's and B's values, from values centred on the sample's mean
+    centre = 0.5 * (f_A.mean(axis=-1, keepdims=True) + f_B.mean(axis=-1, keepdims=True))
+    a, b = f_A - centre, f_B - centre
+    var = 0.5 * (mean(a**2) + mean(b**2)) - (0.5 * (mean(a) + mean(b))) ** 2  # (s, k)
+    first = mean(f_B * (f_AB - f_A)) / var  # (d, s, k)
+    total = mean(0.5 * (f_A - f_AB) ** 2) / var
+    return np.stack([np.swapaxes(first, 0, 1), np.swapaxes(total, 0, 1)])
+
+
+def _resample_counts(n: int, n_resamples: int, rng: np.random.Generator) -> np.ndarray:
+    """How often each of ``n`` rows is drawn in each of ``n_resamples`` bootstrap
+    resamples (draws with replacement by ``rng``), (n_resamples, n)."""
+    rows = rng.integers(0, n, (n_resamples, n)) + n * np.arange(n_resamples)[:, None]
+    return np.bincount(rows.ravel(), minlength=n_resamples * n).reshape(n_resamples, n)
 
 
 def sobol_indices(

@@ -135,3 +135,36 @@ def test_a_large_run_is_fitted_on_a_seeded_subset():
     assert fit_sample(recs[:10], SENSITIVITY_MAX_SAMPLES, 3) == recs[:10]
     with pytest.raises(ValueError, match="max_samples"):
         fit_sample(recs, 0, 3)
+
+
+# scipy warns of the indices equal in every resample (the second output's in x2)
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
+def test_the_intervals_are_scipys_bca_on_the_same_resamples():
+    # every resample and leave-one-out sample is a weighting of the rows: the indices on
+    # them, and the BCa interval, are scipy's SobolResult.bootstrap given the same draw
+    from moo.metrics import sensitivity as sens
+
+    lo, hi = BOX
+    res = scipy_sobol_indices(
+        func=lambda x: np.vstack([ishigami(x.T), x[0] * x[1] + 3.0]),
+        n=256,
+        dists=[uniform(loc=a, scale=b - a) for a, b in zip(lo, hi, strict=True)],
+        rng=3,
+    )
+    f_A, f_B, f_AB, n = res._f_A, res._f_B, res._f_AB, 256
+    jack = sens._weighted_indices(f_A, f_B, f_AB, 1.0 - np.eye(n))
+    for i in (0, 17, 255):
+        keep = np.delete(np.arange(n), i)
+        direct = np.stack(sens._saltelli_2010(f_A[:, keep], f_B[:, keep], f_AB[:, :, keep]))
+        np.testing.assert_allclose(jack[..., i], direct, rtol=0, atol=1e-12)
+    rows = np.random.RandomState(7).randint(0, n, (499, n))  # noqa: NPY002  (scipy's draw)
+    counts = np.array([np.bincount(r, minlength=n) for r in rows])
+    boot = sens._weighted_indices(f_A, f_B, f_AB, counts)
+    est = np.stack(sens._saltelli_2010(f_A, f_B, f_AB))
+    low, high = sens.bca_interval(est, boot, jack, 0.95)
+    np.random.seed(7)  # noqa: NPY002
+    ref = res.bootstrap(0.95, 499)
+    for k, order in enumerate((ref.first_order, ref.total_order)):
+        np.testing.assert_allclose(boot[k], order.bootstrap_distribution, atol=1e-12)
+        np.testing.assert_allclose(low[k], order.confidence_interval.low, atol=1e-12)
+        np.testing.assert_allclose(high[k], order.confidence_interval.high, atol=1e-12)
