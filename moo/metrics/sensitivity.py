@@ -16,9 +16,10 @@ rounding), drawn from a generator seeded by ``seed`` rather than NumPy's global 
 scipy's method calls the estimator once per resample and once per leave-one-out sample of
 the BCa correction (``n`` calls, most of a run's sensitivity figure); here each sample is
 a weighting of the rows, so all of them are a few matrix products
-(:func:`moo.metrics.bootstrap.bca_interval` forms the interval).  The interval covers the Monte Carlo error of the estimator on the
-model only, not the Kriging model's own error against the OCP or the simulation: two
-indices whose intervals do not overlap are told apart on the model.  The resampling
+(:func:`moo.metrics.bootstrap.bca_interval` forms the interval).  The interval covers
+the Monte Carlo error of the estimator on the model only, not the Kriging model's own
+error against the OCP or the simulation: two indices whose intervals do not overlap are
+told apart on the model.  The resampling
 treats the rows as independent draws; on scipy's scrambled Sobol rows the error is
 smaller than that, so the intervals err on the wide side.
 
