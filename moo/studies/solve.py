@@ -16,7 +16,7 @@ from moo.studies.phases import Phases
 from ocp.landing.recipe import build_landing_ocp, flight_setup
 from ocp.landing.refine import solve_with_refinement
 from ocp.landing.saved import warm_on_saved_mesh
-from ocp.landing.solution import make_solution, resimulate, save_solution
+from ocp.landing.solution import make_solution, save_solution
 from ocp.landing.warm_start import WarmReport
 from ocp.model.simulate import Simulator
 from ocp.model.trajectory import Trajectory
@@ -196,11 +196,9 @@ def run_solve_study(
             max_rounds=cfg.max_refinements,
             warm=start,
         )
-    sol, ocp = refined.solution, refined.ocp
+    sol, ocp, rs = refined.solution, refined.ocp, refined.resimulation
     tr = ocp.transcription
     sim = Simulator(dyn)
-    with phases.phase("re-simulating the plan"):
-        rs = resimulate(ocp, sol, sim)
     (out / "scenario.toml").write_bytes(
         Path(scenario.source).read_bytes() if scenario.source else b""
     )

@@ -17,7 +17,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ocp.landing.problem import LandingOCP
-from ocp.landing.solution import LandingSolution, control_history, make_solution, resimulate
+from ocp.landing.solution import (
+    LandingSolution,
+    Resimulation,
+    control_history,
+    make_solution,
+    resimulate,
+)
 from ocp.landing.warm_start import WARM_MAX_ITER, WarmSolve, solve_warm_or_cold
 from ocp.model.simulate import Simulator
 from ocp.solver.nlp import Guess, NLPResult
@@ -46,12 +52,15 @@ class RefinementRound:
 @dataclass(frozen=True)
 class RefinedSolution:
     """The final solution, its OCP (on the final mesh) and the history of the loop;
-    ``warm``: the outcome of the first round's warm start, when one was given."""
+    ``resimulation``: the final solution's re-simulation (the loop's last check, for a
+    caller that reports it); ``warm``: the outcome of the first round's warm start, when
+    one was given."""
 
     solution: LandingSolution
     ocp: LandingOCP
     rounds: tuple[RefinementRound, ...]
     converged: bool
+    resimulation: Resimulation
     warm: WarmSolve | None = None
 
 
@@ -120,7 +129,7 @@ def solve_with_refinement(
         )
         ok = rs.max_dh_m <= tol_h_m and rs.max_dV_mps <= tol_V_mps
         if ok or not sol.success or r == max_rounds:
-            return RefinedSolution(sol, ocp, tuple(rounds), ok and sol.success, first)
+            return RefinedSolution(sol, ocp, tuple(rounds), ok and sol.success, rs, first)
         err = local_errors(ocp, sol, sim)
         worse = len(rounds) > 1 and rs.max_dh_m >= rounds[-2].max_dh_m
         if worse:

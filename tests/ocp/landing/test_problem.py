@@ -237,6 +237,12 @@ def test_mesh_refinement_reduces_the_resimulation_error(setup):
     assert rest and rest[0].n_intervals > first.n_intervals  # ... so it was refined ...
     assert min(r.max_dh_m for r in rest) < 0.5 * first.max_dh_m  # ... and the error fell
     assert out.ocp.transcription.n_intervals == out.rounds[-1].n_intervals
+    # the last check is the final solution's re-simulation, handed to the caller
+    from ocp.landing.solution import resimulate
+
+    again = resimulate(out.ocp, out.solution)
+    assert out.resimulation.max_dh_m == again.max_dh_m == out.rounds[-1].max_dh_m
+    np.testing.assert_array_equal(out.resimulation.trajectory.states, again.trajectory.states)
 
 
 def test_fixed_distance_horizon_reaches_the_point(setup):
