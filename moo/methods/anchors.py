@@ -86,16 +86,22 @@ class Anchors:
 
 def run_anchors(session: Session, design: np.ndarray) -> Anchors | None:
     """Solve (or read back) the three anchors at ``design`` (the trimmed approach,
-    ``(alpha0, mach0, theta0, delta_e0)``) in ``session``; ``None`` if one failed (the run
-    then keeps the fixed ``[ocp]`` normalizations, and says so in its summary)."""
+    ``(alpha0, mach0, theta0, delta_e0)``) in ``session``: ``anchor-J`` and ``anchor-acc``
+    together from the default guess, then ``anchor-nadir`` warm from ``anchor-acc``;
+    ``None`` if one failed (the run then keeps the fixed ``[ocp]`` normalizations, and says
+    so in its summary)."""
     store = session.store
     x1 = np.append(np.asarray(design, float), 1.0)
     x0 = np.append(np.asarray(design, float), 0.0)
-    (aJ,) = session.evaluate(
-        [chained_task(ANCHOR_KEYS[0], -1, 0, x1, None, store, objective=Objective.j_only())]
-    )
-    (aA,) = session.evaluate(
-        [chained_task(ANCHOR_KEYS[1], -1, 1, x0, aJ, store, objective=Objective.acc_only())]
+    # The two ends side by side, each from the default guess: from the J optimum (a weight
+    # step of 1, which keeps only its primal point) the acc-only solve took more IPOPT
+    # iterations than from the guess (112 against 72 on the default scenario, the same
+    # optimum), and it kept one worker waiting for the other.
+    aJ, aA = session.evaluate(
+        [
+            chained_task(ANCHOR_KEYS[0], -1, 0, x1, None, store, objective=Objective.j_only()),
+            chained_task(ANCHOR_KEYS[1], -1, 1, x0, None, store, objective=Objective.acc_only()),
+        ]
     )
     if not (aJ.success and aA.success):
         return None
