@@ -206,26 +206,16 @@ def sobol_analysis(
     )
 
 
-def _saltelli_2010(
-    f_A: np.ndarray, f_B: np.ndarray, f_AB: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Saltelli's 2010 estimators (Table 2 (b) and (f)), as scipy applies them, on values
-    ``f_A``, ``f_B`` (s, ..., k) and ``f_AB`` (d, s, ..., k) of ``k`` rows: the first-order
-    and total indices, each (s, d, ...)."""
-    var = np.var(np.stack([f_A, f_B]), axis=(0, -1))
-    first = np.mean(f_B * (f_AB - f_A), axis=-1) / var
-    total = 0.5 * np.mean((f_A - f_AB) ** 2, axis=-1) / var
-    return np.swapaxes(first, 0, 1), np.swapaxes(total, 0, 1)
-
-
 def _weighted_indices(
     f_A: np.ndarray, f_B: np.ndarray, f_AB: np.ndarray, weights: np.ndarray
 ) -> np.ndarray:
-    """:func:`_saltelli_2010` on ``k`` weighted samples of the ``n`` rows at once: each
+    """Saltelli's 2010 estimators of the first-order and total indices (Table 2 (b) and
+    (f), as scipy's ``sobol_indices`` applies them) on ``k`` weighted samples of the ``n``
+    rows at once, from the values ``f_A``, ``f_B`` (s, n) and ``f_AB`` (d, s, n): each
     sample's means are its rows' values weighted by ``weights`` (k, n), the times a row is
     drawn (a bootstrap resample) or 0 for a row left out and 1 for the rest (a jackknife
-    sample), which makes every mean one matrix product.  Returns the first-order and
-    total indices (2, s, d, k)."""
+    sample), which makes every mean one matrix product.  Returns the indices
+    (2, s, d, k): first-order, then total."""
     w = np.asarray(weights, float)
 
     def mean(values: np.ndarray) -> np.ndarray:  # (..., n) -> (..., k)

@@ -142,7 +142,12 @@ def test_a_large_run_is_fitted_on_a_seeded_subset():
 def test_the_intervals_are_scipys_bca_on_the_same_resamples():
     # every resample and leave-one-out sample is a weighting of the rows: the indices on
     # them, and the BCa interval, are scipy's SobolResult.bootstrap given the same draw
+    from scipy.stats._sensitivity_analysis import saltelli_2010
+
     from moo.metrics import sensitivity as sens
+
+    def direct(f_A, f_B, f_AB):  # scipy's estimator: (first, total), each (s, d)
+        return np.stack(saltelli_2010(f_A, f_B, f_AB))
 
     lo, hi = BOX
     res = scipy_sobol_indices(
@@ -155,12 +160,15 @@ def test_the_intervals_are_scipys_bca_on_the_same_resamples():
     jack = sens._weighted_indices(f_A, f_B, f_AB, 1.0 - np.eye(n))
     for i in (0, 17, 255):
         keep = np.delete(np.arange(n), i)
-        direct = np.stack(sens._saltelli_2010(f_A[:, keep], f_B[:, keep], f_AB[:, :, keep]))
-        np.testing.assert_allclose(jack[..., i], direct, rtol=0, atol=1e-12)
+        left_out = direct(f_A[:, keep], f_B[:, keep], f_AB[:, :, keep])
+        np.testing.assert_allclose(jack[..., i], left_out, rtol=0, atol=1e-12)
     rows = np.random.RandomState(7).randint(0, n, (499, n))  # noqa: NPY002  (scipy's draw)
     counts = np.array([np.bincount(r, minlength=n) for r in rows])
     boot = sens._weighted_indices(f_A, f_B, f_AB, counts)
-    est = np.stack(sens._saltelli_2010(f_A, f_B, f_AB))
+    est = direct(f_A, f_B, f_AB)
+    np.testing.assert_allclose(est, [res.first_order, res.total_order], atol=1e-15)
+    unit = sens._weighted_indices(f_A, f_B, f_AB, np.ones((1, n)))[..., 0]
+    np.testing.assert_allclose(unit, est, rtol=0, atol=1e-12)  # every row once: the estimate
     low, high = sens.bca_interval(est, boot, jack, 0.95)
     np.random.seed(7)  # noqa: NPY002
     ref = res.bootstrap(0.95, 499)
