@@ -186,7 +186,7 @@ def sobol_analysis(
     with np.errstate(divide="ignore", invalid="ignore"):
         counts = _resample_counts(f_A.shape[-1], n_resamples, np.random.default_rng(seed))
         boot = _weighted_indices(f_A, f_B, f_AB, counts)
-        jack = _weighted_indices(f_A, f_B, f_AB, 1.0 - np.eye(f_A.shape[-1]))
+        jack = _leave_one_out_indices(f_A, f_B, f_AB)
         low, high = bca_interval(np.stack([first, total]), boot, jack, level)  # (2, s, d)
 
     def ci(est: np.ndarray, order: int) -> np.ndarray:
@@ -228,6 +228,26 @@ def _weighted_indices(
     first = mean(f_B * (f_AB - f_A)) / var  # (d, s, k)
     total = mean(0.5 * (f_A - f_AB) ** 2) / var
     return np.stack([np.swapaxes(first, 0, 1), np.swapaxes(total, 0, 1)])
+
+
+#: Leave-one-out samples weighted in one matrix product (:func:`_leave_one_out_indices`):
+#: their weights take this many rows of ``n`` values.
+JACKKNIFE_BLOCK = 256
+
+
+def _leave_one_out_indices(f_A: np.ndarray, f_B: np.ndarray, f_AB: np.ndarray) -> np.ndarray:
+    """:func:`_weighted_indices` on the ``n`` jackknife samples (each row left out in
+    turn: weight 0 for it, 1 for the others), :data:`JACKKNIFE_BLOCK` samples at a time,
+    so that the weights take O(n) memory rather than an ``n x n`` matrix (2 GiB at
+    n = 16384); (2, s, d, n)."""
+    n = f_A.shape[-1]
+    blocks = []
+    for start in range(0, n, JACKKNIFE_BLOCK):
+        m = min(JACKKNIFE_BLOCK, n - start)
+        weights = np.ones((m, n))
+        weights[np.arange(m), start + np.arange(m)] = 0.0
+        blocks.append(_weighted_indices(f_A, f_B, f_AB, weights))
+    return np.concatenate(blocks, axis=-1)
 
 
 def _resample_counts(n: int, n_resamples: int, rng: np.random.Generator) -> np.ndarray:

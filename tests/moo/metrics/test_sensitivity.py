@@ -139,7 +139,7 @@ def test_a_large_run_is_fitted_on_a_seeded_subset():
 
 # scipy warns of the indices equal in every resample (the second output's in x2)
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")
-def test_the_intervals_are_scipys_bca_on_the_same_resamples():
+def test_the_intervals_are_scipys_bca_on_the_same_resamples(monkeypatch):
     # every resample and leave-one-out sample is a weighting of the rows: the indices on
     # them, and the BCa interval, are scipy's SobolResult.bootstrap given the same draw
     from scipy.stats._sensitivity_analysis import saltelli_2010
@@ -158,6 +158,10 @@ def test_the_intervals_are_scipys_bca_on_the_same_resamples():
     )
     f_A, f_B, f_AB, n = res._f_A, res._f_B, res._f_AB, 256
     jack = sens._weighted_indices(f_A, f_B, f_AB, 1.0 - np.eye(n))
+    monkeypatch.setattr(sens, "JACKKNIFE_BLOCK", 100)  # blocks of 100, 100 and 56 samples
+    np.testing.assert_allclose(
+        sens._leave_one_out_indices(f_A, f_B, f_AB), jack, rtol=0, atol=1e-12
+    )
     for i in (0, 17, 255):
         keep = np.delete(np.arange(n), i)
         left_out = direct(f_A[:, keep], f_B[:, keep], f_AB[:, :, keep])
